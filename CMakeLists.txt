@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(dqlcs VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DQLCS_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(DQLCS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# Third-party packages (Debian: libeigen3-dev libfmt-dev libtomlplusplus-dev libcli11-dev catch2).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warnings as errors on our code only; third-party headers come in as SYSTEM via imported targets.
+# No -ffast-math anywhere: floating point must be reproducible between Debug and Release.
+add_library(dqlcs_warnings INTERFACE)
+target_compile_options(dqlcs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion -Werror -ffp-contract=off)
+
+add_subdirectory(core)
+add_subdirectory(devices)
+add_subdirectory(dsl)
+add_subdirectory(tools)
+
+if(DQLCS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

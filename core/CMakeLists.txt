@@ -1,0 +1,13 @@
+add_library(dqlcs_core
+  src/scheduler.cpp
+  src/rng.cpp
+  src/sensor_packet.cpp
+  src/classifier.cpp
+  src/qlcs.cpp
+  src/task.cpp
+  src/monolithic_agent.cpp
+  src/experiment.cpp
+)
+add_library(dqlcs::core ALIAS dqlcs_core)
+target_include_directories(dqlcs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(dqlcs_core PUBLIC fmt::fmt Eigen3::Eigen PRIVATE dqlcs_warnings)

@@ -1,0 +1,67 @@
+#pragma once
+// The host computer's learning program, as the world's host device sees it: it is handed each
+// decoded sensor message (or the E-stop character) and answers with what to do next.
+#include "dqlcs/core/sensor_packet.hpp"
+#include "dqlcs/core/task.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace dqlcs {
+
+struct TrialContext {
+  std::uint32_t trial = 1;        ///< 1-based trial number
+  std::uint32_t start_index = 0;  ///< index into the scenario's start poses
+};
+
+struct Decision {
+  enum class Kind : std::uint8_t {
+    act,     ///< execute `action`, then hold for the hold time scaled by the stall counter
+    goal,    ///< the goal state was sensed: kill the motors, the trial ends
+    timeout, ///< the cycle limit was reached: kill the motors, the trial ends
+  };
+  Kind kind = Kind::act;
+  RobotAction action;
+  std::uint32_t state = 0;          ///< the decoded state the decision was made in
+  std::uint32_t action_bits = 0;    ///< the chosen action string
+  std::uint32_t stall_counter = 0;  ///< §5.3.5: consecutive cycles the decoded state has repeated
+};
+
+/// One learner update, as written to trajectory.csv.
+struct UpdateRecord {
+  std::uint32_t trial = 0;
+  std::uint32_t cycle = 0;  ///< 1-based cycle (action) whose outcome is being credited
+  const std::string* module = nullptr;
+  std::string condition;    ///< the state the action was taken in, as a bit string
+  std::string action;       ///< the action string
+  double cost = 0.0;
+  std::string next_condition; ///< empty when the next state is the E-stop
+  bool terminal = false;    ///< goal or E-stop: V(next) = 0
+  double q_before = 0.0;
+  double q_after = 0.0;
+};
+
+/// Receives every learner update (e.g. to write trajectory.csv).
+class UpdateObserver {
+public:
+  virtual void on_update(const UpdateRecord& r) = 0;
+
+protected:
+  ~UpdateObserver() = default;
+};
+
+class Agent {
+public:
+  virtual ~Agent() = default;
+  virtual void begin_trial(const TrialContext& ctx) = 0;
+  /// A decoded sensor message arrived (§4.1.3 steps 6-11 for the previous action, 1-4 for the next).
+  virtual Decision on_percept(const Percept& p) = 0;
+  /// The E-stop character arrived instead of sensor data: credit the last action, the trial ends.
+  virtual void on_estop() = 0;
+  /// Actions taken so far in this trial.
+  [[nodiscard]] virtual std::uint32_t cycles() const = 0;
+  /// Cost accumulated so far in this trial.
+  [[nodiscard]] virtual double trial_cost() const = 0;
+};
+
+} // namespace dqlcs

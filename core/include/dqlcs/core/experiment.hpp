@@ -1,0 +1,56 @@
+#pragma once
+// The trial/experiment runner (§6): trials in sequence against an abstract world, Q-values carried
+// over from trial to trial (the agent keeps them), start poses chosen by trial ranges.
+#include "dqlcs/core/agent.hpp"
+#include "dqlcs/core/sim_time.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <string_view>
+#include <vector>
+
+namespace dqlcs {
+
+enum class Outcome : std::uint8_t { goal, timeout, estop };
+std::string_view to_string(Outcome o);
+
+struct TrialResult {
+  Outcome outcome = Outcome::timeout;
+  std::uint32_t cycles = 0;   ///< actions taken
+  SimTime duration{};         ///< simulated time from the trial's first sensor request to its end
+  double cost = 0.0;          ///< sum of the immediate costs credited in the trial
+};
+
+/// A world runs one whole trial with an agent (the robot world does so as timed events).
+class World {
+public:
+  virtual ~World() = default;
+  virtual TrialResult run_trial(const TrialContext& ctx, Agent& agent) = 0;
+};
+
+/// Trials first..last (1-based, inclusive) start from start pose `start_index`.
+struct StartBlock {
+  std::uint32_t first = 1;
+  std::uint32_t last = 1;
+  std::uint32_t start_index = 0;
+};
+
+struct ExperimentPlan {
+  std::uint32_t trials = 1;
+  std::vector<StartBlock> starts; ///< must cover 1..trials; the last matching block wins
+  [[nodiscard]] std::uint32_t start_for(std::uint32_t trial) const;
+};
+
+struct TrialRecord {
+  std::uint32_t trial = 0;
+  std::uint32_t start_index = 0;
+  TrialResult result;
+};
+
+std::vector<TrialRecord> run_experiment(World& world, Agent& agent, const ExperimentPlan& plan,
+                                        const std::function<void(const TrialRecord&)>& on_trial = {});
+
+/// Mean cycles of trials first..last (1-based, inclusive) in `records`.
+double mean_cycles(const std::vector<TrialRecord>& records, std::uint32_t first, std::uint32_t last);
+
+} // namespace dqlcs

@@ -1,0 +1,69 @@
+#pragma once
+// Portable random numbers (DESIGN §2): our own engine (xoshiro256**, seeded through SplitMix64)
+// and our own distributions, so a seed gives the same draws with any compiler and standard library.
+// Every device and learner draws from its own stream, derived from (scenario seed, stream name).
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+namespace dqlcs {
+
+/// SplitMix64 (Steele, Lea, Flood 2014): seeds the main engine and mixes stream names.
+class SplitMix64 {
+public:
+  explicit constexpr SplitMix64(std::uint64_t seed) : state_(seed) {}
+  constexpr std::uint64_t next() {
+    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  }
+
+private:
+  std::uint64_t state_;
+};
+
+/// 64-bit FNV-1a of a stream name.
+constexpr std::uint64_t fnv1a64(std::string_view s) {
+  std::uint64_t h = 0xCBF29CE484222325ULL;
+  for (const char c : s) {
+    h ^= static_cast<std::uint8_t>(c);
+    h *= 0x100000001B3ULL;
+  }
+  return h;
+}
+
+/// The seed of the stream `name` under scenario seed `seed`.
+constexpr std::uint64_t stream_seed(std::uint64_t seed, std::string_view name) {
+  SplitMix64 mix(seed ^ fnv1a64(name));
+  mix.next();
+  return mix.next();
+}
+
+/// A named random stream: xoshiro256** (Blackman, Vigna 2018) plus our own distributions.
+class RngStream {
+public:
+  explicit RngStream(std::uint64_t seed);
+  RngStream(std::uint64_t scenario_seed, std::string_view name) : RngStream(stream_seed(scenario_seed, name)) {}
+
+  std::uint64_t next_u64();
+  /// Uniform integer in [0, n), n >= 1, without modulo bias (Lemire's method with rejection).
+  std::uint64_t below(std::uint64_t n);
+  /// Uniform integer in [lo, hi] (inclusive), lo <= hi.
+  std::int64_t uniform_int(std::int64_t lo, std::int64_t hi);
+  /// Uniform real in [0, 1) with 53 random bits.
+  double uniform01();
+  /// Uniform real in [lo, hi).
+  double uniform_real(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
+  /// true with probability p (p <= 0: never draws true; p >= 1: always true). Always consumes one draw.
+  bool bernoulli(double p);
+  /// Normal(mean, sd) by the Marsaglia polar method; the spare value is kept for the next call.
+  double normal(double mean, double sd);
+
+private:
+  std::array<std::uint64_t, 4> s_{};
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
+
+} // namespace dqlcs

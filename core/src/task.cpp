@@ -1,0 +1,91 @@
+#include "dqlcs/core/task.hpp"
+
+#include <cassert>
+
+namespace dqlcs {
+
+std::uint32_t sensor_value(const Percept& p, SensorRef s) {
+  assert(s.group < p.group_count);
+  const GroupReading& g = p.groups[s.group];
+  switch (s.kind) {
+  case SensorKind::range: return g.range;
+  case SensorKind::goal1: return g.goal1 ? 1U : 0U;
+  case SensorKind::goal2: return g.goal2 ? 1U : 0U;
+  case SensorKind::obstacle: return g.obstacle ? 1U : 0U;
+  }
+  return 0;
+}
+
+std::uint8_t InputMap::bits() const {
+  unsigned n = 0;
+  for (const auto& s : sensors) n += width(s);
+  return static_cast<std::uint8_t>(n);
+}
+
+std::uint32_t InputMap::encode(const Percept& p) const {
+  std::uint32_t state = 0;
+  for (const auto& s : sensors) {
+    const std::uint8_t w = width(s);
+    state = (state << w) | (sensor_value(p, s) & ((1U << w) - 1U));
+  }
+  return state;
+}
+
+double CostModel::cost(const Percept& p) const {
+  double c = 0.0;
+  for (const auto& t : terms) {
+    const std::uint32_t v = sensor_value(p, t.sensor);
+    if (t.kind == PenaltyTerm::Kind::per_unit)
+      c += t.amount * static_cast<double>(v);
+    else if (v == t.value)
+      c += t.amount;
+  }
+  return c;
+}
+
+bool GoalTest::reached(const Percept& p) const {
+  for (const auto& c : clauses) {
+    const std::uint32_t v = sensor_value(p, c.sensor);
+    if (v < c.lo || v > c.hi) return false;
+  }
+  return !clauses.empty();
+}
+
+std::uint8_t ActionTable::bits() const {
+  std::uint8_t b = 0;
+  while ((std::size_t{1} << b) < entries.size()) ++b;
+  return b;
+}
+
+std::uint8_t ActionCodec::bits() const {
+  return static_cast<std::uint8_t>((rotation ? rotation->bits() : 0) + (translation ? translation->bits() : 0));
+}
+
+RobotAction ActionCodec::decode(std::uint32_t action) const {
+  RobotAction out;
+  const std::uint8_t tbits = translation ? translation->bits() : 0;
+  if (rotation) {
+    const std::uint32_t i = action >> tbits;
+    assert(i < rotation->entries.size());
+    out.commands[out.count++] = rotation->entries[i].command;
+  }
+  if (translation) {
+    const std::uint32_t i = action & ((1U << tbits) - 1U);
+    assert(i < translation->entries.size());
+    out.commands[out.count++] = translation->entries[i].command;
+  }
+  return out;
+}
+
+std::string ActionCodec::label(std::uint32_t action) const {
+  const std::uint8_t tbits = translation ? translation->bits() : 0;
+  std::string s;
+  if (rotation) s = rotation->entries[action >> tbits].label;
+  if (translation) {
+    if (!s.empty()) s += ", ";
+    s += translation->entries[action & ((1U << tbits) - 1U)].label;
+  }
+  return s;
+}
+
+} // namespace dqlcs

@@ -1,0 +1,9 @@
+add_library(dqlcs_devices
+  src/geometry.cpp
+  src/sensors.cpp
+  src/b12_base.cpp
+  src/robot_world.cpp
+)
+add_library(dqlcs::devices ALIAS dqlcs_devices)
+target_include_directories(dqlcs_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(dqlcs_devices PUBLIC dqlcs::core Eigen3::Eigen PRIVATE dqlcs_warnings)

@@ -1,0 +1,54 @@
+#pragma once
+// The RWI B12 synchro-drive base (§5.1, §5.1.5): translation along the heading and rotation in
+// place, independently, at the last commanded velocities until changed. Motion between events
+// is integrated exactly (straight lines, in-place turns and circular arcs).
+#include "dqlcs/core/sim_time.hpp"
+#include "dqlcs/core/task.hpp"
+#include "dqlcs/devices/geometry.hpp"
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace dqlcs::devices {
+
+struct B12Def {
+  double translation_mps_per_count = 0.001;        ///< TV parameter unit: m/s per count (ours)
+  double rotation_radps_per_count = deg(0.1);      ///< RV parameter unit: rad/s per count (ours)
+};
+
+/// Table 5.1's command text for a motor command: "T+"/"T-"/"R+"/"R-" and "TV hhhh"/"RV hhhh".
+std::string direction_command(const MotorCommand& m);
+std::string velocity_command(const MotorCommand& m);
+
+class B12Base {
+public:
+  enum class Result : std::uint8_t { ok, unknown_command, bad_argument };
+
+  B12Base(B12Def def, Pose start, SimTime now);
+
+  /// Moves the base along its current velocities up to time t (t >= the last time).
+  void advance_to(SimTime t);
+  [[nodiscard]] const Pose& pose() const { return pose_; }
+  [[nodiscard]] SimTime time() const { return time_; }
+
+  /// Interprets one command (without its terminator) at time `at`: T+ T- TV hhhh R+ R- RV hhhh KI.
+  Result execute(std::string_view command, SimTime at);
+
+  /// Signed translation velocity, m/s (+ forward).
+  [[nodiscard]] double translation_velocity() const;
+  /// Signed rotation velocity, rad/s (+ counter-clockwise; R+ is clockwise).
+  [[nodiscard]] double rotation_velocity() const;
+  [[nodiscard]] bool moving() const { return translation_count_ != 0 || rotation_count_ != 0; }
+
+private:
+  B12Def def_;
+  Pose pose_;
+  SimTime time_;
+  bool translate_positive_ = true;
+  bool rotate_clockwise_ = true;
+  std::uint16_t translation_count_ = 0;
+  std::uint16_t rotation_count_ = 0;
+};
+
+} // namespace dqlcs::devices

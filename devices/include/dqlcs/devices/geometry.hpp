@@ -1,0 +1,72 @@
+#pragma once
+// The 2-D world (§5.2): beacons and obstacles. Lengths in metres, angles in radians, headings
+// counter-clockwise from +x. Geometry stays in devices/: the learner never sees it.
+#include <Eigen/Core>
+
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dqlcs::devices {
+
+using Vec2 = Eigen::Vector2d;
+
+constexpr double deg(double degrees) { return degrees * std::numbers::pi / 180.0; }
+constexpr double to_deg(double radians) { return radians * 180.0 / std::numbers::pi; }
+/// An angle folded into (-π, π].
+double wrap_angle(double a);
+
+struct Pose {
+  Vec2 position = Vec2::Zero(); ///< metres
+  double heading_rad = 0.0;     ///< direction of positive translation, CCW from +x
+};
+
+/// An IR goal beacon (Fig. 5.9): seen by detectors tuned to its frequency; its housing reflects sonar.
+struct Beacon {
+  std::string name;
+  Vec2 position = Vec2::Zero(); ///< metres
+  int frequency = 2;            ///< IR frequency channel; a detector sees only its own channel
+  double radius_m = 0.10;       ///< housing radius: reflects sonar, trips bumpers and the E-stop
+};
+
+struct CircleObstacle {
+  std::string name;
+  Vec2 center = Vec2::Zero();
+  double radius_m = 0.25;
+};
+
+struct WallSegment {
+  std::string name;
+  Vec2 from = Vec2::Zero();
+  Vec2 to = Vec2::Zero();
+};
+
+struct WorldMap {
+  std::vector<Beacon> beacons;
+  std::vector<CircleObstacle> circles;
+  std::vector<WallSegment> walls;
+};
+
+/// A viewing cone: apex, axis direction, half of the full cone angle (< π/2).
+struct Cone {
+  Vec2 apex = Vec2::Zero();
+  double axis_rad = 0.0;
+  double half_angle_rad = 0.0;
+  [[nodiscard]] bool contains_direction(const Vec2& v) const;
+};
+
+/// Distance from the cone's apex to the nearest point of the disc that lies inside the cone.
+std::optional<double> cone_distance(const Cone& cone, const Vec2& center, double radius);
+/// Distance from the cone's apex to the nearest point of the segment that lies inside the cone.
+std::optional<double> cone_distance(const Cone& cone, const Vec2& a, const Vec2& b);
+/// Nearest reflecting surface inside the cone over every object of the map.
+std::optional<double> nearest_in_cone(const WorldMap& map, const Cone& cone);
+
+double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b);
+/// Smallest gap between a disc (the robot's footprint) and any object of the map (negative: overlap).
+double clearance(const WorldMap& map, const Vec2& center, double radius);
+/// True when a circle obstacle or a wall cuts the straight line from `from` to `to`.
+bool line_of_sight_blocked(const WorldMap& map, const Vec2& from, const Vec2& to);
+
+} // namespace dqlcs::devices

@@ -1,0 +1,73 @@
+#include "dqlcs/devices/b12_base.hpp"
+
+#include <cassert>
+#include <cmath>
+
+namespace dqlcs::devices {
+
+std::string direction_command(const MotorCommand& m) {
+  return std::string(m.axis == Axis::translation ? "T" : "R") + (m.positive ? "+" : "-");
+}
+
+std::string velocity_command(const MotorCommand& m) {
+  return std::string(m.axis == Axis::translation ? "TV " : "RV ") + hex4(m.velocity);
+}
+
+B12Base::B12Base(B12Def def, Pose start, SimTime now) : def_(def), pose_(start), time_(now) {}
+
+double B12Base::translation_velocity() const {
+  return (translate_positive_ ? 1.0 : -1.0) * def_.translation_mps_per_count * translation_count_;
+}
+
+double B12Base::rotation_velocity() const {
+  return (rotate_clockwise_ ? -1.0 : 1.0) * def_.rotation_radps_per_count * rotation_count_;
+}
+
+void B12Base::advance_to(SimTime t) {
+  assert(t >= time_);
+  const double dt = (t - time_).seconds();
+  time_ = t;
+  if (dt == 0.0) return;
+  const double v = translation_velocity();
+  const double w = rotation_velocity();
+  const double th = pose_.heading_rad;
+  if (w == 0.0) {
+    pose_.position += v * dt * Vec2(std::cos(th), std::sin(th));
+  } else {
+    // Constant v and ω trace a circular arc of radius v/ω.
+    const double th1 = th + w * dt;
+    pose_.position += (v / w) * Vec2(std::sin(th1) - std::sin(th), std::cos(th) - std::cos(th1));
+    pose_.heading_rad = wrap_angle(th1);
+  }
+}
+
+B12Base::Result B12Base::execute(std::string_view c, SimTime at) {
+  advance_to(at);
+  if (c == "T+" || c == "T-") {
+    translate_positive_ = c[1] == '+';
+    return Result::ok;
+  }
+  if (c == "R+" || c == "R-") {
+    rotate_clockwise_ = c[1] == '+';
+    return Result::ok;
+  }
+  if (c == "KI") {
+    translation_count_ = 0;
+    rotation_count_ = 0;
+    return Result::ok;
+  }
+  if (c.size() >= 2 && (c.substr(0, 2) == "TV" || c.substr(0, 2) == "RV")) {
+    if (c.size() != 7 || c[2] != ' ') return Result::bad_argument;
+    std::uint16_t value = 0;
+    for (std::size_t i = 3; i < 7; ++i) {
+      const auto nib = hex_value(c[i]);
+      if (!nib) return Result::bad_argument;
+      value = static_cast<std::uint16_t>((value << 4) | *nib);
+    }
+    (c[0] == 'T' ? translation_count_ : rotation_count_) = value;
+    return Result::ok;
+  }
+  return Result::unknown_command;
+}
+
+} // namespace dqlcs::devices

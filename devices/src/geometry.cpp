@@ -1,0 +1,122 @@
+#include "dqlcs/devices/geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dqlcs::devices {
+namespace {
+Vec2 unit(double angle) { return Vec2(std::cos(angle), std::sin(angle)); }
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+void keep_min(std::optional<double>& best, double d) {
+  if (!best || d < *best) best = d;
+}
+
+/// First t >= 0 where apex + t·u meets the circle, if any.
+std::optional<double> ray_circle(const Vec2& apex, const Vec2& u, const Vec2& c, double r) {
+  const Vec2 w = c - apex;
+  const double b = u.dot(w);
+  const double disc = b * b - (w.squaredNorm() - r * r);
+  if (disc < 0.0) return std::nullopt;
+  const double s = std::sqrt(disc);
+  if (b - s >= 0.0) return b - s;
+  if (b + s >= 0.0) return 0.0; // apex inside the circle
+  return std::nullopt;
+}
+
+/// t >= 0 where apex + t·u crosses the segment a-b, if any.
+std::optional<double> ray_segment(const Vec2& apex, const Vec2& u, const Vec2& a, const Vec2& b) {
+  const Vec2 e = b - a;
+  const double denom = cross(u, e);
+  if (denom == 0.0) return std::nullopt;
+  const Vec2 w = a - apex;
+  const double t = cross(w, e) / denom;
+  const double s = cross(w, u) / denom;
+  if (t < 0.0 || s < 0.0 || s > 1.0) return std::nullopt;
+  return t;
+}
+} // namespace
+
+double wrap_angle(double a) {
+  a = std::remainder(a, 2.0 * std::numbers::pi);
+  return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
+}
+
+bool Cone::contains_direction(const Vec2& v) const {
+  const double n = v.norm();
+  if (n == 0.0) return true;
+  return unit(axis_rad).dot(v) >= n * std::cos(half_angle_rad);
+}
+
+std::optional<double> cone_distance(const Cone& cone, const Vec2& center, double radius) {
+  const Vec2 w = center - cone.apex;
+  const double d = w.norm();
+  if (d <= radius) return 0.0;
+  // The disc's nearest point lies on the ray to its centre: if that ray is inside the cone, done;
+  // otherwise the nearest point of disc ∩ cone lies on one of the cone's edge rays (convexity).
+  if (cone.contains_direction(w)) return d - radius;
+  std::optional<double> best;
+  for (const double side : {-1.0, 1.0})
+    if (auto t = ray_circle(cone.apex, unit(cone.axis_rad + side * cone.half_angle_rad), center, radius))
+      keep_min(best, *t);
+  return best;
+}
+
+std::optional<double> cone_distance(const Cone& cone, const Vec2& a, const Vec2& b) {
+  const Vec2 e = b - a;
+  const double len2 = e.squaredNorm();
+  const double s = len2 == 0.0 ? 0.0 : std::clamp((cone.apex - a).dot(e) / len2, 0.0, 1.0);
+  const Vec2 foot = a + s * e;
+  if (cone.contains_direction(foot - cone.apex)) return (foot - cone.apex).norm();
+  // Otherwise the nearest point of (segment ∩ cone) is an end of that sub-segment.
+  std::optional<double> best;
+  for (const Vec2* p : {&a, &b})
+    if (cone.contains_direction(*p - cone.apex)) keep_min(best, (*p - cone.apex).norm());
+  for (const double side : {-1.0, 1.0})
+    if (auto t = ray_segment(cone.apex, unit(cone.axis_rad + side * cone.half_angle_rad), a, b)) keep_min(best, *t);
+  return best;
+}
+
+std::optional<double> nearest_in_cone(const WorldMap& map, const Cone& cone) {
+  std::optional<double> best;
+  for (const auto& b : map.beacons)
+    if (auto d = cone_distance(cone, b.position, b.radius_m)) keep_min(best, *d);
+  for (const auto& c : map.circles)
+    if (auto d = cone_distance(cone, c.center, c.radius_m)) keep_min(best, *d);
+  for (const auto& w : map.walls)
+    if (auto d = cone_distance(cone, w.from, w.to)) keep_min(best, *d);
+  return best;
+}
+
+double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 e = b - a;
+  const double len2 = e.squaredNorm();
+  const double s = len2 == 0.0 ? 0.0 : std::clamp((p - a).dot(e) / len2, 0.0, 1.0);
+  return (p - (a + s * e)).norm();
+}
+
+double clearance(const WorldMap& map, const Vec2& center, double radius) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& b : map.beacons) best = std::min(best, (b.position - center).norm() - b.radius_m - radius);
+  for (const auto& c : map.circles) best = std::min(best, (c.center - center).norm() - c.radius_m - radius);
+  for (const auto& w : map.walls) best = std::min(best, distance_to_segment(center, w.from, w.to) - radius);
+  return best;
+}
+
+bool line_of_sight_blocked(const WorldMap& map, const Vec2& from, const Vec2& to) {
+  for (const auto& c : map.circles)
+    if (distance_to_segment(c.center, from, to) < c.radius_m) return true;
+  const Vec2 d = to - from;
+  for (const auto& w : map.walls) {
+    const Vec2 e = w.to - w.from;
+    const double denom = cross(d, e);
+    if (denom == 0.0) continue;
+    const Vec2 q = w.from - from;
+    const double t = cross(q, e) / denom;
+    const double s = cross(q, d) / denom;
+    if (t > 0.0 && t < 1.0 && s >= 0.0 && s <= 1.0) return true;
+  }
+  return false;
+}
+
+} // namespace dqlcs::devices

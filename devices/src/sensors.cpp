@@ -1,0 +1,50 @@
+#include "dqlcs/devices/sensors.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dqlcs::devices {
+
+Pose mount_pose(const Pose& robot, const SensorGroupDef& g) {
+  const double c = std::cos(robot.heading_rad);
+  const double s = std::sin(robot.heading_rad);
+  const Vec2 offset(c * g.offset_m.x() - s * g.offset_m.y(), s * g.offset_m.x() + c * g.offset_m.y());
+  return Pose{robot.position + offset, robot.heading_rad + g.angle_rad};
+}
+
+std::optional<double> sonar_distance(const WorldMap& map, const Pose& sensor, const SonarDef& s) {
+  const Cone cone{sensor.position, sensor.heading_rad, s.fov_rad / 2.0};
+  auto d = nearest_in_cone(map, cone);
+  if (d && *d > s.max_range_m) return std::nullopt;
+  return d;
+}
+
+std::uint8_t scale_range(std::optional<double> distance_m, const SonarDef& s) {
+  const auto top = static_cast<std::uint8_t>((1U << s.range_bits) - 1U);
+  if (!distance_m) return top;
+  const double units = std::floor(std::max(*distance_m, s.min_range_m) / s.range_unit_m);
+  return units >= top ? top : static_cast<std::uint8_t>(units);
+}
+
+double echo_time_s(std::optional<double> distance_m, const SonarDef& s) {
+  return 2.0 * (distance_m ? *distance_m : s.max_range_m) / s.speed_of_sound_mps;
+}
+
+bool ir_detects(const WorldMap& map, const Pose& sensor, const IrDetectorDef& d) {
+  const Cone cone{sensor.position, sensor.heading_rad, d.fov_rad / 2.0};
+  for (const auto& b : map.beacons) {
+    if (b.frequency != d.frequency) continue;
+    const Vec2 v = b.position - sensor.position;
+    if (v.norm() > d.range_m || !cone.contains_direction(v)) continue;
+    if (!line_of_sight_blocked(map, sensor.position, b.position)) return true;
+  }
+  return false;
+}
+
+bool bumper_detects(const WorldMap& map, const Pose& sensor, const BumperDef& b) {
+  const Cone cone{sensor.position, sensor.heading_rad, b.fov_rad / 2.0};
+  const auto d = nearest_in_cone(map, cone);
+  return d && *d <= b.range_m;
+}
+
+} // namespace dqlcs::devices

@@ -1,0 +1,232 @@
+#pragma once
+// Strict reading of toml++ tables: typed look-ups with locations, range checks, and every key
+// that was not asked for reported as an unknown key at its own location.
+#include "dqlcs/dsl/scenario.hpp"
+
+#include <toml++/toml.h>
+
+#include <fmt/format.h>
+
+#include <set>
+#include <string>
+#include <vector>
+
+namespace dqlcs::dsl {
+
+inline SourceLoc loc_of(const toml::source_region& r) { return {r.begin.line, r.begin.column}; }
+inline SourceLoc loc_of(const toml::node& n) { return loc_of(n.source()); }
+
+class Diags {
+public:
+  Diags(std::string file, std::vector<Diagnostic>& out) : file_(std::move(file)), out_(out) {}
+  void error(SourceLoc loc, std::string message) { out_.push_back(Diagnostic{file_, loc, std::move(message)}); }
+  [[nodiscard]] std::size_t count() const { return out_.size(); }
+
+private:
+  std::string file_;
+  std::vector<Diagnostic>& out_;
+};
+
+/// Reads one table; `path` names it in messages ("robot.sonar", "world.beacons[2]").
+class TableReader {
+public:
+  TableReader(const toml::table& t, std::string path, Diags& d) : t_(t), path_(std::move(path)), d_(d) {}
+  TableReader(const TableReader&) = delete;
+  ~TableReader() { finish(); }
+
+  [[nodiscard]] SourceLoc loc() const { return loc_of(t_); }
+  [[nodiscard]] const std::string& path() const { return path_; }
+  [[nodiscard]] std::string name(std::string_view key) const {
+    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  }
+  Diags& diags() { return d_; }
+
+  const toml::node* node(std::string_view key) {
+    used_.insert(std::string(key));
+    return t_.get(key);
+  }
+  bool has(std::string_view key) const { return t_.contains(key); }
+
+  void missing(std::string_view key) {
+    d_.error(loc(), fmt::format("missing required key '{}' in [{}]", key, path_.empty() ? "top level" : path_));
+  }
+
+  std::optional<Located<double>> number(std::string_view key, bool required = false) {
+    const toml::node* n = node(key);
+    if (n == nullptr) {
+      if (required) missing(key);
+      return std::nullopt;
+    }
+    if (auto i = n->as_integer()) return Located<double>{static_cast<double>(i->get()), loc_of(*n)};
+    if (auto f = n->as_floating_point()) {
+      if (!std::isfinite(f->get())) {
+        d_.error(loc_of(*n), fmt::format("{} must be a finite number", name(key)));
+        return std::nullopt;
+      }
+      return Located<double>{f->get(), loc_of(*n)};
+    }
+    d_.error(loc_of(*n), fmt::format("{} must be a number, not {}", name(key), type_name(*n)));
+    return std::nullopt;
+  }
+
+  /// Reads a number into `dst` when present, checking lo <= value <= hi (strict where asked).
+  bool number_into(std::string_view key, double& dst, double lo, double hi, bool lo_open = false,
+                   bool required = false) {
+    auto v = number(key, required);
+    if (!v) return false;
+    const bool below = lo_open ? v->value <= lo : v->value < lo;
+    if (below || v->value > hi) {
+      d_.error(v->loc, fmt::format("{} = {} is out of range: must be {} {} and <= {}", name(key), v->value,
+                                   lo_open ? ">" : ">=", lo, hi));
+      return false;
+    }
+    dst = v->value;
+    return true;
+  }
+
+  std::optional<Located<std::int64_t>> integer(std::string_view key, bool required = false) {
+    const toml::node* n = node(key);
+    if (n == nullptr) {
+      if (required) missing(key);
+      return std::nullopt;
+    }
+    if (auto i = n->as_integer()) return Located<std::int64_t>{i->get(), loc_of(*n)};
+    d_.error(loc_of(*n), fmt::format("{} must be an integer, not {}", name(key), type_name(*n)));
+    return std::nullopt;
+  }
+
+  bool integer_into(std::string_view key, std::int64_t& dst, std::int64_t lo, std::int64_t hi, bool required = false) {
+    auto v = integer(key, required);
+    if (!v) return false;
+    if (v->value < lo || v->value > hi) {
+      d_.error(v->loc, fmt::format("{} = {} is out of range: must be between {} and {}", name(key), v->value, lo, hi));
+      return false;
+    }
+    dst = v->value;
+    return true;
+  }
+
+  std::optional<Located<std::string>> string(std::string_view key, bool required = false) {
+    const toml::node* n = node(key);
+    if (n == nullptr) {
+      if (required) missing(key);
+      return std::nullopt;
+    }
+    if (auto s = n->as_string()) return Located<std::string>{s->get(), loc_of(*n)};
+    d_.error(loc_of(*n), fmt::format("{} must be a string, not {}", name(key), type_name(*n)));
+    return std::nullopt;
+  }
+
+  bool boolean_into(std::string_view key, bool& dst) {
+    const toml::node* n = node(key);
+    if (n == nullptr) return false;
+    if (auto b = n->as_boolean()) {
+      dst = b->get();
+      return true;
+    }
+    d_.error(loc_of(*n), fmt::format("{} must be true or false, not {}", name(key), type_name(*n)));
+    return false;
+  }
+
+  /// A pair of numbers [x, y].
+  std::optional<Located<Eigen::Vector2d>> vec2(std::string_view key, bool required = false) {
+    const toml::node* n = node(key);
+    if (n == nullptr) {
+      if (required) missing(key);
+      return std::nullopt;
+    }
+    const toml::array* a = n->as_array();
+    if (a == nullptr || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number()) {
+      d_.error(loc_of(*n), fmt::format("{} must be a pair of numbers [x, y]", name(key)));
+      return std::nullopt;
+    }
+    auto num = [](const toml::node& e) {
+      return e.is_integer() ? static_cast<double>(e.as_integer()->get()) : e.as_floating_point()->get();
+    };
+    return Located<Eigen::Vector2d>{Eigen::Vector2d(num((*a)[0]), num((*a)[1])), loc_of(*n)};
+  }
+
+  const toml::table* table(std::string_view key, bool required = false) {
+    const toml::node* n = node(key);
+    if (n == nullptr) {
+      if (required) missing(key);
+      return nullptr;
+    }
+    if (auto t = n->as_table()) return t;
+    d_.error(loc_of(*n), fmt::format("{} must be a table, not {}", name(key), type_name(*n)));
+    return nullptr;
+  }
+
+  const toml::array* array(std::string_view key, bool required = false) {
+    const toml::node* n = node(key);
+    if (n == nullptr) {
+      if (required) missing(key);
+      return nullptr;
+    }
+    if (auto a = n->as_array()) return a;
+    d_.error(loc_of(*n), fmt::format("{} must be an array, not {}", name(key), type_name(*n)));
+    return nullptr;
+  }
+
+  /// Calls f(table, path) for each element of an array of tables.
+  template <class F>
+  void each_table(std::string_view key, F&& f, bool required = false) {
+    const toml::array* a = array(key, required);
+    if (a == nullptr) return;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const toml::node& e = (*a)[i];
+      const std::string p = fmt::format("{}[{}]", name(key), i + 1);
+      if (auto t = e.as_table())
+        f(*t, p);
+      else
+        d_.error(loc_of(e), fmt::format("{} must be a table, not {}", p, type_name(e)));
+    }
+  }
+
+  /// An array of strings, each with its location.
+  std::optional<Located<std::vector<Located<std::string>>>> strings(std::string_view key, bool required = false) {
+    const toml::array* a = array(key, required);
+    if (a == nullptr) return std::nullopt;
+    Located<std::vector<Located<std::string>>> out{{}, loc_of(*a)};
+    for (const auto& e : *a) {
+      if (auto s = e.as_string())
+        out.value.push_back({s->get(), loc_of(e)});
+      else
+        d_.error(loc_of(e), fmt::format("{} must hold strings, not {}", name(key), type_name(e)));
+    }
+    return out;
+  }
+
+  void finish() {
+    if (finished_) return;
+    finished_ = true;
+    for (auto&& [k, v] : t_) {
+      if (used_.count(std::string(k.str())) == 0)
+        d_.error(loc_of(k.source()), fmt::format("unknown key '{}' in [{}]", k.str(), path_.empty() ? "top level" : path_));
+    }
+  }
+
+  static std::string type_name(const toml::node& n) {
+    switch (n.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    default: return "nothing";
+    }
+  }
+
+private:
+  const toml::table& t_;
+  std::string path_;
+  Diags& d_;
+  std::set<std::string> used_;
+  bool finished_ = false;
+};
+
+} // namespace dqlcs::dsl

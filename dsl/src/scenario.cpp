@@ -1,0 +1,351 @@
+// Parse step: TOML text -> ScenarioSpec. Checks syntax, types, ranges and unknown keys; names and
+// cross-references are the compile step's (compile.cpp).
+#include "reader.hpp"
+
+#include <fstream>
+#include <sstream>
+
+namespace dqlcs::dsl {
+
+std::string Diagnostic::to_string() const {
+  if (loc.line == 0) return fmt::format("{}: error: {}", file, message);
+  return fmt::format("{}:{}:{}: error: {}", file, loc.line, loc.column, message);
+}
+
+namespace {
+
+using devices::deg;
+
+SimTime ms(double v) { return SimTime::from_seconds(v / 1000.0); }
+
+void read_sonar(TableReader& r, devices::SonarDef& s) {
+  double fov = devices::to_deg(s.fov_rad);
+  if (r.number_into("fov_deg", fov, 0.0, 179.0, true)) s.fov_rad = deg(fov);
+  r.number_into("min_range_m", s.min_range_m, 0.0, 1e3);
+  r.number_into("max_range_m", s.max_range_m, 0.0, 1e3, true);
+  r.number_into("range_unit_m", s.range_unit_m, 0.0, 1e3, true);
+  std::int64_t bits = s.range_bits;
+  if (r.integer_into("range_bits", bits, 2, 4)) s.range_bits = static_cast<std::uint8_t>(bits);
+  r.number_into("speed_of_sound_mps", s.speed_of_sound_mps, 0.0, 1e5, true);
+  r.number_into("miss_probability", s.miss_probability, 0.0, 1.0);
+}
+
+void read_ir(TableReader& r, devices::IrDetectorDef& d) {
+  double fov = devices::to_deg(d.fov_rad);
+  if (r.number_into("fov_deg", fov, 0.0, 179.0, true)) d.fov_rad = deg(fov);
+  r.number_into("range_m", d.range_m, 0.0, 1e3, true);
+  std::int64_t f = d.frequency;
+  if (r.integer_into("frequency", f, 1, 15)) d.frequency = static_cast<int>(f);
+}
+
+void read_bumper(TableReader& r, devices::BumperDef& b) {
+  double fov = devices::to_deg(b.fov_rad);
+  if (r.number_into("fov_deg", fov, 0.0, 179.0, true)) b.fov_rad = deg(fov);
+  r.number_into("range_m", b.range_m, 0.0, 10.0, true);
+}
+
+/// Reads the optional sub-tables sonar, goal1, goal2, bumper of `r` into `g`.
+void read_group_sensors(TableReader& r, devices::SensorGroupDef& g) {
+  if (auto t = r.table("sonar")) {
+    TableReader s(*t, r.name("sonar"), r.diags());
+    read_sonar(s, g.sonar);
+  }
+  if (auto t = r.table("goal1")) {
+    TableReader s(*t, r.name("goal1"), r.diags());
+    read_ir(s, g.goal1);
+  }
+  if (auto t = r.table("goal2")) {
+    TableReader s(*t, r.name("goal2"), r.diags());
+    read_ir(s, g.goal2);
+  }
+  if (auto t = r.table("bumper")) {
+    TableReader s(*t, r.name("bumper"), r.diags());
+    read_bumper(s, g.bumper);
+  }
+}
+
+void read_world(TableReader& r, ScenarioSpec& s) {
+  r.each_table("beacons", [&](const toml::table& t, const std::string& p) {
+    TableReader b(t, p, r.diags());
+    devices::Beacon beacon;
+    if (auto v = b.string("name", true)) beacon.name = v->value;
+    if (auto v = b.vec2("position_m", true)) beacon.position = v->value;
+    std::int64_t f = beacon.frequency;
+    if (b.integer_into("frequency", f, 1, 15)) beacon.frequency = static_cast<int>(f);
+    b.number_into("radius_m", beacon.radius_m, 0.0, 100.0, true);
+    s.map.beacons.push_back(beacon);
+  });
+  r.each_table("circles", [&](const toml::table& t, const std::string& p) {
+    TableReader c(t, p, r.diags());
+    devices::CircleObstacle circle;
+    if (auto v = c.string("name")) circle.name = v->value;
+    if (auto v = c.vec2("center_m", true)) circle.center = v->value;
+    c.number_into("radius_m", circle.radius_m, 0.0, 1e3, true, true);
+    s.map.circles.push_back(circle);
+  });
+  r.each_table("walls", [&](const toml::table& t, const std::string& p) {
+    TableReader w(t, p, r.diags());
+    devices::WallSegment wall;
+    if (auto v = w.string("name")) wall.name = v->value;
+    auto from = w.vec2("from_m", true);
+    auto to = w.vec2("to_m", true);
+    if (from) wall.from = from->value;
+    if (to) wall.to = to->value;
+    if (from && to && from->value == to->value)
+      r.diags().error(to->loc, fmt::format("{}: a wall needs two different end points", p));
+    s.map.walls.push_back(wall);
+  });
+}
+
+void read_robot(TableReader& r, ScenarioSpec& s) {
+  r.number_into("radius_m", s.robot.radius_m, 0.0, 10.0, true);
+  if (auto t = r.table("base")) {
+    TableReader b(*t, r.name("base"), r.diags());
+    b.number_into("translation_mps_per_count", s.robot.base.translation_mps_per_count, 0.0, 1.0, true);
+    double dps = devices::to_deg(s.robot.base.rotation_radps_per_count);
+    if (b.number_into("rotation_degps_per_count", dps, 0.0, 100.0, true))
+      s.robot.base.rotation_radps_per_count = deg(dps);
+  }
+  if (auto t = r.table("estop")) {
+    TableReader e(*t, r.name("estop"), r.diags());
+    e.number_into("clearance_m", s.robot.estop.clearance_m, 0.0, 10.0);
+    double poll = s.robot.estop.poll.milliseconds();
+    if (e.number_into("poll_ms", poll, 0.0, 1e6, true)) s.robot.estop.poll = ms(poll);
+  }
+  // Defaults for every group, then each group's own overrides on top.
+  devices::SensorGroupDef defaults;
+  read_group_sensors(r, defaults);
+  const toml::array* groups = r.array("groups", true);
+  if (groups != nullptr) {
+    s.groups_loc = loc_of(*groups);
+    if (groups->empty() || groups->size() > kMaxSensorGroups)
+      r.diags().error(loc_of(*groups), fmt::format("robot.groups must hold 1 to {} sensor groups", kMaxSensorGroups));
+  }
+  r.each_table("groups", [&](const toml::table& t, const std::string& p) {
+    TableReader g(t, p, r.diags());
+    devices::SensorGroupDef group = defaults;
+    if (auto v = g.string("name", true)) group.name = v->value;
+    if (auto v = g.vec2("offset_m")) group.offset_m = v->value;
+    double angle = 0.0;
+    if (g.number_into("angle_deg", angle, -180.0, 180.0)) group.angle_rad = deg(angle);
+    read_group_sensors(g, group);
+    s.group_locs.push_back(g.loc());
+    s.robot.groups.push_back(group);
+  });
+}
+
+void read_timing(TableReader& r, devices::TimingDef& t) {
+  std::int64_t v = t.modem.baud;
+  if (r.integer_into("modem_baud", v, 50, 10'000'000)) t.modem.baud = static_cast<std::uint32_t>(v);
+  v = t.modem.bits_per_char;
+  if (r.integer_into("modem_bits_per_char", v, 5, 16)) t.modem.bits_per_char = static_cast<std::uint32_t>(v);
+  double d = t.modem.latency.milliseconds();
+  if (r.number_into("modem_latency_ms", d, 0.0, 1e6)) t.modem.latency = ms(d);
+  v = t.base_link.baud;
+  if (r.integer_into("base_baud", v, 50, 10'000'000)) t.base_link.baud = static_cast<std::uint32_t>(v);
+  v = t.base_link.bits_per_char;
+  if (r.integer_into("base_bits_per_char", v, 5, 16)) t.base_link.bits_per_char = static_cast<std::uint32_t>(v);
+  d = t.toggle_time.milliseconds();
+  if (r.number_into("toggle_ms", d, 0.0, 1e6)) t.toggle_time = ms(d);
+  d = t.package_time.milliseconds();
+  if (r.number_into("package_ms", d, 0.0, 1e6)) t.package_time = ms(d);
+  d = t.host_compute.milliseconds();
+  if (r.number_into("host_compute_ms", d, 0.0, 1e6)) t.host_compute = ms(d);
+  d = t.hold.seconds();
+  if (r.number_into("hold_s", d, 0.0, 1e4)) t.hold = SimTime::from_seconds(d);
+  r.number_into("stall_factor", t.stall_factor, 0.0, 1e3);
+}
+
+std::optional<Located<std::vector<ActionSpec>>> read_action_table(TableReader& r, std::string_view key) {
+  if (!r.has(key)) {
+    r.node(key);
+    return std::nullopt;
+  }
+  Located<std::vector<ActionSpec>> out;
+  if (const toml::node* n = r.node(key)) out.loc = loc_of(*n);
+  r.each_table(key, [&](const toml::table& t, const std::string& p) {
+    TableReader a(t, p, r.diags());
+    ActionSpec spec;
+    if (auto v = a.string("label", true)) spec.label = *v;
+    if (auto v = a.string("command", true)) spec.command = *v;
+    if (auto v = a.string("velocity", true)) spec.velocity = *v;
+    out.value.push_back(spec);
+  });
+  return out;
+}
+
+void read_learner(TableReader& r, ScenarioSpec& s) {
+  if (auto v = r.string("name")) s.module = *v;
+  if (auto v = r.strings("inputs", true)) s.inputs = *v;
+  if (auto v = r.strings("actions", true)) s.action_tables = *v;
+  r.number_into("alpha", s.qlcs.alpha, 0.0, 1.0);
+  r.number_into("gamma", s.qlcs.gamma, 0.0, 1.0);
+  r.number_into("epsilon", s.qlcs.epsilon, 0.0, 1.0);
+  r.number_into("q_init", s.qlcs.q_init, 0.0, 1e12);
+  r.boolean_into("learning", s.qlcs.learning);
+  if (auto v = r.string("rules")) {
+    if (v->value != "all" && v->value != "cover")
+      r.diags().error(v->loc, fmt::format("learner.rules must be \"all\" or \"cover\", not \"{}\"", v->value));
+    else
+      s.rules = *v;
+  }
+}
+
+void read_costs(TableReader& r, ScenarioSpec& s) {
+  r.number_into("estop", s.estop_cost, 0.0, 1e12);
+  r.each_table("terms", [&](const toml::table& t, const std::string& p) {
+    TableReader c(t, p, r.diags());
+    PenaltySpec spec;
+    spec.loc = c.loc();
+    if (auto v = c.string("name")) spec.name = v->value;
+    if (auto v = c.string("sensor", true)) spec.sensor = *v;
+    spec.per_unit = c.number("per_unit");
+    spec.when = c.integer("when");
+    spec.cost = c.number("cost");
+    for (const auto* x : {&spec.per_unit, &spec.cost})
+      if (*x && (*x)->value < 0.0)
+        r.diags().error((*x)->loc, fmt::format("{}: a penalty must not be negative (all reinforcement is a cost, §5.3.6)", p));
+    s.penalties.push_back(spec);
+  });
+}
+
+void read_goal(TableReader& r, ScenarioSpec& s) {
+  if (const toml::node* n = r.node("all")) s.goal.loc = loc_of(*n);
+  r.each_table(
+      "all",
+      [&](const toml::table& t, const std::string& p) {
+        TableReader g(t, p, r.diags());
+        GoalClauseSpec c;
+        c.loc = g.loc();
+        if (auto v = g.string("sensor", true)) c.sensor = *v;
+        c.equals = g.integer("equals");
+        c.at_least = g.integer("at_least");
+        c.at_most = g.integer("at_most");
+        s.goal.value.push_back(c);
+      },
+      true);
+}
+
+void read_trials(TableReader& r, ScenarioSpec& s) {
+  if (auto v = r.integer("count", true)) {
+    if (v->value < 1 || v->value > 10'000'000)
+      r.diags().error(v->loc, fmt::format("trials.count = {} is out of range: must be between 1 and 10000000", v->value));
+    else
+      s.trials = *v;
+  }
+  std::int64_t mc = s.max_cycles;
+  if (r.integer_into("max_cycles", mc, 1, 1'000'000)) s.max_cycles = static_cast<std::uint32_t>(mc);
+  if (const toml::node* n = r.node("starts")) s.starts.loc = loc_of(*n);
+  r.each_table(
+      "starts",
+      [&](const toml::table& t, const std::string& p) {
+        TableReader st(t, p, r.diags());
+        StartSpec spec;
+        spec.loc = st.loc();
+        if (auto v = st.string("name")) spec.name = v->value;
+        spec.pose.name = spec.name;
+        if (const toml::node* n = st.node("trials")) {
+          const toml::array* a = n->as_array();
+          if (a == nullptr || a->size() != 2 || !(*a)[0].is_integer() || !(*a)[1].is_integer())
+            r.diags().error(loc_of(*n), fmt::format("{}.trials must be [first, last], two trial numbers", p));
+          else
+            spec.trials = {{(*a)[0].as_integer()->get(), (*a)[1].as_integer()->get()}, loc_of(*n)};
+        } else {
+          st.missing("trials");
+        }
+        if (auto v = st.vec2("position_m", true)) spec.pose.pose.position = v->value;
+        double h = 0.0;
+        if (st.number_into("heading_deg", h, -360.0, 360.0)) spec.pose.pose.heading_rad = devices::wrap_angle(deg(h));
+        st.number_into("jitter_m", spec.pose.jitter_m, 0.0, 100.0);
+        double jd = 0.0;
+        if (st.number_into("jitter_deg", jd, 0.0, 180.0)) spec.pose.jitter_rad = deg(jd);
+        s.starts.value.push_back(spec);
+      },
+      true);
+}
+
+void read_labels(TableReader& r, ScenarioSpec& s) {
+  if (auto v = r.string("condition")) s.condition_template = v->value;
+  if (auto t = r.table("conditions")) {
+    for (auto&& [k, v] : *t) {
+      if (auto str = v.as_string())
+        s.condition_labels.push_back({{std::string(k.str()), loc_of(k.source())}, str->get()});
+      else
+        r.diags().error(loc_of(v), fmt::format("labels.conditions.{} must be a string", k.str()));
+    }
+  }
+}
+
+void read_expert(TableReader& r, ScenarioSpec& s) {
+  r.each_table("rules", [&](const toml::table& t, const std::string& p) {
+    TableReader e(t, p, r.diags());
+    ExpertRuleSpec rule;
+    if (auto v = e.string("condition", true)) rule.condition = *v;
+    if (auto v = e.string("action", true)) rule.action = *v;
+    s.expert.push_back(rule);
+  });
+}
+
+template <class F>
+void section(TableReader& top, std::string_view key, bool required, F&& f) {
+  if (const toml::table* t = top.table(key, required)) {
+    TableReader r(*t, std::string(key), top.diags());
+    f(r);
+  }
+}
+
+} // namespace
+
+Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& file) {
+  Result<ScenarioSpec> result;
+  toml::table doc;
+  try {
+    doc = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    result.errors.push_back(Diagnostic{file, loc_of(e.source()), std::string(e.description())});
+    return result;
+  }
+  Diags d(file, result.errors);
+  ScenarioSpec s;
+  s.file = file;
+  {
+    TableReader top(doc, "", d);
+    section(top, "scenario", true, [&](TableReader& r) {
+      if (auto v = r.string("name", true)) s.name = *v;
+      if (auto v = r.string("description")) s.description = v->value;
+      std::int64_t seed = 1;
+      if (r.integer_into("seed", seed, 0, std::numeric_limits<std::int64_t>::max())) s.seed = static_cast<std::uint64_t>(seed);
+    });
+    section(top, "world", true, [&](TableReader& r) { read_world(r, s); });
+    section(top, "robot", true, [&](TableReader& r) { read_robot(r, s); });
+    section(top, "timing", false, [&](TableReader& r) { read_timing(r, s.timing); });
+    section(top, "actions", true, [&](TableReader& r) {
+      s.rotation = read_action_table(r, "rotation");
+      s.translation = read_action_table(r, "translation");
+    });
+    section(top, "learner", true, [&](TableReader& r) { read_learner(r, s); });
+    section(top, "costs", true, [&](TableReader& r) { read_costs(r, s); });
+    section(top, "goal", true, [&](TableReader& r) { read_goal(r, s); });
+    section(top, "trials", true, [&](TableReader& r) { read_trials(r, s); });
+    section(top, "labels", false, [&](TableReader& r) { read_labels(r, s); });
+    section(top, "expert", false, [&](TableReader& r) { read_expert(r, s); });
+  }
+  if (result.errors.empty()) result.value = std::move(s);
+  return result;
+}
+
+Result<ScenarioModel> load_scenario(std::string_view text, const std::string& file) {
+  auto spec = parse_scenario(text, file);
+  if (!spec.ok()) return Result<ScenarioModel>{std::nullopt, std::move(spec.errors)};
+  return compile_scenario(*spec.value);
+}
+
+Result<ScenarioModel> load_scenario_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Result<ScenarioModel>{std::nullopt, {Diagnostic{path, {}, "cannot open the scenario file"}}};
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return load_scenario(ss.str(), path);
+}
+
+} // namespace dqlcs::dsl

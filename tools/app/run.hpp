@@ -1,0 +1,53 @@
+#pragma once
+// What `dqlcs run` does, as a library: build the learner and the timed world from a compiled
+// scenario, run the trials, and write the output files. Tests call it in-process.
+#include "dqlcs/core/experiment.hpp"
+#include "dqlcs/core/monolithic_agent.hpp"
+#include "dqlcs/dsl/scenario.hpp"
+
+#include <functional>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace dqlcs::app {
+
+/// The learner of a scenario. With `expert`, the scenario's scripted policy instead: greedy, no
+/// learning, Q = 0 for the expert's action and 1 for the others (used to calibrate geometry).
+MonolithicAgent make_agent(const dsl::ScenarioModel& m, bool expert = false);
+
+/// Collects learner updates in memory (for trajectory.csv).
+class TrajectoryRecorder final : public UpdateObserver {
+public:
+  void on_update(const UpdateRecord& r) override;
+  std::string csv;
+  std::size_t rows = 0;
+};
+
+struct RunResult {
+  std::vector<TrialRecord> trials;
+  std::unique_ptr<MonolithicAgent> agent;
+  std::string trajectory_csv; ///< empty unless asked for
+};
+
+struct RunSettings {
+  bool expert = false;
+  bool trajectory = false;
+  /// Called after every trial (progress output).
+  std::function<void(const TrialRecord&)> on_trial;
+};
+
+/// Runs every trial of the scenario.
+RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings = {});
+
+/// The output files' contents.
+std::string trials_csv(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials);
+std::string rules_csv(const dsl::ScenarioModel& m, const Qlcs& learner);
+std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool expert);
+
+/// Writes `files` (name -> contents) into `dir` (created if missing) so that either all appear or
+/// none: each is written to a temporary name first and renamed once all are written. Throws on failure.
+void write_outputs_atomically(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files);
+
+} // namespace dqlcs::app

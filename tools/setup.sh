@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Installs the Debian packages dqlcs builds with, only those missing (idempotent).
+# Usage: tools/setup.sh        (as root on Debian 12; uses sudo when not root)
+set -euo pipefail
+pkgs=(g++ cmake ninja-build git libeigen3-dev catch2 libfmt-dev libtomlplusplus-dev libcli11-dev libbenchmark-dev)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#pkgs[@]} packages present"
+  exit 0
+fi
+echo "setup: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
