@@ -87,12 +87,7 @@ int run(const RunArgs& a) {
   };
   dqlcs::app::RunResult r = dqlcs::app::run_scenario(*model, settings);
 
-  std::vector<std::pair<std::string, std::string>> files = {
-      {"trials.csv", dqlcs::app::trials_csv(*model, r.trials)},
-      {"rules-" + model->module + ".csv", dqlcs::app::rules_csv(*model, r.agent->learner())},
-      {"summary.json", dqlcs::app::summary_json(*model, r, a.expert)},
-  };
-  if (a.trajectory) files.emplace_back("trajectory.csv", r.trajectory_csv);
+  const auto files = dqlcs::app::output_files(*model, r, a.expert);
   dqlcs::app::write_outputs_atomically(out, files);
 
   const std::uint32_t k = std::min<std::uint32_t>(10, n);

@@ -167,6 +167,17 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
       m.task.actions.bits());
 }
 
+std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,
+                                                              bool expert) {
+  std::vector<std::pair<std::string, std::string>> files = {
+      {"trials.csv", trials_csv(m, r.trials)},
+      {"rules-" + m.module + ".csv", rules_csv(m, r.agent->learner())},
+      {"summary.json", summary_json(m, r, expert)},
+  };
+  if (!r.trajectory_csv.empty()) files.emplace_back("trajectory.csv", r.trajectory_csv);
+  return files;
+}
+
 void write_outputs_atomically(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files) {
   namespace fs = std::filesystem;
   fs::create_directories(dir);

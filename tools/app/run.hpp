@@ -46,6 +46,11 @@ std::string trials_csv(const dsl::ScenarioModel& m, const std::vector<TrialRecor
 std::string rules_csv(const dsl::ScenarioModel& m, const Qlcs& learner);
 std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool expert);
 
+/// The files `dqlcs run` writes, in order: trials.csv, rules-<module>.csv, summary.json and,
+/// when the run recorded one, trajectory.csv.
+std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,
+                                                              bool expert);
+
 /// Writes `files` (name -> contents) into `dir` (created if missing) so that either all appear or
 /// none: each is written to a temporary name first and renamed once all are written. Throws on failure.
 void write_outputs_atomically(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files);

@@ -45,6 +45,12 @@ class RngStream {
 public:
   explicit RngStream(std::uint64_t seed);
   RngStream(std::uint64_t scenario_seed, std::string_view name) : RngStream(stream_seed(scenario_seed, name)) {}
+  /// An engine with the given raw state (not all zero), e.g. to check against reference outputs.
+  static RngStream from_state(const std::array<std::uint64_t, 4>& state) {
+    RngStream r(0);
+    r.s_ = state;
+    return r;
+  }
 
   std::uint64_t next_u64();
   /// Uniform integer in [0, n), n >= 1, without modulo bias (Lemire's method with rejection).

@@ -1,0 +1,36 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_executable(dqlcs_tests
+  main.cpp
+  core/sim_time_test.cpp
+  core/scheduler_test.cpp
+  core/rng_test.cpp
+  core/sensor_packet_test.cpp
+  core/classifier_test.cpp
+  core/qlcs_test.cpp
+  core/task_test.cpp
+  core/monolithic_agent_test.cpp
+  devices/geometry_test.cpp
+  devices/sensors_test.cpp
+  devices/b12_base_test.cpp
+  devices/robot_world_test.cpp
+  dsl/scenario_test.cpp
+  tools/run_test.cpp
+  tools/thesis_scenarios_test.cpp
+  tools/golden_test.cpp
+)
+target_link_libraries(dqlcs_tests PRIVATE dqlcs::app Catch2::Catch2 dqlcs_warnings)
+target_compile_definitions(dqlcs_tests PRIVATE DQLCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+catch_discover_tests(dqlcs_tests)
+
+# The command-line program, as a user runs it: exit codes, help, and error text.
+add_test(NAME cli.exit_codes_and_messages
+  COMMAND ${CMAKE_COMMAND} -DDQLCS=$<TARGET_FILE:dqlcs> -DSRC=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.cmake)
+
+# The golden files again, from a Debug build of the same sources: Debug and Release must agree
+# byte for byte. Builds a second tree, so it is labelled slow.
+add_test(NAME golden.debug_build_matches
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/check-debug-build.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/debug-check)
+set_tests_properties(golden.debug_build_matches PROPERTIES LABELS slow TIMEOUT 1800)

@@ -1,0 +1,89 @@
+#include "dqlcs/core/scheduler.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <vector>
+
+using namespace dqlcs;
+
+namespace {
+struct Recorder final : EventHandler {
+  explicit Recorder(Scheduler& s) : sched(s) {}
+  void on_event(std::uint32_t kind, std::uint64_t arg) override {
+    log.push_back(kind);
+    times.push_back(sched.now());
+    if (arg == 1) sched.schedule_in(SimTime::from_ms(5), *this, kind + 100);
+    if (arg == 2) sched.stop();
+  }
+  Scheduler& sched;
+  std::vector<std::uint32_t> log;
+  std::vector<SimTime> times;
+};
+} // namespace
+
+TEST_CASE("scheduler: events run in time order", "[core]") {
+  Scheduler s;
+  Recorder r(s);
+  s.schedule_at(SimTime::from_ms(30), r, 3);
+  s.schedule_at(SimTime::from_ms(10), r, 1);
+  s.schedule_at(SimTime::from_ms(20), r, 2);
+  s.run();
+  CHECK(r.log == std::vector<std::uint32_t>{1, 2, 3});
+  CHECK(r.times.back() == SimTime::from_ms(30));
+  CHECK(s.executed() == 3);
+}
+
+TEST_CASE("scheduler: same-time events run by priority - then in insertion order", "[core]") {
+  Scheduler s;
+  Recorder r(s);
+  const SimTime t = SimTime::from_ms(1);
+  s.schedule_at(t, r, 1);
+  s.schedule_at(t, r, 2);
+  s.schedule_at(t, r, 3, 0, Priority::late);
+  s.schedule_at(t, r, 4, 0, Priority::interrupt);
+  s.schedule_at(t, r, 5);
+  s.run();
+  CHECK(r.log == std::vector<std::uint32_t>{4, 1, 2, 5, 3});
+}
+
+TEST_CASE("scheduler: a cancelled event never runs and cancelling twice fails", "[core]") {
+  Scheduler s;
+  Recorder r(s);
+  s.schedule_at(SimTime::from_ms(1), r, 1);
+  const EventId id = s.schedule_at(SimTime::from_ms(2), r, 2);
+  s.schedule_at(SimTime::from_ms(3), r, 3);
+  CHECK(s.pending() == 3);
+  CHECK(s.cancel(id));
+  CHECK_FALSE(s.cancel(id));
+  CHECK(s.pending() == 2);
+  s.run();
+  CHECK(r.log == std::vector<std::uint32_t>{1, 3});
+  CHECK_FALSE(s.cancel(EventId{0})); // already ran
+  CHECK_FALSE(s.cancel(EventId{99})); // never existed
+}
+
+TEST_CASE("scheduler: run_until stops at the horizon and advances the clock", "[core]") {
+  Scheduler s;
+  Recorder r(s);
+  s.schedule_at(SimTime::from_ms(10), r, 1, 1); // reschedules itself +5 ms as kind 101
+  s.schedule_at(SimTime::from_ms(40), r, 2);
+  s.run_until(SimTime::from_ms(20));
+  CHECK(r.log == std::vector<std::uint32_t>{1, 101});
+  CHECK(s.now() == SimTime::from_ms(20));
+  CHECK(s.pending() == 1);
+  s.run_until(SimTime::from_ms(100));
+  CHECK(r.log.back() == 2);
+}
+
+TEST_CASE("scheduler: stop() from a handler ends run() after that event", "[core]") {
+  Scheduler s;
+  Recorder r(s);
+  s.schedule_at(SimTime::from_ms(1), r, 1, 2);
+  s.schedule_at(SimTime::from_ms(2), r, 2);
+  s.run();
+  CHECK(r.log == std::vector<std::uint32_t>{1});
+  CHECK(s.pending() == 1);
+  s.reset();
+  CHECK(s.pending() == 0);
+  CHECK(s.now() == SimTime::zero());
+}

@@ -1,0 +1,209 @@
+#include "dqlcs/devices/robot_world.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <vector>
+
+using namespace dqlcs;
+using namespace dqlcs::devices;
+
+namespace {
+
+struct Span {
+  std::string track, name;
+  SimTime start, end;
+};
+
+struct RecordingSink final : TraceSink {
+  void span(std::string_view track, std::string_view name, SimTime s, SimTime e, std::string_view) override {
+    spans.push_back({std::string(track), std::string(name), s, e});
+  }
+  void instant(std::string_view track, std::string_view name, SimTime, std::string_view) override {
+    instants.push_back(std::string(track) + ":" + std::string(name));
+  }
+  std::vector<Span> on(const std::string& track) const {
+    std::vector<Span> out;
+    for (const auto& s : spans)
+      if (s.track == track) out.push_back(s);
+    return out;
+  }
+  std::vector<Span> spans;
+  std::vector<std::string> instants;
+};
+
+/// Acts `cycles` times with one fixed motor command and the given stall counters, then ends.
+struct FixedAgent final : Agent {
+  FixedAgent(MotorCommand c, std::uint32_t n, std::vector<std::uint32_t> stalls = {})
+      : command(c), cycles_wanted(n), stall(std::move(stalls)) {}
+  void begin_trial(const TrialContext&) override { taken = 0; }
+  Decision on_percept(const Percept& p) override {
+    percepts.push_back(p);
+    Decision d;
+    if (taken == cycles_wanted) {
+      d.kind = Decision::Kind::goal;
+      return d;
+    }
+    d.action.commands[0] = command;
+    d.action.count = 1;
+    d.stall_counter = taken < stall.size() ? stall[taken] : 0;
+    ++taken;
+    return d;
+  }
+  void on_estop() override { estopped = true; }
+  std::uint32_t cycles() const override { return taken; }
+  double trial_cost() const override { return 0.0; }
+
+  MotorCommand command;
+  std::uint32_t cycles_wanted;
+  std::vector<std::uint32_t> stall;
+  std::uint32_t taken = 0;
+  bool estopped = false;
+  std::vector<Percept> percepts;
+};
+
+WorldModel curly_facing_beacon(double beacon_x) {
+  WorldModel m;
+  m.map.beacons.push_back({"goal", Vec2(beacon_x, 0.0), 2, 0.1});
+  SensorGroupDef left, middle, right;
+  left.name = "left";
+  left.offset_m = Vec2(0.15, 0.06);
+  left.angle_rad = deg(35);
+  middle.name = "middle";
+  middle.offset_m = Vec2(0.16, 0.0);
+  right.name = "right";
+  right.offset_m = Vec2(0.15, -0.06);
+  right.angle_rad = deg(-35);
+  m.robot.radius_m = 0.165;
+  m.robot.groups = {left, middle, right};
+  m.starts.push_back({"start", Pose{}, 0.0, 0.0});
+  return m;
+}
+
+const MotorCommand kStill{Axis::translation, true, 0};
+const MotorCommand kForward{Axis::translation, true, 0x00DC}; // 0.22 m/s
+
+} // namespace
+
+TEST_CASE("robot world: a character takes bits/baud plus the modem latency", "[devices]") {
+  const TimingDef t;
+  CHECK(t.modem.char_time() == SimTime::from_ns(4'166'667) + SimTime::from_ms(5)); // 2400 baud, 10 bits
+  CHECK(t.base_link.char_time() == SimTime::from_ns(1'041'667));                   // 9600 baud
+}
+
+TEST_CASE("robot world: the three-byte sensor packet takes twelve character times on the modem", "[devices]") {
+  // Six hex characters up, each answered by an acknowledgement down before the next (§5.1.3).
+  RecordingSink sink;
+  RobotWorld w(curly_facing_beacon(3.0), &sink);
+  FixedAgent a(kStill, 1);
+  w.run_trial({1, 0}, a);
+  const auto up = sink.on("modem.up");
+  const auto down = sink.on("modem.down");
+  REQUIRE(up.size() >= 6);
+  std::vector<Span> hex(up.begin(), up.begin() + 6);
+  for (const auto& s : hex) CHECK(s.name.size() == 1);
+  std::vector<Span> acks;
+  for (const auto& s : down)
+    if (s.name == "ack") acks.push_back(s);
+  REQUIRE(acks.size() >= 6);
+  const SimTime c = TimingDef{}.modem.char_time();
+  CHECK(acks[5].end - hex[0].start == c * 12);
+  for (std::size_t i = 0; i < 6; ++i) {
+    CHECK(acks[i].start == hex[i].end); // the host answers at once
+    CHECK(hex[i].end - hex[i].start == c);
+  }
+}
+
+TEST_CASE("robot world: one cycle's characters follow the execution cycle of §5.1.6", "[devices]") {
+  RobotWorld w(curly_facing_beacon(3.0));
+  FixedAgent a(kStill, 1);
+  w.run_trial({1, 0}, a);
+  const LinkCounters& n = w.last_counters();
+  // Down: request, 6 acks, "<T+>", "<TV 0000>"; second cycle: request, 6 acks, "<KI>".
+  CHECK(n.modem_chars_down == 1 + 6 + 4 + 9 + 1 + 6 + 4);
+  // Up: 6 hex, ready after each of the two base transmissions; again 6 hex and one ready.
+  CHECK(n.modem_chars_up == 6 + 2 + 6 + 1);
+  CHECK(n.base_commands == 3); // T+, TV 0000, KI
+  CHECK(n.base_errors == 0);
+  CHECK(n.sonar_pings == 6);
+}
+
+TEST_CASE("robot world: the host decodes exactly what the sensors read", "[devices]") {
+  RobotWorld w(curly_facing_beacon(1.26)); // middle sensor 1.0 m from the housing: 3 units
+  FixedAgent a(kStill, 0);
+  w.run_trial({1, 0}, a);
+  REQUIRE(a.percepts.size() == 1);
+  const Percept expected = w.sense_at(Pose{});
+  CHECK(a.percepts[0] == expected);
+  CHECK(expected.groups[1].range == 3);
+  CHECK(expected.groups[1].goal2);
+  CHECK_FALSE(expected.groups[1].goal1);
+  CHECK_FALSE(expected.groups[0].goal2);
+  CHECK_FALSE(expected.groups[2].goal2);
+}
+
+TEST_CASE("robot world: the stall counter stretches the hold to hold × max of 1 and factor × counter", "[devices]") {
+  RecordingSink sink;
+  WorldModel m = curly_facing_beacon(3.0);
+  m.timing.stall_factor = 1.5;
+  RobotWorld w(m, &sink);
+  FixedAgent a(kStill, 4, {0, 1, 2, 3});
+  w.run_trial({1, 0}, a);
+  std::vector<SimTime> holds;
+  for (const auto& s : sink.on("host"))
+    if (s.name == "hold") holds.push_back(s.end - s.start);
+  CHECK(holds == std::vector<SimTime>{SimTime::from_ms(1000), SimTime::from_ms(1500), SimTime::from_ms(3000),
+                                      SimTime::from_ms(4500)});
+}
+
+TEST_CASE("robot world: the base keeps moving while the host senses - computes and talks", "[devices]") {
+  RecordingSink sink;
+  RobotWorld w(curly_facing_beacon(8.0), &sink);
+  FixedAgent a(kForward, 2);
+  w.run_trial({1, 0}, a);
+  // The velocity command reaches the base at the end of the first "TV 00DC" transmission; the
+  // base stops when "KI" arrives. In between it runs at 0.22 m/s, holds and link time alike.
+  SimTime start, stop;
+  bool seen = false;
+  for (const auto& s : sink.on("base_link")) {
+    if (s.name == "TV 00DC" && !seen) {
+      start = s.end;
+      seen = true;
+    }
+    if (s.name == "KI") stop = s.end;
+  }
+  REQUIRE(seen);
+  CHECK(w.last_pose().position.x() == Approx(0.22 * (stop - start).seconds()));
+  CHECK((stop - start) > SimTime::from_ms(2000)); // more than the two holds
+}
+
+TEST_CASE("robot world: driving into a wall trips the E-stop - kills the motors and ends the trial", "[devices]") {
+  WorldModel m = curly_facing_beacon(9.0);
+  m.map.walls.push_back({"wall", Vec2(0.6, -2), Vec2(0.6, 2)});
+  RobotWorld w(m);
+  FixedAgent a(kForward, 40);
+  const TrialResult r = w.run_trial({1, 0}, a);
+  CHECK(r.outcome == Outcome::estop);
+  CHECK(a.estopped);
+  const double gap = 0.6 - w.last_pose().position.x() - m.robot.radius_m;
+  CHECK(gap > 0.0);       // stopped before contact
+  CHECK(gap <= 0.05);     // after coming within the E-stop clearance
+}
+
+TEST_CASE("robot world: the same model and agent give the same trace", "[devices]") {
+  RecordingSink s1, s2;
+  WorldModel m = curly_facing_beacon(3.0);
+  m.starts[0].jitter_m = 0.2;
+  m.starts[0].jitter_rad = deg(10);
+  for (RecordingSink* s : {&s1, &s2}) {
+    RobotWorld w(m, s);
+    FixedAgent a(kForward, 3);
+    w.run_trial({1, 0}, a);
+    w.run_trial({2, 0}, a);
+  }
+  REQUIRE(s1.spans.size() == s2.spans.size());
+  for (std::size_t i = 0; i < s1.spans.size(); ++i) {
+    CHECK(s1.spans[i].name == s2.spans[i].name);
+    CHECK(s1.spans[i].start == s2.spans[i].start);
+  }
+}

@@ -1,0 +1,76 @@
+#include "dqlcs/devices/sensors.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace dqlcs::devices;
+
+namespace {
+WorldMap beacon_at_bearing(double bearing_deg, double dist, int frequency = 2, double radius = 0.01) {
+  WorldMap m;
+  m.beacons.push_back({"b", dist * Vec2(std::cos(deg(bearing_deg)), std::sin(deg(bearing_deg))), frequency, radius});
+  return m;
+}
+} // namespace
+
+TEST_CASE("sonar: the 30° cone sees an object at 14.5° and not at 15.5°", "[devices]") {
+  const SonarDef s; // fov 30°
+  const Pose at{};
+  CHECK(sonar_distance(beacon_at_bearing(14.5, 2.0, 2, 0.001), at, s));
+  CHECK_FALSE(sonar_distance(beacon_at_bearing(15.5, 2.0, 2, 0.001), at, s));
+  CHECK_FALSE(sonar_distance(beacon_at_bearing(0.0, 10.0), at, s)); // beyond 30 ft
+}
+
+TEST_CASE("sonar: ranges scale to units - saturate - and read the blind zone as its edge", "[devices]") {
+  SonarDef s; // 1 ft units, 3 bits
+  CHECK(scale_range(0.61, s) == 2);
+  CHECK(scale_range(0.10, s) == 1); // under ~1 ft reads as 1 ft (§5.1.2)
+  CHECK(scale_range(2.0, s) == 6);
+  CHECK(scale_range(5.0, s) == 7);
+  CHECK(scale_range(std::nullopt, s) == 7);
+  s.range_bits = 4;
+  CHECK(scale_range(4.0, s) == 13);
+  s.range_bits = 2;
+  CHECK(scale_range(4.0, s) == 3);
+}
+
+TEST_CASE("sonar: the echo arrives after the time of flight 2d/c", "[devices]") {
+  const SonarDef s;
+  CHECK(echo_time_s(1.715, s) == Approx(0.01));
+  CHECK(echo_time_s(std::nullopt, s) == Approx(2 * 9.144 / 343.0));
+}
+
+TEST_CASE("IR detector: the 45° cone sees its beacon at 22° and not at 23°", "[devices]") {
+  const IrDetectorDef d{deg(45), 7.0, 2};
+  const Pose at{};
+  CHECK(ir_detects(beacon_at_bearing(22.0, 3.0), at, d));
+  CHECK(ir_detects(beacon_at_bearing(-22.0, 3.0), at, d));
+  CHECK_FALSE(ir_detects(beacon_at_bearing(23.0, 3.0), at, d));
+  CHECK_FALSE(ir_detects(beacon_at_bearing(0.0, 7.5), at, d)); // out of range
+}
+
+TEST_CASE("IR detector: sees only beacons of its frequency - and not through walls", "[devices]") {
+  const IrDetectorDef d{deg(45), 7.0, 2};
+  const Pose at{};
+  CHECK_FALSE(ir_detects(beacon_at_bearing(0.0, 3.0, 1), at, d));
+  WorldMap m = beacon_at_bearing(0.0, 3.0, 2);
+  m.walls.push_back({"w", Vec2(1.5, -1), Vec2(1.5, 1)});
+  CHECK_FALSE(ir_detects(m, at, d));
+}
+
+TEST_CASE("bumper: reports an object within its 5 in range", "[devices]") {
+  const BumperDef b;
+  CHECK(bumper_detects(beacon_at_bearing(0.0, 0.12, 2, 0.01), Pose{}, b));
+  CHECK_FALSE(bumper_detects(beacon_at_bearing(0.0, 0.2, 2, 0.01), Pose{}, b));
+}
+
+TEST_CASE("sensor groups: the mount pose turns with the robot", "[devices]") {
+  SensorGroupDef g;
+  g.offset_m = Vec2(0.15, 0.06);
+  g.angle_rad = deg(35);
+  const Pose p = mount_pose(Pose{Vec2(1, 1), deg(90)}, g);
+  CHECK(p.position.x() == Approx(1 - 0.06));
+  CHECK(p.position.y() == Approx(1 + 0.15));
+  CHECK(p.heading_rad == Approx(deg(125)));
+}

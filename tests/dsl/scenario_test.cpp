@@ -1,0 +1,217 @@
+#include "dqlcs/dsl/scenario.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+
+using namespace dqlcs;
+using namespace dqlcs::dsl;
+
+namespace {
+
+// A small valid scenario; each error case below changes one thing in it.
+const std::string kBase = R"(
+[scenario]
+name = "t"
+
+[world]
+beacons = [ { name = "goal", position_m = [1.0, 0.0] } ]
+
+[robot]
+[[robot.groups]]
+name = "middle"
+
+[actions]
+translation = [
+  { label = "fwd", command = "T+", velocity = "00DC" },
+  { label = "back", command = "T-", velocity = "0050" },
+]
+
+[learner]
+inputs = ["middle.range"]
+actions = ["translation"]
+epsilon = 0.1
+
+[costs]
+terms = [ { sensor = "middle.range", per_unit = 10.0 } ]
+
+[goal]
+all = [ { sensor = "middle.range", equals = 1 } ]
+
+[trials]
+count = 3
+starts = [ { trials = [1, 3], position_m = [0.0, 0.0] } ]
+)";
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto p = text.find(from);
+  REQUIRE(p != std::string::npos);
+  return text.replace(p, from.size(), to);
+}
+
+/// 1-based line and column of the first `needle` in `text` (plus `offset` columns).
+SourceLoc where(const std::string& text, const std::string& needle, std::uint32_t offset = 0) {
+  const auto p = text.find(needle);
+  REQUIRE(p != std::string::npos);
+  SourceLoc loc{1, 1};
+  for (std::size_t i = 0; i < p; ++i) {
+    if (text[i] == '\n') {
+      ++loc.line;
+      loc.column = 1;
+    } else {
+      ++loc.column;
+    }
+  }
+  loc.column += offset;
+  return loc;
+}
+
+/// The scenario must fail with an error at exactly (line, col) whose message contains `words`.
+void scenario_should_fail(const std::string& text, SourceLoc at, const std::string& words) {
+  const auto r = load_scenario(text, "s.toml");
+  REQUIRE_FALSE(r.ok());
+  REQUIRE_FALSE(r.errors.empty());
+  const Diagnostic& e = r.errors.front();
+  INFO(e.to_string());
+  CHECK(e.loc.line == at.line);
+  CHECK(e.loc.column == at.column);
+  CHECK(e.message.find(words) != std::string::npos);
+  CHECK(e.to_string().rfind("s.toml:" + std::to_string(at.line) + ":" + std::to_string(at.column) + ": error: ", 0) == 0);
+}
+
+} // namespace
+
+TEST_CASE("dsl: the base scenario compiles with documented defaults", "[dsl]") {
+  const auto r = load_scenario(kBase, "s.toml");
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  const ScenarioModel& m = *r.value;
+  CHECK(m.name == "t");
+  CHECK(m.seed == 1);
+  CHECK(m.module == "qlcs");
+  CHECK(m.task.inputs.bits() == 3);
+  CHECK(m.task.actions.bits() == 1);
+  CHECK(m.task.max_cycles == 50);
+  CHECK(m.qlcs.epsilon == 0.1);
+  CHECK(m.world.timing.modem.baud == 2400);
+  CHECK(m.world.robot.groups[0].sonar.range_bits == 3);
+  CHECK(m.plan.trials == 3);
+  CHECK(m.interpretation(2, 1) == "If middle.range = 2, back");
+}
+
+TEST_CASE("dsl: a TOML syntax error is reported where it is", "[dsl]") {
+  const std::string t = replace(kBase, "count = 3", "count = = 3");
+  scenario_should_fail(t, where(t, "= = 3", 2), "");
+}
+
+TEST_CASE("dsl: an unknown key is an error at the key", "[dsl]") {
+  const std::string t = replace(kBase, "epsilon = 0.1", "epsilon = 0.1\nepsilom = 0.2");
+  scenario_should_fail(t, where(t, "epsilom"), "unknown key 'epsilom' in [learner]");
+}
+
+TEST_CASE("dsl: an unknown section is an error", "[dsl]") {
+  const std::string t = kBase + "\n[timming]\nhold_s = 1\n";
+  scenario_should_fail(t, where(t, "timming"), "unknown key 'timming'");
+}
+
+TEST_CASE("dsl: a value of the wrong type is an error at the value", "[dsl]") {
+  const std::string t = replace(kBase, "epsilon = 0.1", "epsilon = \"lots\"");
+  scenario_should_fail(t, where(t, "\"lots\""), "learner.epsilon must be a number, not a string");
+}
+
+TEST_CASE("dsl: an out-of-range value is an error at the value", "[dsl]") {
+  const std::string t = replace(kBase, "epsilon = 0.1", "epsilon = 1.5");
+  scenario_should_fail(t, where(t, "1.5"), "out of range");
+}
+
+TEST_CASE("dsl: a missing required key is an error at its table", "[dsl]") {
+  const std::string t = replace(kBase, "inputs = [\"middle.range\"]\n", "");
+  scenario_should_fail(t, where(t, "[learner]"), "missing required key 'inputs' in [learner]");
+}
+
+TEST_CASE("dsl: an unknown sensor name is an error at the name", "[dsl]") {
+  const std::string t = replace(kBase, "inputs = [\"middle.range\"]", "inputs = [\"midle.range\"]");
+  scenario_should_fail(t, where(t, "\"midle.range\""), "unknown sensor 'midle.range'");
+}
+
+TEST_CASE("dsl: an action table that does not fill its bits is an error", "[dsl]") {
+  const std::string t = replace(kBase, "  { label = \"back\"", "  { label = \"still\", command = \"T+\", velocity = \"0000\" },\n  { label = \"back\"");
+  scenario_should_fail(t, where(t, "[\n  { label = \"fwd\""), "power of two");
+}
+
+TEST_CASE("dsl: a velocity that is not four hex digits is an error at the velocity", "[dsl]") {
+  const std::string t = replace(kBase, "velocity = \"0050\"", "velocity = \"50\"");
+  scenario_should_fail(t, where(t, "\"50\""), "four upper-case hex digits");
+}
+
+TEST_CASE("dsl: a rotation command in a translation table is an error", "[dsl]") {
+  const std::string t = replace(kBase, "command = \"T-\"", "command = \"R-\"");
+  scenario_should_fail(t, where(t, "\"R-\""), "must be \"T+\" or \"T-\"");
+}
+
+TEST_CASE("dsl: trials without a start pose are an error", "[dsl]") {
+  const std::string t = replace(kBase, "trials = [1, 3]", "trials = [1, 2]");
+  scenario_should_fail(t, where(t, "[ { trials"), "trial 3 has no start pose");
+}
+
+TEST_CASE("dsl: a goal that can never hold is an error", "[dsl]") {
+  const std::string t = replace(kBase, "equals = 1 }", "equals = 9 }");
+  scenario_should_fail(t, where(t, "{ sensor = \"middle.range\", equals = 9"), "can never hold");
+}
+
+TEST_CASE("dsl: a cost term needs per_unit - or when and cost", "[dsl]") {
+  const std::string t = replace(kBase, "per_unit = 10.0 }", "per_unit = 10.0, when = 0 }");
+  scenario_should_fail(t, where(t, "{ sensor = \"middle.range\", per_unit"), "either per_unit");
+}
+
+TEST_CASE("dsl: range_bits must be 2 - 3 or 4", "[dsl]") {
+  const std::string t = replace(kBase, "name = \"middle\"", "name = \"middle\"\nsonar = { range_bits = 5 }");
+  scenario_should_fail(t, where(t, "5 }"), "robot.groups[1].sonar.range_bits = 5 is out of range");
+}
+
+TEST_CASE("dsl: two sensor groups of one name are an error at the second", "[dsl]") {
+  const std::string t = replace(kBase, "name = \"middle\"\n", "name = \"middle\"\n[[robot.groups]]\nname = \"middle\"\n");
+  scenario_should_fail(t, where(t, "[[robot.groups]]\nname = \"middle\"\n\n[actions]"), "two sensor groups are named 'middle'");
+}
+
+TEST_CASE("dsl: an expert action must be one of the action labels", "[dsl]") {
+  const std::string t = kBase + "\n[expert]\nrules = [ { condition = \"###\", action = \"fly\" } ]\n";
+  scenario_should_fail(t, where(t, "\"fly\""), "expert action \"fly\" is not an action label");
+}
+
+TEST_CASE("dsl: a negative penalty is an error: all reinforcement is a cost", "[dsl]") {
+  const std::string t = replace(kBase, "per_unit = 10.0", "per_unit = -10.0");
+  scenario_should_fail(t, where(t, "-10.0"), "must not be negative");
+}
+
+TEST_CASE("dsl: every error of a file is reported - not just the first", "[dsl]") {
+  std::string t = replace(kBase, "epsilon = 0.1", "epsilon = 2.0\nalpha = -1");
+  t = replace(t, "count = 3", "count = 3\nmax_cycles = 0");
+  const auto r = load_scenario(t, "s.toml");
+  CHECK(r.errors.size() == 3);
+}
+
+TEST_CASE("dsl: a missing file is an error value naming the file", "[dsl]") {
+  const auto r = load_scenario_file("/nonexistent/x.toml");
+  REQUIRE(r.errors.size() == 1);
+  CHECK(r.errors[0].to_string() == "/nonexistent/x.toml: error: cannot open the scenario file");
+}
+
+TEST_CASE("dsl: the shipped scenarios all compile", "[dsl]") {
+  for (const char* f : {"scenarios/thesis/approach_goal.toml", "scenarios/thesis/locate_goal.toml",
+                        "scenarios/examples/walls_two_beacons.toml"}) {
+    const auto r = load_scenario_file(std::string(DQLCS_SOURCE_DIR) + "/" + f);
+    for (const auto& e : r.errors) FAIL(e.to_string());
+    CHECK(r.ok());
+  }
+}
+
+TEST_CASE("dsl: locate goal's inputs are left - middle - right Goal 2 - as in the thesis", "[dsl]") {
+  const auto r = load_scenario_file(std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/locate_goal.toml");
+  REQUIRE(r.ok());
+  CHECK(r.value->input_names == std::vector<std::string>{"left.goal2", "middle.goal2", "right.goal2"});
+  CHECK(r.value->plan.start_for(30) == 0);
+  CHECK(r.value->plan.start_for(31) == 1);
+  CHECK(r.value->plan.start_for(70) == 2);
+  CHECK(r.value->interpretation(0b100, 0b10) == "If goal is at left, turn CCW fast");
+}

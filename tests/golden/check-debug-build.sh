@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Builds dqlcs in Debug (a separate tree) and checks that it reproduces tests/golden/ byte for
+# byte: Debug and Release must not differ in any output.
+# Usage: check-debug-build.sh SOURCE_DIR BUILD_DIR
+set -euo pipefail
+src=$1
+build=$2
+cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DDQLCS_BUILD_TESTS=OFF -DDQLCS_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build "$build" --target dqlcs >/dev/null
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+cd "$src"
+status=0
+for s in approach_goal locate_goal; do
+  "$build/tools/dqlcs" run "scenarios/thesis/$s.toml" --seed 7 --trajectory --quiet --out "$out/$s" >/dev/null
+  for f in tests/golden/$s/*; do
+    if ! cmp -s "$f" "$out/$s/$(basename "$f")"; then
+      echo "Debug build differs from $f"
+      status=1
+    fi
+  done
+done
+[ $status -eq 0 ] && echo "Debug build reproduces every golden file"
+exit $status

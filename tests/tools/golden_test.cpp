@@ -1,0 +1,26 @@
+// Golden-output tests: whole output files, byte for byte, against tests/golden/.
+// Regenerate on purpose only, with the reason in the commit message: tools/regen-golden.sh
+#include "test_support.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace dqlcs;
+
+namespace {
+void check_golden(const std::string& name, std::uint64_t seed) {
+  const auto m = test::shipped("scenarios/thesis/" + name + ".toml", seed);
+  app::RunSettings s;
+  s.trajectory = true;
+  const auto files = app::output_files(m, app::run_scenario(m, s), false);
+  for (const auto& [file, contents] : files) {
+    const std::string golden = test::read_file(std::string(DQLCS_SOURCE_DIR) + "/tests/golden/" + name + "/" + file);
+    INFO(name << "/" << file << " differs from its golden file; if on purpose, run tools/regen-golden.sh");
+    REQUIRE_FALSE(golden.empty());
+    CHECK(contents == golden);
+  }
+}
+} // namespace
+
+TEST_CASE("golden: approach goal at seed 7 matches tests/golden/approach_goal", "[golden]") { check_golden("approach_goal", 7); }
+
+TEST_CASE("golden: locate goal at seed 7 matches tests/golden/locate_goal", "[golden]") { check_golden("locate_goal", 7); }

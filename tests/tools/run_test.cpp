@@ -1,0 +1,123 @@
+#include "test_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+using namespace dqlcs;
+
+namespace {
+std::vector<std::pair<std::string, std::string>> files_of(const dsl::ScenarioModel& m) {
+  app::RunSettings s;
+  s.trajectory = true;
+  return app::output_files(m, app::run_scenario(m, s), false);
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) out.push_back(f);
+  return out;
+}
+} // namespace
+
+TEST_CASE("run: the same scenario and seed give byte-identical output files", "[tools]") {
+  const auto m = test::shipped("scenarios/thesis/locate_goal.toml", 3);
+  const auto a = files_of(m);
+  const auto b = files_of(m);
+  REQUIRE(a.size() == 4);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    CHECK(a[i].first == b[i].first);
+    CHECK(a[i].second == b[i].second);
+  }
+}
+
+TEST_CASE("run: another seed gives different output files", "[tools]") {
+  const auto a = files_of(test::shipped("scenarios/thesis/approach_goal.toml", 1));
+  const auto b = files_of(test::shipped("scenarios/thesis/approach_goal.toml", 2));
+  CHECK(a[0].second != b[0].second); // trials.csv
+  CHECK(a[3].second != b[3].second); // trajectory.csv
+}
+
+TEST_CASE("run: every q_after in trajectory.csv is the update formula applied to its own row", "[tools]") {
+  // Replay the trajectory from an all-zero Q table: q_before must be the replayed Q, and q_after
+  // must equal max(0, (1-a) q_before + a (cost + g V(next))) exactly, V(next) = 0 when terminal.
+  const auto m = test::shipped("scenarios/thesis/approach_goal.toml", 5);
+  const auto files = files_of(m);
+  const std::string& traj = files[3].second;
+  std::map<std::pair<std::string, std::string>, double> q;
+  const auto actions = std::uint32_t{1} << m.task.actions.bits();
+  std::istringstream in(traj);
+  std::string line;
+  std::getline(in, line);
+  CHECK(line == "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after");
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    const auto f = split(line);
+    REQUIRE(f.size() == 10);
+    const double cost = std::strtod(f[5].c_str(), nullptr);
+    const bool terminal = f[7] == "1";
+    const double q_before = std::strtod(f[8].c_str(), nullptr);
+    const double q_after = std::strtod(f[9].c_str(), nullptr);
+    CHECK(q_before == q[{f[3], f[4]}]);
+    double v = 0.0;
+    if (!terminal) {
+      v = q[{f[6], bit_string(0, m.task.actions.bits())}];
+      for (std::uint32_t a = 1; a < actions; ++a) v = std::min(v, q[{f[6], bit_string(a, m.task.actions.bits())}]);
+    }
+    const double expected = std::max(0.0, (1.0 - m.qlcs.alpha) * q_before + m.qlcs.alpha * (cost + m.qlcs.gamma * v));
+    CHECK(q_after == expected);
+    q[{f[3], f[4]}] = q_after;
+    ++rows;
+  }
+  CHECK(rows > 500);
+}
+
+TEST_CASE("run: rules csv lists classifiers in Table 6.3 order and marks each condition's best", "[tools]") {
+  const auto m = test::shipped("scenarios/thesis/approach_goal.toml", 1);
+  const std::string rules = files_of(m)[1].second;
+  std::istringstream in(rules);
+  std::string line;
+  std::getline(in, line);
+  CHECK(line == "classifier,condition,action,q,visits,best,interpretation");
+  std::getline(in, line);
+  CHECK(line.rfind("1,000,00,", 0) == 0);
+  CHECK(rules.find("\"If goal is 1 unit away, forward fast\"") != std::string::npos);
+  int best = 0;
+  while (std::getline(in, line)) best += split(line)[5] == "1";
+  CHECK(best == 8 - 1); // one best per condition; the first row was read above
+}
+
+TEST_CASE("run: outputs appear all together or not at all", "[tools]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "dqlcs-atomic-test";
+  fs::remove_all(dir);
+  app::write_outputs_atomically(dir.string(), {{"a.csv", "1\n"}, {"b.csv", "2\n"}});
+  CHECK(test::read_file((dir / "a.csv").string()) == "1\n");
+  CHECK(test::read_file((dir / "b.csv").string()) == "2\n");
+  // A file name that cannot be created makes the whole write fail and leaves nothing new behind.
+  CHECK_THROWS(app::write_outputs_atomically(dir.string(), {{"c.csv", "3\n"}, {"no/such/dir/d.csv", "4\n"}}));
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    (void)e;
+    ++entries;
+  }
+  CHECK(entries == 2);
+  CHECK_FALSE(fs::exists(dir / "c.csv"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("run: the expert policy is greedy and never learns", "[tools]") {
+  const auto m = test::shipped("scenarios/thesis/approach_goal.toml", 1);
+  app::RunSettings s;
+  s.expert = true;
+  const auto r = app::run_scenario(m, s);
+  for (const auto& c : r.agent->learner().rules().rules()) CHECK(c.visits == 0);
+  for (const auto& t : r.trials) {
+    CHECK(t.result.outcome == Outcome::goal);
+    CHECK(t.result.cycles <= 7);
+  }
+}

@@ -1,0 +1,30 @@
+#pragma once
+// Shared by the tools tests: load a shipped scenario under its repository-relative name (so
+// outputs that name the file are the same on every machine) and read files.
+#include "app/run.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace dqlcs::test {
+
+inline std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// `relative` is e.g. "scenarios/thesis/approach_goal.toml".
+inline dsl::ScenarioModel shipped(const std::string& relative, std::uint64_t seed) {
+  auto r = dsl::load_scenario(read_file(std::string(DQLCS_SOURCE_DIR) + "/" + relative), relative);
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  r.value->set_seed(seed);
+  return std::move(*r.value);
+}
+
+} // namespace dqlcs::test
