@@ -1,7 +1,7 @@
 #pragma once
 // Discrete-event scheduler. Events run in the total order (time, priority, insertion sequence):
 // earlier time first; at equal time lower priority value first; then first scheduled first.
-// An event is 32 bytes and stored by value in a binary heap: scheduling allocates only when the
+// An event is 40 bytes and stored by value in a binary heap: scheduling allocates only when the
 // heap's vector grows. No global simulator: each world owns its scheduler.
 #include "dqlcs/core/sim_time.hpp"
 

@@ -1,0 +1,74 @@
+// Scheduler benchmarks on the classic hold pattern (Vaucher & Duval 1975): keep N events pending;
+// each step pops the earliest and schedules one more at now + a random increment. Compared with a
+// bare std::priority_queue of (time, sequence) pairs, which has no handlers and no cancellation.
+// Run: build/release/tools/dqlcs_bench  (medians: --benchmark_repetitions=9 --benchmark_report_aggregates_only)
+#include "app/run.hpp"
+
+#include "dqlcs/core/rng.hpp"
+#include "dqlcs/core/scheduler.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <queue>
+#include <vector>
+
+namespace {
+
+using namespace dqlcs;
+
+struct Hold final : EventHandler {
+  Hold(Scheduler& s, std::uint64_t seed) : sched(s), rng(seed, "hold") {}
+  void on_event(std::uint32_t, std::uint64_t) override {
+    sched.schedule_in(SimTime::from_ns(static_cast<std::int64_t>(rng.below(1'000'000))), *this, 0);
+  }
+  Scheduler& sched;
+  RngStream rng;
+};
+
+void BM_SchedulerHold(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  Scheduler s;
+  Hold h(s, 1);
+  for (std::size_t i = 0; i < n; ++i) s.schedule_in(SimTime::from_ns(static_cast<std::int64_t>(h.rng.below(1'000'000))), h, 0);
+  for (auto _ : state) s.step();
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SchedulerHold)->Arg(16)->Arg(1024)->Arg(65536);
+
+void BM_BareBinaryHeapHold(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  using Item = std::pair<std::int64_t, std::uint64_t>; // (time, insertion sequence)
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  RngStream rng(1, "hold");
+  std::uint64_t seq = 0;
+  std::int64_t now = 0;
+  for (std::size_t i = 0; i < n; ++i) q.emplace(static_cast<std::int64_t>(rng.below(1'000'000)), seq++);
+  for (auto _ : state) {
+    now = q.top().first;
+    q.pop();
+    q.emplace(now + static_cast<std::int64_t>(rng.below(1'000'000)), seq++);
+    benchmark::DoNotOptimize(now);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_BareBinaryHeapHold)->Arg(16)->Arg(1024)->Arg(65536);
+
+/// Whole trials of the approach-goal scenario: the timed world plus the learner.
+void BM_ApproachGoalTrials(benchmark::State& state) {
+  auto r = dsl::load_scenario_file(std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/approach_goal.toml");
+  if (!r.ok()) {
+    state.SkipWithError("cannot load approach_goal.toml");
+    return;
+  }
+  std::uint64_t trials = 0;
+  for (auto _ : state) {
+    const auto run = app::run_scenario(*r.value);
+    trials += run.trials.size();
+  }
+  state.counters["trials/s"] = benchmark::Counter(static_cast<double>(trials), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ApproachGoalTrials)->Unit(benchmark::kMillisecond);
+
+} // namespace
+
+BENCHMARK_MAIN();
