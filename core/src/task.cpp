@@ -31,6 +31,13 @@ std::uint32_t InputMap::encode(const Percept& p) const {
   return state;
 }
 
+std::uint32_t InputMap::field(std::uint32_t state, std::size_t i) const {
+  assert(i < sensors.size());
+  unsigned shift = 0;
+  for (std::size_t j = sensors.size(); j-- > i + 1;) shift += width(sensors[j]);
+  return (state >> shift) & ((1U << width(sensors[i])) - 1U);
+}
+
 double CostModel::cost(const Percept& p) const {
   double c = 0.0;
   for (const auto& t : terms) {

@@ -332,22 +332,14 @@ std::string ScenarioModel::interpretation(std::uint32_t state, std::uint32_t act
     cond = it->second;
   } else if (!condition_template.empty()) {
     cond = condition_template;
-    // Decode each input sensor's value out of the condition string, then substitute.
-    std::uint32_t shift = task.inputs.bits();
-    for (std::size_t i = 0; i < task.inputs.sensors.size(); ++i) {
-      const std::uint8_t w = task.inputs.width(task.inputs.sensors[i]);
-      shift -= w;
-      const std::uint32_t v = (state >> shift) & ((1U << w) - 1U);
+    for (std::size_t i = 0; i < input_names.size(); ++i) {
       const std::string key = "{" + input_names[i] + "}";
-      for (auto p = cond.find(key); p != std::string::npos; p = cond.find(key, p)) cond.replace(p, key.size(), std::to_string(v));
+      const std::string value = std::to_string(task.inputs.field(state, i));
+      for (auto p = cond.find(key); p != std::string::npos; p = cond.find(key, p)) cond.replace(p, key.size(), value);
     }
   } else {
-    std::uint32_t shift = task.inputs.bits();
-    for (std::size_t i = 0; i < task.inputs.sensors.size(); ++i) {
-      const std::uint8_t w = task.inputs.width(task.inputs.sensors[i]);
-      shift -= w;
-      cond += fmt::format("{}{} = {}", i == 0 ? "" : " and ", input_names[i], (state >> shift) & ((1U << w) - 1U));
-    }
+    for (std::size_t i = 0; i < input_names.size(); ++i)
+      cond += fmt::format("{}{} = {}", i == 0 ? "" : " and ", input_names[i], task.inputs.field(state, i));
   }
   return fmt::format("If {}, {}", cond, task.actions.label(action));
 }

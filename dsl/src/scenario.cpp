@@ -44,24 +44,21 @@ void read_bumper(TableReader& r, devices::BumperDef& b) {
   r.number_into("range_m", b.range_m, 0.0, 10.0, true);
 }
 
+/// Reads the optional sub-table `key` of `r` into `def` with `read`.
+template <class Def>
+void read_sub_table(TableReader& r, std::string_view key, Def& def, void (*read)(TableReader&, Def&)) {
+  if (auto t = r.table(key)) {
+    TableReader sub(*t, r.name(key), r.diags());
+    read(sub, def);
+  }
+}
+
 /// Reads the optional sub-tables sonar, goal1, goal2, bumper of `r` into `g`.
 void read_group_sensors(TableReader& r, devices::SensorGroupDef& g) {
-  if (auto t = r.table("sonar")) {
-    TableReader s(*t, r.name("sonar"), r.diags());
-    read_sonar(s, g.sonar);
-  }
-  if (auto t = r.table("goal1")) {
-    TableReader s(*t, r.name("goal1"), r.diags());
-    read_ir(s, g.goal1);
-  }
-  if (auto t = r.table("goal2")) {
-    TableReader s(*t, r.name("goal2"), r.diags());
-    read_ir(s, g.goal2);
-  }
-  if (auto t = r.table("bumper")) {
-    TableReader s(*t, r.name("bumper"), r.diags());
-    read_bumper(s, g.bumper);
-  }
+  read_sub_table(r, "sonar", g.sonar, read_sonar);
+  read_sub_table(r, "goal1", g.goal1, read_ir);
+  read_sub_table(r, "goal2", g.goal2, read_ir);
+  read_sub_table(r, "bumper", g.bumper, read_bumper);
 }
 
 void read_world(TableReader& r, ScenarioSpec& s) {

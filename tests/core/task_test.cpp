@@ -63,3 +63,11 @@ TEST_CASE("task: an action string is the rotation index then the translation ind
   CHECK(a.commands[1] == MotorCommand{Axis::translation, false, 0x50});
   CHECK(codec.label(0b01'00) == "CW slow, fwd fast");
 }
+
+TEST_CASE("task: field() reads each input back out of an encoded state", "[core]") {
+  InputMap m{{{0, SensorKind::goal2}, {1, SensorKind::range}, {2, SensorKind::obstacle}}, 3};
+  const std::uint32_t state = 0b1'101'0;
+  CHECK(m.field(state, 0) == 1);
+  CHECK(m.field(state, 1) == 5);
+  CHECK(m.field(state, 2) == 0);
+}

@@ -28,7 +28,7 @@ TEST_CASE("run: the same scenario and seed give byte-identical output files", "[
   const auto m = test::shipped("scenarios/thesis/locate_goal.toml", 3);
   const auto a = files_of(m);
   const auto b = files_of(m);
-  REQUIRE(a.size() == 4);
+  REQUIRE(a.size() == 5);
   for (std::size_t i = 0; i < a.size(); ++i) {
     CHECK(a[i].first == b[i].first);
     CHECK(a[i].second == b[i].second);
@@ -39,7 +39,7 @@ TEST_CASE("run: another seed gives different output files", "[tools]") {
   const auto a = files_of(test::shipped("scenarios/thesis/approach_goal.toml", 1));
   const auto b = files_of(test::shipped("scenarios/thesis/approach_goal.toml", 2));
   CHECK(a[0].second != b[0].second); // trials.csv
-  CHECK(a[3].second != b[3].second); // trajectory.csv
+  CHECK(a[4].second != b[4].second); // trajectory.csv
 }
 
 TEST_CASE("run: every q_after in trajectory.csv is the update formula applied to its own row", "[tools]") {
@@ -47,7 +47,7 @@ TEST_CASE("run: every q_after in trajectory.csv is the update formula applied to
   // must equal max(0, (1-a) q_before + a (cost + g V(next))) exactly, V(next) = 0 when terminal.
   const auto m = test::shipped("scenarios/thesis/approach_goal.toml", 5);
   const auto files = files_of(m);
-  const std::string& traj = files[3].second;
+  const std::string& traj = files[4].second;
   std::map<std::pair<std::string, std::string>, double> q;
   const auto actions = std::uint32_t{1} << m.task.actions.bits();
   std::istringstream in(traj);

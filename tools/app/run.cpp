@@ -1,5 +1,7 @@
 #include "run.hpp"
 
+#include "svg.hpp"
+
 #include "dqlcs/devices/robot_world.hpp"
 
 #include <fmt/format.h>
@@ -167,12 +169,36 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
       m.task.actions.bits());
 }
 
+std::string learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials) {
+  Series cycles{"cycles a trial", {}, "#1f77b4", true, false};
+  Series average{"mean of last 10", {}, "#ff7f0e", true, false};
+  Series timeouts{"timeout", {}, "#d62728", false, true};
+  Series estops{"E-stop", {}, "#000000", false, true};
+  double window = 0.0;
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    const auto& t = trials[i];
+    const double x = t.trial;
+    const double y = t.result.cycles;
+    cycles.points.emplace_back(x, y);
+    window += y;
+    if (i >= 10) window -= trials[i - 10].result.cycles;
+    average.points.emplace_back(x, window / static_cast<double>(std::min<std::size_t>(i + 1, 10)));
+    if (t.result.outcome == Outcome::timeout) timeouts.points.emplace_back(x, y);
+    if (t.result.outcome == Outcome::estop) estops.points.emplace_back(x, y);
+  }
+  std::vector<Series> all{cycles, average};
+  if (!timeouts.points.empty()) all.push_back(timeouts);
+  if (!estops.points.empty()) all.push_back(estops);
+  return line_chart(fmt::format("{} (seed {}): learning curve", m.name, m.seed), "trial", "cycles to the end of the trial", all);
+}
+
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,
                                                               bool expert) {
   std::vector<std::pair<std::string, std::string>> files = {
       {"trials.csv", trials_csv(m, r.trials)},
       {"rules-" + m.module + ".csv", rules_csv(m, r.agent->learner())},
       {"summary.json", summary_json(m, r, expert)},
+      {"learning-curve.svg", learning_curve_svg(m, r.trials)},
   };
   if (!r.trajectory_csv.empty()) files.emplace_back("trajectory.csv", r.trajectory_csv);
   return files;

@@ -44,10 +44,12 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings 
 /// The output files' contents.
 std::string trials_csv(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials);
 std::string rules_csv(const dsl::ScenarioModel& m, const Qlcs& learner);
+/// Cycles a trial, a 10-trial running mean, timeouts and E-stops marked.
+std::string learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials);
 std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool expert);
 
-/// The files `dqlcs run` writes, in order: trials.csv, rules-<module>.csv, summary.json and,
-/// when the run recorded one, trajectory.csv.
+/// The files `dqlcs run` writes, in order: trials.csv, rules-<module>.csv, summary.json,
+/// learning-curve.svg and, when the run recorded one, trajectory.csv.
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,
                                                               bool expert);
 

@@ -32,6 +32,8 @@ struct InputMap {
   [[nodiscard]] std::uint8_t bits() const;
   /// The condition-space state of a message: leftmost bits are the first sensor's.
   [[nodiscard]] std::uint32_t encode(const Percept& p) const;
+  /// The value of the i-th input sensor within an encoded state (the inverse of encode).
+  [[nodiscard]] std::uint32_t field(std::uint32_t state, std::size_t i) const;
 };
 
 /// One penalty term of Table 6.1.

@@ -1,0 +1,106 @@
+#include "svg.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace dqlcs::app {
+namespace {
+
+std::string escape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+    case '<': out += "&lt;"; break;
+    case '>': out += "&gt;"; break;
+    case '&': out += "&amp;"; break;
+    case '"': out += "&quot;"; break;
+    default: out += c;
+    }
+  }
+  return out;
+}
+
+/// A tick step of 1, 2 or 5 × 10^k giving about `target` intervals over `span`.
+double nice_step(double span, int target) {
+  if (span <= 0.0) return 1.0;
+  const double raw = span / target;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double f = raw / mag;
+  return (f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0) * mag;
+}
+
+std::string tick_label(double v, double step) {
+  if (step >= 1.0) return fmt::format("{:.0f}", v);
+  const int decimals = static_cast<int>(std::ceil(-std::log10(step)));
+  return fmt::format("{:.{}f}", v, decimals);
+}
+
+} // namespace
+
+std::string line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
+                       const std::vector<Series>& series) {
+  const double w = 720, h = 420, left = 70, right = 170, top = 40, bottom = 55;
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  bool any = false;
+  for (const auto& s : series)
+    for (const auto& [x, y] : s.points) {
+      if (!any) {
+        x0 = x1 = x;
+        y0 = y1 = y;
+        any = true;
+      }
+      x0 = std::min(x0, x);
+      x1 = std::max(x1, x);
+      y0 = std::min(y0, y);
+      y1 = std::max(y1, y);
+    }
+  y0 = std::min(y0, 0.0);
+  if (x1 == x0) x1 = x0 + 1;
+  if (y1 == y0) y1 = y0 + 1;
+  const double xs = nice_step(x1 - x0, 8), ys = nice_step(y1 - y0, 6);
+  x0 = std::floor(x0 / xs) * xs;
+  x1 = std::ceil(x1 / xs) * xs;
+  y1 = std::ceil(y1 / ys) * ys;
+  const double pw = w - left - right, ph = h - top - bottom;
+  auto px = [&](double x) { return left + (x - x0) / (x1 - x0) * pw; };
+  auto py = [&](double y) { return top + ph - (y - y0) / (y1 - y0) * ph; };
+
+  std::string svg = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
+      "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      "<text x=\"{2}\" y=\"22\" font-size=\"15\" text-anchor=\"middle\">{3}</text>\n",
+      w, h, left + pw / 2, escape(title));
+  for (double x = x0; x <= x1 + xs / 2; x += xs)
+    svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#ddd\"/>"
+                       "<text x=\"{0:.1f}\" y=\"{3:.1f}\" text-anchor=\"middle\">{4}</text>\n",
+                       px(x), top, top + ph, top + ph + 16, tick_label(x, xs));
+  for (double y = y0; y <= y1 + ys / 2; y += ys)
+    svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"#ddd\"/>"
+                       "<text x=\"{3:.1f}\" y=\"{4:.1f}\" text-anchor=\"end\">{5}</text>\n",
+                       left, py(y), left + pw, left - 6, py(y) + 4, tick_label(y, ys));
+  svg += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#333\"/>\n", left, top, pw, ph);
+  svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n", left + pw / 2, h - 12,
+                     escape(x_label));
+  svg += fmt::format("<text x=\"18\" y=\"{0:.1f}\" text-anchor=\"middle\" transform=\"rotate(-90 18 {0:.1f})\">{1}</text>\n",
+                     top + ph / 2, escape(y_label));
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const Series& s = series[i];
+    if (s.line && s.points.size() > 1) {
+      svg += "<polyline fill=\"none\" stroke=\"" + s.color + "\" stroke-width=\"1.6\" points=\"";
+      for (const auto& [x, y] : s.points) svg += fmt::format("{:.1f},{:.1f} ", px(x), py(y));
+      svg += "\"/>\n";
+    }
+    if (s.markers)
+      for (const auto& [x, y] : s.points)
+        svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"2.6\" fill=\"{}\"/>\n", px(x), py(y), s.color);
+    const double ly = top + 14 + 20.0 * static_cast<double>(i);
+    svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"{3}\" stroke-width=\"{4}\"/>"
+                       "<text x=\"{5:.1f}\" y=\"{6:.1f}\">{7}</text>\n",
+                       left + pw + 12, ly, left + pw + 32, s.color, s.line ? 2 : 5, left + pw + 38, ly + 4, escape(s.name));
+  }
+  return svg + "</svg>\n";
+}
+
+} // namespace dqlcs::app

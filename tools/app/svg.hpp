@@ -1,0 +1,22 @@
+#pragma once
+// Small, dependency-free SVG charts for the output directory: a picture of a learning curve or a
+// what-if sweep that opens in any browser. Deterministic text (fixed number formats).
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace dqlcs::app {
+
+struct Series {
+  std::string name;
+  std::vector<std::pair<double, double>> points; ///< (x, y), drawn in order
+  std::string color = "#1f77b4";
+  bool line = true;     ///< join the points
+  bool markers = false; ///< a dot at each point
+};
+
+/// A line chart with axes, "nice" ticks, axis labels and a legend.
+std::string line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
+                       const std::vector<Series>& series);
+
+} // namespace dqlcs::app
