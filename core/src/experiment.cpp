@@ -7,6 +7,7 @@ std::string_view to_string(Outcome o) {
   case Outcome::goal: return "goal";
   case Outcome::timeout: return "timeout";
   case Outcome::estop: return "estop";
+  case Outcome::link_failure: return "link_failure";
   }
   return "?";
 }

@@ -101,10 +101,10 @@ TEST_CASE("robot world: the three-byte sensor packet takes twelve character time
   const auto down = sink.on("modem.down");
   REQUIRE(up.size() >= 6);
   std::vector<Span> hex(up.begin(), up.begin() + 6);
-  for (const auto& s : hex) CHECK(s.name.size() == 1);
+  for (std::size_t i = 0; i < 6; ++i) CHECK(hex[i].name == "sensor char " + std::to_string(i + 1));
   std::vector<Span> acks;
   for (const auto& s : down)
-    if (s.name == "ack") acks.push_back(s);
+    if (s.name.rfind("ack ", 0) == 0) acks.push_back(s);
   REQUIRE(acks.size() >= 6);
   const SimTime c = TimingDef{}.modem.char_time();
   CHECK(acks[5].end - hex[0].start == c * 12);
@@ -149,11 +149,14 @@ TEST_CASE("robot world: the stall counter stretches the hold to hold × max of 1
   RobotWorld w(m, &sink);
   FixedAgent a(kStill, 4, {0, 1, 2, 3});
   w.run_trial({1, 0}, a);
-  std::vector<SimTime> holds;
-  for (const auto& s : sink.on("host"))
+  std::vector<SimTime> holds, extensions;
+  for (const auto& s : sink.on("host")) {
     if (s.name == "hold") holds.push_back(s.end - s.start);
-  CHECK(holds == std::vector<SimTime>{SimTime::from_ms(1000), SimTime::from_ms(1500), SimTime::from_ms(3000),
-                                      SimTime::from_ms(4500)});
+    if (s.name == "stall extension") extensions.push_back(s.end - s.start);
+  }
+  // Counters 0, 1, 2, 3 give factors 1, 1.5, 3, 4.5: the part beyond one hold is the extension.
+  CHECK(holds == std::vector<SimTime>(4, SimTime::from_ms(1000)));
+  CHECK(extensions == std::vector<SimTime>{SimTime::from_ms(500), SimTime::from_ms(2000), SimTime::from_ms(3500)});
 }
 
 TEST_CASE("robot world: the base keeps moving while the host senses - computes and talks", "[devices]") {
@@ -166,11 +169,11 @@ TEST_CASE("robot world: the base keeps moving while the host senses - computes a
   SimTime start, stop;
   bool seen = false;
   for (const auto& s : sink.on("base_link")) {
-    if (s.name == "TV 00DC" && !seen) {
+    if (s.name == "translation velocity to base" && !seen) {
       start = s.end;
       seen = true;
     }
-    if (s.name == "KI") stop = s.end;
+    if (s.name == "kill to base") stop = s.end;
   }
   REQUIRE(seen);
   CHECK(w.last_pose().position.x() == Approx(0.22 * (stop - start).seconds()));

@@ -11,7 +11,8 @@
 
 namespace dqlcs {
 
-enum class Outcome : std::uint8_t { goal, timeout, estop };
+/// How a trial ended: goal sensed, cycle limit, E-stop (§5.1.4), or the radio link gave up.
+enum class Outcome : std::uint8_t { goal, timeout, estop, link_failure };
 std::string_view to_string(Outcome o);
 
 struct TrialResult {

@@ -28,6 +28,19 @@ struct SerialDef {
   }
 };
 
+/// Faults of the radio link (ours: the thesis found the link the weak part of the robot). With
+/// either probability above 0 the host runs stop-and-wait recovery: each sensor character is
+/// polled by index, each command frame is validated by the command computer and answered, and a
+/// missing or corrupted answer is asked for again after a timeout.
+struct LinkFaultDef {
+  double loss_probability = 0.0;       ///< a modem character vanishes (either direction), own RNG stream
+  double corruption_probability = 0.0; ///< one bit of a character flips; even parity (7E1) detects it
+  SimTime ack_timeout = SimTime::from_ms(20); ///< wait beyond an answer's nominal time before asking again
+  std::uint32_t max_retransmissions = 5;      ///< per character or command; then the cycle is abandoned
+  std::uint32_t link_failure_after = 3;       ///< consecutive abandoned cycles that end the trial
+  [[nodiscard]] bool enabled() const { return loss_probability > 0.0 || corruption_probability > 0.0; }
+};
+
 struct TimingDef {
   SerialDef modem{2400, 10, SimTime::from_ms(5)}; ///< host <-> command computer radio modems (§5.1.3; ours)
   SerialDef base_link{9600, 10, SimTime{}};        ///< command computer -> base computer serial line
@@ -36,6 +49,7 @@ struct TimingDef {
   SimTime host_compute = SimTime::from_ms(20);     ///< host decode + one learner cycle (ours)
   SimTime hold = SimTime::from_ms(1000);           ///< action duration before the next request (§5.3.5; ours)
   double stall_factor = 1.0;                       ///< hold × max(1, stall_factor × stall counter) (§5.3.5)
+  LinkFaultDef faults;                             ///< radio link faults and recovery (ours)
 };
 
 struct EstopDef {
@@ -66,14 +80,21 @@ struct WorldModel {
   SimTime trial_time_limit = SimTime::from_s(7200); ///< a protocol stuck this long is a bug
 };
 
-/// Link and device counters of one trial.
+/// Link and device counters of one trial (or, summed, of a run).
 struct LinkCounters {
-  std::uint64_t modem_chars_up = 0;   ///< command computer -> host
-  std::uint64_t modem_chars_down = 0; ///< host -> command computer
+  std::uint64_t modem_chars_up = 0;       ///< command computer -> host, retransmissions included
+  std::uint64_t modem_chars_down = 0;     ///< host -> command computer, retransmissions included
+  std::uint64_t chars_lost = 0;           ///< vanished on the modem
+  std::uint64_t chars_corrupted = 0;      ///< arrived with a parity error (and were discarded)
+  std::uint64_t chars_retransmitted = 0;  ///< characters sent again by the recovery protocol
+  std::uint64_t cycles_abandoned = 0;     ///< execution cycles given up after max_retransmissions
+  std::uint64_t packets_mismatched = 0;   ///< decoded packets that differ from what was packed: must stay 0
   std::uint64_t base_commands = 0;
   std::uint64_t base_errors = 0;
   std::uint64_t sonar_pings = 0;
+  std::uint64_t cycles = 0;               ///< sensor packets decoded by the host
   std::uint64_t events = 0;
+  LinkCounters& operator+=(const LinkCounters& o);
 };
 
 class RobotWorld final : public World {
@@ -99,6 +120,7 @@ private:
   WorldModel model_;
   TraceSink* trace_;
   RngStream start_rng_;
+  RngStream modem_rng_;
   std::vector<RngStream> sonar_rngs_;
   LinkCounters counters_{};
   Pose last_pose_{};
