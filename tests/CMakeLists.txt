@@ -19,6 +19,8 @@ add_executable(dqlcs_tests
   tools/run_test.cpp
   tools/thesis_scenarios_test.cpp
   tools/golden_test.cpp
+  tools/timing_test.cpp
+  dsl/override_test.cpp
 )
 target_link_libraries(dqlcs_tests PRIVATE dqlcs::app Catch2::Catch2 dqlcs_warnings)
 target_compile_definitions(dqlcs_tests PRIVATE DQLCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,5 +1,5 @@
 # The application layer: what `dqlcs` does, as a library the tests link too.
-add_library(dqlcs_app app/run.cpp app/svg.cpp)
+add_library(dqlcs_app app/run.cpp app/svg.cpp app/timing.cpp)
 add_library(dqlcs::app ALIAS dqlcs_app)
 target_include_directories(dqlcs_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dqlcs_app PUBLIC dqlcs::dsl PRIVATE dqlcs_warnings)

@@ -1,12 +1,14 @@
 // The dqlcs command: run and check TOML scenarios of the thesis's robot-learning experiments.
 // Exit status: 0 ok, 2 bad usage or bad scenario, 1 anything else.
 #include "app/run.hpp"
+#include "app/timing.hpp"
 
 #include "dqlcs/dsl/scenario.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <unistd.h>
@@ -100,6 +102,83 @@ int run(const RunArgs& a) {
   return kOk;
 }
 
+struct TimingArgs {
+  std::string scenario;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::uint64_t> cycles;
+  std::string trace;
+  std::string format = "text";
+  std::string vary;
+  std::string plot;
+};
+
+/// "timing.modem_baud=1200,2400" -> key and values.
+bool split_vary(const std::string& text, std::string& key, std::vector<std::string>& values) {
+  const auto o = dqlcs::dsl::parse_override(text);
+  if (!o) return false;
+  key = o->key;
+  std::string rest = o->value;
+  for (std::size_t p = 0; p <= rest.size();) {
+    const auto comma = rest.find(',', p);
+    const std::string v = rest.substr(p, comma == std::string::npos ? std::string::npos : comma - p);
+    if (v.empty()) return false;
+    values.push_back(v);
+    if (comma == std::string::npos) break;
+    p = comma + 1;
+  }
+  return !values.empty();
+}
+
+int timing(const TimingArgs& a) {
+  const dqlcs::app::Format format = a.format == "csv" ? dqlcs::app::Format::csv
+                                    : a.format == "json" ? dqlcs::app::Format::json
+                                                         : dqlcs::app::Format::text;
+  if (!a.vary.empty()) {
+    std::string key;
+    std::vector<std::string> values;
+    if (!split_vary(a.vary, key, values)) {
+      std::cerr << "dqlcs timing: error: --vary takes KEY=V1,V2,... (e.g. timing.modem_baud=1200,2400,9600)\n";
+      return kBadInput;
+    }
+    if (!a.trace.empty()) {
+      std::cerr << "dqlcs timing: error: --trace records one run; it does not go with --vary\n";
+      return kBadInput;
+    }
+    auto model = load(a.scenario);
+    if (!model) return kBadInput;
+    std::vector<dqlcs::dsl::Diagnostic> errors;
+    const auto rows = dqlcs::app::what_if(a.scenario, key, values, a.seed, a.cycles, errors);
+    for (const auto& e : errors) std::cerr << e.to_string() << '\n';
+    if (!errors.empty()) return kBadInput;
+    std::cout << dqlcs::app::format_what_if(key, rows, format);
+    std::string plot = a.plot;
+    if (plot.empty()) {
+      std::string safe = key;
+      std::replace(safe.begin(), safe.end(), '.', '-');
+      plot = fmt::format("out/{}/whatif-{}.svg", model->name, safe);
+    }
+    const auto slash = plot.rfind('/');
+    dqlcs::app::write_outputs_atomically(slash == std::string::npos ? "." : plot.substr(0, slash),
+                                         {{slash == std::string::npos ? plot : plot.substr(slash + 1),
+                                           dqlcs::app::what_if_svg(model->name, key, rows)}});
+    if (format == dqlcs::app::Format::text) std::cout << "wrote " << plot << '\n';
+    return kOk;
+  }
+  auto model = load(a.scenario);
+  if (!model) return kBadInput;
+  if (a.seed) model->set_seed(*a.seed);
+  const dqlcs::app::TimingRun run = dqlcs::app::run_timing(*model, a.cycles);
+  std::cout << dqlcs::app::format_report(run.report, format);
+  if (!a.trace.empty()) {
+    const auto slash = a.trace.rfind('/');
+    dqlcs::app::write_outputs_atomically(slash == std::string::npos ? "." : a.trace.substr(0, slash),
+                                         {{slash == std::string::npos ? a.trace : a.trace.substr(slash + 1),
+                                           dqlcs::app::chrome_trace_json(run.trace, "dqlcs " + model->name)}});
+    if (format == dqlcs::app::Format::text) std::cout << "wrote " << a.trace << " (open it in ui.perfetto.dev or chrome://tracing)\n";
+  }
+  return kOk;
+}
+
 int check(const std::string& path) {
   auto model = load(path);
   if (!model) return kBadInput;
@@ -133,6 +212,19 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--expert", ra.expert, "Run the scenario's scripted [expert] policy instead of learning");
   run_cmd->add_flag("-q,--quiet", ra.quiet, "No per-trial lines, only the summary");
 
+  TimingArgs ta;
+  auto* timing_cmd = app.add_subcommand(
+      "timing", "Time the command computer's execution cycle: per-phase table, critical path, closed-form check");
+  timing_cmd->add_option("scenario", ta.scenario, "Scenario file (TOML)")->required();
+  timing_cmd->add_option("--seed", ta.seed, "Seed of every random stream (default: the scenario's)");
+  timing_cmd->add_option("--cycles", ta.cycles, "Stop after the trial in which this many action cycles are reached")
+      ->check(CLI::PositiveNumber);
+  timing_cmd->add_option("--trace", ta.trace, "Write the run's events as Chrome trace-event JSON (Perfetto)");
+  timing_cmd->add_option("--format", ta.format, "Table format")->check(CLI::IsMember({"text", "csv", "json"}));
+  timing_cmd->add_option("--vary", ta.vary,
+                         "What-if sweep: KEY=V1,V2,... over any numeric scenario key, e.g. timing.modem_baud=1200,2400,9600");
+  timing_cmd->add_option("--plot", ta.plot, "SVG of the sweep (default: out/<scenario>/whatif-<key>.svg)");
+
   std::string check_path;
   auto* check_cmd = app.add_subcommand("check", "Validate a scenario: report every error as file:line:col, run nothing");
   check_cmd->add_option("scenario", check_path, "Scenario file (TOML)")->required();
@@ -152,6 +244,7 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return run(ra);
     if (*check_cmd) return check(check_path);
+    if (*timing_cmd) return timing(ta);
   } catch (const std::exception& e) {
     std::cerr << "dqlcs: error: " << e.what() << '\n';
     return kFailure;

@@ -75,6 +75,7 @@ GroupSample sample_group(const WorldMap& map, const Pose& robot, const SensorGro
 LinkCounters& LinkCounters::operator+=(const LinkCounters& o) {
   modem_chars_up += o.modem_chars_up;
   modem_chars_down += o.modem_chars_down;
+  chars_delivered += o.chars_delivered;
   chars_lost += o.chars_lost;
   chars_corrupted += o.chars_corrupted;
   chars_retransmitted += o.chars_retransmitted;
@@ -338,6 +339,7 @@ void RadioModem::send(Dir d, char c, std::string_view phase, bool retransmission
 void RadioModem::on_event(std::uint32_t kind, std::uint64_t arg) {
   const char c = static_cast<char>(arg & 0xFF);
   const bool parity_ok = (arg & 0x100) == 0;
+  ++t_.counters.chars_delivered;
   if (static_cast<Dir>(kind) == Dir::down)
     t_.cc->receive(c, parity_ok);
   else

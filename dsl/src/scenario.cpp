@@ -2,6 +2,8 @@
 // cross-references are the compile step's (compile.cpp).
 #include "reader.hpp"
 
+#include <charconv>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -151,6 +153,14 @@ void read_timing(TableReader& r, devices::TimingDef& t) {
   d = t.hold.seconds();
   if (r.number_into("hold_s", d, 0.0, 1e4)) t.hold = SimTime::from_seconds(d);
   r.number_into("stall_factor", t.stall_factor, 0.0, 1e3);
+  r.number_into("modem_loss_probability", t.faults.loss_probability, 0.0, 0.5);
+  r.number_into("modem_corruption_probability", t.faults.corruption_probability, 0.0, 0.5);
+  d = t.faults.ack_timeout.milliseconds();
+  if (r.number_into("ack_timeout_ms", d, 0.0, 1e6)) t.faults.ack_timeout = ms(d);
+  v = t.faults.max_retransmissions;
+  if (r.integer_into("max_retransmissions", v, 0, 1000)) t.faults.max_retransmissions = static_cast<std::uint32_t>(v);
+  v = t.faults.link_failure_after;
+  if (r.integer_into("link_failure_after", v, 1, 1000)) t.faults.link_failure_after = static_cast<std::uint32_t>(v);
 }
 
 std::optional<Located<std::vector<ActionSpec>>> read_action_table(TableReader& r, std::string_view key) {
@@ -293,7 +303,48 @@ void section(TableReader& top, std::string_view key, bool required, F&& f) {
 
 } // namespace
 
-Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& file) {
+std::optional<Override> parse_override(std::string_view text) {
+  const auto eq = text.find('=');
+  if (eq == std::string_view::npos || eq == 0) return std::nullopt;
+  return Override{std::string(text.substr(0, eq)), std::string(text.substr(eq + 1))};
+}
+
+namespace {
+
+/// Sets `o` in `doc`, creating tables on the way; false (with a message) when a path part is not a table.
+bool apply_override(toml::table& doc, const Override& o, std::string& error) {
+  toml::table* t = &doc;
+  std::string_view rest = o.key;
+  for (auto dot = rest.find('.'); dot != std::string_view::npos; dot = rest.find('.')) {
+    const std::string part(rest.substr(0, dot));
+    rest.remove_prefix(dot + 1);
+    if (!t->contains(part)) t->insert(part, toml::table{});
+    t = t->get(part)->as_table();
+    if (t == nullptr) {
+      error = fmt::format("cannot set {}: '{}' is not a table", o.key, part);
+      return false;
+    }
+  }
+  const std::string key(rest);
+  const std::string& v = o.value;
+  std::int64_t i = 0;
+  const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), i);
+  char* dend = nullptr;
+  const double dbl = std::strtod(v.c_str(), &dend);
+  if (!v.empty() && ec == std::errc{} && end == v.data() + v.size())
+    t->insert_or_assign(key, i);
+  else if (!v.empty() && dend == v.c_str() + v.size() && std::isfinite(dbl))
+    t->insert_or_assign(key, dbl);
+  else if (v == "true" || v == "false")
+    t->insert_or_assign(key, v == "true");
+  else
+    t->insert_or_assign(key, v);
+  return true;
+}
+
+} // namespace
+
+Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& file, const std::vector<Override>& overrides) {
   Result<ScenarioSpec> result;
   toml::table doc;
   try {
@@ -302,6 +353,11 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
     result.errors.push_back(Diagnostic{file, loc_of(e.source()), std::string(e.description())});
     return result;
   }
+  for (const auto& o : overrides) {
+    std::string error;
+    if (!apply_override(doc, o, error)) result.errors.push_back(Diagnostic{file, {}, error});
+  }
+  if (!result.errors.empty()) return result;
   Diags d(file, result.errors);
   ScenarioSpec s;
   s.file = file;
@@ -331,18 +387,18 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
   return result;
 }
 
-Result<ScenarioModel> load_scenario(std::string_view text, const std::string& file) {
-  auto spec = parse_scenario(text, file);
+Result<ScenarioModel> load_scenario(std::string_view text, const std::string& file, const std::vector<Override>& overrides) {
+  auto spec = parse_scenario(text, file, overrides);
   if (!spec.ok()) return Result<ScenarioModel>{std::nullopt, std::move(spec.errors)};
   return compile_scenario(*spec.value);
 }
 
-Result<ScenarioModel> load_scenario_file(const std::string& path) {
+Result<ScenarioModel> load_scenario_file(const std::string& path, const std::vector<Override>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Result<ScenarioModel>{std::nullopt, {Diagnostic{path, {}, "cannot open the scenario file"}}};
   std::ostringstream ss;
   ss << in.rdbuf();
-  return load_scenario(ss.str(), path);
+  return load_scenario(ss.str(), path, overrides);
 }
 
 } // namespace dqlcs::dsl

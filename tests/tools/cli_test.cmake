@@ -48,3 +48,21 @@ if(NOT n EQUAL 4)
 endif()
 expect_run(0 ARGS run scenarios/thesis/approach_goal.toml --expert --trials 2 --out "${WORK}/ag" STDOUT "trial +1 .*goal")
 expect_run(2 ARGS run scenarios/examples/walls_two_beacons.toml --expert --out "${WORK}/wb" STDERR "--expert needs")
+
+# dqlcs timing
+expect_run(0 ARGS timing --help STDOUT "--vary")
+expect_run(0 ARGS timing scenarios/thesis/approach_goal.toml --cycles 20 --trace "${WORK}/trace/t.json"
+           STDOUT "total of the critical path.*100.00%.*closed form")
+if(NOT EXISTS "${WORK}/trace/t.json")
+  message(FATAL_ERROR "dqlcs timing --trace did not write the trace")
+endif()
+expect_run(0 ARGS timing scenarios/thesis/locate_goal.toml --cycles 20 --format csv STDOUT "^phase,track,cycles,min_ms")
+expect_run(0 ARGS timing scenarios/thesis/locate_goal.toml --cycles 20 --format json STDOUT "\"format\": \"dqlcs-timing/1\"")
+expect_run(0 ARGS timing scenarios/thesis/approach_goal.toml --cycles 20 --vary timing.hold_s=0.5,1.0
+           --plot "${WORK}/whatif.svg" STDOUT "timing.hold_s.*cycle ms")
+if(NOT EXISTS "${WORK}/whatif.svg")
+  message(FATAL_ERROR "dqlcs timing --vary did not write the plot")
+endif()
+expect_run(2 ARGS timing scenarios/thesis/approach_goal.toml --vary timing.hold_s STDERR "--vary takes KEY=V1,V2")
+expect_run(2 ARGS timing scenarios/thesis/approach_goal.toml --format xml)
+expect_run(2 ARGS timing scenarios/thesis/approach_goal.toml --vary timing.modem_baud=1 STDERR "out of range")

@@ -85,7 +85,10 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
   TrajectoryRecorder recorder;
   if (settings.trajectory) r.agent->set_observer(&recorder);
   devices::RobotWorld world(m.world);
-  r.trials = run_experiment(world, *r.agent, m.plan, settings.on_trial);
+  r.trials = run_experiment(world, *r.agent, m.plan, [&](const TrialRecord& t) {
+    r.counters += world.last_counters();
+    if (settings.on_trial) settings.on_trial(t);
+  });
   r.agent->set_observer(nullptr);
   if (settings.trajectory)
     r.trajectory_csv = recorder.rows == 0
@@ -126,14 +129,24 @@ std::string rules_csv(const dsl::ScenarioModel& m, const Qlcs& learner) {
   return s;
 }
 
+std::string counters_json(const devices::LinkCounters& c) {
+  return fmt::format("{{\"chars_sent_up\": {}, \"chars_sent_down\": {}, \"chars_delivered\": {}, \"chars_lost\": {}, "
+                     "\"chars_corrupted\": {}, \"chars_retransmitted\": {}, \"cycles_abandoned\": {}, "
+                     "\"packets_mismatched\": {}, \"base_commands\": {}, \"base_errors\": {}, \"sonar_pings\": {}}}",
+                     c.modem_chars_up, c.modem_chars_down, c.chars_delivered, c.chars_lost, c.chars_corrupted,
+                     c.chars_retransmitted, c.cycles_abandoned, c.packets_mismatched, c.base_commands, c.base_errors,
+                     c.sonar_pings);
+}
+
 std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool expert) {
-  std::uint32_t goal = 0, timeout = 0, estop = 0;
+  std::uint32_t goal = 0, timeout = 0, estop = 0, link_failure = 0;
   SimTime total{};
   double cost = 0.0;
   for (const auto& t : r.trials) {
     goal += t.result.outcome == Outcome::goal;
     timeout += t.result.outcome == Outcome::timeout;
     estop += t.result.outcome == Outcome::estop;
+    link_failure += t.result.outcome == Outcome::link_failure;
     total += t.result.duration;
     cost += t.result.cost;
   }
@@ -154,18 +167,19 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
       "  \"seed\": {},\n"
       "  \"policy\": {},\n"
       "  \"trials\": {},\n"
-      "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}}},\n"
+      "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}}},\n"
       "  \"mean_cycles\": {},\n"
       "  \"mean_cycles_first_10\": {},\n"
       "  \"mean_cycles_last_10\": {},\n"
       "  \"starts\": {},\n"
       "  \"total_cost\": {},\n"
       "  \"sim_time_s\": {},\n"
+      "  \"link\": {},\n"
       "  \"modules\": [{{\"name\": {}, \"classifiers\": {}, \"condition_bits\": {}, \"action_bits\": {}}}]\n"
       "}}\n",
-      json_string(m.name), json_string(m.file), m.seed, expert ? "\"expert\"" : "\"qlcs\"", n, goal, timeout, estop,
+      json_string(m.name), json_string(m.file), m.seed, expert ? "\"expert\"" : "\"qlcs\"", n, goal, timeout, estop, link_failure,
       mean_cycles(r.trials, 1, n), mean_cycles(r.trials, 1, k), mean_cycles(r.trials, n - k + 1, n), starts, cost,
-      exact_seconds(total), json_string(m.module), r.agent->learner().rules().size(), m.task.inputs.bits(),
+      exact_seconds(total), counters_json(r.counters), json_string(m.module), r.agent->learner().rules().size(), m.task.inputs.bits(),
       m.task.actions.bits());
 }
 
@@ -174,6 +188,7 @@ std::string learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<Tr
   Series average{"mean of last 10", {}, "#ff7f0e", true, false};
   Series timeouts{"timeout", {}, "#d62728", false, true};
   Series estops{"E-stop", {}, "#000000", false, true};
+  Series link_failures{"link failure", {}, "#9467bd", false, true};
   double window = 0.0;
   for (std::size_t i = 0; i < trials.size(); ++i) {
     const auto& t = trials[i];
@@ -185,10 +200,12 @@ std::string learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<Tr
     average.points.emplace_back(x, window / static_cast<double>(std::min<std::size_t>(i + 1, 10)));
     if (t.result.outcome == Outcome::timeout) timeouts.points.emplace_back(x, y);
     if (t.result.outcome == Outcome::estop) estops.points.emplace_back(x, y);
+    if (t.result.outcome == Outcome::link_failure) link_failures.points.emplace_back(x, y);
   }
   std::vector<Series> all{cycles, average};
   if (!timeouts.points.empty()) all.push_back(timeouts);
   if (!estops.points.empty()) all.push_back(estops);
+  if (!link_failures.points.empty()) all.push_back(link_failures);
   return line_chart(fmt::format("{} (seed {}): learning curve", m.name, m.seed), "trial", "cycles to the end of the trial", all);
 }
 

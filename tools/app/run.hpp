@@ -3,6 +3,7 @@
 // scenario, run the trials, and write the output files. Tests call it in-process.
 #include "dqlcs/core/experiment.hpp"
 #include "dqlcs/core/monolithic_agent.hpp"
+#include "dqlcs/devices/robot_world.hpp"
 #include "dqlcs/dsl/scenario.hpp"
 
 #include <functional>
@@ -27,6 +28,7 @@ public:
 
 struct RunResult {
   std::vector<TrialRecord> trials;
+  devices::LinkCounters counters; ///< link and device counters summed over the trials
   std::unique_ptr<MonolithicAgent> agent;
   std::string trajectory_csv; ///< empty unless asked for
 };
@@ -40,6 +42,9 @@ struct RunSettings {
 
 /// Runs every trial of the scenario.
 RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings = {});
+
+/// The counters as a JSON object (summary.json, dqlcs timing --format json).
+std::string counters_json(const devices::LinkCounters& c);
 
 /// The output files' contents.
 std::string trials_csv(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials);

@@ -41,7 +41,7 @@ std::string tick_label(double v, double step) {
 
 std::string line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
                        const std::vector<Series>& series) {
-  const double w = 720, h = 420, left = 70, right = 170, top = 40, bottom = 55;
+  const double w = 720, h = 420, left = 70, right = 190, top = 40, bottom = 55;
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   bool any = false;
   for (const auto& s : series)
@@ -101,6 +101,20 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
                        left + pw + 12, ly, left + pw + 32, s.color, s.line ? 2 : 5, left + pw + 38, ly + 4, escape(s.name));
   }
   return svg + "</svg>\n";
+}
+
+std::string stack_charts(const std::vector<std::string>& charts) {
+  const int w = 720, h = 420;
+  std::string out = fmt::format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\">\n",
+                                w, h * static_cast<int>(charts.size()));
+  for (std::size_t i = 0; i < charts.size(); ++i) {
+    // Each chart is a complete <svg> element: nest it at its offset.
+    std::string c = charts[i];
+    const auto p = c.find("<svg ");
+    if (p != std::string::npos) c.insert(p + 5, fmt::format("y=\"{}\" ", h * static_cast<int>(i)));
+    out += c;
+  }
+  return out + "</svg>\n";
 }
 
 } // namespace dqlcs::app

@@ -19,4 +19,7 @@ struct Series {
 std::string line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
                        const std::vector<Series>& series);
 
+/// Several charts of line_chart's size in one SVG document, one above the other.
+std::string stack_charts(const std::vector<std::string>& charts);
+
 } // namespace dqlcs::app

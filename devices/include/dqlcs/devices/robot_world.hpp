@@ -84,7 +84,8 @@ struct WorldModel {
 struct LinkCounters {
   std::uint64_t modem_chars_up = 0;       ///< command computer -> host, retransmissions included
   std::uint64_t modem_chars_down = 0;     ///< host -> command computer, retransmissions included
-  std::uint64_t chars_lost = 0;           ///< vanished on the modem
+  std::uint64_t chars_delivered = 0;      ///< arrived at the other end (intact or not)
+  std::uint64_t chars_lost = 0;           ///< vanished on the modem (sent = delivered + lost)
   std::uint64_t chars_corrupted = 0;      ///< arrived with a parity error (and were discarded)
   std::uint64_t chars_retransmitted = 0;  ///< characters sent again by the recovery protocol
   std::uint64_t cycles_abandoned = 0;     ///< execution cycles given up after max_retransmissions

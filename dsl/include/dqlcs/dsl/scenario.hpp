@@ -138,14 +138,25 @@ struct Result {
   [[nodiscard]] bool ok() const { return value.has_value() && errors.empty(); }
 };
 
-/// Parse step: syntax, types, ranges and unknown keys.
-Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& file);
+/// A value set from outside the file, e.g. {"timing.modem_baud", "1200"} (dqlcs timing --vary).
+/// The value is read as a TOML integer, float, boolean or else string, then checked like the file's.
+struct Override {
+  std::string key;   ///< dotted path of tables and the key
+  std::string value; ///< its text
+};
+/// "timing.modem_baud=1200" -> Override; nullopt without '=' or a key.
+std::optional<Override> parse_override(std::string_view text);
+
+/// Parse step: syntax, types, ranges and unknown keys (after applying `overrides`).
+Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& file,
+                                    const std::vector<Override>& overrides = {});
 /// Compile step: names, sizes and consistency; yields the model a run reads.
 Result<ScenarioModel> compile_scenario(const ScenarioSpec& spec);
 /// Both steps on a text.
-Result<ScenarioModel> load_scenario(std::string_view text, const std::string& file);
+Result<ScenarioModel> load_scenario(std::string_view text, const std::string& file,
+                                    const std::vector<Override>& overrides = {});
 /// Both steps on a file; a missing or unreadable file is an error value too.
-Result<ScenarioModel> load_scenario_file(const std::string& path);
+Result<ScenarioModel> load_scenario_file(const std::string& path, const std::vector<Override>& overrides = {});
 
 /// Names a sensor "group.kind" resolves to, e.g. "middle.range".
 std::optional<SensorRef> resolve_sensor(const devices::RobotDef& robot, std::string_view name);

@@ -1,0 +1,497 @@
+#include "timing.hpp"
+
+#include "svg.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace dqlcs::app {
+namespace {
+
+/// Microseconds with all three decimals of the nanosecond clock (trace-event timestamps).
+std::string micros(std::int64_t ns) { return fmt::format("{}{}.{:03}", ns < 0 ? "-" : "", std::abs(ns) / 1000, std::abs(ns) % 1000); }
+
+std::string json_string(std::string_view s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (const char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + "\"";
+}
+
+bool starts_with(std::string_view s, std::string_view p) { return s.substr(0, p.size()) == p; }
+
+SimTime median_of(std::vector<SimTime> v) {
+  if (v.empty()) return SimTime{};
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+/// Host timeline phases other than these are waits that other tracks explain.
+bool host_phase_counts(std::string_view name) { return name == "compute" || name == "hold" || name == "stall extension"; }
+
+/// The closed form of one action cycle (§5.1.6) from the scenario's timing parameters, the
+/// cycle's times of flight, its number of motor commands and its stall counter.
+SimTime closed_form_cycle(const devices::TimingDef& t, std::size_t groups, SimTime time_of_flight,
+                          std::size_t motor_commands, std::uint32_t stall_counter) {
+  const SimTime cm = t.modem.char_time();
+  const SimTime cb = t.base_link.char_time();
+  const auto n = static_cast<std::int64_t>(2 * groups); // sensor characters
+  SimTime total = cm;                                    // the request
+  total += time_of_flight + t.package_time;
+  total += cm * n + cm * (n - 1);                        // characters and the acks that poll the next
+  total += std::max(t.host_compute, cm);                 // the last ack runs alongside the compute
+  // Per motor command: "<T+>" (4), toggle, "T+\r" (3 base chars), toggle, ready; then
+  // "<TV hhhh>" (9), toggle, "TV hhhh\r" (8), toggle, ready.
+  total += (cm * 15 + t.toggle_time * 4 + cb * 11) * static_cast<std::int64_t>(motor_commands);
+  total += t.hold.scaled(std::max(1.0, t.stall_factor * static_cast<double>(stall_counter)));
+  return total;
+}
+
+} // namespace
+
+std::uint16_t TraceRecorder::track_id(std::string_view t) {
+  if (auto it = track_ids_.find(t); it != track_ids_.end()) return it->second;
+  const auto id = static_cast<std::uint16_t>(tracks_.size());
+  tracks_.emplace_back(t);
+  track_ids_.emplace(std::string(t), id);
+  return id;
+}
+
+std::uint32_t TraceRecorder::name_id(std::string_view n) {
+  if (auto it = name_ids_.find(n); it != name_ids_.end()) return it->second;
+  const auto id = static_cast<std::uint32_t>(names_.size());
+  names_.emplace_back(n);
+  name_ids_.emplace(std::string(n), id);
+  return id;
+}
+
+void TraceRecorder::span(std::string_view track, std::string_view name, SimTime start, SimTime end, std::string_view detail) {
+  spans_.push_back({track_id(track), name_id(name), (start + offset_).ns(), (end + offset_).ns(), std::string(detail)});
+}
+
+void TraceRecorder::instant(std::string_view track, std::string_view name, SimTime at, std::string_view detail) {
+  instants_.push_back({track_id(track), name_id(name), (at + offset_).ns(), std::string(detail)});
+}
+
+TimingRun run_timing(const dsl::ScenarioModel& m, std::optional<std::uint64_t> max_cycles) {
+  TimingRun run;
+  MonolithicAgent agent = make_agent(m);
+  devices::RobotWorld world(m.world, &run.trace);
+  devices::LinkCounters total;
+  SimTime elapsed{};
+  std::vector<TrialRecord> records;
+  for (std::uint32_t t = 1; t <= m.plan.trials; ++t) {
+    run.trace.set_offset(elapsed);
+    const TrialContext ctx{t, m.plan.start_for(t)};
+    records.push_back(TrialRecord{t, ctx.start_index, world.run_trial(ctx, agent)});
+    elapsed += records.back().result.duration;
+    total += world.last_counters();
+    if (max_cycles && total.cycles >= *max_cycles) break;
+  }
+  run.report = analyse(m, run.trace);
+  run.report.counters = total;
+  run.report.trials = records.size();
+  run.report.trial_records = std::move(records);
+  return run;
+}
+
+TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
+  TimingReport r;
+  r.scenario = m.name;
+  r.seed = m.seed;
+  r.modem_char = m.world.timing.modem.char_time();
+
+  // Spans in time order (stable: emission order among equal starts).
+  std::vector<std::size_t> order(tr.spans().size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return tr.spans()[a].start_ns < tr.spans()[b].start_ns; });
+
+  std::int64_t run_end = 0;
+  std::vector<std::int64_t> cycle_starts;
+  for (const std::size_t i : order) {
+    const auto& s = tr.spans()[i];
+    run_end = std::max(run_end, s.end_ns);
+    if (tr.track_name(s.track) == "host" && tr.name(s.name) == "sense") cycle_starts.push_back(s.start_ns);
+  }
+  r.sim_time_s = static_cast<double>(run_end) * 1e-9;
+
+  struct Acc {
+    std::string track;
+    std::vector<SimTime> per_cycle;
+    std::int64_t critical_ns = 0;
+    std::uint64_t critical_cycles = 0;
+    double offset_sum = 0.0;
+  };
+  std::map<std::string, Acc> acc;
+  std::vector<SimTime> cycle_times;
+  std::int64_t idle_ns = 0, total_ns = 0, moving_ns = 0, link_ns = 0, sensing_ns = 0, compute_ns = 0, hold_ns = 0;
+  double analytic_sum = 0.0;
+  std::int64_t analytic_max_diff = 0;
+
+  std::size_t cursor = 0;
+  std::size_t instant_cursor = 0;
+  for (std::size_t c = 0; c < cycle_starts.size(); ++c) {
+    const std::int64_t c0 = cycle_starts[c];
+    const std::int64_t c1 = c + 1 < cycle_starts.size() ? cycle_starts[c + 1] : run_end;
+    // The spans that start inside the cycle.
+    while (cursor < order.size() && tr.spans()[order[cursor]].start_ns < c0) ++cursor;
+    std::vector<const TraceRecorder::Span*> in;
+    bool has_hold = false;
+    std::int64_t moving = 0;
+    for (std::size_t k = cursor; k < order.size() && tr.spans()[order[k]].start_ns < c1; ++k) {
+      const auto& s = tr.spans()[order[k]];
+      const std::string& track = tr.track_name(s.track);
+      const std::string& name = tr.name(s.name);
+      if (track == "base") {
+        moving += std::min(s.end_ns, c1) - s.start_ns;
+        continue;
+      }
+      if (track == "host" && name == "hold") has_hold = true;
+      if (track == "host" && !host_phase_counts(name)) continue;
+      if (track == "estop") continue;
+      in.push_back(&s);
+    }
+    // Motion that began before this cycle and runs into it.
+    for (std::size_t k = cursor; k-- > 0;) {
+      const auto& s = tr.spans()[order[k]];
+      if (tr.track_name(s.track) == "base" && s.end_ns > c0) moving += std::min(s.end_ns, c1) - c0;
+      if (c0 - s.start_ns > (c1 - c0) * 64) break; // far enough back
+    }
+    std::uint32_t stall = 0;
+    while (instant_cursor < tr.instants().size() && tr.instants()[instant_cursor].at_ns < c0) ++instant_cursor;
+    for (std::size_t k = instant_cursor; k < tr.instants().size() && tr.instants()[k].at_ns < c1; ++k)
+      if (tr.name(tr.instants()[k].name) == "decide") {
+        const std::string& d = tr.instants()[k].detail;
+        const auto p = d.rfind("stall ");
+        if (p != std::string::npos) stall = static_cast<std::uint32_t>(std::stoul(d.substr(p + 6)));
+      }
+    if (!has_hold) continue; // the last cycle of a trial (kill) or an abandoned one
+
+    // Critical path: walk back from the cycle's end through the span that ends there.
+    std::set<const TraceRecorder::Span*> critical;
+    std::int64_t at = c1;
+    while (at > c0) {
+      const TraceRecorder::Span* best = nullptr;
+      std::int64_t latest_end = c0;
+      for (const auto* s : in) {
+        if (s->end_ns == at && s->start_ns < at && (best == nullptr || s->start_ns < best->start_ns)) best = s;
+        if (s->end_ns < at) latest_end = std::max(latest_end, s->end_ns);
+      }
+      if (best == nullptr) {
+        idle_ns += at - latest_end;
+        at = latest_end;
+        continue;
+      }
+      critical.insert(best);
+      at = best->start_ns;
+    }
+
+    std::map<std::string, std::pair<std::int64_t, std::int64_t>> cycle_phase; // duration, critical
+    std::map<std::string, std::int64_t> first_start;
+    SimTime tof{};
+    std::size_t motor_commands = 0;
+    for (const auto* s : in) {
+      const std::string& name = tr.name(s->name);
+      const std::string& track = tr.track_name(s->track);
+      auto& [dur, crit] = cycle_phase[name];
+      dur += s->end_ns - s->start_ns;
+      const bool on_path = critical.count(s) != 0;
+      if (on_path) {
+        crit += s->end_ns - s->start_ns;
+        const std::int64_t d = s->end_ns - s->start_ns;
+        if (starts_with(track, "modem") || track == "switch" || track == "base_link") link_ns += d;
+        else if (starts_with(track, "sonar") || track == "command_computer") sensing_ns += d;
+        else if (name == "compute") compute_ns += d;
+        else if (name == "hold" || name == "stall extension") hold_ns += d;
+      }
+      if (!first_start.count(name)) first_start[name] = s->start_ns - c0;
+      if (starts_with(track, "sonar")) tof += SimTime::from_ns(s->end_ns - s->start_ns);
+      if (track == "base_link" && name.find("direction") != std::string::npos) ++motor_commands;
+      if (acc.find(name) == acc.end()) acc[name].track = track;
+    }
+    for (const auto& [name, dc] : cycle_phase) {
+      Acc& a = acc[name];
+      a.per_cycle.push_back(SimTime::from_ns(dc.first));
+      a.critical_ns += dc.second;
+      a.critical_cycles += dc.second > 0;
+      a.offset_sum += static_cast<double>(first_start[name]);
+    }
+    const SimTime cycle = SimTime::from_ns(c1 - c0);
+    cycle_times.push_back(cycle);
+    total_ns += c1 - c0;
+    moving_ns += moving;
+    const SimTime analytic = closed_form_cycle(m.world.timing, m.world.robot.groups.size(), tof, motor_commands, stall);
+    analytic_sum += analytic.seconds();
+    analytic_max_diff = std::max(analytic_max_diff, std::abs((analytic - cycle).ns()));
+  }
+
+  r.action_cycles = cycle_times.size();
+  for (auto& [name, a] : acc) {
+    if (a.per_cycle.empty()) continue;
+    PhaseStats p;
+    p.name = name;
+    p.track = a.track;
+    p.cycles = a.per_cycle.size();
+    p.min = *std::min_element(a.per_cycle.begin(), a.per_cycle.end());
+    p.max = *std::max_element(a.per_cycle.begin(), a.per_cycle.end());
+    p.median = median_of(a.per_cycle);
+    p.share = total_ns == 0 ? 0.0 : static_cast<double>(a.critical_ns) / static_cast<double>(total_ns);
+    p.critical_cycles = a.critical_cycles;
+    p.mean_offset_ns = a.offset_sum / static_cast<double>(a.per_cycle.size());
+    r.phases.push_back(p);
+  }
+  std::sort(r.phases.begin(), r.phases.end(), [](const PhaseStats& a, const PhaseStats& b) {
+    return a.mean_offset_ns != b.mean_offset_ns ? a.mean_offset_ns < b.mean_offset_ns : a.name < b.name;
+  });
+  r.idle = SimTime::from_ns(idle_ns);
+  if (!cycle_times.empty()) {
+    r.cycle_min = *std::min_element(cycle_times.begin(), cycle_times.end());
+    r.cycle_max = *std::max_element(cycle_times.begin(), cycle_times.end());
+    r.cycle_median = median_of(cycle_times);
+    const double n = static_cast<double>(cycle_times.size());
+    r.cycle_mean_s = static_cast<double>(total_ns) * 1e-9 / n;
+    r.analytic_mean_s = analytic_sum / n;
+    r.analytic_max_difference = SimTime::from_ns(analytic_max_diff);
+    const double total = static_cast<double>(total_ns);
+    r.moving = static_cast<double>(moving_ns) / total;
+    r.link = static_cast<double>(link_ns) / total;
+    r.sensing = static_cast<double>(sensing_ns) / total;
+    r.compute = static_cast<double>(compute_ns) / total;
+    r.holding = static_cast<double>(hold_ns) / total;
+  }
+  r.cycles_per_second = r.sim_time_s > 0 ? static_cast<double>(r.action_cycles) / r.sim_time_s : 0.0;
+  return r;
+}
+
+namespace {
+std::string critical_word(const PhaseStats& p) {
+  return p.critical_cycles == 0 ? "no" : p.critical_cycles == p.cycles ? "yes" : "partly";
+}
+std::string ms3(SimTime t) { return fmt::format("{:.3f}", t.milliseconds()); }
+
+} // namespace
+
+std::string format_report(const TimingReport& r, Format f) {
+  std::string out;
+  if (f == Format::csv) {
+    out = "phase,track,cycles,min_ms,median_ms,max_ms,share,critical\n";
+    for (const auto& p : r.phases)
+      out += fmt::format("{},{},{},{},{},{},{:.6f},{}\n", csv_field(p.name), p.track, p.cycles, ms3(p.min), ms3(p.median),
+                         ms3(p.max), p.share, critical_word(p));
+    out += fmt::format("cycle time,,{},{},{},{},1.000000,\n", r.action_cycles, ms3(r.cycle_min), ms3(r.cycle_median),
+                       ms3(r.cycle_max));
+    return out;
+  }
+  if (f == Format::json) {
+    out = fmt::format("{{\n  \"format\": \"dqlcs-timing/1\",\n  \"scenario\": {},\n  \"seed\": {},\n  \"trials\": {},\n"
+                      "  \"action_cycles\": {},\n  \"phases\": [\n",
+                      json_string(r.scenario), r.seed, r.trials, r.action_cycles);
+    for (std::size_t i = 0; i < r.phases.size(); ++i) {
+      const auto& p = r.phases[i];
+      out += fmt::format("    {{\"phase\": {}, \"track\": {}, \"cycles\": {}, \"min_ms\": {}, \"median_ms\": {}, \"max_ms\": {}, "
+                         "\"share\": {}, \"critical\": {}}}{}\n",
+                         json_string(p.name), json_string(p.track), p.cycles, p.min.milliseconds(), p.median.milliseconds(),
+                         p.max.milliseconds(), p.share, json_string(critical_word(p)), i + 1 < r.phases.size() ? "," : "");
+    }
+    out += fmt::format("  ],\n  \"idle_ms\": {},\n  \"cycle_ms\": {{\"min\": {}, \"median\": {}, \"max\": {}, \"mean\": {}}},\n"
+                       "  \"analytic_cycle_ms\": {{\"mean\": {}, \"max_difference\": {}}},\n  \"modem_char_ms\": {},\n"
+                       "  \"sim_time_s\": {},\n  \"cycles_per_second\": {},\n"
+                       "  \"fractions\": {{\"moving\": {}, \"link\": {}, \"sensing\": {}, \"compute\": {}, \"hold\": {}}},\n"
+                       "  \"link\": {}\n}}\n",
+                       r.idle.milliseconds(), r.cycle_min.milliseconds(), r.cycle_median.milliseconds(),
+                       r.cycle_max.milliseconds(), r.cycle_mean_s * 1e3, r.analytic_mean_s * 1e3,
+                       r.analytic_max_difference.milliseconds(), r.modem_char.milliseconds(), r.sim_time_s,
+                       r.cycles_per_second, r.moving, r.link, r.sensing, r.compute, r.holding, counters_json(r.counters));
+    return out;
+  }
+  out = fmt::format("Execution cycle of {} (seed {}): {} action cycles in {} trials, {:.3f} s simulated\n\n", r.scenario,
+                    r.seed, r.action_cycles, r.trials, r.sim_time_s);
+  out += fmt::format("{:<38} {:<17} {:>6} {:>10} {:>10} {:>10} {:>7}  {}\n", "phase", "track", "cycles", "min ms",
+                     "median ms", "max ms", "share", "critical path");
+  double shares = 0.0;
+  for (const auto& p : r.phases) {
+    out += fmt::format("{:<38} {:<17} {:>6} {:>10} {:>10} {:>10} {:>6.2f}%  {}\n", p.name, p.track, p.cycles, ms3(p.min),
+                       ms3(p.median), ms3(p.max), 100.0 * p.share, critical_word(p));
+    shares += p.share;
+  }
+  out += fmt::format("{:<38} {:<17} {:>6} {:>10} {:>10} {:>10} {:>6.2f}%\n", "total of the critical path", "",
+                     r.action_cycles, "", "", "", 100.0 * shares);
+  out += fmt::format("{:<38} {:<17} {:>6} {:>10} {:>10} {:>10}\n\n", "cycle time", "", r.action_cycles, ms3(r.cycle_min),
+                     ms3(r.cycle_median), ms3(r.cycle_max));
+  out += fmt::format("cycles per simulated second: {:.4f} (mean cycle {:.3f} ms)\n", r.cycles_per_second, r.cycle_mean_s * 1e3);
+  out += fmt::format("of each cycle: robot moving {:.1f}%; critical path on the link {:.1f}%, sensing {:.1f}%, host "
+                     "compute {:.1f}%, hold {:.1f}%\n",
+                     100 * r.moving, 100 * r.link, 100 * r.sensing, 100 * r.compute, 100 * r.holding);
+  out += fmt::format("closed form (baud, characters, latency, toggles, compute, hold, time of flight at the measured "
+                     "ranges): mean {:.3f} ms vs simulated {:.3f} ms; largest difference in a cycle {} ns (one modem "
+                     "character is {:.3f} ms)\n",
+                     r.analytic_mean_s * 1e3, r.cycle_mean_s * 1e3, r.analytic_max_difference.ns(), r.modem_char.milliseconds());
+  const auto& c = r.counters;
+  out += fmt::format("link: {} characters sent ({} up, {} down), {} lost, {} corrupted, {} retransmitted; {} cycles "
+                     "abandoned; {} packets decoded, {} differing from what was sensed\n",
+                     c.modem_chars_up + c.modem_chars_down, c.modem_chars_up, c.modem_chars_down, c.chars_lost,
+                     c.chars_corrupted, c.chars_retransmitted, c.cycles_abandoned, c.cycles, c.packets_mismatched);
+  return out;
+}
+
+std::string chrome_trace_json(const TraceRecorder& t, const std::string& process_name) {
+  // Device tracks in a fixed order, then any others as they first appeared.
+  const std::vector<std::string> preferred = {"host", "modem.down", "modem.up", "command_computer", "switch", "base_link", "base"};
+  std::vector<std::uint16_t> order;
+  for (const auto& p : preferred)
+    for (std::uint16_t i = 0; i < t.track_count(); ++i)
+      if (t.track_name(i) == p) order.push_back(i);
+  for (std::uint16_t i = 0; i < t.track_count(); ++i)
+    if (std::find(order.begin(), order.end(), i) == order.end()) order.push_back(i);
+  std::vector<int> tid(t.track_count());
+  for (std::size_t k = 0; k < order.size(); ++k) tid[order[k]] = static_cast<int>(k + 1);
+
+  std::string out = "{\"displayTimeUnit\": \"ms\", \"otherData\": {\"generator\": \"dqlcs timing\"}, \"traceEvents\": [\n";
+  out += fmt::format("{{\"name\": \"process_name\", \"ph\": \"M\", \"pid\": 1, \"tid\": 0, \"args\": {{\"name\": {}}}}}",
+                     json_string(process_name));
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    out += fmt::format(",\n{{\"name\": \"thread_name\", \"ph\": \"M\", \"pid\": 1, \"tid\": {0}, \"args\": {{\"name\": {1}}}}}"
+                       ",\n{{\"name\": \"thread_sort_index\", \"ph\": \"M\", \"pid\": 1, \"tid\": {0}, \"args\": {{\"sort_index\": {0}}}}}",
+                       k + 1, json_string(t.track_name(order[k])));
+  }
+  for (const auto& s : t.spans())
+    out += fmt::format(",\n{{\"name\": {}, \"cat\": {}, \"ph\": \"X\", \"ts\": {}, \"dur\": {}, \"pid\": 1, \"tid\": {}, "
+                       "\"args\": {{\"detail\": {}}}}}",
+                       json_string(t.name(s.name)), json_string(t.track_name(s.track)), micros(s.start_ns),
+                       micros(s.end_ns - s.start_ns), tid[s.track], json_string(s.detail));
+  for (const auto& i : t.instants()) {
+    std::string args = fmt::format("\"detail\": {}", json_string(i.detail));
+    // Decisions carry the decoded state and the chosen action as arguments of their own.
+    unsigned state = 0, action = 0, stall = 0;
+    if (t.name(i.name) == "decide" && std::sscanf(i.detail.c_str(), "state %u action %u stall %u", &state, &action, &stall) == 3)
+      args += fmt::format(", \"state\": {}, \"action\": {}, \"stall_counter\": {}", state, action, stall);
+    out += fmt::format(",\n{{\"name\": {}, \"cat\": {}, \"ph\": \"i\", \"s\": \"t\", \"ts\": {}, \"pid\": 1, \"tid\": {}, "
+                       "\"args\": {{{}}}}}",
+                       json_string(t.name(i.name)), json_string(t.track_name(i.track)), micros(i.at_ns), tid[i.track], args);
+  }
+  return out + "\n]}\n";
+}
+
+std::vector<WhatIfRow> what_if(const std::string& scenario_path, const std::string& key,
+                               const std::vector<std::string>& values, std::optional<std::uint64_t> seed,
+                               std::optional<std::uint64_t> max_cycles, std::vector<dsl::Diagnostic>& errors) {
+  std::vector<WhatIfRow> rows;
+  for (const auto& v : values) {
+    auto loaded = dsl::load_scenario_file(scenario_path, {dsl::Override{key, v}});
+    if (!loaded.ok()) {
+      for (auto& e : loaded.errors) {
+        e.message += fmt::format(" (with {}={})", key, v);
+        errors.push_back(e);
+      }
+      continue;
+    }
+    dsl::ScenarioModel& m = *loaded.value;
+    if (seed) m.set_seed(*seed);
+    const TimingRun run = run_timing(m, max_cycles);
+    const TimingReport& r = run.report;
+    WhatIfRow row;
+    row.value = v;
+    row.cycle_time_s = r.cycle_mean_s;
+    double modem_share = 0.0;
+    for (const auto& p : r.phases)
+      if (starts_with(p.track, "modem")) modem_share += p.share;
+    row.modem_ms_per_cycle = modem_share * r.cycle_mean_s * 1e3;
+    row.moving = r.moving;
+    const auto& t = r.trial_records;
+    const auto n = static_cast<std::uint32_t>(t.size());
+    row.mean_cycles = mean_cycles(t, 1, n);
+    row.mean_cycles_last10 = mean_cycles(t, n > 10 ? n - 9 : 1, n);
+    double goals = 0, secs = 0, goals10 = 0, secs10 = 0;
+    for (const auto& x : t)
+      if (x.result.outcome == Outcome::goal) {
+        goals += 1;
+        secs += x.result.duration.seconds();
+        if (x.trial + 10 > n) {
+          goals10 += 1;
+          secs10 += x.result.duration.seconds();
+        }
+      }
+    row.goal_rate = n == 0 ? 0.0 : goals / n;
+    row.seconds_to_goal = goals > 0 ? secs / goals : 0.0;
+    row.seconds_to_goal_last10 = goals10 > 0 ? secs10 / goals10 : 0.0;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string format_what_if(const std::string& key, const std::vector<WhatIfRow>& rows, Format f) {
+  std::string out;
+  if (f == Format::csv) {
+    out = fmt::format("{},cycle_time_ms,modem_ms_per_cycle,moving,mean_cycles,mean_cycles_last10,goal_rate,"
+                      "seconds_to_goal,seconds_to_goal_last10\n", key);
+    for (const auto& r : rows)
+      out += fmt::format("{},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f}\n", csv_field(r.value), r.cycle_time_s * 1e3,
+                         r.modem_ms_per_cycle, r.moving, r.mean_cycles, r.mean_cycles_last10, r.goal_rate,
+                         r.seconds_to_goal, r.seconds_to_goal_last10);
+    return out;
+  }
+  if (f == Format::json) {
+    out = fmt::format("{{\"format\": \"dqlcs-whatif/1\", \"key\": {}, \"rows\": [\n", json_string(key));
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto& r = rows[i];
+      out += fmt::format("  {{\"value\": {}, \"cycle_time_ms\": {}, \"modem_ms_per_cycle\": {}, \"moving\": {}, \"mean_cycles\": {}, "
+                         "\"mean_cycles_last10\": {}, \"goal_rate\": {}, \"seconds_to_goal\": {}, \"seconds_to_goal_last10\": {}}}{}\n",
+                         json_string(r.value), r.cycle_time_s * 1e3, r.modem_ms_per_cycle, r.moving, r.mean_cycles,
+                         r.mean_cycles_last10, r.goal_rate, r.seconds_to_goal, r.seconds_to_goal_last10,
+                         i + 1 < rows.size() ? "," : "");
+    }
+    return out + "]}\n";
+  }
+  out = fmt::format("{:<16} {:>12} {:>12} {:>8} {:>12} {:>12} {:>8} {:>12} {:>12}\n", key, "cycle ms", "modem ms",
+                    "moving", "cycles/trial", "last 10", "goals", "s to goal", "last 10");
+  for (const auto& r : rows)
+    out += fmt::format("{:<16} {:>12.3f} {:>12.3f} {:>7.1f}% {:>12.2f} {:>12.2f} {:>7.1f}% {:>12.2f} {:>12.2f}\n", r.value,
+                       r.cycle_time_s * 1e3, r.modem_ms_per_cycle, 100 * r.moving, r.mean_cycles, r.mean_cycles_last10,
+                       100 * r.goal_rate, r.seconds_to_goal, r.seconds_to_goal_last10);
+  return out;
+}
+
+std::string what_if_svg(const std::string& scenario, const std::string& key, const std::vector<WhatIfRow>& rows) {
+  auto value_of = [](const std::string& v) { return std::strtod(v.c_str(), nullptr); };
+  Series cycle{"cycle time (ms)", {}, "#1f77b4", true, true};
+  Series modem{"modem per cycle (ms)", {}, "#ff7f0e", true, true};
+  Series cycles{"cycles / trial", {}, "#2ca02c", true, true};
+  Series last{"cycles, last 10", {}, "#98df8a", true, true};
+  Series secs{"s to goal", {}, "#d62728", true, true};
+  Series secs_last{"s to goal, last 10", {}, "#ff9896", true, true};
+  for (const auto& r : rows) {
+    const double x = value_of(r.value);
+    cycle.points.emplace_back(x, r.cycle_time_s * 1e3);
+    modem.points.emplace_back(x, r.modem_ms_per_cycle);
+    cycles.points.emplace_back(x, r.mean_cycles);
+    last.points.emplace_back(x, r.mean_cycles_last10);
+    secs.points.emplace_back(x, r.seconds_to_goal);
+    secs_last.points.emplace_back(x, r.seconds_to_goal_last10);
+  }
+  return stack_charts({line_chart(fmt::format("{}: the execution cycle against {}", scenario, key), key, "milliseconds", {cycle, modem}),
+                       line_chart(fmt::format("{}: how learning responds to {}", scenario, key), key,
+                                  "cycles, or simulated seconds", {cycles, last, secs, secs_last})});
+}
+
+} // namespace dqlcs::app

@@ -1,0 +1,133 @@
+#pragma once
+// `dqlcs timing`: the execution cycle of §5.1.6 made visible. A run is recorded as spans on
+// device tracks; the analysis splits it into cycles (host request to host request), sums each
+// phase per cycle, walks each cycle's critical path backwards from its end, and checks the
+// simulated cycle time against a closed form computed from the scenario's timing parameters.
+#include "dqlcs/core/trace.hpp"
+#include "dqlcs/devices/robot_world.hpp"
+#include "dqlcs/dsl/scenario.hpp"
+#include "run.hpp"
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dqlcs::app {
+
+/// Keeps every span and instant of a run, shifted by the start of the running trial.
+class TraceRecorder final : public TraceSink {
+public:
+  struct Span {
+    std::uint16_t track;
+    std::uint32_t name;
+    std::int64_t start_ns;
+    std::int64_t end_ns;
+    std::string detail;
+  };
+  struct Instant {
+    std::uint16_t track;
+    std::uint32_t name;
+    std::int64_t at_ns;
+    std::string detail;
+  };
+
+  void span(std::string_view track, std::string_view name, SimTime start, SimTime end, std::string_view detail) override;
+  void instant(std::string_view track, std::string_view name, SimTime at, std::string_view detail) override;
+  /// Times recorded from now on are shifted by `offset` (the run time at which the trial began).
+  void set_offset(SimTime offset) { offset_ = offset; }
+
+  [[nodiscard]] const std::vector<Span>& spans() const { return spans_; }
+  [[nodiscard]] const std::vector<Instant>& instants() const { return instants_; }
+  [[nodiscard]] const std::string& track_name(std::uint16_t i) const { return tracks_[i]; }
+  [[nodiscard]] std::size_t track_count() const { return tracks_.size(); }
+  [[nodiscard]] const std::string& name(std::uint32_t i) const { return names_[i]; }
+
+private:
+  std::uint16_t track_id(std::string_view t);
+  std::uint32_t name_id(std::string_view n);
+
+  SimTime offset_{};
+  std::vector<Span> spans_;
+  std::vector<Instant> instants_;
+  std::vector<std::string> tracks_;
+  std::vector<std::string> names_;
+  std::map<std::string, std::uint16_t, std::less<>> track_ids_;
+  std::map<std::string, std::uint32_t, std::less<>> name_ids_;
+};
+
+struct PhaseStats {
+  std::string name;
+  std::string track;
+  std::uint64_t cycles = 0;        ///< action cycles in which the phase occurs
+  SimTime min{}, median{}, max{};  ///< its duration per cycle, over those cycles
+  double share = 0.0;              ///< its time on the critical path / all cycle time (shares sum to 1)
+  std::uint64_t critical_cycles = 0; ///< cycles in which some of it lay on the critical path
+  double mean_offset_ns = 0.0;     ///< where it starts in the cycle, on average (for ordering)
+};
+
+struct TimingReport {
+  std::string scenario;
+  std::uint64_t seed = 0;
+  std::uint64_t trials = 0;
+  std::uint64_t action_cycles = 0;   ///< cycles that ended in a hold (the ones analysed)
+  std::vector<PhaseStats> phases;    ///< in cycle order
+  SimTime idle{};                    ///< critical-path time no phase accounts for (0 when the model is whole)
+  SimTime cycle_min{}, cycle_median{}, cycle_max{};
+  double cycle_mean_s = 0.0;
+  double sim_time_s = 0.0;           ///< all simulated time of the run
+  double cycles_per_second = 0.0;    ///< action cycles per simulated second
+  double moving = 0.0;               ///< fractions of action-cycle time: the base moving,
+  double link = 0.0;                 ///< the critical path on the modem, switch or base link,
+  double sensing = 0.0;              ///< on sonar pings and packaging,
+  double compute = 0.0;              ///< on the host's compute,
+  double holding = 0.0;              ///< in the hold and its stall extension
+  double analytic_mean_s = 0.0;      ///< the closed form, averaged over the same cycles
+  SimTime analytic_max_difference{}; ///< largest |closed form - simulated| over the cycles
+  SimTime modem_char{};              ///< one modem character time, for scale
+  devices::LinkCounters counters;    ///< summed over the run
+  std::vector<TrialRecord> trial_records;
+};
+
+/// Runs the scenario's trials (stopping after the trial in which `max_cycles` action cycles are
+/// reached, when given), recording every span, and analyses them.
+struct TimingRun {
+  TimingReport report;
+  TraceRecorder trace;
+};
+TimingRun run_timing(const dsl::ScenarioModel& m, std::optional<std::uint64_t> max_cycles);
+
+/// The analysis of a recorded run.
+TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& trace);
+
+enum class Format : std::uint8_t { text, csv, json };
+std::string format_report(const TimingReport& r, Format f);
+
+/// The Chrome trace-event JSON of a recording (opens in Perfetto and chrome://tracing): one
+/// track (thread) per device, "X" events for spans, "i" events for instants.
+std::string chrome_trace_json(const TraceRecorder& t, const std::string& process_name);
+
+/// One value of a what-if sweep.
+struct WhatIfRow {
+  std::string value;
+  double cycle_time_s = 0.0;        ///< mean action-cycle time
+  double modem_ms_per_cycle = 0.0;  ///< critical-path time on the modem, per action cycle
+  double moving = 0.0;              ///< fraction of cycle time the base moves
+  double mean_cycles = 0.0;         ///< per trial, all trials
+  double mean_cycles_last10 = 0.0;  ///< per trial, the last ten
+  double goal_rate = 0.0;
+  double seconds_to_goal = 0.0;     ///< simulated seconds per trial that reached the goal
+  double seconds_to_goal_last10 = 0.0;
+};
+
+/// Runs `scenario` once per value of `key` (an Override), each as a whole learning run.
+std::vector<WhatIfRow> what_if(const std::string& scenario_path, const std::string& key,
+                               const std::vector<std::string>& values, std::optional<std::uint64_t> seed,
+                               std::optional<std::uint64_t> max_cycles, std::vector<dsl::Diagnostic>& errors);
+std::string format_what_if(const std::string& key, const std::vector<WhatIfRow>& rows, Format f);
+/// Two charts, one above the other: cycle time and modem time against the value; cycles and
+/// seconds to the goal against the value.
+std::string what_if_svg(const std::string& scenario, const std::string& key, const std::vector<WhatIfRow>& rows);
+
+} // namespace dqlcs::app
