@@ -110,13 +110,20 @@ struct RobotWorld::Trial {
   void instant(std::string_view track, std::string_view name, std::string_view d = {}) {
     if (trace) trace->instant(track, name, sched.now(), d);
   }
-  /// Call after anything that may start or stop the base: keeps the "moving" spans of the base track.
+  /// Call after anything that may change the base's velocities: the base track gets one "moving"
+  /// span per stretch of constant non-zero velocities, its detail "<v> m/s <w> deg/s".
   void note_motion() {
-    const bool moving = base.moving();
-    if (moving == was_moving) return;
-    if (was_moving) span("base", "moving", moving_since, sched.now());
+    const double v = base.translation_velocity();
+    const double w = base.rotation_velocity();
+    if (v == segment_v && w == segment_w) return;
+    close_motion();
+    segment_v = v;
+    segment_w = w;
+  }
+  void close_motion() {
+    if ((segment_v != 0.0 || segment_w != 0.0) && sched.now() > moving_since)
+      span("base", "moving", moving_since, sched.now(), fmt::format("{} m/s {} deg/s", segment_v, to_deg(segment_w)));
     moving_since = sched.now();
-    was_moving = moving;
   }
   void finish(Outcome o);
 
@@ -129,7 +136,8 @@ struct RobotWorld::Trial {
   Agent& agent;
   TrialContext ctx;
   B12Base base;
-  bool was_moving = false;
+  double segment_v = 0.0; ///< the base's velocities since moving_since (m/s, rad/s CCW)
+  double segment_w = 0.0;
   SimTime moving_since{};
   std::unique_ptr<RadioModem> modem;
   std::unique_ptr<SerialSwitch> serial_switch;
@@ -700,7 +708,7 @@ TrialResult RobotWorld::run_trial(const TrialContext& ctx, Agent& agent) {
     throw std::runtime_error(fmt::format("robot world: trial {} did not end within {} s of simulated time", ctx.trial,
                                          model_.trial_time_limit.seconds()));
   trial.base.advance_to(trial.sched.now());
-  if (trial.was_moving) trial.span("base", "moving", trial.moving_since, trial.sched.now());
+  trial.close_motion();
   last_pose_ = trial.base.pose();
   counters_.events = trial.sched.executed();
 

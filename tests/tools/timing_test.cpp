@@ -96,6 +96,8 @@ TEST_CASE("timing: halving the baud rate lengthens every modem character by bits
   const double extra_ms = 27 * (10.0 / 1200 - 10.0 / 2400) * 1e3;
   CHECK(rows[1].modem_ms_per_cycle - rows[0].modem_ms_per_cycle == Approx(extra_ms).epsilon(1e-6));
   CHECK(rows[1].cycle_time_s > rows[0].cycle_time_s);
+  // The base keeps moving while the host talks: a slower link carries the robot further per action.
+  CHECK(rows[1].metres_per_cycle > rows[0].metres_per_cycle);
   const std::string table = app::format_what_if("timing.modem_baud", rows, app::Format::csv);
   CHECK(table.rfind("timing.modem_baud,cycle_time_ms,modem_ms_per_cycle", 0) == 0);
   const std::string svg = app::what_if_svg("approach_goal", "timing.modem_baud", rows);

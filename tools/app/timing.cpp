@@ -147,6 +147,8 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
   std::vector<SimTime> cycle_times;
   std::int64_t idle_ns = 0, total_ns = 0, moving_ns = 0, link_ns = 0, sensing_ns = 0, compute_ns = 0, hold_ns = 0;
   double analytic_sum = 0.0;
+  double metres_sum = 0.0;
+  double degrees_sum = 0.0;
   std::int64_t analytic_max_diff = 0;
 
   std::size_t cursor = 0;
@@ -159,12 +161,22 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
     std::vector<const TraceRecorder::Span*> in;
     bool has_hold = false;
     std::int64_t moving = 0;
+    double metres = 0.0;
+    double degrees = 0.0;
+    auto motion = [&](const TraceRecorder::Span& s, std::int64_t from, std::int64_t to) {
+      moving += to - from;
+      double v = 0.0, w = 0.0;
+      if (std::sscanf(s.detail.c_str(), "%lf m/s %lf deg/s", &v, &w) == 2) {
+        metres += std::abs(v) * static_cast<double>(to - from) * 1e-9;
+        degrees += std::abs(w) * static_cast<double>(to - from) * 1e-9;
+      }
+    };
     for (std::size_t k = cursor; k < order.size() && tr.spans()[order[k]].start_ns < c1; ++k) {
       const auto& s = tr.spans()[order[k]];
       const std::string& track = tr.track_name(s.track);
       const std::string& name = tr.name(s.name);
       if (track == "base") {
-        moving += std::min(s.end_ns, c1) - s.start_ns;
+        motion(s, s.start_ns, std::min(s.end_ns, c1));
         continue;
       }
       if (track == "host" && name == "hold") has_hold = true;
@@ -175,7 +187,7 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
     // Motion that began before this cycle and runs into it.
     for (std::size_t k = cursor; k-- > 0;) {
       const auto& s = tr.spans()[order[k]];
-      if (tr.track_name(s.track) == "base" && s.end_ns > c0) moving += std::min(s.end_ns, c1) - c0;
+      if (tr.track_name(s.track) == "base" && s.end_ns > c0) motion(s, c0, std::min(s.end_ns, c1));
       if (c0 - s.start_ns > (c1 - c0) * 64) break; // far enough back
     }
     std::uint32_t stall = 0;
@@ -241,6 +253,8 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
     cycle_times.push_back(cycle);
     total_ns += c1 - c0;
     moving_ns += moving;
+    metres_sum += metres;
+    degrees_sum += degrees;
     const SimTime analytic = closed_form_cycle(m.world.timing, m.world.robot.groups.size(), tof, motor_commands, stall);
     analytic_sum += analytic.seconds();
     analytic_max_diff = std::max(analytic_max_diff, std::abs((analytic - cycle).ns()));
@@ -272,6 +286,8 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
     const double n = static_cast<double>(cycle_times.size());
     r.cycle_mean_s = static_cast<double>(total_ns) * 1e-9 / n;
     r.analytic_mean_s = analytic_sum / n;
+    r.metres_per_cycle = metres_sum / n;
+    r.degrees_per_cycle = degrees_sum / n;
     r.analytic_max_difference = SimTime::from_ns(analytic_max_diff);
     const double total = static_cast<double>(total_ns);
     r.moving = static_cast<double>(moving_ns) / total;
@@ -317,12 +333,13 @@ std::string format_report(const TimingReport& r, Format f) {
     out += fmt::format("  ],\n  \"idle_ms\": {},\n  \"cycle_ms\": {{\"min\": {}, \"median\": {}, \"max\": {}, \"mean\": {}}},\n"
                        "  \"analytic_cycle_ms\": {{\"mean\": {}, \"max_difference\": {}}},\n  \"modem_char_ms\": {},\n"
                        "  \"sim_time_s\": {},\n  \"cycles_per_second\": {},\n"
+                       "  \"metres_per_cycle\": {},\n  \"degrees_per_cycle\": {},\n"
                        "  \"fractions\": {{\"moving\": {}, \"link\": {}, \"sensing\": {}, \"compute\": {}, \"hold\": {}}},\n"
                        "  \"link\": {}\n}}\n",
                        r.idle.milliseconds(), r.cycle_min.milliseconds(), r.cycle_median.milliseconds(),
                        r.cycle_max.milliseconds(), r.cycle_mean_s * 1e3, r.analytic_mean_s * 1e3,
                        r.analytic_max_difference.milliseconds(), r.modem_char.milliseconds(), r.sim_time_s,
-                       r.cycles_per_second, r.moving, r.link, r.sensing, r.compute, r.holding, counters_json(r.counters));
+                       r.cycles_per_second, r.metres_per_cycle, r.degrees_per_cycle, r.moving, r.link, r.sensing, r.compute, r.holding, counters_json(r.counters));
     return out;
   }
   out = fmt::format("Execution cycle of {} (seed {}): {} action cycles in {} trials, {:.3f} s simulated\n\n", r.scenario,
@@ -340,6 +357,8 @@ std::string format_report(const TimingReport& r, Format f) {
   out += fmt::format("{:<38} {:<17} {:>6} {:>10} {:>10} {:>10}\n\n", "cycle time", "", r.action_cycles, ms3(r.cycle_min),
                      ms3(r.cycle_median), ms3(r.cycle_max));
   out += fmt::format("cycles per simulated second: {:.4f} (mean cycle {:.3f} ms)\n", r.cycles_per_second, r.cycle_mean_s * 1e3);
+  out += fmt::format("each action carried the robot {:.3f} m and turned it {:.2f}° on average\n", r.metres_per_cycle,
+                     r.degrees_per_cycle);
   out += fmt::format("of each cycle: robot moving {:.1f}%; critical path on the link {:.1f}%, sensing {:.1f}%, host "
                      "compute {:.1f}%, hold {:.1f}%\n",
                      100 * r.moving, 100 * r.link, 100 * r.sensing, 100 * r.compute, 100 * r.holding);
@@ -418,6 +437,8 @@ std::vector<WhatIfRow> what_if(const std::string& scenario_path, const std::stri
       if (starts_with(p.track, "modem")) modem_share += p.share;
     row.modem_ms_per_cycle = modem_share * r.cycle_mean_s * 1e3;
     row.moving = r.moving;
+    row.metres_per_cycle = r.metres_per_cycle;
+    row.degrees_per_cycle = r.degrees_per_cycle;
     const auto& t = r.trial_records;
     const auto n = static_cast<std::uint32_t>(t.size());
     row.mean_cycles = mean_cycles(t, 1, n);
@@ -443,11 +464,11 @@ std::vector<WhatIfRow> what_if(const std::string& scenario_path, const std::stri
 std::string format_what_if(const std::string& key, const std::vector<WhatIfRow>& rows, Format f) {
   std::string out;
   if (f == Format::csv) {
-    out = fmt::format("{},cycle_time_ms,modem_ms_per_cycle,moving,mean_cycles,mean_cycles_last10,goal_rate,"
-                      "seconds_to_goal,seconds_to_goal_last10\n", key);
+    out = fmt::format("{},cycle_time_ms,modem_ms_per_cycle,moving,metres_per_cycle,degrees_per_cycle,mean_cycles,"
+                      "mean_cycles_last10,goal_rate,seconds_to_goal,seconds_to_goal_last10\n", key);
     for (const auto& r : rows)
-      out += fmt::format("{},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f}\n", csv_field(r.value), r.cycle_time_s * 1e3,
-                         r.modem_ms_per_cycle, r.moving, r.mean_cycles, r.mean_cycles_last10, r.goal_rate,
+      out += fmt::format("{},{:.3f},{:.3f},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f}\n", csv_field(r.value),
+                         r.cycle_time_s * 1e3, r.modem_ms_per_cycle, r.moving, r.metres_per_cycle, r.degrees_per_cycle, r.mean_cycles, r.mean_cycles_last10, r.goal_rate,
                          r.seconds_to_goal, r.seconds_to_goal_last10);
     return out;
   }
@@ -455,19 +476,22 @@ std::string format_what_if(const std::string& key, const std::vector<WhatIfRow>&
     out = fmt::format("{{\"format\": \"dqlcs-whatif/1\", \"key\": {}, \"rows\": [\n", json_string(key));
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const auto& r = rows[i];
-      out += fmt::format("  {{\"value\": {}, \"cycle_time_ms\": {}, \"modem_ms_per_cycle\": {}, \"moving\": {}, \"mean_cycles\": {}, "
+      out += fmt::format("  {{\"value\": {}, \"cycle_time_ms\": {}, \"modem_ms_per_cycle\": {}, \"moving\": {}, "
+                         "\"metres_per_cycle\": {}, \"degrees_per_cycle\": {}, \"mean_cycles\": {}, "
                          "\"mean_cycles_last10\": {}, \"goal_rate\": {}, \"seconds_to_goal\": {}, \"seconds_to_goal_last10\": {}}}{}\n",
-                         json_string(r.value), r.cycle_time_s * 1e3, r.modem_ms_per_cycle, r.moving, r.mean_cycles,
+                         json_string(r.value), r.cycle_time_s * 1e3, r.modem_ms_per_cycle, r.moving, r.metres_per_cycle,
+                         r.degrees_per_cycle, r.mean_cycles,
                          r.mean_cycles_last10, r.goal_rate, r.seconds_to_goal, r.seconds_to_goal_last10,
                          i + 1 < rows.size() ? "," : "");
     }
     return out + "]}\n";
   }
-  out = fmt::format("{:<16} {:>12} {:>12} {:>8} {:>12} {:>12} {:>8} {:>12} {:>12}\n", key, "cycle ms", "modem ms",
-                    "moving", "cycles/trial", "last 10", "goals", "s to goal", "last 10");
+  out = fmt::format("{:<16} {:>10} {:>10} {:>7} {:>8} {:>8} {:>12} {:>8} {:>7} {:>10} {:>8}\n", key, "cycle ms", "modem ms",
+                    "moving", "m/cycle", "°/cycle", "cycles/trial", "last 10", "goals", "s to goal", "last 10");
   for (const auto& r : rows)
-    out += fmt::format("{:<16} {:>12.3f} {:>12.3f} {:>7.1f}% {:>12.2f} {:>12.2f} {:>7.1f}% {:>12.2f} {:>12.2f}\n", r.value,
-                       r.cycle_time_s * 1e3, r.modem_ms_per_cycle, 100 * r.moving, r.mean_cycles, r.mean_cycles_last10,
+    out += fmt::format("{:<16} {:>10.3f} {:>10.3f} {:>6.1f}% {:>8.3f} {:>8.2f} {:>12.2f} {:>8.2f} {:>6.1f}% {:>10.2f} {:>8.2f}\n",
+                       r.value, r.cycle_time_s * 1e3, r.modem_ms_per_cycle, 100 * r.moving, r.metres_per_cycle,
+                       r.degrees_per_cycle, r.mean_cycles, r.mean_cycles_last10,
                        100 * r.goal_rate, r.seconds_to_goal, r.seconds_to_goal_last10);
   return out;
 }

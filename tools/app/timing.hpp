@@ -78,6 +78,8 @@ struct TimingReport {
   double cycle_mean_s = 0.0;
   double sim_time_s = 0.0;           ///< all simulated time of the run
   double cycles_per_second = 0.0;    ///< action cycles per simulated second
+  double metres_per_cycle = 0.0;     ///< how far each action carried the robot, on average
+  double degrees_per_cycle = 0.0;    ///< how far it turned
   double moving = 0.0;               ///< fractions of action-cycle time: the base moving,
   double link = 0.0;                 ///< the critical path on the modem, switch or base link,
   double sensing = 0.0;              ///< on sonar pings and packaging,
@@ -114,6 +116,8 @@ struct WhatIfRow {
   double cycle_time_s = 0.0;        ///< mean action-cycle time
   double modem_ms_per_cycle = 0.0;  ///< critical-path time on the modem, per action cycle
   double moving = 0.0;              ///< fraction of cycle time the base moves
+  double metres_per_cycle = 0.0;    ///< how far each action carried the robot
+  double degrees_per_cycle = 0.0;   ///< how far it turned
   double mean_cycles = 0.0;         ///< per trial, all trials
   double mean_cycles_last10 = 0.0;  ///< per trial, the last ten
   double goal_rate = 0.0;
