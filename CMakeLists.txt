@@ -22,7 +22,9 @@ find_package(CLI11 REQUIRED)
 # No -ffast-math anywhere: floating point must be reproducible between Debug and Release.
 add_library(dqlcs_warnings INTERFACE)
 target_compile_options(dqlcs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-  -Wno-sign-conversion -Werror -ffp-contract=off)
+  -Wno-sign-conversion -Werror -ffp-contract=off
+  # GCC 12 at -O3 reports -Wrestrict inside std::string's own assign (GCC bug 105651): not our code.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 add_subdirectory(core)
 add_subdirectory(devices)

@@ -5,7 +5,7 @@ add_library(dqlcs_core
   src/classifier.cpp
   src/qlcs.cpp
   src/task.cpp
-  src/monolithic_agent.cpp
+  src/dqlcs.cpp
   src/experiment.cpp
 )
 add_library(dqlcs::core ALIAS dqlcs_core)

@@ -10,7 +10,7 @@ add_executable(dqlcs_tests
   core/classifier_test.cpp
   core/qlcs_test.cpp
   core/task_test.cpp
-  core/monolithic_agent_test.cpp
+  core/dqlcs_test.cpp
   devices/geometry_test.cpp
   devices/sensors_test.cpp
   devices/b12_base_test.cpp

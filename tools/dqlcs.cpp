@@ -39,32 +39,18 @@ struct RunArgs {
   bool quiet = false;
 };
 
-/// --trials N: fewer trials cut the schedule; more extend its last start block.
-void override_trials(dqlcs::dsl::ScenarioModel& m, std::uint32_t n) {
-  std::vector<dqlcs::StartBlock> kept;
-  for (auto b : m.plan.starts) {
-    if (b.first > n) continue;
-    b.last = std::min(b.last, n);
-    kept.push_back(b);
-  }
-  auto last = std::max_element(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.last < b.last; });
-  if (last != kept.end()) last->last = n;
-  m.plan.starts = kept;
-  m.plan.trials = n;
-}
-
 int run(const RunArgs& a) {
   auto model = load(a.scenario);
   if (!model) return kBadInput;
   if (a.seed) model->set_seed(*a.seed);
-  if (a.trials) override_trials(*model, *a.trials);
+  if (a.trials) model->plan.resize(*a.trials);
   if (a.expert && model->expert.empty()) {
     std::cerr << a.scenario << ": error: --expert needs an [expert] table of rules in the scenario\n";
     return kBadInput;
   }
   const std::string out = a.out.empty() ? fmt::format("out/{}", model->name) : a.out;
   const bool tty = ::isatty(::fileno(stdout)) != 0;
-  const std::uint32_t n = model->plan.trials;
+  const std::uint32_t n = model->plan.trials();
 
   dqlcs::app::RunSettings settings;
   settings.expert = a.expert;
@@ -183,11 +169,24 @@ int check(const std::string& path) {
   auto model = load(path);
   if (!model) return kBadInput;
   const auto& m = *model;
-  const std::uint64_t classifiers = std::uint64_t{1} << (m.task.inputs.bits() + m.task.actions.bits());
-  std::cout << fmt::format("{}: ok: scenario '{}', {} trials from {} start pose(s), learner '{}': {}-bit condition, "
-                           "{}-bit action, {} classifiers{}\n",
-                           path, m.name, m.plan.trials, m.world.starts.size(), m.module, m.task.inputs.bits(),
-                           m.task.actions.bits(), m.cover ? 0 : classifiers, m.cover ? " (covering)" : "");
+  std::cout << fmt::format("{}: ok: scenario '{}', {} trials in {} session(s) from {} start pose(s)\n", path, m.name,
+                           m.plan.trials(), m.plan.sessions.size(), m.world.starts.size());
+  for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u) {
+    const auto& md = m.arch.modules[u];
+    const std::uint64_t classifiers = std::uint64_t{1} << (m.arch.condition_bits(u) + md.output_bits);
+    std::cout << fmt::format("  module '{}': {}-bit condition, {}-bit action, {}{}\n", md.name, m.arch.condition_bits(u),
+                             md.output_bits, md.cover ? "covering" : fmt::format("{} classifiers", classifiers),
+                             md.actions ? ", drives the robot" : "");
+  }
+  for (std::uint32_t s = 0; s < m.sessions.size(); ++s) {
+    const auto& sd = m.sessions[s];
+    std::string learners;
+    for (std::uint32_t u = 0; u < sd.learns.size(); ++u)
+      if (sd.learns[u]) learners += (learners.empty() ? "" : ", ") + m.arch.modules[u].name;
+    std::cout << fmt::format("  session '{}': {} trials, driven by {}, learning: {}, credit {}\n", sd.name,
+                             m.plan.sessions[s].trials, sd.driver ? m.arch.modules[*sd.driver].name : std::string("the peers"),
+                             learners.empty() ? "none" : learners, sd.credit == dqlcs::Credit::routed ? "routed" : "holistic");
+  }
   return kOk;
 }
 

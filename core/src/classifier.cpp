@@ -63,6 +63,20 @@ RuleBase RuleBase::enumerate_all(std::uint8_t condition_bits, std::uint8_t actio
   return rb;
 }
 
+RuleBase RuleBase::from_rules(std::uint8_t condition_bits, std::uint8_t action_bits, std::vector<Classifier> rules) {
+  RuleBase rb(condition_bits, action_bits);
+  const std::size_t n = std::size_t{1} << (condition_bits + action_bits);
+  bool dense = rules.size() == n;
+  for (std::size_t i = 0; i < rules.size() && dense; ++i) {
+    const auto state = static_cast<std::uint32_t>(i >> action_bits);
+    const auto action = static_cast<std::uint32_t>(i & ((std::size_t{1} << action_bits) - 1));
+    dense = rules[i].condition == Condition::exact(state, condition_bits) && rules[i].action == action;
+  }
+  rb.rules_ = std::move(rules);
+  rb.dense_ = dense;
+  return rb;
+}
+
 void RuleBase::eligible(std::uint32_t state, std::vector<std::uint32_t>& out) const {
   out.clear();
   if (dense_) {

@@ -1,5 +1,7 @@
 #include "dqlcs/core/experiment.hpp"
 
+#include <algorithm>
+
 namespace dqlcs {
 
 std::string_view to_string(Outcome o) {
@@ -12,22 +14,75 @@ std::string_view to_string(Outcome o) {
   return "?";
 }
 
-std::uint32_t ExperimentPlan::start_for(std::uint32_t trial) const {
+std::uint32_t SessionPlan::start_for(std::uint32_t trial) const {
   std::uint32_t idx = 0;
   for (const auto& b : starts)
     if (trial >= b.first && trial <= b.last) idx = b.start_index;
   return idx;
 }
 
+std::uint32_t ExperimentPlan::trials() const {
+  std::uint32_t n = 0;
+  for (const auto& s : sessions) n += s.trials;
+  return n;
+}
+
+std::pair<std::uint32_t, std::uint32_t> ExperimentPlan::locate(std::uint32_t trial) const {
+  std::uint32_t before = 0;
+  for (std::uint32_t i = 0; i < sessions.size(); ++i) {
+    if (trial <= before + sessions[i].trials) return {i, trial - before};
+    before += sessions[i].trials;
+  }
+  return {static_cast<std::uint32_t>(sessions.size() - 1), trial - before + sessions.back().trials};
+}
+
+std::pair<std::uint32_t, std::uint32_t> ExperimentPlan::span(std::uint32_t session) const {
+  std::uint32_t first = 1;
+  for (std::uint32_t i = 0; i < session; ++i) first += sessions[i].trials;
+  return {first, first + sessions[session].trials - 1};
+}
+
+void ExperimentPlan::resize(std::uint32_t n) {
+  std::uint32_t before = 0;
+  std::vector<SessionPlan> kept;
+  for (auto s : sessions) {
+    if (before >= n) break;
+    const std::uint32_t room = n - before;
+    if (s.trials > room) s.trials = room;
+    std::vector<StartBlock> blocks;
+    for (auto b : s.starts) {
+      if (b.first > s.trials) continue;
+      b.last = std::min(b.last, s.trials);
+      blocks.push_back(b);
+    }
+    s.starts = blocks;
+    before += s.trials;
+    kept.push_back(s);
+  }
+  if (before < n && !kept.empty()) {
+    SessionPlan& last = kept.back();
+    last.trials += n - before;
+    auto it = std::max_element(last.starts.begin(), last.starts.end(), [](const auto& a, const auto& b) { return a.last < b.last; });
+    if (it != last.starts.end()) it->last = last.trials;
+  }
+  sessions = kept;
+}
+
 std::vector<TrialRecord> run_experiment(World& world, Agent& agent, const ExperimentPlan& plan,
-                                        const std::function<void(const TrialRecord&)>& on_trial) {
+                                        const std::function<void(const TrialRecord&)>& on_trial,
+                                        const std::function<bool()>& stop) {
   std::vector<TrialRecord> out;
-  out.reserve(plan.trials);
-  for (std::uint32_t t = 1; t <= plan.trials; ++t) {
-    const TrialContext ctx{t, plan.start_for(t)};
-    TrialRecord rec{t, ctx.start_index, world.run_trial(ctx, agent)};
-    if (on_trial) on_trial(rec);
-    out.push_back(rec);
+  out.reserve(plan.trials());
+  std::uint32_t t = 0;
+  for (std::uint32_t s = 0; s < plan.sessions.size(); ++s) {
+    agent.begin_session(s);
+    for (std::uint32_t k = 1; k <= plan.sessions[s].trials; ++k) {
+      const TrialContext ctx{++t, plan.sessions[s].start_for(k), s};
+      TrialRecord rec{t, ctx.start_index, s, world.run_trial(ctx, agent)};
+      if (on_trial) on_trial(rec);
+      out.push_back(rec);
+      if (stop && stop()) return out;
+    }
   }
   return out;
 }

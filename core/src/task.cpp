@@ -1,5 +1,6 @@
 #include "dqlcs/core/task.hpp"
 
+#include <algorithm>
 #include <cassert>
 
 namespace dqlcs {
@@ -38,15 +39,22 @@ std::uint32_t InputMap::field(std::uint32_t state, std::size_t i) const {
   return (state >> shift) & ((1U << width(sensors[i])) - 1U);
 }
 
+double PenaltyTerm::cost(const Percept& p) const {
+  const std::uint32_t v = sensor_value(p, sensor);
+  if (kind == Kind::per_unit) return amount * static_cast<double>(v);
+  return v == value ? amount : 0.0;
+}
+
 double CostModel::cost(const Percept& p) const {
   double c = 0.0;
-  for (const auto& t : terms) {
-    const std::uint32_t v = sensor_value(p, t.sensor);
-    if (t.kind == PenaltyTerm::Kind::per_unit)
-      c += t.amount * static_cast<double>(v);
-    else if (v == t.value)
-      c += t.amount;
-  }
+  for (const auto& t : terms) c += t.cost(p);
+  return c;
+}
+
+double CostModel::cost_for(const Percept& p, std::uint32_t module) const {
+  double c = 0.0;
+  for (const auto& t : terms)
+    if (std::find(t.modules.begin(), t.modules.end(), module) != t.modules.end()) c += t.cost(p);
   return c;
 }
 

@@ -1,5 +1,6 @@
-// Compile step: ScenarioSpec -> ScenarioModel. Resolves sensor names and action labels, checks
-// sizes (action tables fill their bits, conditions fit), trial coverage and consistency.
+// Compile step: ScenarioSpec -> ScenarioModel. Resolves sensor and module names and action
+// labels, checks sizes (action tables fill their bits, conditions fit), the module graph (no
+// cycles, one robot-driving root), sessions and trial coverage.
 #include "reader.hpp"
 
 #include <algorithm>
@@ -35,23 +36,21 @@ public:
     m.world.robot = s_.robot;
     m.world.timing = s_.timing;
     m.world.seed = s_.seed;
-    m.qlcs = s_.qlcs;
-    m.module = s_.module.value.empty() ? std::string("qlcs") : s_.module.value;
-    m.cover = s_.rules.value == "cover";
     check_world();
     check_groups();
-    m.task.inputs = inputs(m.input_names);
-    m.task.actions = actions();
-    m.task.costs = costs();
-    m.task.goal = goal();
-    m.task.max_cycles = s_.max_cycles;
-    starts(m);
-    labels(m);
-    expert(m);
+    range_bits_ = s_.robot.groups.empty() ? 3 : s_.robot.groups.front().sonar.range_bits;
+    tables_.rotation = table(s_.rotation, Axis::rotation, "rotation");
+    tables_.translation = table(s_.translation, Axis::translation, "translation");
+    modules(m);
+    if (d_.count() == 0) graph(m);
+    if (d_.count() == 0) sessions(m);
+    if (d_.count() == 0) labels(m);
+    if (d_.count() == 0) expert(m);
     return m;
   }
 
 private:
+  // ---------------------------------------------------------------- world and robot
   void check_world() {
     std::vector<std::string> names;
     for (const auto& b : s_.map.beacons) names.push_back(b.name);
@@ -84,28 +83,9 @@ private:
     return r;
   }
 
-  std::uint32_t width(SensorRef r) const {
-    return r.kind == SensorKind::range ? s_.robot.groups.front().sonar.range_bits : 1U;
-  }
+  std::uint32_t width(SensorRef r) const { return r.kind == SensorKind::range ? range_bits_ : 1U; }
 
-  InputMap inputs(std::vector<std::string>& names) {
-    InputMap map;
-    map.range_bits = s_.robot.groups.empty() ? 3 : s_.robot.groups.front().sonar.range_bits;
-    if (s_.inputs.value.empty()) d_.error(s_.inputs.loc, "learner.inputs must name at least one sensor");
-    for (const auto& n : s_.inputs.value)
-      if (auto r = sensor(n)) {
-        if (std::find(map.sensors.begin(), map.sensors.end(), *r) != map.sensors.end())
-          d_.error(n.loc, fmt::format("sensor '{}' appears twice in learner.inputs", n.value));
-        map.sensors.push_back(*r);
-        names.push_back(n.value);
-      }
-    if (map.bits() > kMaxConditionBits)
-      d_.error(s_.inputs.loc, fmt::format("learner.inputs make a {}-bit condition; at most {} bits are supported",
-                                          map.bits(), kMaxConditionBits));
-    condition_bits_ = map.bits();
-    return map;
-  }
-
+  // ---------------------------------------------------------------- action tables
   std::optional<ActionTable> table(const std::optional<Located<std::vector<ActionSpec>>>& spec, Axis axis,
                                    std::string_view key) {
     if (!spec) return std::nullopt;
@@ -146,37 +126,150 @@ private:
     return t;
   }
 
-  ActionCodec actions() {
-    ActionCodec codec;
+  std::optional<ActionCodec> codec(const Located<std::vector<Located<std::string>>>& names, const std::string& where) {
+    ActionCodec c;
     bool rot = false;
     bool trans = false;
-    for (const auto& name : s_.action_tables.value) {
-      if (name.value == "rotation" && !rot && !trans) {
+    for (const auto& n : names.value) {
+      if (n.value == "rotation" && !rot && !trans) {
         rot = true;
-        if (!s_.rotation) d_.error(name.loc, "learner.actions names \"rotation\" but there is no actions.rotation table");
-      } else if (name.value == "translation" && !trans) {
+        if (!tables_.rotation) d_.error(n.loc, fmt::format("{} names \"rotation\" but there is no actions.rotation table", where));
+      } else if (n.value == "translation" && !trans) {
         trans = true;
-        if (!s_.translation)
-          d_.error(name.loc, "learner.actions names \"translation\" but there is no actions.translation table");
+        if (!tables_.translation)
+          d_.error(n.loc, fmt::format("{} names \"translation\" but there is no actions.translation table", where));
       } else {
-        d_.error(name.loc, fmt::format("learner.actions must be [\"rotation\"], [\"translation\"] or [\"rotation\", "
-                                       "\"translation\"] (rotation bits first, §6.1); \"{}\" does not fit",
-                                       name.value));
+        d_.error(n.loc, fmt::format("{} must be [\"rotation\"], [\"translation\"] or [\"rotation\", \"translation\"] "
+                                    "(rotation bits first, §6.1); \"{}\" does not fit",
+                                    where, n.value));
       }
     }
-    if (s_.action_tables.value.empty()) d_.error(s_.action_tables.loc, "learner.actions must name an action table");
-    if (rot) codec.rotation = table(s_.rotation, Axis::rotation, "rotation");
-    if (trans) codec.translation = table(s_.translation, Axis::translation, "translation");
-    if (codec.bits() > kMaxActionBits)
-      d_.error(s_.action_tables.loc, fmt::format("the action string would be {} bits; at most {}", codec.bits(), kMaxActionBits));
-    codec_ = codec;
-    return codec;
+    if (names.value.empty()) d_.error(names.loc, fmt::format("{} must name an action table", where));
+    if (rot) c.rotation = tables_.rotation;
+    if (trans) c.translation = tables_.translation;
+    if (c.bits() > kMaxActionBits)
+      d_.error(names.loc, fmt::format("the action string would be {} bits; at most {}", c.bits(), kMaxActionBits));
+    return c;
   }
 
-  CostModel costs() {
-    CostModel c;
-    c.estop_cost = s_.estop_cost;
-    for (const auto& p : s_.penalties) {
+  // ---------------------------------------------------------------- modules and their graph
+  void modules(ScenarioModel& m) {
+    const auto& specs = s_.modules;
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      const ModuleSpec& ms = specs[i];
+      ModuleDef def;
+      def.name = ms.name.value.empty() ? std::string("qlcs") : ms.name.value;
+      if (def.name.find('.') != std::string::npos)
+        d_.error(ms.name.loc, fmt::format("module name '{}' must not contain '.' (that is how sensors are named)", def.name));
+      for (std::size_t j = 0; j < i; ++j)
+        if (m.arch.modules[j].name == def.name) d_.error(ms.name.loc, fmt::format("two modules are named '{}'", def.name));
+      def.range_bits = range_bits_;
+      def.params = ms.qlcs;
+      def.cover = ms.rules.value == "cover";
+      const std::string where = s_.single_learner ? "learner.actions" : fmt::format("modules[{}].actions", i + 1);
+      if (ms.actions) def.actions = codec(*ms.actions, where);
+      if (ms.actions && ms.output_bits && def.actions && def.actions->bits() != ms.output_bits->value)
+        d_.error(ms.output_bits->loc, fmt::format("output_bits = {} but the module's action tables make {} bits",
+                                                  ms.output_bits->value, def.actions->bits()));
+      if (!ms.actions && !ms.output_bits)
+        d_.error(ms.loc, fmt::format("module '{}' needs actions = [...] (it drives the robot) or output_bits = N (a "
+                                     "thinker's output width)", def.name));
+      def.output_bits = def.actions ? def.actions->bits() : ms.output_bits ? static_cast<std::uint8_t>(ms.output_bits->value) : 0;
+      m.arch.modules.push_back(def);
+      m.info.emplace_back();
+    }
+    // Inputs, once every module's name is known.
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      const ModuleSpec& ms = specs[i];
+      ModuleDef& def = m.arch.modules[i];
+      if (ms.inputs.value.empty()) d_.error(ms.inputs.loc, fmt::format("module '{}' needs at least one input", def.name));
+      for (const auto& n : ms.inputs.value) {
+        ModuleInput in;
+        if (auto mi = m.module_index(n.value)) {
+          in.from_module = true;
+          in.module = *mi;
+        } else if (auto r = sensor(n)) {
+          in.sensor = *r;
+        } else {
+          continue;
+        }
+        for (const auto& other : def.inputs)
+          if (other.from_module == in.from_module && other.module == in.module && (in.from_module || other.sensor == in.sensor))
+            d_.error(n.loc, fmt::format("'{}' appears twice in the inputs of module '{}'", n.value, def.name));
+        def.inputs.push_back(in);
+        m.info[i].input_names.push_back(n.value);
+      }
+    }
+  }
+
+  void graph(ScenarioModel& m) {
+    const auto& mods = m.arch.modules;
+    // Cycles: depth-first search with colours; report at the module whose inputs close the loop.
+    std::vector<int> colour(mods.size(), 0);
+    std::vector<std::uint32_t> path;
+    bool cyclic = false;
+    auto visit = [&](auto&& self, std::uint32_t u) -> void {
+      colour[u] = 1;
+      path.push_back(u);
+      for (const auto& in : mods[u].inputs) {
+        if (!in.from_module || cyclic) continue;
+        if (colour[in.module] == 1) {
+          std::string loop;
+          for (auto it = std::find(path.begin(), path.end(), in.module); it != path.end(); ++it) loop += mods[*it].name + " <- ";
+          d_.error(s_.modules[u].inputs.loc, fmt::format("the module graph has a cycle: {}{}", loop, mods[in.module].name));
+          cyclic = true;
+        } else if (colour[in.module] == 0) {
+          self(self, in.module);
+        }
+      }
+      path.pop_back();
+      colour[u] = 2;
+    };
+    for (std::uint32_t u = 0; u < mods.size() && !cyclic; ++u)
+      if (colour[u] == 0) visit(visit, u);
+    if (cyclic) return;
+
+    for (std::uint32_t u = 0; u < mods.size(); ++u) {
+      if (m.arch.condition_bits(u) > kMaxConditionBits)
+        d_.error(s_.modules[u].inputs.loc, fmt::format("module '{}' has a {}-bit condition; at most {} bits are supported",
+                                                       mods[u].name, m.arch.condition_bits(u), kMaxConditionBits));
+    }
+    if (s_.architecture.value == "peer") {
+      PeerGroup g;
+      g.epsilon = s_.mediator_epsilon;
+      for (const auto& n : s_.peer_members.value) {
+        const auto mi = m.module_index(n.value);
+        if (!mi) {
+          d_.error(n.loc, fmt::format("architecture.members: no module is named '{}'", n.value));
+          continue;
+        }
+        const ModuleDef& md = mods[*mi];
+        if (!md.actions) d_.error(n.loc, fmt::format("peer '{}' must drive the robot: give it actions = [...]", n.value));
+        if (!g.members.empty() && md.output_bits != mods[g.members.front()].output_bits)
+          d_.error(n.loc, fmt::format("peer '{}' has a {}-bit action; the peers must share their action tables", n.value, md.output_bits));
+        g.members.push_back(*mi);
+      }
+      if (g.members.size() < 2) d_.error(s_.peer_members.loc, "architecture.members must name at least two peer modules");
+      m.arch.peer = g;
+    } else if (!s_.peer_members.value.empty()) {
+      d_.error(s_.peer_members.loc, "architecture.members goes with kind = \"peer\"");
+    }
+  }
+
+  /// The module that drives the robot by default: the one no other module reads.
+  std::optional<std::uint32_t> root(const ScenarioModel& m) {
+    std::vector<std::uint32_t> roots;
+    for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u)
+      if (m.consumers(u).empty()) roots.push_back(u);
+    if (roots.size() == 1) return roots.front();
+    return std::nullopt;
+  }
+
+  // ---------------------------------------------------------------- sessions
+  CostModel costs(const CostsSpec& c, const ScenarioModel& m) {
+    CostModel out;
+    out.estop_cost = c.estop;
+    for (const auto& p : c.terms) {
       PenaltyTerm t;
       t.name = p.name.empty() ? p.sensor.value : p.name;
       if (auto r = sensor(p.sensor)) t.sensor = *r;
@@ -193,15 +286,21 @@ private:
         d_.error(p.loc, "a cost term needs either per_unit = <cost per unit of the sensor value>, or both "
                         "when = <value> and cost = <cost>");
       }
-      c.terms.push_back(t);
+      for (const auto& n : p.modules) {
+        if (auto mi = m.module_index(n.value))
+          t.modules.push_back(*mi);
+        else
+          d_.error(n.loc, fmt::format("costs.terms: no module is named '{}'", n.value));
+      }
+      out.terms.push_back(t);
     }
-    return c;
+    return out;
   }
 
-  GoalTest goal() {
+  GoalTest goal(const Located<std::vector<GoalClauseSpec>>& spec) {
     GoalTest g;
-    if (s_.goal.value.empty()) d_.error(s_.goal.loc, "goal.all must hold at least one condition");
-    for (const auto& c : s_.goal.value) {
+    if (spec.value.empty()) d_.error(spec.loc, "goal.all must hold at least one condition");
+    for (const auto& c : spec.value) {
       GoalClause clause;
       auto r = sensor(c.sensor);
       if (!r) continue;
@@ -226,41 +325,120 @@ private:
     return g;
   }
 
-  void starts(ScenarioModel& m) {
-    const auto n = static_cast<std::uint32_t>(s_.trials.value);
-    m.plan.trials = n;
+  void session(const SessionSpec& ss, const std::string& name, ScenarioModel& m) {
+    SessionDef def;
+    def.name = name;
+    def.max_cycles = ss.max_cycles;
+    def.frozen_greedy = ss.frozen.value == "greedy";
+    def.credit = ss.credit.value == "routed" ? Credit::routed : Credit::holistic;
+    const auto& mods = m.arch.modules;
+    if (ss.drive) {
+      if (m.arch.peer && ss.drive->value == "peer") {
+        def.driver.reset();
+      } else if (auto mi = m.module_index(ss.drive->value)) {
+        def.driver = *mi;
+        if (!mods[*mi].actions)
+          d_.error(ss.drive->loc, fmt::format("module '{}' cannot drive the robot: it has no actions = [...]", ss.drive->value));
+      } else {
+        d_.error(ss.drive->loc, fmt::format("drive: no module is named '{}'", ss.drive->value));
+      }
+    } else if (!m.arch.peer) {
+      def.driver = root(m);
+      if (!def.driver)
+        d_.error(ss.loc, "several modules are read by no other: say which drives the robot with drive = \"<module>\"");
+      else if (!mods[*def.driver].actions)
+        d_.error(ss.loc, fmt::format("module '{}' drives the robot but has no actions = [...]", mods[*def.driver].name));
+    }
+    // Active modules: the driver and everything it reads (the peers and theirs).
+    std::vector<bool> active(mods.size(), false);
+    if (def.driver) {
+      for (const auto u : m.arch.closure(*def.driver)) active[u] = true;
+    } else if (m.arch.peer) {
+      for (const auto p : m.arch.peer->members)
+        for (const auto u : m.arch.closure(p)) active[u] = true;
+    }
+    def.learns = active;
+    if (ss.learn) {
+      def.learns.assign(mods.size(), false);
+      for (const auto& n : ss.learn->value) {
+        const auto mi = m.module_index(n.value);
+        if (!mi)
+          d_.error(n.loc, fmt::format("learn: no module is named '{}'", n.value));
+        else if (!active[*mi])
+          d_.error(n.loc, fmt::format("learn: module '{}' takes no part in this session (the driving module does not "
+                                      "read it)", n.value));
+        else
+          def.learns[*mi] = true;
+      }
+    }
+    const std::optional<CostsSpec>& cs = ss.costs ? ss.costs : s_.costs;
+    if (cs)
+      def.costs = costs(*cs, m);
+    else
+      d_.error(ss.loc, fmt::format("session '{}' has no costs: give [costs] or the session's costs = {{...}}", name));
+    const auto& gs = ss.goal ? ss.goal : s_.goal;
+    if (gs)
+      def.goal = goal(*gs);
+    else
+      d_.error(ss.loc, fmt::format("session '{}' has no goal: give [goal] or the session's goal = {{ all = [...] }}", name));
+    if (def.credit == Credit::routed) {
+      bool any = false;
+      for (const auto& t : def.costs.terms) any = any || !t.modules.empty();
+      if (!any) d_.error(ss.credit.loc, "credit = \"routed\" needs cost terms that name their modules (modules = [...])");
+    }
+    m.sessions.push_back(def);
+
+    SessionPlan plan;
+    plan.name = name;
+    const auto n = static_cast<std::uint32_t>(ss.trials.value);
+    plan.trials = n;
     std::vector<int> owner(n + 1, -1);
-    for (std::size_t i = 0; i < s_.starts.value.size(); ++i) {
-      const auto& st = s_.starts.value[i];
+    for (std::size_t i = 0; i < ss.starts.value.size(); ++i) {
+      const auto& st = ss.starts.value[i];
       const auto [first, last] = st.trials.value;
       if (first < 1 || last < first || last > static_cast<std::int64_t>(n)) {
-        d_.error(st.trials.loc, fmt::format("trials [{}, {}] must satisfy 1 <= first <= last <= trials.count ({})",
+        d_.error(st.trials.loc, fmt::format("trials [{}, {}] must satisfy 1 <= first <= last <= the session's trials ({})",
                                             first, last, n));
         continue;
       }
       for (auto t = first; t <= last; ++t) {
         if (owner[t] >= 0) {
-          d_.error(st.trials.loc, fmt::format("trial {} already starts from trials.starts[{}]", t, owner[t] + 1));
+          d_.error(st.trials.loc, fmt::format("trial {} already starts from starts[{}]", t, owner[t] + 1));
           break;
         }
         owner[t] = static_cast<int>(i);
       }
+      plan.starts.push_back(StartBlock{static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last),
+                                       static_cast<std::uint32_t>(m.world.starts.size())});
       m.world.starts.push_back(st.pose);
-      m.plan.starts.push_back(StartBlock{static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last),
-                                         static_cast<std::uint32_t>(i)});
     }
     for (std::uint32_t t = 1; t <= n; ++t)
       if (owner[t] < 0) {
-        d_.error(s_.starts.loc, fmt::format("trial {} has no start pose: trials.starts must cover trials 1..{}", t, n));
+        d_.error(ss.starts.loc, fmt::format("trial {} has no start pose: starts must cover trials 1..{}", t, n));
         break;
       }
+    m.plan.sessions.push_back(plan);
   }
 
-  bool condition_fits(const Located<std::string>& text, bool allow_hash) {
+  void sessions(ScenarioModel& m) {
+    if (s_.has_trials) {
+      session(s_.implicit, "main", m);
+      return;
+    }
+    for (std::size_t i = 0; i < s_.sessions.size(); ++i) {
+      for (std::size_t j = 0; j < i; ++j)
+        if (s_.sessions[j].name == s_.sessions[i].name)
+          d_.error(s_.sessions[i].loc, fmt::format("two sessions are named '{}'", s_.sessions[i].name));
+      session(s_.sessions[i], s_.sessions[i].name, m);
+    }
+  }
+
+  // ---------------------------------------------------------------- labels and the expert
+  bool condition_fits(const Located<std::string>& text, std::uint8_t bits, bool allow_hash) {
     auto c = Condition::parse(text.value);
     const bool chars_ok = c && (allow_hash || text.value.find('#') == std::string::npos);
-    if (!chars_ok || c->length != condition_bits_) {
-      d_.error(text.loc, fmt::format("condition \"{}\" must be {} characters of {}", text.value, condition_bits_,
+    if (!chars_ok || c->length != bits) {
+      d_.error(text.loc, fmt::format("condition \"{}\" must be {} characters of {}", text.value, bits,
                                      allow_hash ? "0, 1 or #" : "0 or 1"));
       return false;
     }
@@ -268,32 +446,44 @@ private:
   }
 
   void labels(ScenarioModel& m) {
-    m.condition_template = s_.condition_template;
-    // Every {placeholder} must name an input sensor.
-    std::size_t pos = 0;
-    while ((pos = m.condition_template.find('{', pos)) != std::string::npos) {
-      const auto end = m.condition_template.find('}', pos);
-      const std::string name = m.condition_template.substr(pos + 1, end == std::string::npos ? std::string::npos : end - pos - 1);
-      if (end == std::string::npos || std::find(m.input_names.begin(), m.input_names.end(), name) == m.input_names.end()) {
-        d_.error(s_.name.loc, fmt::format("labels.condition: {{{}}} is not one of learner.inputs", name));
-        break;
+    for (std::uint32_t u = 0; u < s_.modules.size(); ++u) {
+      const ModuleSpec& ms = s_.modules[u];
+      ModuleInfo& info = m.info[u];
+      info.condition_template = ms.condition_template;
+      // Every {placeholder} must name an input.
+      std::size_t pos = 0;
+      while ((pos = info.condition_template.find('{', pos)) != std::string::npos) {
+        const auto end = info.condition_template.find('}', pos);
+        const std::string name = info.condition_template.substr(pos + 1, end == std::string::npos ? std::string::npos : end - pos - 1);
+        if (end == std::string::npos ||
+            std::find(info.input_names.begin(), info.input_names.end(), name) == info.input_names.end()) {
+          d_.error(ms.loc, fmt::format("labels.condition: {{{}}} is not one of the inputs of module '{}'", name,
+                                       m.arch.modules[u].name));
+          break;
+        }
+        pos = end;
       }
-      pos = end;
+      for (const auto& [key, text] : ms.condition_labels)
+        if (condition_fits(key, m.arch.condition_bits(u), false)) info.condition_labels[Condition::parse(key.value)->bits] = text;
     }
-    for (const auto& [key, text] : s_.condition_labels)
-      if (condition_fits(key, false)) m.condition_labels[Condition::parse(key.value)->bits] = text;
   }
 
   void expert(ScenarioModel& m) {
+    if (s_.expert.empty()) return;
+    if (!s_.single_learner) {
+      d_.error(s_.expert.front().condition.loc, "[expert] scripts a single [learner]; it does not go with [[modules]]");
+      return;
+    }
+    const ModuleDef& md = m.arch.modules.front();
     for (const auto& r : s_.expert) {
-      if (!condition_fits(r.condition, true)) continue;
+      if (!condition_fits(r.condition, m.arch.condition_bits(0), true)) continue;
       std::optional<std::uint32_t> action;
-      const std::uint32_t count = 1U << codec_.bits();
+      const std::uint32_t count = 1U << md.output_bits;
       for (std::uint32_t a = 0; a < count && !action; ++a)
-        if (codec_.label(a) == r.action.value) action = a;
+        if (md.actions->label(a) == r.action.value) action = a;
       if (!action) {
         d_.error(r.action.loc, fmt::format("expert action \"{}\" is not an action label (labels read like \"{}\")",
-                                           r.action.value, codec_.label(0)));
+                                           r.action.value, md.actions->label(0)));
         continue;
       }
       m.expert.emplace_back(*Condition::parse(r.condition.value), *action);
@@ -302,8 +492,8 @@ private:
 
   const ScenarioSpec& s_;
   Diags d_;
-  std::uint8_t condition_bits_ = 0;
-  ActionCodec codec_;
+  std::uint8_t range_bits_ = 3;
+  ActionCodec tables_; ///< both declared tables, whichever modules use them
 };
 
 } // namespace
@@ -326,22 +516,54 @@ Result<ScenarioModel> compile_scenario(const ScenarioSpec& spec) {
   return r;
 }
 
-std::string ScenarioModel::interpretation(std::uint32_t state, std::uint32_t action) const {
+std::optional<std::uint32_t> ScenarioModel::module_index(std::string_view n) const {
+  for (std::uint32_t i = 0; i < arch.modules.size(); ++i)
+    if (arch.modules[i].name == n) return i;
+  return std::nullopt;
+}
+
+std::vector<std::uint32_t> ScenarioModel::consumers(std::uint32_t m) const {
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t u = 0; u < arch.modules.size(); ++u)
+    for (const auto& in : arch.modules[u].inputs)
+      if (in.from_module && in.module == m) {
+        out.push_back(u);
+        break;
+      }
+  return out;
+}
+
+std::uint32_t ScenarioModel::field(std::uint32_t m, std::uint32_t state, std::size_t i) const {
+  const ModuleDef& md = arch.modules[m];
+  unsigned shift = 0;
+  for (std::size_t j = md.inputs.size(); j-- > i + 1;) shift += arch.width(md, md.inputs[j]);
+  return (state >> shift) & ((1U << arch.width(md, md.inputs[i])) - 1U);
+}
+
+std::string ScenarioModel::interpretation(std::uint32_t m, std::uint32_t state, std::uint32_t action) const {
+  const ModuleDef& md = arch.modules[m];
+  const ModuleInfo& mi = info[m];
+  auto value_text = [&](std::size_t i) {
+    const std::uint32_t v = field(m, state, i);
+    return md.inputs[i].from_module ? bit_string(v, arch.modules[md.inputs[i].module].output_bits) : std::to_string(v);
+  };
   std::string cond;
-  if (auto it = condition_labels.find(state); it != condition_labels.end()) {
+  if (auto it = mi.condition_labels.find(state); it != mi.condition_labels.end()) {
     cond = it->second;
-  } else if (!condition_template.empty()) {
-    cond = condition_template;
-    for (std::size_t i = 0; i < input_names.size(); ++i) {
-      const std::string key = "{" + input_names[i] + "}";
-      const std::string value = std::to_string(task.inputs.field(state, i));
+  } else if (!mi.condition_template.empty()) {
+    cond = mi.condition_template;
+    for (std::size_t i = 0; i < mi.input_names.size(); ++i) {
+      const std::string key = "{" + mi.input_names[i] + "}";
+      const std::string value = value_text(i);
       for (auto p = cond.find(key); p != std::string::npos; p = cond.find(key, p)) cond.replace(p, key.size(), value);
     }
   } else {
-    for (std::size_t i = 0; i < input_names.size(); ++i)
-      cond += fmt::format("{}{} = {}", i == 0 ? "" : " and ", input_names[i], task.inputs.field(state, i));
+    for (std::size_t i = 0; i < mi.input_names.size(); ++i)
+      cond += fmt::format("{}{} {} {}", i == 0 ? "" : " and ", mi.input_names[i], md.inputs[i].from_module ? "says" : "=",
+                          value_text(i));
   }
-  return fmt::format("If {}, {}", cond, task.actions.label(action));
+  const std::string act = md.actions ? md.actions->label(action) : "output " + bit_string(action, md.output_bits);
+  return fmt::format("If {}, {}", cond, act);
 }
 
 } // namespace dqlcs::dsl

@@ -181,43 +181,76 @@ std::optional<Located<std::vector<ActionSpec>>> read_action_table(TableReader& r
   return out;
 }
 
-void read_learner(TableReader& r, ScenarioSpec& s) {
-  if (auto v = r.string("name")) s.module = *v;
-  if (auto v = r.strings("inputs", true)) s.inputs = *v;
-  if (auto v = r.strings("actions", true)) s.action_tables = *v;
-  r.number_into("alpha", s.qlcs.alpha, 0.0, 1.0);
-  r.number_into("gamma", s.qlcs.gamma, 0.0, 1.0);
-  r.number_into("epsilon", s.qlcs.epsilon, 0.0, 1.0);
-  r.number_into("q_init", s.qlcs.q_init, 0.0, 1e12);
-  r.boolean_into("learning", s.qlcs.learning);
-  if (auto v = r.string("rules")) {
-    if (v->value != "all" && v->value != "cover")
-      r.diags().error(v->loc, fmt::format("learner.rules must be \"all\" or \"cover\", not \"{}\"", v->value));
-    else
-      s.rules = *v;
+void read_labels(TableReader& r, ModuleSpec& m) {
+  if (auto v = r.string("condition")) m.condition_template = v->value;
+  if (auto t = r.table("conditions")) {
+    for (auto&& [k, v] : *t) {
+      if (auto str = v.as_string())
+        m.condition_labels.push_back({{std::string(k.str()), loc_of(k.source())}, str->get()});
+      else
+        r.diags().error(loc_of(v), fmt::format("{}.conditions.{} must be a string", r.path(), k.str()));
+    }
   }
 }
 
-void read_costs(TableReader& r, ScenarioSpec& s) {
-  r.number_into("estop", s.estop_cost, 0.0, 1e12);
+/// [learner] or one entry of [[modules]].
+void read_module(TableReader& r, ModuleSpec& m, bool in_modules) {
+  m.loc = r.loc();
+  if (auto v = r.string("name", in_modules)) m.name = *v;
+  if (auto v = r.strings("inputs", true)) m.inputs = *v;
+  m.actions = r.strings("actions", !in_modules);
+  if (in_modules) {
+    if (auto v = r.integer("output_bits")) {
+      if (v->value < 1 || v->value > kMaxActionBits)
+        r.diags().error(v->loc, fmt::format("{} = {} is out of range: must be between 1 and {}", r.name("output_bits"),
+                                            v->value, kMaxActionBits));
+      else
+        m.output_bits = *v;
+    }
+    if (auto t = r.table("labels")) {
+      TableReader l(*t, r.name("labels"), r.diags());
+      read_labels(l, m);
+    }
+  }
+  r.number_into("alpha", m.qlcs.alpha, 0.0, 1.0);
+  r.number_into("gamma", m.qlcs.gamma, 0.0, 1.0);
+  r.number_into("epsilon", m.qlcs.epsilon, 0.0, 1.0);
+  r.number_into("q_init", m.qlcs.q_init, 0.0, 1e12);
+  r.boolean_into("learning", m.qlcs.learning);
+  if (auto v = r.string("rules")) {
+    if (v->value != "all" && v->value != "cover")
+      r.diags().error(v->loc, fmt::format("{} must be \"all\" or \"cover\", not \"{}\"", r.name("rules"), v->value));
+    else
+      m.rules = *v;
+  }
+}
+
+CostsSpec read_costs(TableReader& r) {
+  CostsSpec c;
+  c.loc = r.loc();
+  r.number_into("estop", c.estop, 0.0, 1e12);
   r.each_table("terms", [&](const toml::table& t, const std::string& p) {
-    TableReader c(t, p, r.diags());
+    TableReader tr(t, p, r.diags());
     PenaltySpec spec;
-    spec.loc = c.loc();
-    if (auto v = c.string("name")) spec.name = v->value;
-    if (auto v = c.string("sensor", true)) spec.sensor = *v;
-    spec.per_unit = c.number("per_unit");
-    spec.when = c.integer("when");
-    spec.cost = c.number("cost");
+    spec.loc = tr.loc();
+    if (auto v = tr.string("name")) spec.name = v->value;
+    if (auto v = tr.string("sensor", true)) spec.sensor = *v;
+    spec.per_unit = tr.number("per_unit");
+    spec.when = tr.integer("when");
+    spec.cost = tr.number("cost");
+    if (auto v = tr.strings("modules")) spec.modules = v->value;
     for (const auto* x : {&spec.per_unit, &spec.cost})
       if (*x && (*x)->value < 0.0)
         r.diags().error((*x)->loc, fmt::format("{}: a penalty must not be negative (all reinforcement is a cost, §5.3.6)", p));
-    s.penalties.push_back(spec);
+    c.terms.push_back(spec);
   });
+  return c;
 }
 
-void read_goal(TableReader& r, ScenarioSpec& s) {
-  if (const toml::node* n = r.node("all")) s.goal.loc = loc_of(*n);
+Located<std::vector<GoalClauseSpec>> read_goal(TableReader& r) {
+  Located<std::vector<GoalClauseSpec>> goal;
+  goal.loc = r.loc();
+  if (const toml::node* n = r.node("all")) goal.loc = loc_of(*n);
   r.each_table(
       "all",
       [&](const toml::table& t, const std::string& p) {
@@ -228,21 +261,15 @@ void read_goal(TableReader& r, ScenarioSpec& s) {
         c.equals = g.integer("equals");
         c.at_least = g.integer("at_least");
         c.at_most = g.integer("at_most");
-        s.goal.value.push_back(c);
+        goal.value.push_back(c);
       },
       true);
+  return goal;
 }
 
-void read_trials(TableReader& r, ScenarioSpec& s) {
-  if (auto v = r.integer("count", true)) {
-    if (v->value < 1 || v->value > 10'000'000)
-      r.diags().error(v->loc, fmt::format("trials.count = {} is out of range: must be between 1 and 10000000", v->value));
-    else
-      s.trials = *v;
-  }
-  std::int64_t mc = s.max_cycles;
-  if (r.integer_into("max_cycles", mc, 1, 1'000'000)) s.max_cycles = static_cast<std::uint32_t>(mc);
-  if (const toml::node* n = r.node("starts")) s.starts.loc = loc_of(*n);
+void read_starts(TableReader& r, Located<std::vector<StartSpec>>& starts) {
+  starts.loc = r.loc();
+  if (const toml::node* n = r.node("starts")) starts.loc = loc_of(*n);
   r.each_table(
       "starts",
       [&](const toml::table& t, const std::string& p) {
@@ -266,21 +293,64 @@ void read_trials(TableReader& r, ScenarioSpec& s) {
         st.number_into("jitter_m", spec.pose.jitter_m, 0.0, 100.0);
         double jd = 0.0;
         if (st.number_into("jitter_deg", jd, 0.0, 180.0)) spec.pose.jitter_rad = deg(jd);
-        s.starts.value.push_back(spec);
+        starts.value.push_back(spec);
       },
       true);
 }
 
-void read_labels(TableReader& r, ScenarioSpec& s) {
-  if (auto v = r.string("condition")) s.condition_template = v->value;
-  if (auto t = r.table("conditions")) {
-    for (auto&& [k, v] : *t) {
-      if (auto str = v.as_string())
-        s.condition_labels.push_back({{std::string(k.str()), loc_of(k.source())}, str->get()});
-      else
-        r.diags().error(loc_of(v), fmt::format("labels.conditions.{} must be a string", k.str()));
-    }
+void read_trial_count(TableReader& r, std::string_view key, Located<std::int64_t>& count) {
+  if (auto v = r.integer(key, true)) {
+    if (v->value < 1 || v->value > 10'000'000)
+      r.diags().error(v->loc, fmt::format("{} = {} is out of range: must be between 1 and 10000000", r.name(key), v->value));
+    else
+      count = *v;
   }
+}
+
+void read_max_cycles(TableReader& r, std::uint32_t& max_cycles) {
+  std::int64_t mc = max_cycles;
+  if (r.integer_into("max_cycles", mc, 1, 1'000'000)) max_cycles = static_cast<std::uint32_t>(mc);
+}
+
+void read_session(TableReader& r, SessionSpec& s) {
+  s.loc = r.loc();
+  if (auto v = r.string("name", true)) s.name = v->value;
+  read_trial_count(r, "trials", s.trials);
+  s.drive = r.string("drive");
+  s.learn = r.strings("learn");
+  if (auto v = r.string("frozen")) {
+    if (v->value != "greedy" && v->value != "epsilon")
+      r.diags().error(v->loc, fmt::format("{} must be \"greedy\" or \"epsilon\", not \"{}\"", r.name("frozen"), v->value));
+    else
+      s.frozen = *v;
+  }
+  if (auto v = r.string("credit")) {
+    if (v->value != "holistic" && v->value != "routed")
+      r.diags().error(v->loc, fmt::format("{} must be \"holistic\" or \"routed\", not \"{}\"", r.name("credit"), v->value));
+    else
+      s.credit = *v;
+  }
+  read_max_cycles(r, s.max_cycles);
+  if (auto t = r.table("costs")) {
+    TableReader c(*t, r.name("costs"), r.diags());
+    s.costs = read_costs(c);
+  }
+  if (auto t = r.table("goal")) {
+    TableReader g(*t, r.name("goal"), r.diags());
+    s.goal = read_goal(g);
+  }
+  read_starts(r, s.starts);
+}
+
+void read_architecture(TableReader& r, ScenarioSpec& s) {
+  if (auto v = r.string("kind", true)) {
+    if (v->value != "dol" && v->value != "peer")
+      r.diags().error(v->loc, fmt::format("architecture.kind must be \"dol\" or \"peer\", not \"{}\"", v->value));
+    else
+      s.architecture = *v;
+  }
+  if (auto v = r.strings("members")) s.peer_members = *v;
+  r.number_into("mediator_epsilon", s.mediator_epsilon, 0.0, 1.0);
 }
 
 void read_expert(TableReader& r, ScenarioSpec& s) {
@@ -376,11 +446,48 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
       s.rotation = read_action_table(r, "rotation");
       s.translation = read_action_table(r, "translation");
     });
-    section(top, "learner", true, [&](TableReader& r) { read_learner(r, s); });
-    section(top, "costs", true, [&](TableReader& r) { read_costs(r, s); });
-    section(top, "goal", true, [&](TableReader& r) { read_goal(r, s); });
-    section(top, "trials", true, [&](TableReader& r) { read_trials(r, s); });
-    section(top, "labels", false, [&](TableReader& r) { read_labels(r, s); });
+    if (top.has("learner") && top.has("modules"))
+      d.error(loc_of(*top.node("modules")), "a scenario has either one [learner] or [[modules]], not both");
+    section(top, "learner", false, [&](TableReader& r) {
+      s.single_learner = true;
+      s.modules_loc = r.loc();
+      s.modules.emplace_back();
+      read_module(r, s.modules.back(), false);
+    });
+    if (const toml::node* n = top.node("modules")) s.modules_loc = loc_of(*n);
+    top.each_table("modules", [&](const toml::table& t, const std::string& p) {
+      TableReader r(t, p, d);
+      s.modules.emplace_back();
+      read_module(r, s.modules.back(), true);
+    });
+    if (!top.has("learner") && !top.has("modules")) d.error(top.loc(), "missing [learner] (or [[modules]]): what learns?");
+    section(top, "architecture", false, [&](TableReader& r) { read_architecture(r, s); });
+    section(top, "costs", false, [&](TableReader& r) { s.costs = read_costs(r); });
+    section(top, "goal", false, [&](TableReader& r) { s.goal = read_goal(r); });
+    if (top.has("trials") && top.has("sessions"))
+      d.error(loc_of(*top.node("sessions")), "a scenario has either [trials] (one session) or [[sessions]], not both");
+    section(top, "trials", false, [&](TableReader& r) {
+      s.has_trials = true;
+      s.trials_loc = r.loc();
+      s.implicit.loc = r.loc();
+      read_trial_count(r, "count", s.implicit.trials);
+      read_max_cycles(r, s.implicit.max_cycles);
+      read_starts(r, s.implicit.starts);
+    });
+    if (const toml::node* n = top.node("sessions")) s.sessions_loc = loc_of(*n);
+    top.each_table("sessions", [&](const toml::table& t, const std::string& p) {
+      TableReader r(t, p, d);
+      s.sessions.emplace_back();
+      read_session(r, s.sessions.back());
+    });
+    if (!top.has("trials") && !top.has("sessions")) d.error(top.loc(), "missing [trials] (or [[sessions]]): how many trials?");
+    section(top, "labels", false, [&](TableReader& r) {
+      if (!s.single_learner) {
+        d.error(r.loc(), "[labels] goes with [learner]; a module of [[modules]] has its own labels table");
+        return;
+      }
+      read_labels(r, s.modules.front());
+    });
     section(top, "expert", false, [&](TableReader& r) { read_expert(r, s); });
   }
   if (result.errors.empty()) result.value = std::move(s);

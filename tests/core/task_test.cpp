@@ -30,14 +30,19 @@ TEST_CASE("task: inputs concatenate in the order chosen - ranges at range_bits (
 TEST_CASE("task: Table 6.1 penalties on the state an action led to", "[core]") {
   CostModel c;
   c.terms = {
-      {"range", {1, SensorKind::range}, PenaltyTerm::Kind::per_unit, 10.0, 0},
-      {"left", {0, SensorKind::goal2}, PenaltyTerm::Kind::when_equal, 12.5, 0},
-      {"middle", {1, SensorKind::goal2}, PenaltyTerm::Kind::when_equal, 50.0, 0},
-      {"right", {2, SensorKind::goal2}, PenaltyTerm::Kind::when_equal, 12.5, 0},
+      {"range", {1, SensorKind::range}, PenaltyTerm::Kind::per_unit, 10.0, 0, {0}},
+      {"left", {0, SensorKind::goal2}, PenaltyTerm::Kind::when_equal, 12.5, 0, {1}},
+      {"middle", {1, SensorKind::goal2}, PenaltyTerm::Kind::when_equal, 50.0, 0, {1}},
+      {"right", {2, SensorKind::goal2}, PenaltyTerm::Kind::when_equal, 12.5, 0, {1}},
   };
   CHECK(c.cost(three_groups({0, false, false, false}, {3, false, false, false}, {0, false, false, false})) == 30 + 75);
   CHECK(c.cost(three_groups({0, false, false, false}, {1, false, true, false}, {0, false, false, false})) == 10 + 25);
   CHECK(c.cost(three_groups({0, false, true, false}, {1, false, true, false}, {0, false, true, false})) == 10);
+  // Reward vector: each module is charged the terms routed to it.
+  const Percept far = three_groups({0, false, false, false}, {3, false, true, false}, {0, false, false, false});
+  CHECK(c.cost_for(far, 0) == 30);
+  CHECK(c.cost_for(far, 1) == 25);
+  CHECK(c.cost_for(far, 2) == 0);
 }
 
 TEST_CASE("task: the goal is a conjunction of sensor ranges", "[core]") {

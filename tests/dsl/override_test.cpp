@@ -29,7 +29,7 @@ TEST_CASE("dsl overrides: KEY=VALUE parses and sets integers, floats and boolean
   REQUIRE(r.ok());
   CHECK(r.value->world.timing.modem.baud == 1200);
   CHECK(r.value->world.timing.hold == dqlcs::SimTime::from_ms(500));
-  CHECK_FALSE(r.value->qlcs.learning);
+  CHECK_FALSE(r.value->arch.modules[0].params.learning);
 }
 
 TEST_CASE("dsl overrides: an override is checked like the file - unknown keys and bad values are errors", "[dsl]") {

@@ -88,15 +88,16 @@ TEST_CASE("dsl: the base scenario compiles with documented defaults", "[dsl]") {
   const ScenarioModel& m = *r.value;
   CHECK(m.name == "t");
   CHECK(m.seed == 1);
-  CHECK(m.module == "qlcs");
-  CHECK(m.task.inputs.bits() == 3);
-  CHECK(m.task.actions.bits() == 1);
-  CHECK(m.task.max_cycles == 50);
-  CHECK(m.qlcs.epsilon == 0.1);
+  REQUIRE(m.arch.modules.size() == 1);
+  CHECK(m.arch.modules[0].name == "qlcs");
+  CHECK(m.arch.condition_bits(0) == 3);
+  CHECK(m.arch.modules[0].output_bits == 1);
+  CHECK(m.sessions[0].max_cycles == 50);
+  CHECK(m.arch.modules[0].params.epsilon == 0.1);
   CHECK(m.world.timing.modem.baud == 2400);
   CHECK(m.world.robot.groups[0].sonar.range_bits == 3);
-  CHECK(m.plan.trials == 3);
-  CHECK(m.interpretation(2, 1) == "If middle.range = 2, back");
+  CHECK(m.plan.trials() == 3);
+  CHECK(m.interpretation(0, 2, 1) == "If middle.range = 2, back");
 }
 
 TEST_CASE("dsl: a TOML syntax error is reported where it is", "[dsl]") {
@@ -209,9 +210,9 @@ TEST_CASE("dsl: the shipped scenarios all compile", "[dsl]") {
 TEST_CASE("dsl: locate goal's inputs are left - middle - right Goal 2 - as in the thesis", "[dsl]") {
   const auto r = load_scenario_file(std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/locate_goal.toml");
   REQUIRE(r.ok());
-  CHECK(r.value->input_names == std::vector<std::string>{"left.goal2", "middle.goal2", "right.goal2"});
-  CHECK(r.value->plan.start_for(30) == 0);
-  CHECK(r.value->plan.start_for(31) == 1);
-  CHECK(r.value->plan.start_for(70) == 2);
-  CHECK(r.value->interpretation(0b100, 0b10) == "If goal is at left, turn CCW fast");
+  CHECK(r.value->info[0].input_names == std::vector<std::string>{"left.goal2", "middle.goal2", "right.goal2"});
+  CHECK(r.value->plan.sessions[0].start_for(30) == 0);
+  CHECK(r.value->plan.sessions[0].start_for(31) == 1);
+  CHECK(r.value->plan.sessions[0].start_for(70) == 2);
+  CHECK(r.value->interpretation(0, 0b100, 0b10) == "If goal is at left, turn CCW fast");
 }

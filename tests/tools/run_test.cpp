@@ -49,7 +49,8 @@ TEST_CASE("run: every q_after in trajectory.csv is the update formula applied to
   const auto files = files_of(m);
   const std::string& traj = files[4].second;
   std::map<std::pair<std::string, std::string>, double> q;
-  const auto actions = std::uint32_t{1} << m.task.actions.bits();
+  const auto& md = m.arch.modules[0];
+  const auto actions = std::uint32_t{1} << md.output_bits;
   std::istringstream in(traj);
   std::string line;
   std::getline(in, line);
@@ -65,10 +66,10 @@ TEST_CASE("run: every q_after in trajectory.csv is the update formula applied to
     CHECK(q_before == q[{f[3], f[4]}]);
     double v = 0.0;
     if (!terminal) {
-      v = q[{f[6], bit_string(0, m.task.actions.bits())}];
-      for (std::uint32_t a = 1; a < actions; ++a) v = std::min(v, q[{f[6], bit_string(a, m.task.actions.bits())}]);
+      v = q[{f[6], bit_string(0, md.output_bits)}];
+      for (std::uint32_t a = 1; a < actions; ++a) v = std::min(v, q[{f[6], bit_string(a, md.output_bits)}]);
     }
-    const double expected = std::max(0.0, (1.0 - m.qlcs.alpha) * q_before + m.qlcs.alpha * (cost + m.qlcs.gamma * v));
+    const double expected = std::max(0.0, (1.0 - md.params.alpha) * q_before + md.params.alpha * (cost + md.params.gamma * v));
     CHECK(q_after == expected);
     q[{f[3], f[4]}] = q_after;
     ++rows;
@@ -115,7 +116,7 @@ TEST_CASE("run: the expert policy is greedy and never learns", "[tools]") {
   app::RunSettings s;
   s.expert = true;
   const auto r = app::run_scenario(m, s);
-  for (const auto& c : r.agent->learner().rules().rules()) CHECK(c.visits == 0);
+  for (const auto& c : r.agent->learners()[0].rules().rules()) CHECK(c.visits == 0);
   for (const auto& t : r.trials) {
     CHECK(t.result.outcome == Outcome::goal);
     CHECK(t.result.cycles <= 7);

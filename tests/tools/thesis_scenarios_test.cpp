@@ -31,9 +31,9 @@ TEST_CASE("thesis §6.2.2.1: approach goal learns to halve its cycles and to go 
     const auto r = app::run_scenario(m);
     first += mean_cycles(r.trials, 1, 10);
     last += mean_cycles(r.trials, 91, 100);
-    const auto& codec = m.task.actions;
+    const auto& codec = *m.arch.modules[0].actions;
     for (std::uint32_t range = 2; range <= 7; ++range) {
-      const std::uint32_t a = best_action(r.agent->learner(), range);
+      const std::uint32_t a = best_action(r.agent->learners()[0], range);
       INFO("seed " << seed << ", range " << range << ": " << codec.label(a));
       CHECK(codec.decode(a).commands[0].positive); // T+ ...
       CHECK(codec.decode(a).commands[0].velocity > 0); // ... and moving: a forward translation
@@ -50,14 +50,14 @@ TEST_CASE("thesis §6.2.2.2: locate goal improves within each start block and tu
     const auto m = test::shipped("scenarios/thesis/locate_goal.toml", seed);
     const auto r = app::run_scenario(m);
     bool all_blocks = true;
-    for (const auto& b : m.plan.starts)
+    for (const auto& b : m.plan.sessions[0].starts)
       all_blocks = all_blocks && mean_cycles(r.trials, b.last - 4, b.last) < mean_cycles(r.trials, b.first, b.first + 4);
     improving += all_blocks;
     // 001: the right detector sees the beacon -> turn clockwise (R+); 100: left -> counter-clockwise.
-    const auto& codec = m.task.actions;
+    const auto& codec = *m.arch.modules[0].actions;
     INFO("seed " << seed);
-    CHECK(codec.decode(best_action(r.agent->learner(), 0b001)).commands[0].positive);
-    CHECK_FALSE(codec.decode(best_action(r.agent->learner(), 0b100)).commands[0].positive);
+    CHECK(codec.decode(best_action(r.agent->learners()[0], 0b001)).commands[0].positive);
+    CHECK_FALSE(codec.decode(best_action(r.agent->learners()[0], 0b100)).commands[0].positive);
   }
   INFO(improving << " of " << seeds << " seeds improve in all three start blocks");
   CHECK(improving > seeds / 2);

@@ -119,8 +119,7 @@ TEST_CASE("link faults: 1% loss and corruption over 10,000 cycles - nothing misd
   auto base = test::shipped("scenarios/thesis/approach_goal.toml", 3);
   base.world.timing.faults.loss_probability = 0.01;
   base.world.timing.faults.corruption_probability = 0.01;
-  base.plan.trials = 1700;
-  base.plan.starts[0].last = 1700;
+  base.plan.resize(1700);
   const auto run = app::run_scenario(base);
   const auto& c = run.counters;
   CHECK(c.cycles >= 10000);
@@ -136,8 +135,7 @@ TEST_CASE("link faults: 1% loss and corruption over 10,000 cycles - nothing misd
 TEST_CASE("link faults: a link that loses a third of its characters ends some trials as link_failure", "[tools]") {
   auto m = test::shipped("scenarios/thesis/approach_goal.toml", 1);
   m.world.timing.faults.loss_probability = 0.33;
-  m.plan.trials = 30;
-  m.plan.starts[0].last = 30;
+  m.plan.resize(30);
   const auto run = app::run_scenario(m);
   std::size_t failures = 0;
   for (const auto& t : run.trials) failures += t.result.outcome == Outcome::link_failure;

@@ -2,8 +2,6 @@
 
 #include "svg.hpp"
 
-#include "dqlcs/devices/robot_world.hpp"
-
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -49,31 +47,47 @@ std::string json_string(const std::string& s) {
   return out + "\"";
 }
 
+/// "#3-5, #9" for sorted 1-based classifier numbers.
+std::string ranges(const std::vector<std::size_t>& v) {
+  std::string out;
+  for (std::size_t i = 0; i < v.size();) {
+    std::size_t j = i;
+    while (j + 1 < v.size() && v[j + 1] == v[j] + 1) ++j;
+    out += fmt::format("{}#{}", out.empty() ? "" : " ", v[i]);
+    if (j > i) out += fmt::format("-{}", v[j]);
+    i = j + 1;
+  }
+  return out;
+}
+
 } // namespace
 
-MonolithicAgent make_agent(const dsl::ScenarioModel& m, bool expert) {
-  const std::uint8_t cbits = m.task.inputs.bits();
-  const std::uint8_t abits = m.task.actions.bits();
-  QlcsParams params = m.qlcs;
-  RuleBase rules = m.cover && !expert ? RuleBase(cbits, abits) : RuleBase::enumerate_all(cbits, abits, params.q_init);
-  if (expert) {
-    params.learning = false;
-    params.epsilon = 0.0;
-    for (std::size_t i = 0; i < rules.size(); ++i) {
-      Classifier& c = rules[i];
-      for (const auto& [cond, action] : m.expert)
-        if (cond.matches(c.condition.bits)) {
-          c.q = c.action == action ? 0.0 : 1.0;
-          break;
-        }
+DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert) {
+  Architecture arch = m.arch;
+  std::vector<Qlcs> learners;
+  for (std::uint32_t u = 0; u < arch.modules.size(); ++u) {
+    ModuleDef& md = arch.modules[u];
+    const std::uint8_t cbits = arch.condition_bits(u);
+    RuleBase rules = md.cover && !expert ? RuleBase(cbits, md.output_bits)
+                                         : RuleBase::enumerate_all(cbits, md.output_bits, md.params.q_init);
+    if (expert && u == 0) {
+      md.params.learning = false;
+      md.params.epsilon = 0.0;
+      for (std::size_t i = 0; i < rules.size(); ++i) {
+        Classifier& c = rules[i];
+        for (const auto& [cond, action] : m.expert)
+          if (cond.matches(c.condition.bits)) {
+            c.q = c.action == action ? 0.0 : 1.0;
+            break;
+          }
+      }
     }
+    learners.emplace_back(md.name, std::move(rules), md.params, RngStream(m.seed, "learner." + md.name));
   }
-  Qlcs learner(m.module, std::move(rules), params, RngStream(m.seed, "learner." + m.module));
-  return MonolithicAgent(m.task, std::move(learner));
+  return DqlcsAgent(std::move(arch), m.sessions, std::move(learners), RngStream(m.seed, "mediator"));
 }
 
 void TrajectoryRecorder::on_update(const UpdateRecord& r) {
-  if (rows == 0) csv = "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after\n";
   csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", r.trial, r.cycle, *r.module, r.condition, r.action, r.cost,
                      r.next_condition.empty() ? "estop" : r.next_condition, r.terminal ? 1 : 0, r.q_before, r.q_after);
   ++rows;
@@ -81,7 +95,9 @@ void TrajectoryRecorder::on_update(const UpdateRecord& r) {
 
 RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings) {
   RunResult r;
-  r.agent = std::make_unique<MonolithicAgent>(make_agent(m, settings.expert));
+  r.agent = std::make_unique<DqlcsAgent>(make_agent(m, settings.expert));
+  if (settings.start_from != nullptr)
+    for (const auto& [u, rules] : settings.start_from->modules) r.agent->learners()[u].rules() = rules;
   TrajectoryRecorder recorder;
   if (settings.trajectory) r.agent->set_observer(&recorder);
   devices::RobotWorld world(m.world);
@@ -91,24 +107,24 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
   });
   r.agent->set_observer(nullptr);
   if (settings.trajectory)
-    r.trajectory_csv = recorder.rows == 0
-                           ? "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after\n"
-                           : std::move(recorder.csv);
+    r.trajectory_csv = "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after\n" + recorder.csv;
   return r;
 }
 
 std::string trials_csv(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials) {
-  std::string s = "trial,start,cycles,outcome,sim_time_s,cost\n";
+  std::string s = "trial,session,start,cycles,outcome,sim_time_s,cost\n";
   for (const auto& t : trials) {
     const auto& start = m.world.starts[t.start_index];
-    s += fmt::format("{},{},{},{},{},{}\n", t.trial, csv_field(start.name.empty() ? std::to_string(t.start_index + 1) : start.name),
-                     t.result.cycles, to_string(t.result.outcome), exact_seconds(t.result.duration), t.result.cost);
+    s += fmt::format("{},{},{},{},{},{},{}\n", t.trial, csv_field(m.plan.sessions[t.session].name),
+                     csv_field(start.name.empty() ? std::to_string(t.start_index + 1) : start.name), t.result.cycles,
+                     to_string(t.result.outcome), exact_seconds(t.result.duration), t.result.cost);
   }
   return s;
 }
 
-std::string rules_csv(const dsl::ScenarioModel& m, const Qlcs& learner) {
-  const RuleBase& rb = learner.rules();
+std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std::uint32_t u) {
+  const RuleBase& rb = agent.learners()[u].rules();
+  const ModuleDef& md = m.arch.modules[u];
   // Best = the first classifier of lowest Q among those with the same condition.
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> best_of;
   for (std::size_t i = 0; i < rb.size(); ++i) {
@@ -116,71 +132,40 @@ std::string rules_csv(const dsl::ScenarioModel& m, const Qlcs& learner) {
     auto [it, fresh] = best_of.try_emplace(key, i);
     if (!fresh && rb[i].q < rb[it->second].q) it->second = i;
   }
-  std::string s = "classifier,condition,action,q,visits,best,interpretation\n";
+  // For a module others read: which of their classifiers each output string feeds (§5.3.1).
+  const auto consumers = m.consumers(u);
+  std::map<std::uint32_t, std::string> feeds;
+  if (!consumers.empty()) {
+    for (std::uint32_t out = 0; out < (1U << md.output_bits); ++out) {
+      std::string text;
+      for (const auto c : consumers) {
+        const ModuleDef& cd = m.arch.modules[c];
+        std::size_t pos = 0;
+        while (!(cd.inputs[pos].from_module && cd.inputs[pos].module == u)) ++pos;
+        std::vector<std::size_t> hit;
+        const RuleBase& crb = agent.learners()[c].rules();
+        for (std::size_t i = 0; i < crb.size(); ++i)
+          if (m.field(c, crb[i].condition.bits, pos) == out) hit.push_back(i + 1);
+        text += fmt::format("{}{} {}", text.empty() ? "" : "; ", cd.name, hit.empty() ? "none" : ranges(hit));
+      }
+      feeds[out] = text;
+    }
+  }
+  std::string s = "classifier,condition,action,q,visits,best,interpretation";
+  s += consumers.empty() ? "\n" : ",feeds\n";
   for (std::size_t i = 0; i < rb.size(); ++i) {
     const Classifier& c = rb[i];
     const bool best = best_of.at({c.condition.care, c.condition.bits}) == i;
+    const std::string action_text = md.actions ? md.actions->label(c.action) : "output " + bit_string(c.action, md.output_bits);
     const std::string interp = c.condition.care == ((1U << c.condition.length) - 1U)
-                                   ? m.interpretation(c.condition.bits, c.action)
-                                   : "If " + c.condition.to_string() + ", " + m.task.actions.label(c.action);
-    s += fmt::format("{},{},{},{},{},{},{}\n", i + 1, c.condition.to_string(), bit_string(c.action, rb.action_bits()), c.q,
+                                   ? m.interpretation(u, c.condition.bits, c.action)
+                                   : "If " + c.condition.to_string() + ", " + action_text;
+    s += fmt::format("{},{},{},{},{},{},{}", i + 1, c.condition.to_string(), bit_string(c.action, rb.action_bits()), c.q,
                      c.visits, best ? 1 : 0, csv_field(interp));
+    if (!consumers.empty()) s += fmt::format(",{}", csv_field(feeds[c.action]));
+    s += '\n';
   }
   return s;
-}
-
-std::string counters_json(const devices::LinkCounters& c) {
-  return fmt::format("{{\"chars_sent_up\": {}, \"chars_sent_down\": {}, \"chars_delivered\": {}, \"chars_lost\": {}, "
-                     "\"chars_corrupted\": {}, \"chars_retransmitted\": {}, \"cycles_abandoned\": {}, "
-                     "\"packets_mismatched\": {}, \"base_commands\": {}, \"base_errors\": {}, \"sonar_pings\": {}}}",
-                     c.modem_chars_up, c.modem_chars_down, c.chars_delivered, c.chars_lost, c.chars_corrupted,
-                     c.chars_retransmitted, c.cycles_abandoned, c.packets_mismatched, c.base_commands, c.base_errors,
-                     c.sonar_pings);
-}
-
-std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool expert) {
-  std::uint32_t goal = 0, timeout = 0, estop = 0, link_failure = 0;
-  SimTime total{};
-  double cost = 0.0;
-  for (const auto& t : r.trials) {
-    goal += t.result.outcome == Outcome::goal;
-    timeout += t.result.outcome == Outcome::timeout;
-    estop += t.result.outcome == Outcome::estop;
-    link_failure += t.result.outcome == Outcome::link_failure;
-    total += t.result.duration;
-    cost += t.result.cost;
-  }
-  const auto n = static_cast<std::uint32_t>(r.trials.size());
-  const std::uint32_t k = std::min<std::uint32_t>(10, n);
-  std::string starts = "[";
-  for (const auto& b : m.plan.starts) {
-    const auto& sp = m.world.starts[b.start_index];
-    starts += fmt::format("{}{{\"name\": {}, \"first\": {}, \"last\": {}, \"mean_cycles\": {}}}", starts.size() > 1 ? ", " : "",
-                          json_string(sp.name), b.first, b.last, mean_cycles(r.trials, b.first, b.last));
-  }
-  starts += "]";
-  return fmt::format(
-      "{{\n"
-      "  \"format\": \"dqlcs-summary/1\",\n"
-      "  \"scenario\": {},\n"
-      "  \"file\": {},\n"
-      "  \"seed\": {},\n"
-      "  \"policy\": {},\n"
-      "  \"trials\": {},\n"
-      "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}}},\n"
-      "  \"mean_cycles\": {},\n"
-      "  \"mean_cycles_first_10\": {},\n"
-      "  \"mean_cycles_last_10\": {},\n"
-      "  \"starts\": {},\n"
-      "  \"total_cost\": {},\n"
-      "  \"sim_time_s\": {},\n"
-      "  \"link\": {},\n"
-      "  \"modules\": [{{\"name\": {}, \"classifiers\": {}, \"condition_bits\": {}, \"action_bits\": {}}}]\n"
-      "}}\n",
-      json_string(m.name), json_string(m.file), m.seed, expert ? "\"expert\"" : "\"qlcs\"", n, goal, timeout, estop, link_failure,
-      mean_cycles(r.trials, 1, n), mean_cycles(r.trials, 1, k), mean_cycles(r.trials, n - k + 1, n), starts, cost,
-      exact_seconds(total), counters_json(r.counters), json_string(m.module), r.agent->learner().rules().size(), m.task.inputs.bits(),
-      m.task.actions.bits());
 }
 
 std::string learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials) {
@@ -206,17 +191,97 @@ std::string learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<Tr
   if (!timeouts.points.empty()) all.push_back(timeouts);
   if (!estops.points.empty()) all.push_back(estops);
   if (!link_failures.points.empty()) all.push_back(link_failures);
-  return line_chart(fmt::format("{} (seed {}): learning curve", m.name, m.seed), "trial", "cycles to the end of the trial", all);
+  std::vector<std::pair<double, std::string>> dividers;
+  if (m.plan.sessions.size() > 1)
+    for (std::uint32_t s = 0; s < m.plan.sessions.size(); ++s)
+      dividers.emplace_back(m.plan.span(s).first - 0.5, m.plan.sessions[s].name);
+  return line_chart(fmt::format("{} (seed {}): learning curve", m.name, m.seed), "trial", "cycles to the end of the trial", all,
+                    dividers);
+}
+
+std::string counters_json(const devices::LinkCounters& c) {
+  return fmt::format("{{\"chars_sent_up\": {}, \"chars_sent_down\": {}, \"chars_delivered\": {}, \"chars_lost\": {}, "
+                     "\"chars_corrupted\": {}, \"chars_retransmitted\": {}, \"cycles_abandoned\": {}, "
+                     "\"packets_mismatched\": {}, \"base_commands\": {}, \"base_errors\": {}, \"sonar_pings\": {}}}",
+                     c.modem_chars_up, c.modem_chars_down, c.chars_delivered, c.chars_lost, c.chars_corrupted,
+                     c.chars_retransmitted, c.cycles_abandoned, c.packets_mismatched, c.base_commands, c.base_errors,
+                     c.sonar_pings);
+}
+
+double mean_cycles_last(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& t, std::uint32_t s, std::uint32_t n) {
+  const auto [first, last] = m.plan.span(s);
+  return mean_cycles(t, last + 1 > first + n ? last + 1 - n : first, last);
+}
+
+std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool expert) {
+  std::uint32_t goal = 0, timeout = 0, estop = 0, link_failure = 0;
+  SimTime total{};
+  double cost = 0.0;
+  for (const auto& t : r.trials) {
+    goal += t.result.outcome == Outcome::goal;
+    timeout += t.result.outcome == Outcome::timeout;
+    estop += t.result.outcome == Outcome::estop;
+    link_failure += t.result.outcome == Outcome::link_failure;
+    total += t.result.duration;
+    cost += t.result.cost;
+  }
+  const auto n = static_cast<std::uint32_t>(r.trials.size());
+  const std::uint32_t k = std::min<std::uint32_t>(10, n);
+  std::string sessions;
+  std::string starts;
+  for (std::uint32_t s = 0; s < m.plan.sessions.size(); ++s) {
+    const auto [first, last] = m.plan.span(s);
+    if (first > n) break;
+    const std::uint32_t end = std::min(last, n);
+    const std::uint32_t k10 = std::min<std::uint32_t>(10, end - first + 1);
+    sessions += fmt::format("{}{{\"name\": {}, \"first\": {}, \"last\": {}, \"mean_cycles\": {}, \"mean_cycles_first_10\": {}, "
+                            "\"mean_cycles_last_10\": {}, \"mean_cycles_last_20\": {}}}",
+                            sessions.empty() ? "" : ", ", json_string(m.plan.sessions[s].name), first, end,
+                            mean_cycles(r.trials, first, end), mean_cycles(r.trials, first, first + k10 - 1),
+                            mean_cycles(r.trials, end + 1 - k10, end), mean_cycles_last(m, r.trials, s, 20));
+    for (const auto& b : m.plan.sessions[s].starts) {
+      const auto& sp = m.world.starts[b.start_index];
+      starts += fmt::format("{}{{\"name\": {}, \"first\": {}, \"last\": {}, \"mean_cycles\": {}}}", starts.empty() ? "" : ", ",
+                            json_string(sp.name), first + b.first - 1, first + b.last - 1,
+                            mean_cycles(r.trials, first + b.first - 1, first + b.last - 1));
+    }
+  }
+  std::string modules;
+  for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u)
+    modules += fmt::format("{}{{\"name\": {}, \"classifiers\": {}, \"condition_bits\": {}, \"action_bits\": {}}}",
+                           u == 0 ? "" : ", ", json_string(m.arch.modules[u].name), r.agent->learners()[u].rules().size(),
+                           m.arch.condition_bits(u), m.arch.modules[u].output_bits);
+  return fmt::format(
+      "{{\n"
+      "  \"format\": \"dqlcs-summary/2\",\n"
+      "  \"scenario\": {},\n"
+      "  \"file\": {},\n"
+      "  \"seed\": {},\n"
+      "  \"policy\": {},\n"
+      "  \"trials\": {},\n"
+      "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}}},\n"
+      "  \"mean_cycles\": {},\n"
+      "  \"mean_cycles_first_10\": {},\n"
+      "  \"mean_cycles_last_10\": {},\n"
+      "  \"sessions\": [{}],\n"
+      "  \"starts\": [{}],\n"
+      "  \"total_cost\": {},\n"
+      "  \"sim_time_s\": {},\n"
+      "  \"link\": {},\n"
+      "  \"modules\": [{}]\n"
+      "}}\n",
+      json_string(m.name), json_string(m.file), m.seed, expert ? "\"expert\"" : "\"qlcs\"", n, goal, timeout, estop,
+      link_failure, mean_cycles(r.trials, 1, n), mean_cycles(r.trials, 1, k), mean_cycles(r.trials, n - k + 1, n), sessions,
+      starts, cost, exact_seconds(total), counters_json(r.counters), modules);
 }
 
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,
                                                               bool expert) {
-  std::vector<std::pair<std::string, std::string>> files = {
-      {"trials.csv", trials_csv(m, r.trials)},
-      {"rules-" + m.module + ".csv", rules_csv(m, r.agent->learner())},
-      {"summary.json", summary_json(m, r, expert)},
-      {"learning-curve.svg", learning_curve_svg(m, r.trials)},
-  };
+  std::vector<std::pair<std::string, std::string>> files = {{"trials.csv", trials_csv(m, r.trials)}};
+  for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u)
+    files.emplace_back("rules-" + m.arch.modules[u].name + ".csv", rules_csv(m, *r.agent, u));
+  files.emplace_back("summary.json", summary_json(m, r, expert));
+  files.emplace_back("learning-curve.svg", learning_curve_svg(m, r.trials));
   if (!r.trajectory_csv.empty()) files.emplace_back("trajectory.csv", r.trajectory_csv);
   return files;
 }

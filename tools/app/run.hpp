@@ -1,8 +1,8 @@
 #pragma once
-// What `dqlcs run` does, as a library: build the learner and the timed world from a compiled
-// scenario, run the trials, and write the output files. Tests call it in-process.
+// What `dqlcs run` does, as a library: build the learners and the timed world from a compiled
+// scenario, run the sessions' trials, and write the output files. Tests call it in-process.
+#include "dqlcs/core/dqlcs.hpp"
 #include "dqlcs/core/experiment.hpp"
-#include "dqlcs/core/monolithic_agent.hpp"
 #include "dqlcs/devices/robot_world.hpp"
 #include "dqlcs/dsl/scenario.hpp"
 
@@ -10,13 +10,14 @@
 #include <memory>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dqlcs::app {
 
-/// The learner of a scenario. With `expert`, the scenario's scripted policy instead: greedy, no
-/// learning, Q = 0 for the expert's action and 1 for the others (used to calibrate geometry).
-MonolithicAgent make_agent(const dsl::ScenarioModel& m, bool expert = false);
+/// The learners of a scenario, one QLCS per module. With `expert`, a single learner's scripted
+/// policy instead: greedy, no learning, Q = 0 for the expert's action and 1 for the others.
+DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert = false);
 
 /// Collects learner updates in memory (for trajectory.csv).
 class TrajectoryRecorder final : public UpdateObserver {
@@ -29,18 +30,24 @@ public:
 struct RunResult {
   std::vector<TrialRecord> trials;
   devices::LinkCounters counters; ///< link and device counters summed over the trials
-  std::unique_ptr<MonolithicAgent> agent;
-  std::string trajectory_csv; ///< empty unless asked for
+  std::unique_ptr<DqlcsAgent> agent;
+  std::string trajectory_csv;     ///< empty unless asked for
+};
+
+/// A rule base read from a file, for the modules it names (dqlcs-rules format, see rules_io.hpp).
+struct SavedRules {
+  std::vector<std::pair<std::uint32_t, RuleBase>> modules;
 };
 
 struct RunSettings {
   bool expert = false;
   bool trajectory = false;
+  const SavedRules* start_from = nullptr; ///< replaces the named modules' rule bases before the first trial
   /// Called after every trial (progress output).
   std::function<void(const TrialRecord&)> on_trial;
 };
 
-/// Runs every trial of the scenario.
+/// Runs every session's trials.
 RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings = {});
 
 /// The counters as a JSON object (summary.json, dqlcs timing --format json).
@@ -48,18 +55,23 @@ std::string counters_json(const devices::LinkCounters& c);
 
 /// The output files' contents.
 std::string trials_csv(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials);
-std::string rules_csv(const dsl::ScenarioModel& m, const Qlcs& learner);
-/// Cycles a trial, a 10-trial running mean, timeouts and E-stops marked.
+/// Module `u`'s rule table, in classifier order (Tables 6.3, 6.4); a module read by others also
+/// says which of their classifiers each of its output strings feeds.
+std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std::uint32_t u);
+/// Cycles a trial, a 10-trial running mean, timeouts, E-stops and link failures marked, sessions divided.
 std::string learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials);
 std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool expert);
 
-/// The files `dqlcs run` writes, in order: trials.csv, rules-<module>.csv, summary.json,
-/// learning-curve.svg and, when the run recorded one, trajectory.csv.
+/// The files `dqlcs run` writes, in order: trials.csv, one rules-<module>.csv per module,
+/// summary.json, learning-curve.svg and, when the run recorded one, trajectory.csv.
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,
                                                               bool expert);
 
 /// Writes `files` (name -> contents) into `dir` (created if missing) so that either all appear or
 /// none: each is written to a temporary name first and renamed once all are written. Throws on failure.
 void write_outputs_atomically(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files);
+
+/// Mean cycles of the last `n` trials of session `s`.
+double mean_cycles_last(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& t, std::uint32_t s, std::uint32_t n);
 
 } // namespace dqlcs::app

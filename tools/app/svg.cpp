@@ -40,7 +40,7 @@ std::string tick_label(double v, double step) {
 } // namespace
 
 std::string line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
-                       const std::vector<Series>& series) {
+                       const std::vector<Series>& series, const std::vector<std::pair<double, std::string>>& dividers) {
   const double w = 720, h = 420, left = 70, right = 190, top = 40, bottom = 55;
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   bool any = false;
@@ -85,6 +85,10 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
                      escape(x_label));
   svg += fmt::format("<text x=\"18\" y=\"{0:.1f}\" text-anchor=\"middle\" transform=\"rotate(-90 18 {0:.1f})\">{1}</text>\n",
                      top + ph / 2, escape(y_label));
+  for (const auto& [x, label] : dividers)
+    svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#888\" stroke-dasharray=\"4 3\"/>"
+                       "<text x=\"{3:.1f}\" y=\"{4:.1f}\" fill=\"#555\">{5}</text>\n",
+                       px(x), top, top + ph, px(x) + 4, top + 12, escape(label));
   for (std::size_t i = 0; i < series.size(); ++i) {
     const Series& s = series[i];
     if (s.line && s.points.size() > 1) {

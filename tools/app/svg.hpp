@@ -15,9 +15,10 @@ struct Series {
   bool markers = false; ///< a dot at each point
 };
 
-/// A line chart with axes, "nice" ticks, axis labels and a legend.
+/// A line chart with axes, "nice" ticks, axis labels and a legend; `dividers` are labelled
+/// vertical lines at the given x (e.g. where a session begins).
 std::string line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
-                       const std::vector<Series>& series);
+                       const std::vector<Series>& series, const std::vector<std::pair<double, std::string>>& dividers = {});
 
 /// Several charts of line_chart's size in one SVG document, one above the other.
 std::string stack_charts(const std::vector<std::string>& charts);

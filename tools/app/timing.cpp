@@ -96,19 +96,18 @@ void TraceRecorder::instant(std::string_view track, std::string_view name, SimTi
 
 TimingRun run_timing(const dsl::ScenarioModel& m, std::optional<std::uint64_t> max_cycles) {
   TimingRun run;
-  MonolithicAgent agent = make_agent(m);
+  DqlcsAgent agent = make_agent(m);
   devices::RobotWorld world(m.world, &run.trace);
   devices::LinkCounters total;
   SimTime elapsed{};
-  std::vector<TrialRecord> records;
-  for (std::uint32_t t = 1; t <= m.plan.trials; ++t) {
-    run.trace.set_offset(elapsed);
-    const TrialContext ctx{t, m.plan.start_for(t)};
-    records.push_back(TrialRecord{t, ctx.start_index, world.run_trial(ctx, agent)});
-    elapsed += records.back().result.duration;
-    total += world.last_counters();
-    if (max_cycles && total.cycles >= *max_cycles) break;
-  }
+  auto records = run_experiment(
+      world, agent, m.plan,
+      [&](const TrialRecord& t) {
+        elapsed += t.result.duration;
+        run.trace.set_offset(elapsed); // the next trial's times follow this one's
+        total += world.last_counters();
+      },
+      [&] { return max_cycles && total.cycles >= *max_cycles; });
   run.report = analyse(m, run.trace);
   run.report.counters = total;
   run.report.trials = records.size();

@@ -10,8 +10,9 @@
 namespace dqlcs {
 
 struct TrialContext {
-  std::uint32_t trial = 1;        ///< 1-based trial number
+  std::uint32_t trial = 1;        ///< 1-based trial number, counted across sessions
   std::uint32_t start_index = 0;  ///< index into the scenario's start poses
+  std::uint32_t session = 0;      ///< index of the session the trial belongs to
 };
 
 struct Decision {
@@ -53,6 +54,8 @@ protected:
 class Agent {
 public:
   virtual ~Agent() = default;
+  /// A new shaping session begins (who learns, from which cost, toward which goal).
+  virtual void begin_session(std::uint32_t /*session*/) {}
   virtual void begin_trial(const TrialContext& ctx) = 0;
   /// A decoded sensor message arrived (§4.1.3 steps 6-11 for the previous action, 1-4 for the next).
   virtual Decision on_percept(const Percept& p) = 0;

@@ -47,6 +47,8 @@ public:
   /// Every (condition, action) pair with exact conditions, in classifier order: conditions in
   /// ascending binary, actions ascending within each (Tables 6.3 and 6.4 number them so).
   static RuleBase enumerate_all(std::uint8_t condition_bits, std::uint8_t action_bits, double q_init);
+  /// A rule base holding exactly `rules`, in that order (e.g. read back from a saved file).
+  static RuleBase from_rules(std::uint8_t condition_bits, std::uint8_t action_bits, std::vector<Classifier> rules);
 
   [[nodiscard]] std::uint8_t condition_bits() const { return condition_bits_; }
   [[nodiscard]] std::uint8_t action_bits() const { return action_bits_; }

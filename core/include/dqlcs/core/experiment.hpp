@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
+#include <utility>
 #include <string_view>
 #include <vector>
 
@@ -29,27 +31,45 @@ public:
   virtual TrialResult run_trial(const TrialContext& ctx, Agent& agent) = 0;
 };
 
-/// Trials first..last (1-based, inclusive) start from start pose `start_index`.
+/// Trials first..last (1-based within their session, inclusive) start from start pose `start_index`.
 struct StartBlock {
   std::uint32_t first = 1;
   std::uint32_t last = 1;
   std::uint32_t start_index = 0;
 };
 
-struct ExperimentPlan {
+/// One shaping session's trials (§6.2): they run after the previous session's, with the
+/// learners' Q-values carried over.
+struct SessionPlan {
+  std::string name;
   std::uint32_t trials = 1;
   std::vector<StartBlock> starts; ///< must cover 1..trials; the last matching block wins
-  [[nodiscard]] std::uint32_t start_for(std::uint32_t trial) const;
+  [[nodiscard]] std::uint32_t start_for(std::uint32_t trial_in_session) const;
+};
+
+struct ExperimentPlan {
+  std::vector<SessionPlan> sessions;
+  [[nodiscard]] std::uint32_t trials() const;
+  /// Session index and trial-within-session of a 1-based global trial number.
+  [[nodiscard]] std::pair<std::uint32_t, std::uint32_t> locate(std::uint32_t trial) const;
+  /// Global trial numbers of a session's first and last trials.
+  [[nodiscard]] std::pair<std::uint32_t, std::uint32_t> span(std::uint32_t session) const;
+  /// Cuts the plan at `n` trials, or extends the last session's last start block to reach `n`.
+  void resize(std::uint32_t n);
 };
 
 struct TrialRecord {
-  std::uint32_t trial = 0;
+  std::uint32_t trial = 0;        ///< 1-based, across sessions
   std::uint32_t start_index = 0;
+  std::uint32_t session = 0;
   TrialResult result;
 };
 
+/// Runs the plan's sessions in order; `on_trial` sees each trial as it ends, and when `stop`
+/// answers true after a trial the run ends there.
 std::vector<TrialRecord> run_experiment(World& world, Agent& agent, const ExperimentPlan& plan,
-                                        const std::function<void(const TrialRecord&)>& on_trial = {});
+                                        const std::function<void(const TrialRecord&)>& on_trial = {},
+                                        const std::function<bool()>& stop = {});
 
 /// Mean cycles of trials first..last (1-based, inclusive) in `records`.
 double mean_cycles(const std::vector<TrialRecord>& records, std::uint32_t first, std::uint32_t last);

@@ -36,6 +36,7 @@ public:
   RuleBase& rules() { return rules_; }
   [[nodiscard]] const QlcsParams& params() const { return params_; }
   void set_learning(bool on) { params_.learning = on; }
+  void set_epsilon(double e) { params_.epsilon = e; }
 
   /// Steps 2, 3 and 11 of §4.1.3: the eligible set of `state` (covering if empty), then the
   /// lowest-Q rule with probability 1-ε (ties broken uniformly at random), else a uniformly random

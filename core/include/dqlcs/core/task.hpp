@@ -47,6 +47,8 @@ struct PenaltyTerm {
   Kind kind = Kind::per_unit;
   double amount = 0.0; ///< >= 0: all reinforcement is a penalty (§5.3.6)
   std::uint32_t value = 0;
+  std::vector<std::uint32_t> modules; ///< reward-vector routing: the modules this term is charged to
+  [[nodiscard]] double cost(const Percept& p) const;
 };
 
 /// The immediate cost c(s,a), evaluated on the state that the action led to.
@@ -55,6 +57,8 @@ struct CostModel {
   double estop_cost = 1000.0; ///< the "very high cost" of an E-stop (§5.1.4; the value is ours)
 
   [[nodiscard]] double cost(const Percept& p) const;
+  /// The part of the cost routed to `module`: the terms that name it.
+  [[nodiscard]] double cost_for(const Percept& p, std::uint32_t module) const;
 };
 
 /// One clause of the goal: lo <= sensor value <= hi.

@@ -4,7 +4,7 @@
 // Every key is documented in docs/scenario-reference.md.
 #include "dqlcs/core/classifier.hpp"
 #include "dqlcs/core/experiment.hpp"
-#include "dqlcs/core/monolithic_agent.hpp"
+#include "dqlcs/core/dqlcs.hpp"
 #include "dqlcs/core/qlcs.hpp"
 #include "dqlcs/devices/robot_world.hpp"
 
@@ -51,6 +51,13 @@ struct PenaltySpec {
   std::optional<Located<double>> per_unit;
   std::optional<Located<std::int64_t>> when;
   std::optional<Located<double>> cost;
+  std::vector<Located<std::string>> modules; ///< reward-vector routing
+};
+
+struct CostsSpec {
+  SourceLoc loc;
+  double estop = 1000.0;
+  std::vector<PenaltySpec> terms;
 };
 
 struct GoalClauseSpec {
@@ -71,6 +78,33 @@ struct ExpertRuleSpec {
   Located<std::string> action;    ///< an action label as the rule tables print it
 };
 
+/// A learning module: [learner] (the one module of a monolithic system) or one of [[modules]].
+struct ModuleSpec {
+  SourceLoc loc;
+  Located<std::string> name;
+  Located<std::vector<Located<std::string>>> inputs;             ///< sensor names or module names
+  std::optional<Located<std::vector<Located<std::string>>>> actions; ///< robot-action tables it drives
+  std::optional<Located<std::int64_t>> output_bits;              ///< a thinker's action width
+  QlcsParams qlcs;
+  Located<std::string> rules{"all", {}};
+  std::string condition_template;
+  std::vector<std::pair<Located<std::string>, std::string>> condition_labels;
+};
+
+struct SessionSpec {
+  SourceLoc loc;
+  std::string name;
+  Located<std::int64_t> trials{1, {}};
+  std::optional<Located<std::string>> drive;
+  std::optional<Located<std::vector<Located<std::string>>>> learn;
+  Located<std::string> frozen{"greedy", {}};
+  Located<std::string> credit{"holistic", {}};
+  std::uint32_t max_cycles = 50;
+  std::optional<CostsSpec> costs;
+  std::optional<Located<std::vector<GoalClauseSpec>>> goal;
+  Located<std::vector<StartSpec>> starts;
+};
+
 struct ScenarioSpec {
   std::string file;
   Located<std::string> name;
@@ -85,26 +119,33 @@ struct ScenarioSpec {
 
   std::optional<Located<std::vector<ActionSpec>>> rotation, translation;
 
-  Located<std::string> module;
-  Located<std::vector<Located<std::string>>> inputs;
-  Located<std::vector<Located<std::string>>> action_tables;
-  QlcsParams qlcs;
-  Located<std::string> rules{"all", {}};
+  std::vector<ModuleSpec> modules;  ///< [learner] alone, or [[modules]]
+  bool single_learner = false;      ///< the file used [learner]
+  SourceLoc modules_loc;
+  Located<std::string> architecture{"", {}}; ///< "", "dol" or "peer"
+  Located<std::vector<Located<std::string>>> peer_members;
+  double mediator_epsilon = 0.1;
 
-  double estop_cost = 1000.0;
-  std::vector<PenaltySpec> penalties;
-  Located<std::vector<GoalClauseSpec>> goal;
+  std::optional<CostsSpec> costs;
+  std::optional<Located<std::vector<GoalClauseSpec>>> goal;
 
-  Located<std::int64_t> trials{1, {}};
-  std::uint32_t max_cycles = 50;
-  Located<std::vector<StartSpec>> starts;
+  bool has_trials = false;          ///< [trials]: one implicit session
+  SourceLoc trials_loc;
+  SessionSpec implicit;             ///< from [trials]
+  std::vector<SessionSpec> sessions;
+  SourceLoc sessions_loc;
 
-  std::string condition_template;
-  std::vector<std::pair<Located<std::string>, std::string>> condition_labels;
   std::vector<ExpertRuleSpec> expert;
 };
 
 // ------------------------------------------------------------------ model (validated)
+
+/// What the rule tables need to read a module's strings (Tables 6.3, 6.4).
+struct ModuleInfo {
+  std::vector<std::string> input_names;  ///< "middle.range", or a module's name, in condition order
+  std::string condition_template;        ///< e.g. "goal is {middle.range} units away"
+  std::map<std::uint32_t, std::string> condition_labels;
+};
 
 struct ScenarioModel {
   std::string file;
@@ -112,18 +153,20 @@ struct ScenarioModel {
   std::string description;
   std::uint64_t seed = 1;
   devices::WorldModel world;
-  TaskSpec task;
-  QlcsParams qlcs;
-  std::string module;       ///< the learning module's name (rules-<module>.csv)
-  bool cover = false;       ///< rules = "cover": start empty, cover unseen states
-  ExperimentPlan plan;
-  std::vector<std::string> input_names;  ///< "middle.range", ... in condition order
-  std::string condition_template;        ///< e.g. "goal is {middle.range} units away"
-  std::map<std::uint32_t, std::string> condition_labels;
-  std::vector<std::pair<Condition, std::uint32_t>> expert; ///< scripted policy: first match wins
+  Architecture arch;
+  std::vector<ModuleInfo> info;          ///< per module
+  std::vector<SessionDef> sessions;      ///< per session: driver, learners, credit, costs, goal
+  ExperimentPlan plan;                   ///< per session: trials and start poses
+  std::vector<std::pair<Condition, std::uint32_t>> expert; ///< scripted policy of a single learner
 
-  /// "If <condition reading>, <action label>" (Tables 6.3, 6.4).
-  [[nodiscard]] std::string interpretation(std::uint32_t state, std::uint32_t action) const;
+  /// "If <condition reading>, <action reading>" for module `m` (Tables 6.3, 6.4).
+  [[nodiscard]] std::string interpretation(std::uint32_t m, std::uint32_t state, std::uint32_t action) const;
+  /// The value of module m's i-th input within one of its condition strings.
+  [[nodiscard]] std::uint32_t field(std::uint32_t m, std::uint32_t state, std::size_t i) const;
+  /// The modules that read module m's output.
+  [[nodiscard]] std::vector<std::uint32_t> consumers(std::uint32_t m) const;
+  /// Index of the module called `name`.
+  [[nodiscard]] std::optional<std::uint32_t> module_index(std::string_view name) const;
   /// Sets the seed of the scenario and of its world.
   void set_seed(std::uint64_t s) {
     seed = s;

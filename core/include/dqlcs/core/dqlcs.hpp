@@ -1,0 +1,120 @@
+#pragma once
+// The Distributed Q-learning Classifier System (§4.2, §5.3): learning modules (QLCSs) in a graph.
+// A module's condition is the concatenation of its inputs — sensor bits from the decoded message,
+// or the action strings other modules chose this cycle. The mediator splits the message among
+// the modules, runs them inputs-first, routes the driving module's action to the robot and
+// distributes the reinforcement.
+//   monolithic (§6.1): one module on sensors that drives the robot;
+//   DOL (§4.2.3): thinkers on sensors, a combiner on their outputs that drives the robot; more
+//     layers when a module's inputs are other combiners;
+//   Peer (§4.2.2): several modules on the same input each nominate an action; the mediator picks
+//     one and reinforces only its nominator.
+// Sessions (§4.2.3.4, §6.2) say which module drives, which learn, from which cost and goal.
+#include "dqlcs/core/agent.hpp"
+#include "dqlcs/core/qlcs.hpp"
+#include "dqlcs/core/task.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dqlcs {
+
+/// Where condition bits come from: a decoded sensor value, or another module's action string.
+struct ModuleInput {
+  bool from_module = false;
+  SensorRef sensor;        ///< when !from_module
+  std::uint32_t module = 0; ///< when from_module
+};
+
+struct ModuleDef {
+  std::string name;
+  std::vector<ModuleInput> inputs;     ///< condition bits, in this order (§5.3.1)
+  std::uint8_t range_bits = 3;         ///< width of a sensor range input
+  std::uint8_t output_bits = 0;        ///< action string width
+  std::optional<ActionCodec> actions;  ///< robot-action tables, when the module can drive the robot
+  QlcsParams params;                   ///< as declared (a session may freeze the module)
+  bool cover = false;                  ///< start with no rules, cover each unseen state
+};
+
+/// Peer architecture (§4.2.2): members nominate, the mediator chooses.
+struct PeerGroup {
+  std::vector<std::uint32_t> members;
+  double epsilon = 0.1; ///< the mediator picks a random nomination with this probability
+};
+
+struct Architecture {
+  std::vector<ModuleDef> modules;
+  std::optional<PeerGroup> peer;
+  [[nodiscard]] std::uint8_t width(const ModuleDef& m, const ModuleInput& in) const {
+    return in.from_module ? modules[in.module].output_bits : (in.sensor.kind == SensorKind::range ? m.range_bits : 1);
+  }
+  [[nodiscard]] std::uint8_t condition_bits(std::uint32_t module) const;
+  /// The modules `root` depends on, itself last, inputs before the modules that read them.
+  [[nodiscard]] std::vector<std::uint32_t> closure(std::uint32_t root) const;
+};
+
+/// How a session's reinforcement reaches its learning modules.
+enum class Credit : std::uint8_t {
+  holistic, ///< every module gets the whole system's cost (§4.2.3.4)
+  routed,   ///< reward vector (ours, §7): each term goes to the modules it names; the driver gets the sum
+};
+
+struct SessionDef {
+  std::string name;
+  std::optional<std::uint32_t> driver; ///< the module whose actions move the robot; nullopt: the peer group
+  std::vector<bool> learns;            ///< per module
+  bool frozen_greedy = true;           ///< modules that do not learn select their lowest-Q rule (ε = 0)
+  Credit credit = Credit::holistic;
+  CostModel costs;
+  GoalTest goal;
+  std::uint32_t max_cycles = 50;       ///< at most this many actions a trial (§6.1)
+};
+
+class DqlcsAgent final : public Agent {
+public:
+  /// `learners[i]` is module i's QLCS; `mediator` draws the Peer mediator's choices.
+  DqlcsAgent(Architecture arch, std::vector<SessionDef> sessions, std::vector<Qlcs> learners, RngStream mediator,
+             UpdateObserver* observer = nullptr);
+
+  void begin_session(std::uint32_t session) override;
+  void begin_trial(const TrialContext& ctx) override;
+  Decision on_percept(const Percept& p) override;
+  void on_estop() override;
+  [[nodiscard]] std::uint32_t cycles() const override { return cycles_; }
+  [[nodiscard]] double trial_cost() const override { return trial_cost_; }
+
+  [[nodiscard]] const Architecture& architecture() const { return arch_; }
+  [[nodiscard]] const std::vector<SessionDef>& sessions() const { return sessions_; }
+  [[nodiscard]] const std::vector<Qlcs>& learners() const { return learners_; }
+  std::vector<Qlcs>& learners() { return learners_; }
+  void set_observer(UpdateObserver* o) { observer_ = o; }
+
+private:
+  struct Pending {
+    std::uint32_t rule;
+    std::uint32_t state;
+  };
+  std::uint32_t encode(std::uint32_t module, const Percept& p) const;
+  double cost_for(std::uint32_t module, const Percept& p, double total) const;
+  void credit(std::uint32_t module, double cost, std::optional<std::uint32_t> next_state, bool terminal);
+  [[nodiscard]] bool drives(std::uint32_t module) const;
+
+  Architecture arch_;
+  std::vector<SessionDef> sessions_;
+  std::vector<Qlcs> learners_;
+  RngStream mediator_;
+  UpdateObserver* observer_;
+  std::uint32_t session_ = 0;
+  std::vector<std::uint32_t> order_;            ///< active modules, inputs first
+  std::vector<std::uint32_t> sensors_seen_;     ///< stall-counter state: the active sensor inputs' values
+  std::vector<std::optional<Pending>> pending_; ///< per module: the rule chosen last cycle, to credit
+  std::vector<std::uint32_t> output_;           ///< per module: the action string chosen this cycle
+  TrialContext ctx_{};
+  std::uint32_t cycles_ = 0;
+  double trial_cost_ = 0.0;
+  std::optional<std::vector<std::uint32_t>> previous_sensors_;
+  std::uint32_t stall_counter_ = 0;
+};
+
+} // namespace dqlcs

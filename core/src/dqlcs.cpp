@@ -1,0 +1,189 @@
+#include "dqlcs/core/dqlcs.hpp"
+
+#include <algorithm>
+#include <cassert>
+
+namespace dqlcs {
+
+std::uint8_t Architecture::condition_bits(std::uint32_t module) const {
+  unsigned n = 0;
+  for (const auto& in : modules[module].inputs) n += width(modules[module], in);
+  return static_cast<std::uint8_t>(n);
+}
+
+std::vector<std::uint32_t> Architecture::closure(std::uint32_t root) const {
+  // Depth-first post-order: every module after the modules it reads. The graph is acyclic (the
+  // DSL checks), so the recursion ends.
+  std::vector<std::uint32_t> order;
+  std::vector<bool> seen(modules.size(), false);
+  auto visit = [&](auto&& self, std::uint32_t m) -> void {
+    if (seen[m]) return;
+    seen[m] = true;
+    for (const auto& in : modules[m].inputs)
+      if (in.from_module) self(self, in.module);
+    order.push_back(m);
+  };
+  visit(visit, root);
+  return order;
+}
+
+DqlcsAgent::DqlcsAgent(Architecture arch, std::vector<SessionDef> sessions, std::vector<Qlcs> learners, RngStream mediator,
+                       UpdateObserver* observer)
+    : arch_(std::move(arch)), sessions_(std::move(sessions)), learners_(std::move(learners)), mediator_(mediator),
+      observer_(observer), pending_(arch_.modules.size()), output_(arch_.modules.size(), 0) {
+  assert(learners_.size() == arch_.modules.size() && !sessions_.empty());
+  begin_session(0);
+}
+
+bool DqlcsAgent::drives(std::uint32_t module) const {
+  const SessionDef& s = sessions_[session_];
+  if (s.driver) return *s.driver == module;
+  return std::find(arch_.peer->members.begin(), arch_.peer->members.end(), module) != arch_.peer->members.end();
+}
+
+void DqlcsAgent::begin_session(std::uint32_t session) {
+  session_ = session;
+  const SessionDef& s = sessions_[session];
+  order_.clear();
+  if (s.driver) {
+    order_ = arch_.closure(*s.driver);
+  } else {
+    for (const auto m : arch_.peer->members)
+      for (const auto x : arch_.closure(m))
+        if (std::find(order_.begin(), order_.end(), x) == order_.end()) order_.push_back(x);
+  }
+  for (std::size_t m = 0; m < learners_.size(); ++m) {
+    const bool learns = s.learns[m];
+    learners_[m].set_learning(learns && arch_.modules[m].params.learning);
+    learners_[m].set_epsilon(!learns && s.frozen_greedy ? 0.0 : arch_.modules[m].params.epsilon);
+  }
+}
+
+void DqlcsAgent::begin_trial(const TrialContext& ctx) {
+  ctx_ = ctx;
+  cycles_ = 0;
+  trial_cost_ = 0.0;
+  for (auto& p : pending_) p.reset();
+  previous_sensors_.reset();
+  stall_counter_ = 0;
+}
+
+std::uint32_t DqlcsAgent::encode(std::uint32_t module, const Percept& p) const {
+  const ModuleDef& m = arch_.modules[module];
+  std::uint32_t state = 0;
+  for (const auto& in : m.inputs) {
+    const std::uint8_t w = arch_.width(m, in);
+    const std::uint32_t v = in.from_module ? output_[in.module] : sensor_value(p, in.sensor);
+    state = (state << w) | (v & ((1U << w) - 1U));
+  }
+  return state;
+}
+
+double DqlcsAgent::cost_for(std::uint32_t module, const Percept& p, double total) const {
+  const SessionDef& s = sessions_[session_];
+  if (s.credit == Credit::holistic || drives(module)) return total;
+  return s.costs.cost_for(p, module);
+}
+
+void DqlcsAgent::credit(std::uint32_t module, double cost, std::optional<std::uint32_t> next_state, bool terminal) {
+  auto& pending = pending_[module];
+  if (!pending) return;
+  Qlcs& q = learners_[module];
+  const QUpdate u = q.update(pending->rule, cost, terminal ? std::nullopt : next_state);
+  if (observer_ != nullptr) {
+    const std::uint8_t cbits = arch_.condition_bits(module);
+    UpdateRecord r;
+    r.trial = ctx_.trial;
+    r.cycle = cycles_;
+    r.module = &q.name();
+    r.condition = bit_string(pending->state, cbits);
+    r.action = bit_string(q.rules()[pending->rule].action, q.rules().action_bits());
+    r.cost = cost;
+    r.next_condition = next_state ? bit_string(*next_state, cbits) : std::string{};
+    r.terminal = terminal;
+    r.q_before = u.q_before;
+    r.q_after = u.q_after;
+    observer_->on_update(r);
+  }
+  pending.reset();
+}
+
+Decision DqlcsAgent::on_percept(const Percept& p) {
+  const SessionDef& s = sessions_[session_];
+  const bool at_goal = s.goal.reached(p);
+  const bool acted = cycles_ > 0;
+  const double total = s.costs.cost(p);
+  if (acted) trial_cost_ += total;
+  const bool timeout = !at_goal && cycles_ >= s.max_cycles;
+
+  // Inputs first: credit each module's last choice with V(its condition now), then choose anew.
+  std::vector<std::uint32_t> nominations; // Peer: the members' chosen rules, in member order
+  std::uint32_t driver_state = 0;
+  for (const auto m : order_) {
+    const std::uint32_t state = encode(m, p);
+    credit(m, cost_for(m, p, total), state, at_goal);
+    if (drives(m)) driver_state = state;
+    if (at_goal || (timeout && drives(m))) continue;
+    const std::uint32_t rule = learners_[m].select(state);
+    output_[m] = learners_[m].rules()[rule].action;
+    if (arch_.peer && !s.driver && drives(m)) {
+      nominations.push_back(rule);
+      continue;
+    }
+    pending_[m] = Pending{rule, state};
+  }
+
+  Decision d;
+  d.state = driver_state;
+  if (at_goal) {
+    d.kind = Decision::Kind::goal;
+    return d;
+  }
+  if (timeout) {
+    for (auto& x : pending_) x.reset(); // choices made for a cycle that will not run
+    d.kind = Decision::Kind::timeout;
+    return d;
+  }
+
+  // §5.3.5: a repeated decoded state increments the stall counter; a change resets it.
+  std::vector<std::uint32_t> sensors;
+  for (const auto m : order_)
+    for (const auto& in : arch_.modules[m].inputs)
+      if (!in.from_module) sensors.push_back(sensor_value(p, in.sensor));
+  stall_counter_ = (previous_sensors_ && *previous_sensors_ == sensors) ? stall_counter_ + 1 : 0;
+  previous_sensors_ = std::move(sensors);
+
+  std::uint32_t driver = s.driver ? *s.driver : 0;
+  if (!s.driver) {
+    // The Peer mediator: the lowest-Q nomination with probability 1-ε (ties at random), else any.
+    const auto& members = arch_.peer->members;
+    std::size_t pick = 0;
+    if (mediator_.bernoulli(arch_.peer->epsilon)) {
+      pick = mediator_.below(members.size());
+    } else {
+      double lowest = learners_[members[0]].rules()[nominations[0]].q;
+      for (std::size_t i = 1; i < members.size(); ++i) lowest = std::min(lowest, learners_[members[i]].rules()[nominations[i]].q);
+      std::vector<std::size_t> best;
+      for (std::size_t i = 0; i < members.size(); ++i)
+        if (learners_[members[i]].rules()[nominations[i]].q == lowest) best.push_back(i);
+      pick = best.size() == 1 ? best[0] : best[mediator_.below(best.size())];
+    }
+    driver = members[pick];
+    pending_[driver] = Pending{nominations[pick], encode(driver, p)}; // only the nominator is reinforced
+  }
+  ++cycles_;
+  d.kind = Decision::Kind::act;
+  d.action_bits = output_[driver];
+  d.action = arch_.modules[driver].actions->decode(d.action_bits);
+  d.stall_counter = stall_counter_;
+  return d;
+}
+
+void DqlcsAgent::on_estop() {
+  // The E-stop's cost reaches every module with a choice to answer for, as a terminal outcome.
+  const double cost = sessions_[session_].costs.estop_cost;
+  if (cycles_ > 0) trial_cost_ += cost;
+  for (const auto m : order_) credit(m, cost, std::nullopt, true);
+}
+
+} // namespace dqlcs
