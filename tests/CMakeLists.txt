@@ -20,6 +20,7 @@ add_executable(dqlcs_tests
   tools/thesis_scenarios_test.cpp
   tools/golden_test.cpp
   tools/timing_test.cpp
+  tools/dol_test.cpp
   dsl/override_test.cpp
 )
 target_link_libraries(dqlcs_tests PRIVATE dqlcs::app Catch2::Catch2 dqlcs_warnings)

@@ -1,8 +1,9 @@
 # The application layer: what `dqlcs` does, as a library the tests link too.
-add_library(dqlcs_app app/run.cpp app/svg.cpp app/timing.cpp)
+add_library(dqlcs_app app/run.cpp app/svg.cpp app/timing.cpp app/sweep.cpp app/rules_io.cpp)
+find_package(Threads REQUIRED)
 add_library(dqlcs::app ALIAS dqlcs_app)
 target_include_directories(dqlcs_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dqlcs_app PUBLIC dqlcs::dsl PRIVATE dqlcs_warnings)
+target_link_libraries(dqlcs_app PUBLIC dqlcs::dsl Threads::Threads PRIVATE dqlcs_warnings)
 
 add_executable(dqlcs dqlcs.cpp)
 target_link_libraries(dqlcs PRIVATE dqlcs::app CLI11::CLI11 dqlcs_warnings)

@@ -1,6 +1,8 @@
 // The dqlcs command: run and check TOML scenarios of the thesis's robot-learning experiments.
 // Exit status: 0 ok, 2 bad usage or bad scenario, 1 anything else.
+#include "app/rules_io.hpp"
 #include "app/run.hpp"
+#include "app/sweep.hpp"
 #include "app/timing.hpp"
 
 #include "dqlcs/dsl/scenario.hpp"
@@ -10,6 +12,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <thread>
 #include <iostream>
 #include <unistd.h>
 
@@ -37,6 +40,8 @@ struct RunArgs {
   bool trajectory = false;
   bool expert = false;
   bool quiet = false;
+  std::string save_rules;
+  std::string load_rules;
 };
 
 int run(const RunArgs& a) {
@@ -52,7 +57,15 @@ int run(const RunArgs& a) {
   const bool tty = ::isatty(::fileno(stdout)) != 0;
   const std::uint32_t n = model->plan.trials();
 
+  std::optional<dqlcs::app::SavedRules> start_rules;
+  if (!a.load_rules.empty()) {
+    auto loaded = dqlcs::app::load_rules_file(a.load_rules, *model);
+    for (const auto& e : loaded.errors) std::cerr << e.to_string() << '\n';
+    if (!loaded.ok()) return kBadInput;
+    start_rules = std::move(loaded.value);
+  }
   dqlcs::app::RunSettings settings;
+  settings.start_from = start_rules ? &*start_rules : nullptr;
   settings.expert = a.expert;
   settings.trajectory = a.trajectory;
   std::uint32_t goals = 0;
@@ -77,6 +90,12 @@ int run(const RunArgs& a) {
 
   const auto files = dqlcs::app::output_files(*model, r, a.expert);
   dqlcs::app::write_outputs_atomically(out, files);
+  if (!a.save_rules.empty()) {
+    const auto slash = a.save_rules.rfind('/');
+    dqlcs::app::write_outputs_atomically(slash == std::string::npos ? "." : a.save_rules.substr(0, slash),
+                                         {{slash == std::string::npos ? a.save_rules : a.save_rules.substr(slash + 1),
+                                           dqlcs::app::save_rules(*model, *r.agent)}});
+  }
 
   const std::uint32_t k = std::min<std::uint32_t>(10, n);
   std::cout << fmt::format("{}: seed {}, {} trials: {} goal, {} not; mean cycles first {} {:.2f}, last {} {:.2f}\n",
@@ -84,6 +103,7 @@ int run(const RunArgs& a) {
                            dqlcs::mean_cycles(r.trials, n - k + 1, n));
   std::cout << "wrote";
   for (const auto& f : files) std::cout << ' ' << out << '/' << f.first;
+  if (!a.save_rules.empty()) std::cout << ' ' << a.save_rules;
   std::cout << '\n';
   return kOk;
 }
@@ -165,6 +185,35 @@ int timing(const TimingArgs& a) {
   return kOk;
 }
 
+struct SweepArgs {
+  std::vector<std::string> scenarios;
+  std::string seeds = "1-30";
+  std::uint32_t last = 20;
+  unsigned jobs = 0;
+  std::string format = "text";
+};
+
+int sweep(const SweepArgs& a) {
+  const auto seeds = dqlcs::app::parse_seeds(a.seeds);
+  if (seeds.empty()) {
+    std::cerr << "dqlcs sweep: error: --seeds takes a list such as 1-30 or 1,4,9\n";
+    return kBadInput;
+  }
+  std::vector<dqlcs::dsl::ScenarioModel> models;
+  for (const auto& s : a.scenarios) {
+    auto m = load(s);
+    if (!m) return kBadInput;
+    models.push_back(std::move(*m));
+  }
+  const unsigned jobs = a.jobs != 0 ? a.jobs : std::max(1U, std::thread::hardware_concurrency());
+  const auto rows = dqlcs::app::sweep(models, seeds, a.last, jobs);
+  const dqlcs::app::Format format = a.format == "csv" ? dqlcs::app::Format::csv
+                                    : a.format == "json" ? dqlcs::app::Format::json
+                                                         : dqlcs::app::Format::text;
+  std::cout << dqlcs::app::format_sweep(rows, a.last, format);
+  return kOk;
+}
+
 int check(const std::string& path) {
   auto model = load(path);
   if (!model) return kBadInput;
@@ -176,7 +225,7 @@ int check(const std::string& path) {
     const std::uint64_t classifiers = std::uint64_t{1} << (m.arch.condition_bits(u) + md.output_bits);
     std::cout << fmt::format("  module '{}': {}-bit condition, {}-bit action, {}{}\n", md.name, m.arch.condition_bits(u),
                              md.output_bits, md.cover ? "covering" : fmt::format("{} classifiers", classifiers),
-                             md.actions ? ", drives the robot" : "");
+                             md.actions ? ", has robot actions" : "");
   }
   for (std::uint32_t s = 0; s < m.sessions.size(); ++s) {
     const auto& sd = m.sessions[s];
@@ -210,6 +259,14 @@ int main(int argc, char** argv) {
                     "Also write trajectory.csv: one row per learner update, full precision");
   run_cmd->add_flag("--expert", ra.expert, "Run the scenario's scripted [expert] policy instead of learning");
   run_cmd->add_flag("-q,--quiet", ra.quiet, "No per-trial lines, only the summary");
+  run_cmd->add_option("--save-rules", ra.save_rules, "Save every module's rule base at the end (dqlcs-rules format)");
+  run_cmd->add_option("--load-rules", ra.load_rules,
+                      "Start from a saved rule base (its modules replace the scenario's fresh ones)");
+
+  std::string rules_path;
+  auto* rules_cmd = app.add_subcommand(
+      "rules", "Print rule tables as Tables 6.3/6.4 do, from a run directory, a rules-<module>.csv or a saved rule file");
+  rules_cmd->add_option("path", rules_path, "Run directory, rules-<module>.csv or --save-rules file")->required();
 
   TimingArgs ta;
   auto* timing_cmd = app.add_subcommand(
@@ -223,6 +280,16 @@ int main(int argc, char** argv) {
   timing_cmd->add_option("--vary", ta.vary,
                          "What-if sweep: KEY=V1,V2,... over any numeric scenario key, e.g. timing.modem_baud=1200,2400,9600");
   timing_cmd->add_option("--plot", ta.plot, "SVG of the sweep (default: out/<scenario>/whatif-<key>.svg)");
+
+  SweepArgs sa;
+  auto* sweep_cmd = app.add_subcommand(
+      "sweep", "Run scenarios over many seeds in parallel: median and quartiles of the final session's last trials");
+  sweep_cmd->add_option("scenarios", sa.scenarios, "Scenario files (TOML)")->required();
+  sweep_cmd->add_option("--seeds", sa.seeds, "Seeds, e.g. 1-30 or 1,4,9 (default 1-30)");
+  sweep_cmd->add_option("--last", sa.last, "Trials at the end of the final session to average (default 20)")
+      ->check(CLI::Range(1U, 1'000'000U));
+  sweep_cmd->add_option("--jobs", sa.jobs, "Threads (default: all cores); the output does not depend on it");
+  sweep_cmd->add_option("--format", sa.format, "Table format")->check(CLI::IsMember({"text", "csv", "json"}));
 
   std::string check_path;
   auto* check_cmd = app.add_subcommand("check", "Validate a scenario: report every error as file:line:col, run nothing");
@@ -244,6 +311,15 @@ int main(int argc, char** argv) {
     if (*run_cmd) return run(ra);
     if (*check_cmd) return check(check_path);
     if (*timing_cmd) return timing(ta);
+    if (*sweep_cmd) return sweep(sa);
+    if (*rules_cmd) {
+      std::vector<std::string> errors;
+      const std::string text = dqlcs::app::print_rule_tables(rules_path, errors);
+      for (const auto& e : errors) std::cerr << e << '\n';
+      if (!errors.empty()) return kBadInput;
+      std::cout << text;
+      return kOk;
+    }
   } catch (const std::exception& e) {
     std::cerr << "dqlcs: error: " << e.what() << '\n';
     return kFailure;

@@ -26,7 +26,7 @@ std::uint32_t Qlcs::select(std::uint32_t state) {
   best_.clear();
   for (const auto i : eligible_)
     if (rules_[i].q == lowest) best_.push_back(i);
-  if (best_.size() == 1) return best_.front();
+  if (best_.size() == 1 || params_.first_on_ties) return best_.front();
   return best_[rng_.below(best_.size())];
 }
 

@@ -11,7 +11,7 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 cd "$src"
 status=0
-for s in approach_goal locate_goal; do
+for s in $(cat tests/golden/scenarios.txt); do
   "$build/tools/dqlcs" run "scenarios/thesis/$s.toml" --seed 7 --trajectory --quiet --out "$out/$s" >/dev/null
   for f in tests/golden/$s/*; do
     if ! cmp -s "$f" "$out/$s/$(basename "$f")"; then

@@ -24,3 +24,16 @@ void check_golden(const std::string& name, std::uint64_t seed) {
 TEST_CASE("golden: approach goal at seed 7 matches tests/golden/approach_goal", "[golden]") { check_golden("approach_goal", 7); }
 
 TEST_CASE("golden: locate goal at seed 7 matches tests/golden/locate_goal", "[golden]") { check_golden("locate_goal", 7); }
+
+TEST_CASE("golden: monolithic at seed 7 matches tests/golden/monolithic", "[golden]") { check_golden("monolithic", 7); }
+
+TEST_CASE("golden: holistic at seed 7 matches tests/golden/holistic", "[golden]") { check_golden("holistic", 7); }
+
+TEST_CASE("golden: seek goal modular at seed 7 matches tests/golden/seek_goal_modular", "[golden]") {
+  check_golden("seek_goal_modular", 7);
+}
+
+TEST_CASE("golden: every scenario of tests/golden/scenarios.txt has a golden test", "[golden]") {
+  const std::string list = test::read_file(std::string(DQLCS_SOURCE_DIR) + "/tests/golden/scenarios.txt");
+  CHECK(list == "approach_goal\nlocate_goal\nmonolithic\nholistic\nseek_goal_modular\n");
+}

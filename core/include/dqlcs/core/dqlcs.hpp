@@ -64,7 +64,7 @@ struct SessionDef {
   std::string name;
   std::optional<std::uint32_t> driver; ///< the module whose actions move the robot; nullopt: the peer group
   std::vector<bool> learns;            ///< per module
-  bool frozen_greedy = true;           ///< modules that do not learn select their lowest-Q rule (ε = 0)
+  bool frozen_greedy = true;           ///< modules that do not learn select their lowest-Q rule (ε = 0, first on ties)
   Credit credit = Credit::holistic;
   CostModel costs;
   GoalTest goal;

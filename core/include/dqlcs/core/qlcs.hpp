@@ -16,6 +16,7 @@ struct QlcsParams {
   double epsilon = 0.1;  ///< probability of a uniformly random eligible rule (§5.3.4: 10%)
   double q_init = 0.0;   ///< initial Q of every classifier (§5.3.6: 0)
   bool learning = true;  ///< false: Q-values are frozen, updates only report
+  bool first_on_ties = false; ///< true: ties among the lowest go to the first in classifier order
 };
 
 /// The outcome of one update of the classifier chosen in the previous clock cycle.
@@ -37,10 +38,12 @@ public:
   [[nodiscard]] const QlcsParams& params() const { return params_; }
   void set_learning(bool on) { params_.learning = on; }
   void set_epsilon(double e) { params_.epsilon = e; }
+  void set_first_on_ties(bool on) { params_.first_on_ties = on; }
 
   /// Steps 2, 3 and 11 of §4.1.3: the eligible set of `state` (covering if empty), then the
-  /// lowest-Q rule with probability 1-ε (ties broken uniformly at random), else a uniformly random
-  /// eligible rule. Draws exactly one Bernoulli, then one index when there is a choice to make.
+  /// lowest-Q rule with probability 1-ε (ties broken uniformly at random, or to the first with
+  /// first_on_ties), else a uniformly random eligible rule. Draws exactly one Bernoulli, then one
+  /// index when there is a choice to make.
   std::uint32_t select(std::uint32_t state);
   /// V(state) = lowest Q among the classifiers matching `state` (covering if none match).
   double value(std::uint32_t state);

@@ -1,0 +1,170 @@
+// The distributed learners at scenario level: modular shaping's frozen thinkers, saved rule
+// bases, the thesis's comparison of the three architectures, and the sweep.
+#include "app/rules_io.hpp"
+#include "app/sweep.hpp"
+#include "app/timing.hpp"
+#include "test_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+
+using namespace dqlcs;
+
+TEST_CASE("modular shaping: a frozen thinker's Q-values are bit-identical before and after the combiner session", "[tools]") {
+  const auto m = test::shipped("scenarios/thesis/seek_goal_modular.toml", 4);
+  DqlcsAgent agent = app::make_agent(m);
+  devices::RobotWorld world(m.world);
+  const auto [seek_first, seek_last] = m.plan.span(2);
+  std::vector<std::vector<Classifier>> before;
+  run_experiment(world, agent, m.plan, [&](const TrialRecord& t) {
+    if (t.trial == seek_first - 1)
+      for (const auto& q : agent.learners()) before.push_back(q.rules().rules());
+  });
+  REQUIRE(before.size() == 3);
+  for (std::uint32_t u = 0; u < 2; ++u) { // approach and locate: frozen in "seek"
+    const auto& after = agent.learners()[u].rules().rules();
+    REQUIRE(after.size() == before[u].size());
+    for (std::size_t i = 0; i < after.size(); ++i) {
+      CHECK(std::memcmp(&after[i].q, &before[u][i].q, sizeof(double)) == 0);
+      CHECK(after[i].visits == before[u][i].visits);
+    }
+  }
+  // The combiner learned in "seek", and only there.
+  std::uint64_t combiner_visits_before = 0, combiner_visits_after = 0;
+  for (const auto& c : before[2]) combiner_visits_before += c.visits;
+  for (const auto& c : agent.learners()[2].rules().rules()) combiner_visits_after += c.visits;
+  CHECK(combiner_visits_before == 0);
+  CHECK(combiner_visits_after > 0);
+  CHECK(seek_last == m.plan.trials());
+}
+
+TEST_CASE("rules: load then save without learning gives the same file - and the same decisions", "[tools]") {
+  const auto trained = test::shipped("scenarios/thesis/approach_goal.toml", 1);
+  const auto first = app::run_scenario(trained);
+  const std::string saved = app::save_rules(trained, *first.agent);
+
+  auto frozen = test::shipped("scenarios/thesis/approach_goal.toml", 2);
+  frozen.arch.modules[0].params.learning = false;
+  auto loaded = app::load_rules(saved, "saved.rules", frozen);
+  for (const auto& e : loaded.errors) FAIL(e.to_string());
+  REQUIRE(loaded.ok());
+  app::RunSettings s;
+  s.start_from = &*loaded.value;
+  s.trajectory = true;
+  const auto replay1 = app::run_scenario(frozen, s);
+  CHECK(app::save_rules(frozen, *replay1.agent) == saved);
+
+  auto reloaded = app::load_rules(app::save_rules(frozen, *replay1.agent), "again.rules", frozen);
+  REQUIRE(reloaded.ok());
+  s.start_from = &*reloaded.value;
+  const auto replay2 = app::run_scenario(frozen, s);
+  CHECK(replay2.trajectory_csv == replay1.trajectory_csv);
+  CHECK(app::trials_csv(frozen, replay2.trials) == app::trials_csv(frozen, replay1.trials));
+  // A trained policy, replayed without learning, does better than the untrained start did.
+  CHECK(mean_cycles(replay1.trials, 1, 10) < mean_cycles(first.trials, 1, 10));
+}
+
+namespace {
+void rules_should_fail(const std::string& text, std::uint32_t line, std::uint32_t col, const std::string& words) {
+  const auto m = test::shipped("scenarios/thesis/seek_goal_modular.toml", 1);
+  const auto r = app::load_rules(text, "r.rules", m);
+  REQUIRE_FALSE(r.ok());
+  INFO(r.errors.front().to_string());
+  CHECK(r.errors.front().loc.line == line);
+  CHECK(r.errors.front().loc.column == col);
+  CHECK(r.errors.front().message.find(words) != std::string::npos);
+}
+} // namespace
+
+TEST_CASE("rules: a bad rule file is an error at its line and column", "[tools]") {
+  const std::string head = "# dqlcs-rules 1\nmodule,classifier,condition,action,q,visits\n";
+  rules_should_fail("dqlcs rules\n", 1, 1, "not a dqlcs rule file");
+  rules_should_fail(head + "approch,1,000,00,0,0\n", 3, 1, "no module of scenario 'seek_goal_modular' is named 'approch'");
+  rules_should_fail(head + "approach,1,0000,00,0,0\n", 3, 12, "3-bit conditions");
+  rules_should_fail(head + "approach,1,000,0#,0,0\n", 3, 16, "2-bit actions of 0 and 1");
+  rules_should_fail(head + "approach,1,000,00,-1,0\n", 3, 19, "q must be a number >= 0");
+  rules_should_fail(head + "approach,1,000,00,abc,0\n", 3, 19, "q must be a number >= 0");
+  rules_should_fail(head + "approach,2,000,00,0,0\n", 3, 10, "classifier number must be 1");
+  rules_should_fail(head + "approach,1,000,00,0\n", 3, 1, "a row has 6 fields");
+  rules_should_fail(head + "approach,1,000,00,0,0\n", 3, 1, "keeps all 32 rules, the file has 1");
+}
+
+TEST_CASE("rules: dqlcs rules prints each module's table with the best rules marked and what thinkers feed", "[tools]") {
+  namespace fs = std::filesystem;
+  const auto m = test::shipped("scenarios/thesis/holistic.toml", 1);
+  const auto r = app::run_scenario(m);
+  const fs::path dir = fs::temp_directory_path() / "dqlcs-rules-print";
+  fs::remove_all(dir);
+  app::write_outputs_atomically(dir.string(), app::output_files(m, r, false));
+  std::vector<std::string> errors;
+  const std::string text = app::print_rule_tables(dir.string(), errors);
+  CHECK(errors.empty());
+  CHECK(text.find("Rule table of module 'approach'") != std::string::npos);
+  CHECK(text.find("Rule table of module 'combiner'") != std::string::npos);
+  CHECK(text.find("-> feeds combiner #1-64") != std::string::npos);
+  CHECK(text.find("If approach says 00 and locate says 00,") != std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("thesis §6.2: over seeds 1..30 modular shaping docks in fewer cycles than holistic and monolithic", "[thesis]") {
+  std::vector<dsl::ScenarioModel> models;
+  for (const char* f : {"scenarios/thesis/monolithic.toml", "scenarios/thesis/holistic.toml", "scenarios/thesis/seek_goal_modular.toml"})
+    models.push_back(test::shipped(f, 1));
+  std::vector<std::uint64_t> seeds;
+  for (std::uint64_t s = 1; s <= 30; ++s) seeds.push_back(s);
+  const auto rows = app::sweep(models, seeds, 20, 2);
+  INFO(app::format_sweep(rows, 20, app::Format::text));
+  const double monolithic = rows[0].median, holistic = rows[1].median, modular = rows[2].median;
+  CHECK(modular < holistic);
+  CHECK(modular < monolithic);
+  CHECK(monolithic < holistic); // §6.4: "the monolithic system did outperform the DOL system that used holistic shaping"
+}
+
+TEST_CASE("sweep: results do not depend on the number of threads", "[tools]") {
+  std::vector<dsl::ScenarioModel> models{test::shipped("scenarios/thesis/locate_goal.toml", 1),
+                                         test::shipped("scenarios/examples/peer.toml", 1)};
+  const std::vector<std::uint64_t> seeds{3, 1, 4, 1, 5};
+  const auto one = app::format_sweep(app::sweep(models, seeds, 10, 1), 10, app::Format::csv);
+  const auto three = app::format_sweep(app::sweep(models, seeds, 10, 3), 10, app::Format::csv);
+  CHECK(one == three);
+  CHECK(app::parse_seeds("1-3,7") == std::vector<std::uint64_t>{1, 2, 3, 7});
+  CHECK(app::parse_seeds("3-1").empty());
+  CHECK(app::parse_seeds("x").empty());
+}
+
+TEST_CASE("reward vector: a thinker is charged only the penalty terms routed to it", "[tools]") {
+  const auto m = test::shipped("scenarios/examples/reward_vector.toml", 1);
+  app::RunSettings s;
+  s.trajectory = true;
+  auto small = m;
+  small.plan.resize(5);
+  const auto r = app::run_scenario(small, s);
+  std::istringstream in(r.trajectory_csv);
+  std::string line;
+  std::getline(in, line);
+  std::size_t checked = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    if (f[2] != "approach" || f[6] == "estop") continue;
+    // The approach thinker's next condition is the range: its cost is 10 × that range, nothing else.
+    CHECK(std::strtod(f[5].c_str(), nullptr) == 10.0 * std::stoi(f[6], nullptr, 2));
+    ++checked;
+  }
+  CHECK(checked > 20);
+}
+
+TEST_CASE("peer and three-layer examples run and reproduce themselves", "[tools]") {
+  for (const char* f : {"scenarios/examples/peer.toml", "scenarios/examples/three_layers.toml"}) {
+    auto m = test::shipped(f, 2);
+    m.plan.resize(10);
+    const auto a = app::run_scenario(m);
+    const auto b = app::run_scenario(m);
+    CHECK(app::trials_csv(m, a.trials) == app::trials_csv(m, b.trials));
+    CHECK(a.trials.size() == 10);
+  }
+}

@@ -1,0 +1,231 @@
+#include "rules_io.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace dqlcs::app {
+namespace {
+
+constexpr std::string_view kVersion = "# dqlcs-rules 1";
+constexpr std::string_view kHeader = "module,classifier,condition,action,q,visits";
+
+std::string read_all(const std::string& path, bool& ok) {
+  std::ifstream in(path, std::ios::binary);
+  ok = static_cast<bool>(in);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Splits a CSV line honouring double quotes; records where each field starts (0-based column).
+std::vector<std::pair<std::string, std::size_t>> csv_fields(const std::string& line) {
+  std::vector<std::pair<std::string, std::size_t>> out;
+  std::string cur;
+  std::size_t start = 0;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.emplace_back(cur, start);
+      cur.clear();
+      start = i + 1;
+    } else {
+      cur += c;
+    }
+  }
+  out.emplace_back(cur, start);
+  return out;
+}
+
+} // namespace
+
+std::string save_rules(const dsl::ScenarioModel& m, const DqlcsAgent& agent) {
+  std::string out = fmt::format("{}\n# scenario: {}\n{}\n", kVersion, m.name, kHeader);
+  for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u) {
+    const RuleBase& rb = agent.learners()[u].rules();
+    for (std::size_t i = 0; i < rb.size(); ++i)
+      out += fmt::format("{},{},{},{},{},{}\n", m.arch.modules[u].name, i + 1, rb[i].condition.to_string(),
+                         bit_string(rb[i].action, rb.action_bits()), rb[i].q, rb[i].visits);
+  }
+  return out;
+}
+
+dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& file, const dsl::ScenarioModel& m) {
+  dsl::Result<SavedRules> r;
+  auto error = [&](std::uint32_t line, std::size_t col, std::string msg) {
+    r.errors.push_back(dsl::Diagnostic{file, {line, static_cast<std::uint32_t>(col + 1)}, std::move(msg)});
+  };
+  std::map<std::uint32_t, std::vector<Classifier>> rules;
+  std::istringstream in{std::string(text)};
+  std::string line;
+  std::uint32_t n = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (n == 1) {
+      if (line != kVersion) {
+        error(1, 0, fmt::format("not a dqlcs rule file: the first line must be \"{}\"", kVersion));
+        return r;
+      }
+      continue;
+    }
+    if (line.empty() || line[0] == '#') continue;
+    if (!header) {
+      if (line != kHeader) error(n, 0, fmt::format("the header must be \"{}\"", kHeader));
+      header = true;
+      continue;
+    }
+    const auto f = csv_fields(line);
+    if (f.size() != 6) {
+      error(n, 0, fmt::format("a row has 6 fields ({}), not {}", kHeader, f.size()));
+      continue;
+    }
+    const auto u = m.module_index(f[0].first);
+    if (!u) {
+      error(n, f[0].second, fmt::format("no module of scenario '{}' is named '{}'", m.name, f[0].first));
+      continue;
+    }
+    const std::uint8_t cbits = m.arch.condition_bits(*u);
+    const std::uint8_t abits = m.arch.modules[*u].output_bits;
+    auto& list = rules[*u];
+    std::uint64_t number = 0;
+    const auto& num = f[1].first;
+    if (std::from_chars(num.data(), num.data() + num.size(), number).ec != std::errc{} || number != list.size() + 1) {
+      error(n, f[1].second, fmt::format("classifier number must be {} (classifiers of '{}' are numbered in order)",
+                                        list.size() + 1, f[0].first));
+      continue;
+    }
+    const auto cond = Condition::parse(f[2].first);
+    if (!cond || cond->length != cbits) {
+      error(n, f[2].second, fmt::format("module '{}' has {}-bit conditions over 0, 1, #; \"{}\" does not fit", f[0].first,
+                                        cbits, f[2].first));
+      continue;
+    }
+    const auto act = Condition::parse(f[3].first);
+    if (!act || act->length != abits || act->specificity() != abits) {
+      error(n, f[3].second, fmt::format("module '{}' has {}-bit actions of 0 and 1; \"{}\" does not fit", f[0].first, abits,
+                                        f[3].first));
+      continue;
+    }
+    char* end = nullptr;
+    const double q = std::strtod(f[4].first.c_str(), &end);
+    if (f[4].first.empty() || end != f[4].first.c_str() + f[4].first.size() || !std::isfinite(q) || q < 0.0) {
+      error(n, f[4].second, fmt::format("q must be a number >= 0, not \"{}\"", f[4].first));
+      continue;
+    }
+    std::uint64_t visits = 0;
+    const auto& vis = f[5].first;
+    const auto [vend, vec] = std::from_chars(vis.data(), vis.data() + vis.size(), visits);
+    if (vis.empty() || vec != std::errc{} || vend != vis.data() + vis.size()) {
+      error(n, f[5].second, fmt::format("visits must be a whole number, not \"{}\"", vis));
+      continue;
+    }
+    list.push_back(Classifier{*cond, act->bits, q, visits});
+  }
+  if (!header && r.errors.empty()) error(n, 0, "the file has no header line and no rules");
+  if (!r.errors.empty()) return r;
+  SavedRules saved;
+  for (auto& [u, list] : rules) {
+    const std::uint8_t cbits = m.arch.condition_bits(u);
+    const std::uint8_t abits = m.arch.modules[u].output_bits;
+    if (!m.arch.modules[u].cover && list.size() != (std::size_t{1} << (cbits + abits))) {
+      error(n, 0, fmt::format("module '{}' keeps all {} rules, the file has {}", m.arch.modules[u].name,
+                              std::size_t{1} << (cbits + abits), list.size()));
+      continue;
+    }
+    saved.modules.emplace_back(u, RuleBase::from_rules(cbits, abits, std::move(list)));
+  }
+  if (r.errors.empty()) r.value = std::move(saved);
+  return r;
+}
+
+dsl::Result<SavedRules> load_rules_file(const std::string& path, const dsl::ScenarioModel& m) {
+  bool ok = false;
+  const std::string text = read_all(path, ok);
+  if (!ok) return dsl::Result<SavedRules>{std::nullopt, {dsl::Diagnostic{path, {}, "cannot open the rule file"}}};
+  return load_rules(text, path, m);
+}
+
+std::string print_rule_tables(const std::string& path, std::vector<std::string>& errors) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> files;
+  if (fs::is_directory(path)) {
+    for (const auto& e : fs::directory_iterator(path)) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("rules-", 0) == 0 && e.path().extension() == ".csv") files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());
+    if (files.empty()) errors.push_back(path + ": error: no rules-<module>.csv here (is it a dqlcs run directory?)");
+  } else {
+    files.emplace_back(path);
+  }
+  std::string out;
+  for (const auto& f : files) {
+    bool ok = false;
+    const std::string text = read_all(f.string(), ok);
+    if (!ok) {
+      errors.push_back(f.string() + ": error: cannot open");
+      continue;
+    }
+    std::istringstream in(text);
+    std::string line;
+    std::getline(in, line);
+    const bool saved = line == kVersion;
+    if (saved) {
+      while (std::getline(in, line) && (line.empty() || line[0] == '#')) {
+      }
+    }
+    const auto head = csv_fields(line);
+    std::map<std::string, std::size_t> col;
+    for (std::size_t i = 0; i < head.size(); ++i) col[head[i].first] = i;
+    for (const char* need : {"classifier", "condition", "action", "q"})
+      if (!col.count(need)) {
+        errors.push_back(fmt::format("{}: error: not a rule table (no '{}' column)", f.string(), need));
+        return out;
+      }
+    const std::string module = saved ? std::string() : f.stem().string().substr(6);
+    std::string current;
+    auto title = [&](const std::string& name) {
+      out += fmt::format("\nRule table of module '{}' ({})\n", name, f.filename().string());
+      out += fmt::format("{:>6}  {:<14} {:>12} {:>7}  {}\n", "#", "binary", "Q-value", "visits", "interpretation");
+    };
+    if (!saved) title(module);
+    while (std::getline(in, line)) {
+      if (line.empty()) continue;
+      const auto v = csv_fields(line);
+      auto get = [&](const char* k) { return col.count(k) && col.at(k) < v.size() ? v[col.at(k)].first : std::string(); };
+      if (saved && get("module") != current) {
+        current = get("module");
+        title(current);
+      }
+      const bool best = get("best") == "1";
+      double q = std::strtod(get("q").c_str(), nullptr);
+      std::string interp = get("interpretation");
+      if (!get("feeds").empty()) interp += "  -> feeds " + get("feeds");
+      out += fmt::format("{:>6}{} {:<14} {:>12.2f} {:>7}  {}\n", get("classifier"), best ? " *" : "  ",
+                         get("condition") + " " + get("action"), q, get("visits"), interp);
+    }
+  }
+  if (!out.empty()) out += "\n* the best (lowest-Q) rule of its condition\n";
+  return out;
+}
+
+} // namespace dqlcs::app

@@ -1,0 +1,31 @@
+#pragma once
+// Rule bases that outlive a run (the thesis saved the Q-values after every trial and trained
+// modules in separate runs). Format "dqlcs-rules 1": a text file with a version line, comment
+// lines starting with '#', then CSV with the header
+//     module,classifier,condition,action,q,visits
+// one row per classifier, modules in any order, each module's classifiers numbered 1..n in
+// classifier order. Q-values are written in shortest round-trip form, so loading and saving
+// again without learning gives the same file.
+#include "dqlcs/core/dqlcs.hpp"
+#include "dqlcs/dsl/scenario.hpp"
+#include "run.hpp"
+
+#include <string>
+#include <vector>
+
+namespace dqlcs::app {
+
+/// Every module's rule base.
+std::string save_rules(const dsl::ScenarioModel& m, const DqlcsAgent& agent);
+
+/// Reads a rule file against the scenario's modules: unknown modules, wrong condition or action
+/// widths, bad characters, negative or malformed Q-values and out-of-order classifiers are errors
+/// `file:line:col: error: …`.
+dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& file, const dsl::ScenarioModel& m);
+dsl::Result<SavedRules> load_rules_file(const std::string& path, const dsl::ScenarioModel& m);
+
+/// One rules-<module>.csv of a run directory or a saved rule file, printed as Tables 6.3/6.4 do:
+/// classifier number, binary representation, interpretation, Q-value, visits, best marked.
+std::string print_rule_tables(const std::string& path, std::vector<std::string>& errors);
+
+} // namespace dqlcs::app
