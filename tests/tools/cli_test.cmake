@@ -66,3 +66,20 @@ endif()
 expect_run(2 ARGS timing scenarios/thesis/approach_goal.toml --vary timing.hold_s STDERR "--vary takes KEY=V1,V2")
 expect_run(2 ARGS timing scenarios/thesis/approach_goal.toml --format xml)
 expect_run(2 ARGS timing scenarios/thesis/approach_goal.toml --vary timing.modem_baud=1 STDERR "out of range")
+
+# Rule bases that outlive a run, rule tables, sweeps
+expect_run(0 ARGS run scenarios/thesis/approach_goal.toml --trials 5 --quiet --out "${WORK}/save" --save-rules "${WORK}/save/approach.rules"
+           STDOUT "approach.rules")
+expect_run(0 ARGS run scenarios/thesis/approach_goal.toml --trials 3 --quiet --out "${WORK}/load" --load-rules "${WORK}/save/approach.rules")
+file(WRITE "${WORK}/bad.rules" "# dqlcs-rules 1\nmodule,classifier,condition,action,q,visits\nnobody,1,000,00,0,0\n")
+expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --load-rules "${WORK}/bad.rules" --out "${WORK}/bad-load"
+           STDERR "bad.rules:3:1: error: no module of scenario 'approach_goal' is named 'nobody'")
+if(EXISTS "${WORK}/bad-load")
+  message(FATAL_ERROR "a bad rule file must not create the output directory")
+endif()
+expect_run(0 ARGS rules "${WORK}/save" STDOUT "Rule table of module 'approach'.*If goal is 2 units away")
+expect_run(0 ARGS rules "${WORK}/save/approach.rules" STDOUT "Rule table of module 'approach'")
+expect_run(2 ARGS rules "${WORK}" STDERR "no rules-<module>.csv here")
+expect_run(0 ARGS sweep scenarios/thesis/locate_goal.toml --seeds 1-2 --last 5 --jobs 2 STDOUT "locate_goal +main +2")
+expect_run(2 ARGS sweep scenarios/thesis/locate_goal.toml --seeds 5-1 STDERR "--seeds takes")
+expect_run(0 ARGS check scenarios/thesis/seek_goal_modular.toml STDOUT "session 'seek': 80 trials, driven by combiner, learning: combiner")

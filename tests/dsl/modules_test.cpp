@@ -1,0 +1,195 @@
+// [[modules]], [architecture] and [[sessions]]: what the compile step checks.
+#include "dqlcs/dsl/scenario.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+
+using namespace dqlcs;
+using namespace dqlcs::dsl;
+
+namespace {
+
+const std::string kHead = R"(
+[scenario]
+name = "dol"
+
+[world]
+beacons = [ { name = "goal", position_m = [1.0, 0.0] } ]
+
+[robot]
+[[robot.groups]]
+name = "middle"
+
+[actions]
+rotation = [
+  { label = "cw", command = "R+", velocity = "0028" },
+  { label = "ccw", command = "R-", velocity = "0028" },
+]
+translation = [
+  { label = "fwd", command = "T+", velocity = "00DC" },
+  { label = "back", command = "T-", velocity = "0050" },
+]
+
+[costs]
+terms = [ { sensor = "middle.range", per_unit = 10.0, modules = ["near"] } ]
+
+[goal]
+all = [ { sensor = "middle.range", equals = 1 } ]
+)";
+
+const std::string kModules = R"(
+[[modules]]
+name = "near"
+inputs = ["middle.range"]
+output_bits = 1
+
+[[modules]]
+name = "look"
+inputs = ["middle.goal2"]
+output_bits = 1
+
+[[modules]]
+name = "top"
+inputs = ["near", "look"]
+actions = ["rotation", "translation"]
+)";
+
+const std::string kSession = R"(
+[[sessions]]
+name = "one"
+trials = 2
+starts = [ { trials = [1, 2], position_m = [0.0, 0.0] } ]
+)";
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto p = text.find(from);
+  REQUIRE(p != std::string::npos);
+  return text.replace(p, from.size(), to);
+}
+
+SourceLoc where(const std::string& text, const std::string& needle) {
+  const auto p = text.find(needle);
+  REQUIRE(p != std::string::npos);
+  SourceLoc loc{1, 1};
+  for (std::size_t i = 0; i < p; ++i) {
+    if (text[i] == '\n') {
+      ++loc.line;
+      loc.column = 1;
+    } else {
+      ++loc.column;
+    }
+  }
+  return loc;
+}
+
+void scenario_should_fail(const std::string& text, SourceLoc at, const std::string& words) {
+  const auto r = load_scenario(text, "s.toml");
+  REQUIRE_FALSE(r.ok());
+  const Diagnostic& e = r.errors.front();
+  INFO(e.to_string());
+  CHECK(e.loc.line == at.line);
+  CHECK(e.loc.column == at.column);
+  CHECK(e.message.find(words) != std::string::npos);
+}
+
+} // namespace
+
+TEST_CASE("dsl modules: a DOL system compiles - the combiner reads the thinkers and drives", "[dsl]") {
+  const auto r = load_scenario(kHead + kModules + kSession, "s.toml");
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  const ScenarioModel& m = *r.value;
+  REQUIRE(m.arch.modules.size() == 3);
+  CHECK(m.arch.condition_bits(2) == 2);
+  CHECK(m.sessions[0].driver == 2U);
+  CHECK(m.sessions[0].learns == std::vector<bool>{true, true, true});
+  CHECK(m.consumers(0) == std::vector<std::uint32_t>{2});
+  CHECK(m.sessions[0].costs.terms[0].modules == std::vector<std::uint32_t>{0});
+  CHECK(m.interpretation(2, 0b10, 0b01) == "If near says 1 and look says 0, cw, back");
+}
+
+TEST_CASE("dsl modules: a cycle in the module graph is an error at the inputs that close it", "[dsl]") {
+  const std::string t = replace(kHead + kModules + kSession, "inputs = [\"middle.range\"]\noutput_bits = 1",
+                                "inputs = [\"top\"]\noutput_bits = 1");
+  scenario_should_fail(t, where(t, "[\"near\", \"look\"]"), "the module graph has a cycle: near <- top <- near");
+}
+
+TEST_CASE("dsl modules: a module needs actions or output_bits", "[dsl]") {
+  const std::string t = replace(kHead + kModules + kSession, "inputs = [\"middle.goal2\"]\noutput_bits = 1\n",
+                                "inputs = [\"middle.goal2\"]\n");
+  scenario_should_fail(t, where(t, "[[modules]]\nname = \"look\""), "module 'look' needs actions = [...]");
+}
+
+TEST_CASE("dsl modules: an input that is neither a module nor a sensor is an error at its name", "[dsl]") {
+  const std::string t = replace(kHead + kModules + kSession, "[\"near\", \"look\"]", "[\"near\", \"lok\"]");
+  scenario_should_fail(t, where(t, "\"lok\""), "unknown sensor 'lok'");
+}
+
+TEST_CASE("dsl modules: two modules read by nobody need drive = to say which moves the robot", "[dsl]") {
+  const std::string t = replace(kHead + kModules + kSession, "inputs = [\"near\", \"look\"]", "inputs = [\"near\"]");
+  scenario_should_fail(t, where(t, "[[sessions]]"), "say which drives the robot with drive");
+}
+
+TEST_CASE("dsl modules: a session cannot teach a module its driver does not read", "[dsl]") {
+  const std::string t = replace(kHead + kModules + kSession, "trials = 2\n", "trials = 2\ndrive = \"top\"\nlearn = [\"ghost\"]\n");
+  scenario_should_fail(t, where(t, "\"ghost\""), "learn: no module is named 'ghost'");
+}
+
+TEST_CASE("dsl modules: a thinker without actions cannot drive", "[dsl]") {
+  const std::string t = replace(kHead + kModules + kSession, "trials = 2\n", "trials = 2\ndrive = \"near\"\n");
+  scenario_should_fail(t, where(t, "\"near\"\nstarts"), "module 'near' cannot drive the robot");
+}
+
+TEST_CASE("dsl modules: [learner] and [[modules]] do not go together", "[dsl]") {
+  const std::string t = kHead + "\n[learner]\ninputs = [\"middle.range\"]\nactions = [\"translation\"]\n" + kModules + kSession;
+  scenario_should_fail(t, where(t, "[[modules]]"), "either one [learner] or [[modules]]");
+}
+
+TEST_CASE("dsl modules: [trials] and [[sessions]] do not go together", "[dsl]") {
+  const std::string t = kHead + kModules + kSession + "\n[trials]\ncount = 1\nstarts = [ { trials = [1, 1], position_m = [0, 0] } ]\n";
+  scenario_should_fail(t, where(t, "[[sessions]]"), "either [trials] (one session) or [[sessions]]");
+}
+
+TEST_CASE("dsl modules: routed credit needs cost terms that name modules", "[dsl]") {
+  std::string t = replace(kHead + kModules + kSession, ", modules = [\"near\"]", "");
+  t = replace(t, "trials = 2\n", "trials = 2\ncredit = \"routed\"\n");
+  scenario_should_fail(t, where(t, "\"routed\""), "credit = \"routed\" needs cost terms that name their modules");
+}
+
+TEST_CASE("dsl modules: a cost term routed to an unknown module is an error at the name", "[dsl]") {
+  const std::string t = replace(kHead + kModules + kSession, "modules = [\"near\"]", "modules = [\"far\"]");
+  scenario_should_fail(t, where(t, "\"far\""), "costs.terms: no module is named 'far'");
+}
+
+TEST_CASE("dsl modules: a peer group needs at least two members that drive", "[dsl]") {
+  const std::string t = kHead + kModules + "\n[architecture]\nkind = \"peer\"\nmembers = [\"top\"]\n" + kSession;
+  scenario_should_fail(t, where(t, "[\"top\"]"), "at least two peer modules");
+}
+
+TEST_CASE("dsl modules: each session's trials must be covered by its starts", "[dsl]") {
+  const std::string t = replace(kHead + kModules + kSession, "trials = [1, 2]", "trials = [1, 1]");
+  scenario_should_fail(t, where(t, "[ { trials"), "trial 2 has no start pose");
+}
+
+TEST_CASE("dsl modules: sessions chain their trials and carry their own goal and costs", "[dsl]") {
+  const std::string two = kSession + R"(
+[[sessions]]
+name = "two"
+trials = 3
+drive = "top"
+learn = ["top"]
+goal = { all = [ { sensor = "middle.goal2", equals = 1 } ] }
+starts = [ { trials = [1, 3], position_m = [0.0, 0.0] } ]
+)";
+  const auto r = load_scenario(kHead + kModules + two, "s.toml");
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  const auto& m = *r.value;
+  CHECK(m.plan.trials() == 5);
+  CHECK(m.plan.span(1) == std::pair<std::uint32_t, std::uint32_t>{3, 5});
+  CHECK(m.plan.locate(4) == std::pair<std::uint32_t, std::uint32_t>{1, 2});
+  CHECK(m.sessions[1].learns == std::vector<bool>{false, false, true});
+  CHECK(m.sessions[1].goal.clauses[0].sensor.kind == SensorKind::goal2);
+  CHECK(m.sessions[0].goal.clauses[0].sensor.kind == SensorKind::range);
+}
