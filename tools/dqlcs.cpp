@@ -91,10 +91,7 @@ int run(const RunArgs& a) {
   const auto files = dqlcs::app::output_files(*model, r, a.expert);
   dqlcs::app::write_outputs_atomically(out, files);
   if (!a.save_rules.empty()) {
-    const auto slash = a.save_rules.rfind('/');
-    dqlcs::app::write_outputs_atomically(slash == std::string::npos ? "." : a.save_rules.substr(0, slash),
-                                         {{slash == std::string::npos ? a.save_rules : a.save_rules.substr(slash + 1),
-                                           dqlcs::app::save_rules(*model, *r.agent)}});
+    dqlcs::app::write_file_atomically(a.save_rules, dqlcs::app::save_rules(*model, *r.agent));
   }
 
   const std::uint32_t k = std::min<std::uint32_t>(10, n);
@@ -135,10 +132,12 @@ bool split_vary(const std::string& text, std::string& key, std::vector<std::stri
   return !values.empty();
 }
 
+dqlcs::app::Format parse_format(const std::string& f) {
+  return f == "csv" ? dqlcs::app::Format::csv : f == "json" ? dqlcs::app::Format::json : dqlcs::app::Format::text;
+}
+
 int timing(const TimingArgs& a) {
-  const dqlcs::app::Format format = a.format == "csv" ? dqlcs::app::Format::csv
-                                    : a.format == "json" ? dqlcs::app::Format::json
-                                                         : dqlcs::app::Format::text;
+  const dqlcs::app::Format format = parse_format(a.format);
   if (!a.vary.empty()) {
     std::string key;
     std::vector<std::string> values;
@@ -163,10 +162,7 @@ int timing(const TimingArgs& a) {
       std::replace(safe.begin(), safe.end(), '.', '-');
       plot = fmt::format("out/{}/whatif-{}.svg", model->name, safe);
     }
-    const auto slash = plot.rfind('/');
-    dqlcs::app::write_outputs_atomically(slash == std::string::npos ? "." : plot.substr(0, slash),
-                                         {{slash == std::string::npos ? plot : plot.substr(slash + 1),
-                                           dqlcs::app::what_if_svg(model->name, key, rows)}});
+    dqlcs::app::write_file_atomically(plot, dqlcs::app::what_if_svg(model->name, key, rows));
     if (format == dqlcs::app::Format::text) std::cout << "wrote " << plot << '\n';
     return kOk;
   }
@@ -176,10 +172,7 @@ int timing(const TimingArgs& a) {
   const dqlcs::app::TimingRun run = dqlcs::app::run_timing(*model, a.cycles);
   std::cout << dqlcs::app::format_report(run.report, format);
   if (!a.trace.empty()) {
-    const auto slash = a.trace.rfind('/');
-    dqlcs::app::write_outputs_atomically(slash == std::string::npos ? "." : a.trace.substr(0, slash),
-                                         {{slash == std::string::npos ? a.trace : a.trace.substr(slash + 1),
-                                           dqlcs::app::chrome_trace_json(run.trace, "dqlcs " + model->name)}});
+    dqlcs::app::write_file_atomically(a.trace, dqlcs::app::chrome_trace_json(run.trace, "dqlcs " + model->name));
     if (format == dqlcs::app::Format::text) std::cout << "wrote " << a.trace << " (open it in ui.perfetto.dev or chrome://tracing)\n";
   }
   return kOk;
@@ -207,10 +200,7 @@ int sweep(const SweepArgs& a) {
   }
   const unsigned jobs = a.jobs != 0 ? a.jobs : std::max(1U, std::thread::hardware_concurrency());
   const auto rows = dqlcs::app::sweep(models, seeds, a.last, jobs);
-  const dqlcs::app::Format format = a.format == "csv" ? dqlcs::app::Format::csv
-                                    : a.format == "json" ? dqlcs::app::Format::json
-                                                         : dqlcs::app::Format::text;
-  std::cout << dqlcs::app::format_sweep(rows, a.last, format);
+  std::cout << dqlcs::app::format_sweep(rows, a.last, parse_format(a.format));
   return kOk;
 }
 

@@ -1,5 +1,5 @@
 // [[modules]], [architecture] and [[sessions]]: what the compile step checks.
-#include "dqlcs/dsl/scenario.hpp"
+#include "scenario_support.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -7,6 +7,9 @@
 
 using namespace dqlcs;
 using namespace dqlcs::dsl;
+using dqlcs::test::replace;
+using dqlcs::test::scenario_should_fail;
+using dqlcs::test::where;
 
 namespace {
 
@@ -61,37 +64,6 @@ name = "one"
 trials = 2
 starts = [ { trials = [1, 2], position_m = [0.0, 0.0] } ]
 )";
-
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto p = text.find(from);
-  REQUIRE(p != std::string::npos);
-  return text.replace(p, from.size(), to);
-}
-
-SourceLoc where(const std::string& text, const std::string& needle) {
-  const auto p = text.find(needle);
-  REQUIRE(p != std::string::npos);
-  SourceLoc loc{1, 1};
-  for (std::size_t i = 0; i < p; ++i) {
-    if (text[i] == '\n') {
-      ++loc.line;
-      loc.column = 1;
-    } else {
-      ++loc.column;
-    }
-  }
-  return loc;
-}
-
-void scenario_should_fail(const std::string& text, SourceLoc at, const std::string& words) {
-  const auto r = load_scenario(text, "s.toml");
-  REQUIRE_FALSE(r.ok());
-  const Diagnostic& e = r.errors.front();
-  INFO(e.to_string());
-  CHECK(e.loc.line == at.line);
-  CHECK(e.loc.column == at.column);
-  CHECK(e.message.find(words) != std::string::npos);
-}
 
 } // namespace
 

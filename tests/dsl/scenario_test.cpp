@@ -1,4 +1,4 @@
-#include "dqlcs/dsl/scenario.hpp"
+#include "scenario_support.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -6,6 +6,9 @@
 
 using namespace dqlcs;
 using namespace dqlcs::dsl;
+using dqlcs::test::replace;
+using dqlcs::test::scenario_should_fail;
+using dqlcs::test::where;
 
 namespace {
 
@@ -42,42 +45,6 @@ all = [ { sensor = "middle.range", equals = 1 } ]
 count = 3
 starts = [ { trials = [1, 3], position_m = [0.0, 0.0] } ]
 )";
-
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto p = text.find(from);
-  REQUIRE(p != std::string::npos);
-  return text.replace(p, from.size(), to);
-}
-
-/// 1-based line and column of the first `needle` in `text` (plus `offset` columns).
-SourceLoc where(const std::string& text, const std::string& needle, std::uint32_t offset = 0) {
-  const auto p = text.find(needle);
-  REQUIRE(p != std::string::npos);
-  SourceLoc loc{1, 1};
-  for (std::size_t i = 0; i < p; ++i) {
-    if (text[i] == '\n') {
-      ++loc.line;
-      loc.column = 1;
-    } else {
-      ++loc.column;
-    }
-  }
-  loc.column += offset;
-  return loc;
-}
-
-/// The scenario must fail with an error at exactly (line, col) whose message contains `words`.
-void scenario_should_fail(const std::string& text, SourceLoc at, const std::string& words) {
-  const auto r = load_scenario(text, "s.toml");
-  REQUIRE_FALSE(r.ok());
-  REQUIRE_FALSE(r.errors.empty());
-  const Diagnostic& e = r.errors.front();
-  INFO(e.to_string());
-  CHECK(e.loc.line == at.line);
-  CHECK(e.loc.column == at.column);
-  CHECK(e.message.find(words) != std::string::npos);
-  CHECK(e.to_string().rfind("s.toml:" + std::to_string(at.line) + ":" + std::to_string(at.column) + ": error: ", 0) == 0);
-}
 
 } // namespace
 

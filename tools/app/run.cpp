@@ -1,6 +1,7 @@
 #include "run.hpp"
 
 #include "svg.hpp"
+#include "text.hpp"
 
 #include <fmt/format.h>
 
@@ -12,40 +13,6 @@
 
 namespace dqlcs::app {
 namespace {
-
-/// Seconds with all nine decimals of the nanosecond clock: exact, locale-free.
-std::string exact_seconds(SimTime t) {
-  const std::int64_t ns = t.ns();
-  return fmt::format("{}{}.{:09}", ns < 0 ? "-" : "", std::abs(ns) / 1'000'000'000, std::abs(ns) % 1'000'000'000);
-}
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (const char c : s) {
-    if (c == '"') q += '"';
-    q += c;
-  }
-  return q + "\"";
-}
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    switch (c) {
-    case '"': out += "\\\""; break;
-    case '\\': out += "\\\\"; break;
-    case '\n': out += "\\n"; break;
-    case '\t': out += "\\t"; break;
-    default:
-      if (static_cast<unsigned char>(c) < 0x20)
-        out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
-      else
-        out += c;
-    }
-  }
-  return out + "\"";
-}
 
 /// "#3-5, #9" for sorted 1-based classifier numbers.
 std::string ranges(const std::vector<std::size_t>& v) {
@@ -284,6 +251,11 @@ std::vector<std::pair<std::string, std::string>> output_files(const dsl::Scenari
   files.emplace_back("learning-curve.svg", learning_curve_svg(m, r.trials));
   if (!r.trajectory_csv.empty()) files.emplace_back("trajectory.csv", r.trajectory_csv);
   return files;
+}
+
+void write_file_atomically(const std::string& path, const std::string& contents) {
+  const std::filesystem::path p(path);
+  write_outputs_atomically(p.has_parent_path() ? p.parent_path().string() : ".", {{p.filename().string(), contents}});
 }
 
 void write_outputs_atomically(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files) {

@@ -71,6 +71,9 @@ std::vector<std::pair<std::string, std::string>> output_files(const dsl::Scenari
 /// none: each is written to a temporary name first and renamed once all are written. Throws on failure.
 void write_outputs_atomically(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files);
 
+/// One file, the same way (its folder created if missing).
+void write_file_atomically(const std::string& path, const std::string& contents);
+
 /// Mean cycles of the last `n` trials of session `s`.
 double mean_cycles_last(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& t, std::uint32_t s, std::uint32_t n);
 

@@ -1,6 +1,7 @@
 #include "sweep.hpp"
 
 #include "run.hpp"
+#include "text.hpp"
 #include "timing.hpp"
 
 #include <fmt/format.h>
@@ -109,7 +110,8 @@ std::string format_sweep(const std::vector<SweepRow>& rows, std::uint32_t last, 
   if (f == Format::csv) {
     out = "scenario,session,seed,mean_cycles_last,goal_rate_last\n";
     for (const auto& r : rows)
-      for (const auto& s : r.seeds) out += fmt::format("{},{},{},{},{}\n", r.scenario, r.final_session, s.seed, s.mean_last, s.goal_rate);
+      for (const auto& s : r.seeds)
+        out += fmt::format("{},{},{},{},{}\n", csv_field(r.scenario), csv_field(r.final_session), s.seed, s.mean_last, s.goal_rate);
     return out;
   }
   if (f == Format::json) {
@@ -118,9 +120,9 @@ std::string format_sweep(const std::vector<SweepRow>& rows, std::uint32_t last, 
       const auto& r = rows[i];
       std::string per;
       for (const auto& s : r.seeds) per += fmt::format("{}{}", per.empty() ? "" : ", ", s.mean_last);
-      out += fmt::format("  {{\"scenario\": \"{}\", \"session\": \"{}\", \"seeds\": {}, \"median\": {}, \"q1\": {}, \"q3\": {}, "
+      out += fmt::format("  {{\"scenario\": {}, \"session\": {}, \"seeds\": {}, \"median\": {}, \"q1\": {}, \"q3\": {}, "
                          "\"mean\": {}, \"goal_rate\": {}, \"per_seed\": [{}]}}{}\n",
-                         r.scenario, r.final_session, r.seeds.size(), r.median, r.q1, r.q3, r.mean, r.goal_rate, per,
+                         json_string(r.scenario), json_string(r.final_session), r.seeds.size(), r.median, r.q1, r.q3, r.mean, r.goal_rate, per,
                          i + 1 < rows.size() ? "," : "");
     }
     return out + "]}\n";

@@ -1,0 +1,17 @@
+#pragma once
+// Text helpers shared by the output writers: CSV and JSON quoting, exact seconds.
+#include "dqlcs/core/sim_time.hpp"
+
+#include <string>
+#include <string_view>
+
+namespace dqlcs::app {
+
+/// A CSV field, quoted (RFC 4180) when it holds a comma, a quote or a newline.
+std::string csv_field(std::string_view s);
+/// A JSON string literal.
+std::string json_string(std::string_view s);
+/// Seconds with all nine decimals of the nanosecond clock: exact, locale-free.
+std::string exact_seconds(SimTime t);
+
+} // namespace dqlcs::app
