@@ -93,7 +93,7 @@ void DqlcsAgent::credit(std::uint32_t module, double cost, std::optional<std::ui
   if (!pending) return;
   Qlcs& q = learners_[module];
   const QUpdate u = q.update(pending->rule, cost, terminal ? std::nullopt : next_state);
-  if (observer_ != nullptr) {
+  if (observer_ != nullptr && q.params().learning) { // a frozen module's non-updates are not written
     const std::uint8_t cbits = arch_.condition_bits(module);
     UpdateRecord r;
     r.trial = ctx_.trial;

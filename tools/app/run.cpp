@@ -137,19 +137,24 @@ std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std:
 
 std::string learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials) {
   Series cycles{"cycles a trial", {}, "#1f77b4", true, false};
-  Series average{"mean of last 10", {}, "#ff7f0e", true, false};
+  Series average{"mean of last 10", {}, "#ff7f0e", true, false}; // within the session
   Series timeouts{"timeout", {}, "#d62728", false, true};
   Series estops{"E-stop", {}, "#000000", false, true};
   Series link_failures{"link failure", {}, "#9467bd", false, true};
   double window = 0.0;
+  std::size_t session_start = 0; // the running mean starts afresh with each session
   for (std::size_t i = 0; i < trials.size(); ++i) {
     const auto& t = trials[i];
+    if (i > 0 && t.session != trials[i - 1].session) {
+      session_start = i;
+      window = 0.0;
+    }
     const double x = t.trial;
     const double y = t.result.cycles;
     cycles.points.emplace_back(x, y);
     window += y;
-    if (i >= 10) window -= trials[i - 10].result.cycles;
-    average.points.emplace_back(x, window / static_cast<double>(std::min<std::size_t>(i + 1, 10)));
+    if (i >= session_start + 10) window -= trials[i - 10].result.cycles;
+    average.points.emplace_back(x, window / static_cast<double>(std::min<std::size_t>(i - session_start + 1, 10)));
     if (t.result.outcome == Outcome::timeout) timeouts.points.emplace_back(x, y);
     if (t.result.outcome == Outcome::estop) estops.points.emplace_back(x, y);
     if (t.result.outcome == Outcome::link_failure) link_failures.points.emplace_back(x, y);
