@@ -109,6 +109,9 @@ TEST_CASE("rules: dqlcs rules prints each module's table with the best rules mar
   fs::remove_all(dir);
 }
 
+// Measured when written: medians modular 19.88, monolithic 20.52, holistic 43.88. The margin of
+// modular over monolithic is thin (on seeds 31..60 the two tie at 20.5): modular is bimodal (see
+// scenarios/thesis/seek_goal_modular.toml). A change that flips it has changed the learning.
 TEST_CASE("thesis §6.2: over seeds 1..30 modular shaping docks in fewer cycles than holistic and monolithic", "[thesis]") {
   std::vector<dsl::ScenarioModel> models;
   for (const char* f : {"scenarios/thesis/monolithic.toml", "scenarios/thesis/holistic.toml", "scenarios/thesis/seek_goal_modular.toml"})
