@@ -22,8 +22,18 @@ constexpr int kOk = 0;
 constexpr int kFailure = 1;
 constexpr int kBadInput = 2;
 
-std::optional<dqlcs::dsl::ScenarioModel> load(const std::string& path) {
-  auto r = dqlcs::dsl::load_scenario_file(path);
+/// Loads a scenario, with `--set KEY=VALUE` overrides; prints every error.
+std::optional<dqlcs::dsl::ScenarioModel> load(const std::string& path, const std::vector<std::string>& sets = {}) {
+  std::vector<dqlcs::dsl::Override> overrides;
+  for (const auto& s : sets) {
+    auto o = dqlcs::dsl::parse_override(s);
+    if (!o) {
+      std::cerr << "dqlcs: error: --set takes KEY=VALUE (e.g. timing.hold_s=0.5), not '" << s << "'\n";
+      return std::nullopt;
+    }
+    overrides.push_back(*o);
+  }
+  auto r = dqlcs::dsl::load_scenario_file(path, overrides);
   for (const auto& e : r.errors) std::cerr << e.to_string() << '\n';
   if (!r.ok()) {
     if (r.errors.size() > 1) std::cerr << fmt::format("{} errors; nothing was run\n", r.errors.size());
@@ -42,10 +52,11 @@ struct RunArgs {
   bool quiet = false;
   std::string save_rules;
   std::string load_rules;
+  std::vector<std::string> sets;
 };
 
 int run(const RunArgs& a) {
-  auto model = load(a.scenario);
+  auto model = load(a.scenario, a.sets);
   if (!model) return kBadInput;
   if (a.seed) model->set_seed(*a.seed);
   if (a.trials) model->plan.resize(*a.trials);
@@ -81,9 +92,11 @@ int run(const RunArgs& a) {
       if (t.trial == n) std::cout << '\n';
     } else {
       const auto& start = model->world.starts[t.start_index];
-      std::cout << fmt::format("trial {:>4}  start {:<10}  {:<7}  {:>3} cycles  {:8.3f} s  cost {:.2f}\n", t.trial,
-                               start.name, to_string(t.result.outcome), t.result.cycles, t.result.duration.seconds(),
-                               t.result.cost);
+      const std::string session =
+          model->plan.sessions.size() > 1 ? fmt::format("  session {:<10}", model->plan.sessions[t.session].name) : "";
+      std::cout << fmt::format("trial {:>4}{}  start {:<10}  {:<12}  {:>3} cycles  {:8.3f} s  cost {:.2f}\n", t.trial,
+                               session, start.name, to_string(t.result.outcome), t.result.cycles,
+                               t.result.duration.seconds(), t.result.cost);
     }
   };
   dqlcs::app::RunResult r = dqlcs::app::run_scenario(*model, settings);
@@ -106,6 +119,7 @@ int run(const RunArgs& a) {
 }
 
 struct TimingArgs {
+  std::vector<std::string> sets;
   std::string scenario;
   std::optional<std::uint64_t> seed;
   std::optional<std::uint64_t> cycles;
@@ -166,7 +180,7 @@ int timing(const TimingArgs& a) {
     if (format == dqlcs::app::Format::text) std::cout << "wrote " << plot << '\n';
     return kOk;
   }
-  auto model = load(a.scenario);
+  auto model = load(a.scenario, a.sets);
   if (!model) return kBadInput;
   if (a.seed) model->set_seed(*a.seed);
   const dqlcs::app::TimingRun run = dqlcs::app::run_timing(*model, a.cycles);
@@ -250,6 +264,7 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--expert", ra.expert, "Run the scenario's scripted [expert] policy instead of learning");
   run_cmd->add_flag("-q,--quiet", ra.quiet, "No per-trial lines, only the summary");
   run_cmd->add_option("--save-rules", ra.save_rules, "Save every module's rule base at the end (dqlcs-rules format)");
+  run_cmd->add_option("--set", ra.sets, "Override a scenario key, KEY=VALUE (repeatable), e.g. timing.hold_s=0.5");
   run_cmd->add_option("--load-rules", ra.load_rules,
                       "Start from a saved rule base (its modules replace the scenario's fresh ones)");
 
@@ -269,6 +284,7 @@ int main(int argc, char** argv) {
   timing_cmd->add_option("--format", ta.format, "Table format")->check(CLI::IsMember({"text", "csv", "json"}));
   timing_cmd->add_option("--vary", ta.vary,
                          "What-if sweep: KEY=V1,V2,... over any numeric scenario key, e.g. timing.modem_baud=1200,2400,9600");
+  timing_cmd->add_option("--set", ta.sets, "Override a scenario key, KEY=VALUE (repeatable)");
   timing_cmd->add_option("--plot", ta.plot, "SVG of the sweep (default: out/<scenario>/whatif-<key>.svg)");
 
   SweepArgs sa;

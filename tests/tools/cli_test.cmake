@@ -83,3 +83,11 @@ expect_run(2 ARGS rules "${WORK}" STDERR "no rules-<module>.csv here")
 expect_run(0 ARGS sweep scenarios/thesis/locate_goal.toml --seeds 1-2 --last 5 --jobs 2 STDOUT "locate_goal +main +2")
 expect_run(2 ARGS sweep scenarios/thesis/locate_goal.toml --seeds 5-1 STDERR "--seeds takes")
 expect_run(0 ARGS check scenarios/thesis/seek_goal_modular.toml STDOUT "session 'seek': 80 trials, driven by combiner, learning: combiner")
+
+# --set overrides any key, checked like the file
+expect_run(0 ARGS run scenarios/thesis/approach_goal.toml --trials 2 --quiet --set timing.hold_s=0.5 --out "${WORK}/set"
+           STDOUT "approach_goal: seed 1, 2 trials")
+expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --set timing.hold_s=slow --out "${WORK}/set-bad"
+           STDERR "timing.hold_s must be a number, not a string")
+expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --set hold --out "${WORK}/set-bad" STDERR "--set takes KEY=VALUE")
+expect_run(0 ARGS run scenarios/thesis/seek_goal_modular.toml --trials 41 --out "${WORK}/sessions" STDOUT "trial +41  session locate")
