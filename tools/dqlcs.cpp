@@ -253,7 +253,7 @@ int main(int argc, char** argv) {
   app.footer("Exit status: 0 ok, 2 bad usage or bad scenario, 1 anything else.");
 
   RunArgs ra;
-  auto* run_cmd = app.add_subcommand("run", "Run a scenario's trials and write trials.csv, rules-<module>.csv, summary.json");
+  auto* run_cmd = app.add_subcommand("run", "Run a scenario's sessions and trials; write trials.csv, rules-<module>.csv, summary.json, learning-curve.svg");
   run_cmd->add_option("scenario", ra.scenario, "Scenario file (TOML)")->required();
   run_cmd->add_option("--seed", ra.seed, "Seed of every random stream (default: the scenario's [scenario] seed)");
   run_cmd->add_option("--trials", ra.trials, "Number of trials (more than the scenario's extend its last start block)")
@@ -264,9 +264,14 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--expert", ra.expert, "Run the scenario's scripted [expert] policy instead of learning");
   run_cmd->add_flag("-q,--quiet", ra.quiet, "No per-trial lines, only the summary");
   run_cmd->add_option("--save-rules", ra.save_rules, "Save every module's rule base at the end (dqlcs-rules format)");
-  run_cmd->add_option("--set", ra.sets, "Override a scenario key, KEY=VALUE (repeatable), e.g. timing.hold_s=0.5");
+  run_cmd->add_option("--set", ra.sets, "Override a scenario key, KEY=VALUE (repeatable), e.g. timing.hold_s=0.5")
+      ->allow_extra_args(false);
   run_cmd->add_option("--load-rules", ra.load_rules,
                       "Start from a saved rule base (its modules replace the scenario's fresh ones)");
+
+  std::string check_path;
+  auto* check_cmd = app.add_subcommand("check", "Validate a scenario: report every error as file:line:col, run nothing");
+  check_cmd->add_option("scenario", check_path, "Scenario file (TOML)")->required();
 
   std::string rules_path;
   auto* rules_cmd = app.add_subcommand(
@@ -284,7 +289,7 @@ int main(int argc, char** argv) {
   timing_cmd->add_option("--format", ta.format, "Table format")->check(CLI::IsMember({"text", "csv", "json"}));
   timing_cmd->add_option("--vary", ta.vary,
                          "What-if sweep: KEY=V1,V2,... over any numeric scenario key, e.g. timing.modem_baud=1200,2400,9600");
-  timing_cmd->add_option("--set", ta.sets, "Override a scenario key, KEY=VALUE (repeatable)");
+  timing_cmd->add_option("--set", ta.sets, "Override a scenario key, KEY=VALUE (repeatable)")->allow_extra_args(false);
   timing_cmd->add_option("--plot", ta.plot, "SVG of the sweep (default: out/<scenario>/whatif-<key>.svg)");
 
   SweepArgs sa;
@@ -297,9 +302,6 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--jobs", sa.jobs, "Threads (default: all cores); the output does not depend on it");
   sweep_cmd->add_option("--format", sa.format, "Table format")->check(CLI::IsMember({"text", "csv", "json"}));
 
-  std::string check_path;
-  auto* check_cmd = app.add_subcommand("check", "Validate a scenario: report every error as file:line:col, run nothing");
-  check_cmd->add_option("scenario", check_path, "Scenario file (TOML)")->required();
 
   try {
     app.parse(argc, argv);
