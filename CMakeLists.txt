@@ -19,7 +19,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 
 # Warnings as errors on our code only; third-party headers come in as SYSTEM via imported targets.
-# No -ffast-math anywhere: floating point must be reproducible between Debug and Release.
+# No fast floating-point math flags anywhere: results must be reproducible between Debug and Release.
 add_library(dqlcs_warnings INTERFACE)
 target_compile_options(dqlcs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion -Werror -ffp-contract=off
