@@ -153,3 +153,18 @@ TEST_CASE("link faults: with a perfect link the fault machinery changes nothing"
   b.world.timing.faults.max_retransmissions = 1;
   CHECK(app::trials_csv(a, app::run_scenario(a).trials) == app::trials_csv(b, app::run_scenario(b).trials));
 }
+
+TEST_CASE("timing: a motion segment that spans many cycles counts in each of them", "[tools]") {
+  const auto m = test::shipped("scenarios/thesis/approach_goal.toml", 1);
+  app::TraceRecorder t;
+  const SimTime s = SimTime::from_s(1);
+  for (std::int64_t c = 0; c < 100; ++c) {
+    t.span("host", "sense", s * c, s * c + SimTime::from_ms(100), "");
+    t.span("host", "hold", s * c + SimTime::from_ms(100), s * (c + 1), "");
+  }
+  t.span("base", "moving", SimTime{}, s * 100, "0.1 m/s 0 deg/s");
+  const auto r = app::analyse(m, t);
+  CHECK(r.action_cycles == 100);
+  CHECK(r.moving == Approx(1.0));
+  CHECK(r.metres_per_cycle == Approx(0.1));
+}

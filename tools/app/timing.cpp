@@ -104,10 +104,12 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
 
   std::int64_t run_end = 0;
   std::vector<std::int64_t> cycle_starts;
+  std::vector<const TraceRecorder::Span*> motion_segments; // the base track: in time order, never overlapping
   for (const std::size_t i : order) {
     const auto& s = tr.spans()[i];
     run_end = std::max(run_end, s.end_ns);
     if (tr.track_name(s.track) == "host" && tr.name(s.name) == "sense") cycle_starts.push_back(s.start_ns);
+    if (tr.track_name(s.track) == "base") motion_segments.push_back(&s);
   }
   r.sim_time_s = static_cast<double>(run_end) * 1e-9;
 
@@ -128,6 +130,7 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
 
   std::size_t cursor = 0;
   std::size_t instant_cursor = 0;
+  std::size_t motion_cursor = 0;
   for (std::size_t c = 0; c < cycle_starts.size(); ++c) {
     const std::int64_t c0 = cycle_starts[c];
     const std::int64_t c1 = c + 1 < cycle_starts.size() ? cycle_starts[c + 1] : run_end;
@@ -150,21 +153,16 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
       const auto& s = tr.spans()[order[k]];
       const std::string& track = tr.track_name(s.track);
       const std::string& name = tr.name(s.name);
-      if (track == "base") {
-        motion(s, s.start_ns, std::min(s.end_ns, c1));
-        continue;
-      }
+      if (track == "base") continue; // motion is summed below
       if (track == "host" && name == "hold") has_hold = true;
       if (track == "host" && !host_phase_counts(name)) continue;
       if (track == "estop") continue;
       in.push_back(&s);
     }
-    // Motion that began before this cycle and runs into it.
-    for (std::size_t k = cursor; k-- > 0;) {
-      const auto& s = tr.spans()[order[k]];
-      if (tr.track_name(s.track) == "base" && s.end_ns > c0) motion(s, c0, std::min(s.end_ns, c1));
-      if (c0 - s.start_ns > (c1 - c0) * 64) break; // far enough back
-    }
+    // The base's motion segments that overlap the cycle, however long ago they began.
+    while (motion_cursor < motion_segments.size() && motion_segments[motion_cursor]->end_ns <= c0) ++motion_cursor;
+    for (std::size_t k = motion_cursor; k < motion_segments.size() && motion_segments[k]->start_ns < c1; ++k)
+      motion(*motion_segments[k], std::max(c0, motion_segments[k]->start_ns), std::min(c1, motion_segments[k]->end_ns));
     std::uint32_t stall = 0;
     while (instant_cursor < tr.instants().size() && tr.instants()[instant_cursor].at_ns < c0) ++instant_cursor;
     for (std::size_t k = instant_cursor; k < tr.instants().size() && tr.instants()[k].at_ns < c1; ++k)
