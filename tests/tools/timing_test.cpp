@@ -35,7 +35,8 @@ TEST_CASE("timing: the closed form agrees with the simulated cycle time within o
     const auto r = app::run_timing(m, std::nullopt).report;
     INFO(f);
     CHECK(r.analytic_max_difference <= r.modem_char);
-    CHECK(r.analytic_mean_s == Approx(r.cycle_mean_s).epsilon(1e-9));
+    CHECK(r.analytic_mean_s == Approx(r.analytic_simulated_mean_s).epsilon(1e-9));
+    CHECK(r.analytic_skipped * 20 < r.action_cycles); // irregular cycles are rare without link faults
   }
 }
 

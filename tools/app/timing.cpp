@@ -124,6 +124,7 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
   std::vector<SimTime> cycle_times;
   std::int64_t idle_ns = 0, total_ns = 0, moving_ns = 0, link_ns = 0, sensing_ns = 0, compute_ns = 0, hold_ns = 0;
   double analytic_sum = 0.0;
+  double simulated_sum = 0.0; // over the same cycles as analytic_sum
   double metres_sum = 0.0;
   double degrees_sum = 0.0;
   std::int64_t analytic_max_diff = 0;
@@ -195,7 +196,8 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
     std::map<std::string, std::pair<std::int64_t, std::int64_t>> cycle_phase; // duration, critical
     std::map<std::string, std::int64_t> first_start;
     SimTime tof{};
-    std::size_t motor_commands = 0;
+    std::size_t motor_commands = 0; // executed by the base this cycle
+    std::set<std::string> commanded; // direction commands the host sent (an E-stop discards them)
     for (const auto* s : in) {
       const std::string& name = tr.name(s->name);
       const std::string& track = tr.track_name(s->track);
@@ -213,6 +215,7 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
       if (!first_start.count(name)) first_start[name] = s->start_ns - c0;
       if (starts_with(track, "sonar")) tof += SimTime::from_ns(s->end_ns - s->start_ns);
       if (track == "base_link" && name.find("direction") != std::string::npos) ++motor_commands;
+      if (track == "modem.down" && name.find("direction command") != std::string::npos) commanded.insert(name);
       if (acc.find(name) == acc.end()) acc[name].track = track;
     }
     for (const auto& [name, dc] : cycle_phase) {
@@ -228,9 +231,18 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
     moving_ns += moving;
     metres_sum += metres;
     degrees_sum += degrees;
-    const SimTime analytic = closed_form_cycle(m.world.timing, m.world.robot.groups.size(), tof, motor_commands, stall);
-    analytic_sum += analytic.seconds();
-    analytic_max_diff = std::max(analytic_max_diff, std::abs((analytic - cycle).ns()));
+    // The closed form is the regular cycle: one with retransmissions, or whose commands the E-stop
+    // discarded, is left out of the cross-check (and counted).
+    bool retransmitted = false;
+    for (const auto* sp : in) retransmitted = retransmitted || sp->detail.find(" again") != std::string::npos;
+    if (motor_commands != commanded.size() || retransmitted) {
+      ++r.analytic_skipped;
+    } else {
+      const SimTime analytic = closed_form_cycle(m.world.timing, m.world.robot.groups.size(), tof, motor_commands, stall);
+      analytic_sum += analytic.seconds();
+      simulated_sum += cycle.seconds();
+      analytic_max_diff = std::max(analytic_max_diff, std::abs((analytic - cycle).ns()));
+    }
   }
 
   r.action_cycles = cycle_times.size();
@@ -258,7 +270,9 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
     r.cycle_median = median_of(cycle_times);
     const double n = static_cast<double>(cycle_times.size());
     r.cycle_mean_s = static_cast<double>(total_ns) * 1e-9 / n;
-    r.analytic_mean_s = analytic_sum / n;
+    const double regular = n - static_cast<double>(r.analytic_skipped);
+    r.analytic_mean_s = regular > 0 ? analytic_sum / regular : 0.0;
+    r.analytic_simulated_mean_s = regular > 0 ? simulated_sum / regular : 0.0;
     r.metres_per_cycle = metres_sum / n;
     r.degrees_per_cycle = degrees_sum / n;
     r.analytic_max_difference = SimTime::from_ns(analytic_max_diff);
@@ -304,14 +318,15 @@ std::string format_report(const TimingReport& r, Format f) {
                          p.max.milliseconds(), p.share, json_string(critical_word(p)), i + 1 < r.phases.size() ? "," : "");
     }
     out += fmt::format("  ],\n  \"idle_ms\": {},\n  \"cycle_ms\": {{\"min\": {}, \"median\": {}, \"max\": {}, \"mean\": {}}},\n"
-                       "  \"analytic_cycle_ms\": {{\"mean\": {}, \"max_difference\": {}}},\n  \"modem_char_ms\": {},\n"
+                       "  \"analytic_cycle_ms\": {{\"mean\": {}, \"simulated_mean\": {}, \"max_difference\": {}, \"cycles_left_out\": {}}},\n"
+                       "  \"modem_char_ms\": {},\n"
                        "  \"sim_time_s\": {},\n  \"cycles_per_second\": {},\n"
                        "  \"metres_per_cycle\": {},\n  \"degrees_per_cycle\": {},\n"
                        "  \"fractions\": {{\"moving\": {}, \"link\": {}, \"sensing\": {}, \"compute\": {}, \"hold\": {}}},\n"
                        "  \"link\": {}\n}}\n",
                        r.idle.milliseconds(), r.cycle_min.milliseconds(), r.cycle_median.milliseconds(),
                        r.cycle_max.milliseconds(), r.cycle_mean_s * 1e3, r.analytic_mean_s * 1e3,
-                       r.analytic_max_difference.milliseconds(), r.modem_char.milliseconds(), r.sim_time_s,
+                       r.analytic_simulated_mean_s * 1e3, r.analytic_max_difference.milliseconds(), r.analytic_skipped, r.modem_char.milliseconds(), r.sim_time_s,
                        r.cycles_per_second, r.metres_per_cycle, r.degrees_per_cycle, r.moving, r.link, r.sensing, r.compute, r.holding, counters_json(r.counters));
     return out;
   }
@@ -337,8 +352,12 @@ std::string format_report(const TimingReport& r, Format f) {
                      100 * r.moving, 100 * r.link, 100 * r.sensing, 100 * r.compute, 100 * r.holding);
   out += fmt::format("closed form (baud, characters, latency, toggles, compute, hold, time of flight at the measured "
                      "ranges): mean {:.3f} ms vs simulated {:.3f} ms; largest difference in a cycle {} ns (one modem "
-                     "character is {:.3f} ms)\n",
-                     r.analytic_mean_s * 1e3, r.cycle_mean_s * 1e3, r.analytic_max_difference.ns(), r.modem_char.milliseconds());
+                     "character is {:.3f} ms)",
+                     r.analytic_mean_s * 1e3, r.analytic_simulated_mean_s * 1e3, r.analytic_max_difference.ns(),
+                     r.modem_char.milliseconds());
+  if (r.analytic_skipped > 0)
+    out += fmt::format("; {} irregular cycles (retransmissions, commands discarded after an E-stop) left out", r.analytic_skipped);
+  out += "\n";
   const auto& c = r.counters;
   out += fmt::format("link: {} characters sent ({} up, {} down), {} lost, {} corrupted, {} retransmitted; {} cycles "
                      "abandoned; {} packets decoded, {} differing from what was sensed\n",

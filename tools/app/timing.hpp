@@ -85,8 +85,10 @@ struct TimingReport {
   double sensing = 0.0;              ///< on sonar pings and packaging,
   double compute = 0.0;              ///< on the host's compute,
   double holding = 0.0;              ///< in the hold and its stall extension
-  double analytic_mean_s = 0.0;      ///< the closed form, averaged over the same cycles
-  SimTime analytic_max_difference{}; ///< largest |closed form - simulated| over the cycles
+  double analytic_mean_s = 0.0;      ///< the closed form, averaged over the regular cycles
+  double analytic_simulated_mean_s = 0.0; ///< the simulated cycle time, averaged over the same cycles
+  std::uint64_t analytic_skipped = 0;///< irregular cycles left out: retransmissions, commands discarded by an E-stop
+  SimTime analytic_max_difference{}; ///< largest |closed form - simulated| over the regular cycles
   SimTime modem_char{};              ///< one modem character time, for scale
   devices::LinkCounters counters;    ///< summed over the run
   std::vector<TrialRecord> trial_records;
