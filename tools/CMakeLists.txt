@@ -18,3 +18,14 @@ if(DQLCS_BUILD_BENCHMARKS)
     message(STATUS "Google Benchmark not found: dqlcs_bench is not built (tools/setup.sh installs it)")
   endif()
 endif()
+
+# The hold pattern against the SystemC kernel (Debian: libsystemc-dev), when it is installed.
+find_path(SYSTEMC_INCLUDE_DIR systemc.h)
+find_library(SYSTEMC_LIBRARY systemc)
+if(DQLCS_BUILD_BENCHMARKS AND SYSTEMC_INCLUDE_DIR AND SYSTEMC_LIBRARY)
+  add_executable(dqlcs_bench_systemc bench/hold_vs_systemc.cpp)
+  target_include_directories(dqlcs_bench_systemc SYSTEM PRIVATE ${SYSTEMC_INCLUDE_DIR})
+  # Debian builds SystemC 2.3 as C++17; its headers must see the same standard version.
+  target_compile_definitions(dqlcs_bench_systemc PRIVATE SC_CPLUSPLUS=201703L)
+  target_link_libraries(dqlcs_bench_systemc PRIVATE dqlcs::core ${SYSTEMC_LIBRARY} dqlcs_warnings)
+endif()
