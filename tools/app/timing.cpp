@@ -46,21 +46,21 @@ SimTime closed_form_cycle(const devices::TimingDef& t, std::size_t groups, SimTi
 
 } // namespace
 
-std::uint16_t TraceRecorder::track_id(std::string_view t) {
-  if (auto it = track_ids_.find(t); it != track_ids_.end()) return it->second;
-  const auto id = static_cast<std::uint16_t>(tracks_.size());
-  tracks_.emplace_back(t);
-  track_ids_.emplace(std::string(t), id);
+namespace {
+/// The index of `key` in `list`, appending it the first time it is seen.
+template <class Id>
+Id intern(std::map<std::string, Id, std::less<>>& ids, std::vector<std::string>& list, std::string_view key) {
+  if (auto it = ids.find(key); it != ids.end()) return it->second;
+  const auto id = static_cast<Id>(list.size());
+  list.emplace_back(key);
+  ids.emplace(std::string(key), id);
   return id;
 }
+} // namespace
 
-std::uint32_t TraceRecorder::name_id(std::string_view n) {
-  if (auto it = name_ids_.find(n); it != name_ids_.end()) return it->second;
-  const auto id = static_cast<std::uint32_t>(names_.size());
-  names_.emplace_back(n);
-  name_ids_.emplace(std::string(n), id);
-  return id;
-}
+std::uint16_t TraceRecorder::track_id(std::string_view t) { return intern(track_ids_, tracks_, t); }
+
+std::uint32_t TraceRecorder::name_id(std::string_view n) { return intern(name_ids_, names_, n); }
 
 void TraceRecorder::span(std::string_view track, std::string_view name, SimTime start, SimTime end, std::string_view detail) {
   spans_.push_back({track_id(track), name_id(name), (start + offset_).ns(), (end + offset_).ns(), std::string(detail)});
