@@ -11,6 +11,7 @@ add_executable(dqlcs_tests
   core/qlcs_test.cpp
   core/task_test.cpp
   core/dqlcs_test.cpp
+  core/stats_test.cpp
   devices/geometry_test.cpp
   devices/sensors_test.cpp
   devices/b12_base_test.cpp

@@ -381,7 +381,42 @@ std::optional<Override> parse_override(std::string_view text) {
 
 namespace {
 
-/// Sets `o` in `doc`, creating tables on the way; false (with a message) when a path part is not a table.
+/// The element of an array of tables whose `name` is `want`; null (with the names there) when none is.
+toml::table* named_entry(toml::array& arr, std::string_view want, std::string& names) {
+  for (auto& node : arr) {
+    toml::table* e = node.as_table();
+    if (e == nullptr) continue;
+    const auto name = (*e)["name"].value<std::string>();
+    if (!name) continue;
+    if (*name == want) return e;
+    names += (names.empty() ? "'" : ", '") + *name + "'";
+  }
+  return nullptr;
+}
+
+/// Moves the start blocks of a session whose trial count goes from `from` to `to`: blocks past
+/// the new end are dropped, those reaching past it are cut, and the one ending at `from` ends at `to`.
+void stretch_starts(toml::table& session, std::int64_t from, std::int64_t to) {
+  toml::array* starts = session["starts"].as_array();
+  if (starts == nullptr) return;
+  for (std::size_t k = starts->size(); k-- > 0;) {
+    toml::table* st = (*starts)[k].as_table();
+    toml::array* range = st != nullptr ? (*st)["trials"].as_array() : nullptr;
+    if (range == nullptr || range->size() != 2) continue;
+    const auto first = (*range)[0].value<std::int64_t>();
+    const auto last = (*range)[1].value<std::int64_t>();
+    if (!first || !last) continue;
+    if (*first > to) {
+      starts->erase(starts->begin() + static_cast<std::ptrdiff_t>(k));
+      continue;
+    }
+    if (*last == from || *last > to) range->replace(range->begin() + 1, to);
+  }
+}
+
+/// Sets `o` in `doc`, creating tables on the way; an array of tables ([[modules]], [[sessions]],
+/// a session's starts) is entered by an entry's name: modules.locate.epsilon, sessions.seek.trials.
+/// False (with a message) when a path part is not a table or names no entry.
 bool apply_override(toml::table& doc, const Override& o, std::string& error) {
   toml::table* t = &doc;
   std::string_view rest = o.key;
@@ -389,6 +424,23 @@ bool apply_override(toml::table& doc, const Override& o, std::string& error) {
     const std::string part(rest.substr(0, dot));
     rest.remove_prefix(dot + 1);
     if (!t->contains(part)) t->insert(part, toml::table{});
+    if (toml::array* arr = t->get(part)->as_array()) {
+      const auto next = rest.find('.');
+      if (next == std::string_view::npos) {
+        error = fmt::format("cannot set {}: '{}' is a list; name an entry, e.g. {}.<name>.{}", o.key, part, part, rest);
+        return false;
+      }
+      const std::string want(rest.substr(0, next));
+      rest.remove_prefix(next + 1);
+      std::string names;
+      t = named_entry(*arr, want, names);
+      if (t == nullptr) {
+        error = fmt::format("cannot set {}: no entry of '{}' is named '{}'{}", o.key, part, want,
+                            names.empty() ? "" : " (there are " + names + ")");
+        return false;
+      }
+      continue;
+    }
     t = t->get(part)->as_table();
     if (t == nullptr) {
       error = fmt::format("cannot set {}: '{}' is not a table", o.key, part);
@@ -401,8 +453,13 @@ bool apply_override(toml::table& doc, const Override& o, std::string& error) {
   const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), i);
   char* dend = nullptr;
   const double dbl = std::strtod(v.c_str(), &dend);
-  if (!v.empty() && ec == std::errc{} && end == v.data() + v.size())
+  if (!v.empty() && ec == std::errc{} && end == v.data() + v.size()) {
+    // A session's trial count ([[sessions]] trials, [trials] count) carries its start blocks
+    // along, as `run --trials` does: the block that ended at the old count ends at the new one.
+    const std::optional<std::int64_t> old = (*t)[key].value<std::int64_t>();
+    if (old && i >= 1 && (key == "trials" || key == "count") && t->contains("starts")) stretch_starts(*t, *old, i);
     t->insert_or_assign(key, i);
+  }
   else if (!v.empty() && dend == v.c_str() + v.size() && std::isfinite(dbl))
     t->insert_or_assign(key, dbl);
   else if (v == "true" || v == "false")

@@ -43,3 +43,43 @@ TEST_CASE("dsl overrides: an override is checked like the file - unknown keys an
   REQUIRE_FALSE(r.ok());
   CHECK(r.errors[0].message == "cannot set scenario.name.x: 'name' is not a table");
 }
+
+namespace {
+std::string modular() {
+  std::ifstream in(std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/seek_goal_modular.toml");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+} // namespace
+
+TEST_CASE("dsl overrides: array entries are reached by name - modules, sessions and a session's starts", "[dsl]") {
+  const auto r = load_scenario(modular(), "m.toml",
+                               {{"modules.locate.epsilon", "0.05"},
+                                {"sessions.seek.trials", "160"},
+                                {"sessions.seek.frozen", "epsilon"},
+                                {"sessions.locate.starts.behind.jitter_deg", "5"}});
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  const auto& m = *r.value;
+  CHECK(m.arch.modules[*m.module_index("locate")].params.epsilon == 0.05);
+  CHECK(m.arch.modules[*m.module_index("approach")].params.epsilon == 0.1);
+  CHECK(m.plan.sessions[2].trials == 160);
+  CHECK(m.plan.sessions[2].starts.back().last == 160); // the start block follows the trial count
+  CHECK_FALSE(m.sessions[2].frozen_greedy);
+  CHECK(m.sessions[1].frozen_greedy);
+  CHECK(m.world.starts[3].jitter_rad == Approx(5.0 * 3.141592653589793 / 180.0));
+}
+
+TEST_CASE("dsl overrides: a name that is not in the list is an error that lists the names there", "[dsl]") {
+  auto r = load_scenario(modular(), "m.toml", {{"modules.locat.epsilon", "0.05"}});
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.errors[0].message ==
+        "cannot set modules.locat.epsilon: no entry of 'modules' is named 'locat' (there are 'approach', 'locate', 'combiner')");
+  r = load_scenario(modular(), "m.toml", {{"sessions.trials", "3"}});
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.errors[0].message == "cannot set sessions.trials: 'sessions' is a list; name an entry, e.g. sessions.<name>.trials");
+  r = load_scenario(modular(), "m.toml", {{"sessions.seek.trails", "3"}});
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.errors[0].message.find("unknown key 'trails'") != std::string::npos);
+}

@@ -1,0 +1,262 @@
+#include "dqlcs/core/stats.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+namespace dqlcs {
+namespace {
+
+/// Type-7 interpolation between the order statistics at floor(pos) and the next one.
+template <class At>
+double interpolate(std::uint64_t n, double p, At at) {
+  if (n == 0) return 0.0;
+  const double pos = std::clamp(p, 0.0, 1.0) * static_cast<double>(n - 1);
+  const auto i = static_cast<std::uint64_t>(pos);
+  const double frac = pos - static_cast<double>(i);
+  return i + 1 < n ? at(i) * (1.0 - frac) + at(i + 1) * frac : at(i);
+}
+
+double median_of(std::vector<double>& v) {
+  std::sort(v.begin(), v.end());
+  return quantile(v, 0.5);
+}
+
+Interval percentile_interval(std::vector<double> stats) {
+  std::sort(stats.begin(), stats.end());
+  return Interval{quantile(stats, 0.025), quantile(stats, 0.975)};
+}
+
+/// P(U = u) for u = 0..m·n under the null hypothesis with no ties: the number of orderings of m
+/// a's and n b's with u (a, b) inversions, over C(m+n, m). f(i, j) = f(i−1, j) shifted by j + f(i, j−1).
+std::vector<double> exact_u_distribution(std::size_t m, std::size_t n) {
+  // row[j] = distribution for (i, j); start with i = 0: one ordering, U = 0.
+  std::vector<std::vector<double>> row(n + 1, std::vector<double>{1.0});
+  for (std::size_t i = 1; i <= m; ++i) {
+    std::vector<std::vector<double>> next(n + 1);
+    next[0] = {1.0};
+    for (std::size_t j = 1; j <= n; ++j) {
+      std::vector<double> f(i * j + 1, 0.0);
+      // last element an a: it exceeds all j b's.
+      for (std::size_t u = 0; u < row[j].size(); ++u) f[u + j] += row[j][u];
+      // last element a b: adds nothing.
+      for (std::size_t u = 0; u < next[j - 1].size(); ++u) f[u] += next[j - 1][u];
+      next[j] = std::move(f);
+    }
+    row = std::move(next);
+  }
+  std::vector<double>& f = row[n];
+  double total = 0.0;
+  for (const double c : f) total += c;
+  for (double& c : f) c /= total;
+  return f;
+}
+
+} // namespace
+
+double quantile(const std::vector<double>& sorted, double p) {
+  return interpolate(sorted.size(), p, [&](std::uint64_t i) { return sorted[i]; });
+}
+
+Summary summarize(std::vector<double> values) {
+  Summary s;
+  s.n = values.size();
+  if (values.empty()) return s;
+  std::sort(values.begin(), values.end());
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  s.median = quantile(values, 0.5);
+  s.q1 = quantile(values, 0.25);
+  s.q3 = quantile(values, 0.75);
+  s.mean = sum / static_cast<double>(values.size());
+  s.min = values.front();
+  s.max = values.back();
+  return s;
+}
+
+void CountHistogram::add(std::int64_t value, std::uint64_t times) {
+  if (times == 0) return;
+  counts_[value] += times;
+  n_ += times;
+  sum_ += static_cast<double>(value) * static_cast<double>(times);
+}
+
+std::int64_t CountHistogram::order_statistic(std::uint64_t k) const {
+  assert(k < n_);
+  std::uint64_t seen = 0;
+  for (const auto& [v, c] : counts_) {
+    seen += c;
+    if (k < seen) return v;
+  }
+  return counts_.rbegin()->first;
+}
+
+double CountHistogram::quantile(double p) const {
+  return interpolate(n_, p, [&](std::uint64_t i) { return static_cast<double>(order_statistic(i)); });
+}
+
+double CountHistogram::mean() const { return n_ == 0 ? 0.0 : sum_ / static_cast<double>(n_); }
+
+Interval bootstrap_median_ci(const CountHistogram& sample, std::uint32_t resamples, RngStream& rng) {
+  const std::uint64_t n = sample.n();
+  if (n == 0 || resamples == 0) return {};
+  std::vector<std::int64_t> value;
+  std::vector<std::uint64_t> cumulative; // draws below cumulative[k] fall in bin k
+  for (const auto& [v, c] : sample.counts()) {
+    value.push_back(v);
+    cumulative.push_back((cumulative.empty() ? 0 : cumulative.back()) + c);
+  }
+  std::vector<double> medians(resamples);
+  std::vector<std::uint64_t> hits(value.size());
+  for (std::uint32_t r = 0; r < resamples; ++r) {
+    std::fill(hits.begin(), hits.end(), 0);
+    for (std::uint64_t i = 0; i < n; ++i) {
+      const std::uint64_t d = rng.below(n);
+      ++hits[static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), d) - cumulative.begin())];
+    }
+    const auto at = [&](std::uint64_t k) {
+      std::uint64_t seen = 0;
+      for (std::size_t b = 0; b < hits.size(); ++b) {
+        seen += hits[b];
+        if (k < seen) return static_cast<double>(value[b]);
+      }
+      return static_cast<double>(value.back());
+    };
+    medians[r] = interpolate(n, 0.5, at);
+  }
+  return percentile_interval(std::move(medians));
+}
+
+Interval bootstrap_median_difference_ci(const std::vector<double>& a, const std::vector<double>& b,
+                                        std::uint32_t resamples, RngStream& rng) {
+  if (a.empty() || b.empty() || resamples == 0) return {};
+  std::vector<double> diffs(resamples);
+  std::vector<double> ra(a.size()), rb(b.size());
+  for (std::uint32_t r = 0; r < resamples; ++r) {
+    for (double& x : ra) x = a[rng.below(a.size())];
+    for (double& x : rb) x = b[rng.below(b.size())];
+    const double ma = median_of(ra);
+    const double mb = median_of(rb);
+    // A sample's median may be infinite ("never"): the difference is then not a number; clamp it.
+    diffs[r] = std::isfinite(ma) && std::isfinite(mb) ? ma - mb
+               : ma == mb                             ? 0.0
+               : ma > mb                              ? HUGE_VAL
+                                                      : -HUGE_VAL;
+  }
+  return percentile_interval(std::move(diffs));
+}
+
+double normal_upper_tail(double z) { return 0.5 * std::erfc(z / std::sqrt(2.0)); }
+
+MannWhitney mann_whitney(const std::vector<double>& a, const std::vector<double>& b) {
+  MannWhitney r;
+  const std::size_t m = a.size(), n = b.size();
+  if (m == 0 || n == 0) return r;
+  // Midranks of the pooled sample, and the tie term Σ(t³ − t).
+  std::vector<std::pair<double, bool>> pooled; // value, from a
+  pooled.reserve(m + n);
+  for (const double x : a) pooled.emplace_back(x, true);
+  for (const double y : b) pooled.emplace_back(y, false);
+  std::sort(pooled.begin(), pooled.end(), [](const auto& l, const auto& rr) { return l.first < rr.first; });
+  double rank_sum_a = 0.0;
+  double tie_term = 0.0;
+  for (std::size_t i = 0; i < pooled.size();) {
+    std::size_t j = i;
+    while (j + 1 < pooled.size() && pooled[j + 1].first == pooled[i].first) ++j;
+    const double t = static_cast<double>(j - i + 1);
+    const double midrank = (static_cast<double>(i + 1) + static_cast<double>(j + 1)) / 2.0;
+    for (std::size_t k = i; k <= j; ++k)
+      if (pooled[k].second) rank_sum_a += midrank;
+    tie_term += t * t * t - t;
+    i = j + 1;
+  }
+  const double dm = static_cast<double>(m), dn = static_cast<double>(n);
+  r.u = rank_sum_a - dm * (dm + 1.0) / 2.0;
+  r.a12 = r.u / (dm * dn);
+  if (m < 50 && n < 50 && tie_term == 0.0) {
+    r.exact = true;
+    const auto f = exact_u_distribution(m, n);
+    const auto u = static_cast<std::size_t>(std::llround(r.u));
+    double lower = 0.0, upper = 0.0;
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      if (k <= u) lower += f[k];
+      if (k >= u) upper += f[k];
+    }
+    r.p = std::min(1.0, 2.0 * std::min(lower, upper));
+    return r;
+  }
+  const double big_n = dm + dn;
+  const double variance = dm * dn / 12.0 * ((big_n + 1.0) - tie_term / (big_n * (big_n - 1.0)));
+  if (variance <= 0.0) return r; // every value tied: no evidence either way, p = 1
+  const double d = r.u - dm * dn / 2.0;
+  const double correction = d > 0.0 ? 0.5 : d < 0.0 ? -0.5 : 0.0;
+  r.z = (d - correction) / std::sqrt(variance);
+  r.p = std::min(1.0, 2.0 * normal_upper_tail(std::abs(r.z)));
+  return r;
+}
+
+std::string_view a12_magnitude(double a12) {
+  const double d = std::abs(a12 - 0.5);
+  return d < 0.06 ? "negligible" : d < 0.14 ? "small" : d < 0.21 ? "medium" : "large";
+}
+
+void P2Quantile::add(double x) {
+  if (n_ < 5) {
+    q_[n_++] = x;
+    if (n_ == 5) {
+      std::sort(q_, q_ + 5);
+      want_[0] = 1.0;
+      want_[1] = 1.0 + 2.0 * p_;
+      want_[2] = 1.0 + 4.0 * p_;
+      want_[3] = 3.0 + 2.0 * p_;
+      want_[4] = 5.0;
+    }
+    return;
+  }
+  ++n_;
+  int k = 0;
+  if (x < q_[0]) {
+    q_[0] = x;
+    k = 0;
+  } else if (x >= q_[4]) {
+    q_[4] = x;
+    k = 3;
+  } else {
+    while (k < 3 && x >= q_[k + 1]) ++k;
+  }
+  for (int i = k + 1; i < 5; ++i) pos_[i] += 1.0;
+  const double step[5] = {0.0, p_ / 2.0, p_, (1.0 + p_) / 2.0, 1.0};
+  for (int i = 0; i < 5; ++i) want_[i] += step[i];
+  for (int i = 1; i <= 3; ++i) {
+    const double d = want_[i] - pos_[i];
+    if ((d >= 1.0 && pos_[i + 1] - pos_[i] > 1.0) || (d <= -1.0 && pos_[i - 1] - pos_[i] < -1.0)) {
+      const double s = d > 0.0 ? 1.0 : -1.0;
+      const double parabolic =
+          q_[i] + s / (pos_[i + 1] - pos_[i - 1]) *
+                      ((pos_[i] - pos_[i - 1] + s) * (q_[i + 1] - q_[i]) / (pos_[i + 1] - pos_[i]) +
+                       (pos_[i + 1] - pos_[i] - s) * (q_[i] - q_[i - 1]) / (pos_[i] - pos_[i - 1]));
+      if (q_[i - 1] < parabolic && parabolic < q_[i + 1]) {
+        q_[i] = parabolic;
+      } else {
+        const int j = s > 0.0 ? i + 1 : i - 1;
+        q_[i] += s * (q_[j] - q_[i]) / (pos_[j] - pos_[i]);
+      }
+      pos_[i] += s;
+    }
+  }
+}
+
+double P2Quantile::value() const {
+  if (n_ < 5) {
+    std::vector<double> v(q_, q_ + n_);
+    std::sort(v.begin(), v.end());
+    return quantile(v, p_);
+  }
+  if (n_ == 5) {
+    const std::vector<double> v(q_, q_ + 5);
+    return quantile(v, p_);
+  }
+  return q_[2];
+}
+
+} // namespace dqlcs

@@ -1,0 +1,148 @@
+#include "dqlcs/core/stats.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+using namespace dqlcs;
+
+TEST_CASE("stats: quantiles interpolate between order statistics (type 7)", "[core]") {
+  const std::vector<double> v{1, 2, 3, 4};
+  CHECK(quantile(v, 0.5) == 2.5);
+  CHECK(quantile(v, 0.25) == 1.75);
+  CHECK(quantile(v, 0.75) == 3.25);
+  CHECK(quantile(v, 0.0) == 1.0);
+  CHECK(quantile(v, 1.0) == 4.0);
+  CHECK(quantile({}, 0.5) == 0.0);
+  const Summary s = summarize({5, 1, 3});
+  CHECK(s.n == 3);
+  CHECK(s.median == 3.0);
+  CHECK(s.mean == 3.0);
+  CHECK(s.min == 1.0);
+  CHECK(s.max == 5.0);
+}
+
+TEST_CASE("stats: a count histogram gives the same quantiles as the sorted sample", "[core]") {
+  CountHistogram h;
+  std::vector<double> v;
+  RngStream rng(3, "test");
+  for (int i = 0; i < 301; ++i) {
+    const auto x = static_cast<std::int64_t>(rng.below(17)) + 4;
+    h.add(x);
+    v.push_back(static_cast<double>(x));
+  }
+  std::sort(v.begin(), v.end());
+  for (const double p : {0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0}) CHECK(h.quantile(p) == quantile(v, p));
+  double sum = 0;
+  for (const double x : v) sum += x;
+  CHECK(h.mean() == sum / 301.0);
+  CHECK(h.n() == 301);
+}
+
+TEST_CASE("stats: the bootstrap interval of a median brackets it and repeats for the same stream", "[core]") {
+  CountHistogram h;
+  for (int i = 0; i < 200; ++i) h.add(10 + (i % 21)); // 10..30, median 20
+  RngStream a(1, "bootstrap"), b(1, "bootstrap");
+  const Interval x = bootstrap_median_ci(h, 500, a);
+  const Interval y = bootstrap_median_ci(h, 500, b);
+  CHECK(x.lo == y.lo);
+  CHECK(x.hi == y.hi);
+  CHECK(x.lo <= 20.0);
+  CHECK(x.hi >= 20.0);
+  CHECK(x.lo >= 17.0);
+  CHECK(x.hi <= 23.0);
+  CountHistogram constant;
+  constant.add(7, 50);
+  const Interval c = bootstrap_median_ci(constant, 100, a);
+  CHECK(c.lo == 7.0);
+  CHECK(c.hi == 7.0);
+}
+
+TEST_CASE("stats: Mann-Whitney exact p for small samples without ties, worked by hand", "[core]") {
+  // m = 3, n = 2: the 10 orderings give U = 0..6 with counts 1 1 2 2 2 1 1.
+  auto r = mann_whitney({1, 2, 3}, {4, 5});
+  CHECK(r.exact);
+  CHECK(r.u == 0.0);
+  CHECK(r.a12 == 0.0);
+  CHECK(r.p == Approx(0.2));
+  r = mann_whitney({1, 3, 5}, {2, 4}); // U = 3: P(U <= 3) = 0.6, P(U >= 3) = 0.8
+  CHECK(r.u == 3.0);
+  CHECK(r.p == Approx(1.0));
+  r = mann_whitney({1, 2, 3, 4, 5}, {6, 7, 8, 9, 10}); // complete separation: 2 / C(10, 5)
+  CHECK(r.p == Approx(2.0 / 252.0));
+  // Hollander & Wolfe's example in R's wilcox.test documentation: W = 35, one-sided p = 0.1272.
+  r = mann_whitney({0.80, 0.83, 1.89, 1.04, 1.45, 1.38, 1.91, 1.64, 0.73, 1.46}, {1.15, 0.88, 0.90, 0.74, 1.21});
+  CHECK(r.exact);
+  CHECK(r.u == 35.0);
+  CHECK(r.p == Approx(2 * 0.1272).margin(2e-4));
+}
+
+TEST_CASE("stats: Mann-Whitney with ties uses the tie-corrected normal approximation, worked by hand", "[core]") {
+  // Pooled 1 2 2 2 3 3 4 4: midranks 1, 3, 3, 3, 5.5, 5.5, 7.5, 7.5; R_a = 12.5, U_a = 2.5.
+  // Var = 4·4/12 · (9 − 36/56); z = (2.5 − 8 + 0.5)/sqrt(Var) = −1.49786; p = erfc(|z|/√2).
+  const auto r = mann_whitney({1, 2, 2, 3}, {2, 3, 4, 4});
+  CHECK_FALSE(r.exact);
+  CHECK(r.u == 2.5);
+  CHECK(r.a12 == 2.5 / 16.0);
+  CHECK(r.z == Approx(-1.4978617237881953));
+  CHECK(r.p == Approx(0.13416918012812581));
+  // The statistic is antisymmetric: swapping the samples gives U' = mn − U and the same p.
+  const auto s = mann_whitney({2, 3, 4, 4}, {1, 2, 2, 3});
+  CHECK(s.u == 16.0 - 2.5);
+  CHECK(s.p == Approx(r.p));
+  // All values tied: no evidence.
+  CHECK(mann_whitney({1, 1, 1}, {1, 1}).p == 1.0);
+}
+
+TEST_CASE("stats: Mann-Whitney ranks infinity (never reached) above every finite value", "[core]") {
+  const double never = std::numeric_limits<double>::infinity();
+  const auto r = mann_whitney({1, never}, {2, 3});
+  CHECK(r.u == 2.0);
+  const auto t = mann_whitney({never, never}, {never, 5});
+  CHECK(t.u == 2.0 + 1.0); // each inf beats 5 and ties inf
+}
+
+TEST_CASE("stats: A12 magnitudes follow Vargha and Delaney's thresholds", "[core]") {
+  CHECK(a12_magnitude(0.5) == "negligible");
+  CHECK(a12_magnitude(0.6) == "small");
+  CHECK(a12_magnitude(0.33) == "medium");
+  CHECK(a12_magnitude(0.9) == "large");
+}
+
+TEST_CASE("stats: the bootstrap interval of a difference of medians covers the true shift", "[core]") {
+  std::vector<double> a, b;
+  for (int i = 0; i < 101; ++i) {
+    a.push_back(i);
+    b.push_back(i + 10);
+  }
+  RngStream rng(1, "diff");
+  const Interval d = bootstrap_median_difference_ci(a, b, 1000, rng);
+  CHECK(d.lo < -10.0 + 1e-9);
+  CHECK(d.hi > -10.0 - 1e-9);
+  CHECK(d.lo > -30.0);
+  CHECK(d.hi < 10.0);
+}
+
+TEST_CASE("stats: the P2 estimate is exact for five values and close for many", "[core]") {
+  P2Quantile m(0.5);
+  for (const double x : {5.0, 1.0, 4.0}) m.add(x);
+  CHECK(m.value() == 4.0);
+  m.add(2.0);
+  m.add(3.0);
+  CHECK(m.value() == 3.0);
+  P2Quantile q1(0.25), med(0.5), q3(0.75);
+  RngStream rng(9, "p2");
+  std::vector<double> v;
+  for (int i = 0; i < 2000; ++i) {
+    const double x = rng.normal(100.0, 15.0);
+    v.push_back(x);
+    q1.add(x);
+    med.add(x);
+    q3.add(x);
+  }
+  std::sort(v.begin(), v.end());
+  CHECK(med.value() == Approx(quantile(v, 0.5)).margin(1.5));
+  CHECK(q1.value() == Approx(quantile(v, 0.25)).margin(1.5));
+  CHECK(q3.value() == Approx(quantile(v, 0.75)).margin(1.5));
+}
