@@ -22,6 +22,7 @@ add_executable(dqlcs_tests
   tools/golden_test.cpp
   tools/timing_test.cpp
   tools/dol_test.cpp
+  tools/sweep_test.cpp
   dsl/override_test.cpp
   dsl/modules_test.cpp
 )

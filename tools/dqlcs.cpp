@@ -195,26 +195,80 @@ int timing(const TimingArgs& a) {
 struct SweepArgs {
   std::vector<std::string> scenarios;
   std::string seeds = "1-30";
+  std::optional<std::uint32_t> trials;
+  std::vector<std::string> sets;
   std::uint32_t last = 20;
+  double criterion = 15.0;
+  std::uint32_t bootstrap = 1000;
   unsigned jobs = 0;
+  std::string out;
+  bool keep_runs = false;
   std::string format = "text";
 };
 
-int sweep(const SweepArgs& a) {
-  const auto seeds = dqlcs::app::parse_seeds(a.seeds);
-  if (seeds.empty()) {
-    std::cerr << "dqlcs sweep: error: --seeds takes a list such as 1-30 or 1,4,9\n";
-    return kBadInput;
-  }
+/// The scenarios of a sweep or comparison, overrides and --trials applied; names must differ,
+/// since each names its output directory.
+std::optional<std::vector<dqlcs::dsl::ScenarioModel>> load_all(const std::vector<std::string>& paths,
+                                                               const std::vector<std::string>& sets,
+                                                               std::optional<std::uint32_t> trials) {
   std::vector<dqlcs::dsl::ScenarioModel> models;
-  for (const auto& s : a.scenarios) {
-    auto m = load(s);
-    if (!m) return kBadInput;
+  for (const auto& s : paths) {
+    auto m = load(s, sets);
+    if (!m) return std::nullopt;
+    if (trials) m->plan.resize(*trials);
+    for (const auto& other : models)
+      if (other.name == m->name) {
+        std::cerr << fmt::format("dqlcs: error: {} and {} are both named '{}'; each scenario's results go to a "
+                                 "directory of its name\n", other.file, m->file, m->name);
+        return std::nullopt;
+      }
     models.push_back(std::move(*m));
   }
-  const unsigned jobs = a.jobs != 0 ? a.jobs : std::max(1U, std::thread::hardware_concurrency());
-  const auto rows = dqlcs::app::sweep(models, seeds, a.last, jobs);
-  std::cout << dqlcs::app::format_sweep(rows, a.last, parse_format(a.format));
+  return models;
+}
+
+std::optional<dqlcs::app::SweepSettings> sweep_settings(const std::string& seeds_text, const std::vector<std::string>& sets,
+                                                        unsigned jobs, std::vector<std::uint64_t>& seeds) {
+  seeds = dqlcs::app::parse_seeds(seeds_text);
+  if (seeds.empty()) {
+    std::cerr << "dqlcs: error: --seeds takes a list such as 1-30 or 1,4,9\n";
+    return std::nullopt;
+  }
+  dqlcs::app::SweepSettings st;
+  st.seeds_text = seeds_text;
+  st.jobs = jobs != 0 ? jobs : std::max(1U, std::thread::hardware_concurrency());
+  for (const auto& s : sets)
+    if (auto o = dqlcs::dsl::parse_override(s)) st.overrides.push_back(*o);
+  return st;
+}
+
+int sweep(const SweepArgs& a) {
+  std::vector<std::uint64_t> seeds;
+  auto st = sweep_settings(a.seeds, a.sets, a.jobs, seeds);
+  if (!st) return kBadInput;
+  const auto models = load_all(a.scenarios, a.sets, a.trials);
+  if (!models) return kBadInput;
+  st->metrics.last = a.last;
+  st->metrics.criterion = a.criterion;
+  st->bootstrap = a.bootstrap;
+  if (a.keep_runs) {
+    if (a.out.empty()) {
+      std::cerr << "dqlcs sweep: error: --keep-runs keeps each run under --out DIR; give --out\n";
+      return kBadInput;
+    }
+    st->keep_runs = a.out;
+  }
+  const auto rows = dqlcs::app::sweep(*models, seeds, *st);
+  const auto format = parse_format(a.format);
+  std::cout << dqlcs::app::format_sweep(rows, *st, format);
+  if (!a.out.empty()) {
+    for (const auto& r : rows) dqlcs::app::write_outputs_atomically(a.out + "/" + r.model.name, dqlcs::app::sweep_files(r, *st));
+    if (format == dqlcs::app::Format::text) {
+      std::cout << "wrote";
+      for (const auto& r : rows) std::cout << ' ' << a.out << '/' << r.model.name << "/{curve.csv,seeds.csv,sweep.json,rules-*.csv}";
+      std::cout << '\n';
+    }
+  }
   return kOk;
 }
 
@@ -248,7 +302,7 @@ int check(const std::string& path) {
 int main(int argc, char** argv) {
   CLI::App app{"dqlcs: a deterministic discrete-event simulator of Curly, the thesis's B12 robot, learning with a\n"
                "(distributed) Q-learning classifier system. Scenarios are TOML files: see docs/scenario-reference.md."};
-  app.set_version_flag("--version", "dqlcs 0.1.0");
+  app.set_version_flag("--version", dqlcs::app::kToolVersion);
   app.require_subcommand(1);
   app.footer("Exit status: 0 ok, 2 bad usage or bad scenario, 1 anything else.");
 
@@ -294,14 +348,28 @@ int main(int argc, char** argv) {
 
   SweepArgs sa;
   auto* sweep_cmd = app.add_subcommand(
-      "sweep", "Run scenarios over many seeds in parallel: median and quartiles of the final session's last trials");
+      "sweep", "Run scenarios over many seeds in parallel: learning curves and metrics over seeds, as median [IQR]");
   sweep_cmd->add_option("scenarios", sa.scenarios, "Scenario files (TOML)")->required();
-  sweep_cmd->add_option("--seeds", sa.seeds, "Seeds, e.g. 1-30 or 1,4,9 (default 1-30)");
-  sweep_cmd->add_option("--last", sa.last, "Trials at the end of the final session to average (default 20)")
+  sweep_cmd->add_option("--seeds", sa.seeds, "Seeds, e.g. 1-1000 or 1,4,9 (default 1-30)");
+  sweep_cmd->add_option("--trials", sa.trials, "Trials of each run (cuts the plan, or extends its last start block)")
+      ->check(CLI::Range(1U, 10'000'000U));
+  sweep_cmd->add_option("--set", sa.sets, "Override a scenario key in every scenario, KEY=VALUE (repeatable), e.g. "
+                                          "modules.locate.epsilon=0.05")
+      ->allow_extra_args(false);
+  sweep_cmd->add_option("--jobs", sa.jobs, "Threads (default: all cores); no output depends on it");
+  sweep_cmd->add_option("--out", sa.out,
+                        "Write DIR/<scenario>/curve.csv (per trial over seeds), seeds.csv (per seed, every metric), "
+                        "sweep.json (aggregates, file hash, overrides, version) and rules-<module>.csv (each classifier over seeds)");
+  sweep_cmd->add_flag("--keep-runs", sa.keep_runs, "Also keep each run's files in DIR/<scenario>/runs/seed-<N>/");
+  sweep_cmd->add_option("--last", sa.last, "N of the last-N mean: trials at the end of each session (default 20)")
       ->check(CLI::Range(1U, 1'000'000U));
-  sweep_cmd->add_option("--jobs", sa.jobs, "Threads (default: all cores); the output does not depend on it");
-  sweep_cmd->add_option("--format", sa.format, "Table format")->check(CLI::IsMember({"text", "csv", "json"}));
-
+  sweep_cmd->add_option("--criterion", sa.criterion,
+                        "Cycles the 10-trial running mean must fall to for the criterion metric (default 15)")
+      ->check(CLI::Range(0.0, 1e9));
+  sweep_cmd->add_option("--bootstrap", sa.bootstrap, "Resamples of each bootstrap interval (default 1000)")
+      ->check(CLI::Range(1U, 100'000U));
+  sweep_cmd->add_option("--format", sa.format, "What stdout gets: a table (text), or every metric's summary (csv, json)")
+      ->check(CLI::IsMember({"text", "csv", "json"}));
 
   try {
     app.parse(argc, argv);

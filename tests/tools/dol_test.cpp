@@ -2,6 +2,7 @@
 // bases, the thesis's comparison of the three architectures, and the sweep.
 #include "app/rules_io.hpp"
 #include "app/sweep.hpp"
+#include "dqlcs/core/stats.hpp"
 #include "app/timing.hpp"
 #include "test_support.hpp"
 
@@ -109,30 +110,58 @@ TEST_CASE("rules: dqlcs rules prints each module's table with the best rules mar
   fs::remove_all(dir);
 }
 
-// Measured when written: medians modular 19.88, monolithic 20.52, holistic 43.88. The margin of
-// modular over monolithic is thin (on seeds 31..60 the two tie at 20.5): modular is bimodal (see
-// scenarios/thesis/seek_goal_modular.toml). A change that flips it has changed the learning.
-TEST_CASE("thesis §6.2: over seeds 1..30 modular shaping docks in fewer cycles than holistic and monolithic", "[thesis]") {
+// The three architectures of §6 over 300 seeds (the median of the final session's last-20 mean).
+// Measured when written: monolithic 19.00 [15.99-22.50], modular 23.38 [15.35-33.60], holistic
+// 43.13 [40.65-45.25]. The thesis ranks modular first; at this scale it is not: monolithic beats
+// it (the thinkers' frozen messages alias states, see seek_goal_modular.toml). The test pins what
+// the data show, both the holding claims and the failing one; a change that flips any of them has
+// changed the learning and must say so.
+TEST_CASE("thesis §6.4 over 300 seeds: monolithic and modular beat holistic; modular does not beat monolithic",
+          "[thesis]") {
   std::vector<dsl::ScenarioModel> models;
   for (const char* f : {"scenarios/thesis/monolithic.toml", "scenarios/thesis/holistic.toml", "scenarios/thesis/seek_goal_modular.toml"})
     models.push_back(test::shipped(f, 1));
   std::vector<std::uint64_t> seeds;
-  for (std::uint64_t s = 1; s <= 30; ++s) seeds.push_back(s);
-  const auto rows = app::sweep(models, seeds, 20, 2);
-  INFO(app::format_sweep(rows, 20, app::Format::text));
-  const double monolithic = rows[0].median, holistic = rows[1].median, modular = rows[2].median;
-  CHECK(modular < holistic);
-  CHECK(modular < monolithic);
-  CHECK(monolithic < holistic); // §6.4: "the monolithic system did outperform the DOL system that used holistic shaping"
+  for (std::uint64_t s = 1; s <= 300; ++s) seeds.push_back(s);
+  app::SweepSettings st;
+  st.jobs = 2;
+  st.bootstrap = 10;
+  const auto rows = app::sweep(models, seeds, st);
+  INFO(app::format_sweep(rows, st, app::Format::text));
+  const auto last20 = [&](std::size_t i) { return column_values(rows[i], app::metric_column(rows[i].model, st.metrics, "last20")); };
+  const auto mono = last20(0), holistic = last20(1), modular = last20(2);
+  const auto mono_vs_holistic = mann_whitney(mono, holistic);
+  const auto modular_vs_holistic = mann_whitney(modular, holistic);
+  const auto modular_vs_mono = mann_whitney(modular, mono);
+  CHECK(mono_vs_holistic.p < 1e-6);
+  CHECK(mono_vs_holistic.a12 < 0.1);     // monolithic fewer cycles in over 90% of pairs
+  CHECK(modular_vs_holistic.p < 1e-6);
+  CHECK(modular_vs_holistic.a12 < 0.25);
+  CHECK(summarize(modular).median > summarize(mono).median); // the thesis's ranking fails here
+  CHECK(modular_vs_mono.a12 > 0.5);
 }
 
-TEST_CASE("sweep: results do not depend on the number of threads", "[tools]") {
+TEST_CASE("sweep: every output file is the same for one thread and for three", "[tools]") {
   std::vector<dsl::ScenarioModel> models{test::shipped("scenarios/thesis/locate_goal.toml", 1),
                                          test::shipped("scenarios/examples/peer.toml", 1)};
   const std::vector<std::uint64_t> seeds{3, 1, 4, 1, 5};
-  const auto one = app::format_sweep(app::sweep(models, seeds, 10, 1), 10, app::Format::csv);
-  const auto three = app::format_sweep(app::sweep(models, seeds, 10, 3), 10, app::Format::csv);
-  CHECK(one == three);
+  app::SweepSettings one, three;
+  one.jobs = 1;
+  three.jobs = 3;
+  one.metrics.last = three.metrics.last = 10;
+  const auto a = app::sweep(models, seeds, one);
+  const auto b = app::sweep(models, seeds, three);
+  REQUIRE(a.size() == 2);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const auto fa = app::sweep_files(a[i], one);
+    const auto fb = app::sweep_files(b[i], three);
+    REQUIRE(fa.size() == fb.size());
+    for (std::size_t k = 0; k < fa.size(); ++k) {
+      INFO(fa[k].first);
+      CHECK(fa[k].second == fb[k].second);
+    }
+  }
+  CHECK(app::format_sweep(a, one, app::Format::csv) == app::format_sweep(b, three, app::Format::csv));
   CHECK(app::parse_seeds("1-3,7") == std::vector<std::uint64_t>{1, 2, 3, 7});
   CHECK(app::parse_seeds("3-1").empty());
   CHECK(app::parse_seeds("x").empty());

@@ -29,6 +29,18 @@ std::string ranges(const std::vector<std::size_t>& v) {
 
 } // namespace
 
+std::vector<bool> best_of_condition(const RuleBase& rb) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> best_of;
+  for (std::size_t i = 0; i < rb.size(); ++i) {
+    const auto key = std::make_pair(rb[i].condition.care, rb[i].condition.bits);
+    auto [it, fresh] = best_of.try_emplace(key, i);
+    if (!fresh && rb[i].q < rb[it->second].q) it->second = i;
+  }
+  std::vector<bool> best(rb.size(), false);
+  for (const auto& [key, i] : best_of) best[i] = true;
+  return best;
+}
+
 DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert) {
   Architecture arch = m.arch;
   std::vector<Qlcs> learners;
@@ -92,13 +104,7 @@ std::string trials_csv(const dsl::ScenarioModel& m, const std::vector<TrialRecor
 std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std::uint32_t u) {
   const RuleBase& rb = agent.learners()[u].rules();
   const ModuleDef& md = m.arch.modules[u];
-  // Best = the first classifier of lowest Q among those with the same condition.
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> best_of;
-  for (std::size_t i = 0; i < rb.size(); ++i) {
-    const auto key = std::make_pair(rb[i].condition.care, rb[i].condition.bits);
-    auto [it, fresh] = best_of.try_emplace(key, i);
-    if (!fresh && rb[i].q < rb[it->second].q) it->second = i;
-  }
+  const std::vector<bool> best = best_of_condition(rb);
   // For a module others read: which of their classifiers each output string feeds (§5.3.1).
   const auto consumers = m.consumers(u);
   std::map<std::uint32_t, std::string> feeds;
@@ -122,13 +128,12 @@ std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std:
   s += consumers.empty() ? "\n" : ",feeds\n";
   for (std::size_t i = 0; i < rb.size(); ++i) {
     const Classifier& c = rb[i];
-    const bool best = best_of.at({c.condition.care, c.condition.bits}) == i;
     const std::string action_text = md.actions ? md.actions->label(c.action) : "output " + bit_string(c.action, md.output_bits);
     const std::string interp = c.condition.care == ((1U << c.condition.length) - 1U)
                                    ? m.interpretation(u, c.condition.bits, c.action)
                                    : "If " + c.condition.to_string() + ", " + action_text;
     s += fmt::format("{},{},{},{},{},{},{}", i + 1, c.condition.to_string(), bit_string(c.action, rb.action_bits()), c.q,
-                     c.visits, best ? 1 : 0, csv_field(interp));
+                     c.visits, best[i] ? 1 : 0, csv_field(interp));
     if (!consumers.empty()) s += fmt::format(",{}", csv_field(feeds[c.action]));
     s += '\n';
   }

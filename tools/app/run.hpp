@@ -55,6 +55,9 @@ std::string counters_json(const devices::LinkCounters& c);
 
 /// The output files' contents.
 std::string trials_csv(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials);
+/// Per classifier: whether it is the best of its condition, the first of lowest Q among the
+/// classifiers with the same condition (the `best` column of the rule tables).
+std::vector<bool> best_of_condition(const RuleBase& rb);
 /// Module `u`'s rule table, in classifier order (Tables 6.3, 6.4); a module read by others also
 /// says which of their classifiers each of its output strings feeds.
 std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std::uint32_t u);

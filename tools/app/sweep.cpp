@@ -1,28 +1,122 @@
 #include "sweep.hpp"
 
 #include "run.hpp"
+#include "sha256.hpp"
 #include "text.hpp"
 #include "timing.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <charconv>
+#include <cmath>
 #include <exception>
+#include <fstream>
+#include <map>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 namespace dqlcs::app {
+
+const char* const kToolVersion = "dqlcs 0.2.0";
+
 namespace {
-/// The p-quantile (0..1) of sorted values, by linear interpolation between order statistics.
-double quantile(const std::vector<double>& sorted, double p) {
-  if (sorted.empty()) return 0.0;
-  const double pos = p * static_cast<double>(sorted.size() - 1);
-  const auto i = static_cast<std::size_t>(pos);
-  const double frac = pos - static_cast<double>(i);
-  return i + 1 < sorted.size() ? sorted[i] * (1.0 - frac) + sorted[i + 1] * frac : sorted[i];
+
+/// What a finished run leaves behind: enough to aggregate, nothing of its learners or world.
+struct RunDigest {
+  std::vector<double> metrics;
+  std::vector<std::pair<std::uint32_t, Outcome>> trials; ///< cycles and outcome of each trial
+  std::vector<std::vector<Classifier>> rules;           ///< per ModuleOverSeeds, the final rule base
+  std::vector<std::vector<bool>> best;
+};
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
+
+void merge(ScenarioSweep& s, std::size_t seed_index, RunDigest&& d) {
+  s.per_seed[seed_index] = std::move(d.metrics);
+  for (std::size_t t = 0; t < d.trials.size(); ++t) {
+    CurvePoint& p = s.curve[t];
+    const auto [cycles, outcome] = d.trials[t];
+    p.cycles.add(cycles);
+    p.goal += outcome == Outcome::goal;
+    p.timeout += outcome == Outcome::timeout;
+    p.estop += outcome == Outcome::estop;
+    p.link_failure += outcome == Outcome::link_failure;
+  }
+  for (std::size_t k = 0; k < s.rules.size(); ++k) {
+    auto& mod = s.rules[k];
+    const auto& rules = d.rules[k];
+    for (std::size_t i = 0; i < mod.classifiers.size() && i < rules.size(); ++i) {
+      auto& c = mod.classifiers[i];
+      c.best += d.best[k][i];
+      c.never_tried += rules[i].visits == 0;
+      c.q1.add(rules[i].q);
+      c.q_median.add(rules[i].q);
+      c.q3.add(rules[i].q);
+      c.visits_median.add(static_cast<double>(rules[i].visits));
+      c.q_sum += rules[i].q;
+    }
+  }
+}
+
+/// "p [q1–q3]" of a column, "never" for infinite values.
+std::string cell(const std::vector<double>& values, bool rate = false) {
+  std::vector<double> v;
+  for (const double x : values)
+    if (!std::isnan(x)) v.push_back(x);
+  const Summary s = summarize(v);
+  const auto num = [&](double x) {
+    if (std::isinf(x)) return std::string("never");
+    return rate ? fmt::format("{:.1f}%", 100.0 * x) : fmt::format("{:.1f}", x);
+  };
+  if (v.empty()) return "-";
+  return fmt::format("{} [{}-{}]", num(s.median), num(s.q1), num(s.q3));
+}
+
+struct ColumnSummary {
+  std::size_t n = 0;     ///< values that apply (not NaN)
+  std::size_t never = 0; ///< of those, never reached (+inf)
+  Summary s;             ///< median and quartiles rank "never" last; the mean is of the reached values
+};
+ColumnSummary column_summary(const std::vector<double>& values) {
+  ColumnSummary c;
+  std::vector<double> v, finite;
+  for (const double x : values) {
+    if (std::isnan(x)) continue;
+    v.push_back(x);
+    if (std::isinf(x)) ++c.never;
+    else finite.push_back(x);
+  }
+  c.n = v.size();
+  c.s = summarize(v);
+  c.s.mean = summarize(finite).mean;
+  return c;
+}
+
+std::string column_json(const std::string& name, const std::vector<double>& values) {
+  const ColumnSummary c = column_summary(values);
+  return fmt::format("{}: {{\"n\": {}, \"never\": {}, \"median\": {}, \"q1\": {}, \"q3\": {}, \"mean\": {}}}",
+                     json_string(name), c.n, c.never, json_number(c.s.median), json_number(c.s.q1), json_number(c.s.q3),
+                     c.n > c.never ? json_number(c.s.mean) : "null");
+}
+
+std::string compact_seeds(const std::vector<std::uint64_t>& seeds) {
+  std::string out;
+  for (std::size_t i = 0; i < seeds.size();) {
+    std::size_t j = i;
+    while (j + 1 < seeds.size() && seeds[j + 1] == seeds[j] + 1) ++j;
+    out += (out.empty() ? "" : ",") + (j > i ? fmt::format("{}-{}", seeds[i], seeds[j]) : fmt::format("{}", seeds[i]));
+    i = j + 1;
+  }
+  return out;
+}
+
 } // namespace
 
 std::vector<std::uint64_t> parse_seeds(const std::string& text) {
@@ -50,89 +144,224 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   return out;
 }
 
-std::vector<SweepRow> sweep(const std::vector<dsl::ScenarioModel>& models, const std::vector<std::uint64_t>& seeds,
-                            std::uint32_t last, unsigned jobs) {
-  std::vector<SweepRow> rows(models.size());
+std::vector<double> column_values(const ScenarioSweep& s, int column) {
+  std::vector<double> v;
+  v.reserve(s.per_seed.size());
+  for (const auto& row : s.per_seed) v.push_back(row[static_cast<std::size_t>(column)]);
+  return v;
+}
+
+std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, const std::vector<std::uint64_t>& seeds,
+                                 const SweepSettings& settings) {
+  std::vector<ScenarioSweep> out(models.size());
   for (std::size_t i = 0; i < models.size(); ++i) {
-    rows[i].scenario = models[i].name;
-    rows[i].final_session = models[i].plan.sessions.back().name;
-    rows[i].seeds.resize(seeds.size());
+    ScenarioSweep& s = out[i];
+    s.model = models[i];
+    s.sha256 = sha256_hex(read_bytes(s.model.file));
+    s.columns = metric_columns(s.model, settings.metrics);
+    s.seeds = seeds;
+    s.per_seed.resize(seeds.size());
+    s.curve.resize(s.model.plan.trials());
+    for (std::uint32_t u = 0; u < s.model.arch.modules.size(); ++u) {
+      if (s.model.arch.modules[u].cover) continue; // a covering rule base differs in layout from seed to seed
+      ModuleOverSeeds mod;
+      mod.module = u;
+      const RuleBase rb = RuleBase::enumerate_all(s.model.arch.condition_bits(u), s.model.arch.modules[u].output_bits, 0.0);
+      mod.layout = rb.rules();
+      mod.classifiers.resize(rb.size());
+      s.rules.push_back(std::move(mod));
+    }
   }
   const std::size_t tasks = models.size() * seeds.size();
-  std::atomic<std::size_t> next{0};
+  std::size_t next = 0, merged = 0;
+  std::map<std::size_t, RunDigest> pending; // finished runs waiting for their turn to merge
   std::exception_ptr failure;
-  std::mutex failure_lock;
+  std::mutex lock;
   auto worker = [&] {
-    for (std::size_t k = next++; k < tasks; k = next++) {
+    for (;;) {
+      std::size_t k = 0;
+      {
+        const std::lock_guard<std::mutex> g(lock);
+        if (next >= tasks || failure) return;
+        k = next++;
+      }
       const std::size_t i = k / seeds.size();
       const std::size_t j = k % seeds.size();
       try {
-        dsl::ScenarioModel m = models[i];
+        dsl::ScenarioModel m = out[i].model;
         m.set_seed(seeds[j]);
         const RunResult r = run_scenario(m);
-        const auto s = static_cast<std::uint32_t>(m.plan.sessions.size() - 1);
-        const auto [first, end] = m.plan.span(s);
-        const std::uint32_t from = end + 1 > first + last ? end + 1 - last : first;
-        double goals = 0;
-        for (std::uint32_t t = from; t <= end; ++t) goals += r.trials[t - 1].result.outcome == Outcome::goal;
-        rows[i].seeds[j] = SeedResult{seeds[j], mean_cycles(r.trials, from, end), goals / (end - from + 1)};
+        RunDigest d;
+        d.metrics = run_metrics(m, r.trials, settings.metrics);
+        d.trials.reserve(r.trials.size());
+        for (const auto& t : r.trials) d.trials.emplace_back(t.result.cycles, t.result.outcome);
+        for (const auto& mod : out[i].rules) {
+          const RuleBase& rb = r.agent->learners()[mod.module].rules();
+          d.rules.push_back(rb.rules());
+          d.best.push_back(best_of_condition(rb));
+        }
+        if (!settings.keep_runs.empty())
+          write_outputs_atomically(fmt::format("{}/{}/runs/seed-{}", settings.keep_runs, m.name, seeds[j]),
+                                   output_files(m, r, false));
+        const std::lock_guard<std::mutex> g(lock);
+        pending.emplace(k, std::move(d));
+        for (auto it = pending.find(merged); it != pending.end(); it = pending.find(merged)) {
+          merge(out[merged / seeds.size()], merged % seeds.size(), std::move(it->second));
+          pending.erase(it);
+          ++merged;
+        }
       } catch (...) {
-        const std::lock_guard<std::mutex> g(failure_lock);
+        const std::lock_guard<std::mutex> g(lock);
         if (!failure) failure = std::current_exception();
       }
     }
   };
   std::vector<std::thread> pool;
-  for (unsigned t = 1; t < std::max(1U, jobs); ++t) pool.emplace_back(worker);
+  for (unsigned t = 1; t < std::max(1U, settings.jobs); ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
-  for (auto& row : rows) {
-    std::vector<double> v;
-    double sum = 0.0, goals = 0.0;
-    for (const auto& s : row.seeds) {
-      v.push_back(s.mean_last);
-      sum += s.mean_last;
-      goals += s.goal_rate;
-    }
-    std::sort(v.begin(), v.end());
-    row.median = quantile(v, 0.5);
-    row.q1 = quantile(v, 0.25);
-    row.q3 = quantile(v, 0.75);
-    row.mean = v.empty() ? 0.0 : sum / static_cast<double>(v.size());
-    row.goal_rate = row.seeds.empty() ? 0.0 : goals / static_cast<double>(row.seeds.size());
+  for (auto& s : out) {
+    RngStream rng(0, "bootstrap.curve." + s.model.name);
+    for (auto& p : s.curve) p.median_ci = bootstrap_median_ci(p.cycles, settings.bootstrap, rng);
   }
-  return rows;
+  return out;
 }
 
-std::string format_sweep(const std::vector<SweepRow>& rows, std::uint32_t last, Format f) {
+std::vector<std::pair<std::string, std::string>> sweep_files(const ScenarioSweep& s, const SweepSettings& settings) {
+  const dsl::ScenarioModel& m = s.model;
+  const double n = static_cast<double>(s.seeds.size());
+  // curve.csv: one row per trial index.
+  std::string curve = "trial,session,start,n,median,q1,q3,mean,median_ci_lo,median_ci_hi,goal_rate,timeout_rate,estop_rate,"
+                      "link_failure_rate\n";
+  for (std::uint32_t t = 1; t <= s.curve.size(); ++t) {
+    const CurvePoint& p = s.curve[t - 1];
+    const auto [session, within] = m.plan.locate(t);
+    const auto& pose = m.world.starts[m.plan.sessions[session].start_for(within)];
+    curve += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t, csv_field(m.plan.sessions[session].name),
+                         csv_field(pose.name), p.cycles.n(), p.cycles.quantile(0.5), p.cycles.quantile(0.25),
+                         p.cycles.quantile(0.75), p.cycles.mean(), p.median_ci.lo, p.median_ci.hi,
+                         static_cast<double>(p.goal) / n, static_cast<double>(p.timeout) / n,
+                         static_cast<double>(p.estop) / n, static_cast<double>(p.link_failure) / n);
+  }
+  // seeds.csv: one row per seed, every metric.
+  std::string seeds = "seed";
+  for (const auto& c : s.columns.names) seeds += "," + csv_field(c);
+  seeds += '\n';
+  for (std::size_t j = 0; j < s.seeds.size(); ++j) {
+    seeds += std::to_string(s.seeds[j]);
+    for (const double v : s.per_seed[j]) seeds += "," + csv_number(v);
+    seeds += '\n';
+  }
+  // sweep.json: the aggregates and how they were made.
+  std::string overrides;
+  for (const auto& o : settings.overrides)
+    overrides += fmt::format("{}{}", overrides.empty() ? "" : ", ", json_string(o.key + "=" + o.value));
+  std::string metrics;
+  for (std::size_t c = 0; c < s.columns.names.size(); ++c)
+    metrics += fmt::format("{}    {}", c == 0 ? "" : ",\n", column_json(s.columns.names[c], column_values(s, static_cast<int>(c))));
+  std::string sessions;
+  for (std::uint32_t k = 0; k < m.plan.sessions.size(); ++k) {
+    const auto [first, last] = m.plan.span(k);
+    sessions += fmt::format("{}{{\"name\": {}, \"first\": {}, \"last\": {}}}", k == 0 ? "" : ", ",
+                            json_string(m.plan.sessions[k].name), first, last);
+  }
+  std::string curve_json;
+  for (std::size_t t = 0; t < s.curve.size(); ++t) {
+    const CurvePoint& p = s.curve[t];
+    curve_json += fmt::format("{}[{}, {}, {}, {}, {}, {}]", t == 0 ? "" : ", ", t + 1, p.cycles.quantile(0.5),
+                              p.cycles.quantile(0.25), p.cycles.quantile(0.75), p.cycles.mean(),
+                              static_cast<double>(p.goal) / n);
+  }
+  std::string sweep_json = fmt::format(
+      "{{\n"
+      "  \"format\": \"dqlcs-sweep/2\",\n"
+      "  \"tool\": {},\n"
+      "  \"scenario\": {},\n"
+      "  \"file\": {},\n"
+      "  \"sha256\": {},\n"
+      "  \"overrides\": [{}],\n"
+      "  \"seeds\": {},\n"
+      "  \"seed_count\": {},\n"
+      "  \"trials\": {},\n"
+      "  \"sessions\": [{}],\n"
+      "  \"settings\": {{\"last\": {}, \"criterion\": {}, \"window\": {}, \"settle\": {}, \"bootstrap_resamples\": {}}},\n"
+      "  \"better\": \"fewer cycles, except goal_rate (higher)\",\n"
+      "  \"metrics\": {{\n{}\n  }},\n"
+      "  \"curve_columns\": [\"trial\", \"median\", \"q1\", \"q3\", \"mean\", \"goal_rate\"],\n"
+      "  \"curve\": [{}]\n"
+      "}}\n",
+      json_string(kToolVersion), json_string(m.name), json_string(m.file), json_string(s.sha256), overrides,
+      json_string(compact_seeds(s.seeds)), s.seeds.size(), m.plan.trials(), sessions, settings.metrics.last,
+      json_number(settings.metrics.criterion), settings.metrics.window, settings.metrics.settle, settings.bootstrap, metrics,
+      curve_json);
+  std::vector<std::pair<std::string, std::string>> files = {
+      {"curve.csv", curve}, {"seeds.csv", seeds}, {"sweep.json", sweep_json}};
+  // rules-<module>.csv: each classifier over seeds (Tables 6.3 and 6.4 as frequencies).
+  for (const auto& mod : s.rules) {
+    const ModuleDef& md = m.arch.modules[mod.module];
+    std::string csv = "classifier,condition,action,best_rate,never_tried_rate,q_median,q_q1,q_q3,q_mean,visits_median,"
+                      "interpretation\n";
+    for (std::size_t i = 0; i < mod.classifiers.size(); ++i) {
+      const auto& c = mod.classifiers[i];
+      const Classifier& rule = mod.layout[i];
+      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", i + 1, rule.condition.to_string(),
+                         bit_string(rule.action, md.output_bits), static_cast<double>(c.best) / n,
+                         static_cast<double>(c.never_tried) / n, c.q_median.value(), c.q1.value(), c.q3.value(),
+                         c.q_sum / n, c.visits_median.value(),
+                         csv_field(m.interpretation(mod.module, rule.condition.bits, rule.action)));
+    }
+    files.emplace_back("rules-" + md.name + ".csv", csv);
+  }
+  return files;
+}
+
+std::string format_sweep(const std::vector<ScenarioSweep>& rows, const SweepSettings& settings, Format f) {
+  const MetricSettings& ms = settings.metrics;
   std::string out;
   if (f == Format::csv) {
-    out = "scenario,session,seed,mean_cycles_last,goal_rate_last\n";
+    out = "scenario,metric,n,never,median,q1,q3,mean\n";
     for (const auto& r : rows)
-      for (const auto& s : r.seeds)
-        out += fmt::format("{},{},{},{},{}\n", csv_field(r.scenario), csv_field(r.final_session), s.seed, s.mean_last, s.goal_rate);
+      for (std::size_t c = 0; c < r.columns.names.size(); ++c) {
+        const ColumnSummary s = column_summary(column_values(r, static_cast<int>(c)));
+        out += fmt::format("{},{},{},{},{},{},{},{}\n", csv_field(r.model.name), csv_field(r.columns.names[c]), s.n, s.never,
+                           csv_number(s.s.median), csv_number(s.s.q1), csv_number(s.s.q3),
+                           s.n > s.never ? csv_number(s.s.mean) : "");
+      }
     return out;
   }
   if (f == Format::json) {
-    out = fmt::format("{{\"format\": \"dqlcs-sweep/1\", \"last\": {}, \"scenarios\": [\n", last);
+    out = "[\n";
     for (std::size_t i = 0; i < rows.size(); ++i) {
-      const auto& r = rows[i];
-      std::string per;
-      for (const auto& s : r.seeds) per += fmt::format("{}{}", per.empty() ? "" : ", ", s.mean_last);
-      out += fmt::format("  {{\"scenario\": {}, \"session\": {}, \"seeds\": {}, \"median\": {}, \"q1\": {}, \"q3\": {}, "
-                         "\"mean\": {}, \"goal_rate\": {}, \"per_seed\": [{}]}}{}\n",
-                         json_string(r.scenario), json_string(r.final_session), r.seeds.size(), r.median, r.q1, r.q3, r.mean, r.goal_rate, per,
-                         i + 1 < rows.size() ? "," : "");
+      std::string file = sweep_files(rows[i], settings)[2].second;
+      while (!file.empty() && file.back() == '\n') file.pop_back();
+      out += file + (i + 1 < rows.size() ? ",\n" : "\n");
     }
-    return out + "]}\n";
+    return out + "]\n";
   }
-  out = fmt::format("Mean cycles of the last {} trials of each scenario's final session, over seeds:\n", last);
-  out += fmt::format("{:<22} {:<12} {:>6} {:>8} {:>8} {:>8} {:>8} {:>10}\n", "scenario", "session", "seeds", "median", "q1",
-                     "q3", "mean", "goal rate");
-  for (const auto& r : rows)
-    out += fmt::format("{:<22} {:<12} {:>6} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.1f}%\n", r.scenario, r.final_session,
-                       r.seeds.size(), r.median, r.q1, r.q3, r.mean, 100.0 * r.goal_rate);
+  const std::size_t n_seeds = rows.empty() ? 0 : rows.front().seeds.size();
+  out = fmt::format("{} scenario(s) over {} seeds ({}). Each cell: median [q1-q3] over seeds.\n"
+                    "Cycles: fewer is better. Goal rate: higher is better.\n\n",
+                    rows.size(), n_seeds, rows.empty() ? "" : compact_seeds(rows.front().seeds));
+  out += fmt::format("{:<20} {:>7}  {:<22} {:<18} {:<18} {:<20} {:<20} {:<22}\n", "scenario", "budget", "final session",
+                     fmt::format("last {}", ms.last), "whole curve", fmt::format("criterion <= {}", ms.criterion),
+                     "goal rate", "total cycles");
+  for (const auto& r : rows) {
+    const auto& m = r.model;
+    const auto fin = static_cast<std::uint32_t>(m.plan.sessions.size() - 1);
+    const auto [first, last] = m.plan.span(fin);
+    const auto col = [&](const std::string& metric) { return column_values(r, metric_column(m, ms, metric)); };
+    out += fmt::format("{:<20} {:>7}  {:<22} {:<18} {:<18} {:<20} {:<20} {:<22}\n", m.name, m.plan.trials(),
+                       fmt::format("{} ({}-{})", m.plan.sessions[fin].name, first, last),
+                       cell(col(fmt::format("last{}", ms.last))), cell(col("auc")), cell(col("criterion")),
+                       cell(col("goal_rate"), true), cell(col("total_cycles")));
+  }
+  out += fmt::format(
+      "\nbudget: trials in all sessions, training included. last {0}: mean cycles of the final session's last {0} "
+      "trials. whole curve: mean cycles over all the final session's trials. criterion: trials from the run's first "
+      "(training included) until the running mean of {1} trials in the final session first falls to {2} cycles; "
+      "'never' ranks last. goal rate: of the final session's trials. total cycles: every session's.\n",
+      ms.last, ms.window, ms.criterion);
   return out;
 }
 

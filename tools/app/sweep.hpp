@@ -1,36 +1,80 @@
 #pragma once
 // `dqlcs sweep`: the same scenarios over many seeds, in parallel, for numbers a comparison can
-// stand on. Each (scenario, seed) run is independent and writes its result into its own slot,
-// so the output does not depend on the number of threads.
+// stand on (DESIGN §6). Runs are streamed: each run is reduced as it finishes to its per-seed
+// metrics, its curve (cycles and outcome of each trial) and its rule bases' summaries, then
+// dropped. The curve is kept as counts per trial index, so memory does not grow with the seeds
+// except for one row of metrics per seed. Digests are merged in (scenario, seed) order, so every
+// output is the same whatever the number of threads.
+#include "metrics.hpp"
+
+#include "dqlcs/core/stats.hpp"
 #include "dqlcs/dsl/scenario.hpp"
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dqlcs::app {
 
-struct SeedResult {
-  std::uint64_t seed = 0;
-  double mean_last = 0.0;  ///< mean cycles of the last N trials of the final session
-  double goal_rate = 0.0;  ///< over those trials
+struct SweepSettings {
+  MetricSettings metrics;
+  unsigned jobs = 1;
+  std::uint32_t bootstrap = 1000;       ///< resamples of each bootstrap interval
+  std::string keep_runs;                ///< when set: each run's `dqlcs run` files in <keep_runs>/<scenario>/runs/seed-<N>/
+  std::vector<dsl::Override> overrides; ///< as applied to every scenario (recorded in sweep.json)
+  std::string seeds_text;               ///< the --seeds text, recorded
 };
 
-struct SweepRow {
-  std::string scenario;
-  std::string final_session;
-  std::vector<SeedResult> seeds;
-  double median = 0.0, q1 = 0.0, q3 = 0.0, mean = 0.0, goal_rate = 0.0;
+/// Trial `trial` (1-based, across sessions) over seeds.
+struct CurvePoint {
+  CountHistogram cycles;
+  std::uint64_t goal = 0, timeout = 0, estop = 0, link_failure = 0;
+  Interval median_ci; ///< 95% bootstrap interval of the median of cycles
 };
 
-/// Runs every scenario with every seed on `jobs` threads; `last` trials of each final session.
-std::vector<SweepRow> sweep(const std::vector<dsl::ScenarioModel>& models, const std::vector<std::uint64_t>& seeds,
-                            std::uint32_t last, unsigned jobs);
+/// One classifier over seeds (modules whose rule base enumerates every rule).
+struct ClassifierOverSeeds {
+  std::uint64_t best = 0;       ///< seeds in which it is the best of its condition
+  std::uint64_t never_tried = 0; ///< seeds in which it was never chosen
+  P2Quantile q1{0.25}, q_median{0.5}, q3{0.75}, visits_median{0.5};
+  double q_sum = 0.0;
+};
+struct ModuleOverSeeds {
+  std::uint32_t module = 0;
+  std::vector<ClassifierOverSeeds> classifiers;
+  std::vector<Classifier> layout; ///< conditions and actions, in classifier order
+};
+
+struct ScenarioSweep {
+  dsl::ScenarioModel model;          ///< as run: overrides, --trials applied
+  std::string sha256;                ///< of the scenario file's bytes
+  MetricColumns columns;
+  std::vector<std::uint64_t> seeds;
+  std::vector<std::vector<double>> per_seed; ///< [seed index][column]
+  std::vector<CurvePoint> curve;             ///< [trial − 1]
+  std::vector<ModuleOverSeeds> rules;
+};
+
+/// Runs every scenario with every seed. Throws what a run throws.
+std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, const std::vector<std::uint64_t>& seeds,
+                                 const SweepSettings& settings);
+
+/// The per-scenario files `sweep --out DIR` writes into DIR/<scenario>/: curve.csv, seeds.csv,
+/// sweep.json and rules-<module>.csv for each module with an enumerated rule base.
+std::vector<std::pair<std::string, std::string>> sweep_files(const ScenarioSweep& s, const SweepSettings& settings);
+
+/// A column's values over seeds.
+std::vector<double> column_values(const ScenarioSweep& s, int column);
 
 enum class Format : std::uint8_t;
-std::string format_sweep(const std::vector<SweepRow>& rows, std::uint32_t last, Format f);
+/// The table printed on stdout (text), or every scenario's metric summaries (csv, json).
+std::string format_sweep(const std::vector<ScenarioSweep>& rows, const SweepSettings& settings, Format f);
 
 /// "1-30", "1,2,5", "3": the seeds; empty on bad text.
 std::vector<std::uint64_t> parse_seeds(const std::string& text);
+
+/// The tool's version, as `dqlcs --version` prints it and outputs record it.
+extern const char* const kToolVersion;
 
 } // namespace dqlcs::app

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdlib>
 
 namespace dqlcs::app {
@@ -33,6 +34,10 @@ std::string json_string(std::string_view s) {
   }
   return out + "\"";
 }
+
+std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string(); }
+
+std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string("null"); }
 
 std::string exact_seconds(SimTime t) {
   const std::int64_t ns = t.ns();

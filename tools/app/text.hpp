@@ -11,6 +11,10 @@ namespace dqlcs::app {
 std::string csv_field(std::string_view s);
 /// A JSON string literal.
 std::string json_string(std::string_view s);
+/// A number for CSV: shortest round-trip form; empty when not finite (not applicable, never reached).
+std::string csv_number(double v);
+/// A number for JSON: shortest round-trip form; null when not finite.
+std::string json_number(double v);
 /// Seconds with all nine decimals of the nanosecond clock: exact, locale-free.
 std::string exact_seconds(SimTime t);
 

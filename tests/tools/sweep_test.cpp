@@ -1,0 +1,173 @@
+#include "app/metrics.hpp"
+#include "app/sha256.hpp"
+#include "app/sweep.hpp"
+#include "app/text.hpp"
+#include "app/timing.hpp"
+#include "mini_json.hpp"
+#include "test_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <sstream>
+
+using namespace dqlcs;
+using dqlcs::app::csv_number;
+
+namespace {
+
+/// Synthetic trials for a model's plan: cycles and outcome of trial t given by the callables.
+template <class Cycles>
+std::vector<TrialRecord> synthetic(const dsl::ScenarioModel& m, Cycles cycles) {
+  std::vector<TrialRecord> out;
+  for (std::uint32_t t = 1; t <= m.plan.trials(); ++t) {
+    const auto [s, k] = m.plan.locate(t);
+    TrialRecord r{t, m.plan.sessions[s].start_for(k), s, {}};
+    r.result.cycles = cycles(t);
+    r.result.outcome = r.result.cycles < 50 ? Outcome::goal : Outcome::timeout;
+    r.result.duration = SimTime::from_ms(1000 * r.result.cycles);
+    out.push_back(r);
+  }
+  return out;
+}
+
+double at(const dsl::ScenarioModel& m, const std::vector<double>& v, const std::string& column) {
+  const app::MetricColumns c = app::metric_columns(m, {});
+  const auto it = std::find(c.names.begin(), c.names.end(), column);
+  REQUIRE(it != c.names.end());
+  return v[static_cast<std::size_t>(it - c.names.begin())];
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) rows.push_back(split(line));
+  return rows;
+}
+
+} // namespace
+
+TEST_CASE("metrics: criterion, relapse, settled blocks and totals of a synthetic curve", "[tools]") {
+  // locate_goal: one session of 70 trials in blocks 1-30, 31-50, 51-70.
+  const auto m = test::shipped("scenarios/thesis/locate_goal.toml", 1);
+  REQUIRE(m.plan.trials() == 70);
+  // 20 trials of 40 cycles, then 10: the running mean of 10 first reaches 15 at trial 29
+  // (one 40 left in the window: (40 + 9·10)/10 = 13), after 20·40 + 9·10 = 890 cycles.
+  const auto v = app::run_metrics(m, synthetic(m, [](std::uint32_t t) { return t <= 20 ? 40U : 10U; }), {});
+  CHECK(at(m, v, "main.criterion_trials") == 29);
+  CHECK(at(m, v, "main.criterion_cycles") == 890);
+  CHECK(at(m, v, "main.relapse") == 0);
+  CHECK(at(m, v, "main.last20") == 10);
+  CHECK(at(m, v, "main.auc") == Approx((20 * 40 + 50 * 10) / 70.0));
+  CHECK(at(m, v, "main.goal_rate") == 1.0);
+  CHECK(at(m, v, "main.cycles") == 20 * 40 + 50 * 10);
+  CHECK(at(m, v, "main.sim_s") == 20 * 40 + 50 * 10);
+  CHECK(at(m, v, "main.settled.left sees") == 10);
+  CHECK(at(m, v, "run.criterion_trials") == 29);
+  // A relapse: the last 10 trials time out at 50 cycles, above twice the criterion.
+  const auto r = app::run_metrics(m, synthetic(m, [](std::uint32_t t) { return t <= 20 || t > 60 ? 50U : 10U; }), {});
+  CHECK(at(m, r, "main.relapse") == 1);
+  CHECK(at(m, r, "main.settled.behind") == 50);
+  CHECK(at(m, r, "main.settled.right sees") == 10);
+  CHECK(at(m, r, "main.goal_rate") == Approx(40.0 / 70.0));
+  // Never reached: +infinity, and relapse does not apply.
+  const auto n = app::run_metrics(m, synthetic(m, [](std::uint32_t) { return 30U; }), {});
+  CHECK(std::isinf(at(m, n, "main.criterion_trials")));
+  CHECK(std::isnan(at(m, n, "main.relapse")));
+}
+
+TEST_CASE("metrics: the whole run counts training sessions before the final session's criterion", "[tools]") {
+  const auto m = test::shipped("scenarios/thesis/seek_goal_modular.toml", 1); // 40 + 70 + 80 trials
+  const auto v = app::run_metrics(m, synthetic(m, [](std::uint32_t t) { return t <= 110 ? 5U : (t <= 130 ? 30U : 12U); }), {});
+  CHECK(at(m, v, "approach.criterion_trials") == 10);
+  CHECK(at(m, v, "seek.criterion_trials") == 20 + 9); // one 30 left in the window: (30 + 9·12)/10 = 13.8
+  CHECK(at(m, v, "run.criterion_trials") == 110 + 29);
+  CHECK(at(m, v, "run.criterion_cycles") == 110 * 5 + 20 * 30 + 9 * 12);
+  CHECK(at(m, v, "run.trials") == 190);
+  CHECK(app::metric_column(m, {}, "criterion") == app::metric_column(m, {}, "run.criterion_trials"));
+  CHECK(app::metric_column(m, {}, "auc") == app::metric_column(m, {}, "seek.auc"));
+  CHECK(app::metric_column(m, {}, "total_cycles") == app::metric_column(m, {}, "run.cycles"));
+  CHECK(app::metric_column(m, {}, "last20") == app::metric_column(m, {}, "seek.last20"));
+  CHECK(app::metric_column(m, {}, "last7") == -1); // the columns hold the sweep's N only
+  CHECK(app::metric_column(m, {}, "speed") == -1);
+}
+
+TEST_CASE("sha256: the FIPS 180-4 test vectors", "[tools]") {
+  CHECK(app::sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  CHECK(app::sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(app::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
+        "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  CHECK(app::sha256_hex(std::string(1000, 'a')) == "41edece42d63e8d9bf515a9ba6932e1c20cbc9f5a5d134645adb5db1b9737ea3"); // several blocks
+}
+
+TEST_CASE("sweep: curve.csv and seeds.csv recompute from the seeds' own runs", "[tools]") {
+  auto m = test::shipped("scenarios/thesis/approach_goal.toml", 1);
+  m.plan.resize(12);
+  const std::vector<std::uint64_t> seeds{1, 2, 3, 4, 5};
+  app::SweepSettings st;
+  st.jobs = 2;
+  st.bootstrap = 50;
+  const auto s = app::sweep({m}, seeds, st);
+  const auto files = app::sweep_files(s[0], st);
+  REQUIRE(files[0].first == "curve.csv");
+  REQUIRE(files[1].first == "seeds.csv");
+  const auto curve = csv_rows(files[0].second);
+  const auto per_seed = csv_rows(files[1].second);
+  REQUIRE(curve.size() == 13);
+  REQUIRE(per_seed.size() == 6);
+  std::vector<std::vector<double>> cycles(12);
+  for (std::size_t j = 0; j < seeds.size(); ++j) {
+    auto one = m;
+    one.set_seed(seeds[j]);
+    const auto r = app::run_scenario(one);
+    for (std::size_t t = 0; t < 12; ++t) cycles[t].push_back(r.trials[t].result.cycles);
+    const auto metrics = app::run_metrics(one, r.trials, st.metrics);
+    REQUIRE(per_seed[j + 1].size() == metrics.size() + 1);
+    CHECK(per_seed[j + 1][0] == std::to_string(seeds[j]));
+    for (std::size_t c = 0; c < metrics.size(); ++c) CHECK(per_seed[j + 1][c + 1] == csv_number(metrics[c]));
+  }
+  CHECK(curve[0][4] == "median");
+  for (std::size_t t = 0; t < 12; ++t) {
+    const Summary sum = summarize(cycles[t]);
+    CHECK(std::stod(curve[t + 1][4]) == sum.median);
+    CHECK(std::stod(curve[t + 1][5]) == sum.q1);
+    CHECK(std::stod(curve[t + 1][6]) == sum.q3);
+    CHECK(std::stod(curve[t + 1][7]) == Approx(sum.mean));
+    CHECK(std::stod(curve[t + 1][8]) <= sum.median);
+    CHECK(std::stod(curve[t + 1][9]) >= sum.median);
+  }
+  const test::Json doc = test::JsonParser(files[2].second).parse();
+  CHECK(doc.at("format").str() == "dqlcs-sweep/2");
+  CHECK(doc.at("seed_count").num() == 5);
+  CHECK(doc.at("sha256").str().size() == 64);
+  CHECK(doc.at("metrics").at("main.last20").at("median").num() == summarize(app::column_values(s[0], 0)).median);
+}
+
+TEST_CASE("sweep: a criterion never reached is an empty CSV field and JSON null, never inf", "[tools]") {
+  auto m = test::shipped("scenarios/thesis/holistic.toml", 1);
+  m.plan.resize(12);
+  app::SweepSettings st;
+  st.metrics.criterion = 0.5; // no run docks in half a cycle
+  st.bootstrap = 10;
+  const auto s = app::sweep({m}, {1, 2}, st);
+  const auto files = app::sweep_files(s[0], st);
+  for (const auto& [name, text] : files) {
+    INFO(name);
+    CHECK(text.find("inf") == std::string::npos);
+    CHECK(text.find("nan") == std::string::npos);
+  }
+  const test::Json doc = test::JsonParser(files[2].second).parse();
+  const auto& c = doc.at("metrics").at("run.criterion_trials");
+  CHECK(c.at("never").num() == 2);
+  CHECK(std::holds_alternative<std::nullptr_t>(c.at("median").v));
+  CHECK(app::format_sweep(s, st, app::Format::text).find("never [never-never]") != std::string::npos);
+}
