@@ -1,5 +1,6 @@
 // The dqlcs command: run and check TOML scenarios of the thesis's robot-learning experiments.
 // Exit status: 0 ok, 2 bad usage or bad scenario, 1 anything else.
+#include "app/compare.hpp"
 #include "app/rules_io.hpp"
 #include "app/run.hpp"
 #include "app/sweep.hpp"
@@ -262,12 +263,55 @@ int sweep(const SweepArgs& a) {
   const auto format = parse_format(a.format);
   std::cout << dqlcs::app::format_sweep(rows, *st, format);
   if (!a.out.empty()) {
-    for (const auto& r : rows) dqlcs::app::write_outputs_atomically(a.out + "/" + r.model.name, dqlcs::app::sweep_files(r, *st));
+    for (const auto& r : rows) dqlcs::app::write_sweep(a.out + "/" + r.model.name, r, *st);
     if (format == dqlcs::app::Format::text) {
       std::cout << "wrote";
       for (const auto& r : rows) std::cout << ' ' << a.out << '/' << r.model.name << "/{curve.csv,seeds.csv,sweep.json,rules-*.csv}";
       std::cout << '\n';
     }
+  }
+  return kOk;
+}
+
+struct CompareArgs {
+  std::vector<std::string> scenarios;
+  std::string seeds = "1-300";
+  std::string metric = "last20";
+  std::optional<std::uint32_t> trials;
+  std::vector<std::string> sets;
+  double criterion = 15.0;
+  std::uint32_t bootstrap = 2000;
+  unsigned jobs = 0;
+  std::string format = "text";
+  std::string plot;
+};
+
+int compare(const CompareArgs& a) {
+  if (a.scenarios.size() < 2) {
+    std::cerr << "dqlcs compare: error: give two or more scenarios\n";
+    return kBadInput;
+  }
+  std::vector<std::uint64_t> seeds;
+  auto st = sweep_settings(a.seeds, a.sets, a.jobs, seeds);
+  if (!st) return kBadInput;
+  const auto models = load_all(a.scenarios, a.sets, a.trials);
+  if (!models) return kBadInput;
+  st->metrics.criterion = a.criterion;
+  if (const std::uint32_t n = dqlcs::app::last_n_of(a.metric)) st->metrics.last = n;
+  st->bootstrap = std::min<std::uint32_t>(a.bootstrap, 1000); // the curves' intervals, for the plot
+  for (const auto& m : *models)
+    if (dqlcs::app::metric_column(m, st->metrics, a.metric) < 0) {
+      std::cerr << fmt::format("dqlcs compare: error: unknown metric '{}' for scenario '{}'; use {}\n", a.metric, m.name,
+                               dqlcs::app::kMetricHelp);
+      return kBadInput;
+    }
+  const auto sweeps = dqlcs::app::sweep(*models, seeds, *st);
+  const auto c = dqlcs::app::compare(sweeps, *st, a.metric, a.bootstrap);
+  const auto format = parse_format(a.format);
+  std::cout << dqlcs::app::format_comparison(c, format);
+  if (!a.plot.empty()) {
+    dqlcs::app::write_file_atomically(a.plot, dqlcs::app::comparison_svg(sweeps, c));
+    if (format == dqlcs::app::Format::text) std::cout << "wrote " << a.plot << '\n';
   }
   return kOk;
 }
@@ -371,6 +415,24 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--format", sa.format, "What stdout gets: a table (text), or every metric's summary (csv, json)")
       ->check(CLI::IsMember({"text", "csv", "json"}));
 
+  CompareArgs ca;
+  auto* compare_cmd = app.add_subcommand(
+      "compare", "Test scenarios against each other on one metric over the same seeds: Mann-Whitney U, A12, "
+                 "bootstrap CI of the median difference; optional SVG of the median curves with IQR bands");
+  compare_cmd->add_option("scenarios", ca.scenarios, "Two or more scenario files (TOML)")->required();
+  compare_cmd->add_option("--seeds", ca.seeds, "Seeds (default 1-300: a claim about learning needs at least 300)");
+  compare_cmd->add_option("--metric", ca.metric, std::string("What to compare (default last20): ") + dqlcs::app::kMetricHelp);
+  compare_cmd->add_option("--trials", ca.trials, "Trials of each run (cuts the plan, or extends its last start block)")
+      ->check(CLI::Range(1U, 10'000'000U));
+  compare_cmd->add_option("--set", ca.sets, "Override a scenario key in every scenario, KEY=VALUE (repeatable)")
+      ->allow_extra_args(false);
+  compare_cmd->add_option("--criterion", ca.criterion, "Cycles of the criterion metrics (default 15)")->check(CLI::Range(0.0, 1e9));
+  compare_cmd->add_option("--bootstrap", ca.bootstrap, "Resamples of the median difference's interval (default 2000)")
+      ->check(CLI::Range(1U, 100'000U));
+  compare_cmd->add_option("--jobs", ca.jobs, "Threads (default: all cores); no result depends on it");
+  compare_cmd->add_option("--format", ca.format, "text, csv or json")->check(CLI::IsMember({"text", "csv", "json"}));
+  compare_cmd->add_option("--plot", ca.plot, "Write an SVG of the median learning curves with IQR bands");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -388,6 +450,7 @@ int main(int argc, char** argv) {
     if (*check_cmd) return check(check_path);
     if (*timing_cmd) return timing(ta);
     if (*sweep_cmd) return sweep(sa);
+    if (*compare_cmd) return compare(ca);
     if (*rules_cmd) {
       std::vector<std::string> errors;
       const std::string text = dqlcs::app::print_rule_tables(rules_path, errors);

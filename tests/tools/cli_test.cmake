@@ -80,7 +80,7 @@ endif()
 expect_run(0 ARGS rules "${WORK}/save" STDOUT "Rule table of module 'approach'.*If goal is 2 units away")
 expect_run(0 ARGS rules "${WORK}/save/approach.rules" STDOUT "Rule table of module 'approach'")
 expect_run(2 ARGS rules "${WORK}" STDERR "no rules-<module>.csv here")
-expect_run(0 ARGS sweep scenarios/thesis/locate_goal.toml --seeds 1-2 --last 5 --jobs 2 STDOUT "locate_goal +main +2")
+expect_run(0 ARGS sweep scenarios/thesis/locate_goal.toml --seeds 1-2 --last 5 --jobs 2 STDOUT "locate_goal +70  main \\(1-70\\)")
 expect_run(2 ARGS sweep scenarios/thesis/locate_goal.toml --seeds 5-1 STDERR "--seeds takes")
 expect_run(0 ARGS check scenarios/thesis/seek_goal_modular.toml STDOUT "session 'seek': 80 trials, driven by combiner, learning: combiner")
 
@@ -91,3 +91,28 @@ expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --set timing.hold_s=sl
            STDERR "timing.hold_s must be a number, not a string")
 expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --set hold --out "${WORK}/set-bad" STDERR "--set takes KEY=VALUE")
 expect_run(0 ARGS run scenarios/thesis/seek_goal_modular.toml --trials 41 --out "${WORK}/sessions" STDOUT "trial +41  session locate")
+
+# sweep and compare: outputs, and bad usage refused before anything runs.
+expect_run(0 ARGS sweep scenarios/thesis/approach_goal.toml --seeds 1-3 --trials 4 --jobs 2 --out "${WORK}/sw" --keep-runs
+           --set timing.hold_s=0.8 STDOUT "approach_goal")
+foreach(f curve.csv seeds.csv sweep.json rules-approach.csv runs/seed-2/trials.csv)
+  if(NOT EXISTS "${WORK}/sw/approach_goal/${f}")
+    message(FATAL_ERROR "sweep --out did not write approach_goal/${f}")
+  endif()
+endforeach()
+file(READ "${WORK}/sw/approach_goal/sweep.json" sweep_json)
+if(NOT sweep_json MATCHES "\"timing.hold_s=0.8\"")
+  message(FATAL_ERROR "sweep.json does not record the override:\n${sweep_json}")
+endif()
+expect_run(2 ARGS sweep scenarios/thesis/approach_goal.toml --seeds 1-2 --keep-runs STDERR "--keep-runs keeps each run under --out")
+expect_run(2 ARGS sweep scenarios/thesis/approach_goal.toml scenarios/thesis/approach_goal.toml --seeds 1 STDERR "both named 'approach_goal'")
+expect_run(2 ARGS sweep scenarios/thesis/approach_goal.toml --seeds 5-1 STDERR "--seeds takes a list")
+expect_run(2 ARGS sweep scenarios/thesis/seek_goal_modular.toml --set modules.x.alpha=1 STDERR "no entry of 'modules' is named 'x' \\(there are 'approach', 'locate', 'combiner'\\)")
+expect_run(2 ARGS compare scenarios/thesis/approach_goal.toml --seeds 1-2 STDERR "two or more scenarios")
+expect_run(2 ARGS compare scenarios/thesis/approach_goal.toml scenarios/thesis/locate_goal.toml --seeds 1-2 --metric speed
+           STDERR "unknown metric 'speed'")
+expect_run(0 ARGS compare scenarios/thesis/approach_goal.toml scenarios/thesis/locate_goal.toml --seeds 1-4 --trials 5
+           --metric auc --plot "${WORK}/cmp/curves.svg" STDOUT "approach_goal vs locate_goal")
+if(NOT EXISTS "${WORK}/cmp/curves.svg")
+  message(FATAL_ERROR "compare --plot did not write its SVG")
+endif()

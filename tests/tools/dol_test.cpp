@@ -110,13 +110,15 @@ TEST_CASE("rules: dqlcs rules prints each module's table with the best rules mar
   fs::remove_all(dir);
 }
 
-// The three architectures of §6 over 300 seeds (the median of the final session's last-20 mean).
-// Measured when written: monolithic 19.00 [15.99-22.50], modular 23.38 [15.35-33.60], holistic
-// 43.13 [40.65-45.25]. The thesis ranks modular first; at this scale it is not: monolithic beats
-// it (the thinkers' frozen messages alias states, see seek_goal_modular.toml). The test pins what
-// the data show, both the holding claims and the failing one; a change that flips any of them has
-// changed the learning and must say so.
-TEST_CASE("thesis §6.4 over 300 seeds: monolithic and modular beat holistic; modular does not beat monolithic",
+// The three architectures of §6 over 300 seeds (the final session's last-20 mean cycles, median
+// [IQR]), measured when written with `dqlcs compare ... --seeds 1-300`: monolithic 19.23
+// [15.90-22.51], holistic 43.12 [40.77-45.25], modular 23.83 [14.88-33.36]. Monolithic vs
+// holistic p = 1e-99, A12 0.000; modular vs holistic p = 7e-69, A12 0.086; modular vs monolithic
+// p = 7.5e-08, A12 0.627 (monolithic fewer cycles). The thesis ranks modular first; at this scale
+// it is not: the thinkers' frozen messages alias states (see seek_goal_modular.toml). The test
+// pins what the data show, the holding claims and the failing one; a change that flips any of
+// them has changed the learning and must say so.
+TEST_CASE("thesis §6.4 over 300 seeds: monolithic and modular beat holistic, and modular does not beat monolithic",
           "[thesis]") {
   std::vector<dsl::ScenarioModel> models;
   for (const char* f : {"scenarios/thesis/monolithic.toml", "scenarios/thesis/holistic.toml", "scenarios/thesis/seek_goal_modular.toml"})

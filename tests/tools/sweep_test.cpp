@@ -1,3 +1,4 @@
+#include "app/compare.hpp"
 #include "app/metrics.hpp"
 #include "app/sha256.hpp"
 #include "app/sweep.hpp"
@@ -170,4 +171,45 @@ TEST_CASE("sweep: a criterion never reached is an empty CSV field and JSON null,
   CHECK(c.at("never").num() == 2);
   CHECK(std::holds_alternative<std::nullptr_t>(c.at("median").v));
   CHECK(app::format_sweep(s, st, app::Format::text).find("never [never-never]") != std::string::npos);
+}
+
+TEST_CASE("compare: the same seeds give the same U, p and interval whatever the number of threads", "[tools]") {
+  auto a = test::shipped("scenarios/thesis/approach_goal.toml", 1);
+  auto b = test::shipped("scenarios/thesis/approach_goal.toml", 1);
+  a.plan.resize(15);
+  b.plan.resize(15);
+  b.name = "approach_slow";
+  b.world.timing.hold = SimTime::from_ms(500); // shorter holds: more cycles to the goal
+  const std::vector<std::uint64_t> seeds{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+  app::SweepSettings one, two;
+  one.jobs = 1;
+  two.jobs = 2;
+  one.bootstrap = two.bootstrap = 20;
+  one.metrics.last = two.metrics.last = 5;
+  const auto c1 = app::compare(app::sweep({a, b}, seeds, one), one, "last5", 200);
+  const auto c2 = app::compare(app::sweep({a, b}, seeds, two), two, "last5", 200);
+  REQUIRE(c1.pairs.size() == 1);
+  CHECK(c1.pairs[0].test.u == c2.pairs[0].test.u);
+  CHECK(c1.pairs[0].test.p == c2.pairs[0].test.p);
+  CHECK(c1.pairs[0].difference_ci.lo == c2.pairs[0].difference_ci.lo);
+  CHECK(app::format_comparison(c1, app::Format::csv) == app::format_comparison(c2, app::Format::csv));
+  // The test's statistic is the one computed from the seeds' own values.
+  const auto direct = mann_whitney(c1.scenarios[0].values, c1.scenarios[1].values);
+  CHECK(c1.pairs[0].test.u == direct.u);
+  CHECK(c1.pairs[0].test.a12 == direct.a12);
+  CHECK(c1.pairs[0].test.p < 0.05);
+  CHECK(c1.pairs[0].better == "approach_goal");
+  const test::Json doc = test::JsonParser(app::format_comparison(c1, app::Format::json)).parse();
+  CHECK(doc.at("pairs").array().size() == 1);
+  CHECK(doc.at("metric").str() == "last5");
+  // A scenario against an identical copy: no difference.
+  auto copy = a;
+  copy.name = "approach_copy";
+  const auto same = app::compare(app::sweep({a, copy}, seeds, one), one, "auc", 100);
+  CHECK(same.pairs[0].test.a12 == 0.5);
+  CHECK(same.pairs[0].test.p == 1.0);
+  CHECK(same.pairs[0].better.empty());
+  const std::string svg = app::comparison_svg(app::sweep({a, b}, seeds, one), c1);
+  CHECK(svg.find("<polygon") != std::string::npos); // the IQR bands
+  CHECK(svg.find("approach_slow") != std::string::npos);
 }

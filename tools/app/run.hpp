@@ -70,6 +70,14 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,
                                                               bool expert);
 
+/// A file to write, by a function that streams its contents.
+struct OutputFile {
+  std::string name;
+  std::function<void(std::ostream&)> write;
+};
+/// As below, each file's contents streamed by its writer (a large file need not be held in memory).
+void write_outputs_atomically(const std::string& dir, const std::vector<OutputFile>& files);
+
 /// Writes `files` (name -> contents) into `dir` (created if missing) so that either all appear or
 /// none: each is written to a temporary name first and renamed once all are written. Throws on failure.
 void write_outputs_atomically(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files);

@@ -41,20 +41,31 @@ std::string tick_label(double v, double step) {
 
 std::string line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
                        const std::vector<Series>& series, const std::vector<std::pair<double, std::string>>& dividers) {
-  const double w = 720, h = 420, left = 70, right = 190, top = 40, bottom = 55;
+  // The legend sits right of the plot; a long series name widens the picture rather than being cut.
+  std::size_t longest = 0;
+  for (const auto& s : series) longest = std::max(longest, s.name.size());
+  const double right = std::max(190.0, 50.0 + 7.0 * static_cast<double>(longest));
+  const double h = 420, left = 70, top = 40, bottom = 55, w = 530 + right;
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   bool any = false;
+  const auto extend = [&](double x, double y) {
+    if (!any) {
+      x0 = x1 = x;
+      y0 = y1 = y;
+      any = true;
+    }
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+  };
   for (const auto& s : series)
-    for (const auto& [x, y] : s.points) {
-      if (!any) {
-        x0 = x1 = x;
-        y0 = y1 = y;
-        any = true;
+    for (std::size_t i = 0; i < s.points.size(); ++i) {
+      extend(s.points[i].first, s.points[i].second);
+      if (i < s.band.size()) {
+        extend(s.points[i].first, s.band[i].first);
+        extend(s.points[i].first, s.band[i].second);
       }
-      x0 = std::min(x0, x);
-      x1 = std::max(x1, x);
-      y0 = std::min(y0, y);
-      y1 = std::max(y1, y);
     }
   y0 = std::min(y0, 0.0);
   if (x1 == x0) x1 = x0 + 1;
@@ -89,10 +100,18 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
     svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#888\" stroke-dasharray=\"4 3\"/>"
                        "<text x=\"{3:.1f}\" y=\"{4:.1f}\" fill=\"#555\">{5}</text>\n",
                        px(x), top, top + ph, px(x) + 4, top + 12, escape(label));
+  for (const Series& s : series) {
+    if (s.band.size() != s.points.size() || s.points.size() < 2) continue;
+    svg += "<polygon fill=\"" + s.color + "\" fill-opacity=\"0.18\" stroke=\"none\" points=\"";
+    for (std::size_t k = 0; k < s.points.size(); ++k) svg += fmt::format("{:.1f},{:.1f} ", px(s.points[k].first), py(s.band[k].second));
+    for (std::size_t k = s.points.size(); k-- > 0;) svg += fmt::format("{:.1f},{:.1f} ", px(s.points[k].first), py(s.band[k].first));
+    svg += "\"/>\n";
+  }
   for (std::size_t i = 0; i < series.size(); ++i) {
     const Series& s = series[i];
     if (s.line && s.points.size() > 1) {
-      svg += "<polyline fill=\"none\" stroke=\"" + s.color + "\" stroke-width=\"1.6\" points=\"";
+      svg += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"{}\"{} points=\"", s.color, s.width,
+                         s.dashed ? " stroke-dasharray=\"5 3\"" : "");
       for (const auto& [x, y] : s.points) svg += fmt::format("{:.1f},{:.1f} ", px(x), py(y));
       svg += "\"/>\n";
     }

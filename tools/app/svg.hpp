@@ -13,6 +13,10 @@ struct Series {
   std::string color = "#1f77b4";
   bool line = true;     ///< join the points
   bool markers = false; ///< a dot at each point
+  /// When not empty: (low, high) at each point's x, drawn as a translucent band (e.g. the IQR).
+  std::vector<std::pair<double, double>> band = {};
+  double width = 1.6;   ///< line width, px
+  bool dashed = false;
 };
 
 /// A line chart with axes, "nice" ticks, axis labels and a legend; `dividers` are labelled

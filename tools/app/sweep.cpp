@@ -15,6 +15,7 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 namespace dqlcs::app {
@@ -39,7 +40,8 @@ std::string read_bytes(const std::string& path) {
 }
 
 void merge(ScenarioSweep& s, std::size_t seed_index, RunDigest&& d) {
-  s.per_seed[seed_index] = std::move(d.metrics);
+  if (seed_index != s.per_seed.rows()) throw std::logic_error("sweep: runs merged out of seed order");
+  s.per_seed.append(d.metrics);
   for (std::size_t t = 0; t < d.trials.size(); ++t) {
     CurvePoint& p = s.curve[t];
     const auto [cycles, outcome] = d.trials[t];
@@ -144,11 +146,50 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   return out;
 }
 
-std::vector<double> column_values(const ScenarioSweep& s, int column) {
-  std::vector<double> v;
-  v.reserve(s.per_seed.size());
-  for (const auto& row : s.per_seed) v.push_back(row[static_cast<std::size_t>(column)]);
+SeedTable::SeedTable(std::size_t columns) : columns_(columns) {
+  std::FILE* f = std::tmpfile();
+  if (f == nullptr) throw std::runtime_error("sweep: cannot open a temporary file for the per-seed metrics");
+  file_.reset(f, Close{});
+}
+
+void SeedTable::append(const std::vector<double>& row) {
+  if (row.size() != columns_) throw std::logic_error("sweep: a metric row of the wrong width");
+  if (std::fseek(file_.get(), 0, SEEK_END) != 0 ||
+      std::fwrite(row.data(), sizeof(double), row.size(), file_.get()) != row.size())
+    throw std::runtime_error("sweep: cannot write the per-seed metrics' temporary file");
+  ++rows_;
+}
+
+std::vector<double> SeedTable::row(std::size_t r) const {
+  std::vector<double> v(columns_);
+  if (std::fseek(file_.get(), static_cast<long>(r * columns_ * sizeof(double)), SEEK_SET) != 0 ||
+      std::fread(v.data(), sizeof(double), columns_, file_.get()) != columns_)
+    throw std::runtime_error("sweep: cannot read the per-seed metrics' temporary file");
   return v;
+}
+
+std::vector<double> SeedTable::column(std::size_t c) const {
+  std::vector<double> v(rows_);
+  for (std::size_t r = 0; r < rows_; ++r)
+    if (std::fseek(file_.get(), static_cast<long>((r * columns_ + c) * sizeof(double)), SEEK_SET) != 0 ||
+        std::fread(&v[r], sizeof(double), 1, file_.get()) != 1)
+      throw std::runtime_error("sweep: cannot read the per-seed metrics' temporary file");
+  return v;
+}
+
+std::vector<double> column_values(const ScenarioSweep& s, int column) {
+  return s.per_seed.column(static_cast<std::size_t>(column));
+}
+
+void write_seeds_csv(std::ostream& out, const ScenarioSweep& s) {
+  out << "seed";
+  for (const auto& c : s.columns.names) out << ',' << csv_field(c);
+  out << '\n';
+  for (std::size_t j = 0; j < s.per_seed.rows(); ++j) {
+    out << s.seeds[j];
+    for (const double v : s.per_seed.row(j)) out << ',' << csv_number(v);
+    out << '\n';
+  }
 }
 
 std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, const std::vector<std::uint64_t>& seeds,
@@ -160,7 +201,7 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
     s.sha256 = sha256_hex(read_bytes(s.model.file));
     s.columns = metric_columns(s.model, settings.metrics);
     s.seeds = seeds;
-    s.per_seed.resize(seeds.size());
+    s.per_seed = SeedTable(s.columns.names.size());
     s.curve.resize(s.model.plan.trials());
     for (std::uint32_t u = 0; u < s.model.arch.modules.size(); ++u) {
       if (s.model.arch.modules[u].cover) continue; // a covering rule base differs in layout from seed to seed
@@ -228,7 +269,8 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
   return out;
 }
 
-std::vector<std::pair<std::string, std::string>> sweep_files(const ScenarioSweep& s, const SweepSettings& settings) {
+namespace {
+std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s, const SweepSettings& settings, bool with_seeds) {
   const dsl::ScenarioModel& m = s.model;
   const double n = static_cast<double>(s.seeds.size());
   // curve.csv: one row per trial index.
@@ -245,14 +287,8 @@ std::vector<std::pair<std::string, std::string>> sweep_files(const ScenarioSweep
                          static_cast<double>(p.estop) / n, static_cast<double>(p.link_failure) / n);
   }
   // seeds.csv: one row per seed, every metric.
-  std::string seeds = "seed";
-  for (const auto& c : s.columns.names) seeds += "," + csv_field(c);
-  seeds += '\n';
-  for (std::size_t j = 0; j < s.seeds.size(); ++j) {
-    seeds += std::to_string(s.seeds[j]);
-    for (const double v : s.per_seed[j]) seeds += "," + csv_number(v);
-    seeds += '\n';
-  }
+  std::ostringstream seeds;
+  if (with_seeds) write_seeds_csv(seeds, s);
   // sweep.json: the aggregates and how they were made.
   std::string overrides;
   for (const auto& o : settings.overrides)
@@ -296,7 +332,7 @@ std::vector<std::pair<std::string, std::string>> sweep_files(const ScenarioSweep
       json_number(settings.metrics.criterion), settings.metrics.window, settings.metrics.settle, settings.bootstrap, metrics,
       curve_json);
   std::vector<std::pair<std::string, std::string>> files = {
-      {"curve.csv", curve}, {"seeds.csv", seeds}, {"sweep.json", sweep_json}};
+      {"curve.csv", curve}, {"seeds.csv", seeds.str()}, {"sweep.json", sweep_json}};
   // rules-<module>.csv: each classifier over seeds (Tables 6.3 and 6.4 as frequencies).
   for (const auto& mod : s.rules) {
     const ModuleDef& md = m.arch.modules[mod.module];
@@ -316,6 +352,23 @@ std::vector<std::pair<std::string, std::string>> sweep_files(const ScenarioSweep
   return files;
 }
 
+} // namespace
+
+std::vector<std::pair<std::string, std::string>> sweep_files(const ScenarioSweep& s, const SweepSettings& settings) {
+  return files_of(s, settings, true);
+}
+
+void write_sweep(const std::string& dir, const ScenarioSweep& s, const SweepSettings& settings) {
+  std::vector<OutputFile> files;
+  for (auto& [name, text] : files_of(s, settings, false)) {
+    if (name == "seeds.csv")
+      files.push_back({name, [&s](std::ostream& out) { write_seeds_csv(out, s); }});
+    else
+      files.push_back({name, [t = std::move(text)](std::ostream& out) { out << t; }});
+  }
+  write_outputs_atomically(dir, files);
+}
+
 std::string format_sweep(const std::vector<ScenarioSweep>& rows, const SweepSettings& settings, Format f) {
   const MetricSettings& ms = settings.metrics;
   std::string out;
@@ -333,7 +386,7 @@ std::string format_sweep(const std::vector<ScenarioSweep>& rows, const SweepSett
   if (f == Format::json) {
     out = "[\n";
     for (std::size_t i = 0; i < rows.size(); ++i) {
-      std::string file = sweep_files(rows[i], settings)[2].second;
+      std::string file = files_of(rows[i], settings, false)[2].second;
       while (!file.empty() && file.back() == '\n') file.pop_back();
       out += file + (i + 1 < rows.size() ? ",\n" : "\n");
     }

@@ -11,6 +11,9 @@
 #include "dqlcs/dsl/scenario.hpp"
 
 #include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,12 +49,32 @@ struct ModuleOverSeeds {
   std::vector<Classifier> layout; ///< conditions and actions, in classifier order
 };
 
+/// Per-seed metric rows, appended in seed order and kept in an anonymous temporary file, so that
+/// a sweep's memory does not grow with its seeds; a column is read back when a summary needs it.
+class SeedTable {
+public:
+  explicit SeedTable(std::size_t columns = 0);
+  void append(const std::vector<double>& row);
+  [[nodiscard]] std::size_t rows() const { return rows_; }
+  [[nodiscard]] std::size_t columns() const { return columns_; }
+  [[nodiscard]] std::vector<double> row(std::size_t r) const;
+  [[nodiscard]] std::vector<double> column(std::size_t c) const;
+
+private:
+  struct Close {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  std::size_t columns_ = 0;
+  std::size_t rows_ = 0;
+  std::shared_ptr<std::FILE> file_;
+};
+
 struct ScenarioSweep {
   dsl::ScenarioModel model;          ///< as run: overrides, --trials applied
   std::string sha256;                ///< of the scenario file's bytes
   MetricColumns columns;
   std::vector<std::uint64_t> seeds;
-  std::vector<std::vector<double>> per_seed; ///< [seed index][column]
+  SeedTable per_seed;                        ///< row j: seeds[j]'s metrics, in columns order
   std::vector<CurvePoint> curve;             ///< [trial − 1]
   std::vector<ModuleOverSeeds> rules;
 };
@@ -63,6 +86,11 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
 /// The per-scenario files `sweep --out DIR` writes into DIR/<scenario>/: curve.csv, seeds.csv,
 /// sweep.json and rules-<module>.csv for each module with an enumerated rule base.
 std::vector<std::pair<std::string, std::string>> sweep_files(const ScenarioSweep& s, const SweepSettings& settings);
+
+/// Writes `s`'s seeds.csv, a row at a time.
+void write_seeds_csv(std::ostream& out, const ScenarioSweep& s);
+/// Writes sweep_files() into `dir` atomically, streaming seeds.csv from the seed table.
+void write_sweep(const std::string& dir, const ScenarioSweep& s, const SweepSettings& settings);
 
 /// A column's values over seeds.
 std::vector<double> column_values(const ScenarioSweep& s, int column);
