@@ -1,6 +1,7 @@
 // The dqlcs command: run and check TOML scenarios of the thesis's robot-learning experiments.
 // Exit status: 0 ok, 2 bad usage or bad scenario, 1 anything else.
 #include "app/compare.hpp"
+#include "app/report.hpp"
 #include "app/rules_io.hpp"
 #include "app/run.hpp"
 #include "app/sweep.hpp"
@@ -316,6 +317,42 @@ int compare(const CompareArgs& a) {
   return kOk;
 }
 
+struct ReportArgs {
+  std::string seeds = "1-200";
+  std::string out;
+  std::string scenarios = "scenarios/thesis";
+  std::vector<std::string> sets;
+  std::uint32_t bootstrap = 1000;
+  unsigned jobs = 0;
+};
+
+int report(const ReportArgs& a) {
+  std::vector<std::uint64_t> seeds;
+  auto st = sweep_settings(a.seeds, a.sets, a.jobs, seeds);
+  if (!st) return kBadInput;
+  dqlcs::app::ReportSettings rs;
+  rs.scenarios_dir = a.scenarios;
+  rs.seeds = seeds;
+  rs.seeds_text = a.seeds;
+  rs.jobs = st->jobs;
+  rs.bootstrap = a.bootstrap;
+  rs.overrides = st->overrides;
+  std::vector<std::string> errors;
+  const auto rep = dqlcs::app::run_report(rs, errors);
+  for (const auto& e : errors) std::cerr << e << '\n';
+  if (!rep) return kBadInput;
+  dqlcs::app::write_outputs_atomically(a.out, rep->files);
+  std::size_t holding = 0;
+  for (const auto& v : rep->verdicts) {
+    holding += v.holds;
+    std::cout << fmt::format("{:<5} {:<56} {}\n", v.holds ? "holds" : "FAILS", v.id, v.measured);
+  }
+  std::cout << fmt::format("{} of {} claims of chapter 6 hold over {} seeds ({}).\nwrote {}/index.html, {}/verdicts.json, "
+                           "{}/figures/*.svg and {}/data/\n",
+                           holding, rep->verdicts.size(), seeds.size(), a.seeds, a.out, a.out, a.out, a.out);
+  return kOk;
+}
+
 int check(const std::string& path) {
   auto model = load(path);
   if (!model) return kBadInput;
@@ -433,6 +470,19 @@ int main(int argc, char** argv) {
   compare_cmd->add_option("--format", ca.format, "text, csv or json")->check(CLI::IsMember({"text", "csv", "json"}));
   compare_cmd->add_option("--plot", ca.plot, "Write an SVG of the median learning curves with IQR bands");
 
+  ReportArgs rpa;
+  auto* report_cmd = app.add_subcommand(
+      "report", "Run chapter 6 over many seeds: an offline HTML page with every figure, verdicts.json with one computed "
+                "verdict per claim, and data/ with every number shown");
+  report_cmd->add_option("--out", rpa.out, "Output directory")->required();
+  report_cmd->add_option("--seeds", rpa.seeds, "Seeds (default 1-200; a headline wants 1-1000)");
+  report_cmd->add_option("--scenarios", rpa.scenarios,
+                         "Folder with the five thesis scenarios and thesis-tables.csv (default scenarios/thesis)");
+  report_cmd->add_option("--set", rpa.sets, "Override a key in every scenario, KEY=VALUE (repeatable)")->allow_extra_args(false);
+  report_cmd->add_option("--bootstrap", rpa.bootstrap, "Resamples of the curves' bootstrap intervals (default 1000)")
+      ->check(CLI::Range(1U, 100'000U));
+  report_cmd->add_option("--jobs", rpa.jobs, "Threads (default: all cores); no output depends on it");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -451,6 +501,7 @@ int main(int argc, char** argv) {
     if (*timing_cmd) return timing(ta);
     if (*sweep_cmd) return sweep(sa);
     if (*compare_cmd) return compare(ca);
+    if (*report_cmd) return report(rpa);
     if (*rules_cmd) {
       std::vector<std::string> errors;
       const std::string text = dqlcs::app::print_rule_tables(rules_path, errors);

@@ -79,6 +79,7 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
     for (const auto& [u, rules] : settings.start_from->modules) r.agent->learners()[u].rules() = rules;
   TrajectoryRecorder recorder;
   if (settings.trajectory) r.agent->set_observer(&recorder);
+  else if (settings.observer != nullptr) r.agent->set_observer(settings.observer);
   devices::RobotWorld world(m.world);
   r.trials = run_experiment(world, *r.agent, m.plan, [&](const TrialRecord& t) {
     r.counters += world.last_counters();
@@ -282,6 +283,7 @@ void write_outputs_atomically(const std::string& dir, const std::vector<OutputFi
   try {
     for (const auto& f : files) {
       const fs::path tmp = fs::path(dir) / (f.name + tag);
+      fs::create_directories(tmp.parent_path()); // a name may hold folders: data/curve.csv
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
       written.push_back(tmp);
       f.write(out);

@@ -43,6 +43,7 @@ struct RunSettings {
   bool expert = false;
   bool trajectory = false;
   const SavedRules* start_from = nullptr; ///< replaces the named modules' rule bases before the first trial
+  UpdateObserver* observer = nullptr;     ///< also sees every learner update (not with `trajectory`)
   /// Called after every trial (progress output).
   std::function<void(const TrialRecord&)> on_trial;
 };

@@ -96,10 +96,18 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
                      escape(x_label));
   svg += fmt::format("<text x=\"18\" y=\"{0:.1f}\" text-anchor=\"middle\" transform=\"rotate(-90 18 {0:.1f})\">{1}</text>\n",
                      top + ph / 2, escape(y_label));
-  for (const auto& [x, label] : dividers)
+  // Divider labels go on the first row where they do not run into an earlier label (about 7 px a character).
+  std::vector<double> row_end;
+  for (const auto& [x, label] : dividers) {
+    const double start = px(x) + 4;
+    std::size_t row = 0;
+    while (row < row_end.size() && start < row_end[row]) ++row;
+    if (row == row_end.size()) row_end.push_back(0.0);
+    row_end[row] = start + 7.0 * static_cast<double>(label.size()) + 6;
     svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#888\" stroke-dasharray=\"4 3\"/>"
                        "<text x=\"{3:.1f}\" y=\"{4:.1f}\" fill=\"#555\">{5}</text>\n",
-                       px(x), top, top + ph, px(x) + 4, top + 12, escape(label));
+                       px(x), top, top + ph, start, top + 12 + 14 * static_cast<double>(row), escape(label));
+  }
   for (const Series& s : series) {
     if (s.band.size() != s.points.size() || s.points.size() < 2) continue;
     svg += "<polygon fill=\"" + s.color + "\" fill-opacity=\"0.18\" stroke=\"none\" points=\"";
@@ -109,6 +117,11 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
   }
   for (std::size_t i = 0; i < series.size(); ++i) {
     const Series& s = series[i];
+    if (!s.id.empty()) {
+      svg += fmt::format("<g data-series=\"{}\" data-y=\"", escape(s.id));
+      for (std::size_t k = 0; k < s.points.size(); ++k) svg += fmt::format("{}{}", k == 0 ? "" : " ", s.points[k].second);
+      svg += "\">\n";
+    }
     if (s.line && s.points.size() > 1) {
       svg += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"{}\"{} points=\"", s.color, s.width,
                          s.dashed ? " stroke-dasharray=\"5 3\"" : "");
@@ -118,6 +131,7 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
     if (s.markers)
       for (const auto& [x, y] : s.points)
         svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"2.6\" fill=\"{}\"/>\n", px(x), py(y), s.color);
+    if (!s.id.empty()) svg += "</g>\n";
     const double ly = top + 14 + 20.0 * static_cast<double>(i);
     svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"{3}\" stroke-width=\"{4}\"/>"
                        "<text x=\"{5:.1f}\" y=\"{6:.1f}\">{7}</text>\n",

@@ -16,6 +16,9 @@ struct Series {
   /// When not empty: (low, high) at each point's x, drawn as a translucent band (e.g. the IQR).
   std::vector<std::pair<double, double>> band = {};
   double width = 1.6;   ///< line width, px
+  /// When set, the line carries data-series="id" and its exact y values in data-y, so a script
+  /// (or a test) can read the numbers a figure shows.
+  std::string id = {};
   bool dashed = false;
 };
 

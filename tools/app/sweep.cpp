@@ -42,6 +42,8 @@ std::string read_bytes(const std::string& path) {
 void merge(ScenarioSweep& s, std::size_t seed_index, RunDigest&& d) {
   if (seed_index != s.per_seed.rows()) throw std::logic_error("sweep: runs merged out of seed order");
   s.per_seed.append(d.metrics);
+  if (seed_index == 0)
+    for (const auto& t : d.trials) s.example_cycles.push_back(t.first);
   for (std::size_t t = 0; t < d.trials.size(); ++t) {
     CurvePoint& p = s.curve[t];
     const auto [cycles, outcome] = d.trials[t];
@@ -200,6 +202,11 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
     s.model = models[i];
     s.sha256 = sha256_hex(read_bytes(s.model.file));
     s.columns = metric_columns(s.model, settings.metrics);
+    if (settings.probe)
+      for (const auto& name : settings.probe(s.model).names) {
+        s.columns.names.push_back("probe." + name);
+        s.columns.higher_is_better.push_back(false);
+      }
     s.seeds = seeds;
     s.per_seed = SeedTable(s.columns.names.size());
     s.curve.resize(s.model.plan.trials());
@@ -231,9 +238,18 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
       try {
         dsl::ScenarioModel m = out[i].model;
         m.set_seed(seeds[j]);
-        const RunResult r = run_scenario(m);
+        const ProbeSpec spec = settings.probe ? settings.probe(m) : ProbeSpec{};
+        std::unique_ptr<RunProbe> probe = spec.make ? spec.make() : nullptr;
+        RunSettings rs;
+        rs.observer = probe.get();
+        const RunResult r = run_scenario(m, rs);
         RunDigest d;
         d.metrics = run_metrics(m, r.trials, settings.metrics);
+        if (probe) {
+          const auto extra = probe->values(m, r);
+          if (extra.size() != spec.names.size()) throw std::logic_error("sweep: a probe gave the wrong number of values");
+          d.metrics.insert(d.metrics.end(), extra.begin(), extra.end());
+        }
         d.trials.reserve(r.trials.size());
         for (const auto& t : r.trials) d.trials.emplace_back(t.result.cycles, t.result.outcome);
         for (const auto& mod : out[i].rules) {

@@ -6,12 +6,14 @@
 // except for one row of metrics per seed. Digests are merged in (scenario, seed) order, so every
 // output is the same whatever the number of threads.
 #include "metrics.hpp"
+#include "run.hpp"
 
 #include "dqlcs/core/stats.hpp"
 #include "dqlcs/dsl/scenario.hpp"
 
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -20,6 +22,20 @@
 
 namespace dqlcs::app {
 
+/// Extra per-seed values a sweep records beside its metrics, as columns `probe.<name>` (the
+/// report's claims need a few): it sees every learner update of the run, then the finished run.
+class RunProbe : public UpdateObserver {
+public:
+  virtual ~RunProbe() = default;
+  void on_update(const UpdateRecord& /*r*/) override {}
+  /// The values, in the order of the ProbeSpec's names.
+  virtual std::vector<double> values(const dsl::ScenarioModel& m, const RunResult& r) = 0;
+};
+struct ProbeSpec {
+  std::vector<std::string> names;
+  std::function<std::unique_ptr<RunProbe>()> make; ///< one probe per run
+};
+
 struct SweepSettings {
   MetricSettings metrics;
   unsigned jobs = 1;
@@ -27,6 +43,8 @@ struct SweepSettings {
   std::string keep_runs;                ///< when set: each run's `dqlcs run` files in <keep_runs>/<scenario>/runs/seed-<N>/
   std::vector<dsl::Override> overrides; ///< as applied to every scenario (recorded in sweep.json)
   std::string seeds_text;               ///< the --seeds text, recorded
+  /// Per scenario: its probe, or a spec without names for none.
+  std::function<ProbeSpec(const dsl::ScenarioModel&)> probe;
 };
 
 /// Trial `trial` (1-based, across sessions) over seeds.
@@ -77,6 +95,7 @@ struct ScenarioSweep {
   SeedTable per_seed;                        ///< row j: seeds[j]'s metrics, in columns order
   std::vector<CurvePoint> curve;             ///< [trial − 1]
   std::vector<ModuleOverSeeds> rules;
+  std::vector<std::uint32_t> example_cycles; ///< cycles of each trial of the first seed's run
 };
 
 /// Runs every scenario with every seed. Throws what a run throws.
