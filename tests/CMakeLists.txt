@@ -23,6 +23,7 @@ add_executable(dqlcs_tests
   tools/timing_test.cpp
   tools/dol_test.cpp
   tools/sweep_test.cpp
+  tools/report_test.cpp
   dsl/override_test.cpp
   dsl/modules_test.cpp
 )
@@ -40,3 +41,9 @@ add_test(NAME cli.exit_codes_and_messages
 add_test(NAME golden.debug_build_matches
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/check-debug-build.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/debug-check)
 set_tests_properties(golden.debug_build_matches PROPERTIES LABELS slow TIMEOUT 1800)
+
+# The report page as a reader opens it: headless Chromium, offline (Debian's chromium, from tools/setup.sh).
+add_test(NAME report.renders_offline_in_chromium
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/report-in-chromium.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/report-chromium)
+set_tests_properties(report.renders_offline_in_chromium PROPERTIES TIMEOUT 600)

@@ -82,6 +82,25 @@ std::uint32_t DqlcsAgent::encode(std::uint32_t module, const Percept& p) const {
   return state;
 }
 
+std::string DqlcsAgent::raw_sensors(std::uint32_t module, const Percept& p) const {
+  std::string bits;
+  for (const auto& in : arch_.modules[module].inputs)
+    bits += in.from_module ? raw_sensors(in.module, p) : bit_string(sensor_value(p, in.sensor), arch_.width(arch_.modules[module], in));
+  return bits;
+}
+
+DqlcsAgent::Pending DqlcsAgent::pending_for(std::uint32_t module, std::uint32_t rule, std::uint32_t state, const Percept& p) const {
+  Pending out{rule, state};
+  if (observer_ == nullptr) return out;
+  out.sensors = raw_sensors(module, p);
+  const ModuleDef& m = arch_.modules[module];
+  for (const auto& in : m.inputs)
+    if (in.from_module)
+      out.inputs += (out.inputs.empty() ? "" : " ") + arch_.modules[in.module].name + "=" +
+                    bit_string(output_[in.module], arch_.width(m, in));
+  return out;
+}
+
 double DqlcsAgent::cost_for(std::uint32_t module, const Percept& p, double total) const {
   const SessionDef& s = sessions_[session_];
   if (s.credit == Credit::holistic || drives(module)) return total;
@@ -106,6 +125,8 @@ void DqlcsAgent::credit(std::uint32_t module, double cost, std::optional<std::ui
     r.terminal = terminal;
     r.q_before = u.q_before;
     r.q_after = u.q_after;
+    r.sensors = pending->sensors;
+    r.inputs = pending->inputs;
     observer_->on_update(r);
   }
   pending.reset();
@@ -133,7 +154,7 @@ Decision DqlcsAgent::on_percept(const Percept& p) {
       nominations.push_back(rule);
       continue;
     }
-    pending_[m] = Pending{rule, state};
+    pending_[m] = pending_for(m, rule, state, p);
   }
 
   Decision d;
@@ -172,7 +193,7 @@ Decision DqlcsAgent::on_percept(const Percept& p) {
       pick = best.size() == 1 ? best[0] : best[mediator_.below(best.size())];
     }
     driver = members[pick];
-    pending_[driver] = Pending{nominations[pick], encode(driver, p)}; // only the nominator is reinforced
+    pending_[driver] = pending_for(driver, nominations[pick], encode(driver, p), p); // only the nominator is reinforced
   }
   ++cycles_;
   d.kind = Decision::Kind::act;

@@ -10,6 +10,8 @@
 
 #include <cstring>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <sstream>
 
 using namespace dqlcs;
@@ -201,4 +203,42 @@ TEST_CASE("peer and three-layer examples run and reproduce themselves", "[tools]
     CHECK(app::trials_csv(m, a.trials) == app::trials_csv(m, b.trials));
     CHECK(a.trials.size() == 10);
   }
+}
+
+TEST_CASE("trajectory: a combiner's rows carry the raw sensors and each thinker's string behind its condition", "[tools]") {
+  auto m = test::shipped("scenarios/thesis/seek_goal_modular.toml", 3);
+  app::RunSettings s;
+  s.trajectory = true;
+  const auto r = app::run_scenario(m, s);
+  std::istringstream in(r.trajectory_csv);
+  std::string line;
+  std::getline(in, line);
+  CHECK(line == "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after,sensors,inputs");
+  std::map<std::string, std::set<std::string>> stands_for; // combiner condition -> raw sensor strings
+  std::size_t combiner_rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    if (f.size() == 11) f.emplace_back(); // an empty last field
+    REQUIRE(f.size() == 12);
+    if (f[2] != "combiner") {
+      CHECK(f[10] == f[3]); // a thinker of sensors alone: the raw bits are its condition
+      CHECK(f[11].empty());
+      continue;
+    }
+    ++combiner_rows;
+    // "approach=ab locate=cd": the combiner's condition is the thinkers' strings, in input order.
+    const auto a = f[11].find("approach="), l = f[11].find(" locate=");
+    REQUIRE(a == 0);
+    REQUIRE(l != std::string::npos);
+    CHECK(f[3] == f[11].substr(9, l - 9) + f[11].substr(l + 8));
+    CHECK(f[10].size() == 6); // 3 range bits for approach, 3 goal bits for locate
+    stands_for[f[3]].insert(f[10]);
+  }
+  CHECK(combiner_rows > 100);
+  // The frozen thinkers alias: some combiner condition stands for more than one sensor state.
+  std::size_t widest = 0;
+  for (const auto& [cond, raw] : stands_for) widest = std::max(widest, raw.size());
+  CHECK(widest > 1);
 }

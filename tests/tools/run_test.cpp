@@ -54,11 +54,12 @@ TEST_CASE("run: every q_after in trajectory.csv is the update formula applied to
   std::istringstream in(traj);
   std::string line;
   std::getline(in, line);
-  CHECK(line == "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after");
+  CHECK(line == "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after,sensors,inputs");
   std::size_t rows = 0;
   while (std::getline(in, line)) {
     const auto f = split(line);
-    REQUIRE(f.size() == 10);
+    REQUIRE(f.size() == 11); // the empty `inputs` field of a module of sensors alone ends the line
+    CHECK(f[10] == f[3]);    // its raw sensor bits are its condition
     const double cost = std::strtod(f[5].c_str(), nullptr);
     const bool terminal = f[7] == "1";
     const double q_before = std::strtod(f[8].c_str(), nullptr);
@@ -99,8 +100,9 @@ TEST_CASE("run: outputs appear all together or not at all", "[tools]") {
   app::write_outputs_atomically(dir.string(), {{"a.csv", "1\n"}, {"b.csv", "2\n"}});
   CHECK(test::read_file((dir / "a.csv").string()) == "1\n");
   CHECK(test::read_file((dir / "b.csv").string()) == "2\n");
-  // A file name that cannot be created makes the whole write fail and leaves nothing new behind.
-  CHECK_THROWS(app::write_outputs_atomically(dir.string(), {{"c.csv", "3\n"}, {"no/such/dir/d.csv", "4\n"}}));
+  // A file name that cannot be created (its folder would be the file a.csv) makes the whole write
+  // fail and leaves nothing new behind.
+  CHECK_THROWS(app::write_outputs_atomically(dir.string(), {{"c.csv", "3\n"}, {"a.csv/d.csv", "4\n"}}));
   std::size_t entries = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
     (void)e;

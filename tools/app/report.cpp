@@ -671,7 +671,9 @@ std::optional<Report> run_report(const ReportSettings& settings, std::vector<std
 
   // ---- the page
   std::string html = fmt::format(
-      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>dqlcs report: chapter 6 over {} seeds</title>\n"
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      // The page is self-contained: it may fetch nothing at all, and a browser reports any attempt.
+      "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'\">\n<title>dqlcs report: chapter 6 over {} seeds</title>\n"
       "<style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}}"
       "table{{border-collapse:collapse;margin:1em 0;font-size:13px}}td,th{{border:1px solid #ccc;padding:3px 6px;vertical-align:top}}"
       "th{{background:#f3f3f3}}tr.holds td.v{{background:#e3f4e3}}tr.fails td.v{{background:#f8e0e0}}tr.best td{{background:#eef6ff}}"

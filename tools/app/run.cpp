@@ -67,8 +67,9 @@ DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert) {
 }
 
 void TrajectoryRecorder::on_update(const UpdateRecord& r) {
-  csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", r.trial, r.cycle, *r.module, r.condition, r.action, r.cost,
-                     r.next_condition.empty() ? "estop" : r.next_condition, r.terminal ? 1 : 0, r.q_before, r.q_after);
+  csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", r.trial, r.cycle, *r.module, r.condition, r.action, r.cost,
+                     r.next_condition.empty() ? "estop" : r.next_condition, r.terminal ? 1 : 0, r.q_before, r.q_after,
+                     r.sensors, csv_field(r.inputs));
   ++rows;
 }
 
@@ -87,7 +88,7 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
   });
   r.agent->set_observer(nullptr);
   if (settings.trajectory)
-    r.trajectory_csv = "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after\n" + recorder.csv;
+    r.trajectory_csv = "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after,sensors,inputs\n" + recorder.csv;
   return r;
 }
 

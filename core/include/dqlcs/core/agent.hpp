@@ -40,6 +40,11 @@ struct UpdateRecord {
   bool terminal = false;    ///< goal or E-stop: V(next) = 0
   double q_before = 0.0;
   double q_after = 0.0;
+  /// The raw sensor bits the condition was made from, through the thinkers a combiner reads
+  /// (equal to `condition` for a module of sensors alone): what a thinker's message stood for.
+  std::string sensors;
+  /// For a module reading other modules: each one's output string, "approach=00 locate=01".
+  std::string inputs;
 };
 
 /// Receives every learner update (e.g. to write trajectory.csv).

@@ -94,7 +94,13 @@ private:
   struct Pending {
     std::uint32_t rule;
     std::uint32_t state;
+    std::string sensors = {}; ///< with an observer: the raw sensor bits behind `state`
+    std::string inputs = {};  ///< with an observer: each module input's string, "approach=00 locate=01"
   };
+  /// Pending{rule, state} plus, when an observer is set, what the condition stood for.
+  Pending pending_for(std::uint32_t module, std::uint32_t rule, std::uint32_t state, const Percept& p) const;
+  /// The raw sensor bits module m's condition is made from, through any modules it reads (§4.2.3).
+  std::string raw_sensors(std::uint32_t module, const Percept& p) const;
   std::uint32_t encode(std::uint32_t module, const Percept& p) const;
   double cost_for(std::uint32_t module, const Percept& p, double total) const;
   void credit(std::uint32_t module, double cost, std::optional<std::uint32_t> next_state, bool terminal);

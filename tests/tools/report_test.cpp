@@ -1,0 +1,193 @@
+#include "app/report.hpp"
+#include "mini_json.hpp"
+#include "test_support.hpp"
+
+#include "dqlcs/core/stats.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <fmt/format.h>
+
+#include <map>
+#include <set>
+#include <sstream>
+
+using namespace dqlcs;
+
+namespace {
+
+/// A small CSV reader: header names -> column of raw fields (quoted fields allowed).
+std::map<std::string, std::vector<std::string>> read_csv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f;
+    std::string cur;
+    bool quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (quoted) {
+        if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cur += '"', ++i;
+        else if (c == '"') quoted = false;
+        else cur += c;
+      } else if (c == '"') quoted = true;
+      else if (c == ',') f.push_back(cur), cur.clear();
+      else cur += c;
+    }
+    f.push_back(cur);
+    rows.push_back(f);
+  }
+  std::map<std::string, std::vector<std::string>> cols;
+  for (std::size_t r = 1; r < rows.size(); ++r)
+    for (std::size_t c = 0; c < rows[0].size(); ++c) cols[rows[0][c]].push_back(c < rows[r].size() ? rows[r][c] : "");
+  return cols;
+}
+
+std::vector<double> numbers(const std::vector<std::string>& v) {
+  std::vector<double> out;
+  for (const auto& s : v) out.push_back(std::stod(s));
+  return out;
+}
+
+const std::string& file(const app::Report& r, const std::string& name) {
+  for (const auto& [n, text] : r.files)
+    if (n == name) return text;
+  FAIL("no file " << name);
+  static const std::string none;
+  return none;
+}
+
+/// The data-y values of a figure's series.
+std::vector<double> series_values(const std::string& svg, const std::string& id) {
+  const std::string tag = "data-series=\"" + id + "\" data-y=\"";
+  const auto p = svg.find(tag);
+  REQUIRE(p != std::string::npos);
+  const auto end = svg.find('"', p + tag.size());
+  std::istringstream in(svg.substr(p + tag.size(), end - p - tag.size()));
+  std::vector<double> v;
+  for (double x = 0; in >> x;) v.push_back(x);
+  return v;
+}
+
+app::Report report_of(unsigned jobs) {
+  app::ReportSettings s;
+  s.scenarios_dir = std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis";
+  for (std::uint64_t k = 1; k <= 12; ++k) s.seeds.push_back(k);
+  s.seeds_text = "1-12";
+  s.jobs = jobs;
+  s.bootstrap = 50;
+  std::vector<std::string> errors;
+  auto r = app::run_report(s, errors);
+  for (const auto& e : errors) FAIL(e);
+  REQUIRE(r);
+  return std::move(*r);
+}
+
+} // namespace
+
+TEST_CASE("report: one verdict per claim of chapter 6, each with its words, value, statistic and rule", "[tools]") {
+  const auto r = report_of(2);
+  REQUIRE(r.verdicts.size() >= 18);
+  std::set<std::string> ids, groups;
+  for (const auto& v : r.verdicts) {
+    INFO(v.id);
+    CHECK(ids.insert(v.id).second);
+    groups.insert(v.group);
+    CHECK_FALSE(v.thesis.empty());
+    CHECK(v.source.find("§") != std::string::npos);
+    CHECK_FALSE(v.measured.empty());
+    CHECK_FALSE(v.statistic.empty());
+    CHECK_FALSE(v.rule.empty());
+  }
+  CHECK(groups == std::set<std::string>{"Monolithic", "Holistic", "Approach", "Locate", "Architectures"});
+  for (const char* id : {"locate.best_rule.001", "locate.best_rule.100", "locate.best_rule.110", "locate.best_rule.000",
+                         "architectures.modular_better_than_monolithic.last20", "architectures.modular_better_than_monolithic.auc",
+                         "architectures.modular_better_than_monolithic.criterion",
+                         "architectures.modular_better_than_monolithic.total_cycles"})
+    CHECK(ids.count(id) == 1);
+  const test::Json doc = test::JsonParser(file(r, "verdicts.json")).parse();
+  CHECK(doc.at("verdicts").array().size() == r.verdicts.size());
+  for (const auto& v : doc.at("verdicts").array()) CHECK(std::holds_alternative<bool>(v.at("holds").v));
+}
+
+TEST_CASE("report: verdicts recompute from the data files the report writes", "[tools]") {
+  const auto r = report_of(2);
+  const auto verdict = [&](const std::string& id) {
+    for (const auto& v : r.verdicts)
+      if (v.id == id) return v;
+    FAIL("no verdict " << id);
+    return app::Verdict{};
+  };
+  // Trial 17 against trial 1, from seeds.csv's probe columns.
+  const auto approach = read_csv(file(r, "data/approach_goal/seeds.csv"));
+  const auto t = mann_whitney(numbers(approach.at("probe.trial17.cycles")), numbers(approach.at("probe.trial1.cycles")));
+  const auto v = verdict("approach.trial17_faster_than_trial1");
+  CHECK(v.statistic.find(fmt::format("U = {:.1f}", t.u)) != std::string::npos);
+  CHECK(v.holds == (t.p < 0.05 && t.a12 < 0.5));
+  // Table 6.4's best rule for 001 (CW fast, classifier 5), from rules-locate.csv's best rates.
+  const auto rules = read_csv(file(r, "data/locate_goal/rules-locate.csv"));
+  const auto best = numbers(rules.at("best_rate"));
+  REQUIRE(best.size() == 32);
+  const bool cw_fast_modal = best[4] >= best[5] && best[4] >= best[6] && best[4] >= best[7];
+  CHECK(verdict("locate.best_rule.001").holds == cw_fast_modal);
+  // The settled mean of the behind block, from seeds.csv.
+  const auto locate = read_csv(file(r, "data/locate_goal/seeds.csv"));
+  const double behind = summarize(numbers(locate.at("main.settled.behind"))).median;
+  CHECK(verdict("locate.settles.behind").holds == (std::abs(behind - 10.0) <= 3.0));
+  // Monolithic better than holistic, from comparisons.csv.
+  const auto comps = read_csv(file(r, "data/comparisons.csv"));
+  bool found = false;
+  for (std::size_t i = 0; i < comps.at("a").size(); ++i)
+    if (comps.at("metric")[i] == "last20" && comps.at("a")[i] == "monolithic" && comps.at("b")[i] == "holistic") {
+      found = true;
+      CHECK(verdict("architectures.monolithic_better_than_holistic").holds == (comps.at("better")[i] == "monolithic"));
+    }
+  CHECK(found);
+}
+
+TEST_CASE("report: each learning-curve figure shows curve.csv's medians and the Q figures the rules' medians", "[tools]") {
+  const auto r = report_of(2);
+  for (const auto& [fig, scenario] : std::vector<std::pair<std::string, std::string>>{
+           {"fig-6.2-monolithic", "monolithic"}, {"fig-6.3-holistic", "holistic"}, {"fig-6.5-approach", "approach_goal"},
+           {"fig-6.8-locate", "locate_goal"}, {"fig-6.9-modular", "seek_goal_modular"}}) {
+    INFO(fig);
+    const auto curve = read_csv(file(r, "data/" + scenario + "/curve.csv"));
+    CHECK(series_values(file(r, "figures/" + fig + ".svg"), "median") == numbers(curve.at("median")));
+    CHECK(file(r, "index.html").find(file(r, "figures/" + fig + ".svg")) != std::string::npos); // inline, the same picture
+  }
+  const auto rules = read_csv(file(r, "data/approach_goal/rules-approach.csv"));
+  CHECK(series_values(file(r, "figures/fig-6.10-approach-q.svg"), "q-median") == numbers(rules.at("q_median")));
+  const auto thesis = series_values(file(r, "figures/fig-6.10-approach-q.svg"), "thesis");
+  REQUIRE(thesis.size() == 32);
+  CHECK(thesis[8] == 13.97); // Table 6.3, classifier 9
+}
+
+TEST_CASE("report: the page fetches nothing and every output is the same for one thread and two", "[tools]") {
+  const auto a = report_of(1);
+  const auto b = report_of(2);
+  REQUIRE(a.files.size() == b.files.size());
+  for (std::size_t i = 0; i < a.files.size(); ++i) {
+    INFO(a.files[i].first);
+    CHECK(a.files[i].first == b.files[i].first);
+    CHECK(a.files[i].second == b.files[i].second);
+  }
+  const std::string& html = file(a, "index.html");
+  for (const char* fetch : {"src=", "href=", "<link", "<script", "url(", "@import"}) {
+    INFO(fetch);
+    CHECK(html.find(fetch) == std::string::npos);
+  }
+}
+
+TEST_CASE("report: a missing scenario or a bad tables file is an error naming the file", "[tools]") {
+  app::ReportSettings s;
+  s.scenarios_dir = "/nonexistent";
+  s.seeds = {1};
+  std::vector<std::string> errors;
+  CHECK_FALSE(app::run_report(s, errors));
+  REQUIRE_FALSE(errors.empty());
+  CHECK(errors[0].find("/nonexistent/approach_goal.toml") != std::string::npos);
+  errors.clear();
+  const auto rules = app::read_thesis_rules(std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/thesis-tables.csv", errors);
+  CHECK(errors.empty());
+  CHECK(rules.size() == 64);
+}
