@@ -8,12 +8,14 @@
 using namespace dqlcs::dsl;
 
 namespace {
-std::string approach() {
-  std::ifstream in(std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/approach_goal.toml");
+std::string thesis_scenario(const std::string& name) {
+  std::ifstream in(std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/" + name + ".toml");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
 }
+std::string approach() { return thesis_scenario("approach_goal"); }
+std::string modular() { return thesis_scenario("seek_goal_modular"); }
 } // namespace
 
 TEST_CASE("dsl overrides: KEY=VALUE parses and sets integers, floats and booleans", "[dsl]") {
@@ -43,15 +45,6 @@ TEST_CASE("dsl overrides: an override is checked like the file - unknown keys an
   REQUIRE_FALSE(r.ok());
   CHECK(r.errors[0].message == "cannot set scenario.name.x: 'name' is not a table");
 }
-
-namespace {
-std::string modular() {
-  std::ifstream in(std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/seek_goal_modular.toml");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-} // namespace
 
 TEST_CASE("dsl overrides: array entries are reached by name - modules, sessions and a session's starts", "[dsl]") {
   const auto r = load_scenario(modular(), "m.toml",

@@ -1,4 +1,5 @@
 #include "app/report.hpp"
+#include "app/text.hpp"
 #include "mini_json.hpp"
 #include "test_support.hpp"
 
@@ -20,23 +21,7 @@ namespace {
 std::map<std::string, std::vector<std::string>> read_csv(const std::string& text) {
   std::vector<std::vector<std::string>> rows;
   std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> f;
-    std::string cur;
-    bool quoted = false;
-    for (std::size_t i = 0; i < line.size(); ++i) {
-      const char c = line[i];
-      if (quoted) {
-        if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cur += '"', ++i;
-        else if (c == '"') quoted = false;
-        else cur += c;
-      } else if (c == '"') quoted = true;
-      else if (c == ',') f.push_back(cur), cur.clear();
-      else cur += c;
-    }
-    f.push_back(cur);
-    rows.push_back(f);
-  }
+  for (std::string line; std::getline(in, line);) rows.push_back(app::csv_split(line));
   std::map<std::string, std::vector<std::string>> cols;
   for (std::size_t r = 1; r < rows.size(); ++r)
     for (std::size_t c = 0; c < rows[0].size(); ++c) cols[rows[0][c]].push_back(c < rows[r].size() ? rows[r][c] : "");

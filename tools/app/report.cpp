@@ -117,20 +117,6 @@ std::vector<double> finite_or_inf(const std::vector<double>& v) {
   return out;
 }
 
-std::string escape_html(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-    case '<': out += "&lt;"; break;
-    case '>': out += "&gt;"; break;
-    case '&': out += "&amp;"; break;
-    case '"': out += "&quot;"; break;
-    default: out += c;
-    }
-  }
-  return out;
-}
-
 /// Module 0's classifier index with this condition and action string, in the sweep's layout.
 std::optional<std::size_t> classifier_of(const ModuleOverSeeds& mod, const std::string& condition, const std::string& action,
                                          std::uint8_t action_bits) {
@@ -493,7 +479,7 @@ std::string rules_table_html(const ScenarioSweep& s, const std::vector<ThesisRul
     const bool modal = modal_best(mod, rule.condition.to_string()) == i && c.best > 0;
     html += fmt::format("<tr{}><td>{}</td><td>{} {}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1f} [{:.1f}-{:.1f}]</td><td>{}</td></tr>\n",
                         modal ? " class=\"best\"" : "", i + 1, rule.condition.to_string(), bit_string(rule.action, bits),
-                        escape_html(s.model.interpretation(mod.module, rule.condition.bits, rule.action)),
+                        xml_escape(s.model.interpretation(mod.module, rule.condition.bits, rule.action)),
                         pct(static_cast<double>(c.best) / n), pct(static_cast<double>(c.never_tried) / n), c.q_median.value(),
                         c.q1.value(), c.q3.value(), printed);
   }
@@ -526,25 +512,7 @@ std::vector<ThesisRule> read_thesis_rules(const std::string& path, std::vector<s
     return {};
   }
   for (std::uint32_t no = 2; std::getline(in, line); ++no) {
-    std::vector<std::string> f;
-    std::string cur;
-    bool quoted = false;
-    for (std::size_t i = 0; i < line.size(); ++i) {
-      const char c = line[i];
-      if (quoted) {
-        if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cur += '"', ++i;
-        else if (c == '"') quoted = false;
-        else cur += c;
-      } else if (c == '"') {
-        quoted = true;
-      } else if (c == ',') {
-        f.push_back(cur);
-        cur.clear();
-      } else {
-        cur += c;
-      }
-    }
-    f.push_back(cur);
+    const std::vector<std::string> f = csv_split(line);
     char* end = nullptr;
     const double q = f.size() == 7 ? std::strtod(f[6].c_str(), &end) : 0.0;
     if (f.size() != 7 || end == f[6].c_str() || *end != '\0' || !std::isfinite(q) || f[2].empty()) {
@@ -682,16 +650,16 @@ std::optional<Report> run_report(const ReportSettings& settings, std::vector<std
       "<p>{} runs each of the thesis's five experiments (K. L. Chapman, <i>A Distributed Q-learning Classifier System for "
       "Task Decomposition in Real Robot Learning Problems</i>) with seeds {} and judges every claim of chapter 6 from the "
       "runs. Each verdict states the rule it applies. <b>{} of {} claims hold.</b> Cycles: fewer is better.</p>\n",
-      settings.seeds.size(), settings.seeds.size(), escape_html(kToolVersion), escape_html(settings.seeds_text), holding,
+      settings.seeds.size(), settings.seeds.size(), xml_escape(kToolVersion), xml_escape(settings.seeds_text), holding,
       rep.verdicts.size());
   html += "<table><tr><th>scenario</th><th>file</th><th>SHA-256</th><th>trials</th></tr>\n";
   for (const auto& s : rep.sweeps)
-    html += fmt::format("<tr><td>{}</td><td>{}</td><td><code>{}</code></td><td>{}</td></tr>\n", escape_html(s.model.name),
-                        escape_html(s.model.file), s.sha256, s.model.plan.trials());
+    html += fmt::format("<tr><td>{}</td><td>{}</td><td><code>{}</code></td><td>{}</td></tr>\n", xml_escape(s.model.name),
+                        xml_escape(s.model.file), s.sha256, s.model.plan.trials());
   html += "</table>\n";
   if (!settings.overrides.empty()) {
     html += "<p>Overrides:";
-    for (const auto& o : settings.overrides) html += " <code>" + escape_html(o.key + "=" + o.value) + "</code>";
+    for (const auto& o : settings.overrides) html += " <code>" + xml_escape(o.key + "=" + o.value) + "</code>";
     html += "</p>\n";
   }
   html += "<h2 id=\"verdicts\">Verdicts</h2>\n<table><tr><th>claim</th><th>thesis</th><th>measured</th><th>statistic</th>"
@@ -699,16 +667,16 @@ std::optional<Report> run_report(const ReportSettings& settings, std::vector<std
   for (const Verdict& v : rep.verdicts)
     html += fmt::format("<tr class=\"{}\"><td><code>{}</code><br>{}</td><td>“{}”</td><td>{}</td><td>{}</td><td>{}</td>"
                         "<td class=\"v\">{}</td></tr>\n",
-                        v.holds ? "holds" : "fails", escape_html(v.id), escape_html(v.source), escape_html(v.thesis),
-                        escape_html(v.measured), escape_html(v.statistic), escape_html(v.rule), v.holds ? "holds" : "fails");
+                        v.holds ? "holds" : "fails", xml_escape(v.id), xml_escape(v.source), xml_escape(v.thesis),
+                        xml_escape(v.measured), xml_escape(v.statistic), xml_escape(v.rule), v.holds ? "holds" : "fails");
   html += "</table>\n<h2 id=\"architectures\">The three architectures</h2>\n";
-  for (const auto& c : comps) html += "<pre>" + escape_html(format_comparison(c, Format::text)) + "</pre>\n";
-  html += "<h2 id=\"sweeps\">Every scenario over seeds</h2>\n<pre>" + escape_html(format_sweep(rep.sweeps, st, Format::text)) +
+  for (const auto& c : comps) html += "<pre>" + xml_escape(format_comparison(c, Format::text)) + "</pre>\n";
+  html += "<h2 id=\"sweeps\">Every scenario over seeds</h2>\n<pre>" + xml_escape(format_sweep(rep.sweeps, st, Format::text)) +
           "</pre>\n<h2 id=\"figures\">Figures</h2>\n";
   for (const auto& f : figures)
     html += fmt::format("<figure id=\"{}\">\n{}<figcaption>{} Thin grey: one seed's run. Data: <code>data/</code>; this figure "
                         "alone: <code>figures/{}</code>.</figcaption>\n</figure>\n",
-                        f.file.substr(0, f.file.size() - 4), f.svg, escape_html(f.caption), f.file);
+                        f.file.substr(0, f.file.size() - 4), f.svg, xml_escape(f.caption), f.file);
   html += "<h2 id=\"rules\">Rule tables over seeds</h2>\n<h3>Table 6.3, approach goal</h3>\n" +
           rules_table_html(S[kApproach], rep.thesis_rules, "6.3") + "<h3>Table 6.4, locate goal</h3>\n" +
           rules_table_html(S[kLocate], rep.thesis_rules, "6.4");

@@ -1,5 +1,7 @@
 #include "svg.hpp"
 
+#include "text.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -7,20 +9,6 @@
 
 namespace dqlcs::app {
 namespace {
-
-std::string escape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-    case '<': out += "&lt;"; break;
-    case '>': out += "&gt;"; break;
-    case '&': out += "&amp;"; break;
-    case '"': out += "&quot;"; break;
-    default: out += c;
-    }
-  }
-  return out;
-}
 
 /// A tick step of 1, 2 or 5 × 10^k giving about `target` intervals over `span`.
 double nice_step(double span, int target) {
@@ -82,7 +70,7 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
       "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       "<text x=\"{2}\" y=\"22\" font-size=\"15\" text-anchor=\"middle\">{3}</text>\n",
-      w, h, left + pw / 2, escape(title));
+      w, h, left + pw / 2, xml_escape(title));
   for (double x = x0; x <= x1 + xs / 2; x += xs)
     svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#ddd\"/>"
                        "<text x=\"{0:.1f}\" y=\"{3:.1f}\" text-anchor=\"middle\">{4}</text>\n",
@@ -93,9 +81,9 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
                        left, py(y), left + pw, left - 6, py(y) + 4, tick_label(y, ys));
   svg += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#333\"/>\n", left, top, pw, ph);
   svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n", left + pw / 2, h - 12,
-                     escape(x_label));
+                     xml_escape(x_label));
   svg += fmt::format("<text x=\"18\" y=\"{0:.1f}\" text-anchor=\"middle\" transform=\"rotate(-90 18 {0:.1f})\">{1}</text>\n",
-                     top + ph / 2, escape(y_label));
+                     top + ph / 2, xml_escape(y_label));
   // Divider labels go on the first row where they do not run into an earlier label (about 7 px a character).
   std::vector<double> row_end;
   for (const auto& [x, label] : dividers) {
@@ -106,7 +94,7 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
     row_end[row] = start + 7.0 * static_cast<double>(label.size()) + 6;
     svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#888\" stroke-dasharray=\"4 3\"/>"
                        "<text x=\"{3:.1f}\" y=\"{4:.1f}\" fill=\"#555\">{5}</text>\n",
-                       px(x), top, top + ph, start, top + 12 + 14 * static_cast<double>(row), escape(label));
+                       px(x), top, top + ph, start, top + 12 + 14 * static_cast<double>(row), xml_escape(label));
   }
   for (const Series& s : series) {
     if (s.band.size() != s.points.size() || s.points.size() < 2) continue;
@@ -118,7 +106,7 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
   for (std::size_t i = 0; i < series.size(); ++i) {
     const Series& s = series[i];
     if (!s.id.empty()) {
-      svg += fmt::format("<g data-series=\"{}\" data-y=\"", escape(s.id));
+      svg += fmt::format("<g data-series=\"{}\" data-y=\"", xml_escape(s.id));
       for (std::size_t k = 0; k < s.points.size(); ++k) svg += fmt::format("{}{}", k == 0 ? "" : " ", s.points[k].second);
       svg += "\">\n";
     }
@@ -135,7 +123,7 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
     const double ly = top + 14 + 20.0 * static_cast<double>(i);
     svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"{3}\" stroke-width=\"{4}\"/>"
                        "<text x=\"{5:.1f}\" y=\"{6:.1f}\">{7}</text>\n",
-                       left + pw + 12, ly, left + pw + 32, s.color, s.line ? 2 : 5, left + pw + 38, ly + 4, escape(s.name));
+                       left + pw + 12, ly, left + pw + 32, s.color, s.line ? 2 : 5, left + pw + 38, ly + 4, xml_escape(s.name));
   }
   return svg + "</svg>\n";
 }

@@ -4,11 +4,16 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace dqlcs::app {
 
 /// A CSV field, quoted (RFC 4180) when it holds a comma, a quote or a newline.
 std::string csv_field(std::string_view s);
+/// The fields of one CSV line (RFC 4180 quoting; a quoted field may hold commas and "" quotes).
+std::vector<std::string> csv_split(std::string_view line);
+/// Text for XML and HTML: & < > " escaped.
+std::string xml_escape(std::string_view s);
 /// A JSON string literal.
 std::string json_string(std::string_view s);
 /// A number for CSV: shortest round-trip form; empty when not finite (not applicable, never reached).
