@@ -36,7 +36,6 @@ std::string num(double v) {
   return fmt::format("{:.2f}", v);
 }
 
-std::string p_text(double p) { return p < 1e-4 ? fmt::format("{:.1e}", p) : fmt::format("{:.4f}", p); }
 
 } // namespace
 
@@ -138,7 +137,7 @@ std::string format_comparison(const Comparison& c, Format f) {
   for (const auto& p : c.pairs) {
     const auto& a = c.scenarios[p.a].name;
     const auto& b = c.scenarios[p.b].name;
-    out += fmt::format("{:<44} {:>10.1f} {:>9} {:>6.3f} {:<10} {:>26}  {}\n", a + " vs " + b, p.test.u, p_text(p.test.p),
+    out += fmt::format("{:<44} {:>10.1f} {:>9} {:>6.3f} {:<10} {:>26}  {}\n", a + " vs " + b, p.test.u, p_value_text(p.test.p),
                        p.test.a12, a12_magnitude(p.test.a12),
                        fmt::format("{} [{}, {}]", num(p.median_difference), num(p.difference_ci.lo), num(p.difference_ci.hi)),
                        p.better.empty() ? "no significant difference" : p.better + " better");

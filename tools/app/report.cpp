@@ -108,7 +108,6 @@ std::string summary_json(const Summary& s) {
                      json_number(s.q3));
 }
 std::string pct(double x) { return fmt::format("{:.1f}%", 100.0 * x); }
-std::string p_text(double p) { return p < 1e-4 ? fmt::format("{:.1e}", p) : fmt::format("{:.4f}", p); }
 
 std::vector<double> finite_or_inf(const std::vector<double>& v) {
   std::vector<double> out;
@@ -153,7 +152,7 @@ struct Judge {
   /// Two per-seed samples: "a is lower than b" by Mann-Whitney.
   static std::string test_text(const MannWhitney& t, const char* a, const char* b) {
     return fmt::format("two-sided Mann-Whitney U of {} vs {} over seeds: U = {:.1f}, p = {}, A12 = {:.3f} ({})", a, b, t.u,
-                       p_text(t.p), t.a12, a12_magnitude(t.a12));
+                       p_value_text(t.p), t.a12, a12_magnitude(t.a12));
   }
 
   void monolithic() {

@@ -78,6 +78,11 @@ std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{}", v
 
 std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string("null"); }
 
+std::string p_value_text(double p) {
+  if (p == 0.0) return "< 1e-300";
+  return p < 1e-4 ? fmt::format("{:.1e}", p) : fmt::format("{:.4f}", p);
+}
+
 std::string exact_seconds(SimTime t) {
   const std::int64_t ns = t.ns();
   return fmt::format("{}{}.{:09}", ns < 0 ? "-" : "", std::abs(ns) / 1'000'000'000, std::abs(ns) % 1'000'000'000);

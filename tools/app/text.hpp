@@ -20,6 +20,8 @@ std::string json_string(std::string_view s);
 std::string csv_number(double v);
 /// A number for JSON: shortest round-trip form; null when not finite.
 std::string json_number(double v);
+/// A p-value for people: 4 decimals, or scientific below 1e-4; "< 1e-300" where it underflows to 0.
+std::string p_value_text(double p);
 /// Seconds with all nine decimals of the nanosecond clock: exact, locale-free.
 std::string exact_seconds(SimTime t);
 
