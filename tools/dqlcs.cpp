@@ -353,8 +353,8 @@ int report(const ReportArgs& a) {
   return kOk;
 }
 
-int check(const std::string& path) {
-  auto model = load(path);
+int check(const std::string& path, const std::vector<std::string>& sets) {
+  auto model = load(path, sets);
   if (!model) return kBadInput;
   const auto& m = *model;
   std::cout << fmt::format("{}: ok: scenario '{}', {} trials in {} session(s) from {} start pose(s)\n", path, m.name,
@@ -405,8 +405,11 @@ int main(int argc, char** argv) {
                       "Start from a saved rule base (its modules replace the scenario's fresh ones)");
 
   std::string check_path;
+  std::vector<std::string> check_sets;
   auto* check_cmd = app.add_subcommand("check", "Validate a scenario: report every error as file:line:col, run nothing");
   check_cmd->add_option("scenario", check_path, "Scenario file (TOML)")->required();
+  check_cmd->add_option("--set", check_sets, "Check with a key overridden, KEY=VALUE (repeatable), as run takes it")
+      ->allow_extra_args(false);
 
   std::string rules_path;
   auto* rules_cmd = app.add_subcommand(
@@ -497,7 +500,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*run_cmd) return run(ra);
-    if (*check_cmd) return check(check_path);
+    if (*check_cmd) return check(check_path, check_sets);
     if (*timing_cmd) return timing(ta);
     if (*sweep_cmd) return sweep(sa);
     if (*compare_cmd) return compare(ca);

@@ -116,3 +116,12 @@ expect_run(0 ARGS compare scenarios/thesis/approach_goal.toml scenarios/thesis/l
 if(NOT EXISTS "${WORK}/cmp/curves.svg")
   message(FATAL_ERROR "compare --plot did not write its SVG")
 endif()
+expect_run(0 ARGS check scenarios/thesis/seek_goal_modular.toml --set sessions.seek.trials=160
+           STDOUT "session 'seek': 160 trials")
+expect_run(2 ARGS check scenarios/thesis/seek_goal_modular.toml --set sessions.nope.trials=1
+           STDERR "no entry of 'sessions' is named 'nope'")
+expect_run(0 ARGS report --help STDOUT "verdicts.json")
+expect_run(2 ARGS report --seeds 1-2 --out "${WORK}/rep" --scenarios "${WORK}/nowhere" STDERR "nowhere/approach_goal.toml")
+if(EXISTS "${WORK}/rep")
+  message(FATAL_ERROR "a report that cannot start must not create its output directory")
+endif()
