@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+
 #include <string>
 
 using namespace dqlcs;
@@ -165,13 +167,18 @@ TEST_CASE("dsl: a missing file is an error value naming the file", "[dsl]") {
   CHECK(r.errors[0].to_string() == "/nonexistent/x.toml: error: cannot open the scenario file");
 }
 
-TEST_CASE("dsl: the shipped scenarios all compile", "[dsl]") {
-  for (const char* f : {"scenarios/thesis/approach_goal.toml", "scenarios/thesis/locate_goal.toml",
-                        "scenarios/examples/walls_two_beacons.toml"}) {
-    const auto r = load_scenario_file(std::string(DQLCS_SOURCE_DIR) + "/" + f);
-    for (const auto& e : r.errors) FAIL(e.to_string());
-    CHECK(r.ok());
-  }
+TEST_CASE("dsl: every shipped scenario compiles", "[dsl]") {
+  std::size_t n = 0;
+  for (const char* dir : {"/scenarios/thesis", "/scenarios/examples"})
+    for (const auto& e : std::filesystem::directory_iterator(std::string(DQLCS_SOURCE_DIR) + dir)) {
+      if (e.path().extension() != ".toml") continue;
+      INFO(e.path().string());
+      const auto r = load_scenario_file(e.path().string());
+      for (const auto& err : r.errors) FAIL(err.to_string());
+      CHECK(r.ok());
+      ++n;
+    }
+  CHECK(n == 9); // a scenario added or removed changes this on purpose
 }
 
 TEST_CASE("dsl: locate goal's inputs are left - middle - right Goal 2 - as in the thesis", "[dsl]") {

@@ -13,6 +13,11 @@ cd "$src"
 status=0
 for s in $(cat tests/golden/scenarios.txt); do
   "$build/tools/dqlcs" run "scenarios/thesis/$s.toml" --seed 7 --trajectory --quiet --out "$out/$s" >/dev/null
+  if ! diff <(ls "tests/golden/$s") <(ls "$out/$s") >/dev/null; then
+    echo "Debug build writes other files than tests/golden/$s:"
+    diff <(ls "tests/golden/$s") <(ls "$out/$s") || true
+    status=1
+  fi
   for f in tests/golden/$s/*; do
     if ! cmp -s "$f" "$out/$s/$(basename "$f")"; then
       echo "Debug build differs from $f"

@@ -4,6 +4,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <set>
+
 using namespace dqlcs;
 
 namespace {
@@ -12,6 +15,13 @@ void check_golden(const std::string& name, std::uint64_t seed) {
   app::RunSettings s;
   s.trajectory = true;
   const auto files = app::output_files(m, app::run_scenario(m, s), false);
+  // The same set of files: a file the run no longer writes, or a new one, fails as a change does.
+  std::set<std::string> produced, expected;
+  for (const auto& f : files) produced.insert(f.first);
+  for (const auto& e : std::filesystem::directory_iterator(std::string(DQLCS_SOURCE_DIR) + "/tests/golden/" + name))
+    expected.insert(e.path().filename().string());
+  INFO(name << ": the run's files and tests/golden/" << name << "'s differ");
+  CHECK(produced == expected);
   for (const auto& [file, contents] : files) {
     const std::string golden = test::read_file(std::string(DQLCS_SOURCE_DIR) + "/tests/golden/" + name + "/" + file);
     INFO(name << "/" << file << " differs from its golden file; if on purpose, run tools/regen-golden.sh");

@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -123,4 +124,39 @@ TEST_CASE("run: the expert policy is greedy and never learns", "[tools]") {
     CHECK(t.result.outcome == Outcome::goal);
     CHECK(t.result.cycles <= 7);
   }
+}
+
+TEST_CASE("run: every shipped scenario runs its first trials to a sane end", "[tools]") {
+  namespace fs = std::filesystem;
+  std::size_t n = 0;
+  for (const char* dir : {"scenarios/thesis", "scenarios/examples"})
+    for (const auto& e : fs::directory_iterator(std::string(DQLCS_SOURCE_DIR) + "/" + dir)) {
+      if (e.path().extension() != ".toml") continue;
+      INFO(e.path().string());
+      auto m = test::shipped(std::string(dir) + "/" + e.path().filename().string(), 3);
+      m.plan.resize(4);
+      const auto r = app::run_scenario(m);
+      REQUIRE(r.trials.size() == 4);
+      for (const auto& t : r.trials) {
+        CHECK(t.result.cycles <= 1000);
+        CHECK(std::isfinite(t.result.cost));
+        CHECK(t.result.duration > SimTime{});
+      }
+      const auto files = app::output_files(m, r, false);
+      for (const auto& [name, text] : files) {
+        INFO(name);
+        // No field or value may be a non-finite number (printed as inf or nan).
+        std::string token;
+        for (const char c : text + "\n") {
+          if (std::string_view(",: \n\t[]{}\"=<>()").find(c) != std::string_view::npos) {
+            CHECK((token != "inf" && token != "-inf" && token != "nan" && token != "-nan"));
+            token.clear();
+          } else {
+            token += c;
+          }
+        }
+      }
+      ++n;
+    }
+  CHECK(n == 9);
 }

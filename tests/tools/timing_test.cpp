@@ -147,12 +147,24 @@ TEST_CASE("link faults: a link that loses a third of its characters ends some tr
   CHECK(csv.find(",link_failure,") != std::string::npos);
 }
 
-TEST_CASE("link faults: with a perfect link the fault machinery changes nothing", "[tools]") {
+TEST_CASE("link faults: recovery armed on a link that never fails changes nothing", "[tools]") {
+  // A loss probability of 1e-300 turns the fault machinery on - the modem draws from its stream,
+  // the host arms acknowledgement timeouts and reads the retransmission limit - but no character
+  // is ever lost: the trials must be those of the perfect link, whatever those settings are.
   auto a = test::shipped("scenarios/thesis/locate_goal.toml", 4);
-  auto b = a;
-  b.world.timing.faults.ack_timeout = SimTime::from_ms(500);
-  b.world.timing.faults.max_retransmissions = 1;
-  CHECK(app::trials_csv(a, app::run_scenario(a).trials) == app::trials_csv(b, app::run_scenario(b).trials));
+  a.plan.resize(20);
+  const std::string perfect = app::trials_csv(a, app::run_scenario(a).trials);
+  for (const auto timeout : {SimTime::from_ms(1), SimTime::from_ms(500)}) {
+    auto b = a;
+    b.world.timing.faults.loss_probability = 1e-300;
+    b.world.timing.faults.ack_timeout = timeout;
+    b.world.timing.faults.max_retransmissions = 1;
+    REQUIRE(b.world.timing.faults.enabled());
+    const auto r = app::run_scenario(b);
+    CHECK(r.counters.chars_lost == 0);
+    CHECK(r.counters.chars_retransmitted == 0);
+    CHECK(app::trials_csv(b, r.trials) == perfect);
+  }
 }
 
 TEST_CASE("timing: a motion segment that spans many cycles counts in each of them", "[tools]") {
