@@ -147,14 +147,16 @@ TEST_CASE("run: every shipped scenario runs its first trials to a sane end", "[t
         INFO(name);
         // No field or value may be a non-finite number (printed as inf or nan).
         std::string token;
+        std::size_t non_finite = 0;
         for (const char c : text + "\n") {
           if (std::string_view(",: \n\t[]{}\"=<>()").find(c) != std::string_view::npos) {
-            CHECK((token != "inf" && token != "-inf" && token != "nan" && token != "-nan"));
+            non_finite += token == "inf" || token == "-inf" || token == "nan" || token == "-nan";
             token.clear();
           } else {
             token += c;
           }
         }
+        CHECK(non_finite == 0);
       }
       ++n;
     }
