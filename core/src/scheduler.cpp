@@ -14,19 +14,6 @@ EventId Scheduler::schedule_at(SimTime at, EventHandler& handler, std::uint32_t 
   return EventId{seq};
 }
 
-bool Scheduler::is_cancelled(std::uint64_t seq) const {
-  return std::binary_search(cancelled_.begin(), cancelled_.end(), seq);
-}
-
-bool Scheduler::cancel(EventId id) {
-  if (id.seq >= next_seq_ || is_cancelled(id.seq)) return false;
-  const bool in_heap = std::any_of(heap_.begin(), heap_.end(), [&](const Event& e) { return e.seq == id.seq; });
-  if (!in_heap) return false;
-  cancelled_.insert(std::upper_bound(cancelled_.begin(), cancelled_.end(), id.seq), id.seq);
-  ++cancelled_pending_;
-  return true;
-}
-
 Scheduler::Event Scheduler::pop_top() {
   std::pop_heap(heap_.begin(), heap_.end(), later);
   Event e = heap_.back();
@@ -34,16 +21,7 @@ Scheduler::Event Scheduler::pop_top() {
   return e;
 }
 
-void Scheduler::drop_cancelled_top() {
-  while (!heap_.empty() && !cancelled_.empty() && is_cancelled(heap_.front().seq)) {
-    const Event e = pop_top();
-    cancelled_.erase(std::lower_bound(cancelled_.begin(), cancelled_.end(), e.seq));
-    --cancelled_pending_;
-  }
-}
-
 bool Scheduler::step() {
-  drop_cancelled_top();
   if (heap_.empty()) return false;
   const Event e = pop_top();
   now_ = SimTime::from_ns(e.time_ns);
@@ -55,7 +33,6 @@ bool Scheduler::step() {
 void Scheduler::run_until(SimTime until) {
   stop_requested_ = false;
   while (!stop_requested_) {
-    drop_cancelled_top();
     if (heap_.empty() || SimTime::from_ns(heap_.front().time_ns) > until) break;
     step();
   }
@@ -70,8 +47,6 @@ void Scheduler::run() {
 
 void Scheduler::reset() {
   heap_.clear();
-  cancelled_.clear();
-  cancelled_pending_ = 0;
   now_ = SimTime::zero();
   stop_requested_ = false;
 }

@@ -22,17 +22,6 @@ constexpr char kFrameEnd = '>';
 enum class Dir : std::uint32_t { down = 0, up = 1 }; ///< down: host -> robot; up: robot -> host
 enum class Port : std::uint8_t { host, base };
 
-std::string describe(char c) {
-  switch (c) {
-  case kRequest: return "S";
-  case kFinalAck: return "K";
-  case kReady: return "*";
-  case kNak: return "?";
-  case kEstopChar: return "!";
-  default: return std::string(1, c);
-  }
-}
-
 /// Index k of a poll character for sensor character k (2..16), or 0.
 std::size_t poll_index(char c) {
   return (c >= kFirstPoll + 1 && c <= kFirstPoll + 15) ? static_cast<std::size_t>(c - kFirstPoll) + 1 : 0;
@@ -326,7 +315,7 @@ void RadioModem::send(Dir d, char c, std::string_view phase, bool retransmission
     lost = u < f.loss_probability;
     corrupted = !lost && u < f.loss_probability + f.corruption_probability;
   }
-  std::string detail = describe(c);
+  std::string detail(1, c);
   if (retransmission) detail += " again";
   if (lost) detail += " (lost)";
   if (corrupted) detail += " (corrupted)";

@@ -39,27 +39,11 @@ TEST_CASE("scheduler: same-time events run by priority - then in insertion order
   const SimTime t = SimTime::from_ms(1);
   s.schedule_at(t, r, 1);
   s.schedule_at(t, r, 2);
-  s.schedule_at(t, r, 3, 0, Priority::late);
+  s.schedule_at(t, r, 3, 0, static_cast<Priority>(10)); // any value above normal runs after it
   s.schedule_at(t, r, 4, 0, Priority::interrupt);
   s.schedule_at(t, r, 5);
   s.run();
   CHECK(r.log == std::vector<std::uint32_t>{4, 1, 2, 5, 3});
-}
-
-TEST_CASE("scheduler: a cancelled event never runs and cancelling twice fails", "[core]") {
-  Scheduler s;
-  Recorder r(s);
-  s.schedule_at(SimTime::from_ms(1), r, 1);
-  const EventId id = s.schedule_at(SimTime::from_ms(2), r, 2);
-  s.schedule_at(SimTime::from_ms(3), r, 3);
-  CHECK(s.pending() == 3);
-  CHECK(s.cancel(id));
-  CHECK_FALSE(s.cancel(id));
-  CHECK(s.pending() == 2);
-  s.run();
-  CHECK(r.log == std::vector<std::uint32_t>{1, 3});
-  CHECK_FALSE(s.cancel(EventId{0})); // already ran
-  CHECK_FALSE(s.cancel(EventId{99})); // never existed
 }
 
 TEST_CASE("scheduler: run_until stops at the horizon and advances the clock", "[core]") {

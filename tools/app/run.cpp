@@ -70,7 +70,6 @@ void TrajectoryRecorder::on_update(const UpdateRecord& r) {
   csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", r.trial, r.cycle, *r.module, r.condition, r.action, r.cost,
                      r.next_condition.empty() ? "estop" : r.next_condition, r.terminal ? 1 : 0, r.q_before, r.q_after,
                      r.sensors, csv_field(r.inputs));
-  ++rows;
 }
 
 RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings) {

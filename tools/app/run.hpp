@@ -24,7 +24,6 @@ class TrajectoryRecorder final : public UpdateObserver {
 public:
   void on_update(const UpdateRecord& r) override;
   std::string csv;
-  std::size_t rows = 0;
 };
 
 struct RunResult {

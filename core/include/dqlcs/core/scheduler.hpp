@@ -2,7 +2,8 @@
 // Discrete-event scheduler. Events run in the total order (time, priority, insertion sequence):
 // earlier time first; at equal time lower priority value first; then first scheduled first.
 // An event is 40 bytes and stored by value in a binary heap: scheduling allocates only when the
-// heap's vector grows. No global simulator: each world owns its scheduler.
+// heap's vector grows. No global simulator: each world owns its scheduler. Nothing is cancelled:
+// a device that no longer wants an event it scheduled ignores it when it comes (the host's timeouts carry a token).
 #include "dqlcs/core/sim_time.hpp"
 
 #include <cstdint>
@@ -29,7 +30,6 @@ protected:
 enum class Priority : std::int32_t {
   interrupt = -10, ///< e.g. the E-stop interrupt of §5.1.4
   normal = 0,
-  late = 10,
 };
 
 class Scheduler {
@@ -44,9 +44,6 @@ public:
                       Priority priority = Priority::normal) {
     return schedule_at(now_ + delay, handler, kind, arg, priority);
   }
-  /// Cancels a pending event; false when it already ran, was cancelled, or never existed.
-  bool cancel(EventId id);
-
   /// Runs the next event; false when none is pending.
   bool step();
   /// Runs every event with time <= `until`, then sets now() to `until` (if later than now()).
@@ -56,7 +53,7 @@ public:
   /// Makes `run()` / `run_until()` return after the current event.
   void stop() { stop_requested_ = true; }
 
-  [[nodiscard]] std::size_t pending() const { return heap_.size() - cancelled_pending_; }
+  [[nodiscard]] std::size_t pending() const { return heap_.size(); }
   [[nodiscard]] std::uint64_t executed() const { return executed_; }
   /// Drops every pending event and rewinds time to zero (sequence numbers keep counting).
   void reset();
@@ -76,12 +73,8 @@ private:
     return a.seq > b.seq;
   }
   Event pop_top();
-  void drop_cancelled_top();
-  bool is_cancelled(std::uint64_t seq) const;
 
   std::vector<Event> heap_;
-  std::vector<std::uint64_t> cancelled_; ///< sorted seqs of cancelled events still in the heap
-  std::size_t cancelled_pending_ = 0;
   SimTime now_{};
   std::uint64_t next_seq_ = 0;
   std::uint64_t executed_ = 0;
