@@ -11,6 +11,25 @@ std::uint8_t Architecture::condition_bits(std::uint32_t module) const {
   return static_cast<std::uint8_t>(n);
 }
 
+std::uint32_t Architecture::encode(std::uint32_t module, const Percept& p, const std::vector<std::uint32_t>& outputs) const {
+  const ModuleDef& m = modules[module];
+  std::uint32_t state = 0;
+  for (const auto& in : m.inputs) {
+    const std::uint8_t w = width(m, in);
+    const std::uint32_t v = in.from_module ? outputs[in.module] : sensor_value(p, in.sensor);
+    state = (state << w) | (v & ((1U << w) - 1U));
+  }
+  return state;
+}
+
+std::uint32_t Architecture::field(std::uint32_t module, std::uint32_t state, std::size_t i) const {
+  const ModuleDef& m = modules[module];
+  assert(i < m.inputs.size());
+  unsigned shift = 0;
+  for (std::size_t j = m.inputs.size(); j-- > i + 1;) shift += width(m, m.inputs[j]);
+  return (state >> shift) & ((1U << width(m, m.inputs[i])) - 1U);
+}
+
 std::vector<std::uint32_t> Architecture::closure(std::uint32_t root) const {
   // Depth-first post-order: every module after the modules it reads. The graph is acyclic (the
   // DSL checks), so the recursion ends.
@@ -71,16 +90,7 @@ void DqlcsAgent::begin_trial(const TrialContext& ctx) {
   stall_counter_ = 0;
 }
 
-std::uint32_t DqlcsAgent::encode(std::uint32_t module, const Percept& p) const {
-  const ModuleDef& m = arch_.modules[module];
-  std::uint32_t state = 0;
-  for (const auto& in : m.inputs) {
-    const std::uint8_t w = arch_.width(m, in);
-    const std::uint32_t v = in.from_module ? output_[in.module] : sensor_value(p, in.sensor);
-    state = (state << w) | (v & ((1U << w) - 1U));
-  }
-  return state;
-}
+std::uint32_t DqlcsAgent::encode(std::uint32_t module, const Percept& p) const { return arch_.encode(module, p, output_); }
 
 std::string DqlcsAgent::raw_sensors(std::uint32_t module, const Percept& p) const {
   std::string bits;

@@ -17,28 +17,6 @@ std::uint32_t sensor_value(const Percept& p, SensorRef s) {
   return 0;
 }
 
-std::uint8_t InputMap::bits() const {
-  unsigned n = 0;
-  for (const auto& s : sensors) n += width(s);
-  return static_cast<std::uint8_t>(n);
-}
-
-std::uint32_t InputMap::encode(const Percept& p) const {
-  std::uint32_t state = 0;
-  for (const auto& s : sensors) {
-    const std::uint8_t w = width(s);
-    state = (state << w) | (sensor_value(p, s) & ((1U << w) - 1U));
-  }
-  return state;
-}
-
-std::uint32_t InputMap::field(std::uint32_t state, std::size_t i) const {
-  assert(i < sensors.size());
-  unsigned shift = 0;
-  for (std::size_t j = sensors.size(); j-- > i + 1;) shift += width(sensors[j]);
-  return (state >> shift) & ((1U << width(sensors[i])) - 1U);
-}
-
 double PenaltyTerm::cost(const Percept& p) const {
   const std::uint32_t v = sensor_value(p, sensor);
   if (kind == Kind::per_unit) return amount * static_cast<double>(v);

@@ -57,14 +57,9 @@ B12Base::Result B12Base::execute(std::string_view c, SimTime at) {
     return Result::ok;
   }
   if (c.size() >= 2 && (c.substr(0, 2) == "TV" || c.substr(0, 2) == "RV")) {
-    if (c.size() != 7 || c[2] != ' ') return Result::bad_argument;
-    std::uint16_t value = 0;
-    for (std::size_t i = 3; i < 7; ++i) {
-      const auto nib = hex_value(c[i]);
-      if (!nib) return Result::bad_argument;
-      value = static_cast<std::uint16_t>((value << 4) | *nib);
-    }
-    (c[0] == 'T' ? translation_count_ : rotation_count_) = value;
+    const auto value = c.size() == 7 && c[2] == ' ' ? hex4_value(c.substr(3)) : std::nullopt;
+    if (!value) return Result::bad_argument;
+    (c[0] == 'T' ? translation_count_ : rotation_count_) = *value;
     return Result::ok;
   }
   return Result::unknown_command;

@@ -37,10 +37,7 @@ std::string command_phase(std::string_view command) {
 /// The command computer's check of a received frame: one of T+ T- R+ R- KI, TV hhhh, RV hhhh.
 bool valid_command(std::string_view c) {
   if (c == "T+" || c == "T-" || c == "R+" || c == "R-" || c == "KI") return true;
-  if (c.size() != 7 || (c.substr(0, 3) != "TV " && c.substr(0, 3) != "RV ")) return false;
-  for (std::size_t i = 3; i < 7; ++i)
-    if (!hex_value(c[i])) return false;
-  return true;
+  return c.size() == 7 && (c.substr(0, 3) == "TV " || c.substr(0, 3) == "RV ") && hex4_value(c.substr(3));
 }
 
 struct GroupSample {

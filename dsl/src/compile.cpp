@@ -83,7 +83,7 @@ private:
     return r;
   }
 
-  std::uint32_t width(SensorRef r) const { return r.kind == SensorKind::range ? range_bits_ : 1U; }
+  std::uint32_t width(SensorRef r) const { return sensor_width(r, range_bits_); }
 
   // ---------------------------------------------------------------- action tables
   std::optional<ActionTable> table(const std::optional<Located<std::vector<ActionSpec>>>& spec, Axis axis,
@@ -108,17 +108,11 @@ private:
         d_.error(a.command.loc, fmt::format("actions.{}: command must be \"{}\" or \"{}\", not \"{}\"", key, plus, minus,
                                             a.command.value));
       const auto& v = a.velocity.value;
-      bool hex_ok = v.size() == 4;
-      std::uint16_t value = 0;
-      for (const char c : v) {
-        const auto nib = hex_value(c);
-        if (!nib) hex_ok = false;
-        else value = static_cast<std::uint16_t>((value << 4) | *nib);
-      }
-      if (!hex_ok)
+      const auto value = hex4_value(v);
+      if (!value)
         d_.error(a.velocity.loc, fmt::format("actions.{}: velocity must be four upper-case hex digits as in "
                                              "\"TV 00E6\", not \"{}\"", key, v));
-      e.command.velocity = value;
+      e.command.velocity = value.value_or(0);
       for (const auto& other : t.entries)
         if (other.label == e.label) d_.error(a.label.loc, fmt::format("actions.{}: label '{}' appears twice", key, e.label));
       t.entries.push_back(e);
@@ -533,12 +527,7 @@ std::vector<std::uint32_t> ScenarioModel::consumers(std::uint32_t m) const {
   return out;
 }
 
-std::uint32_t ScenarioModel::field(std::uint32_t m, std::uint32_t state, std::size_t i) const {
-  const ModuleDef& md = arch.modules[m];
-  unsigned shift = 0;
-  for (std::size_t j = md.inputs.size(); j-- > i + 1;) shift += arch.width(md, md.inputs[j]);
-  return (state >> shift) & ((1U << arch.width(md, md.inputs[i])) - 1U);
-}
+std::uint32_t ScenarioModel::field(std::uint32_t m, std::uint32_t state, std::size_t i) const { return arch.field(m, state, i); }
 
 std::string ScenarioModel::interpretation(std::uint32_t m, std::uint32_t state, std::uint32_t action) const {
   const ModuleDef& md = arch.modules[m];

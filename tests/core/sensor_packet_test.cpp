@@ -34,3 +34,11 @@ TEST_CASE("sensor packet: hex digits are 0-9 and A-F only", "[core]") {
   CHECK_FALSE(hex_value('!'));
   CHECK(*hex_value('F') == 15);
 }
+
+TEST_CASE("sensor packet: four hex digits read back what hex4 writes, and nothing else", "[core]") {
+  for (const int v : {0, 0x1E, 0xDC, 0xE6, 0xFFFF}) CHECK(hex4_value(hex4(static_cast<std::uint16_t>(v))) == v);
+  CHECK_FALSE(hex4_value("00e6")); // upper case only, as the B12 manual writes them
+  CHECK_FALSE(hex4_value("0E6"));
+  CHECK_FALSE(hex4_value("00E6 "));
+  CHECK_FALSE(hex4_value("00G6"));
+}

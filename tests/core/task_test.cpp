@@ -1,3 +1,4 @@
+#include "dqlcs/core/dqlcs.hpp"
 #include "dqlcs/core/task.hpp"
 
 #include <catch2/catch.hpp>
@@ -15,16 +16,30 @@ Percept three_groups(GroupReading l, GroupReading m, GroupReading r) {
 }
 } // namespace
 
+namespace {
+/// An architecture of one module reading `sensors`, ranges `range_bits` wide.
+Architecture reading(std::vector<SensorRef> sensors, std::uint8_t range_bits) {
+  ModuleDef m;
+  m.name = "m";
+  m.range_bits = range_bits;
+  for (const auto s : sensors) m.inputs.push_back(ModuleInput{false, s, 0});
+  Architecture a;
+  a.modules.push_back(m);
+  return a;
+}
+} // namespace
+
 TEST_CASE("task: inputs concatenate in the order chosen - ranges at range_bits (§5.3.2)", "[core]") {
   const Percept p = three_groups({2, false, true, false}, {5, false, false, false}, {7, false, true, true});
-  InputMap goals{{{0, SensorKind::goal2}, {1, SensorKind::goal2}, {2, SensorKind::goal2}}, 3};
-  CHECK(goals.bits() == 3);
-  CHECK(goals.encode(p) == 0b101);
-  InputMap mono{{{0, SensorKind::goal2}, {1, SensorKind::goal2}, {2, SensorKind::goal2}, {1, SensorKind::range}}, 3};
-  CHECK(mono.bits() == 6);
-  CHECK(mono.encode(p) == 0b101'101);
-  InputMap obstacle_first{{{2, SensorKind::obstacle}, {0, SensorKind::range}}, 4};
-  CHECK(obstacle_first.encode(p) == 0b1'0010);
+  const std::vector<std::uint32_t> none;
+  const auto goals = reading({{0, SensorKind::goal2}, {1, SensorKind::goal2}, {2, SensorKind::goal2}}, 3);
+  CHECK(goals.condition_bits(0) == 3);
+  CHECK(goals.encode(0, p, none) == 0b101);
+  const auto mono = reading({{0, SensorKind::goal2}, {1, SensorKind::goal2}, {2, SensorKind::goal2}, {1, SensorKind::range}}, 3);
+  CHECK(mono.condition_bits(0) == 6);
+  CHECK(mono.encode(0, p, none) == 0b101'101);
+  const auto obstacle_first = reading({{2, SensorKind::obstacle}, {0, SensorKind::range}}, 4);
+  CHECK(obstacle_first.encode(0, p, none) == 0b1'0010);
 }
 
 TEST_CASE("task: Table 6.1 penalties on the state an action led to", "[core]") {
@@ -70,9 +85,9 @@ TEST_CASE("task: an action string is the rotation index then the translation ind
 }
 
 TEST_CASE("task: field() reads each input back out of an encoded state", "[core]") {
-  InputMap m{{{0, SensorKind::goal2}, {1, SensorKind::range}, {2, SensorKind::obstacle}}, 3};
+  const auto m = reading({{0, SensorKind::goal2}, {1, SensorKind::range}, {2, SensorKind::obstacle}}, 3);
   const std::uint32_t state = 0b1'101'0;
-  CHECK(m.field(state, 0) == 1);
-  CHECK(m.field(state, 1) == 5);
-  CHECK(m.field(state, 2) == 0);
+  CHECK(m.field(0, state, 0) == 1);
+  CHECK(m.field(0, state, 1) == 5);
+  CHECK(m.field(0, state, 2) == 0);
 }

@@ -46,10 +46,16 @@ struct PeerGroup {
 struct Architecture {
   std::vector<ModuleDef> modules;
   std::optional<PeerGroup> peer;
+  /// Bits of one input of module m: a module's output string, or a sensor (sensor_width).
   [[nodiscard]] std::uint8_t width(const ModuleDef& m, const ModuleInput& in) const {
-    return in.from_module ? modules[in.module].output_bits : (in.sensor.kind == SensorKind::range ? m.range_bits : 1);
+    return in.from_module ? modules[in.module].output_bits : sensor_width(in.sensor, m.range_bits);
   }
   [[nodiscard]] std::uint8_t condition_bits(std::uint32_t module) const;
+  /// Module m's condition-space state (§5.3.1-§5.3.2): its inputs' values concatenated in the
+  /// order chosen, the first input leftmost; `outputs` holds each module's current output string.
+  [[nodiscard]] std::uint32_t encode(std::uint32_t module, const Percept& p, const std::vector<std::uint32_t>& outputs) const;
+  /// The value of module m's i-th input within one of its states (the inverse of encode).
+  [[nodiscard]] std::uint32_t field(std::uint32_t module, std::uint32_t state, std::size_t i) const;
   /// The modules `root` depends on, itself last, inputs before the modules that read them.
   [[nodiscard]] std::vector<std::uint32_t> closure(std::uint32_t root) const;
 };

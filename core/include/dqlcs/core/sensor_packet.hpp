@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string_view>
 #include <string>
 
 namespace dqlcs {
@@ -35,6 +36,8 @@ std::optional<std::uint8_t> hex_value(char c);
 std::array<char, 2> byte_to_hex(std::uint8_t byte);
 /// Four upper-case hex digits, as in the B12 `TV`/`RV` commands.
 std::string hex4(std::uint16_t value);
+/// The inverse of hex4: exactly four upper-case hex digits ("00E6"), else nullopt.
+std::optional<std::uint16_t> hex4_value(std::string_view digits);
 
 /// The decoded sensor message of one clock cycle: what the learner may see, nothing more.
 struct Percept {

@@ -23,18 +23,11 @@ struct SensorRef {
 /// The value of a sensor in a decoded message (a range 0..15, or a bit 0/1).
 std::uint32_t sensor_value(const Percept& p, SensorRef s);
 
-/// Input interface (§5.3.2): the chosen sensors' bits concatenated in the order chosen.
-struct InputMap {
-  std::vector<SensorRef> sensors;
-  std::uint8_t range_bits = 3; ///< width of a range field (2, 3 or 4; §5.1.3)
-
-  [[nodiscard]] std::uint8_t width(SensorRef s) const { return s.kind == SensorKind::range ? range_bits : 1; }
-  [[nodiscard]] std::uint8_t bits() const;
-  /// The condition-space state of a message: leftmost bits are the first sensor's.
-  [[nodiscard]] std::uint32_t encode(const Percept& p) const;
-  /// The value of the i-th input sensor within an encoded state (the inverse of encode).
-  [[nodiscard]] std::uint32_t field(std::uint32_t state, std::size_t i) const;
-};
+/// Bits of a sensor in a condition (§5.3.2): a range is `range_bits` wide (2, 3 or 4; §5.1.3),
+/// a detector or bumper one bit.
+constexpr std::uint8_t sensor_width(SensorRef s, std::uint8_t range_bits) {
+  return s.kind == SensorKind::range ? range_bits : std::uint8_t{1};
+}
 
 /// One penalty term of Table 6.1.
 struct PenaltyTerm {
