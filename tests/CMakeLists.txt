@@ -42,6 +42,13 @@ add_test(NAME golden.debug_build_matches
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/check-debug-build.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/debug-check)
 set_tests_properties(golden.debug_build_matches PROPERTIES LABELS slow TIMEOUT 1800)
 
+# And from clang++ (Debian's clang, from tools/setup.sh): the tree builds with both compilers
+# under warnings-as-errors, and both give the same bytes.
+add_test(NAME golden.clang_build_matches
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/check-debug-build.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/clang-check
+          Release clang++)
+set_tests_properties(golden.clang_build_matches PROPERTIES LABELS slow TIMEOUT 1800)
+
 # The report page as a reader opens it: headless Chromium, offline (Debian's chromium, from tools/setup.sh).
 add_test(NAME report.renders_offline_in_chromium
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/report-in-chromium.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}

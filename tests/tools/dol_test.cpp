@@ -20,7 +20,7 @@ TEST_CASE("modular shaping: a frozen thinker's Q-values are bit-identical before
   const auto m = test::shipped("scenarios/thesis/seek_goal_modular.toml", 4);
   DqlcsAgent agent = app::make_agent(m);
   devices::RobotWorld world(m.world);
-  const auto [seek_first, seek_last] = m.plan.span(2);
+  const std::uint32_t seek_first = m.plan.span(2).first, seek_last = m.plan.span(2).second; // clang 14 cannot capture a structured binding
   std::vector<std::vector<Classifier>> before;
   run_experiment(world, agent, m.plan, [&](const TrialRecord& t) {
     if (t.trial == seek_first - 1)
