@@ -18,11 +18,18 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 
-# Warnings as errors on our code only; third-party headers come in as SYSTEM via imported targets.
-# No fast floating-point math flags anywhere: results must be reproducible between Debug and Release.
+option(DQLCS_WERROR "Treat warnings in dqlcs's own code as errors" ON)
+
+# Determinism (DESIGN §2): floating point exactly as written, in every build type and with every
+# compiler - no contraction into fused multiply-adds, and no fast floating-point math anywhere.
+# Debug and Release outputs must be byte-identical; the golden build checks hold us to it.
+add_library(dqlcs_determinism INTERFACE)
+target_compile_options(dqlcs_determinism INTERFACE -ffp-contract=off)
+
+# Warnings on our code only; third-party headers come in as SYSTEM via imported targets.
 add_library(dqlcs_warnings INTERFACE)
-target_compile_options(dqlcs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-  -Wno-sign-conversion -Werror -ffp-contract=off
+target_compile_options(dqlcs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  $<$<BOOL:${DQLCS_WERROR}>:-Werror>
   # GCC 12 at -O3 reports -Wrestrict inside std::string's own assign (GCC bug 105651): not our code.
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 

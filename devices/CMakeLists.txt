@@ -6,4 +6,4 @@ add_library(dqlcs_devices
 )
 add_library(dqlcs::devices ALIAS dqlcs_devices)
 target_include_directories(dqlcs_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dqlcs_devices PUBLIC dqlcs::core Eigen3::Eigen PRIVATE dqlcs_warnings)
+target_link_libraries(dqlcs_devices PUBLIC dqlcs::core Eigen3::Eigen PRIVATE dqlcs_warnings dqlcs_determinism)
