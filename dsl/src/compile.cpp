@@ -26,9 +26,24 @@ class Compiler {
 public:
   Compiler(const ScenarioSpec& s, std::vector<Diagnostic>& out) : s_(s), d_(s.file, out) {}
 
+  /// A name that becomes part of a file name (out/<scenario>/, rules-<module>.csv) must stay one.
+  void check_file_name(const Located<std::string>& name, std::string_view what) {
+    const std::string& n = name.value;
+    const bool ok = !n.empty() && n.size() <= 64 && n[0] != '.' && n[0] != '-' &&
+                    std::all_of(n.begin(), n.end(), [](char c) {
+                      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                             c == '-' || c == '.';
+                    });
+    if (!ok)
+      d_.error(name.loc, fmt::format("{} '{}' names output files: use 1-64 letters, digits, '_', '-' or '.', "
+                                     "not starting with '.' or '-'",
+                                     what, n));
+  }
+
   ScenarioModel run() {
     ScenarioModel m;
     m.file = s_.file;
+    check_file_name(s_.name, "scenario.name");
     m.name = s_.name.value;
     m.description = s_.description;
     m.seed = s_.seed;
@@ -155,6 +170,8 @@ private:
       def.name = ms.name.value.empty() ? std::string("qlcs") : ms.name.value;
       if (def.name.find('.') != std::string::npos)
         d_.error(ms.name.loc, fmt::format("module name '{}' must not contain '.' (that is how sensors are named)", def.name));
+      else if (!ms.name.value.empty())
+        check_file_name(ms.name, "module name");
       for (std::size_t j = 0; j < i; ++j)
         if (m.arch.modules[j].name == def.name) d_.error(ms.name.loc, fmt::format("two modules are named '{}'", def.name));
       def.range_bits = range_bits_;

@@ -76,3 +76,11 @@ TEST_CASE("dsl overrides: a name that is not in the list is an error that lists 
   REQUIRE_FALSE(r.ok());
   CHECK(r.errors[0].message.find("unknown key 'trails'") != std::string::npos);
 }
+
+TEST_CASE("dsl overrides: a module name that would leave the output folder is refused", "[dsl]") {
+  const auto r = load_scenario(modular(), "m.toml", {{"modules.combiner.name", "x/y"}});
+  REQUIRE_FALSE(r.ok());
+  bool found = false;
+  for (const auto& e : r.errors) found = found || e.message.find("module name 'x/y' names output files") != std::string::npos;
+  CHECK(found);
+}

@@ -190,3 +190,11 @@ TEST_CASE("dsl: locate goal's inputs are left - middle - right Goal 2 - as in th
   CHECK(r.value->plan.sessions[0].start_for(70) == 2);
   CHECK(r.value->interpretation(0, 0b100, 0b10) == "If goal is at left, turn CCW fast");
 }
+
+TEST_CASE("dsl: a scenario name that would leave the output folder is an error at the name", "[dsl]") {
+  for (const char* bad : {"../escape", "a/b", ".hidden", "", "with space"}) {
+    const std::string t = replace(kBase, "name = \"t\"", std::string("name = \"") + bad + "\"");
+    INFO(bad);
+    scenario_should_fail(t, where(t, std::string("\"") + bad + "\""), "names output files");
+  }
+}
