@@ -359,6 +359,8 @@ int check(const std::string& path, const std::vector<std::string>& sets) {
   const auto& m = *model;
   std::cout << fmt::format("{}: ok: scenario '{}', {} trials in {} session(s) from {} start pose(s)\n", path, m.name,
                            m.plan.trials(), m.plan.sessions.size(), m.world.starts.size());
+  for (const auto& inc : m.includes)
+    std::cout << fmt::format("  includes {} (from {}:{})\n", inc.path, inc.from, inc.at.line);
   for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u) {
     const auto& md = m.arch.modules[u];
     const std::uint64_t classifiers = std::uint64_t{1} << (m.arch.condition_bits(u) + md.output_bits);

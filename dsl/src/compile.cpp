@@ -24,7 +24,7 @@ std::string group_names(const devices::RobotDef& robot) {
 
 class Compiler {
 public:
-  Compiler(const ScenarioSpec& s, std::vector<Diagnostic>& out) : s_(s), d_(s.file, out) {}
+  Compiler(const ScenarioSpec& s, std::vector<Diagnostic>& out) : s_(s), d_(s.file, out, &s.includes) {}
 
   /// A name that becomes part of a file name (out/<scenario>/, rules-<module>.csv) must stay one.
   void check_file_name(const Located<std::string>& name, std::string_view what) {
@@ -43,6 +43,7 @@ public:
   ScenarioModel run() {
     ScenarioModel m;
     m.file = s_.file;
+    m.includes = s_.includes;
     check_file_name(s_.name, "scenario.name");
     m.name = s_.name.value;
     m.description = s_.description;

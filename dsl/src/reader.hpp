@@ -7,24 +7,48 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <set>
 #include <string>
 #include <vector>
 
 namespace dqlcs::dsl {
 
-inline SourceLoc loc_of(const toml::source_region& r) { return {r.begin.line, r.begin.column}; }
+inline SourceLoc loc_of(const toml::source_region& r) { return {r.begin.line, r.begin.column, r.path}; }
 inline SourceLoc loc_of(const toml::node& n) { return loc_of(n.source()); }
 
+/// "a.toml:1:11, included from b.toml:2:11": where `file` was included, and so on up the chain.
+inline std::string include_chain(const std::vector<IncludedFile>& includes, const std::string& file) {
+  std::string chain;
+  std::string at = file;
+  for (std::size_t guard = 0; guard <= includes.size(); ++guard) {
+    const auto it = std::find_if(includes.begin(), includes.end(), [&](const IncludedFile& f) { return f.path == at; });
+    if (it == includes.end()) break;
+    chain += fmt::format("{}{}:{}:{}", chain.empty() ? "" : ", included from ", it->from, it->at.line, it->at.column);
+    at = it->from;
+  }
+  return chain;
+}
+
+/// Collects errors; one located in an included file names that file and the include chain.
 class Diags {
 public:
-  Diags(std::string file, std::vector<Diagnostic>& out) : file_(std::move(file)), out_(out) {}
-  void error(SourceLoc loc, std::string message) { out_.push_back(Diagnostic{file_, loc, std::move(message)}); }
+  Diags(std::string file, std::vector<Diagnostic>& out, const std::vector<IncludedFile>* includes = nullptr)
+      : file_(std::move(file)), out_(out), includes_(includes) {}
+  void error(SourceLoc loc, std::string message) {
+    Diagnostic d{file_, loc, std::move(message)};
+    if (loc.file && !loc.file->empty() && *loc.file != file_) {
+      d.file = *loc.file;
+      if (includes_ != nullptr) d.included_from = include_chain(*includes_, d.file);
+    }
+    out_.push_back(std::move(d));
+  }
   [[nodiscard]] std::size_t count() const { return out_.size(); }
 
 private:
   std::string file_;
   std::vector<Diagnostic>& out_;
+  const std::vector<IncludedFile>* includes_;
 };
 
 /// Reads one table; `path` names it in messages ("robot.sonar", "world.beacons[2]").

@@ -1,6 +1,8 @@
 // Parse step: TOML text -> ScenarioSpec. Checks syntax, types, ranges and unknown keys; names and
 // cross-references are the compile step's (compile.cpp).
 #include "reader.hpp"
+#include <fmt/ranges.h>
+#include <filesystem>
 
 #include <charconv>
 #include <cmath>
@@ -10,8 +12,9 @@
 namespace dqlcs::dsl {
 
 std::string Diagnostic::to_string() const {
-  if (loc.line == 0) return fmt::format("{}: error: {}", file, message);
-  return fmt::format("{}:{}:{}: error: {}", file, loc.line, loc.column, message);
+  const std::string from = included_from.empty() ? "" : " (included from " + included_from + ")";
+  if (loc.line == 0) return fmt::format("{}: error: {}{}", file, message, from);
+  return fmt::format("{}:{}:{}: error: {}{}", file, loc.line, loc.column, message, from);
 }
 
 namespace {
@@ -469,6 +472,79 @@ bool apply_override(toml::table& doc, const Override& o, std::string& error) {
   return true;
 }
 
+constexpr std::size_t kMaxIncludeDepth = 8;
+
+/// Moves every key of `over` into `base`: tables merge key by key, anything else (a value, an
+/// array, an array of tables) replaces what `base` had. Moving keeps each node's source location.
+void merge_into(toml::table& base, toml::table& over) {
+  for (auto&& [key, value] : over) {
+    toml::table* into = base.get_as<toml::table>(key);
+    toml::table* from = value.as_table();
+    if (into != nullptr && from != nullptr)
+      merge_into(*into, *from);
+    else
+      base.insert_or_assign(key, std::move(value));
+  }
+}
+
+/// `include = "file"` or `include = ["a", "b"]` at the top of `doc`: each file, resolved
+/// relative to the including file's folder, is read (with its own includes) and merged in order;
+/// then `doc`'s own keys are merged on top, so a scenario can change what it includes.
+void expand_includes(toml::table& doc, const std::string& file, std::vector<std::string>& chain,
+                     std::vector<IncludedFile>& includes, std::vector<Diagnostic>& out) {
+  namespace fs = std::filesystem;
+  toml::node* inc = doc.get("include");
+  if (inc == nullptr) return;
+  Diags d(chain.front(), out, &includes);
+  std::vector<std::pair<std::string, SourceLoc>> targets;
+  if (auto one = inc->value<std::string>()) {
+    targets.emplace_back(*one, loc_of(*inc));
+  } else if (toml::array* many = inc->as_array()) {
+    for (auto& e : *many) {
+      if (auto name = e.value<std::string>()) targets.emplace_back(*name, loc_of(e));
+      else d.error(loc_of(e), "include takes file names, as strings");
+    }
+  } else {
+    d.error(loc_of(*inc), "include must be a file name or an array of file names");
+  }
+  toml::table merged;
+  for (const auto& [relative, at] : targets) {
+    const std::string path = (fs::path(file).parent_path() / relative).lexically_normal().string();
+    if (std::find(chain.begin(), chain.end(), path) != chain.end()) {
+      d.error(at, fmt::format("'{}' includes itself (through {})", path, fmt::join(chain, " -> ")));
+      continue;
+    }
+    if (chain.size() > kMaxIncludeDepth) {
+      d.error(at, fmt::format("includes nest deeper than {} files", kMaxIncludeDepth));
+      continue;
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+      d.error(at, fmt::format("cannot open the included file '{}'", path));
+      continue;
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    includes.push_back(IncludedFile{path, file, at});
+    toml::table sub;
+    try {
+      sub = toml::parse(text.str(), path);
+    } catch (const toml::parse_error& e) {
+      Diagnostic diag{path, loc_of(e.source()), std::string(e.description())};
+      diag.included_from = include_chain(includes, path);
+      out.push_back(std::move(diag));
+      continue;
+    }
+    chain.push_back(path);
+    expand_includes(sub, path, chain, includes, out);
+    chain.pop_back();
+    merge_into(merged, sub);
+  }
+  doc.erase("include");
+  merge_into(merged, doc);
+  doc = std::move(merged);
+}
+
 } // namespace
 
 Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& file, const std::vector<Override>& overrides) {
@@ -480,14 +556,19 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
     result.errors.push_back(Diagnostic{file, loc_of(e.source()), std::string(e.description())});
     return result;
   }
+  std::vector<IncludedFile> includes;
+  std::vector<std::string> chain{file};
+  expand_includes(doc, file, chain, includes, result.errors);
+  if (!result.errors.empty()) return result;
   for (const auto& o : overrides) {
     std::string error;
-    if (!apply_override(doc, o, error)) result.errors.push_back(Diagnostic{file, {}, error});
+    if (!apply_override(doc, o, error)) result.errors.push_back(Diagnostic::of_file(file, error));
   }
   if (!result.errors.empty()) return result;
-  Diags d(file, result.errors);
   ScenarioSpec s;
   s.file = file;
+  s.includes = includes;
+  Diags d(file, result.errors, &s.includes);
   {
     TableReader top(doc, "", d);
     section(top, "scenario", true, [&](TableReader& r) {
@@ -559,7 +640,7 @@ Result<ScenarioModel> load_scenario(std::string_view text, const std::string& fi
 
 Result<ScenarioModel> load_scenario_file(const std::string& path, const std::vector<Override>& overrides) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return Result<ScenarioModel>{std::nullopt, {Diagnostic{path, {}, "cannot open the scenario file"}}};
+  if (!in) return Result<ScenarioModel>{std::nullopt, {Diagnostic::of_file(path, "cannot open the scenario file")}};
   std::ostringstream ss;
   ss << in.rdbuf();
   return load_scenario(ss.str(), path, overrides);

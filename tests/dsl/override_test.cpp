@@ -16,6 +16,9 @@ std::string thesis_scenario(const std::string& name) {
 }
 std::string approach() { return thesis_scenario("approach_goal"); }
 std::string modular() { return thesis_scenario("seek_goal_modular"); }
+// The files' own names, so that their includes resolve.
+const std::string kApproach = std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/approach_goal.toml";
+const std::string kModular = std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/seek_goal_modular.toml";
 } // namespace
 
 TEST_CASE("dsl overrides: KEY=VALUE parses and sets integers, floats and booleans", "[dsl]") {
@@ -25,7 +28,7 @@ TEST_CASE("dsl overrides: KEY=VALUE parses and sets integers, floats and boolean
   CHECK(o->value == "1200");
   CHECK_FALSE(parse_override("timing.modem_baud"));
   CHECK_FALSE(parse_override("=3"));
-  const auto r = load_scenario(approach(), "a.toml",
+  const auto r = load_scenario(approach(), kApproach,
                                {{"timing.modem_baud", "1200"}, {"timing.hold_s", "0.5"}, {"learner.learning", "false"}});
   for (const auto& e : r.errors) FAIL(e.to_string());
   REQUIRE(r.ok());
@@ -35,19 +38,19 @@ TEST_CASE("dsl overrides: KEY=VALUE parses and sets integers, floats and boolean
 }
 
 TEST_CASE("dsl overrides: an override is checked like the file - unknown keys and bad values are errors", "[dsl]") {
-  auto r = load_scenario(approach(), "a.toml", {{"timing.modem_bawd", "1200"}});
+  auto r = load_scenario(approach(), kApproach, {{"timing.modem_bawd", "1200"}});
   REQUIRE_FALSE(r.ok());
   CHECK(r.errors[0].message == "unknown key 'modem_bawd' in [timing]");
-  r = load_scenario(approach(), "a.toml", {{"timing.hold_s", "slow"}});
+  r = load_scenario(approach(), kApproach, {{"timing.hold_s", "slow"}});
   REQUIRE_FALSE(r.ok());
   CHECK(r.errors[0].message == "timing.hold_s must be a number, not a string");
-  r = load_scenario(approach(), "a.toml", {{"scenario.name.x", "1"}});
+  r = load_scenario(approach(), kApproach, {{"scenario.name.x", "1"}});
   REQUIRE_FALSE(r.ok());
   CHECK(r.errors[0].message == "cannot set scenario.name.x: 'name' is not a table");
 }
 
 TEST_CASE("dsl overrides: array entries are reached by name - modules, sessions and a session's starts", "[dsl]") {
-  const auto r = load_scenario(modular(), "m.toml",
+  const auto r = load_scenario(modular(), kModular,
                                {{"modules.locate.epsilon", "0.05"},
                                 {"sessions.seek.trials", "160"},
                                 {"sessions.seek.frozen", "epsilon"},
@@ -65,20 +68,20 @@ TEST_CASE("dsl overrides: array entries are reached by name - modules, sessions 
 }
 
 TEST_CASE("dsl overrides: a name that is not in the list is an error that lists the names there", "[dsl]") {
-  auto r = load_scenario(modular(), "m.toml", {{"modules.locat.epsilon", "0.05"}});
+  auto r = load_scenario(modular(), kModular, {{"modules.locat.epsilon", "0.05"}});
   REQUIRE_FALSE(r.ok());
   CHECK(r.errors[0].message ==
         "cannot set modules.locat.epsilon: no entry of 'modules' is named 'locat' (there are 'approach', 'locate', 'combiner')");
-  r = load_scenario(modular(), "m.toml", {{"sessions.trials", "3"}});
+  r = load_scenario(modular(), kModular, {{"sessions.trials", "3"}});
   REQUIRE_FALSE(r.ok());
   CHECK(r.errors[0].message == "cannot set sessions.trials: 'sessions' is a list; name an entry, e.g. sessions.<name>.trials");
-  r = load_scenario(modular(), "m.toml", {{"sessions.seek.trails", "3"}});
+  r = load_scenario(modular(), kModular, {{"sessions.seek.trails", "3"}});
   REQUIRE_FALSE(r.ok());
   CHECK(r.errors[0].message.find("unknown key 'trails'") != std::string::npos);
 }
 
 TEST_CASE("dsl overrides: a module name that would leave the output folder is refused", "[dsl]") {
-  const auto r = load_scenario(modular(), "m.toml", {{"modules.combiner.name", "x/y"}});
+  const auto r = load_scenario(modular(), kModular, {{"modules.combiner.name", "x/y"}});
   REQUIRE_FALSE(r.ok());
   bool found = false;
   for (const auto& e : r.errors) found = found || e.message.find("module name 'x/y' names output files") != std::string::npos;

@@ -18,11 +18,13 @@ inline std::string read_file(const std::string& path) {
   return ss.str();
 }
 
-/// `relative` is e.g. "scenarios/thesis/approach_goal.toml".
+/// `relative` is e.g. "scenarios/thesis/approach_goal.toml". Read from the source tree (its
+/// includes with it), recorded under the relative name, whatever the working directory.
 inline dsl::ScenarioModel shipped(const std::string& relative, std::uint64_t seed) {
-  auto r = dsl::load_scenario(read_file(std::string(DQLCS_SOURCE_DIR) + "/" + relative), relative);
+  auto r = dsl::load_scenario_file(std::string(DQLCS_SOURCE_DIR) + "/" + relative);
   for (const auto& e : r.errors) FAIL(e.to_string());
   REQUIRE(r.ok());
+  r.value->file = relative;
   r.value->set_seed(seed);
   return std::move(*r.value);
 }

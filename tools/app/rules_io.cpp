@@ -70,7 +70,7 @@ std::string save_rules(const dsl::ScenarioModel& m, const DqlcsAgent& agent) {
 dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& file, const dsl::ScenarioModel& m) {
   dsl::Result<SavedRules> r;
   auto error = [&](std::uint32_t line, std::size_t col, std::string msg) {
-    r.errors.push_back(dsl::Diagnostic{file, {line, static_cast<std::uint32_t>(col + 1)}, std::move(msg)});
+    r.errors.push_back(dsl::Diagnostic{file, dsl::SourceLoc{line, static_cast<std::uint32_t>(col + 1), nullptr}, std::move(msg)});
   };
   std::map<std::uint32_t, std::vector<Classifier>> rules;
   std::istringstream in{std::string(text)};
@@ -160,7 +160,7 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
 dsl::Result<SavedRules> load_rules_file(const std::string& path, const dsl::ScenarioModel& m) {
   bool ok = false;
   const std::string text = read_all(path, ok);
-  if (!ok) return dsl::Result<SavedRules>{std::nullopt, {dsl::Diagnostic{path, {}, "cannot open the rule file"}}};
+  if (!ok) return dsl::Result<SavedRules>{std::nullopt, {dsl::Diagnostic::of_file(path, "cannot open the rule file")}};
   return load_rules(text, path, m);
 }
 

@@ -201,6 +201,7 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
     ScenarioSweep& s = out[i];
     s.model = models[i];
     s.sha256 = sha256_hex(read_bytes(s.model.file));
+    for (const auto& inc : s.model.includes) s.include_sha256.emplace_back(inc.path, sha256_hex(read_bytes(inc.path)));
     s.columns = metric_columns(s.model, settings.metrics);
     if (settings.probe)
       for (const auto& name : settings.probe(s.model).names) {
@@ -309,6 +310,9 @@ std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s
   std::string overrides;
   for (const auto& o : settings.overrides)
     overrides += fmt::format("{}{}", overrides.empty() ? "" : ", ", json_string(o.key + "=" + o.value));
+  std::string includes;
+  for (const auto& [path, hash] : s.include_sha256)
+    includes += fmt::format("{}{{\"file\": {}, \"sha256\": {}}}", includes.empty() ? "" : ", ", json_string(path), json_string(hash));
   std::string metrics;
   for (std::size_t c = 0; c < s.columns.names.size(); ++c)
     metrics += fmt::format("{}    {}", c == 0 ? "" : ",\n", column_json(s.columns.names[c], column_values(s, static_cast<int>(c))));
@@ -332,6 +336,7 @@ std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s
       "  \"scenario\": {},\n"
       "  \"file\": {},\n"
       "  \"sha256\": {},\n"
+      "  \"includes\": [{}],\n"
       "  \"overrides\": [{}],\n"
       "  \"seeds\": {},\n"
       "  \"seed_count\": {},\n"
@@ -343,7 +348,7 @@ std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s
       "  \"curve_columns\": [\"trial\", \"median\", \"q1\", \"q3\", \"mean\", \"goal_rate\"],\n"
       "  \"curve\": [{}]\n"
       "}}\n",
-      json_string(kToolVersion), json_string(m.name), json_string(m.file), json_string(s.sha256), overrides,
+      json_string(kToolVersion), json_string(m.name), json_string(m.file), json_string(s.sha256), includes, overrides,
       json_string(compact_seeds(s.seeds)), s.seeds.size(), m.plan.trials(), sessions, settings.metrics.last,
       json_number(settings.metrics.criterion), settings.metrics.window, settings.metrics.settle, settings.bootstrap, metrics,
       curve_json);

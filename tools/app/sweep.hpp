@@ -90,6 +90,7 @@ private:
 struct ScenarioSweep {
   dsl::ScenarioModel model;          ///< as run: overrides, --trials applied
   std::string sha256;                ///< of the scenario file's bytes
+  std::vector<std::pair<std::string, std::string>> include_sha256; ///< each included file and its bytes' hash
   MetricColumns columns;
   std::vector<std::uint64_t> seeds;
   SeedTable per_seed;                        ///< row j: seeds[j]'s metrics, in columns order

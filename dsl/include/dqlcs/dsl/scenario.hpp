@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -20,14 +21,30 @@ namespace dqlcs::dsl {
 struct SourceLoc {
   std::uint32_t line = 0; ///< 1-based; 0 when unknown
   std::uint32_t column = 0;
+  std::shared_ptr<const std::string> file = {}; ///< the file it stands in, when known (an included file)
 };
 
 struct Diagnostic {
   std::string file;
   SourceLoc loc;
   std::string message;
-  /// "file:line:col: error: message"
+  std::string included_from = {}; ///< for an error in an included file: "a.toml:1:11", then its own includer
+  /// "file:line:col: error: message", then " (included from a.toml:1:11)" for an included file
   [[nodiscard]] std::string to_string() const;
+  /// An error of a whole file, or of something with no place in it (an override).
+  static Diagnostic of_file(std::string file, std::string message) {
+    Diagnostic d;
+    d.file = std::move(file);
+    d.message = std::move(message);
+    return d;
+  }
+};
+
+/// A file a scenario includes (`include = "../shared/curly.toml"`), directly or through another.
+struct IncludedFile {
+  std::string path;     ///< as opened: relative to the including file's folder
+  std::string from;     ///< the including file
+  SourceLoc at;         ///< where the include stands in it
 };
 
 template <class T>
@@ -107,6 +124,7 @@ struct SessionSpec {
 
 struct ScenarioSpec {
   std::string file;
+  std::vector<IncludedFile> includes; ///< in the order they were read
   Located<std::string> name;
   std::string description;
   std::uint64_t seed = 1;
@@ -149,6 +167,7 @@ struct ModuleInfo {
 
 struct ScenarioModel {
   std::string file;
+  std::vector<IncludedFile> includes; ///< every file the scenario includes, in the order read
   std::string name;
   std::string description;
   std::uint64_t seed = 1;
