@@ -12,6 +12,7 @@ add_executable(dqlcs_tests
   core/task_test.cpp
   core/dqlcs_test.cpp
   core/stats_test.cpp
+  core/experiment_test.cpp
   devices/geometry_test.cpp
   devices/sensors_test.cpp
   devices/b12_base_test.cpp
