@@ -299,7 +299,7 @@ int compare(const CompareArgs& a) {
   if (!models) return kBadInput;
   st->metrics.criterion = a.criterion;
   if (const std::uint32_t n = dqlcs::app::last_n_of(a.metric)) st->metrics.last = n;
-  st->bootstrap = std::min<std::uint32_t>(a.bootstrap, 1000); // the curves' intervals, for the plot
+  st->bootstrap = 0; // compare shows no per-trial intervals: draw none
   for (const auto& m : *models)
     if (dqlcs::app::metric_column(m, st->metrics, a.metric) < 0) {
       std::cerr << fmt::format("dqlcs compare: error: unknown metric '{}' for scenario '{}'; use {}\n", a.metric, m.name,

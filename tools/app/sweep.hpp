@@ -39,7 +39,7 @@ struct ProbeSpec {
 struct SweepSettings {
   MetricSettings metrics;
   unsigned jobs = 1;
-  std::uint32_t bootstrap = 1000;       ///< resamples of each bootstrap interval
+  std::uint32_t bootstrap = 1000;       ///< resamples of each per-trial bootstrap interval (0: none drawn)
   std::string keep_runs;                ///< when set: each run's `dqlcs run` files in <keep_runs>/<scenario>/runs/seed-<N>/
   std::vector<dsl::Override> overrides; ///< as applied to every scenario (recorded in sweep.json)
   std::string seeds_text;               ///< the --seeds text, recorded
