@@ -244,14 +244,33 @@ std::optional<dqlcs::app::SweepSettings> sweep_settings(const std::string& seeds
   return st;
 }
 
-int sweep(const SweepArgs& a) {
+/// What sweep and compare both start from: the seeds, the settings and the loaded scenarios.
+struct SweepInputs {
   std::vector<std::uint64_t> seeds;
-  auto st = sweep_settings(a.seeds, a.sets, a.jobs, seeds);
-  if (!st) return kBadInput;
-  const auto models = load_all(a.scenarios, a.sets, a.trials);
-  if (!models) return kBadInput;
+  dqlcs::app::SweepSettings settings;
+  std::vector<dqlcs::dsl::ScenarioModel> models;
+};
+std::optional<SweepInputs> prepare_sweep(const std::vector<std::string>& scenarios, const std::string& seeds_text,
+                                         const std::vector<std::string>& sets, unsigned jobs,
+                                         std::optional<std::uint32_t> trials, double criterion) {
+  SweepInputs in;
+  auto st = sweep_settings(seeds_text, sets, jobs, in.seeds);
+  if (!st) return std::nullopt;
+  auto models = load_all(scenarios, sets, trials);
+  if (!models) return std::nullopt;
+  in.settings = std::move(*st);
+  in.settings.metrics.criterion = criterion;
+  in.models = std::move(*models);
+  return in;
+}
+
+int sweep(const SweepArgs& a) {
+  auto in = prepare_sweep(a.scenarios, a.seeds, a.sets, a.jobs, a.trials, a.criterion);
+  if (!in) return kBadInput;
+  const auto& seeds = in->seeds;
+  const auto* models = &in->models;
+  auto* st = &in->settings;
   st->metrics.last = a.last;
-  st->metrics.criterion = a.criterion;
   st->bootstrap = a.bootstrap;
   if (a.keep_runs) {
     if (a.out.empty()) {
@@ -292,12 +311,11 @@ int compare(const CompareArgs& a) {
     std::cerr << "dqlcs compare: error: give two or more scenarios\n";
     return kBadInput;
   }
-  std::vector<std::uint64_t> seeds;
-  auto st = sweep_settings(a.seeds, a.sets, a.jobs, seeds);
-  if (!st) return kBadInput;
-  const auto models = load_all(a.scenarios, a.sets, a.trials);
-  if (!models) return kBadInput;
-  st->metrics.criterion = a.criterion;
+  auto in = prepare_sweep(a.scenarios, a.seeds, a.sets, a.jobs, a.trials, a.criterion);
+  if (!in) return kBadInput;
+  const auto& seeds = in->seeds;
+  const auto* models = &in->models;
+  auto* st = &in->settings;
   if (const std::uint32_t n = dqlcs::app::last_n_of(a.metric)) st->metrics.last = n;
   st->bootstrap = 0; // compare shows no per-trial intervals: draw none
   for (const auto& m : *models)
