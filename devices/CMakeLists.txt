@@ -2,8 +2,16 @@ add_library(dqlcs_devices
   src/geometry.cpp
   src/sensors.cpp
   src/b12_base.cpp
+  src/protocol.cpp
+  src/trace.cpp
+  src/radio_modem.cpp
+  src/serial_switch.cpp
+  src/base_link.cpp
+  src/command_computer.cpp
+  src/host_computer.cpp
+  src/estop_monitor.cpp
   src/robot_world.cpp
 )
 add_library(dqlcs::devices ALIAS dqlcs_devices)
 target_include_directories(dqlcs_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dqlcs_devices PUBLIC dqlcs::core Eigen3::Eigen PRIVATE dqlcs_warnings dqlcs_determinism)
+target_link_libraries(dqlcs_devices PUBLIC dqlcs::core Eigen3::Eigen PRIVATE fmt::fmt dqlcs_warnings dqlcs_determinism)

@@ -47,4 +47,15 @@ bool bumper_detects(const WorldMap& map, const Pose& sensor, const BumperDef& b)
   return d && *d <= b.range_m;
 }
 
+GroupSample sample_group(const WorldMap& map, const Pose& robot, const SensorGroupDef& g, bool missed) {
+  const Pose at = mount_pose(robot, g);
+  GroupSample s;
+  s.distance = missed ? std::nullopt : sonar_distance(map, at, g.sonar);
+  s.reading.range = scale_range(s.distance, g.sonar);
+  s.reading.goal1 = ir_detects(map, at, g.goal1);
+  s.reading.goal2 = ir_detects(map, at, g.goal2);
+  s.reading.obstacle = bumper_detects(map, at, g.bumper);
+  return s;
+}
+
 } // namespace dqlcs::devices

@@ -15,12 +15,14 @@ struct Span {
   SimTime start, end;
 };
 
+/// Keeps the trace as names: what a reader of a trace viewer sees.
 struct RecordingSink final : TraceSink {
-  void span(std::string_view track, std::string_view name, SimTime s, SimTime e, std::string_view) override {
-    spans.push_back({std::string(track), std::string(name), s, e});
-  }
-  void instant(std::string_view track, std::string_view name, SimTime, std::string_view) override {
-    instants.push_back(std::string(track) + ":" + std::string(name));
+  void record(const TraceEvent& e) override {
+    const std::vector<std::string> groups = {"left", "middle", "right"};
+    if (is_instant(e.phase))
+      instants.push_back(track_name(e, groups) + ":" + phase_name(e, groups));
+    else
+      spans.push_back({track_name(e, groups), phase_name(e, groups), e.start, e.end});
   }
   std::vector<Span> on(const std::string& track) const {
     std::vector<Span> out;

@@ -169,13 +169,14 @@ TEST_CASE("link faults: recovery armed on a link that never fails changes nothin
 
 TEST_CASE("timing: a motion segment that spans many cycles counts in each of them", "[tools]") {
   const auto m = test::shipped("scenarios/thesis/approach_goal.toml", 1);
-  app::TraceRecorder t;
+  app::TraceRecorder t(app::group_names(m));
   const SimTime s = SimTime::from_s(1);
+  using devices::Phase;
   for (std::int64_t c = 0; c < 100; ++c) {
-    t.span("host", "sense", s * c, s * c + SimTime::from_ms(100), "");
-    t.span("host", "hold", s * c + SimTime::from_ms(100), s * (c + 1), "");
+    t.record({.phase = Phase::sense, .start = s * c, .end = s * c + SimTime::from_ms(100)});
+    t.record({.phase = Phase::hold, .start = s * c + SimTime::from_ms(100), .end = s * (c + 1)});
   }
-  t.span("base", "moving", SimTime{}, s * 100, "0.1 m/s 0 deg/s");
+  t.record({.phase = Phase::moving, .start = SimTime{}, .end = s * 100, .translation_mps = 0.1});
   const auto r = app::analyse(m, t);
   CHECK(r.action_cycles == 100);
   CHECK(r.moving == Approx(1.0));

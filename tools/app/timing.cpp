@@ -24,54 +24,27 @@ SimTime median_of(std::vector<SimTime> v) {
 }
 
 /// Host timeline phases other than these are waits that other tracks explain.
-bool host_phase_counts(std::string_view name) { return name == "compute" || name == "hold" || name == "stall extension"; }
-
-/// The closed form of one action cycle (§5.1.6) from the scenario's timing parameters, the
-/// cycle's times of flight, its number of motor commands and its stall counter.
-SimTime closed_form_cycle(const devices::TimingDef& t, std::size_t groups, SimTime time_of_flight,
-                          std::size_t motor_commands, std::uint32_t stall_counter) {
-  const SimTime cm = t.modem.char_time();
-  const SimTime cb = t.base_link.char_time();
-  const auto n = static_cast<std::int64_t>(2 * groups); // sensor characters
-  SimTime total = cm;                                    // the request
-  total += time_of_flight + t.package_time;
-  total += cm * n + cm * (n - 1);                        // characters and the acks that poll the next
-  total += std::max(t.host_compute, cm);                 // the last ack runs alongside the compute
-  // Per motor command: "<T+>" (4), toggle, "T+\r" (3 base chars), toggle, ready; then
-  // "<TV hhhh>" (9), toggle, "TV hhhh\r" (8), toggle, ready.
-  total += (cm * 15 + t.toggle_time * 4 + cb * 11) * static_cast<std::int64_t>(motor_commands);
-  total += t.hold.scaled(std::max(1.0, t.stall_factor * static_cast<double>(stall_counter)));
-  return total;
+bool host_phase_counts(devices::Phase p) {
+  return p == devices::Phase::compute || p == devices::Phase::hold || p == devices::Phase::stall_extension;
 }
 
 } // namespace
 
-namespace {
-/// The index of `key` in `list`, appending it the first time it is seen.
-template <class Id>
-Id intern(std::map<std::string, Id, std::less<>>& ids, std::vector<std::string>& list, std::string_view key) {
-  if (auto it = ids.find(key); it != ids.end()) return it->second;
-  const auto id = static_cast<Id>(list.size());
-  list.emplace_back(key);
-  ids.emplace(std::string(key), id);
-  return id;
-}
-} // namespace
-
-std::uint16_t TraceRecorder::track_id(std::string_view t) { return intern(track_ids_, tracks_, t); }
-
-std::uint32_t TraceRecorder::name_id(std::string_view n) { return intern(name_ids_, names_, n); }
-
-void TraceRecorder::span(std::string_view track, std::string_view name, SimTime start, SimTime end, std::string_view detail) {
-  spans_.push_back({track_id(track), name_id(name), (start + offset_).ns(), (end + offset_).ns(), std::string(detail)});
+void TraceRecorder::record(const devices::TraceEvent& e) {
+  devices::TraceEvent shifted = e;
+  shifted.start += offset_;
+  shifted.end += offset_;
+  events_.push_back(shifted);
 }
 
-void TraceRecorder::instant(std::string_view track, std::string_view name, SimTime at, std::string_view detail) {
-  instants_.push_back({track_id(track), name_id(name), (at + offset_).ns(), std::string(detail)});
+std::vector<std::string> group_names(const dsl::ScenarioModel& m) {
+  std::vector<std::string> names;
+  for (const auto& g : m.world.robot.groups) names.push_back(g.name);
+  return names;
 }
 
 TimingRun run_timing(const dsl::ScenarioModel& m, std::optional<std::uint64_t> max_cycles) {
-  TimingRun run;
+  TimingRun run{TimingReport{}, TraceRecorder(group_names(m))};
   DqlcsAgent agent = make_agent(m);
   devices::RobotWorld world(m.world, &run.trace);
   devices::LinkCounters total;
@@ -92,24 +65,29 @@ TimingRun run_timing(const dsl::ScenarioModel& m, std::optional<std::uint64_t> m
 }
 
 TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
+  using devices::Phase;
+  using devices::Track;
   TimingReport r;
   r.scenario = m.name;
   r.seed = m.seed;
   r.modem_char = m.world.timing.modem.char_time();
+  const std::vector<devices::TraceEvent>& ev = tr.events();
+  const std::vector<std::string>& groups = tr.group_names();
 
-  // Spans in time order (stable: emission order among equal starts).
-  std::vector<std::size_t> order(tr.spans().size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return tr.spans()[a].start_ns < tr.spans()[b].start_ns; });
+  // Spans in time order (stable: emission order among equal starts); instants in emission order.
+  std::vector<std::size_t> order;
+  std::vector<std::size_t> instants;
+  for (std::size_t i = 0; i < ev.size(); ++i) (devices::is_instant(ev[i].phase) ? instants : order).push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ev[a].start < ev[b].start; });
 
   std::int64_t run_end = 0;
   std::vector<std::int64_t> cycle_starts;
-  std::vector<const TraceRecorder::Span*> motion_segments; // the base track: in time order, never overlapping
+  std::vector<const devices::TraceEvent*> motion_segments; // the base track: in time order, never overlapping
   for (const std::size_t i : order) {
-    const auto& s = tr.spans()[i];
-    run_end = std::max(run_end, s.end_ns);
-    if (tr.track_name(s.track) == "host" && tr.name(s.name) == "sense") cycle_starts.push_back(s.start_ns);
-    if (tr.track_name(s.track) == "base") motion_segments.push_back(&s);
+    const auto& s = ev[i];
+    run_end = std::max(run_end, s.end.ns());
+    if (s.phase == Phase::sense) cycle_starts.push_back(s.start.ns());
+    if (s.phase == Phase::moving) motion_segments.push_back(&s);
   }
   r.sim_time_s = static_cast<double>(run_end) * 1e-9;
 
@@ -136,53 +114,45 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
     const std::int64_t c0 = cycle_starts[c];
     const std::int64_t c1 = c + 1 < cycle_starts.size() ? cycle_starts[c + 1] : run_end;
     // The spans that start inside the cycle.
-    while (cursor < order.size() && tr.spans()[order[cursor]].start_ns < c0) ++cursor;
-    std::vector<const TraceRecorder::Span*> in;
+    while (cursor < order.size() && ev[order[cursor]].start.ns() < c0) ++cursor;
+    std::vector<const devices::TraceEvent*> in;
     bool has_hold = false;
     std::int64_t moving = 0;
     double metres = 0.0;
     double degrees = 0.0;
-    auto motion = [&](const TraceRecorder::Span& s, std::int64_t from, std::int64_t to) {
-      moving += to - from;
-      double v = 0.0, w = 0.0;
-      if (std::sscanf(s.detail.c_str(), "%lf m/s %lf deg/s", &v, &w) == 2) {
-        metres += std::abs(v) * static_cast<double>(to - from) * 1e-9;
-        degrees += std::abs(w) * static_cast<double>(to - from) * 1e-9;
-      }
-    };
-    for (std::size_t k = cursor; k < order.size() && tr.spans()[order[k]].start_ns < c1; ++k) {
-      const auto& s = tr.spans()[order[k]];
-      const std::string& track = tr.track_name(s.track);
-      const std::string& name = tr.name(s.name);
-      if (track == "base") continue; // motion is summed below
-      if (track == "host" && name == "hold") has_hold = true;
-      if (track == "host" && !host_phase_counts(name)) continue;
-      if (track == "estop") continue;
+    for (std::size_t k = cursor; k < order.size() && ev[order[k]].start.ns() < c1; ++k) {
+      const auto& s = ev[order[k]];
+      const Track track = devices::track_of(s.phase);
+      if (track == Track::base) continue; // motion is summed below
+      if (s.phase == Phase::hold) has_hold = true;
+      if (track == Track::host && !host_phase_counts(s.phase)) continue;
       in.push_back(&s);
     }
     // The base's motion segments that overlap the cycle, however long ago they began.
-    while (motion_cursor < motion_segments.size() && motion_segments[motion_cursor]->end_ns <= c0) ++motion_cursor;
-    for (std::size_t k = motion_cursor; k < motion_segments.size() && motion_segments[k]->start_ns < c1; ++k)
-      motion(*motion_segments[k], std::max(c0, motion_segments[k]->start_ns), std::min(c1, motion_segments[k]->end_ns));
+    while (motion_cursor < motion_segments.size() && motion_segments[motion_cursor]->end.ns() <= c0) ++motion_cursor;
+    for (std::size_t k = motion_cursor; k < motion_segments.size() && motion_segments[k]->start.ns() < c1; ++k) {
+      const auto& s = *motion_segments[k];
+      const std::int64_t from = std::max(c0, s.start.ns());
+      const std::int64_t to = std::min(c1, s.end.ns());
+      moving += to - from;
+      metres += std::abs(s.translation_mps) * static_cast<double>(to - from) * 1e-9;
+      degrees += std::abs(devices::to_deg(s.rotation_radps)) * static_cast<double>(to - from) * 1e-9;
+    }
     std::uint32_t stall = 0;
-    while (instant_cursor < tr.instants().size() && tr.instants()[instant_cursor].at_ns < c0) ++instant_cursor;
-    for (std::size_t k = instant_cursor; k < tr.instants().size() && tr.instants()[k].at_ns < c1; ++k)
-      if (tr.name(tr.instants()[k].name) == "decide") {
-        const std::string& d = tr.instants()[k].detail;
-        const auto p = d.rfind("stall ");
-        if (p != std::string::npos) stall = static_cast<std::uint32_t>(std::stoul(d.substr(p + 6)));
-      }
+    while (instant_cursor < instants.size() && ev[instants[instant_cursor]].start.ns() < c0) ++instant_cursor;
+    for (std::size_t k = instant_cursor; k < instants.size() && ev[instants[k]].start.ns() < c1; ++k)
+      if (ev[instants[k]].phase == Phase::decide) stall = ev[instants[k]].stall_counter;
     if (!has_hold) continue; // the last cycle of a trial (kill) or an abandoned one
 
     // Critical path: walk back from the cycle's end through the span that ends there.
-    std::set<const TraceRecorder::Span*> critical;
+    std::set<const devices::TraceEvent*> critical;
     std::int64_t at = c1;
     while (at > c0) {
-      const TraceRecorder::Span* best = nullptr;
+      const devices::TraceEvent* best = nullptr;
       std::int64_t latest_end = c0;
       for (const auto* s : in) {
-        if (s->end_ns == at && s->start_ns < at && (best == nullptr || s->start_ns < best->start_ns)) best = s;
-        if (s->end_ns < at) latest_end = std::max(latest_end, s->end_ns);
+        if (s->end.ns() == at && s->start.ns() < at && (best == nullptr || s->start < best->start)) best = s;
+        if (s->end.ns() < at) latest_end = std::max(latest_end, s->end.ns());
       }
       if (best == nullptr) {
         idle_ns += at - latest_end;
@@ -190,33 +160,35 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
         continue;
       }
       critical.insert(best);
-      at = best->start_ns;
+      at = best->start.ns();
     }
 
     std::map<std::string, std::pair<std::int64_t, std::int64_t>> cycle_phase; // duration, critical
     std::map<std::string, std::int64_t> first_start;
     SimTime tof{};
-    std::size_t motor_commands = 0; // executed by the base this cycle
-    std::set<std::string> commanded; // direction commands the host sent (an E-stop discards them)
+    std::size_t motor_commands = 0;           // executed by the base this cycle
+    std::set<devices::CommandKind> commanded; // direction commands the host sent (an E-stop discards them)
+    bool retransmitted = false;
     for (const auto* s : in) {
-      const std::string& name = tr.name(s->name);
-      const std::string& track = tr.track_name(s->track);
+      const std::string name = devices::phase_name(*s, groups);
+      const Track track = devices::track_of(s->phase);
+      const std::int64_t d = s->duration().ns();
       auto& [dur, crit] = cycle_phase[name];
-      dur += s->end_ns - s->start_ns;
-      const bool on_path = critical.count(s) != 0;
-      if (on_path) {
-        crit += s->end_ns - s->start_ns;
-        const std::int64_t d = s->end_ns - s->start_ns;
-        if (starts_with(track, "modem") || track == "switch" || track == "base_link") link_ns += d;
-        else if (starts_with(track, "sonar") || track == "command_computer") sensing_ns += d;
-        else if (name == "compute") compute_ns += d;
-        else if (name == "hold" || name == "stall extension") hold_ns += d;
+      dur += d;
+      if (critical.count(s) != 0) {
+        crit += d;
+        if (track == Track::modem_down || track == Track::modem_up || track == Track::serial_switch || track == Track::base_link)
+          link_ns += d;
+        else if (track == Track::sonar || track == Track::command_computer) sensing_ns += d;
+        else if (s->phase == Phase::compute) compute_ns += d;
+        else if (s->phase == Phase::hold || s->phase == Phase::stall_extension) hold_ns += d;
       }
-      if (!first_start.count(name)) first_start[name] = s->start_ns - c0;
-      if (starts_with(track, "sonar")) tof += SimTime::from_ns(s->end_ns - s->start_ns);
-      if (track == "base_link" && name.find("direction") != std::string::npos) ++motor_commands;
-      if (track == "modem.down" && name.find("direction command") != std::string::npos) commanded.insert(name);
-      if (acc.find(name) == acc.end()) acc[name].track = track;
+      if (!first_start.count(name)) first_start[name] = s->start.ns() - c0;
+      if (track == Track::sonar) tof += s->duration();
+      if (s->phase == Phase::command_to_base && devices::is_direction(s->command)) ++motor_commands;
+      if (s->phase == Phase::frame_char && devices::is_direction(s->command)) commanded.insert(s->command);
+      retransmitted = retransmitted || s->retransmission;
+      if (acc.find(name) == acc.end()) acc[name].track = devices::track_name(*s, groups);
     }
     for (const auto& [name, dc] : cycle_phase) {
       Acc& a = acc[name];
@@ -233,12 +205,11 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
     degrees_sum += degrees;
     // The closed form is the regular cycle: one with retransmissions, or whose commands the E-stop
     // discarded, is left out of the cross-check (and counted).
-    bool retransmitted = false;
-    for (const auto* sp : in) retransmitted = retransmitted || sp->detail.find(" again") != std::string::npos;
     if (motor_commands != commanded.size() || retransmitted) {
       ++r.analytic_skipped;
     } else {
-      const SimTime analytic = closed_form_cycle(m.world.timing, m.world.robot.groups.size(), tof, motor_commands, stall);
+      const SimTime analytic =
+          devices::closed_form_cycle(m.world.timing, m.world.robot.groups.size(), tof, motor_commands, stall);
       analytic_sum += analytic.seconds();
       simulated_sum += cycle.seconds();
       analytic_max_diff = std::max(analytic_max_diff, std::abs((analytic - cycle).ns()));
@@ -367,16 +338,27 @@ std::string format_report(const TimingReport& r, Format f) {
 }
 
 std::string chrome_trace_json(const TraceRecorder& t, const std::string& process_name) {
-  // Device tracks in a fixed order, then any others as they first appeared.
+  using devices::Phase;
+  const auto& groups = t.group_names();
+  // Tracks in order of first appearance; then the device tracks in a fixed order before the rest.
+  std::vector<std::string> tracks;
+  std::vector<std::size_t> track_of_event;
+  track_of_event.reserve(t.events().size());
+  for (const auto& e : t.events()) {
+    const std::string name = devices::track_name(e, groups);
+    auto it = std::find(tracks.begin(), tracks.end(), name);
+    if (it == tracks.end()) it = tracks.insert(tracks.end(), name);
+    track_of_event.push_back(static_cast<std::size_t>(it - tracks.begin()));
+  }
   const std::vector<std::string> preferred = {"host", "modem.down", "modem.up", "command_computer", "switch", "base_link", "base"};
-  std::vector<std::uint16_t> order;
+  std::vector<std::size_t> order;
   for (const auto& p : preferred)
-    for (std::uint16_t i = 0; i < t.track_count(); ++i)
-      if (t.track_name(i) == p) order.push_back(i);
-  for (std::uint16_t i = 0; i < t.track_count(); ++i)
+    for (std::size_t i = 0; i < tracks.size(); ++i)
+      if (tracks[i] == p) order.push_back(i);
+  for (std::size_t i = 0; i < tracks.size(); ++i)
     if (std::find(order.begin(), order.end(), i) == order.end()) order.push_back(i);
-  std::vector<int> tid(t.track_count());
-  for (std::size_t k = 0; k < order.size(); ++k) tid[order[k]] = static_cast<int>(k + 1);
+  std::vector<std::size_t> tid(tracks.size());
+  for (std::size_t k = 0; k < order.size(); ++k) tid[order[k]] = k + 1;
 
   std::string out = "{\"displayTimeUnit\": \"ms\", \"otherData\": {\"generator\": \"dqlcs timing\"}, \"traceEvents\": [\n";
   out += fmt::format("{{\"name\": \"process_name\", \"ph\": \"M\", \"pid\": 1, \"tid\": 0, \"args\": {{\"name\": {}}}}}",
@@ -384,23 +366,30 @@ std::string chrome_trace_json(const TraceRecorder& t, const std::string& process
   for (std::size_t k = 0; k < order.size(); ++k) {
     out += fmt::format(",\n{{\"name\": \"thread_name\", \"ph\": \"M\", \"pid\": 1, \"tid\": {0}, \"args\": {{\"name\": {1}}}}}"
                        ",\n{{\"name\": \"thread_sort_index\", \"ph\": \"M\", \"pid\": 1, \"tid\": {0}, \"args\": {{\"sort_index\": {0}}}}}",
-                       k + 1, json_string(t.track_name(order[k])));
+                       k + 1, json_string(tracks[order[k]]));
   }
-  for (const auto& s : t.spans())
-    out += fmt::format(",\n{{\"name\": {}, \"cat\": {}, \"ph\": \"X\", \"ts\": {}, \"dur\": {}, \"pid\": 1, \"tid\": {}, "
-                       "\"args\": {{\"detail\": {}}}}}",
-                       json_string(t.name(s.name)), json_string(t.track_name(s.track)), micros(s.start_ns),
-                       micros(s.end_ns - s.start_ns), tid[s.track], json_string(s.detail));
-  for (const auto& i : t.instants()) {
-    std::string args = fmt::format("\"detail\": {}", json_string(i.detail));
-    // Decisions carry the decoded state and the chosen action as arguments of their own.
-    unsigned state = 0, action = 0, stall = 0;
-    if (t.name(i.name) == "decide" && std::sscanf(i.detail.c_str(), "state %u action %u stall %u", &state, &action, &stall) == 3)
-      args += fmt::format(", \"state\": {}, \"action\": {}, \"stall_counter\": {}", state, action, stall);
-    out += fmt::format(",\n{{\"name\": {}, \"cat\": {}, \"ph\": \"i\", \"s\": \"t\", \"ts\": {}, \"pid\": 1, \"tid\": {}, "
-                       "\"args\": {{{}}}}}",
-                       json_string(t.name(i.name)), json_string(t.track_name(i.track)), micros(i.at_ns), tid[i.track], args);
-  }
+  // Spans ("X"), then instants ("i"), each in the order they happened.
+  for (int pass = 0; pass < 2; ++pass)
+    for (std::size_t i = 0; i < t.events().size(); ++i) {
+      const auto& e = t.events()[i];
+      const bool instant = devices::is_instant(e.phase);
+      if (instant != (pass == 1)) continue;
+      const std::string name = json_string(devices::phase_name(e, groups));
+      const std::string cat = json_string(tracks[track_of_event[i]]);
+      std::string args = fmt::format("\"detail\": {}", json_string(devices::detail(e)));
+      if (!instant) {
+        out += fmt::format(",\n{{\"name\": {}, \"cat\": {}, \"ph\": \"X\", \"ts\": {}, \"dur\": {}, \"pid\": 1, \"tid\": {}, "
+                           "\"args\": {{{}}}}}",
+                           name, cat, micros(e.start.ns()), micros(e.duration().ns()), tid[track_of_event[i]], args);
+        continue;
+      }
+      // Decisions carry the decoded state and the chosen action as arguments of their own.
+      if (e.phase == Phase::decide)
+        args += fmt::format(", \"state\": {}, \"action\": {}, \"stall_counter\": {}", e.state, e.action_bits, e.stall_counter);
+      out += fmt::format(",\n{{\"name\": {}, \"cat\": {}, \"ph\": \"i\", \"s\": \"t\", \"ts\": {}, \"pid\": 1, \"tid\": {}, "
+                         "\"args\": {{{}}}}}",
+                         name, cat, micros(e.start.ns()), tid[track_of_event[i]], args);
+    }
   return out + "\n]}\n";
 }
 

@@ -3,59 +3,38 @@
 // device tracks; the analysis splits it into cycles (host request to host request), sums each
 // phase per cycle, walks each cycle's critical path backwards from its end, and checks the
 // simulated cycle time against a closed form computed from the scenario's timing parameters.
-#include "dqlcs/core/trace.hpp"
 #include "dqlcs/devices/robot_world.hpp"
+#include "dqlcs/devices/trace.hpp"
 #include "dqlcs/dsl/scenario.hpp"
 #include "run.hpp"
 
 #include <cstdint>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace dqlcs::app {
 
-/// Keeps every span and instant of a run, shifted by the start of the running trial.
-class TraceRecorder final : public TraceSink {
+/// Keeps every event of a run, shifted by the start of the running trial.
+class TraceRecorder final : public devices::TraceSink {
 public:
-  struct Span {
-    std::uint16_t track;
-    std::uint32_t name;
-    std::int64_t start_ns;
-    std::int64_t end_ns;
-    std::string detail;
-  };
-  struct Instant {
-    std::uint16_t track;
-    std::uint32_t name;
-    std::int64_t at_ns;
-    std::string detail;
-  };
-
-  void span(std::string_view track, std::string_view name, SimTime start, SimTime end, std::string_view detail) override;
-  void instant(std::string_view track, std::string_view name, SimTime at, std::string_view detail) override;
+  /// `group_names`: the sensor groups, in packet order (they name the sonar tracks).
+  explicit TraceRecorder(std::vector<std::string> group_names) : group_names_(std::move(group_names)) {}
+  void record(const devices::TraceEvent& e) override;
   /// Times recorded from now on are shifted by `offset` (the run time at which the trial began).
   void set_offset(SimTime offset) { offset_ = offset; }
 
-  [[nodiscard]] const std::vector<Span>& spans() const { return spans_; }
-  [[nodiscard]] const std::vector<Instant>& instants() const { return instants_; }
-  [[nodiscard]] const std::string& track_name(std::uint16_t i) const { return tracks_[i]; }
-  [[nodiscard]] std::size_t track_count() const { return tracks_.size(); }
-  [[nodiscard]] const std::string& name(std::uint32_t i) const { return names_[i]; }
+  [[nodiscard]] const std::vector<devices::TraceEvent>& events() const { return events_; }
+  [[nodiscard]] const std::vector<std::string>& group_names() const { return group_names_; }
 
 private:
-  std::uint16_t track_id(std::string_view t);
-  std::uint32_t name_id(std::string_view n);
-
+  std::vector<std::string> group_names_;
   SimTime offset_{};
-  std::vector<Span> spans_;
-  std::vector<Instant> instants_;
-  std::vector<std::string> tracks_;
-  std::vector<std::string> names_;
-  std::map<std::string, std::uint16_t, std::less<>> track_ids_;
-  std::map<std::string, std::uint32_t, std::less<>> name_ids_;
+  std::vector<devices::TraceEvent> events_;
 };
+
+/// The names of the scenario's sensor groups, in packet order.
+std::vector<std::string> group_names(const dsl::ScenarioModel& m);
 
 struct PhaseStats {
   std::string name;

@@ -57,4 +57,12 @@ bool ir_detects(const WorldMap& map, const Pose& sensor, const IrDetectorDef& d)
 /// True when any object lies inside the bumper's cone within its range.
 bool bumper_detects(const WorldMap& map, const Pose& sensor, const BumperDef& b);
 
+/// One group read at once: what the command computer packs, and the distance the ping answered.
+struct GroupSample {
+  GroupReading reading;
+  std::optional<double> distance; ///< nullopt: no echo
+};
+/// Reads group `g` with the robot at `robot`; `missed`: the ping misses every object.
+GroupSample sample_group(const WorldMap& map, const Pose& robot, const SensorGroupDef& g, bool missed);
+
 } // namespace dqlcs::devices

@@ -1,0 +1,56 @@
+#pragma once
+// The wired serial line from the command computer to the B12's base computer (§5.1.5), and the
+// base computer at its end: a command arrives when its last character (the terminator) has been
+// sent, and the base then runs at the commanded velocities until told otherwise. The base track
+// of the trace gets one "moving" span per stretch of constant non-zero velocities.
+#include "dqlcs/core/scheduler.hpp"
+#include "dqlcs/devices/b12_base.hpp"
+#include "dqlcs/devices/protocol.hpp"
+#include "dqlcs/devices/trace.hpp"
+
+#include <string>
+
+namespace dqlcs::devices {
+
+/// Told when a command has reached the base (steps 6 and 10 of §5.1.6 are over).
+class BaseListener {
+public:
+  virtual void on_base_sent() = 0;
+
+protected:
+  ~BaseListener() = default;
+};
+
+class BaseLink final : public EventHandler {
+public:
+  BaseLink(Scheduler& sched, const SerialDef& line, B12Base& base, LinkCounters& counters, Tracer trace)
+      : sched_(sched), line_(line), base_(base), counters_(counters), trace_(trace) {}
+  void connect(BaseListener& listener) { listener_ = &listener; }
+
+  /// Sends `command` and its terminator; the base executes it on arrival.
+  void transmit(std::string command);
+  /// The E-stop's KI, whose transmission the interrupt has already timed, reaches the base now.
+  void kill_now();
+  /// Ends the open "moving" span at now() (at the end of a trial).
+  void close_motion();
+  /// How long `chars` characters take on this line.
+  [[nodiscard]] SimTime time_of(std::size_t chars) const { return line_.char_time() * static_cast<std::int64_t>(chars); }
+
+  void on_event(std::uint32_t kind, std::uint64_t arg) override;
+
+private:
+  void execute(std::string_view command);
+
+  Scheduler& sched_;
+  const SerialDef& line_;
+  B12Base& base_;
+  LinkCounters& counters_;
+  Tracer trace_;
+  BaseListener* listener_ = nullptr;
+  std::string pending_;           ///< the command on the line
+  double segment_v_ = 0.0;        ///< the base's velocities since moving_since_ (m/s, rad/s CCW)
+  double segment_w_ = 0.0;
+  SimTime moving_since_{};
+};
+
+} // namespace dqlcs::devices
