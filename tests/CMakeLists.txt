@@ -17,6 +17,12 @@ add_executable(dqlcs_tests
   devices/sensors_test.cpp
   devices/b12_base_test.cpp
   devices/robot_world_test.cpp
+  devices/radio_modem_test.cpp
+  devices/serial_switch_test.cpp
+  devices/base_link_test.cpp
+  devices/command_computer_test.cpp
+  devices/host_computer_test.cpp
+  devices/link_faults_test.cpp
   dsl/scenario_test.cpp
   tools/run_test.cpp
   tools/thesis_scenarios_test.cpp

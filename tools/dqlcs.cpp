@@ -386,13 +386,13 @@ int check(const std::string& path, const std::vector<std::string>& sets) {
                              md.output_bits, md.cover ? "covering" : fmt::format("{} classifiers", classifiers),
                              md.actions ? ", has robot actions" : "");
   }
-  for (std::uint32_t s = 0; s < m.sessions.size(); ++s) {
-    const auto& sd = m.sessions[s];
+  for (std::uint32_t s = 0; s < m.plan.sessions.size(); ++s) {
+    const auto& sd = m.plan.sessions[s];
     std::string learners;
     for (std::uint32_t u = 0; u < sd.learns.size(); ++u)
       if (sd.learns[u]) learners += (learners.empty() ? "" : ", ") + m.arch.modules[u].name;
     std::cout << fmt::format("  session '{}': {} trials, driven by {}, learning: {}, credit {}\n", sd.name,
-                             m.plan.sessions[s].trials, sd.driver ? m.arch.modules[*sd.driver].name : std::string("the peers"),
+                             sd.trials, sd.driver ? m.arch.modules[*sd.driver].name : std::string("the peers"),
                              learners.empty() ? "none" : learners, sd.credit == dqlcs::Credit::routed ? "routed" : "holistic");
   }
   return kOk;

@@ -46,7 +46,7 @@ std::vector<std::uint32_t> Architecture::closure(std::uint32_t root) const {
   return order;
 }
 
-DqlcsAgent::DqlcsAgent(Architecture arch, std::vector<SessionDef> sessions, std::vector<Qlcs> learners, RngStream mediator,
+DqlcsAgent::DqlcsAgent(Architecture arch, std::vector<Session> sessions, std::vector<Qlcs> learners, RngStream mediator,
                        UpdateObserver* observer)
     : arch_(std::move(arch)), sessions_(std::move(sessions)), learners_(std::move(learners)), mediator_(mediator),
       observer_(observer), pending_(arch_.modules.size()), output_(arch_.modules.size(), 0) {
@@ -55,14 +55,14 @@ DqlcsAgent::DqlcsAgent(Architecture arch, std::vector<SessionDef> sessions, std:
 }
 
 bool DqlcsAgent::drives(std::uint32_t module) const {
-  const SessionDef& s = sessions_[session_];
+  const Session& s = sessions_[session_];
   if (s.driver) return *s.driver == module;
   return std::find(arch_.peer->members.begin(), arch_.peer->members.end(), module) != arch_.peer->members.end();
 }
 
 void DqlcsAgent::begin_session(std::uint32_t session) {
   session_ = session;
-  const SessionDef& s = sessions_[session];
+  const Session& s = sessions_[session];
   order_.clear();
   if (s.driver) {
     order_ = arch_.closure(*s.driver);
@@ -112,7 +112,7 @@ DqlcsAgent::Pending DqlcsAgent::pending_for(std::uint32_t module, std::uint32_t 
 }
 
 double DqlcsAgent::cost_for(std::uint32_t module, const Percept& p, double total) const {
-  const SessionDef& s = sessions_[session_];
+  const Session& s = sessions_[session_];
   if (s.credit == Credit::holistic || drives(module)) return total;
   return s.costs.cost_for(p, module);
 }
@@ -143,7 +143,7 @@ void DqlcsAgent::credit(std::uint32_t module, double cost, std::optional<std::ui
 }
 
 Decision DqlcsAgent::on_percept(const Percept& p) {
-  const SessionDef& s = sessions_[session_];
+  const Session& s = sessions_[session_];
   const bool at_goal = s.goal.reached(p);
   const bool acted = cycles_ > 0;
   const double total = s.costs.cost(p);

@@ -14,7 +14,7 @@ std::string_view to_string(Outcome o) {
   return "?";
 }
 
-std::uint32_t SessionPlan::start_for(std::uint32_t trial) const {
+std::uint32_t Session::start_for(std::uint32_t trial) const {
   std::uint32_t idx = 0;
   for (const auto& b : starts)
     if (trial >= b.first && trial <= b.last) idx = b.start_index;
@@ -44,7 +44,7 @@ std::pair<std::uint32_t, std::uint32_t> ExperimentPlan::span(std::uint32_t sessi
 
 void ExperimentPlan::resize(std::uint32_t n) {
   std::uint32_t before = 0;
-  std::vector<SessionPlan> kept;
+  std::vector<Session> kept;
   for (auto s : sessions) {
     if (before >= n) break;
     const std::uint32_t room = n - before;
@@ -60,7 +60,7 @@ void ExperimentPlan::resize(std::uint32_t n) {
     kept.push_back(s);
   }
   if (before < n && !kept.empty()) {
-    SessionPlan& last = kept.back();
+    Session& last = kept.back();
     last.trials += n - before;
     auto it = std::max_element(last.starts.begin(), last.starts.end(), [](const auto& a, const auto& b) { return a.last < b.last; });
     if (it != last.starts.end()) it->last = last.trials;

@@ -98,7 +98,8 @@ std::string detail(const TraceEvent& e) {
     return d;
   }
   case Track::base_link: return std::string(e.command_text());
-  case Track::base: return fmt::format("{} m/s {} deg/s", e.translation_mps, to_deg(e.rotation_radps));
+  case Track::base: // + 0.0: a velocity of -0 reads as 0
+    return fmt::format("{} m/s {} deg/s", e.translation_mps + 0.0, to_deg(e.rotation_radps) + 0.0);
   case Track::sonar: return std::isnan(e.echo_m) ? std::string("no echo") : fmt::format("{:.3f} m", e.echo_m);
   default: break;
   }

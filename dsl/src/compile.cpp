@@ -338,7 +338,7 @@ private:
   }
 
   void session(const SessionSpec& ss, const std::string& name, ScenarioModel& m) {
-    SessionDef def;
+    Session def;
     def.name = name;
     def.max_cycles = ss.max_cycles;
     def.frozen_greedy = ss.frozen.value == "greedy";
@@ -398,12 +398,8 @@ private:
       for (const auto& t : def.costs.terms) any = any || !t.modules.empty();
       if (!any) d_.error(ss.credit.loc, "credit = \"routed\" needs cost terms that name their modules (modules = [...])");
     }
-    m.sessions.push_back(def);
-
-    SessionPlan plan;
-    plan.name = name;
     const auto n = static_cast<std::uint32_t>(ss.trials.value);
-    plan.trials = n;
+    def.trials = n;
     std::vector<int> owner(n + 1, -1);
     for (std::size_t i = 0; i < ss.starts.value.size(); ++i) {
       const auto& st = ss.starts.value[i];
@@ -420,7 +416,7 @@ private:
         }
         owner[t] = static_cast<int>(i);
       }
-      plan.starts.push_back(StartBlock{static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last),
+      def.starts.push_back(StartBlock{static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last),
                                        static_cast<std::uint32_t>(m.world.starts.size())});
       m.world.starts.push_back(st.pose);
     }
@@ -429,7 +425,7 @@ private:
         d_.error(ss.starts.loc, fmt::format("trial {} has no start pose: starts must cover trials 1..{}", t, n));
         break;
       }
-    m.plan.sessions.push_back(plan);
+    m.plan.sessions.push_back(std::move(def));
   }
 
   void sessions(ScenarioModel& m) {

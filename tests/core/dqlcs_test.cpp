@@ -53,8 +53,8 @@ std::vector<Qlcs> learners_for(const Architecture& a) {
   return out;
 }
 
-SessionDef session(std::optional<std::uint32_t> driver, std::vector<bool> learns, std::uint32_t max_cycles = 50) {
-  SessionDef s;
+Session session(std::optional<std::uint32_t> driver, std::vector<bool> learns, std::uint32_t max_cycles = 50) {
+  Session s;
   s.name = "s";
   s.driver = driver;
   s.learns = std::move(learns);
@@ -174,7 +174,7 @@ TEST_CASE("dqlcs: holistic credit gives every module the whole cost - routed cre
   Architecture a = dol();
   for (const Credit credit : {Credit::holistic, Credit::routed}) {
     Log log;
-    SessionDef s = session(2, {true, true, true});
+    Session s = session(2, {true, true, true});
     s.credit = credit;
     DqlcsAgent agent(a, {s}, learners_for(a), RngStream(1, "mediator"), &log);
     agent.begin_trial({1, 0, 0});
@@ -236,7 +236,7 @@ TEST_CASE("dqlcs: peers each nominate and only the chosen nominator is reinforce
                module("p3", {sensor(1, SensorKind::range)}, 1, c, 0.1)};
   a.peer = PeerGroup{{0, 1, 2}, 0.1};
   Log log;
-  SessionDef s = session(std::nullopt, {true, true, true});
+  Session s = session(std::nullopt, {true, true, true});
   s.costs.terms.resize(1);
   s.goal.clauses.resize(1);
   DqlcsAgent agent(a, {s}, learners_for(a), RngStream(1, "mediator"), &log);

@@ -9,8 +9,8 @@ namespace {
 /// Two sessions: "a" of 5 trials (blocks 1-3 from start 0, 4-5 from start 1), "b" of 4 from start 2.
 ExperimentPlan two_sessions() {
   ExperimentPlan p;
-  p.sessions.push_back(SessionPlan{"a", 5, {{1, 3, 0}, {4, 5, 1}}});
-  p.sessions.push_back(SessionPlan{"b", 4, {{1, 4, 2}}});
+  p.sessions.push_back(Session{.name = "a", .trials = 5, .starts = {{1, 3, 0}, {4, 5, 1}}});
+  p.sessions.push_back(Session{.name = "b", .trials = 4, .starts = {{1, 4, 2}}});
   return p;
 }
 

@@ -1,4 +1,5 @@
 #include "dqlcs/devices/robot_world.hpp"
+#include "world_support.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -7,6 +8,10 @@
 
 using namespace dqlcs;
 using namespace dqlcs::devices;
+using dqlcs::test::curly_facing_beacon;
+using dqlcs::test::FixedAgent;
+using dqlcs::test::kForward;
+using dqlcs::test::kStill;
 
 namespace {
 
@@ -33,57 +38,6 @@ struct RecordingSink final : TraceSink {
   std::vector<Span> spans;
   std::vector<std::string> instants;
 };
-
-/// Acts `cycles` times with one fixed motor command and the given stall counters, then ends.
-struct FixedAgent final : Agent {
-  FixedAgent(MotorCommand c, std::uint32_t n, std::vector<std::uint32_t> stalls = {})
-      : command(c), cycles_wanted(n), stall(std::move(stalls)) {}
-  void begin_trial(const TrialContext&) override { taken = 0; }
-  Decision on_percept(const Percept& p) override {
-    percepts.push_back(p);
-    Decision d;
-    if (taken == cycles_wanted) {
-      d.kind = Decision::Kind::goal;
-      return d;
-    }
-    d.action.commands[0] = command;
-    d.action.count = 1;
-    d.stall_counter = taken < stall.size() ? stall[taken] : 0;
-    ++taken;
-    return d;
-  }
-  void on_estop() override { estopped = true; }
-  std::uint32_t cycles() const override { return taken; }
-  double trial_cost() const override { return 0.0; }
-
-  MotorCommand command;
-  std::uint32_t cycles_wanted;
-  std::vector<std::uint32_t> stall;
-  std::uint32_t taken = 0;
-  bool estopped = false;
-  std::vector<Percept> percepts;
-};
-
-WorldModel curly_facing_beacon(double beacon_x) {
-  WorldModel m;
-  m.map.beacons.push_back({"goal", Vec2(beacon_x, 0.0), 2, 0.1});
-  SensorGroupDef left, middle, right;
-  left.name = "left";
-  left.offset_m = Vec2(0.15, 0.06);
-  left.angle_rad = deg(35);
-  middle.name = "middle";
-  middle.offset_m = Vec2(0.16, 0.0);
-  right.name = "right";
-  right.offset_m = Vec2(0.15, -0.06);
-  right.angle_rad = deg(-35);
-  m.robot.radius_m = 0.165;
-  m.robot.groups = {left, middle, right};
-  m.starts.push_back({"start", Pose{}, 0.0, 0.0});
-  return m;
-}
-
-const MotorCommand kStill{Axis::translation, true, 0};
-const MotorCommand kForward{Axis::translation, true, 0x00DC}; // 0.22 m/s
 
 } // namespace
 
@@ -116,7 +70,7 @@ TEST_CASE("robot world: the three-byte sensor packet takes twelve character time
   }
 }
 
-TEST_CASE("robot world: one cycle's characters follow the execution cycle of §5.1.6", "[devices]") {
+TEST_CASE("robot world: a cycle and a kill send the characters and commands they should, in number", "[devices]") {
   RobotWorld w(curly_facing_beacon(3.0));
   FixedAgent a(kStill, 1);
   w.run_trial({1, 0}, a);

@@ -74,10 +74,10 @@ TEST_CASE("dsl modules: a DOL system compiles - the combiner reads the thinkers 
   const ScenarioModel& m = *r.value;
   REQUIRE(m.arch.modules.size() == 3);
   CHECK(m.arch.condition_bits(2) == 2);
-  CHECK(m.sessions[0].driver == 2U);
-  CHECK(m.sessions[0].learns == std::vector<bool>{true, true, true});
+  CHECK(m.plan.sessions[0].driver == 2U);
+  CHECK(m.plan.sessions[0].learns == std::vector<bool>{true, true, true});
   CHECK(m.consumers(0) == std::vector<std::uint32_t>{2});
-  CHECK(m.sessions[0].costs.terms[0].modules == std::vector<std::uint32_t>{0});
+  CHECK(m.plan.sessions[0].costs.terms[0].modules == std::vector<std::uint32_t>{0});
   CHECK(m.interpretation(2, 0b10, 0b01) == "If near says 1 and look says 0, cw, back");
 }
 
@@ -161,7 +161,7 @@ starts = [ { trials = [1, 3], position_m = [0.0, 0.0] } ]
   CHECK(m.plan.trials() == 5);
   CHECK(m.plan.span(1) == std::pair<std::uint32_t, std::uint32_t>{3, 5});
   CHECK(m.plan.locate(4) == std::pair<std::uint32_t, std::uint32_t>{1, 2});
-  CHECK(m.sessions[1].learns == std::vector<bool>{false, false, true});
-  CHECK(m.sessions[1].goal.clauses[0].sensor.kind == SensorKind::goal2);
-  CHECK(m.sessions[0].goal.clauses[0].sensor.kind == SensorKind::range);
+  CHECK(m.plan.sessions[1].learns == std::vector<bool>{false, false, true});
+  CHECK(m.plan.sessions[1].goal.clauses[0].sensor.kind == SensorKind::goal2);
+  CHECK(m.plan.sessions[0].goal.clauses[0].sensor.kind == SensorKind::range);
 }

@@ -116,55 +116,12 @@ TEST_CASE("timing: a what-if value out of range is a scenario error naming the o
   CHECK(errors[0].message.find("(with timing.modem_baud=10)") != std::string::npos);
 }
 
-TEST_CASE("link faults: 1% loss and corruption over 10,000 cycles - nothing misdecoded, every character counted", "[tools]") {
-  auto base = test::shipped("scenarios/thesis/approach_goal.toml", 3);
-  base.world.timing.faults.loss_probability = 0.01;
-  base.world.timing.faults.corruption_probability = 0.01;
-  base.plan.resize(1700);
-  const auto run = app::run_scenario(base);
-  const auto& c = run.counters;
-  CHECK(c.cycles >= 10000);
-  CHECK(c.packets_mismatched == 0);
-  CHECK(c.chars_lost > 0);
-  CHECK(c.chars_corrupted > 0);
-  CHECK(c.chars_retransmitted > 0);
-  CHECK(c.modem_chars_up + c.modem_chars_down == c.chars_delivered + c.chars_lost);
-  CHECK(c.base_errors == 0); // damaged commands never reach the base
-  for (const auto& t : run.trials) CHECK(t.result.outcome != Outcome::link_failure);
-}
-
-TEST_CASE("link faults: a link that loses a third of its characters ends some trials as link_failure", "[tools]") {
+TEST_CASE("link faults: a trial the link ends is written as link_failure in trials.csv", "[tools]") {
   auto m = test::shipped("scenarios/thesis/approach_goal.toml", 1);
   m.world.timing.faults.loss_probability = 0.33;
   m.plan.resize(30);
   const auto run = app::run_scenario(m);
-  std::size_t failures = 0;
-  for (const auto& t : run.trials) failures += t.result.outcome == Outcome::link_failure;
-  CHECK(failures > 0);
-  CHECK(run.counters.cycles_abandoned >= failures * m.world.timing.faults.link_failure_after);
-  CHECK(run.counters.packets_mismatched == 0);
-  const std::string csv = app::trials_csv(m, run.trials);
-  CHECK(csv.find(",link_failure,") != std::string::npos);
-}
-
-TEST_CASE("link faults: recovery armed on a link that never fails changes nothing", "[tools]") {
-  // A loss probability of 1e-300 turns the fault machinery on - the modem draws from its stream,
-  // the host arms acknowledgement timeouts and reads the retransmission limit - but no character
-  // is ever lost: the trials must be those of the perfect link, whatever those settings are.
-  auto a = test::shipped("scenarios/thesis/locate_goal.toml", 4);
-  a.plan.resize(20);
-  const std::string perfect = app::trials_csv(a, app::run_scenario(a).trials);
-  for (const auto timeout : {SimTime::from_ms(1), SimTime::from_ms(500)}) {
-    auto b = a;
-    b.world.timing.faults.loss_probability = 1e-300;
-    b.world.timing.faults.ack_timeout = timeout;
-    b.world.timing.faults.max_retransmissions = 1;
-    REQUIRE(b.world.timing.faults.enabled());
-    const auto r = app::run_scenario(b);
-    CHECK(r.counters.chars_lost == 0);
-    CHECK(r.counters.chars_retransmitted == 0);
-    CHECK(app::trials_csv(b, r.trials) == perfect);
-  }
+  CHECK(app::trials_csv(m, run.trials).find(",link_failure,") != std::string::npos);
 }
 
 TEST_CASE("timing: a motion segment that spans many cycles counts in each of them", "[tools]") {

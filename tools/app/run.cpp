@@ -63,7 +63,7 @@ DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert) {
     }
     learners.emplace_back(md.name, std::move(rules), md.params, RngStream(m.seed, "learner." + md.name));
   }
-  return DqlcsAgent(std::move(arch), m.sessions, std::move(learners), RngStream(m.seed, "mediator"));
+  return DqlcsAgent(std::move(arch), m.plan.sessions, std::move(learners), RngStream(m.seed, "mediator"));
 }
 
 void TrajectoryRecorder::on_update(const UpdateRecord& r) {

@@ -11,6 +11,7 @@
 //     one and reinforces only its nominator.
 // Sessions (§4.2.3.4, §6.2) say which module drives, which learn, from which cost and goal.
 #include "dqlcs/core/agent.hpp"
+#include "dqlcs/core/experiment.hpp"
 #include "dqlcs/core/qlcs.hpp"
 #include "dqlcs/core/task.hpp"
 
@@ -60,27 +61,10 @@ struct Architecture {
   [[nodiscard]] std::vector<std::uint32_t> closure(std::uint32_t root) const;
 };
 
-/// How a session's reinforcement reaches its learning modules.
-enum class Credit : std::uint8_t {
-  holistic, ///< every module gets the whole system's cost (§4.2.3.4)
-  routed,   ///< reward vector (ours, §7): each term goes to the modules it names; the driver gets the sum
-};
-
-struct SessionDef {
-  std::string name;
-  std::optional<std::uint32_t> driver; ///< the module whose actions move the robot; nullopt: the peer group
-  std::vector<bool> learns;            ///< per module
-  bool frozen_greedy = true;           ///< modules that do not learn select their lowest-Q rule (ε = 0, first on ties)
-  Credit credit = Credit::holistic;
-  CostModel costs;
-  GoalTest goal;
-  std::uint32_t max_cycles = 50;       ///< at most this many actions a trial (§6.1)
-};
-
 class DqlcsAgent final : public Agent {
 public:
   /// `learners[i]` is module i's QLCS; `mediator` draws the Peer mediator's choices.
-  DqlcsAgent(Architecture arch, std::vector<SessionDef> sessions, std::vector<Qlcs> learners, RngStream mediator,
+  DqlcsAgent(Architecture arch, std::vector<Session> sessions, std::vector<Qlcs> learners, RngStream mediator,
              UpdateObserver* observer = nullptr);
 
   void begin_session(std::uint32_t session) override;
@@ -91,7 +75,7 @@ public:
   [[nodiscard]] double trial_cost() const override { return trial_cost_; }
 
   [[nodiscard]] const Architecture& architecture() const { return arch_; }
-  [[nodiscard]] const std::vector<SessionDef>& sessions() const { return sessions_; }
+  [[nodiscard]] const std::vector<Session>& sessions() const { return sessions_; }
   [[nodiscard]] const std::vector<Qlcs>& learners() const { return learners_; }
   std::vector<Qlcs>& learners() { return learners_; }
   void set_observer(UpdateObserver* o) { observer_ = o; }
@@ -113,7 +97,7 @@ private:
   [[nodiscard]] bool drives(std::uint32_t module) const;
 
   Architecture arch_;
-  std::vector<SessionDef> sessions_;
+  std::vector<Session> sessions_;
   std::vector<Qlcs> learners_;
   RngStream mediator_;
   UpdateObserver* observer_;

@@ -3,9 +3,11 @@
 // over from trial to trial (the agent keeps them), start poses chosen by trial ranges.
 #include "dqlcs/core/agent.hpp"
 #include "dqlcs/core/sim_time.hpp"
+#include "dqlcs/core/task.hpp"
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <string_view>
@@ -38,17 +40,30 @@ struct StartBlock {
   std::uint32_t start_index = 0;
 };
 
-/// One shaping session's trials (§6.2): they run after the previous session's, with the
-/// learners' Q-values carried over.
-struct SessionPlan {
-  std::string name;
+/// How a session's reinforcement reaches its learning modules.
+enum class Credit : std::uint8_t {
+  holistic, ///< every module gets the whole system's cost (§4.2.3.4)
+  routed,   ///< reward vector (ours, §7): each term goes to the modules it names; the driver gets the sum
+};
+
+/// One shaping session (§4.2.3.4, §6.2): its trials and their start poses, and what the learners
+/// do in them. Its trials run after the previous session's, with the Q-values carried over.
+struct Session {
+  std::string name{};
   std::uint32_t trials = 1;
-  std::vector<StartBlock> starts; ///< must cover 1..trials; the last matching block wins
+  std::vector<StartBlock> starts{};    ///< must cover 1..trials; the last matching block wins
+  std::optional<std::uint32_t> driver{}; ///< the module whose actions move the robot; nullopt: the peer group
+  std::vector<bool> learns{};          ///< per module
+  bool frozen_greedy = true;           ///< modules that do not learn select their lowest-Q rule (ε = 0, first on ties)
+  Credit credit = Credit::holistic;
+  CostModel costs{};
+  GoalTest goal{};
+  std::uint32_t max_cycles = 50;       ///< at most this many actions a trial (§6.1)
   [[nodiscard]] std::uint32_t start_for(std::uint32_t trial_in_session) const;
 };
 
 struct ExperimentPlan {
-  std::vector<SessionPlan> sessions;
+  std::vector<Session> sessions;
   [[nodiscard]] std::uint32_t trials() const;
   /// Session index and trial-within-session of a 1-based global trial number.
   [[nodiscard]] std::pair<std::uint32_t, std::uint32_t> locate(std::uint32_t trial) const;

@@ -174,8 +174,7 @@ struct ScenarioModel {
   devices::WorldModel world;
   Architecture arch;
   std::vector<ModuleInfo> info;          ///< per module
-  std::vector<SessionDef> sessions;      ///< per session: driver, learners, credit, costs, goal
-  ExperimentPlan plan;                   ///< per session: trials and start poses
+  ExperimentPlan plan;                   ///< the sessions: trials, start poses, driver, learners, credit, costs, goal
   std::vector<std::pair<Condition, std::uint32_t>> expert; ///< scripted policy of a single learner
 
   /// "If <condition reading>, <action reading>" for module `m` (Tables 6.3, 6.4).
