@@ -1,6 +1,7 @@
 add_library(dqlcs_devices
   src/geometry.cpp
   src/sensors.cpp
+  src/motion.cpp
   src/b12_base.cpp
   src/protocol.cpp
   src/trace.cpp

@@ -23,6 +23,7 @@ add_executable(dqlcs_tests
   devices/command_computer_test.cpp
   devices/host_computer_test.cpp
   devices/link_faults_test.cpp
+  devices/motion_test.cpp
   dsl/scenario_test.cpp
   tools/run_test.cpp
   tools/thesis_scenarios_test.cpp

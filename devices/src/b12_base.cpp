@@ -28,17 +28,7 @@ void B12Base::advance_to(SimTime t) {
   const double dt = (t - time_).seconds();
   time_ = t;
   if (dt == 0.0) return;
-  const double v = translation_velocity();
-  const double w = rotation_velocity();
-  const double th = pose_.heading_rad;
-  if (w == 0.0) {
-    pose_.position += v * dt * Vec2(std::cos(th), std::sin(th));
-  } else {
-    // Constant v and ω trace a circular arc of radius v/ω.
-    const double th1 = th + w * dt;
-    pose_.position += (v / w) * Vec2(std::sin(th1) - std::sin(th), std::cos(th) - std::cos(th1));
-    pose_.heading_rad = wrap_angle(th1);
-  }
+  pose_ = motion().at(dt);
 }
 
 B12Base::Result B12Base::execute(std::string_view c, SimTime at) {

@@ -28,6 +28,7 @@ void BaseLink::execute(std::string_view command) {
   close_motion();
   segment_v_ = v;
   segment_w_ = w;
+  if (motion_) motion_->on_motion_changed();
 }
 
 void BaseLink::close_motion() {

@@ -1,15 +1,29 @@
 #include "dqlcs/devices/estop_monitor.hpp"
 
+#include "dqlcs/devices/motion.hpp"
+
+#include <cmath>
+
 namespace dqlcs::devices {
 
-void EstopMonitor::on_event(std::uint32_t, std::uint64_t) {
+void EstopMonitor::on_motion_changed() {
+  ++generation_;
+  if (tripped_) return; // latched until the trial ends
   base_.advance_to(sched_.now());
-  if (clearance(map_, base_.pose().position, radius_m_) <= def_.clearance_m) {
-    trace_.instant(Phase::estop, sched_.now());
-    line_.estop_interrupt();
-    return;
-  }
-  sched_.schedule_in(def_.poll, *this, 0, 0, Priority::interrupt);
+  const std::optional<double> t = first_contact(map_, base_.motion(), radius_m_, def_.clearance_m);
+  constexpr double kNever = 1e8; // seconds: beyond any trial (SimTime holds ~292 years)
+  if (!t || *t > kNever) return;
+  // The first whole nanosecond at or after contact: the footprint is within the clearance then.
+  const auto ns = static_cast<std::int64_t>(std::ceil(*t * 1e9));
+  sched_.schedule_in(SimTime::from_ns(ns), *this, 0, generation_, Priority::interrupt);
+}
+
+void EstopMonitor::on_event(std::uint32_t, std::uint64_t generation) {
+  if (generation != generation_) return; // the base changed course since this contact was solved
+  tripped_ = true;
+  base_.advance_to(sched_.now());
+  trace_.instant(Phase::estop, sched_.now());
+  line_.estop_interrupt();
 }
 
 } // namespace dqlcs::devices

@@ -36,7 +36,7 @@ public:
         estop(sched, m.map, m.robot.radius_m, m.robot.estop, base, command_computer, trace) {
     modem.connect(command_computer, host);
     serial_switch.connect(command_computer);
-    base_link.connect(command_computer);
+    base_link.connect(command_computer, estop);
   }
 
   void end_trial(Outcome o) override {

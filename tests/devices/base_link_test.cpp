@@ -7,12 +7,14 @@ using namespace dqlcs;
 using namespace dqlcs::devices;
 
 namespace {
-struct Listener final : BaseListener {
+struct Listener final : BaseListener, MotionListener {
   void on_base_sent() override { ++sent; }
+  void on_motion_changed() override { ++changes; }
   int sent = 0;
+  int changes = 0;
 };
 struct Bench {
-  Bench() : link(sched, line, base, counters, Tracer(&log)) { link.connect(listener); }
+  Bench() : link(sched, line, base, counters, Tracer(&log)) { link.connect(listener, listener); }
   Scheduler sched;
   SerialDef line{9600, 10, SimTime{}};
   B12Base base{B12Def{}, Pose{}, SimTime{}};
@@ -53,6 +55,7 @@ TEST_CASE("base link: the base track gets one moving span per stretch of constan
   CHECK(moving[0].translation_mps == Approx(0.2));
   CHECK(detail(moving[0]) == "0.2 m/s 0 deg/s");
   CHECK(b.counters.base_commands == 2);
+  CHECK(b.listener.changes == 2); // moving, then still
 }
 
 TEST_CASE("base link: a command the base does not know is counted as a base error", "[devices]") {

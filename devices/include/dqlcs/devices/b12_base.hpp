@@ -5,6 +5,7 @@
 #include "dqlcs/core/sim_time.hpp"
 #include "dqlcs/core/task.hpp"
 #include "dqlcs/devices/geometry.hpp"
+#include "dqlcs/devices/motion.hpp"
 
 #include <cstdint>
 #include <string>
@@ -39,6 +40,8 @@ public:
   [[nodiscard]] double translation_velocity() const;
   /// Signed rotation velocity, rad/s (+ counter-clockwise; R+ is clockwise).
   [[nodiscard]] double rotation_velocity() const;
+  /// The stretch of motion from the current pose at the current velocities.
+  [[nodiscard]] Motion motion() const { return Motion{pose_, translation_velocity(), rotation_velocity()}; }
   [[nodiscard]] bool moving() const { return translation_count_ != 0 || rotation_count_ != 0; }
 
 private:

@@ -21,11 +21,23 @@ protected:
   ~BaseListener() = default;
 };
 
+/// Told whenever the base's velocities change (the E-stop re-solves its time of contact).
+class MotionListener {
+public:
+  virtual void on_motion_changed() = 0;
+
+protected:
+  ~MotionListener() = default;
+};
+
 class BaseLink final : public EventHandler {
 public:
   BaseLink(Scheduler& sched, const SerialDef& line, B12Base& base, LinkCounters& counters, Tracer trace)
       : sched_(sched), line_(line), base_(base), counters_(counters), trace_(trace) {}
-  void connect(BaseListener& listener) { listener_ = &listener; }
+  void connect(BaseListener& listener, MotionListener& motion) {
+    listener_ = &listener;
+    motion_ = &motion;
+  }
 
   /// Sends `command` and its terminator; the base executes it on arrival.
   void transmit(std::string command);
@@ -47,6 +59,7 @@ private:
   LinkCounters& counters_;
   Tracer trace_;
   BaseListener* listener_ = nullptr;
+  MotionListener* motion_ = nullptr;
   std::string pending_;           ///< the command on the line
   double segment_v_ = 0.0;        ///< the base's velocities since moving_since_ (m/s, rad/s CCW)
   double segment_w_ = 0.0;

@@ -1,16 +1,19 @@
 #pragma once
 // The remote emergency stop (§5.1.4): a watcher trips it when the robot is about to collide,
-// and it raises the command computer's high-priority interrupt.
+// and it raises the command computer's high-priority interrupt. It trips at the exact time the
+// footprint comes within the clearance of an object: whenever the base's velocities change, the
+// time of first contact is solved on the new path (motion.hpp) and one event is scheduled for
+// it; an event made stale by a later change is recognised by its generation and ignored.
 #include "dqlcs/core/scheduler.hpp"
 #include "dqlcs/devices/b12_base.hpp"
+#include "dqlcs/devices/base_link.hpp"
 #include "dqlcs/devices/geometry.hpp"
 #include "dqlcs/devices/trace.hpp"
 
 namespace dqlcs::devices {
 
 struct EstopDef {
-  double clearance_m = 0.05;            ///< fires when the footprint comes this close to an object
-  SimTime poll = SimTime::from_ms(20);  ///< how often the operator/monitor checks (ours)
+  double clearance_m = 0.05; ///< fires when the footprint comes this close to an object (ours)
 };
 
 /// The interrupt line the E-stop raises (the command computer's, §5.1.4).
@@ -22,13 +25,14 @@ protected:
   ~EstopInterrupt() = default;
 };
 
-class EstopMonitor final : public EventHandler {
+class EstopMonitor final : public EventHandler, public MotionListener {
 public:
   EstopMonitor(Scheduler& sched, const WorldMap& map, double radius_m, const EstopDef& def, B12Base& base,
                EstopInterrupt& line, Tracer trace)
       : sched_(sched), map_(map), radius_m_(radius_m), def_(def), base_(base), line_(line), trace_(trace) {}
-  /// Starts watching at now().
-  void arm() { sched_.schedule_in(SimTime{}, *this, 0, 0, Priority::interrupt); }
+  /// Starts watching at now() (the base standing where the trial starts it).
+  void arm() { on_motion_changed(); }
+  void on_motion_changed() override;
   void on_event(std::uint32_t kind, std::uint64_t arg) override;
 
 private:
@@ -36,7 +40,9 @@ private:
   const WorldMap& map_;
   double radius_m_;
   const EstopDef& def_;
-  B12Base& base_; ///< advanced to each check
+  B12Base& base_;
+  std::uint64_t generation_ = 0; ///< of the latest solved contact; older events are stale
+  bool tripped_ = false;
   EstopInterrupt& line_;
   Tracer trace_;
 };

@@ -1,0 +1,28 @@
+#pragma once
+// The B12's motion between two commands (§5.1.5): constant translation and rotation velocities
+// trace a straight line, a turn in place or a circular arc, exactly. The E-stop's time of first
+// contact is solved on that path, not found by polling.
+#include "dqlcs/devices/geometry.hpp"
+
+#include <optional>
+
+namespace dqlcs::devices {
+
+/// A stretch of constant velocities from `start`.
+struct Motion {
+  Pose start;
+  double v_mps = 0.0;   ///< translation along the heading (+ forward)
+  double w_radps = 0.0; ///< rotation, + counter-clockwise
+  /// Where the base is `t` seconds into the stretch (t >= 0).
+  [[nodiscard]] Pose at(double t) const;
+};
+
+/// The first t >= 0 (seconds into the motion) at which the robot's footprint, a disc of
+/// `radius_m` on the path, comes within `clearance_m` of an object of the map, i.e. the first t
+/// with clearance(map, motion.at(t).position, radius_m) <= clearance_m; 0 when it starts there;
+/// nullopt when it never does. Solved in closed form: each object widened by radius + clearance
+/// is cut by the line or the circle the base runs on.
+[[nodiscard]] std::optional<double> first_contact(const WorldMap& map, const Motion& motion, double radius_m,
+                                                  double clearance_m);
+
+} // namespace dqlcs::devices

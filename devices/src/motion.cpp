@@ -1,0 +1,130 @@
+#include "dqlcs/devices/motion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace dqlcs::devices {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+Vec2 unit(double angle) { return Vec2(std::cos(angle), std::sin(angle)); }
+
+void keep_min(std::optional<double>& best, double t) {
+  if (t >= 0.0 && std::isfinite(t) && (!best || t < *best)) best = t;
+}
+
+/// A disc (an object or a wall's end, widened) or a wall's two sides, widened: the shapes the
+/// path is cut with. The footprint touches an object exactly when its centre reaches one.
+struct Shapes {
+  const WorldMap& map;
+  double widen; ///< robot radius + clearance
+  template <class Disc, class Side>
+  void each(Disc&& disc, Side&& side) const {
+    for (const auto& b : map.beacons) disc(b.position, b.radius_m + widen);
+    for (const auto& c : map.circles) disc(c.center, c.radius_m + widen);
+    for (const auto& w : map.walls) {
+      disc(w.from, widen);
+      disc(w.to, widen);
+      const Vec2 e = w.to - w.from;
+      const double length = e.norm();
+      if (length == 0.0) continue;
+      const Vec2 along = e / length;
+      const Vec2 normal(-along.y(), along.x());
+      side(w.from, along, normal, length, widen);
+    }
+  }
+};
+
+/// The straight path p(t) = p0 + t·u.
+std::optional<double> line_contact(const Shapes& shapes, const Vec2& p0, const Vec2& u) {
+  std::optional<double> best;
+  const double uu = u.squaredNorm();
+  shapes.each(
+      [&](const Vec2& q, double r) { // |p0 - q + t u|² = r², the earlier root
+        const Vec2 w = p0 - q;
+        const double b = u.dot(w);
+        const double disc = b * b - uu * (w.squaredNorm() - r * r);
+        if (disc >= 0.0) keep_min(best, (-b - std::sqrt(disc)) / uu);
+      },
+      [&](const Vec2& a, const Vec2& along, const Vec2& normal, double length, double r) { // n·(p(t) - a) = ±r
+        const double s0 = normal.dot(p0 - a);
+        const double rate = normal.dot(u);
+        if (rate == 0.0) return;
+        for (const double side : {r, -r}) {
+          const double t = (side - s0) / rate;
+          const double lambda = along.dot(p0 + t * u - a);
+          if (lambda >= 0.0 && lambda <= length) keep_min(best, t);
+        }
+      });
+  return best;
+}
+
+/// The arc p(t) = c + ρ·(cos φ(t), sin φ(t)), φ(t) = φ0 + w t.
+std::optional<double> arc_contact(const Shapes& shapes, const Vec2& c, double rho, double phi0, double w) {
+  std::optional<double> best;
+  // The time at which the angle first reaches phi (mod 2π), going the way w turns.
+  auto time_to = [&](double phi) {
+    double d = std::fmod((w > 0.0 ? phi - phi0 : phi0 - phi), kTwoPi);
+    if (d < 0.0) d += kTwoPi;
+    return d / std::abs(w);
+  };
+  // Both angles phi with cos(phi - axis) = k.
+  auto at_cosine = [&](double axis, double k, auto&& take) {
+    if (k < -1.0 || k > 1.0) return;
+    const double spread = std::acos(k);
+    take(axis + spread);
+    take(axis - spread);
+  };
+  shapes.each(
+      [&](const Vec2& q, double r) { // |c + ρ u(φ) - q|² = r²
+        const Vec2 d = q - c;
+        const double dist = d.norm();
+        if (dist == 0.0) return; // the arc keeps its distance to q: inside from the start, or never
+        const double k = (rho * rho + dist * dist - r * r) / (2.0 * rho * dist);
+        at_cosine(std::atan2(d.y(), d.x()), k, [&](double phi) { keep_min(best, time_to(phi)); });
+      },
+      [&](const Vec2& a, const Vec2& along, const Vec2& normal, double length, double r) { // n·(c - a) + ρ cos(φ - β) = ±r
+        const double s0 = normal.dot(c - a);
+        const double beta = std::atan2(normal.y(), normal.x());
+        for (const double side : {r, -r})
+          at_cosine(beta, (side - s0) / rho, [&](double phi) {
+            const double lambda = along.dot(c + rho * unit(phi) - a);
+            if (lambda >= 0.0 && lambda <= length) keep_min(best, time_to(phi));
+          });
+      });
+  return best;
+}
+
+} // namespace
+
+Pose Motion::at(double t) const {
+  Pose p = start;
+  if (t == 0.0) return p;
+  const double th = start.heading_rad;
+  if (w_radps == 0.0) {
+    p.position += v_mps * t * unit(th);
+  } else {
+    // Constant v and ω trace a circular arc of radius v/ω.
+    const double th1 = th + w_radps * t;
+    p.position += (v_mps / w_radps) * Vec2(std::sin(th1) - std::sin(th), std::cos(th) - std::cos(th1));
+    p.heading_rad = wrap_angle(th1);
+  }
+  return p;
+}
+
+std::optional<double> first_contact(const WorldMap& map, const Motion& m, double radius_m, double clearance_m) {
+  const Vec2& p0 = m.start.position;
+  if (clearance(map, p0, radius_m) <= clearance_m) return 0.0;
+  if (m.v_mps == 0.0) return std::nullopt; // standing, or turning in place: the footprint stays put
+  const Shapes shapes{map, radius_m + clearance_m};
+  if (m.w_radps == 0.0) return line_contact(shapes, p0, m.v_mps * unit(m.start.heading_rad));
+  const double th = m.start.heading_rad;
+  const double k = m.v_mps / m.w_radps; // signed turning radius
+  const Vec2 c = p0 + k * Vec2(-std::sin(th), std::cos(th));
+  const Vec2 r0 = p0 - c;
+  return arc_contact(shapes, c, std::abs(k), std::atan2(r0.y(), r0.x()), m.w_radps);
+}
+
+} // namespace dqlcs::devices

@@ -1,0 +1,77 @@
+#include "dqlcs/devices/motion.hpp"
+
+#include "dqlcs/core/rng.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace dqlcs;
+using namespace dqlcs::devices;
+
+TEST_CASE("motion: an arc at constant velocities returns to its start after one turn", "[devices]") {
+  const Motion m{Pose{Vec2(1, 2), 0.3}, 0.2, 0.5};
+  const double period = 2.0 * std::numbers::pi / 0.5;
+  CHECK((m.at(period).position - m.start.position).norm() < 1e-12);
+  CHECK((m.at(period / 2).position - m.start.position).norm() == Approx(2 * 0.2 / 0.5)); // the diameter
+}
+
+TEST_CASE("motion: driving straight at a wall touches it when the gap closes", "[devices]") {
+  WorldMap map;
+  map.walls.push_back({"wall", Vec2(2, -1), Vec2(2, 1)});
+  const Motion m{Pose{Vec2(0, 0), 0.0}, 0.25, 0.0};
+  const auto t = first_contact(map, m, 0.2, 0.05);
+  REQUIRE(t);
+  CHECK(*t == Approx((2.0 - 0.2 - 0.05) / 0.25));
+  CHECK_FALSE(first_contact(map, Motion{Pose{Vec2(0, 0), std::numbers::pi}, 0.25, 0.0}, 0.2, 0.05)); // away from it
+  CHECK_FALSE(first_contact(map, Motion{Pose{Vec2(0, 0), 0.0}, 0.0, 1.0}, 0.2, 0.05));              // turning in place
+  CHECK(*first_contact(map, Motion{Pose{Vec2(1.8, 0), 0.0}, 0.0, 0.0}, 0.2, 0.05) == 0.0);          // already there
+}
+
+TEST_CASE("motion: the analytic time of first contact agrees with a fine numerical search on random geometry", "[devices]") {
+  RngStream rng(2026, "motion-test");
+  const double radius = 0.2, gap = 0.05, horizon = 40.0, dt = 1e-3;
+  int hits = 0, arc_hits = 0, misses = 0, grazes = 0;
+  for (int k = 0; k < 150; ++k) {
+    WorldMap map;
+    auto point = [&] { return Vec2(rng.uniform_real(-4, 4), rng.uniform_real(-4, 4)); };
+    for (int i = 0; i < 3; ++i) map.walls.push_back({"w", point(), point()});
+    for (int i = 0; i < 2; ++i) map.circles.push_back({"c", point(), rng.uniform_real(0.05, 0.6)});
+    map.beacons.push_back({"b", point(), 2, 0.1});
+    Pose start{point(), rng.uniform_real(-3.1, 3.1)};
+    if (clearance(map, start.position, radius) <= gap) continue; // starts in contact: trivially 0
+    const double v = rng.uniform_real(-0.4, 0.4);
+    const double w = k % 4 == 0 ? 0.0 : rng.uniform_real(-0.6, 0.6);
+    const Motion m{start, v, w};
+    const auto analytic = first_contact(map, m, radius, gap);
+    auto inside = [&](double t) { return clearance(map, m.at(t).position, radius) <= gap; };
+    // The first sample in contact, then bisection to the crossing.
+    std::optional<double> numeric;
+    for (double t = dt; t <= horizon; t += dt)
+      if (inside(t)) {
+        double lo = t - dt, hi = t;
+        for (int i = 0; i < 60; ++i) (inside((lo + hi) / 2) ? hi : lo) = (lo + hi) / 2;
+        numeric = hi;
+        break;
+      }
+    INFO("case " << k << ": v " << v << " w " << w);
+    if (numeric) {
+      REQUIRE(analytic);
+      CHECK(std::abs(*analytic - *numeric) < 1e-6);
+      ++hits;
+      arc_hits += w != 0.0;
+    } else if (analytic && *analytic < horizon - dt) {
+      // Contact the samples stepped over: a graze. It must really touch, and only just.
+      CHECK(clearance(map, m.at(*analytic).position, radius) == Approx(gap).margin(1e-9));
+      ++grazes;
+    } else {
+      ++misses;
+    }
+    if (analytic && *analytic > 0.0 && *analytic < horizon)
+      CHECK(clearance(map, m.at(*analytic).position, radius) == Approx(gap).margin(1e-9));
+  }
+  CHECK(hits > 40);
+  CHECK(arc_hits > 20);
+  CHECK(misses > 10);
+  CHECK(grazes <= 3);
+}
