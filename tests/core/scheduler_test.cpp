@@ -39,7 +39,7 @@ TEST_CASE("scheduler: same-time events run by priority - then in insertion order
   const SimTime t = SimTime::from_ms(1);
   s.schedule_at(t, r, 1);
   s.schedule_at(t, r, 2);
-  s.schedule_at(t, r, 3, 0, static_cast<Priority>(10)); // any value above normal runs after it
+  s.schedule_at(t, r, 3, 0, static_cast<Priority>(5)); // any value above normal runs after it
   s.schedule_at(t, r, 4, 0, Priority::interrupt);
   s.schedule_at(t, r, 5);
   s.run();

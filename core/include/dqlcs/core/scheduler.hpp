@@ -1,12 +1,16 @@
 #pragma once
 // Discrete-event scheduler. Events run in the total order (time, priority, insertion sequence):
 // earlier time first; at equal time lower priority value first; then first scheduled first.
-// An event is 40 bytes and stored by value in a binary heap: scheduling allocates only when the
-// heap's vector grows. No global simulator: each world owns its scheduler. Nothing is cancelled:
-// a device that no longer wants an event it scheduled ignores it when it comes (the host's timeouts carry a token).
+// The pending events are a 4-ary heap of 16-byte keys (time; then priority, sequence and payload
+// slot fused into one word); handler, kind and argument wait out of line in a slot table that is
+// reused. Scheduling allocates only when the heap or the table grows. No global simulator: each
+// world owns its scheduler. Nothing is cancelled: a device that no longer wants an event it
+// scheduled ignores it when it comes (the host's timeouts carry a token, the E-stop a generation).
 #include "dqlcs/core/sim_time.hpp"
 
+#include <cstddef>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 namespace dqlcs {
@@ -26,9 +30,9 @@ protected:
   ~EventHandler() = default;
 };
 
-/// Event priorities: lower runs first among events at the same time.
-enum class Priority : std::int32_t {
-  interrupt = -10, ///< e.g. the E-stop interrupt of §5.1.4
+/// Event priorities: lower runs first among events at the same time (-8..7).
+enum class Priority : std::int8_t {
+  interrupt = -4, ///< e.g. the E-stop interrupt of §5.1.4
   normal = 0,
 };
 
@@ -53,28 +57,53 @@ public:
   /// Makes `run()` / `run_until()` return after the current event.
   void stop() { stop_requested_ = true; }
 
-  [[nodiscard]] std::size_t pending() const { return heap_.size(); }
+  [[nodiscard]] std::size_t pending() const { return heap_.size() - kPad; }
   [[nodiscard]] std::uint64_t executed() const { return executed_; }
   /// Drops every pending event and rewinds time to zero (sequence numbers keep counting).
   void reset();
 
 private:
-  struct Event {
+  /// What the heap orders: 16 bytes. `order` holds, from the top, the priority biased to
+  /// unsigned (4 bits), the insertion sequence (36 bits) and the payload slot (24 bits): one
+  /// comparison settles priority and sequence, and the slot (unique with them) never decides.
+  struct Key {
     std::int64_t time_ns;
-    std::int32_t priority;
-    std::uint32_t kind;
-    std::uint64_t seq;
+    std::uint64_t order;
+    [[nodiscard]] std::uint32_t slot() const { return static_cast<std::uint32_t>(order & kSlotMask); }
+  };
+  struct Payload {
     EventHandler* handler;
     std::uint64_t arg;
+    std::uint32_t kind;
+    std::uint32_t next_free; ///< while the slot is free: the next free slot (kNoSlot: none)
   };
-  static bool later(const Event& a, const Event& b) {
-    if (a.time_ns != b.time_ns) return a.time_ns > b.time_ns;
-    if (a.priority != b.priority) return a.priority > b.priority;
-    return a.seq > b.seq;
+  /// Allocates on 64-byte boundaries, so that with kPad leading keys the four children of a
+  /// node share one cache line.
+  template <class T>
+  struct LineAligned {
+    using value_type = T;
+    LineAligned() = default;
+    template <class U>
+    explicit LineAligned(const LineAligned<U>&) {}
+    T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{64})); }
+    void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t{64}); }
+    friend bool operator==(const LineAligned&, const LineAligned&) { return true; }
+  };
+  static constexpr std::size_t kPad = 3;
+  static constexpr std::uint32_t kNoSlot = 0xFFFFFFFF;
+  static constexpr int kSlotBits = 24;
+  static constexpr int kSeqBits = 36;
+  static constexpr std::uint64_t kSlotMask = (std::uint64_t{1} << kSlotBits) - 1;
+  static constexpr std::size_t kArity = 4;
+  static bool before(const Key& a, const Key& b) {
+    return a.time_ns < b.time_ns || (a.time_ns == b.time_ns && a.order < b.order);
   }
-  Event pop_top();
+  void sift_up(std::size_t i, Key k);
+  void pop_front();
 
-  std::vector<Event> heap_;
+  std::vector<Key, LineAligned<Key>> heap_ = std::vector<Key, LineAligned<Key>>(kPad); ///< root at kPad
+  std::vector<Payload> slots_;
+  std::uint32_t free_ = kNoSlot; ///< first free slot
   SimTime now_{};
   std::uint64_t next_seq_ = 0;
   std::uint64_t executed_ = 0;
