@@ -29,6 +29,7 @@ add_executable(dqlcs_tests
   tools/thesis_scenarios_test.cpp
   tools/golden_test.cpp
   tools/timing_test.cpp
+  tools/path_test.cpp
   tools/dol_test.cpp
   tools/sweep_test.cpp
   tools/report_test.cpp

@@ -1,5 +1,5 @@
 # The application layer: what `dqlcs` does, as a library the tests link too.
-add_library(dqlcs_app app/run.cpp app/svg.cpp app/timing.cpp app/sweep.cpp app/rules_io.cpp app/text.cpp
+add_library(dqlcs_app app/run.cpp app/path.cpp app/svg.cpp app/timing.cpp app/sweep.cpp app/rules_io.cpp app/text.cpp
   app/metrics.cpp app/sha256.cpp app/compare.cpp app/report.cpp)
 find_package(Threads REQUIRED)
 add_library(dqlcs::app ALIAS dqlcs_app)

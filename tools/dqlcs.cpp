@@ -50,6 +50,7 @@ struct RunArgs {
   std::optional<std::uint32_t> trials;
   std::string out;
   bool trajectory = false;
+  bool path = false;
   bool expert = false;
   bool quiet = false;
   std::string save_rules;
@@ -81,6 +82,7 @@ int run(const RunArgs& a) {
   settings.start_from = start_rules ? &*start_rules : nullptr;
   settings.expert = a.expert;
   settings.trajectory = a.trajectory;
+  settings.path = a.path;
   std::uint32_t goals = 0;
   settings.on_trial = [&](const dqlcs::TrialRecord& t) {
     goals += t.result.outcome == dqlcs::Outcome::goal;
@@ -416,6 +418,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", ra.out, "Output directory (default: out/<scenario name>)");
   run_cmd->add_flag("--trajectory", ra.trajectory,
                     "Also write trajectory.csv: one row per learner update, full precision");
+  run_cmd->add_flag("--path", ra.path,
+                    "Also write path.csv (the robot's true pose at each decision, its condition and action, how each "
+                    "trial ended and what set off an E-stop) and path.svg (trials 1 and 17 over the room, Fig. 6.6)");
   run_cmd->add_flag("--expert", ra.expert, "Run the scenario's scripted [expert] policy instead of learning");
   run_cmd->add_flag("-q,--quiet", ra.quiet, "No per-trial lines, only the summary");
   run_cmd->add_option("--save-rules", ra.save_rules, "Save every module's rule base at the end (dqlcs-rules format)");

@@ -65,7 +65,8 @@ void CommandComputer::poll_group() {
   const SensorGroupDef& g = ports_.groups[group_];
   ports_.base.advance_to(sched_.now());
   const bool missed = ports_.sonar_rngs[group_].bernoulli(g.sonar.miss_probability);
-  const GroupSample s = sample_group(ports_.map, ports_.base.pose(), g, missed);
+  const Pose& robot = ports_.base.pose();
+  const GroupSample s = sample_group(ports_.map, robot, g, missed);
   readings_[group_] = s.reading;
   ++counters_.sonar_pings;
   const SimTime tof = SimTime::from_seconds(echo_time_s(s.distance, g.sonar));
@@ -73,7 +74,10 @@ void CommandComputer::poll_group() {
                  .start = sched_.now(),
                  .end = sched_.now() + tof,
                  .index = static_cast<std::uint8_t>(group_),
-                 .echo_m = s.distance.value_or(std::numeric_limits<double>::quiet_NaN())});
+                 .echo_m = s.distance.value_or(std::numeric_limits<double>::quiet_NaN()),
+                 .x_m = robot.position.x(),
+                 .y_m = robot.position.y(),
+                 .heading_rad = robot.heading_rad});
   sched_.schedule_in(tof, *this, echo);
 }
 

@@ -22,7 +22,12 @@ void EstopMonitor::on_event(std::uint32_t, std::uint64_t generation) {
   if (generation != generation_) return; // the base changed course since this contact was solved
   tripped_ = true;
   base_.advance_to(sched_.now());
-  trace_.instant(Phase::estop, sched_.now());
+  if (trace_.on()) {
+    const Pose& p = base_.pose();
+    trace_.record({.phase = Phase::estop, .start = sched_.now(), .end = sched_.now(), .x_m = p.position.x(),
+                   .y_m = p.position.y(), .heading_rad = p.heading_rad,
+                   .object = static_cast<std::uint32_t>(nearest_object(map_, p.position, radius_m_))});
+  }
   line_.estop_interrupt();
 }
 

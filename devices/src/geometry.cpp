@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace dqlcs::devices {
 namespace {
@@ -101,6 +102,32 @@ double clearance(const WorldMap& map, const Vec2& center, double radius) {
   for (const auto& c : map.circles) best = std::min(best, (c.center - center).norm() - c.radius_m - radius);
   for (const auto& w : map.walls) best = std::min(best, distance_to_segment(center, w.from, w.to) - radius);
   return best;
+}
+
+std::size_t nearest_object(const WorldMap& map, const Vec2& center, double radius) {
+  std::size_t best = 0;
+  double gap = std::numeric_limits<double>::infinity();
+  std::size_t i = 0;
+  auto consider = [&](double g) {
+    if (g < gap) {
+      gap = g;
+      best = i;
+    }
+    ++i;
+  };
+  for (const auto& b : map.beacons) consider((b.position - center).norm() - b.radius_m - radius);
+  for (const auto& c : map.circles) consider((c.center - center).norm() - c.radius_m - radius);
+  for (const auto& w : map.walls) consider(distance_to_segment(center, w.from, w.to) - radius);
+  return best;
+}
+
+std::string object_name(const WorldMap& map, std::size_t object) {
+  if (object < map.beacons.size()) return "beacon " + map.beacons[object].name;
+  object -= map.beacons.size();
+  if (object < map.circles.size()) return "obstacle " + map.circles[object].name;
+  object -= map.circles.size();
+  if (object < map.walls.size()) return "wall " + map.walls[object].name;
+  return "";
 }
 
 bool line_of_sight_blocked(const WorldMap& map, const Vec2& from, const Vec2& to) {

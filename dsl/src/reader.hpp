@@ -221,6 +221,13 @@ public:
     return out;
   }
 
+  /// A key this version no longer reads: an error at the key, saying why (`why`), not "unknown".
+  void retired(std::string_view key, std::string_view why) {
+    used_.insert(std::string(key));
+    for (auto&& [k, v] : t_)
+      if (k.str() == key) d_.error(loc_of(k.source()), fmt::format("{} is no longer read: {}", name(key), why));
+  }
+
   void finish() {
     if (finished_) return;
     finished_ = true;

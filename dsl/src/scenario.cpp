@@ -111,9 +111,7 @@ void read_robot(TableReader& r, ScenarioSpec& s) {
   if (auto t = r.table("estop")) {
     TableReader e(*t, r.name("estop"), r.diags());
     e.number_into("clearance_m", s.robot.estop.clearance_m, 0.0, 10.0);
-    if (const toml::node* poll = e.node("poll_ms"))
-      e.diags().error(loc_of(*poll), "robot.estop.poll_ms is no longer read: the E-stop fires at the computed time of "
-                                     "first contact (remove the key)");
+    e.retired("poll_ms", "the E-stop fires at the computed time of first contact (remove the key)");
   }
   // Defaults for every group, then each group's own overrides on top.
   devices::SensorGroupDef defaults;

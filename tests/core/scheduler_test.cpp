@@ -1,7 +1,11 @@
 #include "dqlcs/core/scheduler.hpp"
 
+#include "dqlcs/core/rng.hpp"
+
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <tuple>
 #include <vector>
 
 using namespace dqlcs;
@@ -70,4 +74,37 @@ TEST_CASE("scheduler: stop() from a handler ends run() after that event", "[core
   s.reset();
   CHECK(s.pending() == 0);
   CHECK(s.now() == SimTime::zero());
+}
+
+TEST_CASE("scheduler: thousands of events with clashing times and priorities pop in (time, priority, insertion) order", "[core]") {
+  // The heap's shape must never show: against a sort of the same events, including events
+  // scheduled while others run.
+  struct Logged final : EventHandler {
+    explicit Logged(Scheduler& s) : sched(s), rng(5, "scheduler-test") {}
+    void on_event(std::uint32_t kind, std::uint64_t) override {
+      ran.push_back(kind);
+      if (rng.bernoulli(0.3)) add(sched.now() + SimTime::from_ns(1 + static_cast<std::int64_t>(rng.below(4)))); // later: a sort can say where
+    }
+    void add(SimTime at) {
+      const auto prio = static_cast<int>(rng.below(3)) - 1;
+      const auto id = static_cast<std::uint32_t>(expected.size());
+      expected.push_back({at.ns(), prio, id});
+      sched.schedule_at(at, *this, id, 0, static_cast<Priority>(prio));
+    }
+    Scheduler& sched;
+    RngStream rng;
+    std::vector<std::tuple<std::int64_t, int, std::uint32_t>> expected; // time, priority, insertion
+    std::vector<std::uint32_t> ran;
+  };
+  Scheduler s;
+  Logged l(s);
+  for (int i = 0; i < 5000; ++i) l.add(SimTime::from_ns(static_cast<std::int64_t>(l.rng.below(50))));
+  s.run();
+  auto order = l.expected;
+  std::sort(order.begin(), order.end());
+  REQUIRE(l.ran.size() == order.size());
+  bool same = true;
+  for (std::size_t i = 0; i < order.size(); ++i) same = same && l.ran[i] == std::get<2>(order[i]);
+  CHECK(same);
+  CHECK(s.pending() == 0);
 }

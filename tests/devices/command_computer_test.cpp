@@ -125,6 +125,8 @@ TEST_CASE("command computer: after an E-stop a request is answered by the E-stop
   CHECK(w.run_trial({1, 0}, agent).outcome == Outcome::estop);
   const auto estops = log.of(Phase::estop);
   REQUIRE(estops.size() == 1);
+  CHECK(object_name(m.map, estops[0].object) == "wall wall"); // what set it off
+  CHECK(estops[0].x_m == Approx(0.6 - m.robot.radius_m - m.robot.estop.clearance_m).margin(1e-9)); // at the exact contact
   const auto kills = log.of(Phase::estop_kill);
   REQUIRE(kills.size() == 1);
   CHECK(kills[0].start == estops[0].start); // the interrupt acts at once

@@ -198,3 +198,8 @@ TEST_CASE("dsl: a scenario name that would leave the output folder is an error a
     scenario_should_fail(t, where(t, std::string("\"") + bad + "\""), "names output files");
   }
 }
+
+TEST_CASE("dsl: the E-stop's old poll_ms is an error that says the E-stop is exact now", "[dsl]") {
+  const std::string t = replace(kBase, "[robot]\n", "[robot]\nestop = { clearance_m = 0.05, poll_ms = 20 }\n");
+  scenario_should_fail(t, where(t, "poll_ms"), "robot.estop.poll_ms is no longer read");
+}

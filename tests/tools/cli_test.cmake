@@ -20,6 +20,7 @@ endfunction()
 
 expect_run(0 ARGS --help STDOUT "run.*check")
 expect_run(0 ARGS run --help STDOUT "--trajectory")
+expect_run(0 ARGS run --help STDOUT "--path")
 expect_run(0 ARGS check --help STDOUT "file:line:col")
 expect_run(2 ARGS STDERR "subcommand")
 expect_run(2 ARGS run)
@@ -34,9 +35,9 @@ if(EXISTS "${WORK}/bad-out")
 endif()
 expect_run(2 ARGS check "${WORK}/missing.toml" STDERR "missing.toml: error: cannot open")
 
-expect_run(0 ARGS run scenarios/thesis/locate_goal.toml --trials 3 --seed 4 --trajectory --quiet --out "${WORK}/lg"
+expect_run(0 ARGS run scenarios/thesis/locate_goal.toml --trials 3 --seed 4 --trajectory --path --quiet --out "${WORK}/lg"
            STDOUT "locate_goal: seed 4, 3 trials")
-foreach(f trials.csv rules-locate.csv summary.json trajectory.csv)
+foreach(f trials.csv rules-locate.csv summary.json trajectory.csv path.csv path.svg)
   if(NOT EXISTS "${WORK}/lg/${f}")
     message(FATAL_ERROR "dqlcs run did not write ${f}")
   endif()

@@ -609,7 +609,15 @@ std::optional<Report> run_report(const ReportSettings& settings, std::vector<std
 
   struct Figure {
     std::string file, svg, caption;
+    bool over_seeds = true;
   };
+  // Fig. 6.6 is one seed's paths: approach goal at the first seed, trials 1 and 17.
+  dsl::ScenarioModel path_model = rep.sweeps[kApproach].model;
+  path_model.set_seed(settings.seeds.front());
+  RunSettings path_run;
+  path_run.path = true;
+  const RunResult paths = run_scenario(path_model, path_run);
+  files.emplace_back("data/" + path_model.name + "/path.csv", path_csv(paths.path));
   const auto& S = rep.sweeps;
   const auto span_text = [](const ScenarioSweep& s) {
     std::string t;
@@ -631,6 +639,13 @@ std::optional<Report> run_report(const ReportSettings& settings, std::vector<std
        "Fig. 6.10: the approach rule base's Q-values by classifier number (Table 6.3's order), at the end of each seed's run"},
       {"fig-6.11-locate-q.svg", q_figure(S[kLocate], rep.thesis_rules, "6.4", "Fig. 6.11"),
        "Fig. 6.11: the locate rule base's Q-values by classifier number (Table 6.4's order), at the end of each seed's run"},
+      {"fig-6.6-approach-paths.svg",
+       path_svg(path_model, paths.path, {1, 17}, fmt::format("Fig. 6.6 ({}): paths of trials 1 and 17, seed {}", path_model.name,
+                                                             path_model.seed)),
+       fmt::format("Fig. 6.6, paths from the translation experiment (§6.2.2.1): the robot's true position each time its "
+                   "sensors were read, trials 1 and 17 of seed {}. Data: data/{}/path.csv, every trial.", path_model.seed,
+                   path_model.name),
+       false},
       {"fig-architectures.svg", comparison_svg(archs, comps.front()),
        "The three architectures on the docking task: the final session's trials (modular's 110 training trials are not drawn)"},
   };
@@ -673,9 +688,10 @@ std::optional<Report> run_report(const ReportSettings& settings, std::vector<std
   html += "<h2 id=\"sweeps\">Every scenario over seeds</h2>\n<pre>" + xml_escape(format_sweep(rep.sweeps, st, Format::text)) +
           "</pre>\n<h2 id=\"figures\">Figures</h2>\n";
   for (const auto& f : figures)
-    html += fmt::format("<figure id=\"{}\">\n{}<figcaption>{} Thin grey: one seed's run. Data: <code>data/</code>; this figure "
+    html += fmt::format("<figure id=\"{}\">\n{}<figcaption>{}{} Data: <code>data/</code>; this figure "
                         "alone: <code>figures/{}</code>.</figcaption>\n</figure>\n",
-                        f.file.substr(0, f.file.size() - 4), f.svg, xml_escape(f.caption), f.file);
+                        f.file.substr(0, f.file.size() - 4), f.svg, xml_escape(f.caption),
+                        f.over_seeds ? " Thin grey: one seed's run." : "", f.file);
   html += "<h2 id=\"rules\">Rule tables over seeds</h2>\n<h3>Table 6.3, approach goal</h3>\n" +
           rules_table_html(S[kApproach], rep.thesis_rules, "6.3") + "<h3>Table 6.4, locate goal</h3>\n" +
           rules_table_html(S[kLocate], rep.thesis_rules, "6.4");

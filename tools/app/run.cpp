@@ -80,12 +80,15 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
   TrajectoryRecorder recorder;
   if (settings.trajectory) r.agent->set_observer(&recorder);
   else if (settings.observer != nullptr) r.agent->set_observer(settings.observer);
-  devices::RobotWorld world(m.world);
+  PathRecorder path(m);
+  devices::RobotWorld world(m.world, settings.path ? &path : nullptr);
   r.trials = run_experiment(world, *r.agent, m.plan, [&](const TrialRecord& t) {
     r.counters += world.last_counters();
+    if (settings.path) path.end_trial(t, world.last_pose());
     if (settings.on_trial) settings.on_trial(t);
   });
   r.agent->set_observer(nullptr);
+  if (settings.path) r.path = path.points();
   if (settings.trajectory)
     r.trajectory_csv = "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after,sensors,inputs\n" + recorder.csv;
   return r;
@@ -261,6 +264,14 @@ std::vector<std::pair<std::string, std::string>> output_files(const dsl::Scenari
   files.emplace_back("summary.json", summary_json(m, r, expert));
   files.emplace_back("learning-curve.svg", learning_curve_svg(m, r.trials));
   if (!r.trajectory_csv.empty()) files.emplace_back("trajectory.csv", r.trajectory_csv);
+  if (!r.path.empty()) {
+    files.emplace_back("path.csv", path_csv(r.path));
+    std::vector<std::uint32_t> shown;
+    for (const std::uint32_t t : {1U, 17U})
+      if (t <= r.trials.size()) shown.push_back(t);
+    files.emplace_back("path.svg", path_svg(m, r.path, shown, fmt::format("{}: paths of trials {} (Fig. 6.6)", m.name,
+                                                                          shown.size() == 2 ? "1 and 17" : "1")));
+  }
   return files;
 }
 

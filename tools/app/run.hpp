@@ -5,6 +5,7 @@
 #include "dqlcs/core/experiment.hpp"
 #include "dqlcs/devices/robot_world.hpp"
 #include "dqlcs/dsl/scenario.hpp"
+#include "path.hpp"
 
 #include <functional>
 #include <memory>
@@ -31,6 +32,7 @@ struct RunResult {
   devices::LinkCounters counters; ///< link and device counters summed over the trials
   std::unique_ptr<DqlcsAgent> agent;
   std::string trajectory_csv;     ///< empty unless asked for
+  std::vector<PathPoint> path;    ///< empty unless asked for
 };
 
 /// A rule base read from a file, for the modules it names (dqlcs-rules format, see rules_io.hpp).
@@ -41,6 +43,7 @@ struct SavedRules {
 struct RunSettings {
   bool expert = false;
   bool trajectory = false;
+  bool path = false;                      ///< record path.csv (the robot's pose at each decision)
   const SavedRules* start_from = nullptr; ///< replaces the named modules' rule bases before the first trial
   UpdateObserver* observer = nullptr;     ///< also sees every learner update (not with `trajectory`)
   /// Called after every trial (progress output).
@@ -66,7 +69,8 @@ std::string learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<Tr
 std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool expert);
 
 /// The files `dqlcs run` writes, in order: trials.csv, one rules-<module>.csv per module,
-/// summary.json, learning-curve.svg and, when the run recorded one, trajectory.csv.
+/// summary.json, learning-curve.svg and, when the run recorded them, trajectory.csv, path.csv and
+/// path.svg (trials 1 and 17, as Fig. 6.6, or as many of them as ran).
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,
                                                               bool expert);
 

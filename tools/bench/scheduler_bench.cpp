@@ -60,12 +60,16 @@ void BM_ApproachGoalTrials(benchmark::State& state) {
     state.SkipWithError("cannot load approach_goal.toml");
     return;
   }
-  std::uint64_t trials = 0;
+  std::uint64_t trials = 0, cycles = 0, events = 0;
   for (auto _ : state) {
     const auto run = app::run_scenario(*r.value);
     trials += run.trials.size();
+    for (const auto& t : run.trials) cycles += t.result.cycles;
+    events += run.counters.events;
   }
   state.counters["trials/s"] = benchmark::Counter(static_cast<double>(trials), benchmark::Counter::kIsRate);
+  state.counters["cycles/s"] = benchmark::Counter(static_cast<double>(cycles), benchmark::Counter::kIsRate);
+  state.counters["events/cycle"] = static_cast<double>(events) / static_cast<double>(cycles == 0 ? 1 : cycles);
 }
 BENCHMARK(BM_ApproachGoalTrials)->Unit(benchmark::kMillisecond);
 

@@ -66,6 +66,10 @@ std::optional<double> nearest_in_cone(const WorldMap& map, const Cone& cone);
 double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b);
 /// Smallest gap between a disc (the robot's footprint) and any object of the map (negative: overlap).
 double clearance(const WorldMap& map, const Vec2& center, double radius);
+/// The object nearest the disc: an index over the map's beacons, then circles, then walls.
+std::size_t nearest_object(const WorldMap& map, const Vec2& center, double radius);
+/// "beacon goal", "obstacle post", "wall north": what nearest_object's index names.
+std::string object_name(const WorldMap& map, std::size_t object);
 /// True when a circle obstacle or a wall cuts the straight line from `from` to `to`.
 bool line_of_sight_blocked(const WorldMap& map, const Vec2& from, const Vec2& to);
 

@@ -66,6 +66,10 @@ struct TraceEvent {
   double translation_mps = 0.0;         ///< moving: signed translation velocity
   double rotation_radps = 0.0;          ///< moving: signed rotation velocity, CCW positive
   double echo_m = std::numeric_limits<double>::quiet_NaN(); ///< time_of_flight: distance answered; NaN: no echo
+  double x_m = 0.0;                     ///< time_of_flight, estop: the robot's pose then (ground truth,
+  double y_m = 0.0;                     ///< for paths and figures; the host never sees it)
+  double heading_rad = 0.0;
+  std::uint32_t object = 0;             ///< estop: what it came close to (geometry.hpp nearest_object)
   std::uint32_t state = 0;              ///< decide: the decoded state
   std::uint32_t action_bits = 0;        ///< decide: the action
   std::uint32_t stall_counter = 0;      ///< decide: the stall counter (§5.3.5)

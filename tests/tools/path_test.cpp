@@ -1,0 +1,69 @@
+#include "app/path.hpp"
+#include "app/run.hpp"
+#include "test_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace dqlcs;
+
+TEST_CASE("path: a row per decision and an end row per trial, with the trial's outcome and what set off an E-stop", "[tools]") {
+  auto m = test::shipped("scenarios/thesis/approach_goal.toml", 3);
+  m.plan.resize(40);
+  app::RunSettings s;
+  s.path = true;
+  const auto run = app::run_scenario(m, s);
+  std::size_t expected_rows = 0;
+  for (const auto& t : run.trials) expected_rows += t.result.cycles + 1;
+  REQUIRE(run.path.size() == expected_rows);
+  std::size_t i = 0;
+  bool estop_seen = false;
+  for (const auto& t : run.trials) {
+    const auto& start = m.world.starts[t.start_index];
+    INFO("trial " << t.trial);
+    for (std::uint32_t c = 1; c <= t.result.cycles; ++c, ++i) {
+      const auto& p = run.path[i];
+      CHECK(p.trial == t.trial);
+      CHECK(p.cycle == c);
+      CHECK(p.outcome.empty());
+      CHECK(p.condition.size() == 3); // the middle sonar's 3-bit range
+      if (c == 1) CHECK((Eigen::Vector2d(p.x_m, p.y_m) - start.pose.position).norm() <= start.jitter_m * std::sqrt(2.0) + 1e-9);
+      if (c > 1) CHECK(p.time > run.path[i - 1].time);
+    }
+    const auto& end = run.path[i++];
+    CHECK(end.outcome == to_string(t.result.outcome));
+    CHECK(end.time == t.result.duration);
+    CHECK(end.estop_cause.empty() == (t.result.outcome != Outcome::estop));
+    estop_seen = estop_seen || !end.estop_cause.empty();
+  }
+  CHECK(estop_seen); // seed 3 drives into the beacon once in its first 40 trials
+}
+
+TEST_CASE("path: recording the path changes no result", "[tools]") {
+  auto m = test::shipped("scenarios/thesis/approach_goal.toml", 5);
+  m.plan.resize(25);
+  app::RunSettings with;
+  with.path = true;
+  CHECK(app::trials_csv(m, app::run_scenario(m, with).trials) == app::trials_csv(m, app::run_scenario(m).trials));
+}
+
+TEST_CASE("path: the figure draws the room and trials 1 and 17", "[tools]") {
+  auto m = test::shipped("scenarios/thesis/approach_goal.toml", 3);
+  m.plan.resize(20);
+  app::RunSettings s;
+  s.path = true;
+  const auto run = app::run_scenario(m, s);
+  const auto files = app::output_files(m, run, false);
+  std::string svg, csv;
+  for (const auto& [name, text] : files) {
+    if (name == "path.svg") svg = text;
+    if (name == "path.csv") csv = text;
+  }
+  REQUIRE(!svg.empty());
+  CHECK(csv.rfind("trial,cycle,time_s,x_m,y_m,heading_deg,condition,action,outcome,estop_cause\n", 0) == 0);
+  CHECK(svg.find("data-trial=\"1\"") != std::string::npos);
+  CHECK(svg.find("data-trial=\"17\"") != std::string::npos);
+  CHECK(svg.find("data-trial=\"2\"") == std::string::npos);
+  CHECK(svg.find("goal (beacon") != std::string::npos);
+}

@@ -1,0 +1,53 @@
+#pragma once
+// Paths (Fig. 6.6): where the robot was at each decision, recorded from the devices' trace (the
+// robot's true pose when its sensors were read, which the learner never sees), written as
+// path.csv and drawn over the room.
+#include "dqlcs/core/experiment.hpp"
+#include "dqlcs/devices/trace.hpp"
+#include "dqlcs/dsl/scenario.hpp"
+
+#include <string>
+#include <vector>
+
+namespace dqlcs::app {
+
+/// One row of path.csv: a decision, or (with `outcome` set) where the trial ended.
+struct PathPoint {
+  std::uint32_t trial = 0;
+  std::uint32_t cycle = 0;     ///< 1-based decision number; the end row has the trial's cycles
+  SimTime time{};              ///< within the trial: when the sensors were read (end row: the trial's end)
+  double x_m = 0.0, y_m = 0.0, heading_rad = 0.0;
+  std::string condition;       ///< the driving module's condition as a bit string; empty on the end row
+  std::string action;          ///< the action chosen, as a bit string; empty on the end row
+  std::string outcome;         ///< end row only: goal, timeout, estop, link_failure
+  std::string estop_cause;     ///< end row of an E-stop trial: what the robot came close to
+};
+
+/// Collects a run's path from the trace: the pose at each cycle's first ping, the decision that
+/// followed, and the end of each trial (end_trial, from the run's trial callback).
+class PathRecorder final : public devices::TraceSink {
+public:
+  explicit PathRecorder(const dsl::ScenarioModel& m) : m_(m) {}
+  void record(const devices::TraceEvent& e) override;
+  /// The trial just ended at `final_pose`.
+  void end_trial(const TrialRecord& t, const devices::Pose& final_pose);
+  [[nodiscard]] const std::vector<PathPoint>& points() const { return points_; }
+
+private:
+  const dsl::ScenarioModel& m_;
+  std::vector<PathPoint> points_;
+  std::vector<PathPoint> trial_;     ///< the running trial's decisions
+  devices::TraceEvent sensed_{};     ///< the running cycle's first ping
+  std::string estop_cause_;
+  std::uint32_t decisions_ = 0;
+};
+
+/// path.csv: trial,cycle,time_s,x_m,y_m,heading_deg,condition,action,outcome,estop_cause.
+std::string path_csv(const std::vector<PathPoint>& points);
+
+/// The room (walls, obstacles, beacons, start poses) with the paths of `trials` drawn over it,
+/// a dot at each decision and a cross where an E-stop ended one (Fig. 6.6).
+std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& points,
+                     const std::vector<std::uint32_t>& trials, const std::string& title);
+
+} // namespace dqlcs::app
