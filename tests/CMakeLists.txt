@@ -64,3 +64,6 @@ add_test(NAME report.renders_offline_in_chromium
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/report-in-chromium.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/report-chromium)
 set_tests_properties(report.renders_offline_in_chromium PROPERTIES TIMEOUT 600)
+
+# The code follows .clang-format (Debian 12's clang-format 14, from tools/setup.sh).
+add_test(NAME format.clang_format_clean COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format-check.sh ${PROJECT_SOURCE_DIR})

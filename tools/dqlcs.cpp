@@ -14,8 +14,8 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <thread>
 #include <iostream>
+#include <thread>
 #include <unistd.h>
 
 namespace {
@@ -90,8 +90,9 @@ int run(const RunArgs& a) {
     if (tty) {
       const int width = 30;
       const int filled = static_cast<int>(static_cast<double>(width) * t.trial / n);
-      std::cout << fmt::format("\r[{:<{}}] trial {}/{}  last: {} in {} cycles  goals so far: {}   ", std::string(filled, '#'),
-                               width, t.trial, n, to_string(t.result.outcome), t.result.cycles, goals)
+      std::cout << fmt::format("\r[{:<{}}] trial {}/{}  last: {} in {} cycles  goals so far: {}   ",
+                               std::string(filled, '#'), width, t.trial, n, to_string(t.result.outcome),
+                               t.result.cycles, goals)
                 << std::flush;
       if (t.trial == n) std::cout << '\n';
     } else {
@@ -191,7 +192,8 @@ int timing(const TimingArgs& a) {
   std::cout << dqlcs::app::format_report(run.report, format);
   if (!a.trace.empty()) {
     dqlcs::app::write_file_atomically(a.trace, dqlcs::app::chrome_trace_json(run.trace, "dqlcs " + model->name));
-    if (format == dqlcs::app::Format::text) std::cout << "wrote " << a.trace << " (open it in ui.perfetto.dev or chrome://tracing)\n";
+    if (format == dqlcs::app::Format::text)
+      std::cout << "wrote " << a.trace << " (open it in ui.perfetto.dev or chrome://tracing)\n";
   }
   return kOk;
 }
@@ -223,7 +225,8 @@ std::optional<std::vector<dqlcs::dsl::ScenarioModel>> load_all(const std::vector
     for (const auto& other : models)
       if (other.name == m->name) {
         std::cerr << fmt::format("dqlcs: error: {} and {} are both named '{}'; each scenario's results go to a "
-                                 "directory of its name\n", other.file, m->file, m->name);
+                                 "directory of its name\n",
+                                 other.file, m->file, m->name);
         return std::nullopt;
       }
     models.push_back(std::move(*m));
@@ -231,8 +234,9 @@ std::optional<std::vector<dqlcs::dsl::ScenarioModel>> load_all(const std::vector
   return models;
 }
 
-std::optional<dqlcs::app::SweepSettings> sweep_settings(const std::string& seeds_text, const std::vector<std::string>& sets,
-                                                        unsigned jobs, std::vector<std::uint64_t>& seeds) {
+std::optional<dqlcs::app::SweepSettings> sweep_settings(const std::string& seeds_text,
+                                                        const std::vector<std::string>& sets, unsigned jobs,
+                                                        std::vector<std::uint64_t>& seeds) {
   seeds = dqlcs::app::parse_seeds(seeds_text);
   if (seeds.empty()) {
     std::cerr << "dqlcs: error: --seeds takes a list such as 1-30 or 1,4,9\n";
@@ -288,7 +292,8 @@ int sweep(const SweepArgs& a) {
     for (const auto& r : rows) dqlcs::app::write_sweep(a.out + "/" + r.model.name, r, *st);
     if (format == dqlcs::app::Format::text) {
       std::cout << "wrote";
-      for (const auto& r : rows) std::cout << ' ' << a.out << '/' << r.model.name << "/{curve.csv,seeds.csv,sweep.json,rules-*.csv}";
+      for (const auto& r : rows)
+        std::cout << ' ' << a.out << '/' << r.model.name << "/{curve.csv,seeds.csv,sweep.json,rules-*.csv}";
       std::cout << '\n';
     }
   }
@@ -322,8 +327,8 @@ int compare(const CompareArgs& a) {
   st->bootstrap = 0; // compare shows no per-trial intervals: draw none
   for (const auto& m : *models)
     if (dqlcs::app::metric_column(m, st->metrics, a.metric) < 0) {
-      std::cerr << fmt::format("dqlcs compare: error: unknown metric '{}' for scenario '{}'; use {}\n", a.metric, m.name,
-                               dqlcs::app::kMetricHelp);
+      std::cerr << fmt::format("dqlcs compare: error: unknown metric '{}' for scenario '{}'; use {}\n", a.metric,
+                               m.name, dqlcs::app::kMetricHelp);
       return kBadInput;
     }
   const auto sweeps = dqlcs::app::sweep(*models, seeds, *st);
@@ -367,9 +372,10 @@ int report(const ReportArgs& a) {
     holding += v.holds;
     std::cout << fmt::format("{:<5} {:<56} {}\n", v.holds ? "holds" : "FAILS", v.id, v.measured);
   }
-  std::cout << fmt::format("{} of {} claims of chapter 6 hold over {} seeds ({}).\nwrote {}/index.html, {}/verdicts.json, "
-                           "{}/figures/*.svg and {}/data/\n",
-                           holding, rep->verdicts.size(), seeds.size(), a.seeds, a.out, a.out, a.out, a.out);
+  std::cout << fmt::format(
+      "{} of {} claims of chapter 6 hold over {} seeds ({}).\nwrote {}/index.html, {}/verdicts.json, "
+      "{}/figures/*.svg and {}/data/\n",
+      holding, rep->verdicts.size(), seeds.size(), a.seeds, a.out, a.out, a.out, a.out);
   return kOk;
 }
 
@@ -384,18 +390,19 @@ int check(const std::string& path, const std::vector<std::string>& sets) {
   for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u) {
     const auto& md = m.arch.modules[u];
     const std::uint64_t classifiers = std::uint64_t{1} << (m.arch.condition_bits(u) + md.output_bits);
-    std::cout << fmt::format("  module '{}': {}-bit condition, {}-bit action, {}{}\n", md.name, m.arch.condition_bits(u),
-                             md.output_bits, md.cover ? "covering" : fmt::format("{} classifiers", classifiers),
-                             md.actions ? ", has robot actions" : "");
+    std::cout << fmt::format(
+        "  module '{}': {}-bit condition, {}-bit action, {}{}\n", md.name, m.arch.condition_bits(u), md.output_bits,
+        md.cover ? "covering" : fmt::format("{} classifiers", classifiers), md.actions ? ", has robot actions" : "");
   }
   for (std::uint32_t s = 0; s < m.plan.sessions.size(); ++s) {
     const auto& sd = m.plan.sessions[s];
     std::string learners;
     for (std::uint32_t u = 0; u < sd.learns.size(); ++u)
       if (sd.learns[u]) learners += (learners.empty() ? "" : ", ") + m.arch.modules[u].name;
-    std::cout << fmt::format("  session '{}': {} trials, driven by {}, learning: {}, credit {}\n", sd.name,
-                             sd.trials, sd.driver ? m.arch.modules[*sd.driver].name : std::string("the peers"),
-                             learners.empty() ? "none" : learners, sd.credit == dqlcs::Credit::routed ? "routed" : "holistic");
+    std::cout << fmt::format("  session '{}': {} trials, driven by {}, learning: {}, credit {}\n", sd.name, sd.trials,
+                             sd.driver ? m.arch.modules[*sd.driver].name : std::string("the peers"),
+                             learners.empty() ? "none" : learners,
+                             sd.credit == dqlcs::Credit::routed ? "routed" : "holistic");
   }
   return kOk;
 }
@@ -410,7 +417,9 @@ int main(int argc, char** argv) {
   app.footer("Exit status: 0 ok, 2 bad usage or bad scenario, 1 anything else.");
 
   RunArgs ra;
-  auto* run_cmd = app.add_subcommand("run", "Run a scenario's sessions and trials; write trials.csv, rules-<module>.csv, summary.json, learning-curve.svg");
+  auto* run_cmd = app.add_subcommand(
+      "run",
+      "Run a scenario's sessions and trials; write trials.csv, rules-<module>.csv, summary.json, learning-curve.svg");
   run_cmd->add_option("scenario", ra.scenario, "Scenario file (TOML)")->required();
   run_cmd->add_option("--seed", ra.seed, "Seed of every random stream (default: the scenario's [scenario] seed)");
   run_cmd->add_option("--trials", ra.trials, "Number of trials (more than the scenario's extend its last start block)")
@@ -431,14 +440,16 @@ int main(int argc, char** argv) {
 
   std::string check_path;
   std::vector<std::string> check_sets;
-  auto* check_cmd = app.add_subcommand("check", "Validate a scenario: report every error as file:line:col, run nothing");
+  auto* check_cmd =
+      app.add_subcommand("check", "Validate a scenario: report every error as file:line:col, run nothing");
   check_cmd->add_option("scenario", check_path, "Scenario file (TOML)")->required();
   check_cmd->add_option("--set", check_sets, "Check with a key overridden, KEY=VALUE (repeatable), as run takes it")
       ->allow_extra_args(false);
 
   std::string rules_path;
   auto* rules_cmd = app.add_subcommand(
-      "rules", "Print rule tables as Tables 6.3/6.4 do, from a run directory, a rules-<module>.csv or a saved rule file");
+      "rules",
+      "Print rule tables as Tables 6.3/6.4 do, from a run directory, a rules-<module>.csv or a saved rule file");
   rules_cmd->add_option("path", rules_path, "Run directory, rules-<module>.csv or --save-rules file")->required();
 
   TimingArgs ta;
@@ -450,8 +461,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   timing_cmd->add_option("--trace", ta.trace, "Write the run's events as Chrome trace-event JSON (Perfetto)");
   timing_cmd->add_option("--format", ta.format, "Table format")->check(CLI::IsMember({"text", "csv", "json"}));
-  timing_cmd->add_option("--vary", ta.vary,
-                         "What-if sweep: KEY=V1,V2,... over any numeric scenario key, e.g. timing.modem_baud=1200,2400,9600");
+  timing_cmd->add_option(
+      "--vary", ta.vary,
+      "What-if sweep: KEY=V1,V2,... over any numeric scenario key, e.g. timing.modem_baud=1200,2400,9600");
   timing_cmd->add_option("--set", ta.sets, "Override a scenario key, KEY=VALUE (repeatable)")->allow_extra_args(false);
   timing_cmd->add_option("--plot", ta.plot, "SVG of the sweep (default: out/<scenario>/whatif-<key>.svg)");
 
@@ -462,36 +474,44 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--seeds", sa.seeds, "Seeds, e.g. 1-1000 or 1,4,9 (default 1-30)");
   sweep_cmd->add_option("--trials", sa.trials, "Trials of each run (cuts the plan, or extends its last start block)")
       ->check(CLI::Range(1U, 10'000'000U));
-  sweep_cmd->add_option("--set", sa.sets, "Override a scenario key in every scenario, KEY=VALUE (repeatable), e.g. "
-                                          "modules.locate.epsilon=0.05")
+  sweep_cmd
+      ->add_option("--set", sa.sets,
+                   "Override a scenario key in every scenario, KEY=VALUE (repeatable), e.g. "
+                   "modules.locate.epsilon=0.05")
       ->allow_extra_args(false);
   sweep_cmd->add_option("--jobs", sa.jobs, "Threads (default: all cores); no output depends on it");
-  sweep_cmd->add_option("--out", sa.out,
-                        "Write DIR/<scenario>/curve.csv (per trial over seeds), seeds.csv (per seed, every metric), "
-                        "sweep.json (aggregates, file hash, overrides, version) and rules-<module>.csv (each classifier over seeds)");
+  sweep_cmd->add_option(
+      "--out", sa.out,
+      "Write DIR/<scenario>/curve.csv (per trial over seeds), seeds.csv (per seed, every metric), "
+      "sweep.json (aggregates, file hash, overrides, version) and rules-<module>.csv (each classifier over seeds)");
   sweep_cmd->add_flag("--keep-runs", sa.keep_runs, "Also keep each run's files in DIR/<scenario>/runs/seed-<N>/");
   sweep_cmd->add_option("--last", sa.last, "N of the last-N mean: trials at the end of each session (default 20)")
       ->check(CLI::Range(1U, 1'000'000U));
-  sweep_cmd->add_option("--criterion", sa.criterion,
-                        "Cycles the 10-trial running mean must fall to for the criterion metric (default 15)")
+  sweep_cmd
+      ->add_option("--criterion", sa.criterion,
+                   "Cycles the 10-trial running mean must fall to for the criterion metric (default 15)")
       ->check(CLI::Range(0.0, 1e9));
   sweep_cmd->add_option("--bootstrap", sa.bootstrap, "Resamples of each bootstrap interval (default 1000)")
       ->check(CLI::Range(1U, 100'000U));
-  sweep_cmd->add_option("--format", sa.format, "What stdout gets: a table (text), or every metric's summary (csv, json)")
+  sweep_cmd
+      ->add_option("--format", sa.format, "What stdout gets: a table (text), or every metric's summary (csv, json)")
       ->check(CLI::IsMember({"text", "csv", "json"}));
 
   CompareArgs ca;
-  auto* compare_cmd = app.add_subcommand(
-      "compare", "Test scenarios against each other on one metric over the same seeds: Mann-Whitney U, A12, "
-                 "bootstrap CI of the median difference; optional SVG of the median curves with IQR bands");
+  auto* compare_cmd =
+      app.add_subcommand("compare",
+                         "Test scenarios against each other on one metric over the same seeds: Mann-Whitney U, A12, "
+                         "bootstrap CI of the median difference; optional SVG of the median curves with IQR bands");
   compare_cmd->add_option("scenarios", ca.scenarios, "Two or more scenario files (TOML)")->required();
   compare_cmd->add_option("--seeds", ca.seeds, "Seeds (default 1-300: a claim about learning needs at least 300)");
-  compare_cmd->add_option("--metric", ca.metric, std::string("What to compare (default last20): ") + dqlcs::app::kMetricHelp);
+  compare_cmd->add_option("--metric", ca.metric,
+                          std::string("What to compare (default last20): ") + dqlcs::app::kMetricHelp);
   compare_cmd->add_option("--trials", ca.trials, "Trials of each run (cuts the plan, or extends its last start block)")
       ->check(CLI::Range(1U, 10'000'000U));
   compare_cmd->add_option("--set", ca.sets, "Override a scenario key in every scenario, KEY=VALUE (repeatable)")
       ->allow_extra_args(false);
-  compare_cmd->add_option("--criterion", ca.criterion, "Cycles of the criterion metrics (default 15)")->check(CLI::Range(0.0, 1e9));
+  compare_cmd->add_option("--criterion", ca.criterion, "Cycles of the criterion metrics (default 15)")
+      ->check(CLI::Range(0.0, 1e9));
   compare_cmd->add_option("--bootstrap", ca.bootstrap, "Resamples of the median difference's interval (default 2000)")
       ->check(CLI::Range(1U, 100'000U));
   compare_cmd->add_option("--jobs", ca.jobs, "Threads (default: all cores); no result depends on it");
@@ -500,13 +520,15 @@ int main(int argc, char** argv) {
 
   ReportArgs rpa;
   auto* report_cmd = app.add_subcommand(
-      "report", "Run chapter 6 over many seeds: an offline HTML page with every figure, verdicts.json with one computed "
-                "verdict per claim, and data/ with every number shown");
+      "report",
+      "Run chapter 6 over many seeds: an offline HTML page with every figure, verdicts.json with one computed "
+      "verdict per claim, and data/ with every number shown");
   report_cmd->add_option("--out", rpa.out, "Output directory")->required();
   report_cmd->add_option("--seeds", rpa.seeds, "Seeds (default 1-200; a headline wants 1-1000)");
   report_cmd->add_option("--scenarios", rpa.scenarios,
                          "Folder with the five thesis scenarios and thesis-tables.csv (default scenarios/thesis)");
-  report_cmd->add_option("--set", rpa.sets, "Override a key in every scenario, KEY=VALUE (repeatable)")->allow_extra_args(false);
+  report_cmd->add_option("--set", rpa.sets, "Override a key in every scenario, KEY=VALUE (repeatable)")
+      ->allow_extra_args(false);
   report_cmd->add_option("--bootstrap", rpa.bootstrap, "Resamples of the curves' bootstrap intervals (default 1000)")
       ->check(CLI::Range(1U, 100'000U));
   report_cmd->add_option("--jobs", rpa.jobs, "Threads (default: all cores); no output depends on it");

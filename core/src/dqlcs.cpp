@@ -11,7 +11,8 @@ std::uint8_t Architecture::condition_bits(std::uint32_t module) const {
   return static_cast<std::uint8_t>(n);
 }
 
-std::uint32_t Architecture::encode(std::uint32_t module, const Percept& p, const std::vector<std::uint32_t>& outputs) const {
+std::uint32_t Architecture::encode(std::uint32_t module, const Percept& p,
+                                   const std::vector<std::uint32_t>& outputs) const {
   const ModuleDef& m = modules[module];
   std::uint32_t state = 0;
   for (const auto& in : m.inputs) {
@@ -90,16 +91,20 @@ void DqlcsAgent::begin_trial(const TrialContext& ctx) {
   stall_counter_ = 0;
 }
 
-std::uint32_t DqlcsAgent::encode(std::uint32_t module, const Percept& p) const { return arch_.encode(module, p, output_); }
+std::uint32_t DqlcsAgent::encode(std::uint32_t module, const Percept& p) const {
+  return arch_.encode(module, p, output_);
+}
 
 std::string DqlcsAgent::raw_sensors(std::uint32_t module, const Percept& p) const {
   std::string bits;
   for (const auto& in : arch_.modules[module].inputs)
-    bits += in.from_module ? raw_sensors(in.module, p) : bit_string(sensor_value(p, in.sensor), arch_.width(arch_.modules[module], in));
+    bits += in.from_module ? raw_sensors(in.module, p)
+                           : bit_string(sensor_value(p, in.sensor), arch_.width(arch_.modules[module], in));
   return bits;
 }
 
-DqlcsAgent::Pending DqlcsAgent::pending_for(std::uint32_t module, std::uint32_t rule, std::uint32_t state, const Percept& p) const {
+DqlcsAgent::Pending DqlcsAgent::pending_for(std::uint32_t module, std::uint32_t rule, std::uint32_t state,
+                                            const Percept& p) const {
   Pending out{rule, state};
   if (observer_ == nullptr) return out;
   out.sensors = raw_sensors(module, p);
@@ -107,7 +112,7 @@ DqlcsAgent::Pending DqlcsAgent::pending_for(std::uint32_t module, std::uint32_t 
   for (const auto& in : m.inputs)
     if (in.from_module)
       out.inputs += (out.inputs.empty() ? "" : " ") + arch_.modules[in.module].name + "=" +
-                    bit_string(output_[in.module], arch_.width(m, in));
+          bit_string(output_[in.module], arch_.width(m, in));
   return out;
 }
 
@@ -196,7 +201,8 @@ Decision DqlcsAgent::on_percept(const Percept& p) {
       pick = mediator_.below(members.size());
     } else {
       double lowest = learners_[members[0]].rules()[nominations[0]].q;
-      for (std::size_t i = 1; i < members.size(); ++i) lowest = std::min(lowest, learners_[members[i]].rules()[nominations[i]].q);
+      for (std::size_t i = 1; i < members.size(); ++i)
+        lowest = std::min(lowest, learners_[members[i]].rules()[nominations[i]].q);
       std::vector<std::size_t> best;
       for (std::size_t i = 0; i < members.size(); ++i)
         if (learners_[members[i]].rules()[nominations[i]].q == lowest) best.push_back(i);

@@ -62,7 +62,8 @@ void ExperimentPlan::resize(std::uint32_t n) {
   if (before < n && !kept.empty()) {
     Session& last = kept.back();
     last.trials += n - before;
-    auto it = std::max_element(last.starts.begin(), last.starts.end(), [](const auto& a, const auto& b) { return a.last < b.last; });
+    auto it = std::max_element(last.starts.begin(), last.starts.end(),
+                               [](const auto& a, const auto& b) { return a.last < b.last; });
     if (it != last.starts.end()) it->last = last.trials;
   }
   sessions = kept;

@@ -6,13 +6,11 @@ namespace dqlcs {
 
 std::uint8_t pack_group(const GroupReading& g) {
   assert(g.range < 16);
-  return static_cast<std::uint8_t>((g.range << 4) | (g.goal1 ? 0x8 : 0) | (g.goal2 ? 0x4 : 0) |
-                                   (g.obstacle ? 0x2 : 0));
+  return static_cast<std::uint8_t>((g.range << 4) | (g.goal1 ? 0x8 : 0) | (g.goal2 ? 0x4 : 0) | (g.obstacle ? 0x2 : 0));
 }
 
 GroupReading unpack_group(std::uint8_t byte) {
-  return GroupReading{static_cast<std::uint8_t>(byte >> 4), (byte & 0x8) != 0, (byte & 0x4) != 0,
-                      (byte & 0x2) != 0};
+  return GroupReading{static_cast<std::uint8_t>(byte >> 4), (byte & 0x8) != 0, (byte & 0x4) != 0, (byte & 0x2) != 0};
 }
 
 char hex_digit(std::uint8_t nibble) {

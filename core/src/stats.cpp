@@ -138,10 +138,7 @@ Interval bootstrap_median_difference_ci(const std::vector<double>& a, const std:
     const double ma = median_of(ra);
     const double mb = median_of(rb);
     // A sample's median may be infinite ("never"): the difference is then not a number; clamp it.
-    diffs[r] = std::isfinite(ma) && std::isfinite(mb) ? ma - mb
-               : ma == mb                             ? 0.0
-               : ma > mb                              ? HUGE_VAL
-                                                      : -HUGE_VAL;
+    diffs[r] = std::isfinite(ma) && std::isfinite(mb) ? ma - mb : ma == mb ? 0.0 : ma > mb ? HUGE_VAL : -HUGE_VAL;
   }
   return percentile_interval(std::move(diffs));
 }
@@ -231,10 +228,10 @@ void P2Quantile::add(double x) {
     const double d = want_[i] - pos_[i];
     if ((d >= 1.0 && pos_[i + 1] - pos_[i] > 1.0) || (d <= -1.0 && pos_[i - 1] - pos_[i] < -1.0)) {
       const double s = d > 0.0 ? 1.0 : -1.0;
-      const double parabolic =
-          q_[i] + s / (pos_[i + 1] - pos_[i - 1]) *
-                      ((pos_[i] - pos_[i - 1] + s) * (q_[i + 1] - q_[i]) / (pos_[i + 1] - pos_[i]) +
-                       (pos_[i + 1] - pos_[i] - s) * (q_[i] - q_[i - 1]) / (pos_[i] - pos_[i - 1]));
+      const double parabolic = q_[i] +
+          s / (pos_[i + 1] - pos_[i - 1]) *
+              ((pos_[i] - pos_[i - 1] + s) * (q_[i + 1] - q_[i]) / (pos_[i + 1] - pos_[i]) +
+               (pos_[i + 1] - pos_[i] - s) * (q_[i] - q_[i - 1]) / (pos_[i] - pos_[i - 1]));
       if (q_[i - 1] < parabolic && parabolic < q_[i + 1]) {
         q_[i] = parabolic;
       } else {

@@ -34,7 +34,10 @@ void BaseLink::execute(std::string_view command) {
 void BaseLink::close_motion() {
   const SimTime now = sched_.now();
   if ((segment_v_ != 0.0 || segment_w_ != 0.0) && now > moving_since_)
-    trace_.record({.phase = Phase::moving, .start = moving_since_, .end = now, .translation_mps = segment_v_,
+    trace_.record({.phase = Phase::moving,
+                   .start = moving_since_,
+                   .end = now,
+                   .translation_mps = segment_v_,
                    .rotation_radps = segment_w_});
   moving_since_ = now;
 }

@@ -133,8 +133,10 @@ void CommandComputer::estop_interrupt() {
   if (estop_latched_) return;
   estop_latched_ = true;
   // The interrupt service routine switches to the base and sends KI and its terminator (§5.1.4).
-  const SimTime delay = timing_.toggle_time + ports_.base_link.time_of(protocol::direction_chars + protocol::base_terminator);
-  TraceEvent e{.phase = Phase::estop_kill, .start = sched_.now(), .end = sched_.now() + delay, .command = CommandKind::kill};
+  const SimTime delay =
+      timing_.toggle_time + ports_.base_link.time_of(protocol::direction_chars + protocol::base_terminator);
+  TraceEvent e{
+      .phase = Phase::estop_kill, .start = sched_.now(), .end = sched_.now() + delay, .command = CommandKind::kill};
   e.set_text("KI");
   trace_.record(e);
   sched_.schedule_in(delay, *this, kill, 0, Priority::interrupt);

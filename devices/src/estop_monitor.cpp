@@ -24,8 +24,12 @@ void EstopMonitor::on_event(std::uint32_t, std::uint64_t generation) {
   base_.advance_to(sched_.now());
   if (trace_.on()) {
     const Pose& p = base_.pose();
-    trace_.record({.phase = Phase::estop, .start = sched_.now(), .end = sched_.now(), .x_m = p.position.x(),
-                   .y_m = p.position.y(), .heading_rad = p.heading_rad,
+    trace_.record({.phase = Phase::estop,
+                   .start = sched_.now(),
+                   .end = sched_.now(),
+                   .x_m = p.position.x(),
+                   .y_m = p.position.y(),
+                   .heading_rad = p.heading_rad,
                    .object = static_cast<std::uint32_t>(nearest_object(map_, p.position, radius_m_))});
   }
   line_.estop_interrupt();

@@ -113,7 +113,8 @@ void HostComputer::receive(char c, bool parity_ok) {
       poll(received_.size() + 1, false); // acknowledges this character, asks for the next
       return;
     }
-    ports_.modem.send(Direction::down, protocol::final_ack, {.phase = Phase::ack, .index = static_cast<std::uint8_t>(n)});
+    ports_.modem.send(Direction::down, protocol::final_ack,
+                      {.phase = Phase::ack, .index = static_cast<std::uint8_t>(n)});
     state_ = State::computing;
     phase(Phase::compute);
     sched_.schedule_in(timing_.host_compute, *this, computed);
@@ -179,7 +180,11 @@ void HostComputer::decide() { // the learner cycle on the decoded message
     hold_ = timing_.stretched_hold(d.stall_counter);
     state_ = State::commanding;
     phase(Phase::command);
-    trace_.record({.phase = Phase::decide, .start = now, .end = now, .state = d.state, .action_bits = d.action_bits,
+    trace_.record({.phase = Phase::decide,
+                   .start = now,
+                   .end = now,
+                   .state = d.state,
+                   .action_bits = d.action_bits,
                    .stall_counter = d.stall_counter});
   } else {
     frames_.push_back("KI");

@@ -85,7 +85,8 @@ std::optional<double> arc_contact(const Shapes& shapes, const Vec2& c, double rh
         const double k = (rho * rho + dist * dist - r * r) / (2.0 * rho * dist);
         at_cosine(std::atan2(d.y(), d.x()), k, [&](double phi) { keep_min(best, time_to(phi)); });
       },
-      [&](const Vec2& a, const Vec2& along, const Vec2& normal, double length, double r) { // n·(c - a) + ρ cos(φ - β) = ±r
+      [&](const Vec2& a, const Vec2& along, const Vec2& normal, double length,
+          double r) { // n·(c - a) + ρ cos(φ - β) = ±r
         const double s0 = normal.dot(c - a);
         const double beta = std::atan2(normal.y(), normal.x());
         for (const double side : {r, -r})

@@ -6,8 +6,8 @@ namespace dqlcs::devices {
 
 std::size_t poll_index(char c) {
   return (c >= protocol::first_poll + 1 && c <= protocol::first_poll + 15)
-             ? static_cast<std::size_t>(c - protocol::first_poll) + 1
-             : 0;
+      ? static_cast<std::size_t>(c - protocol::first_poll) + 1
+      : 0;
 }
 
 CommandKind command_kind(std::string_view command) {
@@ -33,7 +33,7 @@ std::string_view command_name(CommandKind k) {
 bool valid_command(std::string_view c) {
   if (c == "T+" || c == "T-" || c == "R+" || c == "R-" || c == "KI") return true;
   return c.size() == protocol::velocity_chars && (c.substr(0, 3) == "TV " || c.substr(0, 3) == "RV ") &&
-         hex4_value(c.substr(3));
+      hex4_value(c.substr(3));
 }
 
 SimTime request_answer_time(const TimingDef& t, SimTime longest_echoes) {
@@ -41,24 +41,26 @@ SimTime request_answer_time(const TimingDef& t, SimTime longest_echoes) {
 }
 
 SimTime frame_answer_time(const TimingDef& t, std::size_t command_chars) {
-  return t.toggle_time * 2 + t.base_link.char_time() * static_cast<std::int64_t>(command_chars + protocol::base_terminator) +
-         t.modem.char_time();
+  return t.toggle_time * 2 +
+      t.base_link.char_time() * static_cast<std::int64_t>(command_chars + protocol::base_terminator) +
+      t.modem.char_time();
 }
 
 SimTime closed_form_cycle(const TimingDef& t, std::size_t groups, SimTime time_of_flight, std::size_t motor_commands,
                           std::uint32_t stall_counter) {
   const SimTime cm = t.modem.char_time();
   const auto n = static_cast<std::int64_t>(2 * groups); // sensor characters (two hex digits a group)
-  SimTime total = cm;                                    // step 2: the request
-  total += time_of_flight + t.package_time;              // step 3: the pings, then packing
-  total += cm * n + cm * (n - 1);                        // the characters, and the acks that poll the next
-  total += std::max(t.host_compute, cm);                 // the final ack runs alongside the compute
+  SimTime total = cm;                                   // step 2: the request
+  total += time_of_flight + t.package_time;             // step 3: the pings, then packing
+  total += cm * n + cm * (n - 1);                       // the characters, and the acks that poll the next
+  total += std::max(t.host_compute, cm);                // the final ack runs alongside the compute
   // Steps 4-11 per motor command: a direction frame and a velocity frame, each sent on the
   // modem, switched to the base, sent on the base link, switched back and answered by ready.
   const auto frame = [&](std::size_t chars) {
     return cm * static_cast<std::int64_t>(chars + protocol::frame_overhead) + frame_answer_time(t, chars);
   };
-  total += (frame(protocol::direction_chars) + frame(protocol::velocity_chars)) * static_cast<std::int64_t>(motor_commands);
+  total +=
+      (frame(protocol::direction_chars) + frame(protocol::velocity_chars)) * static_cast<std::int64_t>(motor_commands);
   total += t.stretched_hold(stall_counter); // step 12: the hold and its stall extension
   return total;
 }

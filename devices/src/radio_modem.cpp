@@ -33,7 +33,8 @@ void RadioModem::send(Direction d, char c, TraceEvent role) {
     ++counters_.chars_corrupted;
     c = static_cast<char>(static_cast<unsigned char>(c) ^ (1U << rng_.below(8)));
   }
-  sched_.schedule_at(end, *this, static_cast<std::uint32_t>(d), static_cast<std::uint8_t>(c) | (corrupted ? 0x100U : 0U));
+  sched_.schedule_at(end, *this, static_cast<std::uint32_t>(d),
+                     static_cast<std::uint8_t>(c) | (corrupted ? 0x100U : 0U));
 }
 
 void RadioModem::on_event(std::uint32_t kind, std::uint64_t arg) {

@@ -23,12 +23,10 @@ SimTime longest_echoes(const std::vector<SensorGroupDef>& groups) {
 /// The devices of one trial, wired together on the trial's scheduler.
 class Trial final : public TrialEnd {
 public:
-  Trial(const WorldModel& m, Tracer trace, LinkCounters& counters, RngStream& modem_rng, std::vector<RngStream>& sonar_rngs,
-        Agent& agent, Pose start)
-      : base(m.robot.base, start, SimTime{}),
-        modem(sched, m.timing.modem, m.timing.faults, modem_rng, counters, trace),
-        serial_switch(sched, m.timing.toggle_time, trace),
-        base_link(sched, m.timing.base_link, base, counters, trace),
+  Trial(const WorldModel& m, Tracer trace, LinkCounters& counters, RngStream& modem_rng,
+        std::vector<RngStream>& sonar_rngs, Agent& agent, Pose start)
+      : base(m.robot.base, start, SimTime{}), modem(sched, m.timing.modem, m.timing.faults, modem_rng, counters, trace),
+        serial_switch(sched, m.timing.toggle_time, trace), base_link(sched, m.timing.base_link, base, counters, trace),
         command_computer(sched, m.timing, {m.map, m.robot.groups, sonar_rngs, base, modem, serial_switch, base_link},
                          counters, trace),
         host(sched, m.timing, m.robot.groups.size(), longest_echoes(m.robot.groups),

@@ -36,7 +36,8 @@ Track track_of(Phase p) {
 }
 
 bool is_instant(Phase p) {
-  return p == Phase::decide || p == Phase::goal || p == Phase::timeout || p == Phase::cycle_abandoned || p == Phase::estop;
+  return p == Phase::decide || p == Phase::goal || p == Phase::timeout || p == Phase::cycle_abandoned ||
+      p == Phase::estop;
 }
 
 std::string track_name(const TraceEvent& e, const std::vector<std::string>& group_names) {
@@ -103,7 +104,8 @@ std::string detail(const TraceEvent& e) {
   case Track::sonar: return std::isnan(e.echo_m) ? std::string("no echo") : fmt::format("{:.3f} m", e.echo_m);
   default: break;
   }
-  if (e.phase == Phase::decide) return fmt::format("state {} action {} stall {}", e.state, e.action_bits, e.stall_counter);
+  if (e.phase == Phase::decide)
+    return fmt::format("state {} action {} stall {}", e.state, e.action_bits, e.stall_counter);
   return "";
 }
 

@@ -29,15 +29,16 @@ public:
   /// A name that becomes part of a file name (out/<scenario>/, rules-<module>.csv) must stay one.
   void check_file_name(const Located<std::string>& name, std::string_view what) {
     const std::string& n = name.value;
-    const bool ok = !n.empty() && n.size() <= 64 && n[0] != '.' && n[0] != '-' &&
-                    std::all_of(n.begin(), n.end(), [](char c) {
-                      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                             c == '-' || c == '.';
-                    });
+    const bool ok =
+        !n.empty() && n.size() <= 64 && n[0] != '.' && n[0] != '-' && std::all_of(n.begin(), n.end(), [](char c) {
+          return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+              c == '.';
+        });
     if (!ok)
-      d_.error(name.loc, fmt::format("{} '{}' names output files: use 1-64 letters, digits, '_', '-' or '.', "
-                                     "not starting with '.' or '-'",
-                                     what, n));
+      d_.error(name.loc,
+               fmt::format("{} '{}' names output files: use 1-64 letters, digits, '_', '-' or '.', "
+                           "not starting with '.' or '-'",
+                           what, n));
   }
 
   ScenarioModel run() {
@@ -86,16 +87,20 @@ private:
       if (gs[i].sonar.min_range_m >= gs[i].sonar.max_range_m)
         d_.error(at, fmt::format("sensor group '{}': sonar min_range_m must be below max_range_m", gs[i].name));
       if (gs[i].sonar.range_bits != gs.front().sonar.range_bits)
-        d_.error(at, fmt::format("sensor group '{}': every group must use the same sonar range_bits (the host "
-                                 "decodes one resolution)", gs[i].name));
+        d_.error(at,
+                 fmt::format("sensor group '{}': every group must use the same sonar range_bits (the host "
+                             "decodes one resolution)",
+                             gs[i].name));
     }
   }
 
   std::optional<SensorRef> sensor(const Located<std::string>& name) {
     auto r = resolve_sensor(s_.robot, name.value);
     if (!r)
-      d_.error(name.loc, fmt::format("unknown sensor '{}': write <group>.<range|goal1|goal2|obstacle> with a group "
-                                     "of robot.groups ({})", name.value, group_names(s_.robot)));
+      d_.error(name.loc,
+               fmt::format("unknown sensor '{}': write <group>.<range|goal1|goal2|obstacle> with a group "
+                           "of robot.groups ({})",
+                           name.value, group_names(s_.robot)));
     return r;
   }
 
@@ -109,9 +114,10 @@ private:
     t.axis = axis;
     const std::size_t n = spec->value.size();
     if (n < 2 || (n & (n - 1)) != 0)
-      d_.error(spec->loc, fmt::format("actions.{} has {} entries: an action table must have a power of two entries "
-                                      "(2, 4, 8, ...) so that its index fills its bits",
-                                      key, n));
+      d_.error(spec->loc,
+               fmt::format("actions.{} has {} entries: an action table must have a power of two entries "
+                           "(2, 4, 8, ...) so that its index fills its bits",
+                           key, n));
     for (const auto& a : spec->value) {
       ActionEntry e;
       e.label = a.label.value;
@@ -121,16 +127,20 @@ private:
       if (a.command.value == plus || a.command.value == minus)
         e.command.positive = a.command.value == plus;
       else
-        d_.error(a.command.loc, fmt::format("actions.{}: command must be \"{}\" or \"{}\", not \"{}\"", key, plus, minus,
-                                            a.command.value));
+        d_.error(
+            a.command.loc,
+            fmt::format("actions.{}: command must be \"{}\" or \"{}\", not \"{}\"", key, plus, minus, a.command.value));
       const auto& v = a.velocity.value;
       const auto value = hex4_value(v);
       if (!value)
-        d_.error(a.velocity.loc, fmt::format("actions.{}: velocity must be four upper-case hex digits as in "
-                                             "\"TV 00E6\", not \"{}\"", key, v));
+        d_.error(a.velocity.loc,
+                 fmt::format("actions.{}: velocity must be four upper-case hex digits as in "
+                             "\"TV 00E6\", not \"{}\"",
+                             key, v));
       e.command.velocity = value.value_or(0);
       for (const auto& other : t.entries)
-        if (other.label == e.label) d_.error(a.label.loc, fmt::format("actions.{}: label '{}' appears twice", key, e.label));
+        if (other.label == e.label)
+          d_.error(a.label.loc, fmt::format("actions.{}: label '{}' appears twice", key, e.label));
       t.entries.push_back(e);
     }
     return t;
@@ -143,15 +153,17 @@ private:
     for (const auto& n : names.value) {
       if (n.value == "rotation" && !rot && !trans) {
         rot = true;
-        if (!tables_.rotation) d_.error(n.loc, fmt::format("{} names \"rotation\" but there is no actions.rotation table", where));
+        if (!tables_.rotation)
+          d_.error(n.loc, fmt::format("{} names \"rotation\" but there is no actions.rotation table", where));
       } else if (n.value == "translation" && !trans) {
         trans = true;
         if (!tables_.translation)
           d_.error(n.loc, fmt::format("{} names \"translation\" but there is no actions.translation table", where));
       } else {
-        d_.error(n.loc, fmt::format("{} must be [\"rotation\"], [\"translation\"] or [\"rotation\", \"translation\"] "
-                                    "(rotation bits first, §6.1); \"{}\" does not fit",
-                                    where, n.value));
+        d_.error(n.loc,
+                 fmt::format("{} must be [\"rotation\"], [\"translation\"] or [\"rotation\", \"translation\"] "
+                             "(rotation bits first, §6.1); \"{}\" does not fit",
+                             where, n.value));
       }
     }
     if (names.value.empty()) d_.error(names.loc, fmt::format("{} must name an action table", where));
@@ -170,23 +182,30 @@ private:
       ModuleDef def;
       def.name = ms.name.value.empty() ? std::string("qlcs") : ms.name.value;
       if (def.name.find('.') != std::string::npos)
-        d_.error(ms.name.loc, fmt::format("module name '{}' must not contain '.' (that is how sensors are named)", def.name));
+        d_.error(ms.name.loc,
+                 fmt::format("module name '{}' must not contain '.' (that is how sensors are named)", def.name));
       else if (!ms.name.value.empty())
         check_file_name(ms.name, "module name");
       for (std::size_t j = 0; j < i; ++j)
-        if (m.arch.modules[j].name == def.name) d_.error(ms.name.loc, fmt::format("two modules are named '{}'", def.name));
+        if (m.arch.modules[j].name == def.name)
+          d_.error(ms.name.loc, fmt::format("two modules are named '{}'", def.name));
       def.range_bits = range_bits_;
       def.params = ms.qlcs;
       def.cover = ms.rules.value == "cover";
       const std::string where = s_.single_learner ? "learner.actions" : fmt::format("modules[{}].actions", i + 1);
       if (ms.actions) def.actions = codec(*ms.actions, where);
       if (ms.actions && ms.output_bits && def.actions && def.actions->bits() != ms.output_bits->value)
-        d_.error(ms.output_bits->loc, fmt::format("output_bits = {} but the module's action tables make {} bits",
-                                                  ms.output_bits->value, def.actions->bits()));
+        d_.error(ms.output_bits->loc,
+                 fmt::format("output_bits = {} but the module's action tables make {} bits", ms.output_bits->value,
+                             def.actions->bits()));
       if (!ms.actions && !ms.output_bits)
-        d_.error(ms.loc, fmt::format("module '{}' needs actions = [...] (it drives the robot) or output_bits = N (a "
-                                     "thinker's output width)", def.name));
-      def.output_bits = def.actions ? def.actions->bits() : ms.output_bits ? static_cast<std::uint8_t>(ms.output_bits->value) : 0;
+        d_.error(ms.loc,
+                 fmt::format("module '{}' needs actions = [...] (it drives the robot) or output_bits = N (a "
+                             "thinker's output width)",
+                             def.name));
+      def.output_bits = def.actions ? def.actions->bits()
+          : ms.output_bits          ? static_cast<std::uint8_t>(ms.output_bits->value)
+                                    : 0;
       m.arch.modules.push_back(def);
       m.info.emplace_back();
     }
@@ -194,7 +213,8 @@ private:
     for (std::size_t i = 0; i < specs.size(); ++i) {
       const ModuleSpec& ms = specs[i];
       ModuleDef& def = m.arch.modules[i];
-      if (ms.inputs.value.empty()) d_.error(ms.inputs.loc, fmt::format("module '{}' needs at least one input", def.name));
+      if (ms.inputs.value.empty())
+        d_.error(ms.inputs.loc, fmt::format("module '{}' needs at least one input", def.name));
       for (const auto& n : ms.inputs.value) {
         ModuleInput in;
         if (auto mi = m.module_index(n.value)) {
@@ -206,7 +226,8 @@ private:
           continue;
         }
         for (const auto& other : def.inputs)
-          if (other.from_module == in.from_module && other.module == in.module && (in.from_module || other.sensor == in.sensor))
+          if (other.from_module == in.from_module && other.module == in.module &&
+              (in.from_module || other.sensor == in.sensor))
             d_.error(n.loc, fmt::format("'{}' appears twice in the inputs of module '{}'", n.value, def.name));
         def.inputs.push_back(in);
         m.info[i].input_names.push_back(n.value);
@@ -227,8 +248,10 @@ private:
         if (!in.from_module || cyclic) continue;
         if (colour[in.module] == 1) {
           std::string loop;
-          for (auto it = std::find(path.begin(), path.end(), in.module); it != path.end(); ++it) loop += mods[*it].name + " <- ";
-          d_.error(s_.modules[u].inputs.loc, fmt::format("the module graph has a cycle: {}{}", loop, mods[in.module].name));
+          for (auto it = std::find(path.begin(), path.end(), in.module); it != path.end(); ++it)
+            loop += mods[*it].name + " <- ";
+          d_.error(s_.modules[u].inputs.loc,
+                   fmt::format("the module graph has a cycle: {}{}", loop, mods[in.module].name));
           cyclic = true;
         } else if (colour[in.module] == 0) {
           self(self, in.module);
@@ -243,8 +266,9 @@ private:
 
     for (std::uint32_t u = 0; u < mods.size(); ++u) {
       if (m.arch.condition_bits(u) > kMaxConditionBits)
-        d_.error(s_.modules[u].inputs.loc, fmt::format("module '{}' has a {}-bit condition; at most {} bits are supported",
-                                                       mods[u].name, m.arch.condition_bits(u), kMaxConditionBits));
+        d_.error(s_.modules[u].inputs.loc,
+                 fmt::format("module '{}' has a {}-bit condition; at most {} bits are supported", mods[u].name,
+                             m.arch.condition_bits(u), kMaxConditionBits));
     }
     if (s_.architecture.value == "peer") {
       PeerGroup g;
@@ -256,12 +280,16 @@ private:
           continue;
         }
         const ModuleDef& md = mods[*mi];
-        if (!md.actions) d_.error(n.loc, fmt::format("peer '{}' must drive the robot: give it actions = [...]", n.value));
+        if (!md.actions)
+          d_.error(n.loc, fmt::format("peer '{}' must drive the robot: give it actions = [...]", n.value));
         if (!g.members.empty() && md.output_bits != mods[g.members.front()].output_bits)
-          d_.error(n.loc, fmt::format("peer '{}' has a {}-bit action; the peers must share their action tables", n.value, md.output_bits));
+          d_.error(n.loc,
+                   fmt::format("peer '{}' has a {}-bit action; the peers must share their action tables", n.value,
+                               md.output_bits));
         g.members.push_back(*mi);
       }
-      if (g.members.size() < 2) d_.error(s_.peer_members.loc, "architecture.members must name at least two peer modules");
+      if (g.members.size() < 2)
+        d_.error(s_.peer_members.loc, "architecture.members must name at least two peer modules");
       m.arch.peer = g;
     } else if (!s_.peer_members.value.empty()) {
       d_.error(s_.peer_members.loc, "architecture.members goes with kind = \"peer\"");
@@ -292,11 +320,13 @@ private:
         t.kind = PenaltyTerm::Kind::when_equal;
         t.amount = p.cost->value;
         if (p.when->value < 0 || p.when->value > 15)
-          d_.error(p.when->loc, fmt::format("costs.terms: when = {} can never be read (sensor values are 0..15)", p.when->value));
+          d_.error(p.when->loc,
+                   fmt::format("costs.terms: when = {} can never be read (sensor values are 0..15)", p.when->value));
         t.value = static_cast<std::uint32_t>(std::clamp<std::int64_t>(p.when->value, 0, 15));
       } else {
-        d_.error(p.loc, "a cost term needs either per_unit = <cost per unit of the sensor value>, or both "
-                        "when = <value> and cost = <cost>");
+        d_.error(p.loc,
+                 "a cost term needs either per_unit = <cost per unit of the sensor value>, or both "
+                 "when = <value> and cost = <cost>");
       }
       for (const auto& n : p.modules) {
         if (auto mi = m.module_index(n.value))
@@ -329,7 +359,8 @@ private:
       if (!c.equals && !c.at_least && !c.at_most)
         d_.error(c.loc, "a goal condition needs equals = <value>, or at_least / at_most");
       if (lo < 0 || hi > top || lo > hi)
-        d_.error(c.loc, fmt::format("goal condition on '{}' can never hold: its values are 0..{}", c.sensor.value, top));
+        d_.error(c.loc,
+                 fmt::format("goal condition on '{}' can never hold: its values are 0..{}", c.sensor.value, top));
       clause.lo = static_cast<std::uint32_t>(std::clamp<std::int64_t>(lo, 0, top));
       clause.hi = static_cast<std::uint32_t>(std::clamp<std::int64_t>(hi, 0, top));
       g.clauses.push_back(clause);
@@ -350,7 +381,8 @@ private:
       } else if (auto mi = m.module_index(ss.drive->value)) {
         def.driver = *mi;
         if (!mods[*mi].actions)
-          d_.error(ss.drive->loc, fmt::format("module '{}' cannot drive the robot: it has no actions = [...]", ss.drive->value));
+          d_.error(ss.drive->loc,
+                   fmt::format("module '{}' cannot drive the robot: it has no actions = [...]", ss.drive->value));
       } else {
         d_.error(ss.drive->loc, fmt::format("drive: no module is named '{}'", ss.drive->value));
       }
@@ -359,7 +391,8 @@ private:
       if (!def.driver)
         d_.error(ss.loc, "several modules are read by no other: say which drives the robot with drive = \"<module>\"");
       else if (!mods[*def.driver].actions)
-        d_.error(ss.loc, fmt::format("module '{}' drives the robot but has no actions = [...]", mods[*def.driver].name));
+        d_.error(ss.loc,
+                 fmt::format("module '{}' drives the robot but has no actions = [...]", mods[*def.driver].name));
     }
     // Active modules: the driver and everything it reads (the peers and theirs).
     std::vector<bool> active(mods.size(), false);
@@ -377,8 +410,10 @@ private:
         if (!mi)
           d_.error(n.loc, fmt::format("learn: no module is named '{}'", n.value));
         else if (!active[*mi])
-          d_.error(n.loc, fmt::format("learn: module '{}' takes no part in this session (the driving module does not "
-                                      "read it)", n.value));
+          d_.error(n.loc,
+                   fmt::format("learn: module '{}' takes no part in this session (the driving module does not "
+                               "read it)",
+                               n.value));
         else
           def.learns[*mi] = true;
       }
@@ -392,11 +427,13 @@ private:
     if (gs)
       def.goal = goal(*gs);
     else
-      d_.error(ss.loc, fmt::format("session '{}' has no goal: give [goal] or the session's goal = {{ all = [...] }}", name));
+      d_.error(ss.loc,
+               fmt::format("session '{}' has no goal: give [goal] or the session's goal = {{ all = [...] }}", name));
     if (def.credit == Credit::routed) {
       bool any = false;
       for (const auto& t : def.costs.terms) any = any || !t.modules.empty();
-      if (!any) d_.error(ss.credit.loc, "credit = \"routed\" needs cost terms that name their modules (modules = [...])");
+      if (!any)
+        d_.error(ss.credit.loc, "credit = \"routed\" needs cost terms that name their modules (modules = [...])");
     }
     const auto n = static_cast<std::uint32_t>(ss.trials.value);
     def.trials = n;
@@ -405,8 +442,9 @@ private:
       const auto& st = ss.starts.value[i];
       const auto [first, last] = st.trials.value;
       if (first < 1 || last < first || last > static_cast<std::int64_t>(n)) {
-        d_.error(st.trials.loc, fmt::format("trials [{}, {}] must satisfy 1 <= first <= last <= the session's trials ({})",
-                                            first, last, n));
+        d_.error(st.trials.loc,
+                 fmt::format("trials [{}, {}] must satisfy 1 <= first <= last <= the session's trials ({})", first,
+                             last, n));
         continue;
       }
       for (auto t = first; t <= last; ++t) {
@@ -417,7 +455,7 @@ private:
         owner[t] = static_cast<int>(i);
       }
       def.starts.push_back(StartBlock{static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last),
-                                       static_cast<std::uint32_t>(m.world.starts.size())});
+                                      static_cast<std::uint32_t>(m.world.starts.size())});
       m.world.starts.push_back(st.pose);
     }
     for (std::uint32_t t = 1; t <= n; ++t)
@@ -446,8 +484,9 @@ private:
     auto c = Condition::parse(text.value);
     const bool chars_ok = c && (allow_hash || text.value.find('#') == std::string::npos);
     if (!chars_ok || c->length != bits) {
-      d_.error(text.loc, fmt::format("condition \"{}\" must be {} characters of {}", text.value, bits,
-                                     allow_hash ? "0, 1 or #" : "0 or 1"));
+      d_.error(text.loc,
+               fmt::format("condition \"{}\" must be {} characters of {}", text.value, bits,
+                           allow_hash ? "0, 1 or #" : "0 or 1"));
       return false;
     }
     return true;
@@ -462,17 +501,20 @@ private:
       std::size_t pos = 0;
       while ((pos = info.condition_template.find('{', pos)) != std::string::npos) {
         const auto end = info.condition_template.find('}', pos);
-        const std::string name = info.condition_template.substr(pos + 1, end == std::string::npos ? std::string::npos : end - pos - 1);
+        const std::string name =
+            info.condition_template.substr(pos + 1, end == std::string::npos ? std::string::npos : end - pos - 1);
         if (end == std::string::npos ||
             std::find(info.input_names.begin(), info.input_names.end(), name) == info.input_names.end()) {
-          d_.error(ms.loc, fmt::format("labels.condition: {{{}}} is not one of the inputs of module '{}'", name,
-                                       m.arch.modules[u].name));
+          d_.error(ms.loc,
+                   fmt::format("labels.condition: {{{}}} is not one of the inputs of module '{}'", name,
+                               m.arch.modules[u].name));
           break;
         }
         pos = end;
       }
       for (const auto& [key, text] : ms.condition_labels)
-        if (condition_fits(key, m.arch.condition_bits(u), false)) info.condition_labels[Condition::parse(key.value)->bits] = text;
+        if (condition_fits(key, m.arch.condition_bits(u), false))
+          info.condition_labels[Condition::parse(key.value)->bits] = text;
     }
   }
 
@@ -490,8 +532,9 @@ private:
       for (std::uint32_t a = 0; a < count && !action; ++a)
         if (md.actions->label(a) == r.action.value) action = a;
       if (!action) {
-        d_.error(r.action.loc, fmt::format("expert action \"{}\" is not an action label (labels read like \"{}\")",
-                                           r.action.value, md.actions->label(0)));
+        d_.error(r.action.loc,
+                 fmt::format("expert action \"{}\" is not an action label (labels read like \"{}\")", r.action.value,
+                             md.actions->label(0)));
         continue;
       }
       m.expert.emplace_back(*Condition::parse(r.condition.value), *action);
@@ -541,7 +584,9 @@ std::vector<std::uint32_t> ScenarioModel::consumers(std::uint32_t m) const {
   return out;
 }
 
-std::uint32_t ScenarioModel::field(std::uint32_t m, std::uint32_t state, std::size_t i) const { return arch.field(m, state, i); }
+std::uint32_t ScenarioModel::field(std::uint32_t m, std::uint32_t state, std::size_t i) const {
+  return arch.field(m, state, i);
+}
 
 std::string ScenarioModel::interpretation(std::uint32_t m, std::uint32_t state, std::uint32_t action) const {
   const ModuleDef& md = arch.modules[m];
@@ -562,8 +607,8 @@ std::string ScenarioModel::interpretation(std::uint32_t m, std::uint32_t state, 
     }
   } else {
     for (std::size_t i = 0; i < mi.input_names.size(); ++i)
-      cond += fmt::format("{}{} {} {}", i == 0 ? "" : " and ", mi.input_names[i], md.inputs[i].from_module ? "says" : "=",
-                          value_text(i));
+      cond += fmt::format("{}{} {} {}", i == 0 ? "" : " and ", mi.input_names[i],
+                          md.inputs[i].from_module ? "says" : "=", value_text(i));
   }
   const std::string act = md.actions ? md.actions->label(action) : "output " + bit_string(action, md.output_bits);
   return fmt::format("If {}, {}", cond, act);

@@ -100,8 +100,9 @@ public:
     if (!v) return false;
     const bool below = lo_open ? v->value <= lo : v->value < lo;
     if (below || v->value > hi) {
-      d_.error(v->loc, fmt::format("{} = {} is out of range: must be {} {} and <= {}", name(key), v->value,
-                                   lo_open ? ">" : ">=", lo, hi));
+      d_.error(v->loc,
+               fmt::format("{} = {} is out of range: must be {} {} and <= {}", name(key), v->value,
+                           lo_open ? ">" : ">=", lo, hi));
       return false;
     }
     dst = v->value;
@@ -233,7 +234,8 @@ public:
     finished_ = true;
     for (auto&& [k, v] : t_) {
       if (used_.count(std::string(k.str())) == 0)
-        d_.error(loc_of(k.source()), fmt::format("unknown key '{}' in [{}]", k.str(), path_.empty() ? "top level" : path_));
+        d_.error(loc_of(k.source()),
+                 fmt::format("unknown key '{}' in [{}]", k.str(), path_.empty() ? "top level" : path_));
     }
   }
 

@@ -1,8 +1,8 @@
 // Parse step: TOML text -> ScenarioSpec. Checks syntax, types, ranges and unknown keys; names and
 // cross-references are the compile step's (compile.cpp).
 #include "reader.hpp"
-#include <fmt/ranges.h>
 #include <filesystem>
+#include <fmt/ranges.h>
 
 #include <charconv>
 #include <cmath>
@@ -204,8 +204,9 @@ void read_module(TableReader& r, ModuleSpec& m, bool in_modules) {
   if (in_modules) {
     if (auto v = r.integer("output_bits")) {
       if (v->value < 1 || v->value > kMaxActionBits)
-        r.diags().error(v->loc, fmt::format("{} = {} is out of range: must be between 1 and {}", r.name("output_bits"),
-                                            v->value, kMaxActionBits));
+        r.diags().error(v->loc,
+                        fmt::format("{} = {} is out of range: must be between 1 and {}", r.name("output_bits"),
+                                    v->value, kMaxActionBits));
       else
         m.output_bits = *v;
     }
@@ -243,7 +244,8 @@ CostsSpec read_costs(TableReader& r) {
     if (auto v = tr.strings("modules")) spec.modules = v->value;
     for (const auto* x : {&spec.per_unit, &spec.cost})
       if (*x && (*x)->value < 0.0)
-        r.diags().error((*x)->loc, fmt::format("{}: a penalty must not be negative (all reinforcement is a cost, §5.3.6)", p));
+        r.diags().error((*x)->loc,
+                        fmt::format("{}: a penalty must not be negative (all reinforcement is a cost, §5.3.6)", p));
     c.terms.push_back(spec);
   });
   return c;
@@ -303,7 +305,8 @@ void read_starts(TableReader& r, Located<std::vector<StartSpec>>& starts) {
 void read_trial_count(TableReader& r, std::string_view key, Located<std::int64_t>& count) {
   if (auto v = r.integer(key, true)) {
     if (v->value < 1 || v->value > 10'000'000)
-      r.diags().error(v->loc, fmt::format("{} = {} is out of range: must be between 1 and 10000000", r.name(key), v->value));
+      r.diags().error(v->loc,
+                      fmt::format("{} = {} is out of range: must be between 1 and 10000000", r.name(key), v->value));
     else
       count = *v;
   }
@@ -322,13 +325,15 @@ void read_session(TableReader& r, SessionSpec& s) {
   s.learn = r.strings("learn");
   if (auto v = r.string("frozen")) {
     if (v->value != "greedy" && v->value != "epsilon")
-      r.diags().error(v->loc, fmt::format("{} must be \"greedy\" or \"epsilon\", not \"{}\"", r.name("frozen"), v->value));
+      r.diags().error(v->loc,
+                      fmt::format("{} must be \"greedy\" or \"epsilon\", not \"{}\"", r.name("frozen"), v->value));
     else
       s.frozen = *v;
   }
   if (auto v = r.string("credit")) {
     if (v->value != "holistic" && v->value != "routed")
-      r.diags().error(v->loc, fmt::format("{} must be \"holistic\" or \"routed\", not \"{}\"", r.name("credit"), v->value));
+      r.diags().error(v->loc,
+                      fmt::format("{} must be \"holistic\" or \"routed\", not \"{}\"", r.name("credit"), v->value));
     else
       s.credit = *v;
   }
@@ -461,8 +466,7 @@ bool apply_override(toml::table& doc, const Override& o, std::string& error) {
     const std::optional<std::int64_t> old = (*t)[key].value<std::int64_t>();
     if (old && i >= 1 && (key == "trials" || key == "count") && t->contains("starts")) stretch_starts(*t, *old, i);
     t->insert_or_assign(key, i);
-  }
-  else if (!v.empty() && dend == v.c_str() + v.size() && std::isfinite(dbl))
+  } else if (!v.empty() && dend == v.c_str() + v.size() && std::isfinite(dbl))
     t->insert_or_assign(key, dbl);
   else if (v == "true" || v == "false")
     t->insert_or_assign(key, v == "true");
@@ -500,8 +504,10 @@ void expand_includes(toml::table& doc, const std::string& file, std::vector<std:
     targets.emplace_back(*one, loc_of(*inc));
   } else if (toml::array* many = inc->as_array()) {
     for (auto& e : *many) {
-      if (auto name = e.value<std::string>()) targets.emplace_back(*name, loc_of(e));
-      else d.error(loc_of(e), "include takes file names, as strings");
+      if (auto name = e.value<std::string>())
+        targets.emplace_back(*name, loc_of(e));
+      else
+        d.error(loc_of(e), "include takes file names, as strings");
     }
   } else {
     d.error(loc_of(*inc), "include must be a file name or an array of file names");
@@ -546,7 +552,8 @@ void expand_includes(toml::table& doc, const std::string& file, std::vector<std:
 
 } // namespace
 
-Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& file, const std::vector<Override>& overrides) {
+Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& file,
+                                    const std::vector<Override>& overrides) {
   Result<ScenarioSpec> result;
   toml::table doc;
   try {
@@ -574,7 +581,8 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
       if (auto v = r.string("name", true)) s.name = *v;
       if (auto v = r.string("description")) s.description = v->value;
       std::int64_t seed = 1;
-      if (r.integer_into("seed", seed, 0, std::numeric_limits<std::int64_t>::max())) s.seed = static_cast<std::uint64_t>(seed);
+      if (r.integer_into("seed", seed, 0, std::numeric_limits<std::int64_t>::max()))
+        s.seed = static_cast<std::uint64_t>(seed);
     });
     section(top, "world", true, [&](TableReader& r) { read_world(r, s); });
     section(top, "robot", true, [&](TableReader& r) { read_robot(r, s); });
@@ -597,7 +605,8 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
       s.modules.emplace_back();
       read_module(r, s.modules.back(), true);
     });
-    if (!top.has("learner") && !top.has("modules")) d.error(top.loc(), "missing [learner] (or [[modules]]): what learns?");
+    if (!top.has("learner") && !top.has("modules"))
+      d.error(top.loc(), "missing [learner] (or [[modules]]): what learns?");
     section(top, "architecture", false, [&](TableReader& r) { read_architecture(r, s); });
     section(top, "costs", false, [&](TableReader& r) { s.costs = read_costs(r); });
     section(top, "goal", false, [&](TableReader& r) { s.goal = read_goal(r); });
@@ -617,7 +626,8 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
       s.sessions.emplace_back();
       read_session(r, s.sessions.back());
     });
-    if (!top.has("trials") && !top.has("sessions")) d.error(top.loc(), "missing [trials] (or [[sessions]]): how many trials?");
+    if (!top.has("trials") && !top.has("sessions"))
+      d.error(top.loc(), "missing [trials] (or [[sessions]]): how many trials?");
     section(top, "labels", false, [&](TableReader& r) {
       if (!s.single_learner) {
         d.error(r.loc(), "[labels] goes with [learner]; a module of [[modules]] has its own labels table");
@@ -631,7 +641,8 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
   return result;
 }
 
-Result<ScenarioModel> load_scenario(std::string_view text, const std::string& file, const std::vector<Override>& overrides) {
+Result<ScenarioModel> load_scenario(std::string_view text, const std::string& file,
+                                    const std::vector<Override>& overrides) {
   auto spec = parse_scenario(text, file, overrides);
   if (!spec.ok()) return Result<ScenarioModel>{std::nullopt, std::move(spec.errors)};
   return compile_scenario(*spec.value);

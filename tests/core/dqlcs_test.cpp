@@ -25,14 +25,15 @@ struct Log final : UpdateObserver {
 };
 
 ActionTable two_translations() {
-  return ActionTable{Axis::translation, {{"fwd", {Axis::translation, true, 100}}, {"back", {Axis::translation, false, 100}}}};
+  return ActionTable{Axis::translation,
+                     {{"fwd", {Axis::translation, true, 100}}, {"back", {Axis::translation, false, 100}}}};
 }
 ActionTable two_rotations() {
   return ActionTable{Axis::rotation, {{"cw", {Axis::rotation, true, 40}}, {"ccw", {Axis::rotation, false, 40}}}};
 }
 
-ModuleDef module(std::string name, std::vector<ModuleInput> inputs, std::uint8_t out, std::optional<ActionCodec> actions,
-                 double epsilon = 0.0) {
+ModuleDef module(std::string name, std::vector<ModuleInput> inputs, std::uint8_t out,
+                 std::optional<ActionCodec> actions, double epsilon = 0.0) {
   ModuleDef m;
   m.name = std::move(name);
   m.inputs = std::move(inputs);
@@ -85,7 +86,8 @@ Architecture dol() {
   both.translation = two_translations();
   Architecture a;
   a.modules = {module("approach", {sensor(1, SensorKind::range)}, 1, std::nullopt),
-               module("locate", {sensor(0, SensorKind::goal2), sensor(1, SensorKind::goal2), sensor(2, SensorKind::goal2)}, 1,
+               module("locate",
+                      {sensor(0, SensorKind::goal2), sensor(1, SensorKind::goal2), sensor(2, SensorKind::goal2)}, 1,
                       std::nullopt),
                module("combiner", {from(0), from(1)}, 2, both)};
   return a;
@@ -97,7 +99,8 @@ TEST_CASE("dqlcs: the stall counter grows while the decoded state repeats and re
   DqlcsAgent a = monolithic(50, nullptr);
   a.begin_trial({1, 0, 0});
   std::vector<std::uint32_t> counters;
-  for (const int r : {5, 5, 5, 4, 4, 5}) counters.push_back(a.on_percept(reading(static_cast<std::uint8_t>(r))).stall_counter);
+  for (const int r : {5, 5, 5, 4, 4, 5})
+    counters.push_back(a.on_percept(reading(static_cast<std::uint8_t>(r))).stall_counter);
   CHECK(counters == std::vector<std::uint32_t>{0, 1, 2, 0, 1, 0});
   a.begin_trial({2, 0, 0});
   CHECK(a.on_percept(reading(5)).stall_counter == 0);
@@ -195,7 +198,8 @@ TEST_CASE("dqlcs: a frozen module keeps its Q-values and chooses greedily", "[co
   Architecture a = dol();
   a.modules[0].params.epsilon = 1.0; // would always explore, were it not frozen
   std::vector<Qlcs> learners = learners_for(a);
-  for (std::size_t i = 0; i < learners[0].rules().size(); ++i) learners[0].rules()[i].q = static_cast<double>(i % 2); // output 0 best
+  for (std::size_t i = 0; i < learners[0].rules().size(); ++i)
+    learners[0].rules()[i].q = static_cast<double>(i % 2); // output 0 best
   const std::vector<Classifier> before = learners[0].rules().rules();
   Log log;
   DqlcsAgent agent(a, {session(2, {false, true, true})}, std::move(learners), RngStream(1, "mediator"), &log);
@@ -232,7 +236,8 @@ TEST_CASE("dqlcs: peers each nominate and only the chosen nominator is reinforce
   ActionCodec c;
   c.translation = two_translations();
   Architecture a;
-  a.modules = {module("p1", {sensor(1, SensorKind::range)}, 1, c, 0.1), module("p2", {sensor(1, SensorKind::range)}, 1, c, 0.1),
+  a.modules = {module("p1", {sensor(1, SensorKind::range)}, 1, c, 0.1),
+               module("p2", {sensor(1, SensorKind::range)}, 1, c, 0.1),
                module("p3", {sensor(1, SensorKind::range)}, 1, c, 0.1)};
   a.peer = PeerGroup{{0, 1, 2}, 0.1};
   Log log;

@@ -81,6 +81,7 @@ TEST_CASE("experiment: the runner begins each session, passes each trial's start
   CountingWorld w2;
   SessionAgent a2;
   std::size_t n = 0;
-  const auto stopped = run_experiment(w2, a2, p, [&](const TrialRecord&) { ++n; }, [&] { return n == 3; });
+  const auto stopped = run_experiment(
+      w2, a2, p, [&](const TrialRecord&) { ++n; }, [&] { return n == 3; });
   CHECK(stopped.size() == 3);
 }

@@ -82,5 +82,6 @@ TEST_CASE("qlcs: epsilon 0.1 explores about one time in ten (times 3/4 off the b
 TEST_CASE("qlcs: the same seed gives the same selections", "[core]") {
   Qlcs a = make(0.5, 0.9, 0.5);
   Qlcs b = make(0.5, 0.9, 0.5);
-  for (int i = 0; i < 100; ++i) CHECK(a.select(static_cast<std::uint32_t>(i % 4)) == b.select(static_cast<std::uint32_t>(i % 4)));
+  for (int i = 0; i < 100; ++i)
+    CHECK(a.select(static_cast<std::uint32_t>(i % 4)) == b.select(static_cast<std::uint32_t>(i % 4)));
 }

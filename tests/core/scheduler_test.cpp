@@ -76,14 +76,16 @@ TEST_CASE("scheduler: stop() from a handler ends run() after that event", "[core
   CHECK(s.now() == SimTime::zero());
 }
 
-TEST_CASE("scheduler: thousands of events with clashing times and priorities pop in (time, priority, insertion) order", "[core]") {
+TEST_CASE("scheduler: thousands of events with clashing times and priorities pop in (time, priority, insertion) order",
+          "[core]") {
   // The heap's shape must never show: against a sort of the same events, including events
   // scheduled while others run.
   struct Logged final : EventHandler {
     explicit Logged(Scheduler& s) : sched(s), rng(5, "scheduler-test") {}
     void on_event(std::uint32_t kind, std::uint64_t) override {
       ran.push_back(kind);
-      if (rng.bernoulli(0.3)) add(sched.now() + SimTime::from_ns(1 + static_cast<std::int64_t>(rng.below(4)))); // later: a sort can say where
+      if (rng.bernoulli(0.3))
+        add(sched.now() + SimTime::from_ns(1 + static_cast<std::int64_t>(rng.below(4)))); // later: a sort can say where
     }
     void add(SimTime at) {
       const auto prio = static_cast<int>(rng.below(3)) - 1;

@@ -35,7 +35,8 @@ TEST_CASE("task: inputs concatenate in the order chosen - ranges at range_bits (
   const auto goals = reading({{0, SensorKind::goal2}, {1, SensorKind::goal2}, {2, SensorKind::goal2}}, 3);
   CHECK(goals.condition_bits(0) == 3);
   CHECK(goals.encode(0, p, none) == 0b101);
-  const auto mono = reading({{0, SensorKind::goal2}, {1, SensorKind::goal2}, {2, SensorKind::goal2}, {1, SensorKind::range}}, 3);
+  const auto mono =
+      reading({{0, SensorKind::goal2}, {1, SensorKind::goal2}, {2, SensorKind::goal2}, {1, SensorKind::range}}, 3);
   CHECK(mono.condition_bits(0) == 6);
   CHECK(mono.encode(0, p, none) == 0b101'101);
   const auto obstacle_first = reading({{2, SensorKind::obstacle}, {0, SensorKind::range}}, 4);
@@ -71,11 +72,15 @@ TEST_CASE("task: the goal is a conjunction of sensor ranges", "[core]") {
 TEST_CASE("task: an action string is the rotation index then the translation index (§6.1)", "[core]") {
   ActionCodec codec;
   codec.rotation = ActionTable{Axis::rotation,
-                               {{"CW fast", {Axis::rotation, true, 0x28}}, {"CW slow", {Axis::rotation, true, 0x14}},
-                                {"CCW fast", {Axis::rotation, false, 0x28}}, {"CCW slow", {Axis::rotation, false, 0x14}}}};
+                               {{"CW fast", {Axis::rotation, true, 0x28}},
+                                {"CW slow", {Axis::rotation, true, 0x14}},
+                                {"CCW fast", {Axis::rotation, false, 0x28}},
+                                {"CCW slow", {Axis::rotation, false, 0x14}}}};
   codec.translation = ActionTable{Axis::translation,
-                                  {{"fwd fast", {Axis::translation, true, 0xDC}}, {"fwd slow", {Axis::translation, true, 0x1E}},
-                                   {"still", {Axis::translation, true, 0}}, {"rev slow", {Axis::translation, false, 0x50}}}};
+                                  {{"fwd fast", {Axis::translation, true, 0xDC}},
+                                   {"fwd slow", {Axis::translation, true, 0x1E}},
+                                   {"still", {Axis::translation, true, 0}},
+                                   {"rev slow", {Axis::translation, false, 0x50}}}};
   CHECK(codec.bits() == 4);
   const RobotAction a = codec.decode(0b10'11);
   REQUIRE(a.count == 2);

@@ -48,9 +48,9 @@ TEST_CASE("B12: translation and rotation together trace an exact arc", "[devices
   B12Def def;
   def.rotation_radps_per_count = 0.001; // rad/s per count
   B12Base b(def, Pose{}, SimTime{});
-  b.execute("TV 0064", SimTime{});  // 0.1 m/s
+  b.execute("TV 0064", SimTime{}); // 0.1 m/s
   b.execute("R-", SimTime{});
-  b.execute("RV 0064", SimTime{});  // 0.1 rad/s CCW: radius 1 m
+  b.execute("RV 0064", SimTime{}); // 0.1 rad/s CCW: radius 1 m
   // Half a circle, in many small steps or one: the same end point, (0, 2) heading π.
   B12Base stepwise = b;
   const auto half = SimTime::from_seconds(std::numbers::pi / 0.1);

@@ -22,7 +22,8 @@ struct Step {
 
 std::string describe(const Step& s) {
   TraceEvent e{.phase = s.phase, .start = s.start, .end = s.end, .command = s.command, .index = s.index};
-  return phase_name(e, test::kGroupNames) + " [" + std::to_string(s.start.ns()) + ", " + std::to_string(s.end.ns()) + "] ns";
+  return phase_name(e, test::kGroupNames) + " [" + std::to_string(s.start.ns()) + ", " + std::to_string(s.end.ns()) +
+      "] ns";
 }
 
 } // namespace
@@ -53,15 +54,16 @@ TEST_CASE("command computer: one execution cycle runs the steps of §5.1.6 in or
   REQUIRE(pings.size() >= 3);
 
   const SimTime sense_start = at;
-  next(Phase::request, cm);                                            // step 2
-  for (std::uint8_t g = 0; g < 3; ++g) next(Phase::time_of_flight, pings[g].duration(), CommandKind::none, g); // step 3: read
-  next(Phase::package, t.package_time);                                // step 3: package
-  for (std::uint8_t k = 1; k <= 6; ++k) {                              // step 3: transmit, a character per ack
+  next(Phase::request, cm); // step 2
+  for (std::uint8_t g = 0; g < 3; ++g)
+    next(Phase::time_of_flight, pings[g].duration(), CommandKind::none, g); // step 3: read
+  next(Phase::package, t.package_time);                                     // step 3: package
+  for (std::uint8_t k = 1; k <= 6; ++k) {                                   // step 3: transmit, a character per ack
     next(Phase::sensor_char, cm, CommandKind::none, k);
     if (k < 6) next(Phase::ack, cm, CommandKind::none, k);
   }
   const SimTime sense_end = at;
-  alongside(Phase::ack, cm, CommandKind::none, 6);                     // the final ack, during the compute
+  alongside(Phase::ack, cm, CommandKind::none, 6); // the final ack, during the compute
   next(Phase::compute, t.host_compute);
   alongside(Phase::decide, SimTime{});
   const SimTime command_start = at;
@@ -69,15 +71,15 @@ TEST_CASE("command computer: one execution cycle runs the steps of §5.1.6 in or
   for (const CommandKind c : {CommandKind::translation_direction, CommandKind::translation_velocity}) {
     const std::size_t chars = c == CommandKind::translation_direction ? 2 : 7;
     for (std::size_t i = 0; i < chars + 2; ++i) next(Phase::frame_char, cm, c); // step 4 / 8: '<' command '>'
-    next(Phase::toggle_to_base, t.toggle_time, c);                               // step 5 / 9
-    next(Phase::command_to_base, cb * static_cast<std::int64_t>(chars + 1), c);  // step 6 / 10
+    next(Phase::toggle_to_base, t.toggle_time, c);                              // step 5 / 9
+    next(Phase::command_to_base, cb * static_cast<std::int64_t>(chars + 1), c); // step 6 / 10
     if (c == CommandKind::translation_velocity) moving_start = at;
-    next(Phase::toggle_to_host, t.toggle_time, c);                               // step 7 / 11
-    next(Phase::ready, cm, c);                                                   // step 1: ready again
+    next(Phase::toggle_to_host, t.toggle_time, c); // step 7 / 11
+    next(Phase::ready, cm, c);                     // step 1: ready again
   }
   const SimTime command_end = at;
-  next(Phase::hold, t.hold);                                           // the host holds the action
-  next(Phase::stall_extension, t.hold * 2);                            // §5.3.5: × max(1, 1.5 × 2)
+  next(Phase::hold, t.hold);                // the host holds the action
+  next(Phase::stall_extension, t.hold * 2); // §5.3.5: × max(1, 1.5 × 2)
   const SimTime cycle_end = at;
 
   // The host's timeline phases of the cycle, and the base's motion from the velocity command on.
@@ -116,7 +118,8 @@ TEST_CASE("command computer: one execution cycle runs the steps of §5.1.6 in or
   CHECK(closed_form_cycle(t, 3, tof, 1, 2) == cycle_end);
 }
 
-TEST_CASE("command computer: after an E-stop a request is answered by the E-stop character, not sensor data", "[devices]") {
+TEST_CASE("command computer: after an E-stop a request is answered by the E-stop character, not sensor data",
+          "[devices]") {
   WorldModel m = test::curly_facing_beacon(9.0);
   m.map.walls.push_back({"wall", Vec2(0.6, -2), Vec2(0.6, 2)});
   test::EventLog log;
@@ -126,7 +129,8 @@ TEST_CASE("command computer: after an E-stop a request is answered by the E-stop
   const auto estops = log.of(Phase::estop);
   REQUIRE(estops.size() == 1);
   CHECK(object_name(m.map, estops[0].object) == "wall wall"); // what set it off
-  CHECK(estops[0].x_m == Approx(0.6 - m.robot.radius_m - m.robot.estop.clearance_m).margin(1e-9)); // at the exact contact
+  CHECK(estops[0].x_m ==
+        Approx(0.6 - m.robot.radius_m - m.robot.estop.clearance_m).margin(1e-9)); // at the exact contact
   const auto kills = log.of(Phase::estop_kill);
   REQUIRE(kills.size() == 1);
   CHECK(kills[0].start == estops[0].start); // the interrupt acts at once

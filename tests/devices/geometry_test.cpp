@@ -22,11 +22,12 @@ TEST_CASE("geometry: a disc beside the cone is met by the cone's edge ray", "[de
   REQUIRE(d);
   CHECK(*d > 2.5);
   CHECK(*d < 3.0);
-  CHECK_FALSE(cone_distance(c, centre, 0.1)); // too small to reach the edge
+  CHECK_FALSE(cone_distance(c, centre, 0.1));      // too small to reach the edge
   CHECK_FALSE(cone_distance(c, Vec2(-3, 0), 0.5)); // behind
 }
 
-TEST_CASE("geometry: a wall across the cone is at its perpendicular distance - one beside it at the edge", "[devices]") {
+TEST_CASE("geometry: a wall across the cone is at its perpendicular distance - one beside it at the edge",
+          "[devices]") {
   const Cone c{Vec2(0, 0), 0.0, deg(15)};
   CHECK(*cone_distance(c, Vec2(2, -1), Vec2(2, 1)) == Approx(2.0));
   // A wall from (2, 1) to (2, 3): only its lower end region is inside the 15° cone's upper edge.

@@ -44,7 +44,8 @@ struct Ending final : TrialEnd {
 
 } // namespace
 
-TEST_CASE("host computer: it decodes the packet, commands the action, holds, and ends with KI on the goal", "[devices]") {
+TEST_CASE("host computer: it decodes the packet, commands the action, holds, and ends with KI on the goal",
+          "[devices]") {
   Scheduler sched;
   TimingDef timing;
   RngStream rng(1, "modem");
@@ -80,7 +81,7 @@ TEST_CASE("host computer: it decodes the packet, commands the action, holds, and
   for (const auto& e : log.by_start())
     if (track_of(e.phase) == Track::host && !is_instant(e.phase)) timeline.push_back(e.phase);
   host.close_timeline();
-  CHECK(timeline == std::vector<Phase>{Phase::sense, Phase::compute, Phase::command, Phase::hold, Phase::sense,
-                                       Phase::compute});
+  CHECK(timeline ==
+        std::vector<Phase>{Phase::sense, Phase::compute, Phase::command, Phase::hold, Phase::sense, Phase::compute});
   CHECK(log.of(Phase::kill).size() == 1); // recorded when the timeline closes
 }

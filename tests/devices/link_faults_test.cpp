@@ -13,14 +13,17 @@ namespace {
 WorldModel arena(std::uint64_t seed) {
   WorldModel m = test::curly_facing_beacon(3.0);
   m.seed = seed;
-  for (const auto& [a, b] : {std::pair{Vec2(-6, -6), Vec2(6, -6)}, {Vec2(6, -6), Vec2(6, 6)}, {Vec2(6, 6), Vec2(-6, 6)},
+  for (const auto& [a, b] : {std::pair{Vec2(-6, -6), Vec2(6, -6)},
+                             {Vec2(6, -6), Vec2(6, 6)},
+                             {Vec2(6, 6), Vec2(-6, 6)},
                              {Vec2(-6, 6), Vec2(-6, -6)}})
     m.map.walls.push_back({"wall", a, b});
   return m;
 }
 } // namespace
 
-TEST_CASE("link faults: 1% loss and corruption over 10,000 cycles - nothing misdecoded, every character counted", "[devices]") {
+TEST_CASE("link faults: 1% loss and corruption over 10,000 cycles - nothing misdecoded, every character counted",
+          "[devices]") {
   WorldModel m = arena(3);
   m.timing.faults.loss_probability = 0.01;
   m.timing.faults.corruption_probability = 0.01;
@@ -79,7 +82,7 @@ TEST_CASE("link faults: recovery armed on a link that never fails changes nothin
     bool same = true;
     for (std::size_t i = 0; i < got.size() && same; ++i)
       same = got[i].phase == expected[i].phase && got[i].start == expected[i].start && got[i].end == expected[i].end &&
-             got[i].character == expected[i].character;
+          got[i].character == expected[i].character;
     CHECK(same);
   }
 }

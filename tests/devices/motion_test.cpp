@@ -24,11 +24,12 @@ TEST_CASE("motion: driving straight at a wall touches it when the gap closes", "
   REQUIRE(t);
   CHECK(*t == Approx((2.0 - 0.2 - 0.05) / 0.25));
   CHECK_FALSE(first_contact(map, Motion{Pose{Vec2(0, 0), std::numbers::pi}, 0.25, 0.0}, 0.2, 0.05)); // away from it
-  CHECK_FALSE(first_contact(map, Motion{Pose{Vec2(0, 0), 0.0}, 0.0, 1.0}, 0.2, 0.05));              // turning in place
-  CHECK(*first_contact(map, Motion{Pose{Vec2(1.8, 0), 0.0}, 0.0, 0.0}, 0.2, 0.05) == 0.0);          // already there
+  CHECK_FALSE(first_contact(map, Motion{Pose{Vec2(0, 0), 0.0}, 0.0, 1.0}, 0.2, 0.05));               // turning in place
+  CHECK(*first_contact(map, Motion{Pose{Vec2(1.8, 0), 0.0}, 0.0, 0.0}, 0.2, 0.05) == 0.0);           // already there
 }
 
-TEST_CASE("motion: the analytic time of first contact agrees with a fine numerical search on random geometry", "[devices]") {
+TEST_CASE("motion: the analytic time of first contact agrees with a fine numerical search on random geometry",
+          "[devices]") {
   RngStream rng(2026, "motion-test");
   const double radius = 0.2, gap = 0.05, horizon = 40.0, dt = 1e-3;
   int hits = 0, arc_hits = 0, misses = 0, grazes = 0;

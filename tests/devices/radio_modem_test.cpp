@@ -51,8 +51,8 @@ TEST_CASE("radio modem: characters queue in FIFO order, each a character time af
   REQUIRE(b.robot.got.size() == 1);
   REQUIRE(b.host.got.size() == 1);
   CHECK(b.robot.got[0].c == 'S');
-  CHECK(b.robot.got[0].at == c);     // down first
-  CHECK(b.host.got[0].at == c * 2);  // then up: one half-duplex channel
+  CHECK(b.robot.got[0].at == c);    // down first
+  CHECK(b.host.got[0].at == c * 2); // then up: one half-duplex channel
   CHECK(b.host.got[0].parity_ok);
   CHECK(b.counters.modem_chars_down == 1);
   CHECK(b.counters.modem_chars_up == 1);
@@ -64,7 +64,8 @@ TEST_CASE("radio modem: characters queue in FIFO order, each a character time af
 
 TEST_CASE("radio modem: a corrupted character arrives one bit off and fails its parity", "[devices]") {
   Bench b(LinkFaultDef{.loss_probability = 0.0, .corruption_probability = 1.0});
-  for (char ch : std::string("0123456789ABCDEF")) b.modem.send(Direction::up, ch, {.phase = Phase::sensor_char, .index = 1});
+  for (char ch : std::string("0123456789ABCDEF"))
+    b.modem.send(Direction::up, ch, {.phase = Phase::sensor_char, .index = 1});
   b.sched.run();
   REQUIRE(b.host.got.size() == 16);
   for (std::size_t i = 0; i < 16; ++i) {

@@ -145,8 +145,8 @@ TEST_CASE("robot world: driving into a wall trips the E-stop - kills the motors 
   CHECK(r.outcome == Outcome::estop);
   CHECK(a.estopped);
   const double gap = 0.6 - w.last_pose().position.x() - m.robot.radius_m;
-  CHECK(gap > 0.0);       // stopped before contact
-  CHECK(gap <= 0.05);     // after coming within the E-stop clearance
+  CHECK(gap > 0.0);   // stopped before contact
+  CHECK(gap <= 0.05); // after coming within the E-stop clearance
 }
 
 TEST_CASE("robot world: the same model and agent give the same trace", "[devices]") {

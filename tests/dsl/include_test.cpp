@@ -57,7 +57,8 @@ TEST_CASE("dsl include: a shared robot file is read relative to the including fi
 
 TEST_CASE("dsl include: the including file's own keys win over the included file's", "[dsl]") {
   const Scratch s;
-  const auto r = load_scenario_file(s.approach("[scenario]\n", "[robot]\nradius_m = 0.2\nsonar = { fov_deg = 25 }\n\n[scenario]\n"));
+  const auto r = load_scenario_file(
+      s.approach("[scenario]\n", "[robot]\nradius_m = 0.2\nsonar = { fov_deg = 25 }\n\n[scenario]\n"));
   for (const auto& e : r.errors) FAIL(e.to_string());
   REQUIRE(r.ok());
   CHECK(r.value->world.robot.radius_m == 0.2);
@@ -83,9 +84,11 @@ TEST_CASE("dsl include: an error in an included file is located there, with the 
     return 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(text.find(needle)), '\n');
   };
   CHECK(e.loc.line == line(curly, "wheels"));
-  CHECK(e.to_string() == fmt::format("{}:{}:1: error: unknown key 'wheels' in [robot] (included from {}:1:11, included from "
-                                     "{}:{}:11)",
-                                     bad, line(curly, "wheels"), middle, top, line(source("scenarios/thesis/approach_goal.toml"), "include =")));
+  CHECK(e.to_string() ==
+        fmt::format("{}:{}:1: error: unknown key 'wheels' in [robot] (included from {}:1:11, included from "
+                    "{}:{}:11)",
+                    bad, line(curly, "wheels"), middle, top,
+                    line(source("scenarios/thesis/approach_goal.toml"), "include =")));
 }
 
 TEST_CASE("dsl include: a missing file, a cycle and a wrong type are errors at the include", "[dsl]") {

@@ -104,7 +104,8 @@ TEST_CASE("dsl modules: two modules read by nobody need drive = to say which mov
 }
 
 TEST_CASE("dsl modules: a session cannot teach a module its driver does not read", "[dsl]") {
-  const std::string t = replace(kHead + kModules + kSession, "trials = 2\n", "trials = 2\ndrive = \"top\"\nlearn = [\"ghost\"]\n");
+  const std::string t =
+      replace(kHead + kModules + kSession, "trials = 2\n", "trials = 2\ndrive = \"top\"\nlearn = [\"ghost\"]\n");
   scenario_should_fail(t, where(t, "\"ghost\""), "learn: no module is named 'ghost'");
 }
 
@@ -114,12 +115,14 @@ TEST_CASE("dsl modules: a thinker without actions cannot drive", "[dsl]") {
 }
 
 TEST_CASE("dsl modules: [learner] and [[modules]] do not go together", "[dsl]") {
-  const std::string t = kHead + "\n[learner]\ninputs = [\"middle.range\"]\nactions = [\"translation\"]\n" + kModules + kSession;
+  const std::string t =
+      kHead + "\n[learner]\ninputs = [\"middle.range\"]\nactions = [\"translation\"]\n" + kModules + kSession;
   scenario_should_fail(t, where(t, "[[modules]]"), "either one [learner] or [[modules]]");
 }
 
 TEST_CASE("dsl modules: [trials] and [[sessions]] do not go together", "[dsl]") {
-  const std::string t = kHead + kModules + kSession + "\n[trials]\ncount = 1\nstarts = [ { trials = [1, 1], position_m = [0, 0] } ]\n";
+  const std::string t =
+      kHead + kModules + kSession + "\n[trials]\ncount = 1\nstarts = [ { trials = [1, 1], position_m = [0, 0] } ]\n";
   scenario_should_fail(t, where(t, "[[sessions]]"), "either [trials] (one session) or [[sessions]]");
 }
 

@@ -28,8 +28,8 @@ TEST_CASE("dsl overrides: KEY=VALUE parses and sets integers, floats and boolean
   CHECK(o->value == "1200");
   CHECK_FALSE(parse_override("timing.modem_baud"));
   CHECK_FALSE(parse_override("=3"));
-  const auto r = load_scenario(approach(), kApproach,
-                               {{"timing.modem_baud", "1200"}, {"timing.hold_s", "0.5"}, {"learner.learning", "false"}});
+  const auto r = load_scenario(
+      approach(), kApproach, {{"timing.modem_baud", "1200"}, {"timing.hold_s", "0.5"}, {"learner.learning", "false"}});
   for (const auto& e : r.errors) FAIL(e.to_string());
   REQUIRE(r.ok());
   CHECK(r.value->world.timing.modem.baud == 1200);
@@ -71,10 +71,12 @@ TEST_CASE("dsl overrides: a name that is not in the list is an error that lists 
   auto r = load_scenario(modular(), kModular, {{"modules.locat.epsilon", "0.05"}});
   REQUIRE_FALSE(r.ok());
   CHECK(r.errors[0].message ==
-        "cannot set modules.locat.epsilon: no entry of 'modules' is named 'locat' (there are 'approach', 'locate', 'combiner')");
+        "cannot set modules.locat.epsilon: no entry of 'modules' is named 'locat' (there are 'approach', 'locate', "
+        "'combiner')");
   r = load_scenario(modular(), kModular, {{"sessions.trials", "3"}});
   REQUIRE_FALSE(r.ok());
-  CHECK(r.errors[0].message == "cannot set sessions.trials: 'sessions' is a list; name an entry, e.g. sessions.<name>.trials");
+  CHECK(r.errors[0].message ==
+        "cannot set sessions.trials: 'sessions' is a list; name an entry, e.g. sessions.<name>.trials");
   r = load_scenario(modular(), kModular, {{"sessions.seek.trails", "3"}});
   REQUIRE_FALSE(r.ok());
   CHECK(r.errors[0].message.find("unknown key 'trails'") != std::string::npos);
@@ -84,6 +86,7 @@ TEST_CASE("dsl overrides: a module name that would leave the output folder is re
   const auto r = load_scenario(modular(), kModular, {{"modules.combiner.name", "x/y"}});
   REQUIRE_FALSE(r.ok());
   bool found = false;
-  for (const auto& e : r.errors) found = found || e.message.find("module name 'x/y' names output files") != std::string::npos;
+  for (const auto& e : r.errors)
+    found = found || e.message.find("module name 'x/y' names output files") != std::string::npos;
   CHECK(found);
 }

@@ -42,7 +42,8 @@ inline void scenario_should_fail(const std::string& text, dsl::SourceLoc at, con
   CHECK(e.loc.line == at.line);
   CHECK(e.loc.column == at.column);
   CHECK(e.message.find(words) != std::string::npos);
-  CHECK(e.to_string().rfind("s.toml:" + std::to_string(at.line) + ":" + std::to_string(at.column) + ": error: ", 0) == 0);
+  CHECK(e.to_string().rfind("s.toml:" + std::to_string(at.line) + ":" + std::to_string(at.column) + ": error: ", 0) ==
+        0);
 }
 
 } // namespace dqlcs::test

@@ -105,7 +105,9 @@ TEST_CASE("dsl: an unknown sensor name is an error at the name", "[dsl]") {
 }
 
 TEST_CASE("dsl: an action table that does not fill its bits is an error", "[dsl]") {
-  const std::string t = replace(kBase, "  { label = \"back\"", "  { label = \"still\", command = \"T+\", velocity = \"0000\" },\n  { label = \"back\"");
+  const std::string t =
+      replace(kBase, "  { label = \"back\"",
+              "  { label = \"still\", command = \"T+\", velocity = \"0000\" },\n  { label = \"back\"");
   scenario_should_fail(t, where(t, "[\n  { label = \"fwd\""), "power of two");
 }
 
@@ -140,8 +142,10 @@ TEST_CASE("dsl: range_bits must be 2 - 3 or 4", "[dsl]") {
 }
 
 TEST_CASE("dsl: two sensor groups of one name are an error at the second", "[dsl]") {
-  const std::string t = replace(kBase, "name = \"middle\"\n", "name = \"middle\"\n[[robot.groups]]\nname = \"middle\"\n");
-  scenario_should_fail(t, where(t, "[[robot.groups]]\nname = \"middle\"\n\n[actions]"), "two sensor groups are named 'middle'");
+  const std::string t =
+      replace(kBase, "name = \"middle\"\n", "name = \"middle\"\n[[robot.groups]]\nname = \"middle\"\n");
+  scenario_should_fail(t, where(t, "[[robot.groups]]\nname = \"middle\"\n\n[actions]"),
+                       "two sensor groups are named 'middle'");
 }
 
 TEST_CASE("dsl: an expert action must be one of the action labels", "[dsl]") {

@@ -2,8 +2,8 @@
 // bases, the thesis's comparison of the three architectures, and the sweep.
 #include "app/rules_io.hpp"
 #include "app/sweep.hpp"
-#include "dqlcs/core/stats.hpp"
 #include "app/timing.hpp"
+#include "dqlcs/core/stats.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -16,11 +16,13 @@
 
 using namespace dqlcs;
 
-TEST_CASE("modular shaping: a frozen thinker's Q-values are bit-identical before and after the combiner session", "[tools]") {
+TEST_CASE("modular shaping: a frozen thinker's Q-values are bit-identical before and after the combiner session",
+          "[tools]") {
   const auto m = test::shipped("scenarios/thesis/seek_goal_modular.toml", 4);
   DqlcsAgent agent = app::make_agent(m);
   devices::RobotWorld world(m.world);
-  const std::uint32_t seek_first = m.plan.span(2).first, seek_last = m.plan.span(2).second; // clang 14 cannot capture a structured binding
+  const std::uint32_t seek_first = m.plan.span(2).first,
+                      seek_last = m.plan.span(2).second; // clang 14 cannot capture a structured binding
   std::vector<std::vector<Classifier>> before;
   run_experiment(world, agent, m.plan, [&](const TrialRecord& t) {
     if (t.trial == seek_first - 1)
@@ -85,7 +87,8 @@ void rules_should_fail(const std::string& text, std::uint32_t line, std::uint32_
 TEST_CASE("rules: a bad rule file is an error at its line and column", "[tools]") {
   const std::string head = "# dqlcs-rules 1\nmodule,classifier,condition,action,q,visits\n";
   rules_should_fail("dqlcs rules\n", 1, 1, "not a dqlcs rule file");
-  rules_should_fail(head + "approch,1,000,00,0,0\n", 3, 1, "no module of scenario 'seek_goal_modular' is named 'approch'");
+  rules_should_fail(head + "approch,1,000,00,0,0\n", 3, 1,
+                    "no module of scenario 'seek_goal_modular' is named 'approch'");
   rules_should_fail(head + "approach,1,0000,00,0,0\n", 3, 12, "3-bit conditions");
   rules_should_fail(head + "approach,1,000,0#,0,0\n", 3, 16, "2-bit actions of 0 and 1");
   rules_should_fail(head + "approach,1,000,00,-1,0\n", 3, 19, "q must be a number >= 0");
@@ -95,7 +98,8 @@ TEST_CASE("rules: a bad rule file is an error at its line and column", "[tools]"
   rules_should_fail(head + "approach,1,000,00,0,0\n", 3, 1, "keeps all 32 rules, the file has 1");
 }
 
-TEST_CASE("rules: dqlcs rules prints each module's table with the best rules marked and what thinkers feed", "[tools]") {
+TEST_CASE("rules: dqlcs rules prints each module's table with the best rules marked and what thinkers feed",
+          "[tools]") {
   namespace fs = std::filesystem;
   const auto m = test::shipped("scenarios/thesis/holistic.toml", 1);
   const auto r = app::run_scenario(m);
@@ -123,7 +127,8 @@ TEST_CASE("rules: dqlcs rules prints each module's table with the best rules mar
 TEST_CASE("thesis §6.4 over 300 seeds: monolithic and modular beat holistic, and modular does not beat monolithic",
           "[thesis]") {
   std::vector<dsl::ScenarioModel> models;
-  for (const char* f : {"scenarios/thesis/monolithic.toml", "scenarios/thesis/holistic.toml", "scenarios/thesis/seek_goal_modular.toml"})
+  for (const char* f : {"scenarios/thesis/monolithic.toml", "scenarios/thesis/holistic.toml",
+                        "scenarios/thesis/seek_goal_modular.toml"})
     models.push_back(test::shipped(f, 1));
   std::vector<std::uint64_t> seeds;
   for (std::uint64_t s = 1; s <= 300; ++s) seeds.push_back(s);
@@ -132,13 +137,15 @@ TEST_CASE("thesis §6.4 over 300 seeds: monolithic and modular beat holistic, an
   st.bootstrap = 10;
   const auto rows = app::sweep(models, seeds, st);
   INFO(app::format_sweep(rows, st, app::Format::text));
-  const auto last20 = [&](std::size_t i) { return column_values(rows[i], app::metric_column(rows[i].model, st.metrics, "last20")); };
+  const auto last20 = [&](std::size_t i) {
+    return column_values(rows[i], app::metric_column(rows[i].model, st.metrics, "last20"));
+  };
   const auto mono = last20(0), holistic = last20(1), modular = last20(2);
   const auto mono_vs_holistic = mann_whitney(mono, holistic);
   const auto modular_vs_holistic = mann_whitney(modular, holistic);
   const auto modular_vs_mono = mann_whitney(modular, mono);
   CHECK(mono_vs_holistic.p < 1e-6);
-  CHECK(mono_vs_holistic.a12 < 0.1);     // monolithic fewer cycles in over 90% of pairs
+  CHECK(mono_vs_holistic.a12 < 0.1); // monolithic fewer cycles in over 90% of pairs
   CHECK(modular_vs_holistic.p < 1e-6);
   CHECK(modular_vs_holistic.a12 < 0.25);
   CHECK(summarize(modular).median > summarize(mono).median); // the thesis's ranking fails here
@@ -205,7 +212,8 @@ TEST_CASE("peer and three-layer examples run and reproduce themselves", "[tools]
   }
 }
 
-TEST_CASE("trajectory: a combiner's rows carry the raw sensors and each thinker's string behind its condition", "[tools]") {
+TEST_CASE("trajectory: a combiner's rows carry the raw sensors and each thinker's string behind its condition",
+          "[tools]") {
   auto m = test::shipped("scenarios/thesis/seek_goal_modular.toml", 3);
   app::RunSettings s;
   s.trajectory = true;

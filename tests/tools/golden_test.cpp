@@ -31,9 +31,13 @@ void check_golden(const std::string& name, std::uint64_t seed) {
 }
 } // namespace
 
-TEST_CASE("golden: approach goal at seed 7 matches tests/golden/approach_goal", "[golden]") { check_golden("approach_goal", 7); }
+TEST_CASE("golden: approach goal at seed 7 matches tests/golden/approach_goal", "[golden]") {
+  check_golden("approach_goal", 7);
+}
 
-TEST_CASE("golden: locate goal at seed 7 matches tests/golden/locate_goal", "[golden]") { check_golden("locate_goal", 7); }
+TEST_CASE("golden: locate goal at seed 7 matches tests/golden/locate_goal", "[golden]") {
+  check_golden("locate_goal", 7);
+}
 
 TEST_CASE("golden: monolithic at seed 7 matches tests/golden/monolithic", "[golden]") { check_golden("monolithic", 7); }
 

@@ -34,7 +34,9 @@ public:
   }
 
 private:
-  [[noreturn]] void fail(const char* what) { throw std::runtime_error(std::string("json: ") + what + " at " + std::to_string(p_)); }
+  [[noreturn]] void fail(const char* what) {
+    throw std::runtime_error(std::string("json: ") + what + " at " + std::to_string(p_));
+  }
   void ws() {
     while (p_ < s_.size() && (s_[p_] == ' ' || s_[p_] == '\n' || s_[p_] == '\r' || s_[p_] == '\t')) ++p_;
   }
@@ -52,17 +54,27 @@ private:
     if (c == '{') return object();
     if (c == '[') return array();
     if (c == '"') return Json{string()};
-    if (s_.compare(p_, 4, "true") == 0) { p_ += 4; return Json{true}; }
-    if (s_.compare(p_, 5, "false") == 0) { p_ += 5; return Json{false}; }
-    if (s_.compare(p_, 4, "null") == 0) { p_ += 4; return Json{nullptr}; }
+    if (s_.compare(p_, 4, "true") == 0) {
+      p_ += 4;
+      return Json{true};
+    }
+    if (s_.compare(p_, 5, "false") == 0) {
+      p_ += 5;
+      return Json{false};
+    }
+    if (s_.compare(p_, 4, "null") == 0) {
+      p_ += 4;
+      return Json{nullptr};
+    }
     return number();
   }
   Json number() {
     const std::size_t start = p_;
     if (s_[p_] == '-') ++p_;
     if (p_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[p_]))) fail("bad number");
-    while (p_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[p_])) || s_[p_] == '.' || s_[p_] == 'e' ||
-                              s_[p_] == 'E' || s_[p_] == '+' || s_[p_] == '-'))
+    while (p_ < s_.size() &&
+           (std::isdigit(static_cast<unsigned char>(s_[p_])) || s_[p_] == '.' || s_[p_] == 'e' || s_[p_] == 'E' ||
+            s_[p_] == '+' || s_[p_] == '-'))
       ++p_;
     return Json{std::strtod(s_.substr(start, p_ - start).c_str(), nullptr)};
   }
@@ -81,10 +93,14 @@ private:
           if (p_ + 4 > s_.size()) fail("bad \\u escape");
           out += static_cast<char>(std::strtol(s_.substr(p_, 4).c_str(), nullptr, 16));
           p_ += 4;
-        } else if (e == 'n') out += '\n';
-        else if (e == 't') out += '\t';
-        else if (e == '"' || e == '\\' || e == '/') out += e;
-        else fail("bad escape");
+        } else if (e == 'n')
+          out += '\n';
+        else if (e == 't')
+          out += '\t';
+        else if (e == '"' || e == '\\' || e == '/')
+          out += e;
+        else
+          fail("bad escape");
       } else {
         out += c;
       }
@@ -94,10 +110,16 @@ private:
   Json array() {
     expect('[');
     auto a = std::make_shared<Json::Array>();
-    if (peek() == ']') { ++p_; return Json{a}; }
+    if (peek() == ']') {
+      ++p_;
+      return Json{a};
+    }
     while (true) {
       a->push_back(value());
-      if (peek() == ',') { ++p_; continue; }
+      if (peek() == ',') {
+        ++p_;
+        continue;
+      }
       expect(']');
       return Json{a};
     }
@@ -105,13 +127,19 @@ private:
   Json object() {
     expect('{');
     auto o = std::make_shared<Json::Object>();
-    if (peek() == '}') { ++p_; return Json{o}; }
+    if (peek() == '}') {
+      ++p_;
+      return Json{o};
+    }
     while (true) {
       ws();
       std::string k = string();
       expect(':');
       (*o)[k] = value();
-      if (peek() == ',') { ++p_; continue; }
+      if (peek() == ',') {
+        ++p_;
+        continue;
+      }
       expect('}');
       return Json{o};
     }

@@ -8,7 +8,8 @@
 
 using namespace dqlcs;
 
-TEST_CASE("path: a row per decision and an end row per trial, with the trial's outcome and what set off an E-stop", "[tools]") {
+TEST_CASE("path: a row per decision and an end row per trial, with the trial's outcome and what set off an E-stop",
+          "[tools]") {
   auto m = test::shipped("scenarios/thesis/approach_goal.toml", 3);
   m.plan.resize(40);
   app::RunSettings s;
@@ -28,7 +29,8 @@ TEST_CASE("path: a row per decision and an end row per trial, with the trial's o
       CHECK(p.cycle == c);
       CHECK(p.outcome.empty());
       CHECK(p.condition.size() == 3); // the middle sonar's 3-bit range
-      if (c == 1) CHECK((Eigen::Vector2d(p.x_m, p.y_m) - start.pose.position).norm() <= start.jitter_m * std::sqrt(2.0) + 1e-9);
+      if (c == 1)
+        CHECK((Eigen::Vector2d(p.x_m, p.y_m) - start.pose.position).norm() <= start.jitter_m * std::sqrt(2.0) + 1e-9);
       if (c > 1) CHECK(p.time > run.path[i - 1].time);
     }
     const auto& end = run.path[i++];

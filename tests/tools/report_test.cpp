@@ -85,10 +85,11 @@ TEST_CASE("report: one verdict per claim of chapter 6, each with its words, valu
     CHECK_FALSE(v.rule.empty());
   }
   CHECK(groups == std::set<std::string>{"Monolithic", "Holistic", "Approach", "Locate", "Architectures"});
-  for (const char* id : {"locate.best_rule.001", "locate.best_rule.100", "locate.best_rule.110", "locate.best_rule.000",
-                         "architectures.modular_better_than_monolithic.last20", "architectures.modular_better_than_monolithic.auc",
-                         "architectures.modular_better_than_monolithic.criterion",
-                         "architectures.modular_better_than_monolithic.total_cycles"})
+  for (const char* id :
+       {"locate.best_rule.001", "locate.best_rule.100", "locate.best_rule.110", "locate.best_rule.000",
+        "architectures.modular_better_than_monolithic.last20", "architectures.modular_better_than_monolithic.auc",
+        "architectures.modular_better_than_monolithic.criterion",
+        "architectures.modular_better_than_monolithic.total_cycles"})
     CHECK(ids.count(id) == 1);
   const test::Json doc = test::JsonParser(file(r, "verdicts.json")).parse();
   CHECK(doc.at("verdicts").array().size() == r.verdicts.size());
@@ -105,7 +106,8 @@ TEST_CASE("report: verdicts recompute from the data files the report writes", "[
   };
   // Trial 17 against trial 1, from seeds.csv's probe columns.
   const auto approach = read_csv(file(r, "data/approach_goal/seeds.csv"));
-  const auto t = mann_whitney(numbers(approach.at("probe.trial17.cycles")), numbers(approach.at("probe.trial1.cycles")));
+  const auto t =
+      mann_whitney(numbers(approach.at("probe.trial17.cycles")), numbers(approach.at("probe.trial1.cycles")));
   const auto v = verdict("approach.trial17_faster_than_trial1");
   CHECK(v.statistic.find(fmt::format("U = {:.1f}", t.u)) != std::string::npos);
   CHECK(v.holds == (t.p < 0.05 && t.a12 < 0.5));
@@ -130,15 +132,20 @@ TEST_CASE("report: verdicts recompute from the data files the report writes", "[
   CHECK(found);
 }
 
-TEST_CASE("report: each learning-curve figure shows curve.csv's medians and the Q figures the rules' medians", "[tools]") {
+TEST_CASE("report: each learning-curve figure shows curve.csv's medians and the Q figures the rules' medians",
+          "[tools]") {
   const auto r = report_of(2);
-  for (const auto& [fig, scenario] : std::vector<std::pair<std::string, std::string>>{
-           {"fig-6.2-monolithic", "monolithic"}, {"fig-6.3-holistic", "holistic"}, {"fig-6.5-approach", "approach_goal"},
-           {"fig-6.8-locate", "locate_goal"}, {"fig-6.9-modular", "seek_goal_modular"}}) {
+  for (const auto& [fig, scenario] :
+       std::vector<std::pair<std::string, std::string>>{{"fig-6.2-monolithic", "monolithic"},
+                                                        {"fig-6.3-holistic", "holistic"},
+                                                        {"fig-6.5-approach", "approach_goal"},
+                                                        {"fig-6.8-locate", "locate_goal"},
+                                                        {"fig-6.9-modular", "seek_goal_modular"}}) {
     INFO(fig);
     const auto curve = read_csv(file(r, "data/" + scenario + "/curve.csv"));
     CHECK(series_values(file(r, "figures/" + fig + ".svg"), "median") == numbers(curve.at("median")));
-    CHECK(file(r, "index.html").find(file(r, "figures/" + fig + ".svg")) != std::string::npos); // inline, the same picture
+    CHECK(file(r, "index.html").find(file(r, "figures/" + fig + ".svg")) !=
+          std::string::npos); // inline, the same picture
   }
   const auto rules = read_csv(file(r, "data/approach_goal/rules-approach.csv"));
   CHECK(series_values(file(r, "figures/fig-6.10-approach-q.svg"), "q-median") == numbers(rules.at("q_median")));
@@ -172,7 +179,8 @@ TEST_CASE("report: a missing scenario or a bad tables file is an error naming th
   REQUIRE_FALSE(errors.empty());
   CHECK(errors[0].find("/nonexistent/approach_goal.toml") != std::string::npos);
   errors.clear();
-  const auto rules = app::read_thesis_rules(std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/thesis-tables.csv", errors);
+  const auto rules =
+      app::read_thesis_rules(std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/thesis-tables.csv", errors);
   CHECK(errors.empty());
   CHECK(rules.size() == 64);
 }

@@ -71,7 +71,8 @@ TEST_CASE("run: every q_after in trajectory.csv is the update formula applied to
       v = q[{f[6], bit_string(0, md.output_bits)}];
       for (std::uint32_t a = 1; a < actions; ++a) v = std::min(v, q[{f[6], bit_string(a, md.output_bits)}]);
     }
-    const double expected = std::max(0.0, (1.0 - md.params.alpha) * q_before + md.params.alpha * (cost + md.params.gamma * v));
+    const double expected =
+        std::max(0.0, (1.0 - md.params.alpha) * q_before + md.params.alpha * (cost + md.params.gamma * v));
     CHECK(q_after == expected);
     q[{f[3], f[4]}] = q_after;
     ++rows;

@@ -88,7 +88,8 @@ TEST_CASE("metrics: criterion, relapse, settled blocks and totals of a synthetic
 
 TEST_CASE("metrics: the whole run counts training sessions before the final session's criterion", "[tools]") {
   const auto m = test::shipped("scenarios/thesis/seek_goal_modular.toml", 1); // 40 + 70 + 80 trials
-  const auto v = app::run_metrics(m, synthetic(m, [](std::uint32_t t) { return t <= 110 ? 5U : (t <= 130 ? 30U : 12U); }), {});
+  const auto v =
+      app::run_metrics(m, synthetic(m, [](std::uint32_t t) { return t <= 110 ? 5U : (t <= 130 ? 30U : 12U); }), {});
   CHECK(at(m, v, "approach.criterion_trials") == 10);
   CHECK(at(m, v, "seek.criterion_trials") == 20 + 9); // one 30 left in the window: (30 + 9·12)/10 = 13.8
   CHECK(at(m, v, "run.criterion_trials") == 110 + 29);
@@ -107,7 +108,8 @@ TEST_CASE("sha256: the FIPS 180-4 test vectors", "[tools]") {
   CHECK(app::sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
   CHECK(app::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
         "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-  CHECK(app::sha256_hex(std::string(1000, 'a')) == "41edece42d63e8d9bf515a9ba6932e1c20cbc9f5a5d134645adb5db1b9737ea3"); // several blocks
+  CHECK(app::sha256_hex(std::string(1000, 'a')) ==
+        "41edece42d63e8d9bf515a9ba6932e1c20cbc9f5a5d134645adb5db1b9737ea3"); // several blocks
 }
 
 TEST_CASE("sweep: curve.csv and seeds.csv recompute from the seeds' own runs", "[tools]") {

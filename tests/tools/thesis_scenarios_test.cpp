@@ -55,7 +55,8 @@ double best_share(const app::ScenarioSweep& s, std::uint32_t condition, Pick pic
 // Measured when written: the median seed's trials 1-10 take 13.0 cycles, 91-100 take 6.3
 // (Mann-Whitney p = 7e-96); a forward translation is the best rule at each range 2-7 in
 // 98.7-99.7% of seeds.
-TEST_CASE("thesis §6.2.2.1 over 300 seeds: approach goal halves its cycles and goes forward at every range", "[thesis]") {
+TEST_CASE("thesis §6.2.2.1 over 300 seeds: approach goal halves its cycles and goes forward at every range",
+          "[thesis]") {
   const auto s = over_300_seeds("scenarios/thesis/approach_goal.toml");
   const auto first = column(s, "probe.first10"), last = column(s, "main.last10");
   const auto t = mann_whitney(last, first);
@@ -77,7 +78,8 @@ TEST_CASE("thesis §6.2.2.1 over 300 seeds: approach goal halves its cycles and 
 // Measured when written: the blocks' first trials take 10, 9 and 23 cycles (medians) and settle
 // at about 3.6, 3.6 and 10.4; 001 -> a clockwise turn and 100 -> a counter-clockwise turn are
 // best in every one of the 300 seeds (fast in 89% and 93%).
-TEST_CASE("thesis §6.2.2.2 over 300 seeds: locate goal improves in each start block and turns toward the beacon", "[thesis]") {
+TEST_CASE("thesis §6.2.2.2 over 300 seeds: locate goal improves in each start block and turns toward the beacon",
+          "[thesis]") {
   const auto s = over_300_seeds("scenarios/thesis/locate_goal.toml");
   for (const auto& b : s.model.plan.sessions[0].starts) {
     const auto& early = s.curve[b.first - 1].cycles;

@@ -20,8 +20,10 @@ TEST_CASE("timing: the critical-path shares of the phases sum to the cycle time 
   // The last acknowledgement overlaps the host's compute: the only phase off the critical path.
   for (const auto& p : r.phases) {
     INFO(p.name);
-    if (p.name == "ack 6") CHECK(p.critical_cycles == 0);
-    else CHECK(p.critical_cycles > 0);
+    if (p.name == "ack 6")
+      CHECK(p.critical_cycles == 0);
+    else
+      CHECK(p.critical_cycles > 0);
   }
   CHECK(r.cycle_min <= r.cycle_median);
   CHECK(r.cycle_median <= r.cycle_max);
@@ -47,7 +49,8 @@ TEST_CASE("timing: --cycles stops after the trial that reaches the count", "[too
   CHECK(r.trials < 100);
 }
 
-TEST_CASE("timing: the trace is trace-event JSON with a track per device and a host track that tiles the run", "[tools]") {
+TEST_CASE("timing: the trace is trace-event JSON with a track per device and a host track that tiles the run",
+          "[tools]") {
   const auto m = test::shipped("scenarios/thesis/locate_goal.toml", 1);
   const auto run = app::run_timing(m, 60);
   const std::string text = app::chrome_trace_json(run.trace, "dqlcs test");
@@ -55,11 +58,12 @@ TEST_CASE("timing: the trace is trace-event JSON with a track per device and a h
   const auto& events = doc.at("traceEvents").array();
   std::map<double, std::string> track;
   for (const auto& e : events)
-    if (e.at("ph").str() == "M" && e.at("name").str() == "thread_name") track[e.at("tid").num()] = e.at("args").at("name").str();
+    if (e.at("ph").str() == "M" && e.at("name").str() == "thread_name")
+      track[e.at("tid").num()] = e.at("args").at("name").str();
   std::set<std::string> names;
   for (const auto& [tid, n] : track) names.insert(n);
-  for (const char* n : {"host", "modem.down", "modem.up", "command_computer", "switch", "base_link", "base", "sonar.left",
-                        "sonar.middle", "sonar.right"})
+  for (const char* n : {"host", "modem.down", "modem.up", "command_computer", "switch", "base_link", "base",
+                        "sonar.left", "sonar.middle", "sonar.right"})
     CHECK(names.count(n) == 1);
   double host_total_us = 0.0;
   double run_end_us = 0.0;

@@ -16,7 +16,8 @@ namespace {
 const char* const kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
 
 std::string meaning_of(const std::string& metric, const MetricSettings& s) {
-  if (last_n_of(metric) != 0) return fmt::format("mean cycles of the final session's last {} trials", last_n_of(metric));
+  if (last_n_of(metric) != 0)
+    return fmt::format("mean cycles of the final session's last {} trials", last_n_of(metric));
   if (metric == "auc") return "mean cycles over all the final session's trials (the area under its curve)";
   if (metric == "criterion")
     return fmt::format("trials from the run's first, training included, until the final session's running mean of {} "
@@ -35,7 +36,6 @@ std::string num(double v) {
   if (std::isinf(v)) return v > 0 ? "never" : "-never";
   return fmt::format("{:.2f}", v);
 }
-
 
 } // namespace
 
@@ -76,7 +76,10 @@ Comparison compare(const std::vector<ScenarioSweep>& sweeps, const SweepSettings
         if (!std::isnan(x)) fb.push_back(x);
       p.test = mann_whitney(fa, fb);
       const double ma = summarize(fa).median, mb = summarize(fb).median;
-      p.median_difference = std::isinf(ma) || std::isinf(mb) ? (ma == mb ? 0.0 : ma > mb ? HUGE_VAL : -HUGE_VAL) : ma - mb;
+      p.median_difference = std::isinf(ma) || std::isinf(mb) ? (ma == mb      ? 0.0
+                                                                    : ma > mb ? HUGE_VAL
+                                                                              : -HUGE_VAL)
+                                                             : ma - mb;
       RngStream rng(0, "bootstrap.compare." + c.scenarios[i].name + "." + c.scenarios[j].name);
       p.difference_ci = bootstrap_median_difference_ci(fa, fb, resamples, rng);
       if (p.test.p < 0.05 && p.test.a12 != 0.5) {
@@ -107,7 +110,8 @@ std::string format_comparison(const Comparison& c, Format f) {
   if (f == Format::json) {
     out = fmt::format("{{\"format\": \"dqlcs-compare/1\", \"metric\": {}, \"meaning\": {}, \"higher_is_better\": {}, "
                       "\"seeds\": {}, \"seed_count\": {},\n \"scenarios\": [",
-                      json_string(c.metric), json_string(c.meaning), c.higher_is_better, json_string(c.seeds_text), c.seeds);
+                      json_string(c.metric), json_string(c.meaning), c.higher_is_better, json_string(c.seeds_text),
+                      c.seeds);
     for (std::size_t i = 0; i < c.scenarios.size(); ++i) {
       const Summary s = summarize(c.scenarios[i].values);
       out += fmt::format("{}\n  {{\"name\": {}, \"median\": {}, \"q1\": {}, \"q3\": {}}}", i == 0 ? "" : ",",
@@ -116,12 +120,13 @@ std::string format_comparison(const Comparison& c, Format f) {
     out += "],\n \"pairs\": [";
     for (std::size_t k = 0; k < c.pairs.size(); ++k) {
       const auto& p = c.pairs[k];
-      out += fmt::format("{}\n  {{\"a\": {}, \"b\": {}, \"u\": {}, \"p\": {}, \"exact\": {}, \"z\": {}, \"a12\": {}, "
-                         "\"magnitude\": \"{}\", \"median_difference\": {}, \"difference_ci\": [{}, {}], \"better\": {}}}",
-                         k == 0 ? "" : ",", json_string(c.scenarios[p.a].name), json_string(c.scenarios[p.b].name), p.test.u,
-                         p.test.p, p.test.exact, p.test.z, p.test.a12, a12_magnitude(p.test.a12),
-                         json_number(p.median_difference), json_number(p.difference_ci.lo), json_number(p.difference_ci.hi),
-                         p.better.empty() ? "null" : json_string(p.better));
+      out +=
+          fmt::format("{}\n  {{\"a\": {}, \"b\": {}, \"u\": {}, \"p\": {}, \"exact\": {}, \"z\": {}, \"a12\": {}, "
+                      "\"magnitude\": \"{}\", \"median_difference\": {}, \"difference_ci\": [{}, {}], \"better\": {}}}",
+                      k == 0 ? "" : ",", json_string(c.scenarios[p.a].name), json_string(c.scenarios[p.b].name),
+                      p.test.u, p.test.p, p.test.exact, p.test.z, p.test.a12, a12_magnitude(p.test.a12),
+                      json_number(p.median_difference), json_number(p.difference_ci.lo),
+                      json_number(p.difference_ci.hi), p.better.empty() ? "null" : json_string(p.better));
     }
     return out + "]}\n";
   }
@@ -137,14 +142,17 @@ std::string format_comparison(const Comparison& c, Format f) {
   for (const auto& p : c.pairs) {
     const auto& a = c.scenarios[p.a].name;
     const auto& b = c.scenarios[p.b].name;
-    out += fmt::format("{:<44} {:>10.1f} {:>9} {:>6.3f} {:<10} {:>26}  {}\n", a + " vs " + b, p.test.u, p_value_text(p.test.p),
-                       p.test.a12, a12_magnitude(p.test.a12),
-                       fmt::format("{} [{}, {}]", num(p.median_difference), num(p.difference_ci.lo), num(p.difference_ci.hi)),
-                       p.better.empty() ? "no significant difference" : p.better + " better");
+    out += fmt::format(
+        "{:<44} {:>10.1f} {:>9} {:>6.3f} {:<10} {:>26}  {}\n", a + " vs " + b, p.test.u, p_value_text(p.test.p),
+        p.test.a12, a12_magnitude(p.test.a12),
+        fmt::format("{} [{}, {}]", num(p.median_difference), num(p.difference_ci.lo), num(p.difference_ci.hi)),
+        p.better.empty() ? "no significant difference" : p.better + " better");
   }
-  out += "\nU counts seed pairs (x from a, y from b) with x > y, ties ½; A12 = U / (n_a n_b), so A12 < 0.5 means a's values "
-         "tend to be lower. p: two-sided Mann-Whitney, exact without ties for samples under 50, else normal with tie and "
-         "continuity corrections. The interval is a percentile bootstrap.\n";
+  out +=
+      "\nU counts seed pairs (x from a, y from b) with x > y, ties ½; A12 = U / (n_a n_b), so A12 < 0.5 means a's "
+      "values "
+      "tend to be lower. p: two-sided Mann-Whitney, exact without ties for samples under 50, else normal with tie and "
+      "continuity corrections. The interval is a percentile bootstrap.\n";
   return out;
 }
 

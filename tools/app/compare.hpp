@@ -14,21 +14,21 @@ namespace dqlcs::app {
 
 struct ComparedScenario {
   std::string name;
-  int column = -1;             ///< the metric's seeds.csv column
-  std::vector<double> values;  ///< over seeds
+  int column = -1;            ///< the metric's seeds.csv column
+  std::vector<double> values; ///< over seeds
 };
 
 struct PairComparison {
-  std::size_t a = 0, b = 0;    ///< indices into the scenarios
+  std::size_t a = 0, b = 0; ///< indices into the scenarios
   MannWhitney test;
   double median_difference = 0.0; ///< median(a) − median(b)
-  Interval difference_ci;      ///< bootstrap 95%
-  std::string better;          ///< the scenario's name, or "" when p >= 0.05
+  Interval difference_ci;         ///< bootstrap 95%
+  std::string better;             ///< the scenario's name, or "" when p >= 0.05
 };
 
 struct Comparison {
   std::string metric;
-  std::string meaning;         ///< one line: what the metric measures
+  std::string meaning; ///< one line: what the metric measures
   bool higher_is_better = false;
   std::vector<ComparedScenario> scenarios;
   std::vector<PairComparison> pairs; ///< every (i < j)

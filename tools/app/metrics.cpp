@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <stdexcept>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace dqlcs::app {
 namespace {
@@ -25,8 +25,8 @@ std::vector<std::string> block_names(const dsl::ScenarioModel& m, std::uint32_t 
   return names;
 }
 
-const char* const kSessionMetrics[] = {"auc", "criterion_trials", "criterion_cycles", "relapse", "goal_rate",
-                                       "trials", "cycles", "sim_s"};
+const char* const kSessionMetrics[] = {"auc",       "criterion_trials", "criterion_cycles", "relapse",
+                                       "goal_rate", "trials",           "cycles",           "sim_s"};
 
 /// Criterion and relapse of trials [first, last] (global, 1-based): trials and cycles from `first`
 /// until the running mean of `window` first falls to the criterion, and whether the session ends
@@ -45,13 +45,13 @@ CriterionResult criterion(const std::vector<TrialRecord>& t, std::uint32_t first
     window_sum += c;
     cycles += c;
     if (k >= w) window_sum -= t[first - 1 + k - w].result.cycles;
-    if (k + 1 >= w && std::isinf(r.trials) &&
-        static_cast<double>(window_sum) <= s.criterion * static_cast<double>(w)) {
+    if (k + 1 >= w && std::isinf(r.trials) && static_cast<double>(window_sum) <= s.criterion * static_cast<double>(w)) {
       r.trials = k + 1;
       r.cycles = static_cast<double>(cycles);
     }
   }
-  if (!std::isinf(r.trials)) r.relapse = static_cast<double>(window_sum) > 2.0 * s.criterion * static_cast<double>(w) ? 1.0 : 0.0;
+  if (!std::isinf(r.trials))
+    r.relapse = static_cast<double>(window_sum) > 2.0 * s.criterion * static_cast<double>(w) ? 1.0 : 0.0;
   return r;
 }
 
@@ -88,10 +88,12 @@ MetricColumns metric_columns(const dsl::ScenarioModel& m, const MetricSettings& 
   for (std::uint32_t k = 0; k < m.plan.sessions.size(); ++k) {
     const std::string& sn = m.plan.sessions[k].name;
     add(fmt::format("{}.last{}", sn, s.last), false);
-    for (const char* metric : kSessionMetrics) add(fmt::format("{}.{}", sn, metric), std::string_view(metric) == "goal_rate");
+    for (const char* metric : kSessionMetrics)
+      add(fmt::format("{}.{}", sn, metric), std::string_view(metric) == "goal_rate");
     for (const auto& b : block_names(m, k)) add(fmt::format("{}.settled.{}", sn, b), false);
   }
-  for (const char* metric : kSessionMetrics) add(fmt::format("run.{}", metric), std::string_view(metric) == "goal_rate");
+  for (const char* metric : kSessionMetrics)
+    add(fmt::format("run.{}", metric), std::string_view(metric) == "goal_rate");
   return c;
 }
 

@@ -14,10 +14,10 @@
 namespace dqlcs::app {
 
 struct MetricSettings {
-  std::uint32_t last = 20;      ///< the last-N mean's N (trials at the end of a session)
-  double criterion = 15.0;      ///< cycles: the running mean to reach
-  std::uint32_t window = 10;    ///< trials in the running mean of the criterion
-  std::uint32_t settle = 5;     ///< trials at the end of a start block in its settled mean
+  std::uint32_t last = 20;   ///< the last-N mean's N (trials at the end of a session)
+  double criterion = 15.0;   ///< cycles: the running mean to reach
+  std::uint32_t window = 10; ///< trials in the running mean of the criterion
+  std::uint32_t settle = 5;  ///< trials at the end of a start block in its settled mean
 };
 
 /// Names and meanings of a scenario's metric columns, in seeds.csv order: for every session

@@ -116,31 +116,40 @@ std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& 
                                 "viewBox=\"0 0 {:.0f} {:.0f}\" font-family=\"sans-serif\" font-size=\"12\">\n",
                                 width_px + 40, total_h, width_px + 40, total_h);
   out += fmt::format("<text x=\"20\" y=\"24\" font-size=\"15\">{}</text>\n", xml_escape(title));
-  out += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"#fafafa\" stroke=\"#ccc\"/>\n",
-                     X(x0), Y(y1), (x1 - x0) * s, (y1 - y0) * s);
+  out += fmt::format(
+      "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"#fafafa\" stroke=\"#ccc\"/>\n", X(x0),
+      Y(y1), (x1 - x0) * s, (y1 - y0) * s);
   // A 1 m grid, for scale.
   for (double gx = std::ceil(x0); gx <= x1; gx += 1.0)
-    out += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#eee\"/>\n", X(gx), Y(y1), Y(y0));
+    out += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#eee\"/>\n", X(gx),
+                       Y(y1), Y(y0));
   for (double gy = std::ceil(y0); gy <= y1; gy += 1.0)
-    out += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"#eee\"/>\n", X(x0), Y(gy), X(x1));
+    out += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"#eee\"/>\n", X(x0),
+                       Y(gy), X(x1));
   for (const auto& w : map.walls)
-    out += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#333\" stroke-width=\"4\"><title>wall {}</title></line>\n",
+    out += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#333\" "
+                       "stroke-width=\"4\"><title>wall {}</title></line>\n",
                        X(w.from.x()), Y(w.from.y()), X(w.to.x()), Y(w.to.y()), xml_escape(w.name));
   for (const auto& c : map.circles)
-    out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{:.1f}\" fill=\"#999\"><title>obstacle {}</title></circle>\n",
-                       X(c.center.x()), Y(c.center.y()), c.radius_m * s, xml_escape(c.name));
+    out += fmt::format(
+        "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{:.1f}\" fill=\"#999\"><title>obstacle {}</title></circle>\n",
+        X(c.center.x()), Y(c.center.y()), c.radius_m * s, xml_escape(c.name));
   for (const auto& b : map.beacons)
-    out += fmt::format("<circle cx=\"{0:.1f}\" cy=\"{1:.1f}\" r=\"{2:.1f}\" fill=\"#d62728\"/><text x=\"{0:.1f}\" y=\"{3:.1f}\" "
-                       "text-anchor=\"middle\">{4} (beacon, {5})</text>\n",
-                       X(b.position.x()), Y(b.position.y()), std::max(3.0, b.radius_m * s), Y(b.position.y()) - std::max(3.0, b.radius_m * s) - 5,
-                       xml_escape(b.name), b.frequency == 1 ? "goal #1" : "goal #2");
+    out += fmt::format(
+        "<circle cx=\"{0:.1f}\" cy=\"{1:.1f}\" r=\"{2:.1f}\" fill=\"#d62728\"/><text x=\"{0:.1f}\" y=\"{3:.1f}\" "
+        "text-anchor=\"middle\">{4} (beacon, {5})</text>\n",
+        X(b.position.x()), Y(b.position.y()), std::max(3.0, b.radius_m * s),
+        Y(b.position.y()) - std::max(3.0, b.radius_m * s) - 5, xml_escape(b.name),
+        b.frequency == 1 ? "goal #1" : "goal #2");
   for (const auto& st : m.world.starts) {
     const double hx = st.pose.position.x() + 0.35 * std::cos(st.pose.heading_rad);
     const double hy = st.pose.position.y() + 0.35 * std::sin(st.pose.heading_rad);
-    out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{:.1f}\" fill=\"none\" stroke=\"#888\" stroke-dasharray=\"3 3\"/>"
-                       "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#888\"><title>start {}</title></line>\n",
-                       X(st.pose.position.x()), Y(st.pose.position.y()), m.world.robot.radius_m * s, X(st.pose.position.x()),
-                       Y(st.pose.position.y()), X(hx), Y(hy), xml_escape(st.name));
+    out += fmt::format(
+        "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{:.1f}\" fill=\"none\" stroke=\"#888\" stroke-dasharray=\"3 3\"/>"
+        "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#888\"><title>start "
+        "{}</title></line>\n",
+        X(st.pose.position.x()), Y(st.pose.position.y()), m.world.robot.radius_m * s, X(st.pose.position.x()),
+        Y(st.pose.position.y()), X(hx), Y(hy), xml_escape(st.name));
   }
   const std::vector<std::string> colors = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b"};
   double legend_y = plot_top + (y1 - y0) * s + 22.0;
@@ -154,21 +163,24 @@ std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& 
       poly += fmt::format("{}{:.1f},{:.1f}", poly.empty() ? "" : " ", X(p->x_m), Y(p->y_m));
       if (p->outcome.empty()) {
         ++decisions;
-        out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3\" fill=\"{}\"><title>trial {} cycle {}: condition {}, action {}</title></circle>\n",
+        out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3\" fill=\"{}\"><title>trial {} cycle {}: "
+                           "condition {}, action {}</title></circle>\n",
                            X(p->x_m), Y(p->y_m), color, p->trial, p->cycle, p->condition, p->action);
       } else {
         end = p;
       }
     }
     if (!poly.empty())
-      out += fmt::format("<polyline data-trial=\"{}\" points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"/>\n", trials[k], poly, color);
+      out += fmt::format("<polyline data-trial=\"{}\" points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"/>\n",
+                         trials[k], poly, color);
     std::string note = "not in this run";
     if (end != nullptr) {
       note = fmt::format("{} decisions, {}", decisions, end->outcome);
       if (!end->estop_cause.empty()) {
         note += " (" + end->estop_cause + ")";
         const double cx = X(end->x_m), cy = Y(end->y_m);
-        out += fmt::format("<path d=\"M{:.1f},{:.1f}L{:.1f},{:.1f}M{:.1f},{:.1f}L{:.1f},{:.1f}\" stroke=\"#d62728\" stroke-width=\"3\"/>\n",
+        out += fmt::format("<path d=\"M{:.1f},{:.1f}L{:.1f},{:.1f}M{:.1f},{:.1f}L{:.1f},{:.1f}\" stroke=\"#d62728\" "
+                           "stroke-width=\"3\"/>\n",
                            cx - 6, cy - 6, cx + 6, cy + 6, cx - 6, cy + 6, cx + 6, cy - 6);
       }
     }
@@ -177,7 +189,8 @@ std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& 
                        legend_y, color, trials[k], xml_escape(note));
     legend_y += 18.0;
   }
-  out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\" fill=\"#666\">grid: 1 m; dots: the robot when its sensors were read</text>\n",
+  out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\" fill=\"#666\">grid: 1 m; dots: the robot "
+                     "when its sensors were read</text>\n",
                      width_px + 20, plot_top + (y1 - y0) * s + 22.0);
   return out + "</svg>\n";
 }

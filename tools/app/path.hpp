@@ -14,13 +14,13 @@ namespace dqlcs::app {
 /// One row of path.csv: a decision, or (with `outcome` set) where the trial ended.
 struct PathPoint {
   std::uint32_t trial = 0;
-  std::uint32_t cycle = 0;     ///< 1-based decision number; the end row has the trial's cycles
-  SimTime time{};              ///< within the trial: when the sensors were read (end row: the trial's end)
+  std::uint32_t cycle = 0; ///< 1-based decision number; the end row has the trial's cycles
+  SimTime time{};          ///< within the trial: when the sensors were read (end row: the trial's end)
   double x_m = 0.0, y_m = 0.0, heading_rad = 0.0;
-  std::string condition;       ///< the driving module's condition as a bit string; empty on the end row
-  std::string action;          ///< the action chosen, as a bit string; empty on the end row
-  std::string outcome;         ///< end row only: goal, timeout, estop, link_failure
-  std::string estop_cause;     ///< end row of an E-stop trial: what the robot came close to
+  std::string condition;   ///< the driving module's condition as a bit string; empty on the end row
+  std::string action;      ///< the action chosen, as a bit string; empty on the end row
+  std::string outcome;     ///< end row only: goal, timeout, estop, link_failure
+  std::string estop_cause; ///< end row of an E-stop trial: what the robot came close to
 };
 
 /// Collects a run's path from the trace: the pose at each cycle's first ping, the decision that
@@ -36,8 +36,8 @@ public:
 private:
   const dsl::ScenarioModel& m_;
   std::vector<PathPoint> points_;
-  std::vector<PathPoint> trial_;     ///< the running trial's decisions
-  devices::TraceEvent sensed_{};     ///< the running cycle's first ping
+  std::vector<PathPoint> trial_; ///< the running trial's decisions
+  devices::TraceEvent sensed_{}; ///< the running cycle's first ping
   std::string estop_cause_;
   std::uint32_t decisions_ = 0;
 };

@@ -17,19 +17,19 @@ struct ReportSettings {
   std::string seeds_text;
   unsigned jobs = 1;
   std::uint32_t bootstrap = 1000;
-  std::vector<dsl::Override> overrides;           ///< applied to every scenario
+  std::vector<dsl::Override> overrides; ///< applied to every scenario
 };
 
 /// One claim of chapter 6 and what the runs say of it.
 struct Verdict {
-  std::string id;         ///< e.g. "locate.best_rule.001"
-  std::string group;      ///< Monolithic, Holistic, Approach, Locate, Architectures
-  std::string source;     ///< § and figure or table
-  std::string thesis;     ///< the thesis's words
-  std::string measured;   ///< the value with its spread, in words
+  std::string id;            ///< e.g. "locate.best_rule.001"
+  std::string group;         ///< Monolithic, Holistic, Approach, Locate, Architectures
+  std::string source;        ///< § and figure or table
+  std::string thesis;        ///< the thesis's words
+  std::string measured;      ///< the value with its spread, in words
   std::string measured_json; ///< the same as a JSON object
-  std::string statistic;  ///< the statistic used
-  std::string rule;       ///< when the claim is taken to hold
+  std::string statistic;     ///< the statistic used
+  std::string rule;          ///< when the claim is taken to hold
   bool holds = false;
 };
 
@@ -42,7 +42,7 @@ struct ThesisRule {
 };
 
 struct Report {
-  std::vector<ScenarioSweep> sweeps;   ///< approach, locate, monolithic, holistic, modular
+  std::vector<ScenarioSweep> sweeps; ///< approach, locate, monolithic, holistic, modular
   std::vector<ThesisRule> thesis_rules;
   std::vector<Verdict> verdicts;
   /// name -> contents, relative to the output directory: index.html, verdicts.json, figures/*.svg, data/...

@@ -70,7 +70,8 @@ std::string save_rules(const dsl::ScenarioModel& m, const DqlcsAgent& agent) {
 dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& file, const dsl::ScenarioModel& m) {
   dsl::Result<SavedRules> r;
   auto error = [&](std::uint32_t line, std::size_t col, std::string msg) {
-    r.errors.push_back(dsl::Diagnostic{file, dsl::SourceLoc{line, static_cast<std::uint32_t>(col + 1), nullptr}, std::move(msg)});
+    r.errors.push_back(
+        dsl::Diagnostic{file, dsl::SourceLoc{line, static_cast<std::uint32_t>(col + 1), nullptr}, std::move(msg)});
   };
   std::map<std::uint32_t, std::vector<Classifier>> rules;
   std::istringstream in{std::string(text)};
@@ -109,20 +110,23 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
     std::uint64_t number = 0;
     const auto& num = f[1].first;
     if (std::from_chars(num.data(), num.data() + num.size(), number).ec != std::errc{} || number != list.size() + 1) {
-      error(n, f[1].second, fmt::format("classifier number must be {} (classifiers of '{}' are numbered in order)",
-                                        list.size() + 1, f[0].first));
+      error(n, f[1].second,
+            fmt::format("classifier number must be {} (classifiers of '{}' are numbered in order)", list.size() + 1,
+                        f[0].first));
       continue;
     }
     const auto cond = Condition::parse(f[2].first);
     if (!cond || cond->length != cbits) {
-      error(n, f[2].second, fmt::format("module '{}' has {}-bit conditions over 0, 1, #; \"{}\" does not fit", f[0].first,
-                                        cbits, f[2].first));
+      error(n, f[2].second,
+            fmt::format("module '{}' has {}-bit conditions over 0, 1, #; \"{}\" does not fit", f[0].first, cbits,
+                        f[2].first));
       continue;
     }
     const auto act = Condition::parse(f[3].first);
     if (!act || act->length != abits || act->specificity() != abits) {
-      error(n, f[3].second, fmt::format("module '{}' has {}-bit actions of 0 and 1; \"{}\" does not fit", f[0].first, abits,
-                                        f[3].first));
+      error(
+          n, f[3].second,
+          fmt::format("module '{}' has {}-bit actions of 0 and 1; \"{}\" does not fit", f[0].first, abits, f[3].first));
       continue;
     }
     char* end = nullptr;
@@ -147,8 +151,9 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
     const std::uint8_t cbits = m.arch.condition_bits(u);
     const std::uint8_t abits = m.arch.modules[u].output_bits;
     if (!m.arch.modules[u].cover && list.size() != (std::size_t{1} << (cbits + abits))) {
-      error(n, 0, fmt::format("module '{}' keeps all {} rules, the file has {}", m.arch.modules[u].name,
-                              std::size_t{1} << (cbits + abits), list.size()));
+      error(n, 0,
+            fmt::format("module '{}' keeps all {} rules, the file has {}", m.arch.modules[u].name,
+                        std::size_t{1} << (cbits + abits), list.size()));
       continue;
     }
     saved.modules.emplace_back(u, RuleBase::from_rules(cbits, abits, std::move(list)));
@@ -211,7 +216,9 @@ std::string print_rule_tables(const std::string& path, std::vector<std::string>&
     while (std::getline(in, line)) {
       if (line.empty()) continue;
       const auto v = csv_fields(line);
-      auto get = [&](const char* k) { return col.count(k) && col.at(k) < v.size() ? v[col.at(k)].first : std::string(); };
+      auto get = [&](const char* k) {
+        return col.count(k) && col.at(k) < v.size() ? v[col.at(k)].first : std::string();
+      };
       if (saved && get("module") != current) {
         current = get("module");
         title(current);

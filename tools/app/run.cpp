@@ -67,9 +67,9 @@ DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert) {
 }
 
 void TrajectoryRecorder::on_update(const UpdateRecord& r) {
-  csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", r.trial, r.cycle, *r.module, r.condition, r.action, r.cost,
-                     r.next_condition.empty() ? "estop" : r.next_condition, r.terminal ? 1 : 0, r.q_before, r.q_after,
-                     r.sensors, csv_field(r.inputs));
+  csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", r.trial, r.cycle, *r.module, r.condition, r.action,
+                     r.cost, r.next_condition.empty() ? "estop" : r.next_condition, r.terminal ? 1 : 0, r.q_before,
+                     r.q_after, r.sensors, csv_field(r.inputs));
 }
 
 RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings) {
@@ -78,8 +78,10 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
   if (settings.start_from != nullptr)
     for (const auto& [u, rules] : settings.start_from->modules) r.agent->learners()[u].rules() = rules;
   TrajectoryRecorder recorder;
-  if (settings.trajectory) r.agent->set_observer(&recorder);
-  else if (settings.observer != nullptr) r.agent->set_observer(settings.observer);
+  if (settings.trajectory)
+    r.agent->set_observer(&recorder);
+  else if (settings.observer != nullptr)
+    r.agent->set_observer(settings.observer);
   PathRecorder path(m);
   devices::RobotWorld world(m.world, settings.path ? &path : nullptr);
   r.trials = run_experiment(world, *r.agent, m.plan, [&](const TrialRecord& t) {
@@ -90,7 +92,9 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
   r.agent->set_observer(nullptr);
   if (settings.path) r.path = path.points();
   if (settings.trajectory)
-    r.trajectory_csv = "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after,sensors,inputs\n" + recorder.csv;
+    r.trajectory_csv =
+        "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after,sensors,inputs\n" +
+        recorder.csv;
   return r;
 }
 
@@ -132,12 +136,13 @@ std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std:
   s += consumers.empty() ? "\n" : ",feeds\n";
   for (std::size_t i = 0; i < rb.size(); ++i) {
     const Classifier& c = rb[i];
-    const std::string action_text = md.actions ? md.actions->label(c.action) : "output " + bit_string(c.action, md.output_bits);
+    const std::string action_text =
+        md.actions ? md.actions->label(c.action) : "output " + bit_string(c.action, md.output_bits);
     const std::string interp = c.condition.care == ((1U << c.condition.length) - 1U)
-                                   ? m.interpretation(u, c.condition.bits, c.action)
-                                   : "If " + c.condition.to_string() + ", " + action_text;
-    s += fmt::format("{},{},{},{},{},{},{}", i + 1, c.condition.to_string(), bit_string(c.action, rb.action_bits()), c.q,
-                     c.visits, best[i] ? 1 : 0, csv_field(interp));
+        ? m.interpretation(u, c.condition.bits, c.action)
+        : "If " + c.condition.to_string() + ", " + action_text;
+    s += fmt::format("{},{},{},{},{},{},{}", i + 1, c.condition.to_string(), bit_string(c.action, rb.action_bits()),
+                     c.q, c.visits, best[i] ? 1 : 0, csv_field(interp));
     if (!consumers.empty()) s += fmt::format(",{}", csv_field(feeds[c.action]));
     s += '\n';
   }
@@ -176,8 +181,8 @@ std::string learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<Tr
   if (m.plan.sessions.size() > 1)
     for (std::uint32_t s = 0; s < m.plan.sessions.size(); ++s)
       dividers.emplace_back(m.plan.span(s).first - 0.5, m.plan.sessions[s].name);
-  return line_chart(fmt::format("{} (seed {}): learning curve", m.name, m.seed), "trial", "cycles to the end of the trial", all,
-                    dividers);
+  return line_chart(fmt::format("{} (seed {}): learning curve", m.name, m.seed), "trial",
+                    "cycles to the end of the trial", all, dividers);
 }
 
 std::string counters_json(const devices::LinkCounters& c) {
@@ -189,7 +194,8 @@ std::string counters_json(const devices::LinkCounters& c) {
                      c.sonar_pings);
 }
 
-double mean_cycles_last(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& t, std::uint32_t s, std::uint32_t n) {
+double mean_cycles_last(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& t, std::uint32_t s,
+                        std::uint32_t n) {
   const auto [first, last] = m.plan.span(s);
   return mean_cycles(t, last + 1 > first + n ? last + 1 - n : first, last);
 }
@@ -215,45 +221,47 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
     if (first > n) break;
     const std::uint32_t end = std::min(last, n);
     const std::uint32_t k10 = std::min<std::uint32_t>(10, end - first + 1);
-    sessions += fmt::format("{}{{\"name\": {}, \"first\": {}, \"last\": {}, \"mean_cycles\": {}, \"mean_cycles_first_10\": {}, "
-                            "\"mean_cycles_last_10\": {}, \"mean_cycles_last_20\": {}}}",
-                            sessions.empty() ? "" : ", ", json_string(m.plan.sessions[s].name), first, end,
-                            mean_cycles(r.trials, first, end), mean_cycles(r.trials, first, first + k10 - 1),
-                            mean_cycles(r.trials, end + 1 - k10, end), mean_cycles_last(m, r.trials, s, 20));
+    sessions +=
+        fmt::format("{}{{\"name\": {}, \"first\": {}, \"last\": {}, \"mean_cycles\": {}, \"mean_cycles_first_10\": {}, "
+                    "\"mean_cycles_last_10\": {}, \"mean_cycles_last_20\": {}}}",
+                    sessions.empty() ? "" : ", ", json_string(m.plan.sessions[s].name), first, end,
+                    mean_cycles(r.trials, first, end), mean_cycles(r.trials, first, first + k10 - 1),
+                    mean_cycles(r.trials, end + 1 - k10, end), mean_cycles_last(m, r.trials, s, 20));
     for (const auto& b : m.plan.sessions[s].starts) {
       const auto& sp = m.world.starts[b.start_index];
-      starts += fmt::format("{}{{\"name\": {}, \"first\": {}, \"last\": {}, \"mean_cycles\": {}}}", starts.empty() ? "" : ", ",
-                            json_string(sp.name), first + b.first - 1, first + b.last - 1,
+      starts += fmt::format("{}{{\"name\": {}, \"first\": {}, \"last\": {}, \"mean_cycles\": {}}}",
+                            starts.empty() ? "" : ", ", json_string(sp.name), first + b.first - 1, first + b.last - 1,
                             mean_cycles(r.trials, first + b.first - 1, first + b.last - 1));
     }
   }
   std::string modules;
   for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u)
-    modules += fmt::format("{}{{\"name\": {}, \"classifiers\": {}, \"condition_bits\": {}, \"action_bits\": {}}}",
-                           u == 0 ? "" : ", ", json_string(m.arch.modules[u].name), r.agent->learners()[u].rules().size(),
-                           m.arch.condition_bits(u), m.arch.modules[u].output_bits);
-  return fmt::format(
-      "{{\n"
-      "  \"format\": \"dqlcs-summary/2\",\n"
-      "  \"scenario\": {},\n"
-      "  \"file\": {},\n"
-      "  \"seed\": {},\n"
-      "  \"policy\": {},\n"
-      "  \"trials\": {},\n"
-      "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}}},\n"
-      "  \"mean_cycles\": {},\n"
-      "  \"mean_cycles_first_10\": {},\n"
-      "  \"mean_cycles_last_10\": {},\n"
-      "  \"sessions\": [{}],\n"
-      "  \"starts\": [{}],\n"
-      "  \"total_cost\": {},\n"
-      "  \"sim_time_s\": {},\n"
-      "  \"link\": {},\n"
-      "  \"modules\": [{}]\n"
-      "}}\n",
-      json_string(m.name), json_string(m.file), m.seed, expert ? "\"expert\"" : "\"qlcs\"", n, goal, timeout, estop,
-      link_failure, mean_cycles(r.trials, 1, n), mean_cycles(r.trials, 1, k), mean_cycles(r.trials, n - k + 1, n), sessions,
-      starts, cost, exact_seconds(total), counters_json(r.counters), modules);
+    modules +=
+        fmt::format("{}{{\"name\": {}, \"classifiers\": {}, \"condition_bits\": {}, \"action_bits\": {}}}",
+                    u == 0 ? "" : ", ", json_string(m.arch.modules[u].name), r.agent->learners()[u].rules().size(),
+                    m.arch.condition_bits(u), m.arch.modules[u].output_bits);
+  return fmt::format("{{\n"
+                     "  \"format\": \"dqlcs-summary/2\",\n"
+                     "  \"scenario\": {},\n"
+                     "  \"file\": {},\n"
+                     "  \"seed\": {},\n"
+                     "  \"policy\": {},\n"
+                     "  \"trials\": {},\n"
+                     "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}}},\n"
+                     "  \"mean_cycles\": {},\n"
+                     "  \"mean_cycles_first_10\": {},\n"
+                     "  \"mean_cycles_last_10\": {},\n"
+                     "  \"sessions\": [{}],\n"
+                     "  \"starts\": [{}],\n"
+                     "  \"total_cost\": {},\n"
+                     "  \"sim_time_s\": {},\n"
+                     "  \"link\": {},\n"
+                     "  \"modules\": [{}]\n"
+                     "}}\n",
+                     json_string(m.name), json_string(m.file), m.seed, expert ? "\"expert\"" : "\"qlcs\"", n, goal,
+                     timeout, estop, link_failure, mean_cycles(r.trials, 1, n), mean_cycles(r.trials, 1, k),
+                     mean_cycles(r.trials, n - k + 1, n), sessions, starts, cost, exact_seconds(total),
+                     counters_json(r.counters), modules);
 }
 
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,
@@ -269,8 +277,10 @@ std::vector<std::pair<std::string, std::string>> output_files(const dsl::Scenari
     std::vector<std::uint32_t> shown;
     for (const std::uint32_t t : {1U, 17U})
       if (t <= r.trials.size()) shown.push_back(t);
-    files.emplace_back("path.svg", path_svg(m, r.path, shown, fmt::format("{}: paths of trials {} (Fig. 6.6)", m.name,
-                                                                          shown.size() == 2 ? "1 and 17" : "1")));
+    files.emplace_back(
+        "path.svg",
+        path_svg(m, r.path, shown,
+                 fmt::format("{}: paths of trials {} (Fig. 6.6)", m.name, shown.size() == 2 ? "1 and 17" : "1")));
   }
   return files;
 }
@@ -282,7 +292,8 @@ void write_file_atomically(const std::string& path, const std::string& contents)
 
 void write_outputs_atomically(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files) {
   std::vector<OutputFile> writers;
-  for (const auto& [name, contents] : files) writers.push_back({name, [&c = contents](std::ostream& out) { out << c; }});
+  for (const auto& [name, contents] : files)
+    writers.push_back({name, [&c = contents](std::ostream& out) { out << c; }});
   write_outputs_atomically(dir, writers);
 }
 

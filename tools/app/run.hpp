@@ -31,8 +31,8 @@ struct RunResult {
   std::vector<TrialRecord> trials;
   devices::LinkCounters counters; ///< link and device counters summed over the trials
   std::unique_ptr<DqlcsAgent> agent;
-  std::string trajectory_csv;     ///< empty unless asked for
-  std::vector<PathPoint> path;    ///< empty unless asked for
+  std::string trajectory_csv;  ///< empty unless asked for
+  std::vector<PathPoint> path; ///< empty unless asked for
 };
 
 /// A rule base read from a file, for the modules it names (dqlcs-rules format, see rules_io.hpp).
@@ -90,6 +90,7 @@ void write_outputs_atomically(const std::string& dir, const std::vector<std::pai
 void write_file_atomically(const std::string& path, const std::string& contents);
 
 /// Mean cycles of the last `n` trials of session `s`.
-double mean_cycles_last(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& t, std::uint32_t s, std::uint32_t n);
+double mean_cycles_last(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& t, std::uint32_t s,
+                        std::uint32_t n);
 
 } // namespace dqlcs::app

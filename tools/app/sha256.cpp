@@ -33,7 +33,7 @@ std::string sha256_hex(std::string_view bytes) {
   for (std::size_t block = 0; block < msg.size(); block += 64) {
     for (std::size_t i = 0; i < 16; ++i)
       w[i] = std::uint32_t{msg[block + 4 * i]} << 24 | std::uint32_t{msg[block + 4 * i + 1]} << 16 |
-             std::uint32_t{msg[block + 4 * i + 2]} << 8 | std::uint32_t{msg[block + 4 * i + 3]};
+          std::uint32_t{msg[block + 4 * i + 2]} << 8 | std::uint32_t{msg[block + 4 * i + 3]};
     for (std::size_t i = 16; i < 64; ++i) {
       const std::uint32_t s0 = rotr(w[i - 15], 7) ^ rotr(w[i - 15], 18) ^ (w[i - 15] >> 3);
       const std::uint32_t s1 = rotr(w[i - 2], 17) ^ rotr(w[i - 2], 19) ^ (w[i - 2] >> 10);

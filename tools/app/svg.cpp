@@ -79,11 +79,13 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
     svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"#ddd\"/>"
                        "<text x=\"{3:.1f}\" y=\"{4:.1f}\" text-anchor=\"end\">{5}</text>\n",
                        left, py(y), left + pw, left - 6, py(y) + 4, tick_label(y, ys));
-  svg += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#333\"/>\n", left, top, pw, ph);
+  svg += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#333\"/>\n", left, top,
+                     pw, ph);
   svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n", left + pw / 2, h - 12,
                      xml_escape(x_label));
-  svg += fmt::format("<text x=\"18\" y=\"{0:.1f}\" text-anchor=\"middle\" transform=\"rotate(-90 18 {0:.1f})\">{1}</text>\n",
-                     top + ph / 2, xml_escape(y_label));
+  svg += fmt::format(
+      "<text x=\"18\" y=\"{0:.1f}\" text-anchor=\"middle\" transform=\"rotate(-90 18 {0:.1f})\">{1}</text>\n",
+      top + ph / 2, xml_escape(y_label));
   // Divider labels go on the first row where they do not run into an earlier label (about 7 px a character).
   std::vector<double> row_end;
   for (const auto& [x, label] : dividers) {
@@ -92,22 +94,26 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
     while (row < row_end.size() && start < row_end[row]) ++row;
     if (row == row_end.size()) row_end.push_back(0.0);
     row_end[row] = start + 7.0 * static_cast<double>(label.size()) + 6;
-    svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#888\" stroke-dasharray=\"4 3\"/>"
-                       "<text x=\"{3:.1f}\" y=\"{4:.1f}\" fill=\"#555\">{5}</text>\n",
-                       px(x), top, top + ph, start, top + 12 + 14 * static_cast<double>(row), xml_escape(label));
+    svg += fmt::format(
+        "<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#888\" stroke-dasharray=\"4 3\"/>"
+        "<text x=\"{3:.1f}\" y=\"{4:.1f}\" fill=\"#555\">{5}</text>\n",
+        px(x), top, top + ph, start, top + 12 + 14 * static_cast<double>(row), xml_escape(label));
   }
   for (const Series& s : series) {
     if (s.band.size() != s.points.size() || s.points.size() < 2) continue;
     svg += "<polygon fill=\"" + s.color + "\" fill-opacity=\"0.18\" stroke=\"none\" points=\"";
-    for (std::size_t k = 0; k < s.points.size(); ++k) svg += fmt::format("{:.1f},{:.1f} ", px(s.points[k].first), py(s.band[k].second));
-    for (std::size_t k = s.points.size(); k-- > 0;) svg += fmt::format("{:.1f},{:.1f} ", px(s.points[k].first), py(s.band[k].first));
+    for (std::size_t k = 0; k < s.points.size(); ++k)
+      svg += fmt::format("{:.1f},{:.1f} ", px(s.points[k].first), py(s.band[k].second));
+    for (std::size_t k = s.points.size(); k-- > 0;)
+      svg += fmt::format("{:.1f},{:.1f} ", px(s.points[k].first), py(s.band[k].first));
     svg += "\"/>\n";
   }
   for (std::size_t i = 0; i < series.size(); ++i) {
     const Series& s = series[i];
     if (!s.id.empty()) {
       svg += fmt::format("<g data-series=\"{}\" data-y=\"", xml_escape(s.id));
-      for (std::size_t k = 0; k < s.points.size(); ++k) svg += fmt::format("{}{}", k == 0 ? "" : " ", s.points[k].second);
+      for (std::size_t k = 0; k < s.points.size(); ++k)
+        svg += fmt::format("{}{}", k == 0 ? "" : " ", s.points[k].second);
       svg += "\">\n";
     }
     if (s.line && s.points.size() > 1) {
@@ -121,17 +127,19 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
         svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"2.6\" fill=\"{}\"/>\n", px(x), py(y), s.color);
     if (!s.id.empty()) svg += "</g>\n";
     const double ly = top + 14 + 20.0 * static_cast<double>(i);
-    svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"{3}\" stroke-width=\"{4}\"/>"
-                       "<text x=\"{5:.1f}\" y=\"{6:.1f}\">{7}</text>\n",
-                       left + pw + 12, ly, left + pw + 32, s.color, s.line ? 2 : 5, left + pw + 38, ly + 4, xml_escape(s.name));
+    svg += fmt::format(
+        "<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"{3}\" stroke-width=\"{4}\"/>"
+        "<text x=\"{5:.1f}\" y=\"{6:.1f}\">{7}</text>\n",
+        left + pw + 12, ly, left + pw + 32, s.color, s.line ? 2 : 5, left + pw + 38, ly + 4, xml_escape(s.name));
   }
   return svg + "</svg>\n";
 }
 
 std::string stack_charts(const std::vector<std::string>& charts) {
   const int w = 720, h = 420;
-  std::string out = fmt::format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\">\n",
-                                w, h * static_cast<int>(charts.size()));
+  std::string out =
+      fmt::format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\">\n",
+                  w, h * static_cast<int>(charts.size()));
   for (std::size_t i = 0; i < charts.size(); ++i) {
     // Each chart is a complete <svg> element: nest it at its offset.
     std::string c = charts[i];

@@ -15,7 +15,7 @@ struct Series {
   bool markers = false; ///< a dot at each point
   /// When not empty: (low, high) at each point's x, drawn as a translucent band (e.g. the IQR).
   std::vector<std::pair<double, double>> band = {};
-  double width = 1.6;   ///< line width, px
+  double width = 1.6; ///< line width, px
   /// When set, the line carries data-series="id" and its exact y values in data-y, so a script
   /// (or a test) can read the numbers a figure shows.
   std::string id = {};
@@ -25,7 +25,8 @@ struct Series {
 /// A line chart with axes, "nice" ticks, axis labels and a legend; `dividers` are labelled
 /// vertical lines at the given x (e.g. where a session begins).
 std::string line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
-                       const std::vector<Series>& series, const std::vector<std::pair<double, std::string>>& dividers = {});
+                       const std::vector<Series>& series,
+                       const std::vector<std::pair<double, std::string>>& dividers = {});
 
 /// Several charts of line_chart's size in one SVG document, one above the other.
 std::string stack_charts(const std::vector<std::string>& charts);

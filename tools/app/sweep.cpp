@@ -28,7 +28,7 @@ namespace {
 struct RunDigest {
   std::vector<double> metrics;
   std::vector<std::pair<std::uint32_t, Outcome>> trials; ///< cycles and outcome of each trial
-  std::vector<std::vector<Classifier>> rules;           ///< per ModuleOverSeeds, the final rule base
+  std::vector<std::vector<Classifier>> rules;            ///< per ModuleOverSeeds, the final rule base
   std::vector<std::vector<bool>> best;
 };
 
@@ -94,8 +94,10 @@ ColumnSummary column_summary(const std::vector<double>& values) {
   for (const double x : values) {
     if (std::isnan(x)) continue;
     v.push_back(x);
-    if (std::isinf(x)) ++c.never;
-    else finite.push_back(x);
+    if (std::isinf(x))
+      ++c.never;
+    else
+      finite.push_back(x);
   }
   c.n = v.size();
   c.s = summarize(v);
@@ -215,7 +217,8 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
       if (s.model.arch.modules[u].cover) continue; // a covering rule base differs in layout from seed to seed
       ModuleOverSeeds mod;
       mod.module = u;
-      const RuleBase rb = RuleBase::enumerate_all(s.model.arch.condition_bits(u), s.model.arch.modules[u].output_bits, 0.0);
+      const RuleBase rb =
+          RuleBase::enumerate_all(s.model.arch.condition_bits(u), s.model.arch.modules[u].output_bits, 0.0);
       mod.layout = rb.rules();
       mod.classifiers.resize(rb.size());
       s.rules.push_back(std::move(mod));
@@ -248,7 +251,8 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
         d.metrics = run_metrics(m, r.trials, settings.metrics);
         if (probe) {
           const auto extra = probe->values(m, r);
-          if (extra.size() != spec.names.size()) throw std::logic_error("sweep: a probe gave the wrong number of values");
+          if (extra.size() != spec.names.size())
+            throw std::logic_error("sweep: a probe gave the wrong number of values");
           d.metrics.insert(d.metrics.end(), extra.begin(), extra.end());
         }
         d.trials.reserve(r.trials.size());
@@ -287,12 +291,14 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
 }
 
 namespace {
-std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s, const SweepSettings& settings, bool with_seeds) {
+std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s, const SweepSettings& settings,
+                                                          bool with_seeds) {
   const dsl::ScenarioModel& m = s.model;
   const double n = static_cast<double>(s.seeds.size());
   // curve.csv: one row per trial index.
-  std::string curve = "trial,session,start,n,median,q1,q3,mean,median_ci_lo,median_ci_hi,goal_rate,timeout_rate,estop_rate,"
-                      "link_failure_rate\n";
+  std::string curve =
+      "trial,session,start,n,median,q1,q3,mean,median_ci_lo,median_ci_hi,goal_rate,timeout_rate,estop_rate,"
+      "link_failure_rate\n";
   for (std::uint32_t t = 1; t <= s.curve.size(); ++t) {
     const CurvePoint& p = s.curve[t - 1];
     const auto [session, within] = m.plan.locate(t);
@@ -312,10 +318,12 @@ std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s
     overrides += fmt::format("{}{}", overrides.empty() ? "" : ", ", json_string(o.key + "=" + o.value));
   std::string includes;
   for (const auto& [path, hash] : s.include_sha256)
-    includes += fmt::format("{}{{\"file\": {}, \"sha256\": {}}}", includes.empty() ? "" : ", ", json_string(path), json_string(hash));
+    includes += fmt::format("{}{{\"file\": {}, \"sha256\": {}}}", includes.empty() ? "" : ", ", json_string(path),
+                            json_string(hash));
   std::string metrics;
   for (std::size_t c = 0; c < s.columns.names.size(); ++c)
-    metrics += fmt::format("{}    {}", c == 0 ? "" : ",\n", column_json(s.columns.names[c], column_values(s, static_cast<int>(c))));
+    metrics += fmt::format("{}    {}", c == 0 ? "" : ",\n",
+                           column_json(s.columns.names[c], column_values(s, static_cast<int>(c))));
   std::string sessions;
   for (std::uint32_t k = 0; k < m.plan.sessions.size(); ++k) {
     const auto [first, last] = m.plan.span(k);
@@ -325,33 +333,34 @@ std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s
   std::string curve_json;
   for (std::size_t t = 0; t < s.curve.size(); ++t) {
     const CurvePoint& p = s.curve[t];
-    curve_json += fmt::format("{}[{}, {}, {}, {}, {}, {}]", t == 0 ? "" : ", ", t + 1, p.cycles.quantile(0.5),
-                              p.cycles.quantile(0.25), p.cycles.quantile(0.75), p.cycles.mean(),
-                              static_cast<double>(p.goal) / n);
+    curve_json +=
+        fmt::format("{}[{}, {}, {}, {}, {}, {}]", t == 0 ? "" : ", ", t + 1, p.cycles.quantile(0.5),
+                    p.cycles.quantile(0.25), p.cycles.quantile(0.75), p.cycles.mean(), static_cast<double>(p.goal) / n);
   }
-  std::string sweep_json = fmt::format(
-      "{{\n"
-      "  \"format\": \"dqlcs-sweep/2\",\n"
-      "  \"tool\": {},\n"
-      "  \"scenario\": {},\n"
-      "  \"file\": {},\n"
-      "  \"sha256\": {},\n"
-      "  \"includes\": [{}],\n"
-      "  \"overrides\": [{}],\n"
-      "  \"seeds\": {},\n"
-      "  \"seed_count\": {},\n"
-      "  \"trials\": {},\n"
-      "  \"sessions\": [{}],\n"
-      "  \"settings\": {{\"last\": {}, \"criterion\": {}, \"window\": {}, \"settle\": {}, \"bootstrap_resamples\": {}}},\n"
-      "  \"better\": \"fewer cycles, except goal_rate (higher)\",\n"
-      "  \"metrics\": {{\n{}\n  }},\n"
-      "  \"curve_columns\": [\"trial\", \"median\", \"q1\", \"q3\", \"mean\", \"goal_rate\"],\n"
-      "  \"curve\": [{}]\n"
-      "}}\n",
-      json_string(kToolVersion), json_string(m.name), json_string(m.file), json_string(s.sha256), includes, overrides,
-      json_string(compact_seeds(s.seeds)), s.seeds.size(), m.plan.trials(), sessions, settings.metrics.last,
-      json_number(settings.metrics.criterion), settings.metrics.window, settings.metrics.settle, settings.bootstrap, metrics,
-      curve_json);
+  std::string sweep_json =
+      fmt::format("{{\n"
+                  "  \"format\": \"dqlcs-sweep/2\",\n"
+                  "  \"tool\": {},\n"
+                  "  \"scenario\": {},\n"
+                  "  \"file\": {},\n"
+                  "  \"sha256\": {},\n"
+                  "  \"includes\": [{}],\n"
+                  "  \"overrides\": [{}],\n"
+                  "  \"seeds\": {},\n"
+                  "  \"seed_count\": {},\n"
+                  "  \"trials\": {},\n"
+                  "  \"sessions\": [{}],\n"
+                  "  \"settings\": {{\"last\": {}, \"criterion\": {}, \"window\": {}, \"settle\": {}, "
+                  "\"bootstrap_resamples\": {}}},\n"
+                  "  \"better\": \"fewer cycles, except goal_rate (higher)\",\n"
+                  "  \"metrics\": {{\n{}\n  }},\n"
+                  "  \"curve_columns\": [\"trial\", \"median\", \"q1\", \"q3\", \"mean\", \"goal_rate\"],\n"
+                  "  \"curve\": [{}]\n"
+                  "}}\n",
+                  json_string(kToolVersion), json_string(m.name), json_string(m.file), json_string(s.sha256), includes,
+                  overrides, json_string(compact_seeds(s.seeds)), s.seeds.size(), m.plan.trials(), sessions,
+                  settings.metrics.last, json_number(settings.metrics.criterion), settings.metrics.window,
+                  settings.metrics.settle, settings.bootstrap, metrics, curve_json);
   std::vector<std::pair<std::string, std::string>> files = {
       {"curve.csv", curve}, {"seeds.csv", seeds.str()}, {"sweep.json", sweep_json}};
   // rules-<module>.csv: each classifier over seeds (Tables 6.3 and 6.4 as frequencies).
@@ -398,8 +407,8 @@ std::string format_sweep(const std::vector<ScenarioSweep>& rows, const SweepSett
     for (const auto& r : rows)
       for (std::size_t c = 0; c < r.columns.names.size(); ++c) {
         const ColumnSummary s = column_summary(column_values(r, static_cast<int>(c)));
-        out += fmt::format("{},{},{},{},{},{},{},{}\n", csv_field(r.model.name), csv_field(r.columns.names[c]), s.n, s.never,
-                           csv_number(s.s.median), csv_number(s.s.q1), csv_number(s.s.q3),
+        out += fmt::format("{},{},{},{},{},{},{},{}\n", csv_field(r.model.name), csv_field(r.columns.names[c]), s.n,
+                           s.never, csv_number(s.s.median), csv_number(s.s.q1), csv_number(s.s.q3),
                            s.n > s.never ? csv_number(s.s.mean) : "");
       }
     return out;

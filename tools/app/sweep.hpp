@@ -39,8 +39,8 @@ struct ProbeSpec {
 struct SweepSettings {
   MetricSettings metrics;
   unsigned jobs = 1;
-  std::uint32_t bootstrap = 1000;       ///< resamples of each per-trial bootstrap interval (0: none drawn)
-  std::string keep_runs;                ///< when set: each run's `dqlcs run` files in <keep_runs>/<scenario>/runs/seed-<N>/
+  std::uint32_t bootstrap = 1000; ///< resamples of each per-trial bootstrap interval (0: none drawn)
+  std::string keep_runs;          ///< when set: each run's `dqlcs run` files in <keep_runs>/<scenario>/runs/seed-<N>/
   std::vector<dsl::Override> overrides; ///< as applied to every scenario (recorded in sweep.json)
   std::string seeds_text;               ///< the --seeds text, recorded
   /// Per scenario: its probe, or a spec without names for none.
@@ -56,7 +56,7 @@ struct CurvePoint {
 
 /// One classifier over seeds (modules whose rule base enumerates every rule).
 struct ClassifierOverSeeds {
-  std::uint64_t best = 0;       ///< seeds in which it is the best of its condition
+  std::uint64_t best = 0;        ///< seeds in which it is the best of its condition
   std::uint64_t never_tried = 0; ///< seeds in which it was never chosen
   P2Quantile q1{0.25}, q_median{0.5}, q3{0.75}, visits_median{0.5};
   double q_sum = 0.0;
@@ -88,13 +88,13 @@ private:
 };
 
 struct ScenarioSweep {
-  dsl::ScenarioModel model;          ///< as run: overrides, --trials applied
-  std::string sha256;                ///< of the scenario file's bytes
+  dsl::ScenarioModel model;                                        ///< as run: overrides, --trials applied
+  std::string sha256;                                              ///< of the scenario file's bytes
   std::vector<std::pair<std::string, std::string>> include_sha256; ///< each included file and its bytes' hash
   MetricColumns columns;
   std::vector<std::uint64_t> seeds;
-  SeedTable per_seed;                        ///< row j: seeds[j]'s metrics, in columns order
-  std::vector<CurvePoint> curve;             ///< [trial − 1]
+  SeedTable per_seed;            ///< row j: seeds[j]'s metrics, in columns order
+  std::vector<CurvePoint> curve; ///< [trial − 1]
   std::vector<ModuleOverSeeds> rules;
   std::vector<std::uint32_t> example_cycles; ///< cycles of each trial of the first seed's run
 };

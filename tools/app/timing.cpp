@@ -13,7 +13,9 @@ namespace dqlcs::app {
 namespace {
 
 /// Microseconds with all three decimals of the nanosecond clock (trace-event timestamps).
-std::string micros(std::int64_t ns) { return fmt::format("{}{}.{:03}", ns < 0 ? "-" : "", std::abs(ns) / 1000, std::abs(ns) % 1000); }
+std::string micros(std::int64_t ns) {
+  return fmt::format("{}{}.{:03}", ns < 0 ? "-" : "", std::abs(ns) / 1000, std::abs(ns) % 1000);
+}
 
 bool starts_with(std::string_view s, std::string_view p) { return s.substr(0, p.size()) == p; }
 
@@ -177,11 +179,15 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
       dur += d;
       if (critical.count(s) != 0) {
         crit += d;
-        if (track == Track::modem_down || track == Track::modem_up || track == Track::serial_switch || track == Track::base_link)
+        if (track == Track::modem_down || track == Track::modem_up || track == Track::serial_switch ||
+            track == Track::base_link)
           link_ns += d;
-        else if (track == Track::sonar || track == Track::command_computer) sensing_ns += d;
-        else if (s->phase == Phase::compute) compute_ns += d;
-        else if (s->phase == Phase::hold || s->phase == Phase::stall_extension) hold_ns += d;
+        else if (track == Track::sonar || track == Track::command_computer)
+          sensing_ns += d;
+        else if (s->phase == Phase::compute)
+          compute_ns += d;
+        else if (s->phase == Phase::hold || s->phase == Phase::stall_extension)
+          hold_ns += d;
       }
       if (!first_start.count(name)) first_start[name] = s->start.ns() - c0;
       if (track == Track::sonar) tof += s->duration();
@@ -271,8 +277,8 @@ std::string format_report(const TimingReport& r, Format f) {
   if (f == Format::csv) {
     out = "phase,track,cycles,min_ms,median_ms,max_ms,share,critical\n";
     for (const auto& p : r.phases)
-      out += fmt::format("{},{},{},{},{},{},{:.6f},{}\n", csv_field(p.name), p.track, p.cycles, ms3(p.min), ms3(p.median),
-                         ms3(p.max), p.share, critical_word(p));
+      out += fmt::format("{},{},{},{},{},{},{:.6f},{}\n", csv_field(p.name), p.track, p.cycles, ms3(p.min),
+                         ms3(p.median), ms3(p.max), p.share, critical_word(p));
     out += fmt::format("cycle time,,{},{},{},{},1.000000,\n", r.action_cycles, ms3(r.cycle_min), ms3(r.cycle_median),
                        ms3(r.cycle_max));
     return out;
@@ -283,39 +289,44 @@ std::string format_report(const TimingReport& r, Format f) {
                       json_string(r.scenario), r.seed, r.trials, r.action_cycles);
     for (std::size_t i = 0; i < r.phases.size(); ++i) {
       const auto& p = r.phases[i];
-      out += fmt::format("    {{\"phase\": {}, \"track\": {}, \"cycles\": {}, \"min_ms\": {}, \"median_ms\": {}, \"max_ms\": {}, "
-                         "\"share\": {}, \"critical\": {}}}{}\n",
-                         json_string(p.name), json_string(p.track), p.cycles, p.min.milliseconds(), p.median.milliseconds(),
-                         p.max.milliseconds(), p.share, json_string(critical_word(p)), i + 1 < r.phases.size() ? "," : "");
+      out += fmt::format(
+          "    {{\"phase\": {}, \"track\": {}, \"cycles\": {}, \"min_ms\": {}, \"median_ms\": {}, \"max_ms\": {}, "
+          "\"share\": {}, \"critical\": {}}}{}\n",
+          json_string(p.name), json_string(p.track), p.cycles, p.min.milliseconds(), p.median.milliseconds(),
+          p.max.milliseconds(), p.share, json_string(critical_word(p)), i + 1 < r.phases.size() ? "," : "");
     }
-    out += fmt::format("  ],\n  \"idle_ms\": {},\n  \"cycle_ms\": {{\"min\": {}, \"median\": {}, \"max\": {}, \"mean\": {}}},\n"
-                       "  \"analytic_cycle_ms\": {{\"mean\": {}, \"simulated_mean\": {}, \"max_difference\": {}, \"cycles_left_out\": {}}},\n"
-                       "  \"modem_char_ms\": {},\n"
-                       "  \"sim_time_s\": {},\n  \"cycles_per_second\": {},\n"
-                       "  \"metres_per_cycle\": {},\n  \"degrees_per_cycle\": {},\n"
-                       "  \"fractions\": {{\"moving\": {}, \"link\": {}, \"sensing\": {}, \"compute\": {}, \"hold\": {}}},\n"
-                       "  \"link\": {}\n}}\n",
-                       r.idle.milliseconds(), r.cycle_min.milliseconds(), r.cycle_median.milliseconds(),
-                       r.cycle_max.milliseconds(), r.cycle_mean_s * 1e3, r.analytic_mean_s * 1e3,
-                       r.analytic_simulated_mean_s * 1e3, r.analytic_max_difference.milliseconds(), r.analytic_skipped, r.modem_char.milliseconds(), r.sim_time_s,
-                       r.cycles_per_second, r.metres_per_cycle, r.degrees_per_cycle, r.moving, r.link, r.sensing, r.compute, r.holding, counters_json(r.counters));
+    out += fmt::format(
+        "  ],\n  \"idle_ms\": {},\n  \"cycle_ms\": {{\"min\": {}, \"median\": {}, \"max\": {}, \"mean\": {}}},\n"
+        "  \"analytic_cycle_ms\": {{\"mean\": {}, \"simulated_mean\": {}, \"max_difference\": {}, \"cycles_left_out\": "
+        "{}}},\n"
+        "  \"modem_char_ms\": {},\n"
+        "  \"sim_time_s\": {},\n  \"cycles_per_second\": {},\n"
+        "  \"metres_per_cycle\": {},\n  \"degrees_per_cycle\": {},\n"
+        "  \"fractions\": {{\"moving\": {}, \"link\": {}, \"sensing\": {}, \"compute\": {}, \"hold\": {}}},\n"
+        "  \"link\": {}\n}}\n",
+        r.idle.milliseconds(), r.cycle_min.milliseconds(), r.cycle_median.milliseconds(), r.cycle_max.milliseconds(),
+        r.cycle_mean_s * 1e3, r.analytic_mean_s * 1e3, r.analytic_simulated_mean_s * 1e3,
+        r.analytic_max_difference.milliseconds(), r.analytic_skipped, r.modem_char.milliseconds(), r.sim_time_s,
+        r.cycles_per_second, r.metres_per_cycle, r.degrees_per_cycle, r.moving, r.link, r.sensing, r.compute, r.holding,
+        counters_json(r.counters));
     return out;
   }
-  out = fmt::format("Execution cycle of {} (seed {}): {} action cycles in {} trials, {:.3f} s simulated\n\n", r.scenario,
-                    r.seed, r.action_cycles, r.trials, r.sim_time_s);
+  out = fmt::format("Execution cycle of {} (seed {}): {} action cycles in {} trials, {:.3f} s simulated\n\n",
+                    r.scenario, r.seed, r.action_cycles, r.trials, r.sim_time_s);
   out += fmt::format("{:<38} {:<17} {:>6} {:>10} {:>10} {:>10} {:>7}  {}\n", "phase", "track", "cycles", "min ms",
                      "median ms", "max ms", "share", "critical path");
   double shares = 0.0;
   for (const auto& p : r.phases) {
-    out += fmt::format("{:<38} {:<17} {:>6} {:>10} {:>10} {:>10} {:>6.2f}%  {}\n", p.name, p.track, p.cycles, ms3(p.min),
-                       ms3(p.median), ms3(p.max), 100.0 * p.share, critical_word(p));
+    out += fmt::format("{:<38} {:<17} {:>6} {:>10} {:>10} {:>10} {:>6.2f}%  {}\n", p.name, p.track, p.cycles,
+                       ms3(p.min), ms3(p.median), ms3(p.max), 100.0 * p.share, critical_word(p));
     shares += p.share;
   }
   out += fmt::format("{:<38} {:<17} {:>6} {:>10} {:>10} {:>10} {:>6.2f}%\n", "total of the critical path", "",
                      r.action_cycles, "", "", "", 100.0 * shares);
-  out += fmt::format("{:<38} {:<17} {:>6} {:>10} {:>10} {:>10}\n\n", "cycle time", "", r.action_cycles, ms3(r.cycle_min),
-                     ms3(r.cycle_median), ms3(r.cycle_max));
-  out += fmt::format("cycles per simulated second: {:.4f} (mean cycle {:.3f} ms)\n", r.cycles_per_second, r.cycle_mean_s * 1e3);
+  out += fmt::format("{:<38} {:<17} {:>6} {:>10} {:>10} {:>10}\n\n", "cycle time", "", r.action_cycles,
+                     ms3(r.cycle_min), ms3(r.cycle_median), ms3(r.cycle_max));
+  out += fmt::format("cycles per simulated second: {:.4f} (mean cycle {:.3f} ms)\n", r.cycles_per_second,
+                     r.cycle_mean_s * 1e3);
   out += fmt::format("each action carried the robot {:.3f} m and turned it {:.2f}° on average\n", r.metres_per_cycle,
                      r.degrees_per_cycle);
   out += fmt::format("of each cycle: robot moving {:.1f}%; critical path on the link {:.1f}%, sensing {:.1f}%, host "
@@ -327,7 +338,8 @@ std::string format_report(const TimingReport& r, Format f) {
                      r.analytic_mean_s * 1e3, r.analytic_simulated_mean_s * 1e3, r.analytic_max_difference.ns(),
                      r.modem_char.milliseconds());
   if (r.analytic_skipped > 0)
-    out += fmt::format("; {} irregular cycles (retransmissions, commands discarded after an E-stop) left out", r.analytic_skipped);
+    out += fmt::format("; {} irregular cycles (retransmissions, commands discarded after an E-stop) left out",
+                       r.analytic_skipped);
   out += "\n";
   const auto& c = r.counters;
   out += fmt::format("link: {} characters sent ({} up, {} down), {} lost, {} corrupted, {} retransmitted; {} cycles "
@@ -350,7 +362,8 @@ std::string chrome_trace_json(const TraceRecorder& t, const std::string& process
     if (it == tracks.end()) it = tracks.insert(tracks.end(), name);
     track_of_event.push_back(static_cast<std::size_t>(it - tracks.begin()));
   }
-  const std::vector<std::string> preferred = {"host", "modem.down", "modem.up", "command_computer", "switch", "base_link", "base"};
+  const std::vector<std::string> preferred = {"host",   "modem.down", "modem.up", "command_computer",
+                                              "switch", "base_link",  "base"};
   std::vector<std::size_t> order;
   for (const auto& p : preferred)
     for (std::size_t i = 0; i < tracks.size(); ++i)
@@ -360,13 +373,17 @@ std::string chrome_trace_json(const TraceRecorder& t, const std::string& process
   std::vector<std::size_t> tid(tracks.size());
   for (std::size_t k = 0; k < order.size(); ++k) tid[order[k]] = k + 1;
 
-  std::string out = "{\"displayTimeUnit\": \"ms\", \"otherData\": {\"generator\": \"dqlcs timing\"}, \"traceEvents\": [\n";
-  out += fmt::format("{{\"name\": \"process_name\", \"ph\": \"M\", \"pid\": 1, \"tid\": 0, \"args\": {{\"name\": {}}}}}",
-                     json_string(process_name));
+  std::string out =
+      "{\"displayTimeUnit\": \"ms\", \"otherData\": {\"generator\": \"dqlcs timing\"}, \"traceEvents\": [\n";
+  out +=
+      fmt::format("{{\"name\": \"process_name\", \"ph\": \"M\", \"pid\": 1, \"tid\": 0, \"args\": {{\"name\": {}}}}}",
+                  json_string(process_name));
   for (std::size_t k = 0; k < order.size(); ++k) {
-    out += fmt::format(",\n{{\"name\": \"thread_name\", \"ph\": \"M\", \"pid\": 1, \"tid\": {0}, \"args\": {{\"name\": {1}}}}}"
-                       ",\n{{\"name\": \"thread_sort_index\", \"ph\": \"M\", \"pid\": 1, \"tid\": {0}, \"args\": {{\"sort_index\": {0}}}}}",
-                       k + 1, json_string(tracks[order[k]]));
+    out += fmt::format(
+        ",\n{{\"name\": \"thread_name\", \"ph\": \"M\", \"pid\": 1, \"tid\": {0}, \"args\": {{\"name\": {1}}}}}"
+        ",\n{{\"name\": \"thread_sort_index\", \"ph\": \"M\", \"pid\": 1, \"tid\": {0}, \"args\": {{\"sort_index\": "
+        "{0}}}}}",
+        k + 1, json_string(tracks[order[k]]));
   }
   // Spans ("X"), then instants ("i"), each in the order they happened.
   for (int pass = 0; pass < 2; ++pass)
@@ -378,17 +395,20 @@ std::string chrome_trace_json(const TraceRecorder& t, const std::string& process
       const std::string cat = json_string(tracks[track_of_event[i]]);
       std::string args = fmt::format("\"detail\": {}", json_string(devices::detail(e)));
       if (!instant) {
-        out += fmt::format(",\n{{\"name\": {}, \"cat\": {}, \"ph\": \"X\", \"ts\": {}, \"dur\": {}, \"pid\": 1, \"tid\": {}, "
-                           "\"args\": {{{}}}}}",
-                           name, cat, micros(e.start.ns()), micros(e.duration().ns()), tid[track_of_event[i]], args);
+        out += fmt::format(
+            ",\n{{\"name\": {}, \"cat\": {}, \"ph\": \"X\", \"ts\": {}, \"dur\": {}, \"pid\": 1, \"tid\": {}, "
+            "\"args\": {{{}}}}}",
+            name, cat, micros(e.start.ns()), micros(e.duration().ns()), tid[track_of_event[i]], args);
         continue;
       }
       // Decisions carry the decoded state and the chosen action as arguments of their own.
       if (e.phase == Phase::decide)
-        args += fmt::format(", \"state\": {}, \"action\": {}, \"stall_counter\": {}", e.state, e.action_bits, e.stall_counter);
-      out += fmt::format(",\n{{\"name\": {}, \"cat\": {}, \"ph\": \"i\", \"s\": \"t\", \"ts\": {}, \"pid\": 1, \"tid\": {}, "
-                         "\"args\": {{{}}}}}",
-                         name, cat, micros(e.start.ns()), tid[track_of_event[i]], args);
+        args += fmt::format(", \"state\": {}, \"action\": {}, \"stall_counter\": {}", e.state, e.action_bits,
+                            e.stall_counter);
+      out += fmt::format(
+          ",\n{{\"name\": {}, \"cat\": {}, \"ph\": \"i\", \"s\": \"t\", \"ts\": {}, \"pid\": 1, \"tid\": {}, "
+          "\"args\": {{{}}}}}",
+          name, cat, micros(e.start.ns()), tid[track_of_event[i]], args);
     }
   return out + "\n]}\n";
 }
@@ -446,11 +466,13 @@ std::string format_what_if(const std::string& key, const std::vector<WhatIfRow>&
   std::string out;
   if (f == Format::csv) {
     out = fmt::format("{},cycle_time_ms,modem_ms_per_cycle,moving,metres_per_cycle,degrees_per_cycle,mean_cycles,"
-                      "mean_cycles_last10,goal_rate,seconds_to_goal,seconds_to_goal_last10\n", key);
+                      "mean_cycles_last10,goal_rate,seconds_to_goal,seconds_to_goal_last10\n",
+                      key);
     for (const auto& r : rows)
-      out += fmt::format("{},{:.3f},{:.3f},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f}\n", csv_field(r.value),
-                         r.cycle_time_s * 1e3, r.modem_ms_per_cycle, r.moving, r.metres_per_cycle, r.degrees_per_cycle, r.mean_cycles, r.mean_cycles_last10, r.goal_rate,
-                         r.seconds_to_goal, r.seconds_to_goal_last10);
+      out +=
+          fmt::format("{},{:.3f},{:.3f},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f}\n", csv_field(r.value),
+                      r.cycle_time_s * 1e3, r.modem_ms_per_cycle, r.moving, r.metres_per_cycle, r.degrees_per_cycle,
+                      r.mean_cycles, r.mean_cycles_last10, r.goal_rate, r.seconds_to_goal, r.seconds_to_goal_last10);
     return out;
   }
   if (f == Format::json) {
@@ -459,21 +481,22 @@ std::string format_what_if(const std::string& key, const std::vector<WhatIfRow>&
       const auto& r = rows[i];
       out += fmt::format("  {{\"value\": {}, \"cycle_time_ms\": {}, \"modem_ms_per_cycle\": {}, \"moving\": {}, "
                          "\"metres_per_cycle\": {}, \"degrees_per_cycle\": {}, \"mean_cycles\": {}, "
-                         "\"mean_cycles_last10\": {}, \"goal_rate\": {}, \"seconds_to_goal\": {}, \"seconds_to_goal_last10\": {}}}{}\n",
+                         "\"mean_cycles_last10\": {}, \"goal_rate\": {}, \"seconds_to_goal\": {}, "
+                         "\"seconds_to_goal_last10\": {}}}{}\n",
                          json_string(r.value), r.cycle_time_s * 1e3, r.modem_ms_per_cycle, r.moving, r.metres_per_cycle,
-                         r.degrees_per_cycle, r.mean_cycles,
-                         r.mean_cycles_last10, r.goal_rate, r.seconds_to_goal, r.seconds_to_goal_last10,
-                         i + 1 < rows.size() ? "," : "");
+                         r.degrees_per_cycle, r.mean_cycles, r.mean_cycles_last10, r.goal_rate, r.seconds_to_goal,
+                         r.seconds_to_goal_last10, i + 1 < rows.size() ? "," : "");
     }
     return out + "]}\n";
   }
-  out = fmt::format("{:<16} {:>10} {:>10} {:>7} {:>8} {:>8} {:>12} {:>8} {:>7} {:>10} {:>8}\n", key, "cycle ms", "modem ms",
-                    "moving", "m/cycle", "°/cycle", "cycles/trial", "last 10", "goals", "s to goal", "last 10");
+  out = fmt::format("{:<16} {:>10} {:>10} {:>7} {:>8} {:>8} {:>12} {:>8} {:>7} {:>10} {:>8}\n", key, "cycle ms",
+                    "modem ms", "moving", "m/cycle", "°/cycle", "cycles/trial", "last 10", "goals", "s to goal",
+                    "last 10");
   for (const auto& r : rows)
-    out += fmt::format("{:<16} {:>10.3f} {:>10.3f} {:>6.1f}% {:>8.3f} {:>8.2f} {:>12.2f} {:>8.2f} {:>6.1f}% {:>10.2f} {:>8.2f}\n",
-                       r.value, r.cycle_time_s * 1e3, r.modem_ms_per_cycle, 100 * r.moving, r.metres_per_cycle,
-                       r.degrees_per_cycle, r.mean_cycles, r.mean_cycles_last10,
-                       100 * r.goal_rate, r.seconds_to_goal, r.seconds_to_goal_last10);
+    out += fmt::format(
+        "{:<16} {:>10.3f} {:>10.3f} {:>6.1f}% {:>8.3f} {:>8.2f} {:>12.2f} {:>8.2f} {:>6.1f}% {:>10.2f} {:>8.2f}\n",
+        r.value, r.cycle_time_s * 1e3, r.modem_ms_per_cycle, 100 * r.moving, r.metres_per_cycle, r.degrees_per_cycle,
+        r.mean_cycles, r.mean_cycles_last10, 100 * r.goal_rate, r.seconds_to_goal, r.seconds_to_goal_last10);
   return out;
 }
 
@@ -494,7 +517,8 @@ std::string what_if_svg(const std::string& scenario, const std::string& key, con
     secs.points.emplace_back(x, r.seconds_to_goal);
     secs_last.points.emplace_back(x, r.seconds_to_goal_last10);
   }
-  return stack_charts({line_chart(fmt::format("{}: the execution cycle against {}", scenario, key), key, "milliseconds", {cycle, modem}),
+  return stack_charts({line_chart(fmt::format("{}: the execution cycle against {}", scenario, key), key, "milliseconds",
+                                  {cycle, modem}),
                        line_chart(fmt::format("{}: how learning responds to {}", scenario, key), key,
                                   "cycles, or simulated seconds", {cycles, last, secs, secs_last})});
 }

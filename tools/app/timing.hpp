@@ -39,37 +39,37 @@ std::vector<std::string> group_names(const dsl::ScenarioModel& m);
 struct PhaseStats {
   std::string name;
   std::string track;
-  std::uint64_t cycles = 0;        ///< action cycles in which the phase occurs
-  SimTime min{}, median{}, max{};  ///< its duration per cycle, over those cycles
-  double share = 0.0;              ///< its time on the critical path / all cycle time (shares sum to 1)
+  std::uint64_t cycles = 0;          ///< action cycles in which the phase occurs
+  SimTime min{}, median{}, max{};    ///< its duration per cycle, over those cycles
+  double share = 0.0;                ///< its time on the critical path / all cycle time (shares sum to 1)
   std::uint64_t critical_cycles = 0; ///< cycles in which some of it lay on the critical path
-  double mean_offset_ns = 0.0;     ///< where it starts in the cycle, on average (for ordering)
+  double mean_offset_ns = 0.0;       ///< where it starts in the cycle, on average (for ordering)
 };
 
 struct TimingReport {
   std::string scenario;
   std::uint64_t seed = 0;
   std::uint64_t trials = 0;
-  std::uint64_t action_cycles = 0;   ///< cycles that ended in a hold (the ones analysed)
-  std::vector<PhaseStats> phases;    ///< in cycle order
-  SimTime idle{};                    ///< critical-path time no phase accounts for (0 when the model is whole)
+  std::uint64_t action_cycles = 0; ///< cycles that ended in a hold (the ones analysed)
+  std::vector<PhaseStats> phases;  ///< in cycle order
+  SimTime idle{};                  ///< critical-path time no phase accounts for (0 when the model is whole)
   SimTime cycle_min{}, cycle_median{}, cycle_max{};
   double cycle_mean_s = 0.0;
-  double sim_time_s = 0.0;           ///< all simulated time of the run
-  double cycles_per_second = 0.0;    ///< action cycles per simulated second
-  double metres_per_cycle = 0.0;     ///< how far each action carried the robot, on average
-  double degrees_per_cycle = 0.0;    ///< how far it turned
-  double moving = 0.0;               ///< fractions of action-cycle time: the base moving,
-  double link = 0.0;                 ///< the critical path on the modem, switch or base link,
-  double sensing = 0.0;              ///< on sonar pings and packaging,
-  double compute = 0.0;              ///< on the host's compute,
-  double holding = 0.0;              ///< in the hold and its stall extension
-  double analytic_mean_s = 0.0;      ///< the closed form, averaged over the regular cycles
+  double sim_time_s = 0.0;                ///< all simulated time of the run
+  double cycles_per_second = 0.0;         ///< action cycles per simulated second
+  double metres_per_cycle = 0.0;          ///< how far each action carried the robot, on average
+  double degrees_per_cycle = 0.0;         ///< how far it turned
+  double moving = 0.0;                    ///< fractions of action-cycle time: the base moving,
+  double link = 0.0;                      ///< the critical path on the modem, switch or base link,
+  double sensing = 0.0;                   ///< on sonar pings and packaging,
+  double compute = 0.0;                   ///< on the host's compute,
+  double holding = 0.0;                   ///< in the hold and its stall extension
+  double analytic_mean_s = 0.0;           ///< the closed form, averaged over the regular cycles
   double analytic_simulated_mean_s = 0.0; ///< the simulated cycle time, averaged over the same cycles
-  std::uint64_t analytic_skipped = 0;///< irregular cycles left out: retransmissions, commands discarded by an E-stop
-  SimTime analytic_max_difference{}; ///< largest |closed form - simulated| over the regular cycles
-  SimTime modem_char{};              ///< one modem character time, for scale
-  devices::LinkCounters counters;    ///< summed over the run
+  std::uint64_t analytic_skipped = 0; ///< irregular cycles left out: retransmissions, commands discarded by an E-stop
+  SimTime analytic_max_difference{};  ///< largest |closed form - simulated| over the regular cycles
+  SimTime modem_char{};               ///< one modem character time, for scale
+  devices::LinkCounters counters;     ///< summed over the run
   std::vector<TrialRecord> trial_records;
 };
 
@@ -94,15 +94,15 @@ std::string chrome_trace_json(const TraceRecorder& t, const std::string& process
 /// One value of a what-if sweep.
 struct WhatIfRow {
   std::string value;
-  double cycle_time_s = 0.0;        ///< mean action-cycle time
-  double modem_ms_per_cycle = 0.0;  ///< critical-path time on the modem, per action cycle
-  double moving = 0.0;              ///< fraction of cycle time the base moves
-  double metres_per_cycle = 0.0;    ///< how far each action carried the robot
-  double degrees_per_cycle = 0.0;   ///< how far it turned
-  double mean_cycles = 0.0;         ///< per trial, all trials
-  double mean_cycles_last10 = 0.0;  ///< per trial, the last ten
+  double cycle_time_s = 0.0;       ///< mean action-cycle time
+  double modem_ms_per_cycle = 0.0; ///< critical-path time on the modem, per action cycle
+  double moving = 0.0;             ///< fraction of cycle time the base moves
+  double metres_per_cycle = 0.0;   ///< how far each action carried the robot
+  double degrees_per_cycle = 0.0;  ///< how far it turned
+  double mean_cycles = 0.0;        ///< per trial, all trials
+  double mean_cycles_last10 = 0.0; ///< per trial, the last ten
   double goal_rate = 0.0;
-  double seconds_to_goal = 0.0;     ///< simulated seconds per trial that reached the goal
+  double seconds_to_goal = 0.0; ///< simulated seconds per trial that reached the goal
   double seconds_to_goal_last10 = 0.0;
 };
 

@@ -39,7 +39,8 @@ struct DqlcsHold final : dqlcs::EventHandler {
 double dqlcs_hold(unsigned pending, unsigned long events) {
   dqlcs::Scheduler s;
   DqlcsHold h(s, events);
-  for (unsigned i = 0; i < pending; ++i) s.schedule_in(dqlcs::SimTime::from_ns(static_cast<std::int64_t>(h.rng.below(1'000'000))), h, 0);
+  for (unsigned i = 0; i < pending; ++i)
+    s.schedule_in(dqlcs::SimTime::from_ns(static_cast<std::int64_t>(h.rng.below(1'000'000))), h, 0);
   const auto t0 = Clock::now();
   s.run();
   return ns_per(t0, Clock::now(), events);
@@ -67,11 +68,13 @@ struct SystemcHold : sc_core::sc_module {
   dqlcs::RngStream rng{1, "hold"};
   unsigned long left;
   SC_HAS_PROCESS(SystemcHold);
-  SystemcHold(sc_core::sc_module_name name, unsigned pending, unsigned long limit) : sc_module(name), queue("queue"), left(limit) {
+  SystemcHold(sc_core::sc_module_name name, unsigned pending, unsigned long limit)
+      : sc_module(name), queue("queue"), left(limit) {
     SC_METHOD(fire);
     sensitive << queue;
     dont_initialize();
-    for (unsigned i = 0; i < pending; ++i) queue.notify(sc_core::sc_time(static_cast<double>(rng.below(1'000'000)), sc_core::SC_NS));
+    for (unsigned i = 0; i < pending; ++i)
+      queue.notify(sc_core::sc_time(static_cast<double>(rng.below(1'000'000)), sc_core::SC_NS));
   }
   void fire() {
     if (--left == 0) {
@@ -102,6 +105,7 @@ int sc_main(int argc, char** argv) {
   const auto t0 = Clock::now();
   sc_core::sc_start();
   const double systemc = ns_per(t0, Clock::now(), events);
-  std::printf("pending=%u events=%lu dqlcs_ns=%.2f heap_ns=%.2f systemc_ns=%.2f\n", pending, events, ours, heap, systemc);
+  std::printf("pending=%u events=%lu dqlcs_ns=%.2f heap_ns=%.2f systemc_ns=%.2f\n", pending, events, ours, heap,
+              systemc);
   return 0;
 }

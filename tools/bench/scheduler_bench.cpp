@@ -29,7 +29,8 @@ void BM_SchedulerHold(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   Scheduler s;
   Hold h(s, 1);
-  for (std::size_t i = 0; i < n; ++i) s.schedule_in(SimTime::from_ns(static_cast<std::int64_t>(h.rng.below(1'000'000))), h, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    s.schedule_in(SimTime::from_ns(static_cast<std::int64_t>(h.rng.below(1'000'000))), h, 0);
   for (auto _ : state) s.step();
   state.SetItemsProcessed(state.iterations());
 }

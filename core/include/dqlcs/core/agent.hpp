@@ -10,9 +10,9 @@
 namespace dqlcs {
 
 struct TrialContext {
-  std::uint32_t trial = 1;        ///< 1-based trial number, counted across sessions
-  std::uint32_t start_index = 0;  ///< index into the scenario's start poses
-  std::uint32_t session = 0;      ///< index of the session the trial belongs to
+  std::uint32_t trial = 1;       ///< 1-based trial number, counted across sessions
+  std::uint32_t start_index = 0; ///< index into the scenario's start poses
+  std::uint32_t session = 0;     ///< index of the session the trial belongs to
 };
 
 struct Decision {
@@ -23,21 +23,21 @@ struct Decision {
   };
   Kind kind = Kind::act;
   RobotAction action;
-  std::uint32_t state = 0;          ///< the decoded state the decision was made in
-  std::uint32_t action_bits = 0;    ///< the chosen action string
-  std::uint32_t stall_counter = 0;  ///< §5.3.5: consecutive cycles the decoded state has repeated
+  std::uint32_t state = 0;         ///< the decoded state the decision was made in
+  std::uint32_t action_bits = 0;   ///< the chosen action string
+  std::uint32_t stall_counter = 0; ///< §5.3.5: consecutive cycles the decoded state has repeated
 };
 
 /// One learner update, as written to trajectory.csv.
 struct UpdateRecord {
   std::uint32_t trial = 0;
-  std::uint32_t cycle = 0;  ///< 1-based cycle (action) whose outcome is being credited
+  std::uint32_t cycle = 0; ///< 1-based cycle (action) whose outcome is being credited
   const std::string* module = nullptr;
-  std::string condition;    ///< the state the action was taken in, as a bit string
-  std::string action;       ///< the action string
+  std::string condition; ///< the state the action was taken in, as a bit string
+  std::string action;    ///< the action string
   double cost = 0.0;
   std::string next_condition; ///< empty when the next state is the E-stop
-  bool terminal = false;    ///< goal or E-stop: V(next) = 0
+  bool terminal = false;      ///< goal or E-stop: V(next) = 0
   double q_before = 0.0;
   double q_after = 0.0;
   /// The raw sensor bits the condition was made from, through the thinkers a combiner reads

@@ -36,8 +36,8 @@ struct Condition {
 struct Classifier {
   Condition condition;
   std::uint32_t action = 0;
-  double q = 0.0;            ///< strength: Q-value, cost to go; >= 0 in the QLCS
-  std::uint64_t visits = 0;  ///< times this classifier's Q-value was updated
+  double q = 0.0;           ///< strength: Q-value, cost to go; >= 0 in the QLCS
+  std::uint64_t visits = 0; ///< times this classifier's Q-value was updated
 };
 
 /// The classifier list of one learning module.

@@ -24,18 +24,18 @@ namespace dqlcs {
 /// Where condition bits come from: a decoded sensor value, or another module's action string.
 struct ModuleInput {
   bool from_module = false;
-  SensorRef sensor;        ///< when !from_module
+  SensorRef sensor;         ///< when !from_module
   std::uint32_t module = 0; ///< when from_module
 };
 
 struct ModuleDef {
   std::string name;
-  std::vector<ModuleInput> inputs;     ///< condition bits, in this order (§5.3.1)
-  std::uint8_t range_bits = 3;         ///< width of a sensor range input
-  std::uint8_t output_bits = 0;        ///< action string width
-  std::optional<ActionCodec> actions;  ///< robot-action tables, when the module can drive the robot
-  QlcsParams params;                   ///< as declared (a session may freeze the module)
-  bool cover = false;                  ///< start with no rules, cover each unseen state
+  std::vector<ModuleInput> inputs;    ///< condition bits, in this order (§5.3.1)
+  std::uint8_t range_bits = 3;        ///< width of a sensor range input
+  std::uint8_t output_bits = 0;       ///< action string width
+  std::optional<ActionCodec> actions; ///< robot-action tables, when the module can drive the robot
+  QlcsParams params;                  ///< as declared (a session may freeze the module)
+  bool cover = false;                 ///< start with no rules, cover each unseen state
 };
 
 /// Peer architecture (§4.2.2): members nominate, the mediator chooses.
@@ -54,7 +54,8 @@ struct Architecture {
   [[nodiscard]] std::uint8_t condition_bits(std::uint32_t module) const;
   /// Module m's condition-space state (§5.3.1-§5.3.2): its inputs' values concatenated in the
   /// order chosen, the first input leftmost; `outputs` holds each module's current output string.
-  [[nodiscard]] std::uint32_t encode(std::uint32_t module, const Percept& p, const std::vector<std::uint32_t>& outputs) const;
+  [[nodiscard]] std::uint32_t encode(std::uint32_t module, const Percept& p,
+                                     const std::vector<std::uint32_t>& outputs) const;
   /// The value of module m's i-th input within one of its states (the inverse of encode).
   [[nodiscard]] std::uint32_t field(std::uint32_t module, std::uint32_t state, std::size_t i) const;
   /// The modules `root` depends on, itself last, inputs before the modules that read them.

@@ -9,8 +9,8 @@
 #include <functional>
 #include <optional>
 #include <string>
-#include <utility>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace dqlcs {
@@ -21,9 +21,9 @@ std::string_view to_string(Outcome o);
 
 struct TrialResult {
   Outcome outcome = Outcome::timeout;
-  std::uint32_t cycles = 0;   ///< actions taken
-  SimTime duration{};         ///< simulated time from the trial's first sensor request to its end
-  double cost = 0.0;          ///< sum of the immediate costs credited in the trial
+  std::uint32_t cycles = 0; ///< actions taken
+  SimTime duration{};       ///< simulated time from the trial's first sensor request to its end
+  double cost = 0.0;        ///< sum of the immediate costs credited in the trial
 };
 
 /// A world runs one whole trial with an agent (the robot world does so as timed events).
@@ -51,14 +51,14 @@ enum class Credit : std::uint8_t {
 struct Session {
   std::string name{};
   std::uint32_t trials = 1;
-  std::vector<StartBlock> starts{};    ///< must cover 1..trials; the last matching block wins
+  std::vector<StartBlock> starts{};      ///< must cover 1..trials; the last matching block wins
   std::optional<std::uint32_t> driver{}; ///< the module whose actions move the robot; nullopt: the peer group
-  std::vector<bool> learns{};          ///< per module
-  bool frozen_greedy = true;           ///< modules that do not learn select their lowest-Q rule (ε = 0, first on ties)
+  std::vector<bool> learns{};            ///< per module
+  bool frozen_greedy = true; ///< modules that do not learn select their lowest-Q rule (ε = 0, first on ties)
   Credit credit = Credit::holistic;
   CostModel costs{};
   GoalTest goal{};
-  std::uint32_t max_cycles = 50;       ///< at most this many actions a trial (§6.1)
+  std::uint32_t max_cycles = 50; ///< at most this many actions a trial (§6.1)
   [[nodiscard]] std::uint32_t start_for(std::uint32_t trial_in_session) const;
 };
 
@@ -74,7 +74,7 @@ struct ExperimentPlan {
 };
 
 struct TrialRecord {
-  std::uint32_t trial = 0;        ///< 1-based, across sessions
+  std::uint32_t trial = 0; ///< 1-based, across sessions
   std::uint32_t start_index = 0;
   std::uint32_t session = 0;
   TrialResult result;

@@ -11,11 +11,11 @@
 namespace dqlcs {
 
 struct QlcsParams {
-  double alpha = 0.5;    ///< learning factor α, 0 <= α <= 1 (the thesis gives no value; ours)
-  double gamma = 0.9;    ///< discount factor γ, 0 <= γ <= 1 (ours)
-  double epsilon = 0.1;  ///< probability of a uniformly random eligible rule (§5.3.4: 10%)
-  double q_init = 0.0;   ///< initial Q of every classifier (§5.3.6: 0)
-  bool learning = true;  ///< false: Q-values are frozen, updates only report
+  double alpha = 0.5;         ///< learning factor α, 0 <= α <= 1 (the thesis gives no value; ours)
+  double gamma = 0.9;         ///< discount factor γ, 0 <= γ <= 1 (ours)
+  double epsilon = 0.1;       ///< probability of a uniformly random eligible rule (§5.3.4: 10%)
+  double q_init = 0.0;        ///< initial Q of every classifier (§5.3.6: 0)
+  bool learning = true;       ///< false: Q-values are frozen, updates only report
   bool first_on_ties = false; ///< true: ties among the lowest go to the first in classifier order
 };
 
@@ -23,7 +23,7 @@ struct QlcsParams {
 struct QUpdate {
   std::uint32_t rule = 0;
   double cost = 0.0;
-  double next_value = 0.0;  ///< V(y) = min_b Q(y, b); 0 when terminal
+  double next_value = 0.0; ///< V(y) = min_b Q(y, b); 0 when terminal
   double q_before = 0.0;
   double q_after = 0.0;
 };

@@ -56,11 +56,11 @@ Interval bootstrap_median_difference_ci(const std::vector<double>& a, const std:
 
 /// The two-sided Mann–Whitney U test of samples a and b (Mann & Whitney 1947).
 struct MannWhitney {
-  double u = 0.0;       ///< U of sample a: pairs (x in a, y in b) with x > y, ties counting ½
-  double p = 1.0;       ///< two-sided
-  double z = 0.0;       ///< the normal approximation's statistic (0 when exact)
-  bool exact = false;   ///< the exact null distribution (no ties, both samples under 50), else normal
-  double a12 = 0.5;     ///< Vargha–Delaney A12 = U / (n_a n_b): P(x > y) + ½ P(x = y)
+  double u = 0.0;     ///< U of sample a: pairs (x in a, y in b) with x > y, ties counting ½
+  double p = 1.0;     ///< two-sided
+  double z = 0.0;     ///< the normal approximation's statistic (0 when exact)
+  bool exact = false; ///< the exact null distribution (no ties, both samples under 50), else normal
+  double a12 = 0.5;   ///< Vargha–Delaney A12 = U / (n_a n_b): P(x > y) + ½ P(x = y)
 };
 /// Exact when both samples have fewer than 50 values and there are no ties (as R's wilcox.test);
 /// otherwise the normal approximation with the tie correction of the variance and a continuity
@@ -85,8 +85,8 @@ public:
 private:
   double p_;
   std::uint64_t n_ = 0;
-  double q_[5] = {0, 0, 0, 0, 0};  ///< marker heights
-  double pos_[5] = {1, 2, 3, 4, 5}; ///< marker positions (1-based)
+  double q_[5] = {0, 0, 0, 0, 0};    ///< marker heights
+  double pos_[5] = {1, 2, 3, 4, 5};  ///< marker positions (1-based)
   double want_[5] = {0, 0, 0, 0, 0}; ///< desired positions
 };
 

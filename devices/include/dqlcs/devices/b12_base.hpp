@@ -14,8 +14,8 @@
 namespace dqlcs::devices {
 
 struct B12Def {
-  double translation_mps_per_count = 0.001;        ///< TV parameter unit: m/s per count (ours)
-  double rotation_radps_per_count = deg(0.1);      ///< RV parameter unit: rad/s per count (ours)
+  double translation_mps_per_count = 0.001;   ///< TV parameter unit: m/s per count (ours)
+  double rotation_radps_per_count = deg(0.1); ///< RV parameter unit: rad/s per count (ours)
 };
 
 /// Table 5.1's command text for a motor command: "T+"/"T-"/"R+"/"R-" and "TV hhhh"/"RV hhhh".

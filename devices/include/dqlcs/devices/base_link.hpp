@@ -46,7 +46,9 @@ public:
   /// Ends the open "moving" span at now() (at the end of a trial).
   void close_motion();
   /// How long `chars` characters take on this line.
-  [[nodiscard]] SimTime time_of(std::size_t chars) const { return line_.char_time() * static_cast<std::int64_t>(chars); }
+  [[nodiscard]] SimTime time_of(std::size_t chars) const {
+    return line_.char_time() * static_cast<std::int64_t>(chars);
+  }
 
   void on_event(std::uint32_t kind, std::uint64_t arg) override;
 
@@ -60,8 +62,8 @@ private:
   Tracer trace_;
   BaseListener* listener_ = nullptr;
   MotionListener* motion_ = nullptr;
-  std::string pending_;           ///< the command on the line
-  double segment_v_ = 0.0;        ///< the base's velocities since moving_since_ (m/s, rad/s CCW)
+  std::string pending_;    ///< the command on the line
+  double segment_v_ = 0.0; ///< the base's velocities since moving_since_ (m/s, rad/s CCW)
   double segment_w_ = 0.0;
   SimTime moving_since_{};
 };

@@ -28,8 +28,8 @@
 #include "dqlcs/core/scheduler.hpp"
 #include "dqlcs/core/sensor_packet.hpp"
 #include "dqlcs/devices/b12_base.hpp"
-#include "dqlcs/devices/estop_monitor.hpp"
 #include "dqlcs/devices/base_link.hpp"
+#include "dqlcs/devices/estop_monitor.hpp"
 #include "dqlcs/devices/geometry.hpp"
 #include "dqlcs/devices/protocol.hpp"
 #include "dqlcs/devices/radio_modem.hpp"
@@ -76,7 +76,9 @@ public:
 private:
   enum Event : std::uint32_t { echo = 0, packaged = 1, kill = 2 };
   enum class State : std::uint8_t { idle, sensing, packaging, serving, framing, to_base, transmitting, to_host };
-  [[nodiscard]] bool listening() const { return state_ == State::idle || state_ == State::serving || state_ == State::framing; }
+  [[nodiscard]] bool listening() const {
+    return state_ == State::idle || state_ == State::serving || state_ == State::framing;
+  }
   void start_sensing();
   void poll_group();
   void send_hex(std::size_t index, bool again);
@@ -92,8 +94,8 @@ private:
   std::size_t group_ = 0;
   std::array<GroupReading, kMaxSensorGroups> readings_{};
   std::string hex_;
-  std::size_t last_sent_ = 0;   ///< 1-based index of the last sensor character sent
-  std::string buffer_;          ///< the command being received (steps 4, 8)
+  std::size_t last_sent_ = 0; ///< 1-based index of the last sensor character sent
+  std::string buffer_;        ///< the command being received (steps 4, 8)
   bool frame_damaged_ = false;
   CommandKind executing_ = CommandKind::none; ///< the command of the frame being executed
 };

@@ -63,7 +63,7 @@ private:
   Scheduler& sched_;
   const TimingDef& timing_;
   std::size_t groups_;
-  SimTime request_answer_;        ///< nominal time from a request to sensor character 1
+  SimTime request_answer_; ///< nominal time from a request to sensor character 1
   HostComputerPorts ports_;
   LinkCounters& counters_;
   Tracer trace_;
@@ -74,10 +74,10 @@ private:
   SimTime hold_{};
   SimTime base_hold_{};
   Outcome ending_ = Outcome::timeout;
-  std::uint64_t token_ = 0;        ///< a timeout fires only if no answer came since it was armed
-  std::uint32_t retries_ = 0;      ///< retransmissions of the item now awaited
+  std::uint64_t token_ = 0;   ///< a timeout fires only if no answer came since it was armed
+  std::uint32_t retries_ = 0; ///< retransmissions of the item now awaited
   std::uint32_t abandoned_in_a_row_ = 0;
-  std::optional<Phase> phase_;     ///< current timeline phase
+  std::optional<Phase> phase_; ///< current timeline phase
   SimTime phase_since_{};
 };
 

@@ -27,8 +27,8 @@ struct SerialDef {
 /// polled by index, each command frame is validated by the command computer and answered, and a
 /// missing or corrupted answer is asked for again after a timeout.
 struct LinkFaultDef {
-  double loss_probability = 0.0;       ///< a modem character vanishes (either direction), own RNG stream
-  double corruption_probability = 0.0; ///< one bit of a character flips; even parity (7E1) detects it
+  double loss_probability = 0.0;              ///< a modem character vanishes (either direction), own RNG stream
+  double corruption_probability = 0.0;        ///< one bit of a character flips; even parity (7E1) detects it
   SimTime ack_timeout = SimTime::from_ms(20); ///< wait beyond an answer's nominal time before asking again
   std::uint32_t max_retransmissions = 5;      ///< per character or command; then the cycle is abandoned
   std::uint32_t link_failure_after = 3;       ///< consecutive abandoned cycles that end the trial
@@ -37,13 +37,13 @@ struct LinkFaultDef {
 
 struct TimingDef {
   SerialDef modem{2400, 10, SimTime::from_ms(5)}; ///< host <-> command computer radio modems (§5.1.3; ours)
-  SerialDef base_link{9600, 10, SimTime{}};        ///< command computer -> base computer serial line
-  SimTime toggle_time = SimTime::from_ms(1);       ///< logic switching circuit toggle (§5.1.1; ours)
-  SimTime package_time = SimTime::from_ms(1);      ///< packing the sensor bytes (ours)
-  SimTime host_compute = SimTime::from_ms(20);     ///< host decode + one learner cycle (ours)
-  SimTime hold = SimTime::from_ms(1000);           ///< action duration before the next request (§5.3.5; ours)
-  double stall_factor = 1.0;                       ///< hold × max(1, stall_factor × stall counter) (§5.3.5)
-  LinkFaultDef faults;                             ///< radio link faults and recovery (ours)
+  SerialDef base_link{9600, 10, SimTime{}};       ///< command computer -> base computer serial line
+  SimTime toggle_time = SimTime::from_ms(1);      ///< logic switching circuit toggle (§5.1.1; ours)
+  SimTime package_time = SimTime::from_ms(1);     ///< packing the sensor bytes (ours)
+  SimTime host_compute = SimTime::from_ms(20);    ///< host decode + one learner cycle (ours)
+  SimTime hold = SimTime::from_ms(1000);          ///< action duration before the next request (§5.3.5; ours)
+  double stall_factor = 1.0;                      ///< hold × max(1, stall_factor × stall counter) (§5.3.5)
+  LinkFaultDef faults;                            ///< radio link faults and recovery (ours)
   /// The hold the host keeps after a decision with this stall counter (§5.3.5: "the duration of
   /// the present clock cycle is extended by a factor of this error value").
   [[nodiscard]] SimTime stretched_hold(std::uint32_t stall_counter) const {
@@ -61,7 +61,7 @@ inline constexpr char nak = '?';         ///< command computer: a command frame 
 inline constexpr char estop = '!';       ///< command computer: sent instead of sensor data after an E-stop (§5.1.4)
 inline constexpr char frame_begin = '<'; ///< command transmission delimiters (§5.1.5)
 inline constexpr char frame_end = '>';
-inline constexpr std::size_t frame_overhead = 2; ///< modem characters of a frame beyond its command: '<' and '>'
+inline constexpr std::size_t frame_overhead = 2;  ///< modem characters of a frame beyond its command: '<' and '>'
 inline constexpr std::size_t base_terminator = 1; ///< base-link characters beyond a command: its '\r'
 inline constexpr std::size_t direction_chars = 2; ///< "T+", "R-", "KI" (Table 5.1)
 inline constexpr std::size_t velocity_chars = 7;  ///< "TV hhhh", "RV hhhh" (Table 5.1)

@@ -25,8 +25,8 @@ enum class Direction : std::uint8_t { down = 0, up = 1 }; ///< down: host -> rob
 
 class RadioModem final : public EventHandler {
 public:
-  RadioModem(Scheduler& sched, const SerialDef& line, const LinkFaultDef& faults, RngStream& rng, LinkCounters& counters,
-             Tracer trace)
+  RadioModem(Scheduler& sched, const SerialDef& line, const LinkFaultDef& faults, RngStream& rng,
+             LinkCounters& counters, Tracer trace)
       : sched_(sched), line_(line), faults_(faults), rng_(rng), counters_(counters), trace_(trace) {}
   /// Wires the two ends (before the first character).
   void connect(CharacterReceiver& robot_end, CharacterReceiver& host_end) {

@@ -21,17 +21,17 @@
 namespace dqlcs::devices {
 
 struct RobotDef {
-  double radius_m = 0.23;                 ///< footprint radius (B12: ~18 in diameter)
+  double radius_m = 0.23; ///< footprint radius (B12: ~18 in diameter)
   B12Def base;
-  std::vector<SensorGroupDef> groups;     ///< in packet order (left, middle, right on Curly)
+  std::vector<SensorGroupDef> groups; ///< in packet order (left, middle, right on Curly)
   EstopDef estop;
 };
 
 struct StartPose {
   std::string name;
   Pose pose;
-  double jitter_m = 0.0;    ///< uniform ± jitter of x and y, from the "start" RNG stream
-  double jitter_rad = 0.0;  ///< uniform ± jitter of the heading
+  double jitter_m = 0.0;   ///< uniform ± jitter of x and y, from the "start" RNG stream
+  double jitter_rad = 0.0; ///< uniform ± jitter of the heading
 };
 
 struct WorldModel {

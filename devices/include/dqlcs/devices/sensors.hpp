@@ -11,30 +11,30 @@
 namespace dqlcs::devices {
 
 struct SonarDef {
-  double fov_rad = deg(30);            ///< full cone angle of the main lobe (Fig. 5.5)
-  double min_range_m = 0.3048;         ///< nearer objects read as this range (~1 ft, §5.1.2)
-  double max_range_m = 9.144;          ///< depth of view (~30 ft); beyond it no echo returns
-  double range_unit_m = 0.3048;        ///< one unit of the scaled range (ours: 1 ft)
-  std::uint8_t range_bits = 3;         ///< scaled range width: 2, 3 or 4 bits (§5.1.3)
-  double speed_of_sound_mps = 343.0;   ///< time of flight = 2 d / c
-  double miss_probability = 0.0;       ///< chance a ping misses every object (ours; own RNG stream)
+  double fov_rad = deg(30);          ///< full cone angle of the main lobe (Fig. 5.5)
+  double min_range_m = 0.3048;       ///< nearer objects read as this range (~1 ft, §5.1.2)
+  double max_range_m = 9.144;        ///< depth of view (~30 ft); beyond it no echo returns
+  double range_unit_m = 0.3048;      ///< one unit of the scaled range (ours: 1 ft)
+  std::uint8_t range_bits = 3;       ///< scaled range width: 2, 3 or 4 bits (§5.1.3)
+  double speed_of_sound_mps = 343.0; ///< time of flight = 2 d / c
+  double miss_probability = 0.0;     ///< chance a ping misses every object (ours; own RNG stream)
 };
 
 struct IrDetectorDef {
-  double fov_rad = deg(45);  ///< full cone angle, blinders removed (§5.1.2)
-  double range_m = 7.0;      ///< depth of view (~20-25 ft)
-  int frequency = 2;         ///< the beacon frequency channel this detector is tuned to
+  double fov_rad = deg(45); ///< full cone angle, blinders removed (§5.1.2)
+  double range_m = 7.0;     ///< depth of view (~20-25 ft)
+  int frequency = 2;        ///< the beacon frequency channel this detector is tuned to
 };
 
 struct BumperDef {
-  double fov_rad = deg(60);  ///< full cone angle of the low obstacle sensor (ours)
-  double range_m = 0.127;    ///< 4-6 in (§5.1.2): 5 in
+  double fov_rad = deg(60); ///< full cone angle of the low obstacle sensor (ours)
+  double range_m = 0.127;   ///< 4-6 in (§5.1.2): 5 in
 };
 
 struct SensorGroupDef {
-  std::string name;                 ///< "left", "middle", "right"
-  Vec2 offset_m = Vec2::Zero();     ///< mount position in the robot frame (x forward, y left)
-  double angle_rad = 0.0;           ///< mount direction, CCW from the robot's heading
+  std::string name;             ///< "left", "middle", "right"
+  Vec2 offset_m = Vec2::Zero(); ///< mount position in the robot frame (x forward, y left)
+  double angle_rad = 0.0;       ///< mount direction, CCW from the robot's heading
   SonarDef sonar;
   IrDetectorDef goal1{deg(45), 7.0, 1};
   IrDetectorDef goal2{deg(45), 7.0, 2};

@@ -22,7 +22,8 @@ protected:
 
 class SerialSwitch final : public EventHandler {
 public:
-  SerialSwitch(Scheduler& sched, SimTime toggle_time, Tracer trace) : sched_(sched), toggle_time_(toggle_time), trace_(trace) {}
+  SerialSwitch(Scheduler& sched, SimTime toggle_time, Tracer trace)
+      : sched_(sched), toggle_time_(toggle_time), trace_(trace) {}
   void connect(SwitchListener& listener) { listener_ = &listener; }
 
   [[nodiscard]] Port position() const { return position_; }

@@ -3,8 +3,8 @@
 // read-only ScenarioModel (compile). Errors are values: `path:line:col: error: message`.
 // Every key is documented in docs/scenario-reference.md.
 #include "dqlcs/core/classifier.hpp"
-#include "dqlcs/core/experiment.hpp"
 #include "dqlcs/core/dqlcs.hpp"
+#include "dqlcs/core/experiment.hpp"
 #include "dqlcs/core/qlcs.hpp"
 #include "dqlcs/devices/robot_world.hpp"
 
@@ -42,9 +42,9 @@ struct Diagnostic {
 
 /// A file a scenario includes (`include = "../shared/curly.toml"`), directly or through another.
 struct IncludedFile {
-  std::string path;     ///< as opened: relative to the including file's folder
-  std::string from;     ///< the including file
-  SourceLoc at;         ///< where the include stands in it
+  std::string path; ///< as opened: relative to the including file's folder
+  std::string from; ///< the including file
+  SourceLoc at;     ///< where the include stands in it
 };
 
 template <class T>
@@ -99,9 +99,9 @@ struct ExpertRuleSpec {
 struct ModuleSpec {
   SourceLoc loc;
   Located<std::string> name;
-  Located<std::vector<Located<std::string>>> inputs;             ///< sensor names or module names
+  Located<std::vector<Located<std::string>>> inputs;                 ///< sensor names or module names
   std::optional<Located<std::vector<Located<std::string>>>> actions; ///< robot-action tables it drives
-  std::optional<Located<std::int64_t>> output_bits;              ///< a thinker's action width
+  std::optional<Located<std::int64_t>> output_bits;                  ///< a thinker's action width
   QlcsParams qlcs;
   Located<std::string> rules{"all", {}};
   std::string condition_template;
@@ -137,8 +137,8 @@ struct ScenarioSpec {
 
   std::optional<Located<std::vector<ActionSpec>>> rotation, translation;
 
-  std::vector<ModuleSpec> modules;  ///< [learner] alone, or [[modules]]
-  bool single_learner = false;      ///< the file used [learner]
+  std::vector<ModuleSpec> modules; ///< [learner] alone, or [[modules]]
+  bool single_learner = false;     ///< the file used [learner]
   SourceLoc modules_loc;
   Located<std::string> architecture{"", {}}; ///< "", "dol" or "peer"
   Located<std::vector<Located<std::string>>> peer_members;
@@ -147,9 +147,9 @@ struct ScenarioSpec {
   std::optional<CostsSpec> costs;
   std::optional<Located<std::vector<GoalClauseSpec>>> goal;
 
-  bool has_trials = false;          ///< [trials]: one implicit session
+  bool has_trials = false; ///< [trials]: one implicit session
   SourceLoc trials_loc;
-  SessionSpec implicit;             ///< from [trials]
+  SessionSpec implicit; ///< from [trials]
   std::vector<SessionSpec> sessions;
   SourceLoc sessions_loc;
 
@@ -160,8 +160,8 @@ struct ScenarioSpec {
 
 /// What the rule tables need to read a module's strings (Tables 6.3, 6.4).
 struct ModuleInfo {
-  std::vector<std::string> input_names;  ///< "middle.range", or a module's name, in condition order
-  std::string condition_template;        ///< e.g. "goal is {middle.range} units away"
+  std::vector<std::string> input_names; ///< "middle.range", or a module's name, in condition order
+  std::string condition_template;       ///< e.g. "goal is {middle.range} units away"
   std::map<std::uint32_t, std::string> condition_labels;
 };
 
@@ -173,8 +173,8 @@ struct ScenarioModel {
   std::uint64_t seed = 1;
   devices::WorldModel world;
   Architecture arch;
-  std::vector<ModuleInfo> info;          ///< per module
-  ExperimentPlan plan;                   ///< the sessions: trials, start poses, driver, learners, credit, costs, goal
+  std::vector<ModuleInfo> info; ///< per module
+  ExperimentPlan plan;          ///< the sessions: trials, start poses, driver, learners, credit, costs, goal
   std::vector<std::pair<Condition, std::uint32_t>> expert; ///< scripted policy of a single learner
 
   /// "If <condition reading>, <action reading>" for module `m` (Tables 6.3, 6.4).
