@@ -11,4 +11,4 @@ add_library(dqlcs_core
 )
 add_library(dqlcs::core ALIAS dqlcs_core)
 target_include_directories(dqlcs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dqlcs_core PUBLIC fmt::fmt Eigen3::Eigen PRIVATE dqlcs_warnings dqlcs_determinism)
+target_link_libraries(dqlcs_core PRIVATE dqlcs_warnings dqlcs_determinism) # the standard library only

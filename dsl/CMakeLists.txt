@@ -4,4 +4,4 @@ add_library(dqlcs_dsl
 )
 add_library(dqlcs::dsl ALIAS dqlcs_dsl)
 target_include_directories(dqlcs_dsl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dqlcs_dsl PUBLIC dqlcs::devices PRIVATE tomlplusplus::tomlplusplus dqlcs_warnings dqlcs_determinism)
+target_link_libraries(dqlcs_dsl PUBLIC dqlcs::devices PRIVATE tomlplusplus::tomlplusplus fmt::fmt dqlcs_warnings dqlcs_determinism)

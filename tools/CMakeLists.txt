@@ -4,10 +4,10 @@ add_library(dqlcs_app app/run.cpp app/path.cpp app/svg.cpp app/timing.cpp app/sw
 find_package(Threads REQUIRED)
 add_library(dqlcs::app ALIAS dqlcs_app)
 target_include_directories(dqlcs_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dqlcs_app PUBLIC dqlcs::dsl Threads::Threads PRIVATE dqlcs_warnings dqlcs_determinism)
+target_link_libraries(dqlcs_app PUBLIC dqlcs::dsl PRIVATE fmt::fmt Threads::Threads dqlcs_warnings dqlcs_determinism)
 
 add_executable(dqlcs dqlcs.cpp)
-target_link_libraries(dqlcs PRIVATE dqlcs::app CLI11::CLI11 dqlcs_warnings dqlcs_determinism)
+target_link_libraries(dqlcs PRIVATE dqlcs::app CLI11::CLI11 fmt::fmt dqlcs_warnings dqlcs_determinism)
 
 if(DQLCS_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)
