@@ -56,6 +56,7 @@ void Scheduler::pop_front() {
     const std::size_t end = first + kArity < n ? first + kArity : n;
     for (std::size_t c = first + 1; c < end; ++c)
       if (before(h[c], h[best])) best = c;
+    __builtin_prefetch(h + best * kArity + 1); // the next level's line, while this one moves
     h[i] = h[best];
     i = best;
   }
@@ -65,6 +66,7 @@ void Scheduler::pop_front() {
 bool Scheduler::step() {
   if (heap_.size() == kPad) return false;
   const Key top = heap_[kPad];
+  __builtin_prefetch(&slots_[top.slot()]); // its payload arrives while the heap is repaired
   pop_front();
   const std::uint32_t slot = top.slot();
   const Payload p = slots_[slot];
