@@ -154,6 +154,25 @@ TEST_CASE("report: each learning-curve figure shows curve.csv's medians and the 
   CHECK(thesis[8] == 13.97); // Table 6.3, classifier 9
 }
 
+TEST_CASE("report: Fig. 6.6 draws trials 1 and 17 of approach goal from its path.csv, inline in the page", "[tools]") {
+  const auto r = report_of(2);
+  const auto path = read_csv(file(r, "data/approach_goal/path.csv"));
+  const std::string svg = file(r, "figures/fig-6.6-approach-paths.svg");
+  CHECK(svg.find("data-trial=\"1\"") != std::string::npos);
+  CHECK(svg.find("data-trial=\"17\"") != std::string::npos);
+  // As many dots for trial 1 as path.csv has decision rows for it.
+  std::size_t decisions = 0;
+  for (std::size_t i = 0; i < path.at("trial").size(); ++i)
+    decisions += path.at("trial")[i] == "1" && path.at("outcome")[i].empty();
+  std::size_t dots = 0;
+  for (std::size_t at = svg.find("<title>trial 1 cycle "); at != std::string::npos;
+       at = svg.find("<title>trial 1 cycle ", at + 1))
+    ++dots;
+  CHECK(decisions > 0);
+  CHECK(dots == decisions);
+  CHECK(file(r, "index.html").find(svg) != std::string::npos);
+}
+
 TEST_CASE("report: the page fetches nothing and every output is the same for one thread and two", "[tools]") {
   const auto a = report_of(1);
   const auto b = report_of(2);
