@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Opens `dqlcs report`'s index.html in headless Chromium (Debian's chromium, from tools/setup.sh)
 # as a reader would, offline, and checks that:
-#   - every figure is in the rendered page (8 <figure>s, each with an inline <svg>);
+#   - every figure is in the rendered page (9 <figure>s, each with an inline <svg>);
 #   - the page fetches nothing: its Content-Security-Policy forbids every load, the browser's
 #     console reports no violation or failed load, and its net log requests no file but the page;
 #   - the screenshot is not blank: its PNG is many times larger than a blank page's of the same size.
@@ -31,7 +31,7 @@ run_chromium p1 --enable-logging=stderr --v=0 --log-net-log="$work/net.json" --d
 fail=0
 figures=$(grep -o '<figure id="fig-[^"]*">' "$work/dom.html" | wc -l)
 svgs=$(grep -o '<svg ' "$work/dom.html" | wc -l)
-if [ "$figures" -ne 8 ] || [ "$svgs" -lt 8 ]; then echo "FAIL: the rendered page has $figures figures and $svgs pictures, not 8"; fail=1; fi
+if [ "$figures" -ne 9 ] || [ "$svgs" -lt 9 ]; then echo "FAIL: the rendered page has $figures figures and $svgs pictures, not 9"; fail=1; fi
 if ! grep -q 'claims hold' "$work/dom.html"; then echo "FAIL: the rendered page lacks its verdict summary"; fail=1; fi
 if grep -E "Content Security Policy|Failed to load|ERR_" "$work/console.log" | grep -q CONSOLE; then
   echo "FAIL: the page tried to fetch something:"; grep CONSOLE "$work/console.log"; fail=1

@@ -13,17 +13,11 @@
 namespace dqlcs::app {
 namespace {
 
-/// The condition width of the module that drives in session `s` (a peer group: its first member).
-std::uint8_t driver_bits(const dsl::ScenarioModel& m, std::uint32_t s) {
+/// The module that drives in session `s` (of a peer group: its first member, whose condition and
+/// action widths all members share).
+std::uint32_t driving_module(const dsl::ScenarioModel& m, std::uint32_t s) {
   const Session& session = m.plan.sessions[s];
-  const std::uint32_t u = session.driver ? *session.driver : (m.arch.peer ? m.arch.peer->members.front() : 0);
-  return m.arch.condition_bits(u);
-}
-
-std::uint8_t action_bits_of(const dsl::ScenarioModel& m, std::uint32_t s) {
-  const Session& session = m.plan.sessions[s];
-  const std::uint32_t u = session.driver ? *session.driver : (m.arch.peer ? m.arch.peer->members.front() : 0);
-  return m.arch.modules[u].output_bits;
+  return session.driver ? *session.driver : (m.arch.peer ? m.arch.peer->members.front() : 0);
 }
 
 } // namespace
@@ -46,8 +40,9 @@ void PathRecorder::record(const devices::TraceEvent& e) {
 }
 
 void PathRecorder::end_trial(const TrialRecord& t, const devices::Pose& final_pose) {
-  const std::uint8_t cb = driver_bits(m_, t.session);
-  const std::uint8_t ab = action_bits_of(m_, t.session);
+  const std::uint32_t driver = driving_module(m_, t.session);
+  const std::uint8_t cb = m_.arch.condition_bits(driver);
+  const std::uint8_t ab = m_.arch.modules[driver].output_bits;
   for (auto& p : trial_) {
     p.trial = t.trial;
     p.condition = bit_string(static_cast<std::uint32_t>(std::stoul(p.condition)), cb);
