@@ -121,6 +121,24 @@ std::size_t nearest_object(const WorldMap& map, const Vec2& center, double radiu
   return best;
 }
 
+Vec2 nearest_point(const WorldMap& map, std::size_t object, const Vec2& p) {
+  auto on_circle = [&](const Vec2& c, double r) {
+    const Vec2 d = p - c;
+    const double n = d.norm();
+    return n == 0.0 ? c : Vec2(c + d * (r / n));
+  };
+  if (object < map.beacons.size()) return on_circle(map.beacons[object].position, map.beacons[object].radius_m);
+  object -= map.beacons.size();
+  if (object < map.circles.size()) return on_circle(map.circles[object].center, map.circles[object].radius_m);
+  object -= map.circles.size();
+  if (object >= map.walls.size()) return p;
+  const WallSegment& w = map.walls[object];
+  const Vec2 e = w.to - w.from;
+  const double len2 = e.squaredNorm();
+  const double t = len2 == 0.0 ? 0.0 : std::clamp((p - w.from).dot(e) / len2, 0.0, 1.0);
+  return w.from + t * e;
+}
+
 std::string object_name(const WorldMap& map, std::size_t object) {
   if (object < map.beacons.size()) return "beacon " + map.beacons[object].name;
   object -= map.beacons.size();

@@ -94,6 +94,7 @@ TrialResult RobotWorld::run_trial(const TrialContext& ctx, Agent& agent) {
   trial.base.advance_to(trial.sched.now());
   trial.base_link.close_motion();
   last_pose_ = trial.base.pose();
+  last_estop_ = trial.estop.contact();
   counters_.events = trial.sched.executed();
 
   TrialResult r;

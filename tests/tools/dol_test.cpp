@@ -67,7 +67,7 @@ TEST_CASE("rules: load then save without learning gives the same file - and the 
   s.start_from = &*reloaded.value;
   const auto replay2 = app::run_scenario(frozen, s);
   CHECK(replay2.trajectory_csv == replay1.trajectory_csv);
-  CHECK(app::trials_csv(frozen, replay2.trials) == app::trials_csv(frozen, replay1.trials));
+  CHECK(app::trials_csv(frozen, replay2) == app::trials_csv(frozen, replay1));
   // A trained policy, replayed without learning, does better than the untrained start did.
   CHECK(mean_cycles(replay1.trials, 1, 10) < mean_cycles(first.trials, 1, 10));
 }
@@ -207,7 +207,7 @@ TEST_CASE("peer and three-layer examples run and reproduce themselves", "[tools]
     m.plan.resize(10);
     const auto a = app::run_scenario(m);
     const auto b = app::run_scenario(m);
-    CHECK(app::trials_csv(m, a.trials) == app::trials_csv(m, b.trials));
+    CHECK(app::trials_csv(m, a) == app::trials_csv(m, b));
     CHECK(a.trials.size() == 10);
   }
 }

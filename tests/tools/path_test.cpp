@@ -36,7 +36,7 @@ TEST_CASE("path: a row per decision and an end row per trial, with the trial's o
     const auto& end = run.path[i++];
     CHECK(end.outcome == to_string(t.result.outcome));
     CHECK(end.time == t.result.duration);
-    CHECK(end.estop_cause.empty() == (t.result.outcome != Outcome::estop));
+    if (t.result.outcome == Outcome::estop) CHECK(!end.estop_cause.empty()); // (a goal trial may graze it too)
     estop_seen = estop_seen || !end.estop_cause.empty();
   }
   CHECK(estop_seen); // seed 3 drives into the beacon once in its first 40 trials
@@ -47,7 +47,7 @@ TEST_CASE("path: recording the path changes no result", "[tools]") {
   m.plan.resize(25);
   app::RunSettings with;
   with.path = true;
-  CHECK(app::trials_csv(m, app::run_scenario(m, with).trials) == app::trials_csv(m, app::run_scenario(m).trials));
+  CHECK(app::trials_csv(m, app::run_scenario(m, with)) == app::trials_csv(m, app::run_scenario(m)));
 }
 
 TEST_CASE("path: the figure draws the room and trials 1 and 17", "[tools]") {
@@ -68,4 +68,30 @@ TEST_CASE("path: the figure draws the room and trials 1 and 17", "[tools]") {
   CHECK(svg.find("data-trial=\"17\"") != std::string::npos);
   CHECK(svg.find("data-trial=\"2\"") == std::string::npos);
   CHECK(svg.find("goal (beacon") != std::string::npos);
+}
+
+TEST_CASE("trials.csv: the seed, and for an E-stop what it came close to, where, and the robot's heading", "[tools]") {
+  auto m = test::shipped("scenarios/thesis/approach_goal.toml", 3);
+  m.plan.resize(40);
+  const auto run = app::run_scenario(m);
+  const std::string csv = app::trials_csv(m, run);
+  CHECK(
+      csv.rfind(
+          "trial,session,start,cycles,outcome,sim_time_s,cost,seed,estop_cause,estop_x_m,estop_y_m,estop_heading_deg\n",
+          0) == 0);
+  std::size_t estops = 0;
+  for (std::size_t i = 0; i < run.trials.size(); ++i) {
+    if (run.trials[i].result.outcome != Outcome::estop) continue;
+    ++estops;
+    REQUIRE(run.estops[i]);
+    CHECK(run.estops[i]->object == "beacon goal"); // approach goal's room holds nothing else
+    // The contact point lies on the beacon's housing, and the robot within the clearance of it.
+    const auto& b = m.world.map.beacons[0];
+    CHECK((run.estops[i]->point - b.position).norm() == Approx(b.radius_m));
+    CHECK((run.estops[i]->robot.position - run.estops[i]->point).norm() <=
+          m.world.robot.radius_m + m.world.robot.estop.clearance_m + 1e-9);
+  }
+  CHECK(estops > 0);
+  CHECK(csv.find(",3,beacon goal,") != std::string::npos);
+  CHECK(csv.find(",goal,") != std::string::npos);
 }

@@ -36,10 +36,10 @@ void PathRecorder::record(const devices::TraceEvent& e) {
     p.action = std::to_string(e.action_bits);
     trial_.push_back(p);
   }
-  if (e.phase == Phase::estop) estop_cause_ = devices::object_name(m_.world.map, e.object);
 }
 
-void PathRecorder::end_trial(const TrialRecord& t, const devices::Pose& final_pose) {
+void PathRecorder::end_trial(const TrialRecord& t, const devices::Pose& final_pose,
+                             const std::optional<devices::EstopContact>& estop) {
   const std::uint32_t driver = driving_module(m_, t.session);
   const std::uint8_t cb = m_.arch.condition_bits(driver);
   const std::uint8_t ab = m_.arch.modules[driver].output_bits;
@@ -57,10 +57,9 @@ void PathRecorder::end_trial(const TrialRecord& t, const devices::Pose& final_po
   end.y_m = final_pose.position.y();
   end.heading_rad = final_pose.heading_rad;
   end.outcome = std::string(to_string(t.result.outcome));
-  if (t.result.outcome == Outcome::estop) end.estop_cause = estop_cause_;
+  if (estop) end.estop_cause = estop->object;
   points_.push_back(std::move(end));
   trial_.clear();
-  estop_cause_.clear();
   decisions_ = 0;
 }
 

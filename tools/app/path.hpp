@@ -3,9 +3,11 @@
 // robot's true pose when its sensors were read, which the learner never sees), written as
 // path.csv and drawn over the room.
 #include "dqlcs/core/experiment.hpp"
+#include "dqlcs/devices/estop_monitor.hpp"
 #include "dqlcs/devices/trace.hpp"
 #include "dqlcs/dsl/scenario.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,8 +31,9 @@ class PathRecorder final : public devices::TraceSink {
 public:
   explicit PathRecorder(const dsl::ScenarioModel& m) : m_(m) {}
   void record(const devices::TraceEvent& e) override;
-  /// The trial just ended at `final_pose`.
-  void end_trial(const TrialRecord& t, const devices::Pose& final_pose);
+  /// The trial just ended at `final_pose`, its E-stop (if any) at `estop`.
+  void end_trial(const TrialRecord& t, const devices::Pose& final_pose,
+                 const std::optional<devices::EstopContact>& estop);
   [[nodiscard]] const std::vector<PathPoint>& points() const { return points_; }
 
 private:
@@ -38,7 +41,6 @@ private:
   std::vector<PathPoint> points_;
   std::vector<PathPoint> trial_; ///< the running trial's decisions
   devices::TraceEvent sensed_{}; ///< the running cycle's first ping
-  std::string estop_cause_;
   std::uint32_t decisions_ = 0;
 };
 

@@ -86,7 +86,8 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
   devices::RobotWorld world(m.world, settings.path ? &path : nullptr);
   r.trials = run_experiment(world, *r.agent, m.plan, [&](const TrialRecord& t) {
     r.counters += world.last_counters();
-    if (settings.path) path.end_trial(t, world.last_pose());
+    r.estops.push_back(world.last_estop());
+    if (settings.path) path.end_trial(t, world.last_pose(), world.last_estop());
     if (settings.on_trial) settings.on_trial(t);
   });
   r.agent->set_observer(nullptr);
@@ -98,13 +99,20 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
   return r;
 }
 
-std::string trials_csv(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials) {
-  std::string s = "trial,session,start,cycles,outcome,sim_time_s,cost\n";
-  for (const auto& t : trials) {
+std::string trials_csv(const dsl::ScenarioModel& m, const RunResult& r) {
+  std::string s =
+      "trial,session,start,cycles,outcome,sim_time_s,cost,seed,estop_cause,estop_x_m,estop_y_m,estop_heading_deg\n";
+  for (std::size_t i = 0; i < r.trials.size(); ++i) {
+    const TrialRecord& t = r.trials[i];
     const auto& start = m.world.starts[t.start_index];
-    s += fmt::format("{},{},{},{},{},{},{}\n", t.trial, csv_field(m.plan.sessions[t.session].name),
+    s += fmt::format("{},{},{},{},{},{},{},{},", t.trial, csv_field(m.plan.sessions[t.session].name),
                      csv_field(start.name.empty() ? std::to_string(t.start_index + 1) : start.name), t.result.cycles,
-                     to_string(t.result.outcome), exact_seconds(t.result.duration), t.result.cost);
+                     to_string(t.result.outcome), exact_seconds(t.result.duration), t.result.cost, m.seed);
+    if (i < r.estops.size() && r.estops[i])
+      s += fmt::format("{},{:.3f},{:.3f},{:.1f}\n", csv_field(r.estops[i]->object), r.estops[i]->point.x(),
+                       r.estops[i]->point.y(), devices::to_deg(r.estops[i]->robot.heading_rad) + 0.0);
+    else
+      s += ",,,\n";
   }
   return s;
 }
@@ -266,7 +274,7 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
 
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,
                                                               bool expert) {
-  std::vector<std::pair<std::string, std::string>> files = {{"trials.csv", trials_csv(m, r.trials)}};
+  std::vector<std::pair<std::string, std::string>> files = {{"trials.csv", trials_csv(m, r)}};
   for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u)
     files.emplace_back("rules-" + m.arch.modules[u].name + ".csv", rules_csv(m, *r.agent, u));
   files.emplace_back("summary.json", summary_json(m, r, expert));

@@ -9,6 +9,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <utility>
@@ -31,8 +32,9 @@ struct RunResult {
   std::vector<TrialRecord> trials;
   devices::LinkCounters counters; ///< link and device counters summed over the trials
   std::unique_ptr<DqlcsAgent> agent;
-  std::string trajectory_csv;  ///< empty unless asked for
-  std::vector<PathPoint> path; ///< empty unless asked for
+  std::string trajectory_csv;                               ///< empty unless asked for
+  std::vector<PathPoint> path;                              ///< empty unless asked for
+  std::vector<std::optional<devices::EstopContact>> estops; ///< per trial: what its E-stop came close to
 };
 
 /// A rule base read from a file, for the modules it names (dqlcs-rules format, see rules_io.hpp).
@@ -57,7 +59,10 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings 
 std::string counters_json(const devices::LinkCounters& c);
 
 /// The output files' contents.
-std::string trials_csv(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials);
+/// trials.csv: trial,session,start,cycles,outcome,sim_time_s,cost,seed, and for a trial an E-stop
+/// ended, estop_cause,estop_x_m,estop_y_m,estop_heading_deg (the object, its nearest point, the
+/// robot's heading).
+std::string trials_csv(const dsl::ScenarioModel& m, const RunResult& r);
 /// Per classifier: whether it is the best of its condition, the first of lowest Q among the
 /// classifiers with the same condition (the `best` column of the rule tables).
 std::vector<bool> best_of_condition(const RuleBase& rb);

@@ -10,10 +10,20 @@
 #include "dqlcs/devices/geometry.hpp"
 #include "dqlcs/devices/trace.hpp"
 
+#include <optional>
+#include <string>
+
 namespace dqlcs::devices {
 
 struct EstopDef {
   double clearance_m = 0.05; ///< fires when the footprint comes this close to an object (ours)
+};
+
+/// What an E-stop came close to, and where (§5.1.4): why a trial ended.
+struct EstopContact {
+  std::string object;        ///< "wall north", "obstacle post", "beacon goal" (geometry.hpp object_name)
+  Vec2 point = Vec2::Zero(); ///< the object's point nearest the robot when it tripped
+  Pose robot;                ///< the robot then
 };
 
 /// The interrupt line the E-stop raises (the command computer's, §5.1.4).
@@ -34,6 +44,8 @@ public:
   void arm() { on_motion_changed(); }
   void on_motion_changed() override;
   void on_event(std::uint32_t kind, std::uint64_t arg) override;
+  /// Where it tripped, once it has.
+  [[nodiscard]] const std::optional<EstopContact>& contact() const { return contact_; }
 
 private:
   Scheduler& sched_;
@@ -42,7 +54,7 @@ private:
   const EstopDef& def_;
   B12Base& base_;
   std::uint64_t generation_ = 0; ///< of the latest solved contact; older events are stale
-  bool tripped_ = false;
+  std::optional<EstopContact> contact_;
   EstopInterrupt& line_;
   Tracer trace_;
 };

@@ -68,6 +68,8 @@ double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b);
 double clearance(const WorldMap& map, const Vec2& center, double radius);
 /// The object nearest the disc: an index over the map's beacons, then circles, then walls.
 std::size_t nearest_object(const WorldMap& map, const Vec2& center, double radius);
+/// The point of object `object` (nearest_object's index) nearest to `p`.
+Vec2 nearest_point(const WorldMap& map, std::size_t object, const Vec2& p);
 /// "beacon goal", "obstacle post", "wall north": what nearest_object's index names.
 std::string object_name(const WorldMap& map, std::size_t object);
 /// True when a circle obstacle or a wall cuts the straight line from `from` to `to`.

@@ -15,6 +15,7 @@
 #include "dqlcs/devices/trace.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,8 @@ public:
   [[nodiscard]] const LinkCounters& last_counters() const { return counters_; }
   /// The robot's pose when the last trial ended.
   [[nodiscard]] const Pose& last_pose() const { return last_pose_; }
+  /// What the E-stop came close to in the last trial, if it tripped.
+  [[nodiscard]] const std::optional<EstopContact>& last_estop() const { return last_estop_; }
   /// The decoded sensor message the world would send with the robot at `pose` (no timing, no
   /// misses): for tests and calibration, never for the learner.
   [[nodiscard]] Percept sense_at(const Pose& pose) const;
@@ -68,6 +71,7 @@ private:
   std::vector<RngStream> sonar_rngs_;
   LinkCounters counters_{};
   Pose last_pose_{};
+  std::optional<EstopContact> last_estop_;
 };
 
 } // namespace dqlcs::devices
