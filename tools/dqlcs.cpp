@@ -412,7 +412,7 @@ int check(const std::string& path, const std::vector<std::string>& sets) {
 int main(int argc, char** argv) {
   CLI::App app{"dqlcs: a deterministic discrete-event simulator of Curly, the thesis's B12 robot, learning with a\n"
                "(distributed) Q-learning classifier system. Scenarios are TOML files: see docs/scenario-reference.md."};
-  app.set_version_flag("--version", dqlcs::app::kToolVersion);
+  app.set_version_flag("--version,-V", dqlcs::app::kToolVersion);
   app.require_subcommand(1);
   app.footer("Exit status: 0 ok, 2 bad usage or bad scenario, 1 anything else.");
 

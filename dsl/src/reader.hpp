@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -224,7 +225,7 @@ public:
 
   /// A key this version no longer reads: an error at the key, saying why (`why`), not "unknown".
   void retired(std::string_view key, std::string_view why) {
-    used_.insert(std::string(key));
+    retired_.insert(std::string(key));
     for (auto&& [k, v] : t_)
       if (k.str() == key) d_.error(loc_of(k.source()), fmt::format("{} is no longer read: {}", name(key), why));
   }
@@ -233,10 +234,40 @@ public:
     if (finished_) return;
     finished_ = true;
     for (auto&& [k, v] : t_) {
-      if (used_.count(std::string(k.str())) == 0)
-        d_.error(loc_of(k.source()),
-                 fmt::format("unknown key '{}' in [{}]", k.str(), path_.empty() ? "top level" : path_));
+      if (used_.count(std::string(k.str())) != 0 || retired_.count(std::string(k.str())) != 0) continue;
+      std::string message = fmt::format("unknown key '{}' in [{}]", k.str(), path_.empty() ? "top level" : path_);
+      if (const auto near = closest_known(k.str())) message += fmt::format("; did you mean '{}'?", *near);
+      d_.error(loc_of(k.source()), message);
     }
+  }
+
+  /// Of the keys this table can hold (every key the reader asked for), the one nearest `key` by
+  /// edit distance (insertions, deletions, substitutions and swaps of neighbours), if it is near.
+  [[nodiscard]] std::optional<std::string> closest_known(std::string_view key) const {
+    std::optional<std::string> best;
+    std::size_t best_distance = std::max<std::size_t>(2, key.size() / 3) + 1;
+    for (const auto& known : used_) {
+      const std::size_t d = edit_distance(key, known);
+      if (d < best_distance) {
+        best_distance = d;
+        best = known;
+      }
+    }
+    return best;
+  }
+
+  /// Optimal string alignment distance: Levenshtein, plus the swap of two neighbours ("cylces").
+  static std::size_t edit_distance(std::string_view a, std::string_view b) {
+    std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+    for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i)
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+          d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    return d[a.size()][b.size()];
   }
 
   static std::string type_name(const toml::node& n) {
@@ -258,7 +289,8 @@ private:
   const toml::table& t_;
   std::string path_;
   Diags& d_;
-  std::set<std::string> used_;
+  std::set<std::string> used_;    ///< keys asked for: what the table may hold
+  std::set<std::string> retired_; ///< keys of earlier versions, reported by retired()
   bool finished_ = false;
 };
 

@@ -40,7 +40,7 @@ TEST_CASE("dsl overrides: KEY=VALUE parses and sets integers, floats and boolean
 TEST_CASE("dsl overrides: an override is checked like the file - unknown keys and bad values are errors", "[dsl]") {
   auto r = load_scenario(approach(), kApproach, {{"timing.modem_bawd", "1200"}});
   REQUIRE_FALSE(r.ok());
-  CHECK(r.errors[0].message == "unknown key 'modem_bawd' in [timing]");
+  CHECK(r.errors[0].message == "unknown key 'modem_bawd' in [timing]; did you mean 'modem_baud'?");
   r = load_scenario(approach(), kApproach, {{"timing.hold_s", "slow"}});
   REQUIRE_FALSE(r.ok());
   CHECK(r.errors[0].message == "timing.hold_s must be a number, not a string");

@@ -207,3 +207,14 @@ TEST_CASE("dsl: the E-stop's old poll_ms is an error that says the E-stop is exa
   const std::string t = replace(kBase, "[robot]\n", "[robot]\nestop = { clearance_m = 0.05, poll_ms = 20 }\n");
   scenario_should_fail(t, where(t, "poll_ms"), "robot.estop.poll_ms is no longer read");
 }
+
+TEST_CASE("dsl: a misspelt key or table is answered with the nearest one the table can hold", "[dsl]") {
+  const std::string t = replace(kBase, "epsilon = 0.1", "epsilon = 0.1\nepsilom = 0.2");
+  scenario_should_fail(t, where(t, "epsilom"), "unknown key 'epsilom' in [learner]; did you mean 'epsilon'?");
+  const std::string u = replace(kBase, "[learner]", "[learner]\nalhpa = 0.4");
+  scenario_should_fail(u, where(u, "alhpa"), "did you mean 'alpha'?"); // two letters swapped
+  const std::string far = kBase + "\n[zzzzzz]\n";
+  const auto r = dsl::load_scenario(far, "s.toml");
+  REQUIRE_FALSE(r.errors.empty());
+  CHECK(r.errors[0].message.find("did you mean") == std::string::npos); // nothing near: no guess
+}

@@ -19,6 +19,8 @@ function(expect_run code)
 endfunction()
 
 expect_run(0 ARGS --help STDOUT "run.*check")
+expect_run(0 ARGS --version STDOUT "dqlcs 0.3.0")
+expect_run(0 ARGS -V STDOUT "dqlcs 0.3.0")
 expect_run(0 ARGS run --help STDOUT "--trajectory")
 expect_run(0 ARGS run --help STDOUT "--path")
 expect_run(0 ARGS check --help STDOUT "file:line:col")

@@ -20,7 +20,7 @@
 
 namespace dqlcs::app {
 
-const char* const kToolVersion = "dqlcs 0.2.0";
+const char* const kToolVersion = "dqlcs 0.3.0";
 
 namespace {
 
