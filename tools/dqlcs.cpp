@@ -5,6 +5,7 @@
 #include "app/rules_io.hpp"
 #include "app/run.hpp"
 #include "app/sweep.hpp"
+#include "app/text.hpp"
 #include "app/timing.hpp"
 
 #include "dqlcs/dsl/scenario.hpp"
@@ -13,6 +14,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <iostream>
 #include <thread>
@@ -51,6 +53,7 @@ struct RunArgs {
   std::string out;
   bool trajectory = false;
   bool path = false;
+  std::string path_trials;
   bool expert = false;
   bool quiet = false;
   std::string save_rules;
@@ -82,7 +85,21 @@ int run(const RunArgs& a) {
   settings.start_from = start_rules ? &*start_rules : nullptr;
   settings.expert = a.expert;
   settings.trajectory = a.trajectory;
-  settings.path = a.path;
+  settings.path = a.path || !a.path_trials.empty();
+  if (!a.path_trials.empty()) {
+    settings.path_trials.clear();
+    for (const auto& item : dqlcs::app::csv_split(a.path_trials)) {
+      std::uint32_t t = 0;
+      const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), t);
+      if (item == "last") {
+        t = 0;
+      } else if (ec != std::errc{} || end != item.data() + item.size() || t == 0 || t > n) {
+        std::cerr << fmt::format("error: --path-trials: '{}' is not a trial of this run (1-{}, or 'last')\n", item, n);
+        return kBadInput;
+      }
+      settings.path_trials.push_back(t);
+    }
+  }
   std::uint32_t goals = 0;
   settings.on_trial = [&](const dqlcs::TrialRecord& t) {
     goals += t.result.outcome == dqlcs::Outcome::goal;
@@ -430,6 +447,8 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--path", ra.path,
                     "Also write path.csv (the robot's true pose at each decision, its condition and action, how each "
                     "trial ended and what set off an E-stop) and path.svg (trials 1 and 17 over the room, Fig. 6.6)");
+  run_cmd->add_option("--path-trials", ra.path_trials,
+                      "The trials path.svg draws, e.g. 1,17,last (implies --path; default 1,17)");
   run_cmd->add_flag("--expert", ra.expert, "Run the scenario's scripted [expert] policy instead of learning");
   run_cmd->add_flag("-q,--quiet", ra.quiet, "No per-trial lines, only the summary");
   run_cmd->add_option("--save-rules", ra.save_rules, "Save every module's rule base at the end (dqlcs-rules format)");

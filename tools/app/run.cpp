@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -91,7 +92,10 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
     if (settings.on_trial) settings.on_trial(t);
   });
   r.agent->set_observer(nullptr);
-  if (settings.path) r.path = path.points();
+  if (settings.path) {
+    r.path = path.points();
+    r.path_trials = settings.path_trials;
+  }
   if (settings.trajectory)
     r.trajectory_csv =
         "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after,sensors,inputs\n" +
@@ -283,12 +287,18 @@ std::vector<std::pair<std::string, std::string>> output_files(const dsl::Scenari
   if (!r.path.empty()) {
     files.emplace_back("path.csv", path_csv(r.path));
     std::vector<std::uint32_t> shown;
-    for (const std::uint32_t t : {1U, 17U})
-      if (t <= r.trials.size()) shown.push_back(t);
+    for (const std::uint32_t t : r.path_trials) {
+      const auto trial = t == 0 ? static_cast<std::uint32_t>(r.trials.size()) : t;
+      if (trial >= 1 && trial <= r.trials.size() && std::find(shown.begin(), shown.end(), trial) == shown.end())
+        shown.push_back(trial);
+    }
+    std::string which;
+    for (std::size_t i = 0; i < shown.size(); ++i)
+      which += (i == 0 ? "" : i + 1 == shown.size() ? " and " : ", ") + std::to_string(shown[i]);
     files.emplace_back(
         "path.svg",
         path_svg(m, r.path, shown,
-                 fmt::format("{}: paths of trials {} (Fig. 6.6)", m.name, shown.size() == 2 ? "1 and 17" : "1")));
+                 fmt::format("{}: paths of trial{} {} (Fig. 6.6)", m.name, shown.size() == 1 ? "" : "s", which)));
   }
   return files;
 }

@@ -34,6 +34,7 @@ struct RunResult {
   std::unique_ptr<DqlcsAgent> agent;
   std::string trajectory_csv;                               ///< empty unless asked for
   std::vector<PathPoint> path;                              ///< empty unless asked for
+  std::vector<std::uint32_t> path_trials;                   ///< the trials path.svg draws (RunSettings::path_trials)
   std::vector<std::optional<devices::EstopContact>> estops; ///< per trial: what its E-stop came close to
 };
 
@@ -45,7 +46,9 @@ struct SavedRules {
 struct RunSettings {
   bool expert = false;
   bool trajectory = false;
-  bool path = false;                      ///< record path.csv (the robot's pose at each decision)
+  bool path = false; ///< record path.csv (the robot's pose at each decision)
+  std::vector<std::uint32_t> path_trials = {
+      1, 17}; ///< the trials path.svg draws (0: the last); those beyond the run are left out
   const SavedRules* start_from = nullptr; ///< replaces the named modules' rule bases before the first trial
   UpdateObserver* observer = nullptr;     ///< also sees every learner update (not with `trajectory`)
   /// Called after every trial (progress output).
