@@ -15,8 +15,11 @@
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <sys/ioctl.h>
 #include <thread>
 #include <unistd.h>
 
@@ -46,6 +49,63 @@ std::optional<dqlcs::dsl::ScenarioModel> load(const std::string& path, const std
   return std::move(r.value);
 }
 
+/// `run`'s progress, on stderr (stdout keeps the summary): on a terminal one line redrawn in
+/// place, at most ten times a second, cut to the terminal's width; otherwise a plain line at
+/// every tenth of the run. Wall-clock time appears here only, never in an output file.
+class Progress {
+public:
+  Progress(std::uint32_t total, bool quiet)
+      : total_(total), quiet_(quiet), tty_(::isatty(::fileno(stderr)) != 0), start_(Clock::now()), drawn_(start_) {}
+
+  void update(std::uint32_t trial, std::uint32_t goals, std::string_view last, std::uint32_t cycles) {
+    if (quiet_) return;
+    const auto now = Clock::now();
+    const bool end = trial == total_;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double rate = elapsed > 0.0 ? trial / elapsed : 0.0;
+    const std::string left = rate > 0.0 ? duration_text((total_ - trial) / rate) : "?";
+    if (!tty_) {
+      const std::uint32_t step = std::max<std::uint32_t>(1, total_ / 10);
+      if (trial % step == 0 || end)
+        std::cerr << fmt::format("trial {}/{} ({:.0f}%): {:.0f} trials/s, {} left, {} goals so far\n", trial, total_,
+                                 100.0 * trial / total_, rate, left, goals);
+      return;
+    }
+    if (!end && now - drawn_ < std::chrono::milliseconds(100)) return;
+    drawn_ = now;
+    const std::size_t width = terminal_width();
+    std::string text = fmt::format(" {}/{} {:3.0f}%  {:.0f} trials/s  {} left  goals {}  last: {} in {} cycles", trial,
+                                   total_, 100.0 * trial / total_, rate, left, goals, last, cycles);
+    // A bar in what room is left, at least 10 wide; the line never reaches the last column.
+    const std::size_t room = width - 1;
+    if (text.size() + 12 <= room) {
+      const std::size_t bar = std::min<std::size_t>(30, room - text.size() - 2);
+      const auto filled = static_cast<std::size_t>(static_cast<double>(bar) * trial / total_);
+      text = "[" + std::string(filled, '#') + std::string(bar - filled, ' ') + "]" + text;
+    }
+    if (text.size() > room) text.resize(room);
+    std::cerr << '\r' << text << std::string(room - text.size(), ' ') << (end ? "\n" : "") << std::flush;
+  }
+
+private:
+  using Clock = std::chrono::steady_clock;
+  static std::string duration_text(double s) {
+    if (s < 60) return fmt::format("{:.0f} s", s);
+    if (s < 3600) return fmt::format("{:.0f} min {:02.0f} s", std::floor(s / 60), std::fmod(s, 60));
+    return fmt::format("{:.0f} h {:02.0f} min", std::floor(s / 3600), std::fmod(s / 60, 60));
+  }
+  static std::size_t terminal_width() {
+    winsize w{};
+    if (::ioctl(::fileno(stderr), TIOCGWINSZ, &w) == 0 && w.ws_col >= 20) return w.ws_col;
+    return 80;
+  }
+  std::uint32_t total_;
+  bool quiet_;
+  bool tty_;
+  Clock::time_point start_;
+  Clock::time_point drawn_;
+};
+
 struct RunArgs {
   std::string scenario;
   std::optional<std::uint64_t> seed;
@@ -71,7 +131,6 @@ int run(const RunArgs& a) {
     return kBadInput;
   }
   const std::string out = a.out.empty() ? fmt::format("out/{}", model->name) : a.out;
-  const bool tty = ::isatty(::fileno(stdout)) != 0;
   const std::uint32_t n = model->plan.trials();
 
   std::optional<dqlcs::app::SavedRules> start_rules;
@@ -101,25 +160,10 @@ int run(const RunArgs& a) {
     }
   }
   std::uint32_t goals = 0;
+  Progress progress(n, a.quiet);
   settings.on_trial = [&](const dqlcs::TrialRecord& t) {
     goals += t.result.outcome == dqlcs::Outcome::goal;
-    if (a.quiet) return;
-    if (tty) {
-      const int width = 30;
-      const int filled = static_cast<int>(static_cast<double>(width) * t.trial / n);
-      std::cout << fmt::format("\r[{:<{}}] trial {}/{}  last: {} in {} cycles  goals so far: {}   ",
-                               std::string(filled, '#'), width, t.trial, n, to_string(t.result.outcome),
-                               t.result.cycles, goals)
-                << std::flush;
-      if (t.trial == n) std::cout << '\n';
-    } else {
-      const auto& start = model->world.starts[t.start_index];
-      const std::string session =
-          model->plan.sessions.size() > 1 ? fmt::format("  session {:<10}", model->plan.sessions[t.session].name) : "";
-      std::cout << fmt::format("trial {:>4}{}  start {:<10}  {:<12}  {:>3} cycles  {:8.3f} s  cost {:.2f}\n", t.trial,
-                               session, start.name, to_string(t.result.outcome), t.result.cycles,
-                               t.result.duration.seconds(), t.result.cost);
-    }
+    progress.update(t.trial, goals, to_string(t.result.outcome), t.result.cycles);
   };
   dqlcs::app::RunResult r = dqlcs::app::run_scenario(*model, settings);
 
@@ -428,7 +472,8 @@ int check(const std::string& path, const std::vector<std::string>& sets) {
 
 int main(int argc, char** argv) {
   CLI::App app{"dqlcs: a deterministic discrete-event simulator of Curly, the thesis's B12 robot, learning with a\n"
-               "(distributed) Q-learning classifier system. Scenarios are TOML files: see docs/scenario-reference.md."};
+               "(distributed) Q-learning classifier system. Scenarios are TOML files: see docs/scenario-reference.md.",
+               "dqlcs"}; // usage lines name the program, not the path it was started by
   app.set_version_flag("--version,-V", dqlcs::app::kToolVersion);
   app.require_subcommand(1);
   app.footer("Exit status: 0 ok, 2 bad usage or bad scenario, 1 anything else.");
@@ -450,7 +495,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--path-trials", ra.path_trials,
                       "The trials path.svg draws, e.g. 1,17,last (implies --path; default 1,17)");
   run_cmd->add_flag("--expert", ra.expert, "Run the scenario's scripted [expert] policy instead of learning");
-  run_cmd->add_flag("-q,--quiet", ra.quiet, "No per-trial lines, only the summary");
+  run_cmd->add_flag("-q,--quiet", ra.quiet, "No progress on stderr, only the summary");
   run_cmd->add_option("--save-rules", ra.save_rules, "Save every module's rule base at the end (dqlcs-rules format)");
   run_cmd->add_option("--set", ra.sets, "Override a scenario key, KEY=VALUE (repeatable), e.g. timing.hold_s=0.5")
       ->allow_extra_args(false);

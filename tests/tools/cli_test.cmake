@@ -19,6 +19,7 @@ function(expect_run code)
 endfunction()
 
 expect_run(0 ARGS --help STDOUT "run.*check")
+expect_run(0 ARGS run --help STDOUT "Usage: dqlcs run ") # the program's name, not the path it was started by
 expect_run(0 ARGS --version STDOUT "dqlcs 0.3.0")
 expect_run(0 ARGS -V STDOUT "dqlcs 0.3.0")
 expect_run(0 ARGS run --help STDOUT "--trajectory")
@@ -59,7 +60,17 @@ list(LENGTH rows n)
 if(NOT n EQUAL 4)
   message(FATAL_ERROR "trials.csv should have a header and 3 rows, has ${n} lines")
 endif()
-expect_run(0 ARGS run scenarios/thesis/approach_goal.toml --expert --trials 2 --out "${WORK}/ag" STDOUT "trial +1 .*goal")
+expect_run(0 ARGS run scenarios/thesis/approach_goal.toml --expert --trials 2 --out "${WORK}/ag"
+           STDOUT "approach_goal: seed 1, 2 trials: 2 goal" STDERR "trial 2/2 \\(100%\\): .* trials/s")
+# Progress goes to stderr, a plain line at each tenth of the run when stderr is not a terminal.
+execute_process(COMMAND "${DQLCS}" run scenarios/thesis/approach_goal.toml --trials 50 --out "${WORK}/progress"
+                WORKING_DIRECTORY "${SRC}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(REGEX MATCHALL "trial [0-9]+/50" lines "${err}")
+list(LENGTH lines n)
+if(NOT rc EQUAL 0 OR NOT n EQUAL 10 OR out MATCHES "trial [0-9]+/")
+  message(FATAL_ERROR "a 50-trial run should print 10 progress lines on stderr and none on stdout:\n${err}")
+endif()
+expect_run(0 ARGS run scenarios/thesis/approach_goal.toml --trials 5 --quiet --out "${WORK}/progress-q")
 expect_run(2 ARGS run scenarios/examples/walls_two_beacons.toml --expert --out "${WORK}/wb" STDERR "--expert needs")
 
 # dqlcs timing
@@ -103,7 +114,11 @@ expect_run(0 ARGS run scenarios/thesis/approach_goal.toml --trials 2 --quiet --s
 expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --set timing.hold_s=slow --out "${WORK}/set-bad"
            STDERR "timing.hold_s must be a number, not a string")
 expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --set hold --out "${WORK}/set-bad" STDERR "--set takes KEY=VALUE")
-expect_run(0 ARGS run scenarios/thesis/seek_goal_modular.toml --trials 41 --out "${WORK}/sessions" STDOUT "trial +41  session locate")
+expect_run(0 ARGS run scenarios/thesis/seek_goal_modular.toml --trials 41 --out "${WORK}/sessions" STDERR "trial 41/41")
+file(STRINGS "${WORK}/sessions/trials.csv" session_rows REGEX "^41,locate,")
+if(NOT session_rows)
+  message(FATAL_ERROR "trial 41 of seek_goal_modular should belong to session locate")
+endif()
 
 # sweep and compare: outputs, and bad usage refused before anything runs.
 expect_run(0 ARGS sweep scenarios/thesis/approach_goal.toml --seeds 1-3 --trials 4 --jobs 2 --out "${WORK}/sw" --keep-runs
