@@ -1,6 +1,7 @@
 // The dqlcs command: run and check TOML scenarios of the thesis's robot-learning experiments.
 // Exit status: 0 ok, 2 bad usage or bad scenario, 1 anything else.
 #include "app/compare.hpp"
+#include "app/provenance.hpp"
 #include "app/report.hpp"
 #include "app/rules_io.hpp"
 #include "app/run.hpp"
@@ -18,7 +19,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <sys/ioctl.h>
 #include <thread>
 #include <unistd.h>
@@ -119,6 +122,7 @@ struct RunArgs {
   std::string save_rules;
   std::string load_rules;
   std::vector<std::string> sets;
+  std::string command; ///< recorded in summary.json
 };
 
 int run(const RunArgs& a) {
@@ -142,6 +146,14 @@ int run(const RunArgs& a) {
   }
   dqlcs::app::RunSettings settings;
   settings.start_from = start_rules ? &*start_rules : nullptr;
+  settings.command = a.command;
+  if (!a.load_rules.empty()) {
+    std::ifstream in(a.load_rules, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    settings.load_rules_file = a.load_rules;
+    settings.load_rules_bytes = bytes.str();
+  }
   settings.expert = a.expert;
   settings.trajectory = a.trajectory;
   settings.path = a.path || !a.path_trials.empty();
@@ -479,6 +491,7 @@ int main(int argc, char** argv) {
   app.footer("Exit status: 0 ok, 2 bad usage or bad scenario, 1 anything else.");
 
   RunArgs ra;
+  ra.command = dqlcs::app::command_line(argc, argv);
   auto* run_cmd = app.add_subcommand(
       "run",
       "Run a scenario's sessions and trials; write trials.csv, rules-<module>.csv, summary.json, learning-curve.svg");
@@ -500,7 +513,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--set", ra.sets, "Override a scenario key, KEY=VALUE (repeatable), e.g. timing.hold_s=0.5")
       ->allow_extra_args(false);
   run_cmd->add_option("--load-rules", ra.load_rules,
-                      "Start from a saved rule base (its modules replace the scenario's fresh ones)");
+                      "Warm start from a saved rule base: its modules replace the scenario's fresh ones; trial numbers "
+                      "and random streams start afresh, so this is not a resume");
 
   std::string check_path;
   std::vector<std::string> check_sets;

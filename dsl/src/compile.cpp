@@ -45,6 +45,8 @@ public:
     ScenarioModel m;
     m.file = s_.file;
     m.includes = s_.includes;
+    m.source = s_.source;
+    m.overrides = s_.overrides;
     check_file_name(s_.name, "scenario.name");
     m.name = s_.name.value;
     m.description = s_.description;

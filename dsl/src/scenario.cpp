@@ -530,7 +530,7 @@ void expand_includes(toml::table& doc, const std::string& file, std::vector<std:
     }
     std::ostringstream text;
     text << in.rdbuf();
-    includes.push_back(IncludedFile{path, file, at});
+    includes.push_back(IncludedFile{path, file, at, text.str()});
     toml::table sub;
     try {
       sub = toml::parse(text.str(), path);
@@ -573,6 +573,8 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
   if (!result.errors.empty()) return result;
   ScenarioSpec s;
   s.file = file;
+  s.source = std::string(text);
+  s.overrides = overrides;
   s.includes = includes;
   Diags d(file, result.errors, &s.includes);
   {

@@ -111,6 +111,24 @@ expect_run(0 ARGS check scenarios/thesis/seek_goal_modular.toml STDOUT "session 
 # --set overrides any key, checked like the file
 expect_run(0 ARGS run scenarios/thesis/approach_goal.toml --trials 2 --quiet --set timing.hold_s=0.5 --out "${WORK}/set"
            STDOUT "approach_goal: seed 1, 2 trials")
+# summary.json records how the run was made: the tool, the scenario's hash, overrides, the command.
+file(READ "${WORK}/set/summary.json" summary)
+file(SHA256 "${SRC}/scenarios/thesis/approach_goal.toml" scenario_hash)
+file(SHA256 "${SRC}/scenarios/shared/curly.toml" include_hash)
+foreach(needle "\"tool\": \"dqlcs 0.3.0\"" "\"sha256\": \"${scenario_hash}\""
+        "{\"file\": \"../shared/curly.toml\", \"sha256\": \"${include_hash}\"}" "\"overrides\": [\"timing.hold_s=0.5\"]"
+        "\"command\": \"dqlcs run scenarios/thesis/approach_goal.toml --trials 2 --quiet --set timing.hold_s=0.5 --out ")
+  string(FIND "${summary}" "${needle}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "summary.json lacks ${needle}:\n${summary}")
+  endif()
+endforeach()
+file(READ "${WORK}/load/summary.json" summary)
+file(SHA256 "${WORK}/save/approach.rules" rules_hash)
+string(FIND "${summary}" "\"load_rules\": {\"file\": \"${WORK}/save/approach.rules\", \"sha256\": \"${rules_hash}\"}" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "summary.json should record the --load-rules file and its hash:\n${summary}")
+endif()
 expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --set timing.hold_s=slow --out "${WORK}/set-bad"
            STDERR "timing.hold_s must be a number, not a string")
 expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --set hold --out "${WORK}/set-bad" STDERR "--set takes KEY=VALUE")

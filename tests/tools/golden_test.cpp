@@ -14,6 +14,8 @@ void check_golden(const std::string& name, std::uint64_t seed) {
   const auto m = test::shipped("scenarios/thesis/" + name + ".toml", seed);
   app::RunSettings s;
   s.trajectory = true;
+  // As tools/regen-golden.sh runs it, from the source folder: summary.json records the command.
+  s.command = "dqlcs run scenarios/thesis/" + name + ".toml --seed 7 --trajectory --quiet --out tests/golden/" + name;
   const auto files = app::output_files(m, app::run_scenario(m, s), false);
   // The same set of files: a file the run no longer writes, or a new one, fails as a change does.
   std::set<std::string> produced, expected;

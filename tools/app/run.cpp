@@ -1,6 +1,9 @@
 #include "run.hpp"
 
+#include "provenance.hpp"
+#include "sha256.hpp"
 #include "svg.hpp"
+#include "sweep.hpp"
 #include "text.hpp"
 
 #include <fmt/format.h>
@@ -92,6 +95,9 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
     if (settings.on_trial) settings.on_trial(t);
   });
   r.agent->set_observer(nullptr);
+  r.command = settings.command;
+  r.load_rules_file = settings.load_rules_file;
+  if (!settings.load_rules_file.empty()) r.load_rules_sha256 = sha256_hex(settings.load_rules_bytes);
   if (settings.path) {
     r.path = path.points();
     r.path_trials = settings.path_trials;
@@ -253,9 +259,15 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
                     u == 0 ? "" : ", ", json_string(m.arch.modules[u].name), r.agent->learners()[u].rules().size(),
                     m.arch.condition_bits(u), m.arch.modules[u].output_bits);
   return fmt::format("{{\n"
-                     "  \"format\": \"dqlcs-summary/2\",\n"
+                     "  \"format\": \"dqlcs-summary/3\",\n"
+                     "  \"tool\": {},\n"
                      "  \"scenario\": {},\n"
                      "  \"file\": {},\n"
+                     "  \"sha256\": {},\n"
+                     "  \"includes\": {},\n"
+                     "  \"overrides\": {},\n"
+                     "  \"load_rules\": {},\n"
+                     "  \"command\": {},\n"
                      "  \"seed\": {},\n"
                      "  \"policy\": {},\n"
                      "  \"trials\": {},\n"
@@ -270,10 +282,16 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
                      "  \"link\": {},\n"
                      "  \"modules\": [{}]\n"
                      "}}\n",
-                     json_string(m.name), json_string(m.file), m.seed, expert ? "\"expert\"" : "\"qlcs\"", n, goal,
-                     timeout, estop, link_failure, mean_cycles(r.trials, 1, n), mean_cycles(r.trials, 1, k),
-                     mean_cycles(r.trials, n - k + 1, n), sessions, starts, cost, exact_seconds(total),
-                     counters_json(r.counters), modules);
+                     json_string(kToolVersion), json_string(m.name), json_string(m.file),
+                     json_string(sha256_hex(m.source)), includes_json(m), overrides_json(m.overrides),
+                     r.load_rules_file.empty()
+                         ? std::string("null")
+                         : fmt::format("{{\"file\": {}, \"sha256\": {}}}", json_string(r.load_rules_file),
+                                       json_string(r.load_rules_sha256)),
+                     r.command.empty() ? std::string("null") : json_string(r.command), m.seed,
+                     expert ? "\"expert\"" : "\"qlcs\"", n, goal, timeout, estop, link_failure,
+                     mean_cycles(r.trials, 1, n), mean_cycles(r.trials, 1, k), mean_cycles(r.trials, n - k + 1, n),
+                     sessions, starts, cost, exact_seconds(total), counters_json(r.counters), modules);
 }
 
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,

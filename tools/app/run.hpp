@@ -32,9 +32,12 @@ struct RunResult {
   std::vector<TrialRecord> trials;
   devices::LinkCounters counters; ///< link and device counters summed over the trials
   std::unique_ptr<DqlcsAgent> agent;
-  std::string trajectory_csv;                               ///< empty unless asked for
-  std::vector<PathPoint> path;                              ///< empty unless asked for
-  std::vector<std::uint32_t> path_trials;                   ///< the trials path.svg draws (RunSettings::path_trials)
+  std::string trajectory_csv;             ///< empty unless asked for
+  std::vector<PathPoint> path;            ///< empty unless asked for
+  std::vector<std::uint32_t> path_trials; ///< the trials path.svg draws (RunSettings::path_trials)
+  std::string command;                    ///< RunSettings::command
+  std::string load_rules_file;            ///< RunSettings::load_rules_file, and its bytes' SHA-256
+  std::string load_rules_sha256;
   std::vector<std::optional<devices::EstopContact>> estops; ///< per trial: what its E-stop came close to
 };
 
@@ -47,10 +50,13 @@ struct RunSettings {
   bool expert = false;
   bool trajectory = false;
   bool path = false; ///< record path.csv (the robot's pose at each decision)
-  std::vector<std::uint32_t> path_trials = {
-      1, 17}; ///< the trials path.svg draws (0: the last); those beyond the run are left out
+  /// The trials path.svg draws (0: the last); those beyond the run are left out.
+  std::vector<std::uint32_t> path_trials = {1, 17};
   const SavedRules* start_from = nullptr; ///< replaces the named modules' rule bases before the first trial
   UpdateObserver* observer = nullptr;     ///< also sees every learner update (not with `trajectory`)
+  std::string command;                    ///< the command line, recorded in summary.json (empty: none)
+  std::string load_rules_file;            ///< the file `start_from` was read from, as given
+  std::string load_rules_bytes;           ///< its bytes (hashed into summary.json)
   /// Called after every trial (progress output).
   std::function<void(const TrialRecord&)> on_trial;
 };

@@ -1,5 +1,6 @@
 #include "sweep.hpp"
 
+#include "provenance.hpp"
 #include "run.hpp"
 #include "sha256.hpp"
 #include "text.hpp"
@@ -31,13 +32,6 @@ struct RunDigest {
   std::vector<std::vector<Classifier>> rules;            ///< per ModuleOverSeeds, the final rule base
   std::vector<std::vector<bool>> best;
 };
-
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 void merge(ScenarioSweep& s, std::size_t seed_index, RunDigest&& d) {
   if (seed_index != s.per_seed.rows()) throw std::logic_error("sweep: runs merged out of seed order");
@@ -202,8 +196,8 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
   for (std::size_t i = 0; i < models.size(); ++i) {
     ScenarioSweep& s = out[i];
     s.model = models[i];
-    s.sha256 = sha256_hex(read_bytes(s.model.file));
-    for (const auto& inc : s.model.includes) s.include_sha256.emplace_back(inc.path, sha256_hex(read_bytes(inc.path)));
+    s.sha256 = sha256_hex(s.model.source);
+    s.include_sha256 = include_hashes(s.model);
     s.columns = metric_columns(s.model, settings.metrics);
     if (settings.probe)
       for (const auto& name : settings.probe(s.model).names) {

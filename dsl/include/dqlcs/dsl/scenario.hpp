@@ -40,11 +40,19 @@ struct Diagnostic {
   }
 };
 
+/// A value set from outside the file, e.g. {"timing.modem_baud", "1200"} (dqlcs timing --vary).
+/// The value is read as a TOML integer, float, boolean or else string, then checked like the file's.
+struct Override {
+  std::string key;   ///< dotted path of tables and the key
+  std::string value; ///< its text
+};
+
 /// A file a scenario includes (`include = "../shared/curly.toml"`), directly or through another.
 struct IncludedFile {
-  std::string path; ///< as opened: relative to the including file's folder
-  std::string from; ///< the including file
-  SourceLoc at;     ///< where the include stands in it
+  std::string path;      ///< as opened: relative to the including file's folder
+  std::string from;      ///< the including file
+  SourceLoc at;          ///< where the include stands in it
+  std::string text = {}; ///< its bytes, as read (for the provenance hashes of runs and sweeps)
 };
 
 template <class T>
@@ -124,6 +132,8 @@ struct SessionSpec {
 
 struct ScenarioSpec {
   std::string file;
+  std::string source;                 ///< the file's bytes, as read
+  std::vector<Override> overrides;    ///< applied to it, in order
   std::vector<IncludedFile> includes; ///< in the order they were read
   Located<std::string> name;
   std::string description;
@@ -166,7 +176,9 @@ struct ModuleInfo {
 };
 
 struct ScenarioModel {
-  std::string file;
+  std::string file;   ///< as given (a run records it as given: outputs never depend on the working directory)
+  std::string source; ///< the file's bytes, as read
+  std::vector<Override> overrides;    ///< the --set overrides it was compiled with, in order
   std::vector<IncludedFile> includes; ///< every file the scenario includes, in the order read
   std::string name;
   std::string description;
@@ -199,12 +211,6 @@ struct Result {
   [[nodiscard]] bool ok() const { return value.has_value() && errors.empty(); }
 };
 
-/// A value set from outside the file, e.g. {"timing.modem_baud", "1200"} (dqlcs timing --vary).
-/// The value is read as a TOML integer, float, boolean or else string, then checked like the file's.
-struct Override {
-  std::string key;   ///< dotted path of tables and the key
-  std::string value; ///< its text
-};
 /// "timing.modem_baud=1200" -> Override; nullopt without '=' or a key.
 std::optional<Override> parse_override(std::string_view text);
 

@@ -1,0 +1,27 @@
+#pragma once
+// How a run or a sweep was made, for the files it writes: the tool, the scenario's bytes (and
+// its includes') by SHA-256, the overrides, a rule base it started from, the command line.
+// Paths are recorded as given, or as the including file names them: never via the working directory.
+#include "dqlcs/dsl/scenario.hpp"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace dqlcs::app {
+
+/// Each included file, relative to the folder of the file that includes it, as the include
+/// names it ("../shared/curly.toml"), and the SHA-256 of its bytes as read.
+std::vector<std::pair<std::string, std::string>> include_hashes(const dsl::ScenarioModel& m);
+
+/// The JSON array [{"file": ..., "sha256": ...}, ...] of include_hashes.
+std::string includes_json(const dsl::ScenarioModel& m);
+
+/// The JSON array of the model's overrides as "KEY=VALUE" strings.
+std::string overrides_json(const std::vector<dsl::Override>& overrides);
+
+/// A command line as one string a shell would read back: the program named "dqlcs", each
+/// argument quoted when it holds anything beyond [A-Za-z0-9_./=,:+-].
+std::string command_line(int argc, const char* const* argv);
+
+} // namespace dqlcs::app
