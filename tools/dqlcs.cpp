@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <sys/ioctl.h>
 #include <thread>
@@ -482,6 +483,20 @@ int check(const std::string& path, const std::vector<std::string>& sets) {
 
 } // namespace
 
+/// Seeds as the scenario file allows them: 0 to 2^63 - 1 (not a negative number read modulo 2^64).
+const CLI::Validator kSeedRange =
+    CLI::Validator(
+        [](std::string& text) -> std::string {
+          std::uint64_t v = 0;
+          const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+          if (ec != std::errc{} || end != text.data() + text.size() ||
+              v > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+            return "a seed is a whole number from 0 to 9223372036854775807, not '" + text + "'";
+          return {};
+        },
+        "0..2^63-1")
+        .name("SEED");
+
 int main(int argc, char** argv) {
   CLI::App app{"dqlcs: a deterministic discrete-event simulator of Curly, the thesis's B12 robot, learning with a\n"
                "(distributed) Q-learning classifier system. Scenarios are TOML files: see docs/scenario-reference.md.",
@@ -496,7 +511,8 @@ int main(int argc, char** argv) {
       "run",
       "Run a scenario's sessions and trials; write trials.csv, rules-<module>.csv, summary.json, learning-curve.svg");
   run_cmd->add_option("scenario", ra.scenario, "Scenario file (TOML)")->required();
-  run_cmd->add_option("--seed", ra.seed, "Seed of every random stream (default: the scenario's [scenario] seed)");
+  run_cmd->add_option("--seed", ra.seed, "Seed of every random stream (default: the scenario's [scenario] seed)")
+      ->check(kSeedRange);
   run_cmd->add_option("--trials", ra.trials, "Number of trials (more than the scenario's extend its last start block)")
       ->check(CLI::Range(1U, 10'000'000U));
   run_cmd->add_option("--out", ra.out, "Output directory (default: out/<scenario name>)");
@@ -534,7 +550,7 @@ int main(int argc, char** argv) {
   auto* timing_cmd = app.add_subcommand(
       "timing", "Time the command computer's execution cycle: per-phase table, critical path, closed-form check");
   timing_cmd->add_option("scenario", ta.scenario, "Scenario file (TOML)")->required();
-  timing_cmd->add_option("--seed", ta.seed, "Seed of every random stream (default: the scenario's)");
+  timing_cmd->add_option("--seed", ta.seed, "Seed of every random stream (default: the scenario's)")->check(kSeedRange);
   timing_cmd->add_option("--cycles", ta.cycles, "Stop after the trial in which this many action cycles are reached")
       ->check(CLI::PositiveNumber);
   timing_cmd->add_option("--trace", ta.trace, "Write the run's events as Chrome trace-event JSON (Perfetto)");

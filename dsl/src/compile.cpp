@@ -360,9 +360,22 @@ private:
       if (c.at_most) hi = c.at_most->value;
       if (!c.equals && !c.at_least && !c.at_most)
         d_.error(c.loc, "a goal condition needs equals = <value>, or at_least / at_most");
-      if (lo < 0 || hi > top || lo > hi)
-        d_.error(c.loc,
-                 fmt::format("goal condition on '{}' can never hold: its values are 0..{}", c.sensor.value, top));
+      if (c.equals || c.at_least || c.at_most) {
+        const std::string& name = c.sensor.value;
+        if (lo > hi)
+          d_.error(c.loc,
+                   fmt::format("goal condition on '{}' can never hold: at_least {} is above at_most {}", name, lo, hi));
+        else if (hi < 0 || lo > top)
+          d_.error(c.loc, fmt::format("goal condition on '{}' can never hold: its values are 0..{}", name, top));
+        else if (lo <= 0 && hi >= top)
+          d_.error(c.loc,
+                   fmt::format("goal condition on '{}' always holds: its values are 0..{}, and {}..{} takes them all",
+                               name, top, lo, hi));
+        else if (lo < 0 || hi > top)
+          d_.error(c.loc,
+                   fmt::format("goal condition on '{}' reaches past its values 0..{}: say {} = {}", name, top,
+                               hi > top ? "at_most" : "at_least", hi > top ? top : 0));
+      }
       clause.lo = static_cast<std::uint32_t>(std::clamp<std::int64_t>(lo, 0, top));
       clause.hi = static_cast<std::uint32_t>(std::clamp<std::int64_t>(hi, 0, top));
       g.clauses.push_back(clause);

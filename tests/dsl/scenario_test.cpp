@@ -131,6 +131,19 @@ TEST_CASE("dsl: a goal that can never hold is an error", "[dsl]") {
   scenario_should_fail(t, where(t, "{ sensor = \"middle.range\", equals = 9"), "can never hold");
 }
 
+TEST_CASE("dsl: a goal that always holds, or reaches past the sensor's values, is an error that says which", "[dsl]") {
+  // middle.range has 3 bits here: values 0..7.
+  const std::string always = replace(kBase, "equals = 1 }", "at_most = 20 }");
+  scenario_should_fail(always, where(always, "{ sensor = \"middle.range\", at_most = 20"),
+                       "always holds: its values are 0..7");
+  const std::string past = replace(kBase, "equals = 1 }", "at_least = 2, at_most = 20 }");
+  scenario_should_fail(past, where(past, "{ sensor = \"middle.range\", at_least"),
+                       "reaches past its values 0..7: say at_most = 7");
+  const std::string crossed = replace(kBase, "equals = 1 }", "at_least = 5, at_most = 2 }");
+  scenario_should_fail(crossed, where(crossed, "{ sensor = \"middle.range\", at_least"),
+                       "at_least 5 is above at_most 2");
+}
+
 TEST_CASE("dsl: a cost term needs per_unit - or when and cost", "[dsl]") {
   const std::string t = replace(kBase, "per_unit = 10.0 }", "per_unit = 10.0, when = 0 }");
   scenario_should_fail(t, where(t, "{ sensor = \"middle.range\", per_unit"), "either per_unit");
