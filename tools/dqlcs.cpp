@@ -453,10 +453,14 @@ int report(const ReportArgs& a) {
   return kOk;
 }
 
-int check(const std::string& path, const std::vector<std::string>& sets) {
+int check(const std::string& path, const std::vector<std::string>& sets, bool print) {
   auto model = load(path, sets);
   if (!model) return kBadInput;
   const auto& m = *model;
+  if (print) { // the effective scenario alone, so that it can be saved and checked or run again
+    std::cout << m.effective;
+    return kOk;
+  }
   std::cout << fmt::format("{}: ok: scenario '{}', {} trials in {} session(s) from {} start pose(s)\n", path, m.name,
                            m.plan.trials(), m.plan.sessions.size(), m.world.starts.size());
   for (const auto& inc : m.includes)
@@ -539,6 +543,10 @@ int main(int argc, char** argv) {
   check_cmd->add_option("scenario", check_path, "Scenario file (TOML)")->required();
   check_cmd->add_option("--set", check_sets, "Check with a key overridden, KEY=VALUE (repeatable), as run takes it")
       ->allow_extra_args(false);
+  bool check_print = false;
+  check_cmd->add_flag("--print", check_print,
+                      "Print the effective scenario as TOML (includes merged, overrides applied) instead of a summary; "
+                      "check accepts it again");
 
   std::string rules_path;
   auto* rules_cmd = app.add_subcommand(
@@ -641,7 +649,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*run_cmd) return run(ra);
-    if (*check_cmd) return check(check_path, check_sets);
+    if (*check_cmd) return check(check_path, check_sets, check_print);
     if (*timing_cmd) return timing(ta);
     if (*sweep_cmd) return sweep(sa);
     if (*compare_cmd) return compare(ca);

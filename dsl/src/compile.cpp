@@ -47,6 +47,7 @@ public:
     m.includes = s_.includes;
     m.source = s_.source;
     m.overrides = s_.overrides;
+    m.effective = s_.effective;
     check_file_name(s_.name, "scenario.name");
     m.name = s_.name.value;
     m.description = s_.description;

@@ -575,6 +575,11 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
   s.file = file;
   s.source = std::string(text);
   s.overrides = overrides;
+  {
+    std::ostringstream toml_text;
+    toml_text << "# " << file << ", includes merged and overrides applied (dqlcs check --print)\n" << doc << '\n';
+    s.effective = toml_text.str();
+  }
   s.includes = includes;
   Diags d(file, result.errors, &s.includes);
   {

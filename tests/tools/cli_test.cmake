@@ -111,6 +111,7 @@ expect_run(0 ARGS check scenarios/thesis/seek_goal_modular.toml STDOUT "session 
 # --set overrides any key, checked like the file
 expect_run(0 ARGS run scenarios/thesis/approach_goal.toml --trials 2 --quiet --set timing.hold_s=0.5 --out "${WORK}/set"
            STDOUT "approach_goal: seed 1, 2 trials")
+expect_run(0 ARGS check scenarios/thesis/approach_goal.toml --set timing.hold_s=0.5 --print STDOUT "hold_s = 0.5")
 expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --seed -1 --out "${WORK}/seed-bad"
            STDERR "a seed is a whole number from 0 to 9223372036854775807, not '-1'")
 expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --seed 9223372036854775808 --out "${WORK}/seed-bad" STDERR "not '9223372036854775808'")

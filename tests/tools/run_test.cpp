@@ -163,3 +163,21 @@ TEST_CASE("run: every shipped scenario runs its first trials to a sane end", "[t
     }
   CHECK(n == 9);
 }
+
+TEST_CASE("check --print: the effective scenario is TOML that loads again and runs the same trials", "[tools]") {
+  for (const char* f : {"scenarios/thesis/seek_goal_modular.toml", "scenarios/examples/walls_two_beacons.toml"}) {
+    INFO(f);
+    auto r = dsl::load_scenario_file(std::string(DQLCS_SOURCE_DIR) + "/" + f, {dsl::Override{"timing.hold_s", "0.7"}});
+    REQUIRE(r.ok());
+    CHECK(r.value->effective.find("\ninclude =") == std::string::npos); // merged, not referenced
+    auto again = dsl::load_scenario(r.value->effective, "effective.toml");
+    for (const auto& e : again.errors) FAIL(e.to_string());
+    REQUIRE(again.ok());
+    CHECK(again.value->world.timing.hold == SimTime::from_ms(700));
+    auto a = *r.value;
+    auto b = *again.value;
+    a.plan.resize(12);
+    b.plan.resize(12);
+    CHECK(app::trials_csv(a, app::run_scenario(a)) == app::trials_csv(b, app::run_scenario(b)));
+  }
+}

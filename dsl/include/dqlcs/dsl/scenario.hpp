@@ -134,6 +134,7 @@ struct ScenarioSpec {
   std::string file;
   std::string source;                 ///< the file's bytes, as read
   std::vector<Override> overrides;    ///< applied to it, in order
+  std::string effective;              ///< the scenario as TOML, includes merged and overrides applied
   std::vector<IncludedFile> includes; ///< in the order they were read
   Located<std::string> name;
   std::string description;
@@ -179,6 +180,7 @@ struct ScenarioModel {
   std::string file;   ///< as given (a run records it as given: outputs never depend on the working directory)
   std::string source; ///< the file's bytes, as read
   std::vector<Override> overrides;    ///< the --set overrides it was compiled with, in order
+  std::string effective;              ///< the scenario as TOML, includes merged and overrides applied
   std::vector<IncludedFile> includes; ///< every file the scenario includes, in the order read
   std::string name;
   std::string description;
