@@ -553,6 +553,11 @@ int main(int argc, char** argv) {
       "rules",
       "Print rule tables as Tables 6.3/6.4 do, from a run directory, a rules-<module>.csv or a saved rule file");
   rules_cmd->add_option("path", rules_path, "Run directory, rules-<module>.csv or --save-rules file")->required();
+  dqlcs::app::RuleFilter rule_filter;
+  rules_cmd->add_flag("--best", rule_filter.best, "Only the best (lowest-Q) rule of each condition");
+  rules_cmd->add_flag("--visited", rule_filter.visited, "Only rules whose Q-value was updated at least once");
+  rules_cmd->add_option("--condition", rule_filter.condition,
+                        "Only conditions matching a pattern of 0, 1 and # (either), e.g. 0##1");
 
   TimingArgs ta;
   auto* timing_cmd = app.add_subcommand(
@@ -656,7 +661,7 @@ int main(int argc, char** argv) {
     if (*report_cmd) return report(rpa);
     if (*rules_cmd) {
       std::vector<std::string> errors;
-      const std::string text = dqlcs::app::print_rule_tables(rules_path, errors);
+      const std::string text = dqlcs::app::print_rule_tables(rules_path, errors, rule_filter);
       for (const auto& e : errors) std::cerr << e << '\n';
       if (!errors.empty()) return kBadInput;
       std::cout << text;

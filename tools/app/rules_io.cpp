@@ -169,7 +169,12 @@ dsl::Result<SavedRules> load_rules_file(const std::string& path, const dsl::Scen
   return load_rules(text, path, m);
 }
 
-std::string print_rule_tables(const std::string& path, std::vector<std::string>& errors) {
+std::string print_rule_tables(const std::string& path, std::vector<std::string>& errors, const RuleFilter& filter) {
+  for (const char c : filter.condition)
+    if (c != '0' && c != '1' && c != '#') {
+      errors.push_back(fmt::format("error: --condition '{}' may hold only 0, 1 and #", filter.condition));
+      return {};
+    }
   namespace fs = std::filesystem;
   std::vector<fs::path> files;
   if (fs::is_directory(path)) {
@@ -224,6 +229,26 @@ std::string print_rule_tables(const std::string& path, std::vector<std::string>&
         title(current);
       }
       const bool best = get("best") == "1";
+      if (filter.best && !col.count("best")) {
+        errors.push_back(f.string() +
+                         ": error: --best needs a rule table with a 'best' column (a run's rules-<module>.csv)");
+        return out;
+      }
+      if (filter.best && !best) continue;
+      if (filter.visited && (get("visits").empty() || get("visits") == "0")) continue;
+      if (!filter.condition.empty()) {
+        const std::string cond = get("condition");
+        if (cond.size() != filter.condition.size()) {
+          errors.push_back(
+              fmt::format("{}: error: --condition '{}' has {} characters; this module's conditions have {}", f.string(),
+                          filter.condition, filter.condition.size(), cond.size()));
+          return out;
+        }
+        bool match = true;
+        for (std::size_t i = 0; i < cond.size(); ++i)
+          match = match && (filter.condition[i] == '#' || filter.condition[i] == cond[i]);
+        if (!match) continue;
+      }
       double q = std::strtod(get("q").c_str(), nullptr);
       std::string interp = get("interpretation");
       if (!get("feeds").empty()) interp += "  -> feeds " + get("feeds");

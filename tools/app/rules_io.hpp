@@ -24,8 +24,15 @@ std::string save_rules(const dsl::ScenarioModel& m, const DqlcsAgent& agent);
 dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& file, const dsl::ScenarioModel& m);
 dsl::Result<SavedRules> load_rules_file(const std::string& path, const dsl::ScenarioModel& m);
 
+/// Which rules `dqlcs rules` prints (all, by default).
+struct RuleFilter {
+  bool best = false;     ///< only the best (lowest-Q) rule of each condition
+  bool visited = false;  ///< only rules whose Q-value was updated at least once
+  std::string condition; ///< only conditions matching this pattern: 0 and 1 must agree, # matches either
+};
+
 /// One rules-<module>.csv of a run directory or a saved rule file, printed as Tables 6.3/6.4 do:
 /// classifier number, binary representation, interpretation, Q-value, visits, best marked.
-std::string print_rule_tables(const std::string& path, std::vector<std::string>& errors);
+std::string print_rule_tables(const std::string& path, std::vector<std::string>& errors, const RuleFilter& filter = {});
 
 } // namespace dqlcs::app
