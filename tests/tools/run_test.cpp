@@ -181,3 +181,29 @@ TEST_CASE("check --print: the effective scenario is TOML that loads again and ru
     CHECK(app::trials_csv(a, app::run_scenario(a)) == app::trials_csv(b, app::run_scenario(b)));
   }
 }
+
+TEST_CASE("learning curve: a long run is drawn in bins, each bin with an E-stop marked once, the legend as drawn",
+          "[tools]") {
+  auto m = test::shipped("scenarios/thesis/approach_goal.toml", 2);
+  m.plan.resize(3000);
+  const auto run = app::run_scenario(m);
+  const std::string svg = app::learning_curve_svg(m, run.trials);
+  const std::size_t bin = 15; // 3000 trials in bins of ceil(3000 / 200)
+  CHECK(svg.find("mean cycles of 15 trials (band: their IQR)") != std::string::npos);
+  CHECK(svg.find("mean of last 150") != std::string::npos); // a twentieth of the run
+  std::size_t bins_with_estop = 0;
+  for (std::size_t b = 0; b < run.trials.size(); b += bin) {
+    bool any = false;
+    for (std::size_t i = b; i < std::min(b + bin, run.trials.size()); ++i)
+      any = any || run.trials[i].result.outcome == Outcome::estop;
+    bins_with_estop += any;
+  }
+  REQUIRE(bins_with_estop > 0);
+  std::size_t black_dots = 0;
+  for (std::size_t at = svg.find("fill=\"#000000\""); at != std::string::npos;
+       at = svg.find("fill=\"#000000\"", at + 1))
+    ++black_dots;
+  CHECK(black_dots == bins_with_estop + 1); // and the legend's dot
+  CHECK(svg.find("a bin with an E-stop") != std::string::npos);
+  CHECK(svg.size() < 60'000); // 200 points a series, not 3000
+}

@@ -126,11 +126,19 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
       for (const auto& [x, y] : s.points)
         svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"2.6\" fill=\"{}\"/>\n", px(x), py(y), s.color);
     if (!s.id.empty()) svg += "</g>\n";
+    // The legend's swatch is what the plot draws: a line, a band behind it, or a dot.
     const double ly = top + 14 + 20.0 * static_cast<double>(i);
-    svg += fmt::format(
-        "<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"{3}\" stroke-width=\"{4}\"/>"
-        "<text x=\"{5:.1f}\" y=\"{6:.1f}\">{7}</text>\n",
-        left + pw + 12, ly, left + pw + 32, s.color, s.line ? 2 : 5, left + pw + 38, ly + 4, xml_escape(s.name));
+    if (!s.band.empty())
+      svg +=
+          fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"20\" height=\"10\" fill=\"{}\" fill-opacity=\"0.18\"/>",
+                      left + pw + 12, ly - 5, s.color);
+    if (s.line)
+      svg += fmt::format(
+          "<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"{3}\" stroke-width=\"2\"/>",
+          left + pw + 12, ly, left + pw + 32, s.color);
+    if (s.markers)
+      svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3.2\" fill=\"{}\"/>", left + pw + 22, ly, s.color);
+    svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n", left + pw + 38, ly + 4, xml_escape(s.name));
   }
   return svg + "</svg>\n";
 }
