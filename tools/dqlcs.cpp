@@ -45,7 +45,22 @@ std::optional<dqlcs::dsl::ScenarioModel> load(const std::string& path, const std
     overrides.push_back(*o);
   }
   auto r = dqlcs::dsl::load_scenario_file(path, overrides);
-  for (const auto& e : r.errors) std::cerr << e.to_string() << '\n';
+  for (auto& e : r.errors) {
+    // An error without a place in the file came from an override: name the argument it came from
+    // (the last that sets the key: it is the one that stands).
+    if (e.loc.line == 0)
+      for (std::size_t k = overrides.size(); k-- > 0;) {
+        const std::string& key = overrides[k].key;
+        const std::string first = key.substr(0, key.find('.'));
+        const std::string last = key.substr(key.rfind('.') + 1);
+        if (e.message.find(key) != std::string::npos || e.message.find("'" + first + "'") != std::string::npos ||
+            e.message.find("'" + last + "'") != std::string::npos) {
+          e.message += fmt::format(" (from --set #{} '{}')", k + 1, sets[k]);
+          break;
+        }
+      }
+    std::cerr << e.to_string() << '\n';
+  }
   if (!r.ok()) {
     if (r.errors.size() > 1) std::cerr << fmt::format("{} errors; nothing was run\n", r.errors.size());
     return std::nullopt;

@@ -1,10 +1,12 @@
 // The distributed learners at scenario level: modular shaping's frozen thinkers, saved rule
 // bases, the thesis's comparison of the three architectures, and the sweep.
 #include "app/rules_io.hpp"
+
 #include "app/sweep.hpp"
 #include "app/timing.hpp"
 #include "dqlcs/core/stats.hpp"
 #include "test_support.hpp"
+#include <fmt/format.h>
 
 #include <catch2/catch.hpp>
 
@@ -249,4 +251,15 @@ TEST_CASE("trajectory: a combiner's rows carry the raw sensors and each thinker'
   std::size_t widest = 0;
   for (const auto& [cond, raw] : stands_for) widest = std::max(widest, raw.size());
   CHECK(widest > 1);
+}
+
+TEST_CASE("rules: a rule base of another scenario gives one error a module, not one a classifier", "[tools]") {
+  const auto mono = test::shipped("scenarios/thesis/monolithic.toml", 1);
+  std::string text = "# dqlcs-rules 1\nmodule,classifier,condition,action,q,visits\n";
+  for (int i = 1; i <= 1024; ++i) text += fmt::format("monolithic,{},000,00,0,0\n", i); // 3-bit conditions: wrong
+  const auto r = app::load_rules(text, "other.rules", mono);
+  REQUIRE(r.errors.size() == 2);
+  CHECK(r.errors[0].message.find("6-bit conditions") != std::string::npos);
+  CHECK(r.errors[1].message == "1023 more rows of module 'monolithic' not read after its first error (line 3)");
+  CHECK(r.errors[1].loc.line == 4);
 }

@@ -73,6 +73,10 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
     r.errors.push_back(
         dsl::Diagnostic{file, dsl::SourceLoc{line, static_cast<std::uint32_t>(col + 1), nullptr}, std::move(msg)});
   };
+  // After a module's first bad row its other rows are skipped, and counted once: a rule base
+  // for another scenario gives one error a module, not one a classifier.
+  std::map<std::string, std::uint32_t> failed;                            // module name -> the line of its first error
+  std::map<std::string, std::pair<std::uint32_t, std::uint32_t>> skipped; // -> first skipped line, rows
   std::map<std::uint32_t, std::vector<Classifier>> rules;
   std::istringstream in{std::string(text)};
   std::string line;
@@ -99,6 +103,22 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
       error(n, 0, fmt::format("a row has 6 fields ({}), not {}", kHeader, f.size()));
       continue;
     }
+    if (failed.count(f[0].first) != 0) {
+      auto& [first, count] = skipped[f[0].first];
+      if (count++ == 0) first = n;
+      continue;
+    }
+    const std::size_t errors_before = r.errors.size();
+    struct MarkFailed { // any error below marks the module failed
+      std::map<std::string, std::uint32_t>& failed;
+      const std::vector<dsl::Diagnostic>& errors;
+      std::size_t before;
+      const std::string& name;
+      std::uint32_t line;
+      ~MarkFailed() {
+        if (errors.size() > before) failed.emplace(name, line);
+      }
+    } mark{failed, r.errors, errors_before, f[0].first, n};
     const auto u = m.module_index(f[0].first);
     if (!u) {
       error(n, f[0].second, fmt::format("no module of scenario '{}' is named '{}'", m.name, f[0].first));
@@ -144,6 +164,10 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
     }
     list.push_back(Classifier{*cond, act->bits, q, visits});
   }
+  for (const auto& [name, where] : skipped)
+    error(where.first, 0,
+          fmt::format("{} more row{} of module '{}' not read after its first error (line {})", where.second,
+                      where.second == 1 ? "" : "s", name, failed.at(name)));
   if (!header && r.errors.empty()) error(n, 0, "the file has no header line and no rules");
   if (!r.errors.empty()) return r;
   SavedRules saved;
