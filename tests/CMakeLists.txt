@@ -67,3 +67,9 @@ set_tests_properties(report.renders_offline_in_chromium PROPERTIES TIMEOUT 600)
 
 # The code follows .clang-format (Debian 12's clang-format 14, from tools/setup.sh).
 add_test(NAME format.clang_format_clean COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format-check.sh ${PROJECT_SOURCE_DIR})
+
+# The outputs as a script reads them (Python's csv module, Debian's python3 from tools/setup.sh):
+# bit strings keep their leading zeros, numbers are numbers.
+add_test(NAME outputs.read_by_python_csv
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/read-outputs.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/read-outputs)
