@@ -502,6 +502,26 @@ int check(const std::string& path, const std::vector<std::string>& sets, bool pr
 
 } // namespace
 
+/// `--help` without the parser's type noise ("UINT:UINT in [1 - 10000000]"): an option shows a
+/// plain placeholder (N, X, TEXT) or its choices; its description gives the unit and default.
+class PlainFormatter final : public CLI::Formatter {
+public:
+  std::string make_option_opts(const CLI::Option* opt) const override {
+    if (opt->get_type_size() == 0) return {}; // a flag
+    const std::string type = opt->get_type_name();
+    std::string shown = type.substr(0, type.find(':'));
+    if (const auto brace = type.find('{'); brace != std::string::npos)
+      shown = type.substr(brace);
+    else if (shown == "UINT" || shown == "INT")
+      shown = "N";
+    else if (shown == "FLOAT")
+      shown = "X";
+    if (opt->get_expected_max() == CLI::detail::expected_max_vector_size) shown += " ...";
+    if (opt->get_required()) shown += " (required)";
+    return " " + shown;
+  }
+};
+
 /// Seeds as the scenario file allows them: 0 to 2^63 - 1 (not a negative number read modulo 2^64).
 const CLI::Validator kSeedRange =
     CLI::Validator(
@@ -521,6 +541,7 @@ int main(int argc, char** argv) {
                "(distributed) Q-learning classifier system. Scenarios are TOML files: see docs/scenario-reference.md.",
                "dqlcs"}; // usage lines name the program, not the path it was started by
   app.set_version_flag("--version,-V", dqlcs::app::kToolVersion);
+  app.formatter(std::make_shared<PlainFormatter>()); // before the subcommands, which take it over
   app.require_subcommand(1);
   app.footer("Exit status: 0 ok, 2 bad usage or bad scenario, 1 anything else.");
 

@@ -20,6 +20,12 @@ endfunction()
 
 expect_run(0 ARGS --help STDOUT "run.*check")
 expect_run(0 ARGS run --help STDOUT "Usage: dqlcs run ") # the program's name, not the path it was started by
+foreach(cmd run check rules timing sweep compare report)
+  execute_process(COMMAND "${DQLCS}" ${cmd} --help OUTPUT_VARIABLE help RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0 OR help MATCHES "UINT|FLOAT|TEXT:| in \\[")
+    message(FATAL_ERROR "dqlcs ${cmd} --help shows the parser's type noise:\n${help}")
+  endif()
+endforeach()
 expect_run(0 ARGS --version STDOUT "dqlcs 0.3.0")
 expect_run(0 ARGS -V STDOUT "dqlcs 0.3.0")
 expect_run(0 ARGS run --help STDOUT "--trajectory")
