@@ -13,18 +13,22 @@ compiler=()
 cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE="$type" "${compiler[@]}" -DDQLCS_BUILD_TESTS=OFF \
       -DDQLCS_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build "$build" --target dqlcs >/dev/null
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
-cd "$src"
+# Run exactly as tools/regen-golden.sh does (summary.json records the command line), in a
+# scratch folder that sees the scenarios through a link, so the golden files are never touched.
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+ln -s "$(cd "$src" && pwd)/scenarios" "$work/scenarios"
+dqlcs=$(cd "$build/tools" && pwd)/dqlcs
 status=0
-for s in $(cat tests/golden/scenarios.txt); do
-  "$build/tools/dqlcs" run "scenarios/thesis/$s.toml" --seed 7 --trajectory --quiet --out "$out/$s" >/dev/null
-  if ! diff <(ls "tests/golden/$s") <(ls "$out/$s") >/dev/null; then
+for s in $(cat "$src/tests/golden/scenarios.txt"); do
+  (cd "$work" && "$dqlcs" run "scenarios/thesis/$s.toml" --seed 7 --trajectory --quiet --out "tests/golden/$s" >/dev/null)
+  out="$work/tests/golden"
+  if ! diff <(ls "$src/tests/golden/$s") <(ls "$out/$s") >/dev/null; then
     echo "$type build ($cxx) writes other files than tests/golden/$s:"
-    diff <(ls "tests/golden/$s") <(ls "$out/$s") || true
+    diff <(ls "$src/tests/golden/$s") <(ls "$out/$s") || true
     status=1
   fi
-  for f in tests/golden/$s/*; do
+  for f in "$src"/tests/golden/$s/*; do
     if ! cmp -s "$f" "$out/$s/$(basename "$f")"; then
       echo "$type build ($cxx) differs from $f"
       status=1
