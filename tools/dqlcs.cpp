@@ -65,6 +65,7 @@ std::optional<dqlcs::dsl::ScenarioModel> load(const std::string& path, const std
     if (r.errors.size() > 1) std::cerr << fmt::format("{} errors; nothing was run\n", r.errors.size());
     return std::nullopt;
   }
+  for (const auto& w : r.value->warnings) std::cerr << w.to_string() << '\n';
   return std::move(r.value);
 }
 

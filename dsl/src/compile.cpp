@@ -3,7 +3,13 @@
 // cycles, one robot-driving root), sessions and trial coverage.
 #include "reader.hpp"
 
+#include "dqlcs/core/sensor_packet.hpp"
+#include "dqlcs/devices/protocol.hpp"
+#include "dqlcs/devices/sensors.hpp"
+
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace dqlcs::dsl {
 namespace {
@@ -66,7 +72,47 @@ public:
     if (d_.count() == 0) sessions(m);
     if (d_.count() == 0) labels(m);
     if (d_.count() == 0) expert(m);
+    if (d_.count() == 0) motion_per_cycle(m);
     return m;
+  }
+
+  /// A translation that carries the robot, in one execution cycle, more than this fraction of
+  /// the way from a start pose to the nearest object is worth a warning (ours): the learner sees
+  /// the world once a cycle, and such a step can run into what it has not yet seen.
+  static constexpr double kStepWarning = 0.5;
+
+  /// Motion per cycle is velocity × cycle time, and the cycle is the whole execution cycle of
+  /// §5.1.6 (closed form, at the longest pings, one motor command), not hold_s alone.
+  void motion_per_cycle(ScenarioModel& m) {
+    if (!s_.translation || m.world.starts.empty()) return;
+    SimTime pings{};
+    for (const auto& g : m.world.robot.groups)
+      pings += SimTime::from_seconds(devices::echo_time_s(std::nullopt, g.sonar));
+    const SimTime cycle = devices::closed_form_cycle(m.world.timing, m.world.robot.groups.size(), pings, 1, 0);
+    double nearest = std::numeric_limits<double>::infinity();
+    std::string start_name;
+    for (std::size_t i = 0; i < m.world.starts.size(); ++i) {
+      const auto& st = m.world.starts[i];
+      const double gap = devices::clearance(m.world.map, st.pose.position, m.world.robot.radius_m);
+      if (gap < nearest) {
+        nearest = gap;
+        start_name = st.name.empty() ? fmt::format("start {}", i + 1) : fmt::format("start '{}'", st.name);
+      }
+    }
+    if (!std::isfinite(nearest) || nearest <= 0.0) return;
+    for (const auto& a : s_.translation->value) {
+      const auto counts = hex4_value(a.velocity.value);
+      if (!counts) continue;
+      const double v = *counts * m.world.robot.base.translation_mps_per_count;
+      const double step = v * cycle.seconds();
+      if (step > kStepWarning * nearest)
+        d_.warning(a.velocity.loc,
+                   fmt::format("translation '{}' carries the robot {:.2f} m a cycle ({:.3f} m/s × {:.2f} s, the whole "
+                               "execution cycle, not hold_s alone): more than half the {:.2f} m from {} to "
+                               "the nearest object, so the E-stop may end many trials",
+                               a.label.value, step, v, cycle.seconds(), nearest, start_name),
+                   m.warnings);
+    }
   }
 
 private:

@@ -36,17 +36,25 @@ class Diags {
 public:
   Diags(std::string file, std::vector<Diagnostic>& out, const std::vector<IncludedFile>* includes = nullptr)
       : file_(std::move(file)), out_(out), includes_(includes) {}
-  void error(SourceLoc loc, std::string message) {
+  void error(SourceLoc loc, std::string message) { out_.push_back(located(loc, std::move(message))); }
+  /// A warning goes to `to`, not among the errors: the scenario still compiles.
+  void warning(SourceLoc loc, std::string message, std::vector<Diagnostic>& to) const {
+    Diagnostic d = located(loc, std::move(message));
+    d.warning = true;
+    to.push_back(std::move(d));
+  }
+  [[nodiscard]] std::size_t count() const { return out_.size(); }
+
+private:
+  Diagnostic located(SourceLoc loc, std::string message) const {
     Diagnostic d{file_, loc, std::move(message)};
     if (loc.file && !loc.file->empty() && *loc.file != file_) {
       d.file = *loc.file;
       if (includes_ != nullptr) d.included_from = include_chain(*includes_, d.file);
     }
-    out_.push_back(std::move(d));
+    return d;
   }
-  [[nodiscard]] std::size_t count() const { return out_.size(); }
 
-private:
   std::string file_;
   std::vector<Diagnostic>& out_;
   const std::vector<IncludedFile>* includes_;

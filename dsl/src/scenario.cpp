@@ -13,8 +13,9 @@ namespace dqlcs::dsl {
 
 std::string Diagnostic::to_string() const {
   const std::string from = included_from.empty() ? "" : " (included from " + included_from + ")";
-  if (loc.line == 0) return fmt::format("{}: error: {}{}", file, message, from);
-  return fmt::format("{}:{}:{}: error: {}{}", file, loc.line, loc.column, message, from);
+  const char* kind = warning ? "warning" : "error";
+  if (loc.line == 0) return fmt::format("{}: {}: {}{}", file, kind, message, from);
+  return fmt::format("{}:{}:{}: {}: {}{}", file, loc.line, loc.column, kind, message, from);
 }
 
 namespace {

@@ -231,3 +231,23 @@ TEST_CASE("dsl: a misspelt key or table is answered with the nearest one the tab
   REQUIRE_FALSE(r.errors.empty());
   CHECK(r.errors[0].message.find("did you mean") == std::string::npos); // nothing near: no guess
 }
+
+TEST_CASE("dsl: a translation that crosses half the way to the nearest object in one cycle is a warning, not an error",
+          "[dsl]") {
+  const auto quiet = load_scenario(kBase, "s.toml");
+  REQUIRE(quiet.ok());
+  CHECK(quiet.value->warnings.empty());
+  // Beacon 0.75 m away: 0.42 m of gap to its housing; forward at 0.22 m/s for the 1.26 s cycle of one
+  // sensor group is 0.28 m.
+  const std::string t = replace(kBase, "position_m = [1.0, 0.0]", "position_m = [0.75, 0.0]");
+  const auto r = load_scenario(t, "s.toml");
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  REQUIRE(r.value->warnings.size() == 1);
+  const auto& w = r.value->warnings[0];
+  CHECK(w.loc.line == where(t, "velocity = \"00DC\"", 11).line);
+  CHECK(w.to_string().find("s.toml:" + std::to_string(w.loc.line) + ":") == 0);
+  CHECK(w.to_string().find(": warning: translation 'fwd' carries the robot 0.28 m a cycle (0.220 m/s × 1.26 s") !=
+        std::string::npos);
+  CHECK(w.message.find("more than half the 0.42 m from start 1 to the nearest object") != std::string::npos);
+}

@@ -130,6 +130,10 @@ expect_run(0 ARGS check scenarios/thesis/seek_goal_modular.toml STDOUT "session 
 expect_run(0 ARGS run scenarios/thesis/approach_goal.toml --trials 2 --quiet --set timing.hold_s=0.5 --out "${WORK}/set"
            STDOUT "approach_goal: seed 1, 2 trials")
 expect_run(0 ARGS check scenarios/thesis/approach_goal.toml --set timing.hold_s=0.5 --print STDOUT "hold_s = 0.5")
+# A warning is printed, and check still succeeds: walls_two_beacons' fast translation from its
+# south-west corner start covers more than half the gap to the nearest wall in one cycle.
+expect_run(0 ARGS check scenarios/examples/walls_two_beacons.toml
+           STDOUT "ok: scenario" STDERR "warning: translation 'forward fast' carries the robot 0.32 m a cycle")
 expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --seed -1 --out "${WORK}/seed-bad"
            STDERR "a seed is a whole number from 0 to 9223372036854775807, not '-1'")
 expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --seed 9223372036854775808 --out "${WORK}/seed-bad" STDERR "not '9223372036854775808'")

@@ -29,6 +29,7 @@ struct Diagnostic {
   SourceLoc loc;
   std::string message;
   std::string included_from = {}; ///< for an error in an included file: "a.toml:1:11", then its own includer
+  bool warning = false;           ///< a warning: the scenario compiles, but a user should look
   /// "file:line:col: error: message", then " (included from a.toml:1:11)" for an included file
   [[nodiscard]] std::string to_string() const;
   /// An error of a whole file, or of something with no place in it (an override).
@@ -181,6 +182,7 @@ struct ScenarioModel {
   std::string source; ///< the file's bytes, as read
   std::vector<Override> overrides;    ///< the --set overrides it was compiled with, in order
   std::string effective;              ///< the scenario as TOML, includes merged and overrides applied
+  std::vector<Diagnostic> warnings;   ///< what compiles but deserves a look (check and run print them)
   std::vector<IncludedFile> includes; ///< every file the scenario includes, in the order read
   std::string name;
   std::string description;
