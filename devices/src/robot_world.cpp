@@ -14,12 +14,6 @@
 namespace dqlcs::devices {
 namespace {
 
-SimTime longest_echoes(const std::vector<SensorGroupDef>& groups) {
-  SimTime t{};
-  for (const auto& g : groups) t += SimTime::from_seconds(echo_time_s(std::nullopt, g.sonar));
-  return t;
-}
-
 /// The devices of one trial, wired together on the trial's scheduler.
 class Trial final : public TrialEnd {
 public:

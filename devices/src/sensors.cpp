@@ -58,4 +58,10 @@ GroupSample sample_group(const WorldMap& map, const Pose& robot, const SensorGro
   return s;
 }
 
+SimTime longest_echoes(const std::vector<SensorGroupDef>& groups) {
+  SimTime t{};
+  for (const auto& g : groups) t += SimTime::from_seconds(echo_time_s(std::nullopt, g.sonar));
+  return t;
+}
+
 } // namespace dqlcs::devices

@@ -85,10 +85,8 @@ public:
   /// §5.1.6 (closed form, at the longest pings, one motor command), not hold_s alone.
   void motion_per_cycle(ScenarioModel& m) {
     if (!s_.translation || m.world.starts.empty()) return;
-    SimTime pings{};
-    for (const auto& g : m.world.robot.groups)
-      pings += SimTime::from_seconds(devices::echo_time_s(std::nullopt, g.sonar));
-    const SimTime cycle = devices::closed_form_cycle(m.world.timing, m.world.robot.groups.size(), pings, 1, 0);
+    const SimTime cycle = devices::closed_form_cycle(m.world.timing, m.world.robot.groups.size(),
+                                                     devices::longest_echoes(m.world.robot.groups), 1, 0);
     double nearest = std::numeric_limits<double>::infinity();
     std::string start_name;
     for (std::size_t i = 0; i < m.world.starts.size(); ++i) {

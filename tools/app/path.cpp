@@ -32,9 +32,7 @@ void PathRecorder::record(const devices::TraceEvent& e) {
     p.x_m = sensed_.x_m;
     p.y_m = sensed_.y_m;
     p.heading_rad = sensed_.heading_rad;
-    p.condition = std::to_string(e.state); // widths are known when the trial ends (its session)
-    p.action = std::to_string(e.action_bits);
-    trial_.push_back(p);
+    trial_.push_back({p, e.state, e.action_bits});
   }
 }
 
@@ -43,11 +41,11 @@ void PathRecorder::end_trial(const TrialRecord& t, const devices::Pose& final_po
   const std::uint32_t driver = driving_module(m_, t.session);
   const std::uint8_t cb = m_.arch.condition_bits(driver);
   const std::uint8_t ab = m_.arch.modules[driver].output_bits;
-  for (auto& p : trial_) {
-    p.trial = t.trial;
-    p.condition = bit_string(static_cast<std::uint32_t>(std::stoul(p.condition)), cb);
-    p.action = bit_string(static_cast<std::uint32_t>(std::stoul(p.action)), ab);
-    points_.push_back(std::move(p));
+  for (auto& d : trial_) {
+    d.point.trial = t.trial;
+    d.point.condition = bit_string(d.state, cb);
+    d.point.action = bit_string(d.action_bits, ab);
+    points_.push_back(std::move(d.point));
   }
   PathPoint end;
   end.trial = t.trial;

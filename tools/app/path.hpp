@@ -39,7 +39,11 @@ public:
 private:
   const dsl::ScenarioModel& m_;
   std::vector<PathPoint> points_;
-  std::vector<PathPoint> trial_; ///< the running trial's decisions
+  struct Decided {
+    PathPoint point;
+    std::uint32_t state, action_bits; ///< written as bit strings once the trial's session is known
+  };
+  std::vector<Decided> trial_;   ///< the running trial's decisions
   devices::TraceEvent sensed_{}; ///< the running cycle's first ping
   std::uint32_t decisions_ = 0;
 };

@@ -108,61 +108,55 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
       if (count++ == 0) first = n;
       continue;
     }
+    // One row into its module's list; any error in it marks the module failed.
     const std::size_t errors_before = r.errors.size();
-    struct MarkFailed { // any error below marks the module failed
-      std::map<std::string, std::uint32_t>& failed;
-      const std::vector<dsl::Diagnostic>& errors;
-      std::size_t before;
-      const std::string& name;
-      std::uint32_t line;
-      ~MarkFailed() {
-        if (errors.size() > before) failed.emplace(name, line);
+    [&] {
+      const auto u = m.module_index(f[0].first);
+      if (!u) {
+        error(n, f[0].second, fmt::format("no module of scenario '{}' is named '{}'", m.name, f[0].first));
+        return;
       }
-    } mark{failed, r.errors, errors_before, f[0].first, n};
-    const auto u = m.module_index(f[0].first);
-    if (!u) {
-      error(n, f[0].second, fmt::format("no module of scenario '{}' is named '{}'", m.name, f[0].first));
-      continue;
-    }
-    const std::uint8_t cbits = m.arch.condition_bits(*u);
-    const std::uint8_t abits = m.arch.modules[*u].output_bits;
-    auto& list = rules[*u];
-    std::uint64_t number = 0;
-    const auto& num = f[1].first;
-    if (std::from_chars(num.data(), num.data() + num.size(), number).ec != std::errc{} || number != list.size() + 1) {
-      error(n, f[1].second,
-            fmt::format("classifier number must be {} (classifiers of '{}' are numbered in order)", list.size() + 1,
-                        f[0].first));
-      continue;
-    }
-    const auto cond = Condition::parse(f[2].first);
-    if (!cond || cond->length != cbits) {
-      error(n, f[2].second,
-            fmt::format("module '{}' has {}-bit conditions over 0, 1, #; \"{}\" does not fit", f[0].first, cbits,
-                        f[2].first));
-      continue;
-    }
-    const auto act = Condition::parse(f[3].first);
-    if (!act || act->length != abits || act->specificity() != abits) {
-      error(
-          n, f[3].second,
-          fmt::format("module '{}' has {}-bit actions of 0 and 1; \"{}\" does not fit", f[0].first, abits, f[3].first));
-      continue;
-    }
-    char* end = nullptr;
-    const double q = std::strtod(f[4].first.c_str(), &end);
-    if (f[4].first.empty() || end != f[4].first.c_str() + f[4].first.size() || !std::isfinite(q) || q < 0.0) {
-      error(n, f[4].second, fmt::format("q must be a number >= 0, not \"{}\"", f[4].first));
-      continue;
-    }
-    std::uint64_t visits = 0;
-    const auto& vis = f[5].first;
-    const auto [vend, vec] = std::from_chars(vis.data(), vis.data() + vis.size(), visits);
-    if (vis.empty() || vec != std::errc{} || vend != vis.data() + vis.size()) {
-      error(n, f[5].second, fmt::format("visits must be a whole number, not \"{}\"", vis));
-      continue;
-    }
-    list.push_back(Classifier{*cond, act->bits, q, visits});
+      const std::uint8_t cbits = m.arch.condition_bits(*u);
+      const std::uint8_t abits = m.arch.modules[*u].output_bits;
+      auto& list = rules[*u];
+      std::uint64_t number = 0;
+      const auto& num = f[1].first;
+      if (std::from_chars(num.data(), num.data() + num.size(), number).ec != std::errc{} || number != list.size() + 1) {
+        error(n, f[1].second,
+              fmt::format("classifier number must be {} (classifiers of '{}' are numbered in order)", list.size() + 1,
+                          f[0].first));
+        return;
+      }
+      const auto cond = Condition::parse(f[2].first);
+      if (!cond || cond->length != cbits) {
+        error(n, f[2].second,
+              fmt::format("module '{}' has {}-bit conditions over 0, 1, #; \"{}\" does not fit", f[0].first, cbits,
+                          f[2].first));
+        return;
+      }
+      const auto act = Condition::parse(f[3].first);
+      if (!act || act->length != abits || act->specificity() != abits) {
+        error(n, f[3].second,
+              fmt::format("module '{}' has {}-bit actions of 0 and 1; \"{}\" does not fit", f[0].first, abits,
+                          f[3].first));
+        return;
+      }
+      char* end = nullptr;
+      const double q = std::strtod(f[4].first.c_str(), &end);
+      if (f[4].first.empty() || end != f[4].first.c_str() + f[4].first.size() || !std::isfinite(q) || q < 0.0) {
+        error(n, f[4].second, fmt::format("q must be a number >= 0, not \"{}\"", f[4].first));
+        return;
+      }
+      std::uint64_t visits = 0;
+      const auto& vis = f[5].first;
+      const auto [vend, vec] = std::from_chars(vis.data(), vis.data() + vis.size(), visits);
+      if (vis.empty() || vec != std::errc{} || vend != vis.data() + vis.size()) {
+        error(n, f[5].second, fmt::format("visits must be a whole number, not \"{}\"", vis));
+        return;
+      }
+      list.push_back(Classifier{*cond, act->bits, q, visits});
+    }();
+    if (r.errors.size() > errors_before) failed.emplace(f[0].first, n);
   }
   for (const auto& [name, where] : skipped)
     error(where.first, 0,

@@ -2,11 +2,13 @@
 // Curly's sensor groups (§5.1.2, Fig. 5.6): per group one ultrasonic ranger, two IR goal-beacon
 // detectors ("Goal #1", "Goal #2") and one bumper obstacle sensor, at a mount offset and angle.
 #include "dqlcs/core/sensor_packet.hpp"
+#include "dqlcs/core/sim_time.hpp"
 #include "dqlcs/devices/geometry.hpp"
 
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace dqlcs::devices {
 
@@ -56,6 +58,9 @@ double echo_time_s(std::optional<double> distance_m, const SonarDef& s);
 bool ir_detects(const WorldMap& map, const Pose& sensor, const IrDetectorDef& d);
 /// True when any object lies inside the bumper's cone within its range.
 bool bumper_detects(const WorldMap& map, const Pose& sensor, const BumperDef& b);
+
+/// The longest a ping of every group takes, summed: each waiting out its maximum range (no echo).
+SimTime longest_echoes(const std::vector<SensorGroupDef>& groups);
 
 /// One group read at once: what the command computer packs, and the distance the ping answered.
 struct GroupSample {
