@@ -33,6 +33,7 @@ add_executable(dqlcs_tests
   tools/dol_test.cpp
   tools/sweep_test.cpp
   tools/report_test.cpp
+  tools/checkpoint_test.cpp
   dsl/override_test.cpp
   dsl/modules_test.cpp
   dsl/include_test.cpp
@@ -73,3 +74,9 @@ add_test(NAME format.clang_format_clean COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/form
 add_test(NAME outputs.read_by_python_csv
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/read-outputs.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/read-outputs)
+
+# Long runs resume exactly: a run killed with SIGKILL after a checkpoint, resumed, writes the
+# files of an uninterrupted run byte for byte.
+add_test(NAME run.resume_after_kill
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/resume-after-kill.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR})
+set_tests_properties(run.resume_after_kill PROPERTIES TIMEOUT 300)

@@ -5,6 +5,7 @@
 #include "app/report.hpp"
 #include "app/rules_io.hpp"
 #include "app/run.hpp"
+#include "app/sha256.hpp"
 #include "app/sweep.hpp"
 #include "app/text.hpp"
 #include "app/timing.hpp"
@@ -19,6 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -74,15 +76,17 @@ std::optional<dqlcs::dsl::ScenarioModel> load(const std::string& path, const std
 /// every tenth of the run. Wall-clock time appears here only, never in an output file.
 class Progress {
 public:
-  Progress(std::uint32_t total, bool quiet)
-      : total_(total), quiet_(quiet), tty_(::isatty(::fileno(stderr)) != 0), start_(Clock::now()), drawn_(start_) {}
+  /// `first`: trials done before this process started (a resumed run's), not in its rate.
+  Progress(std::uint32_t total, std::uint32_t first, bool quiet)
+      : total_(total), first_(first), quiet_(quiet), tty_(::isatty(::fileno(stderr)) != 0), start_(Clock::now()),
+        drawn_(start_) {}
 
   void update(std::uint32_t trial, std::uint32_t goals, std::string_view last, std::uint32_t cycles) {
     if (quiet_) return;
     const auto now = Clock::now();
     const bool end = trial == total_;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double rate = elapsed > 0.0 ? trial / elapsed : 0.0;
+    const double rate = elapsed > 0.0 ? (trial - first_) / elapsed : 0.0;
     const std::string left = rate > 0.0 ? duration_text((total_ - trial) / rate) : "?";
     if (!tty_) {
       const std::uint32_t step = std::max<std::uint32_t>(1, total_ / 10);
@@ -120,57 +124,112 @@ private:
     return 80;
   }
   std::uint32_t total_;
+  std::uint32_t first_;
   bool quiet_;
   bool tty_;
   Clock::time_point start_;
   Clock::time_point drawn_;
 };
 
-struct RunArgs {
-  std::string scenario;
-  std::optional<std::uint64_t> seed;
-  std::optional<std::uint32_t> trials;
-  std::string out;
-  bool trajectory = false;
-  bool path = false;
-  std::string path_trials;
-  bool expert = false;
-  bool quiet = false;
-  std::string save_rules;
-  std::string load_rules;
-  std::vector<std::string> sets;
-  std::string command; ///< recorded in summary.json
-};
+/// Reads DIR's checkpoint, for `run --resume DIR`; prints why not and returns nullopt when it
+/// cannot be resumed by this build.
+std::optional<dqlcs::app::Checkpoint> read_checkpoint(const std::string& dir) {
+  const std::string file = (std::filesystem::path(dir) / dqlcs::app::kCheckpointFile).string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    std::cerr << fmt::format("dqlcs run: error: --resume {}: there is no {} in it; a run leaves one only with "
+                             "--checkpoint-every N, until it finishes\n",
+                             dir, dqlcs::app::kCheckpointFile);
+    return std::nullopt;
+  }
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  std::string error;
+  auto c = dqlcs::app::parse_checkpoint(bytes.str(), error);
+  if (!c) {
+    std::cerr << fmt::format("dqlcs run: error: {}: {}\n", file, error);
+    return std::nullopt;
+  }
+  if (c->tool != dqlcs::app::kToolVersion) {
+    std::cerr << fmt::format("dqlcs run: error: {}: written by dqlcs {}, and this is {}; only the version that "
+                             "wrote a checkpoint resumes it exactly\n",
+                             file, c->tool, dqlcs::app::kToolVersion);
+    return std::nullopt;
+  }
+  return c;
+}
 
-int run(const RunArgs& a) {
+/// The scenario (and its includes) must be the bytes the checkpointed run read.
+bool same_scenario(const dqlcs::app::Checkpoint& c, const dqlcs::dsl::ScenarioModel& m) {
+  std::vector<std::string> changed;
+  if (dqlcs::app::sha256_hex(m.source) != c.scenario_sha256) changed.push_back(c.args.scenario);
+  const auto now = dqlcs::app::include_hashes(m);
+  for (const auto& [file, hash] : c.includes)
+    if (std::find(now.begin(), now.end(), std::make_pair(file, hash)) == now.end()) changed.push_back(file);
+  if (now.size() != c.includes.size() && changed.empty()) changed.emplace_back("its includes");
+  for (const auto& f : changed)
+    std::cerr << fmt::format("dqlcs run: error: --resume: {} has changed since the checkpoint was written; a "
+                             "resumed run needs the bytes the run started with\n",
+                             f);
+  return changed.empty();
+}
+
+int run(dqlcs::app::RunArgs a) {
+  namespace fs = std::filesystem;
+  std::optional<dqlcs::app::Checkpoint> resumed;
+  std::string out;
+  std::string shown_out; ///< as the user gave it, for the "wrote" line
+  if (!a.resume.empty()) {
+    // The run's own arguments and working directory come back from the checkpoint; the
+    // outputs go where the checkpoint is, whatever the directory is called now.
+    resumed = read_checkpoint(a.resume);
+    if (!resumed) return kBadInput;
+    out = fs::absolute(a.resume).lexically_normal().string();
+    shown_out = a.resume;
+    const bool quiet = a.quiet;
+    a = resumed->args;
+    a.quiet = quiet;
+    std::error_code ec;
+    fs::current_path(resumed->cwd, ec);
+    if (ec) {
+      std::cerr << fmt::format("dqlcs run: error: --resume: the run was started in {}, which is gone ({}); its "
+                               "paths are relative to it\n",
+                               resumed->cwd, ec.message());
+      return kBadInput;
+    }
+  } else if (a.scenario.empty()) {
+    std::cerr << "dqlcs run: error: give a scenario file, or --resume DIR to continue a checkpointed run\n";
+    return kBadInput;
+  }
   auto model = load(a.scenario, a.sets);
   if (!model) return kBadInput;
+  if (resumed && !same_scenario(*resumed, *model)) return kBadInput;
   if (a.seed) model->set_seed(*a.seed);
   if (a.trials) model->plan.resize(*a.trials);
   if (a.expert && model->expert.empty()) {
     std::cerr << a.scenario << ": error: --expert needs an [expert] table of rules in the scenario\n";
     return kBadInput;
   }
-  const std::string out = a.out.empty() ? fmt::format("out/{}", model->name) : a.out;
+  if (out.empty()) out = shown_out = a.out.empty() ? fmt::format("out/{}", model->name) : a.out;
   const std::uint32_t n = model->plan.trials();
 
   std::optional<dqlcs::app::SavedRules> start_rules;
-  if (!a.load_rules.empty()) {
+  dqlcs::app::RunSettings settings;
+  if (!a.load_rules.empty() && resumed) {
+    settings.load_rules_sha256 = resumed->load_rules_sha256; // the rule bases are the checkpoint's now
+  } else if (!a.load_rules.empty()) {
     auto loaded = dqlcs::app::load_rules_file(a.load_rules, *model);
     for (const auto& e : loaded.errors) std::cerr << e.to_string() << '\n';
     if (!loaded.ok()) return kBadInput;
     start_rules = std::move(loaded.value);
-  }
-  dqlcs::app::RunSettings settings;
-  settings.start_from = start_rules ? &*start_rules : nullptr;
-  settings.command = a.command;
-  if (!a.load_rules.empty()) {
     std::ifstream in(a.load_rules, std::ios::binary);
     std::ostringstream bytes;
     bytes << in.rdbuf();
-    settings.load_rules_file = a.load_rules;
-    settings.load_rules_bytes = bytes.str();
+    settings.load_rules_sha256 = dqlcs::app::sha256_hex(bytes.str());
   }
+  settings.start_from = start_rules ? &*start_rules : nullptr;
+  settings.load_rules_file = a.load_rules;
+  settings.command = a.command;
   settings.expert = a.expert;
   settings.trajectory = a.trajectory;
   settings.path = a.path || !a.path_trials.empty();
@@ -189,11 +248,30 @@ int run(const RunArgs& a) {
     }
   }
   std::uint32_t goals = 0;
-  Progress progress(n, a.quiet);
+  if (resumed) {
+    settings.resume = &resumed->state;
+    for (const auto& t : resumed->state.trials) goals += t.result.outcome == dqlcs::Outcome::goal;
+  }
+  Progress progress(n, settings.resume != nullptr ? settings.resume->done : 0, a.quiet);
   settings.on_trial = [&](const dqlcs::TrialRecord& t) {
     goals += t.result.outcome == dqlcs::Outcome::goal;
     progress.update(t.trial, goals, to_string(t.result.outcome), t.result.cycles);
   };
+  const std::string checkpoint = (fs::path(out) / dqlcs::app::kCheckpointFile).string();
+  if (a.checkpoint_every > 0) {
+    dqlcs::app::Checkpoint c;
+    c.tool = dqlcs::app::kToolVersion;
+    c.cwd = resumed ? resumed->cwd : fs::current_path().string();
+    c.args = a;
+    c.scenario_sha256 = dqlcs::app::sha256_hex(model->source);
+    c.includes = dqlcs::app::include_hashes(*model);
+    c.load_rules_sha256 = settings.load_rules_sha256;
+    settings.checkpoint_every = a.checkpoint_every;
+    settings.on_checkpoint = [c, &checkpoint](const dqlcs::app::RunState& s) mutable {
+      c.state = s;
+      dqlcs::app::write_file_atomically(checkpoint, dqlcs::app::checkpoint_text(c));
+    };
+  }
   dqlcs::app::RunResult r = dqlcs::app::run_scenario(*model, settings);
 
   const auto files = dqlcs::app::output_files(*model, r, a.expert);
@@ -201,13 +279,16 @@ int run(const RunArgs& a) {
   if (!a.save_rules.empty()) {
     dqlcs::app::write_file_atomically(a.save_rules, dqlcs::app::save_rules(*model, *r.agent));
   }
+  // The outputs are whole: a checkpoint left in their folder would only resume what is done.
+  std::error_code gone;
+  fs::remove(checkpoint, gone);
 
   const std::uint32_t k = std::min<std::uint32_t>(10, n);
   std::cout << fmt::format("{}: seed {}, {} trials: {} goal, {} not; mean cycles first {} {:.2f}, last {} {:.2f}\n",
                            model->name, model->seed, n, goals, n - goals, k, dqlcs::mean_cycles(r.trials, 1, k), k,
                            dqlcs::mean_cycles(r.trials, n - k + 1, n));
   std::cout << "wrote";
-  for (const auto& f : files) std::cout << ' ' << out << '/' << f.first;
+  for (const auto& f : files) std::cout << ' ' << (fs::path(shown_out) / f.first).string();
   if (!a.save_rules.empty()) std::cout << ' ' << a.save_rules;
   std::cout << '\n';
   return kOk;
@@ -546,39 +627,59 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer("Exit status: 0 ok, 2 bad usage or bad scenario, 1 anything else.");
 
-  RunArgs ra;
+  dqlcs::app::RunArgs ra;
   ra.command = dqlcs::app::command_line(argc, argv);
   auto* run_cmd = app.add_subcommand(
       "run",
       "Run a scenario's sessions and trials; write trials.csv, rules-<module>.csv, summary.json, learning-curve.svg");
-  run_cmd->add_option("scenario", ra.scenario, "Scenario file (TOML)")->required();
+  run_cmd->add_option("scenario", ra.scenario, "Scenario file (TOML); not with --resume")->type_name("FILE");
   run_cmd->add_option("--seed", ra.seed, "Seed of every random stream (default: the scenario's [scenario] seed)")
       ->check(kSeedRange);
   run_cmd->add_option("--trials", ra.trials, "Number of trials (more than the scenario's extend its last start block)")
       ->check(CLI::Range(1U, 10'000'000U));
-  run_cmd->add_option("--out", ra.out, "Output directory (default: out/<scenario name>)");
+  run_cmd->add_option("--out", ra.out, "Output directory (default: out/<scenario name>)")->type_name("DIR");
   run_cmd->add_flag("--trajectory", ra.trajectory,
                     "Also write trajectory.csv: one row per learner update, full precision");
   run_cmd->add_flag("--path", ra.path,
                     "Also write path.csv (the robot's true pose at each decision, its condition and action, how each "
                     "trial ended and what set off an E-stop) and path.svg (trials 1 and 17 over the room, Fig. 6.6)");
-  run_cmd->add_option("--path-trials", ra.path_trials,
-                      "The trials path.svg draws, e.g. 1,17,last (implies --path; default 1,17)");
+  run_cmd
+      ->add_option("--path-trials", ra.path_trials,
+                   "The trials path.svg draws, e.g. 1,17,last (implies --path; default 1,17)")
+      ->type_name("TRIALS");
   run_cmd->add_flag("--expert", ra.expert, "Run the scenario's scripted [expert] policy instead of learning");
   run_cmd->add_flag("-q,--quiet", ra.quiet, "No progress on stderr, only the summary");
-  run_cmd->add_option("--save-rules", ra.save_rules, "Save every module's rule base at the end (dqlcs-rules format)");
+  run_cmd->add_option("--save-rules", ra.save_rules, "Save every module's rule base at the end (dqlcs-rules format)")
+      ->type_name("FILE");
   run_cmd->add_option("--set", ra.sets, "Override a scenario key, KEY=VALUE (repeatable), e.g. timing.hold_s=0.5")
+      ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
-  run_cmd->add_option("--load-rules", ra.load_rules,
-                      "Warm start from a saved rule base: its modules replace the scenario's fresh ones; trial numbers "
-                      "and random streams start afresh, so this is not a resume");
+  run_cmd
+      ->add_option("--load-rules", ra.load_rules,
+                   "Warm start from a saved rule base: its modules replace the scenario's fresh ones; trial numbers "
+                   "and random streams start afresh, so this is not a resume")
+      ->type_name("FILE");
+  run_cmd
+      ->add_option("--checkpoint-every", ra.checkpoint_every,
+                   "Every N trials, save all the run needs to go on to DIR/checkpoint.dqlcs (atomically; removed "
+                   "when the run finishes)")
+      ->check(CLI::Range(1U, 10'000'000U));
+  auto* resume_opt = run_cmd
+                         ->add_option("--resume", ra.resume,
+                                      "Continue the checkpointed run in DIR with the arguments it was started with "
+                                      "(only --quiet may be added); "
+                                      "its files come out byte-identical to an uninterrupted run's")
+                         ->type_name("DIR");
+  for (auto* o : run_cmd->get_options())
+    if (o != resume_opt && o->get_name() != "--quiet" && o->get_name() != "--help") resume_opt->excludes(o);
 
   std::string check_path;
   std::vector<std::string> check_sets;
   auto* check_cmd =
       app.add_subcommand("check", "Validate a scenario: report every error as file:line:col, run nothing");
-  check_cmd->add_option("scenario", check_path, "Scenario file (TOML)")->required();
+  check_cmd->add_option("scenario", check_path, "Scenario file (TOML)")->type_name("FILE")->required();
   check_cmd->add_option("--set", check_sets, "Check with a key overridden, KEY=VALUE (repeatable), as run takes it")
+      ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
   bool check_print = false;
   check_cmd->add_flag("--print", check_print,
@@ -589,45 +690,57 @@ int main(int argc, char** argv) {
   auto* rules_cmd = app.add_subcommand(
       "rules",
       "Print rule tables as Tables 6.3/6.4 do, from a run directory, a rules-<module>.csv or a saved rule file");
-  rules_cmd->add_option("path", rules_path, "Run directory, rules-<module>.csv or --save-rules file")->required();
+  rules_cmd->add_option("path", rules_path, "Run directory, rules-<module>.csv or --save-rules file")
+      ->type_name("PATH")
+      ->required();
   dqlcs::app::RuleFilter rule_filter;
   rules_cmd->add_flag("--best", rule_filter.best, "Only the best (lowest-Q) rule of each condition");
   rules_cmd->add_flag("--visited", rule_filter.visited, "Only rules whose Q-value was updated at least once");
-  rules_cmd->add_option("--condition", rule_filter.condition,
-                        "Only conditions matching a pattern of 0, 1 and # (either), e.g. 0##1");
+  rules_cmd
+      ->add_option("--condition", rule_filter.condition,
+                   "Only conditions matching a pattern of 0, 1 and # (either), e.g. 0##1")
+      ->type_name("PATTERN");
 
   TimingArgs ta;
   auto* timing_cmd = app.add_subcommand(
       "timing", "Time the command computer's execution cycle: per-phase table, critical path, closed-form check");
-  timing_cmd->add_option("scenario", ta.scenario, "Scenario file (TOML)")->required();
+  timing_cmd->add_option("scenario", ta.scenario, "Scenario file (TOML)")->type_name("FILE")->required();
   timing_cmd->add_option("--seed", ta.seed, "Seed of every random stream (default: the scenario's)")->check(kSeedRange);
   timing_cmd->add_option("--cycles", ta.cycles, "Stop after the trial in which this many action cycles are reached")
       ->check(CLI::PositiveNumber);
-  timing_cmd->add_option("--trace", ta.trace, "Write the run's events as Chrome trace-event JSON (Perfetto)");
+  timing_cmd->add_option("--trace", ta.trace, "Write the run's events as Chrome trace-event JSON (Perfetto)")
+      ->type_name("FILE");
   timing_cmd->add_option("--format", ta.format, "Table format")->check(CLI::IsMember({"text", "csv", "json"}));
-  timing_cmd->add_option(
-      "--vary", ta.vary,
-      "What-if sweep: KEY=V1,V2,... over any numeric scenario key, e.g. timing.modem_baud=1200,2400,9600");
-  timing_cmd->add_option("--set", ta.sets, "Override a scenario key, KEY=VALUE (repeatable)")->allow_extra_args(false);
-  timing_cmd->add_option("--plot", ta.plot, "SVG of the sweep (default: out/<scenario>/whatif-<key>.svg)");
+  timing_cmd
+      ->add_option("--vary", ta.vary,
+                   "What-if sweep: KEY=V1,V2,... over any numeric scenario key, e.g. timing.modem_baud=1200,2400,9600")
+      ->type_name("KEY=V1,V2,...");
+  timing_cmd->add_option("--set", ta.sets, "Override a scenario key, KEY=VALUE (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  timing_cmd->add_option("--plot", ta.plot, "SVG of the sweep (default: out/<scenario>/whatif-<key>.svg)")
+      ->type_name("FILE");
 
   SweepArgs sa;
   auto* sweep_cmd = app.add_subcommand(
       "sweep", "Run scenarios over many seeds in parallel: learning curves and metrics over seeds, as median [IQR]");
-  sweep_cmd->add_option("scenarios", sa.scenarios, "Scenario files (TOML)")->required();
-  sweep_cmd->add_option("--seeds", sa.seeds, "Seeds, e.g. 1-1000 or 1,4,9 (default 1-30)");
+  sweep_cmd->add_option("scenarios", sa.scenarios, "Scenario files (TOML)")->type_name("FILE")->required();
+  sweep_cmd->add_option("--seeds", sa.seeds, "Seeds, e.g. 1-1000 or 1,4,9 (default 1-30)")->type_name("SEEDS");
   sweep_cmd->add_option("--trials", sa.trials, "Trials of each run (cuts the plan, or extends its last start block)")
       ->check(CLI::Range(1U, 10'000'000U));
   sweep_cmd
       ->add_option("--set", sa.sets,
                    "Override a scenario key in every scenario, KEY=VALUE (repeatable), e.g. "
                    "modules.locate.epsilon=0.05")
+      ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
   sweep_cmd->add_option("--jobs", sa.jobs, "Threads (default: all cores); no output depends on it");
-  sweep_cmd->add_option(
-      "--out", sa.out,
-      "Write DIR/<scenario>/curve.csv (per trial over seeds), seeds.csv (per seed, every metric), "
-      "sweep.json (aggregates, file hash, overrides, version) and rules-<module>.csv (each classifier over seeds)");
+  sweep_cmd
+      ->add_option(
+          "--out", sa.out,
+          "Write DIR/<scenario>/curve.csv (per trial over seeds), seeds.csv (per seed, every metric), "
+          "sweep.json (aggregates, file hash, overrides, version) and rules-<module>.csv (each classifier over seeds)")
+      ->type_name("DIR");
   sweep_cmd->add_flag("--keep-runs", sa.keep_runs, "Also keep each run's files in DIR/<scenario>/runs/seed-<N>/");
   sweep_cmd->add_option("--last", sa.last, "N of the last-N mean: trials at the end of each session (default 20)")
       ->check(CLI::Range(1U, 1'000'000U));
@@ -646,13 +759,18 @@ int main(int argc, char** argv) {
       app.add_subcommand("compare",
                          "Test scenarios against each other on one metric over the same seeds: Mann-Whitney U, A12, "
                          "bootstrap CI of the median difference; optional SVG of the median curves with IQR bands");
-  compare_cmd->add_option("scenarios", ca.scenarios, "Two or more scenario files (TOML)")->required();
-  compare_cmd->add_option("--seeds", ca.seeds, "Seeds (default 1-300: a claim about learning needs at least 300)");
-  compare_cmd->add_option("--metric", ca.metric,
-                          std::string("What to compare (default last20): ") + dqlcs::app::kMetricHelp);
+  compare_cmd->add_option("scenarios", ca.scenarios, "Two or more scenario files (TOML)")
+      ->type_name("FILE")
+      ->required();
+  compare_cmd->add_option("--seeds", ca.seeds, "Seeds (default 1-300: a claim about learning needs at least 300)")
+      ->type_name("SEEDS");
+  compare_cmd
+      ->add_option("--metric", ca.metric, std::string("What to compare (default last20): ") + dqlcs::app::kMetricHelp)
+      ->type_name("METRIC");
   compare_cmd->add_option("--trials", ca.trials, "Trials of each run (cuts the plan, or extends its last start block)")
       ->check(CLI::Range(1U, 10'000'000U));
   compare_cmd->add_option("--set", ca.sets, "Override a scenario key in every scenario, KEY=VALUE (repeatable)")
+      ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
   compare_cmd->add_option("--criterion", ca.criterion, "Cycles of the criterion metrics (default 15)")
       ->check(CLI::Range(0.0, 1e9));
@@ -660,18 +778,22 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1U, 100'000U));
   compare_cmd->add_option("--jobs", ca.jobs, "Threads (default: all cores); no result depends on it");
   compare_cmd->add_option("--format", ca.format, "text, csv or json")->check(CLI::IsMember({"text", "csv", "json"}));
-  compare_cmd->add_option("--plot", ca.plot, "Write an SVG of the median learning curves with IQR bands");
+  compare_cmd->add_option("--plot", ca.plot, "Write an SVG of the median learning curves with IQR bands")
+      ->type_name("FILE");
 
   ReportArgs rpa;
   auto* report_cmd = app.add_subcommand(
       "report",
       "Run chapter 6 over many seeds: an offline HTML page with every figure, verdicts.json with one computed "
       "verdict per claim, and data/ with every number shown");
-  report_cmd->add_option("--out", rpa.out, "Output directory")->required();
-  report_cmd->add_option("--seeds", rpa.seeds, "Seeds (default 1-200; a headline wants 1-1000)");
-  report_cmd->add_option("--scenarios", rpa.scenarios,
-                         "Folder with the five thesis scenarios and thesis-tables.csv (default scenarios/thesis)");
+  report_cmd->add_option("--out", rpa.out, "Output directory")->type_name("DIR")->required();
+  report_cmd->add_option("--seeds", rpa.seeds, "Seeds (default 1-200; a headline wants 1-1000)")->type_name("SEEDS");
+  report_cmd
+      ->add_option("--scenarios", rpa.scenarios,
+                   "Folder with the five thesis scenarios and thesis-tables.csv (default scenarios/thesis)")
+      ->type_name("DIR");
   report_cmd->add_option("--set", rpa.sets, "Override a key in every scenario, KEY=VALUE (repeatable)")
+      ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
   report_cmd->add_option("--bootstrap", rpa.bootstrap, "Resamples of the curves' bootstrap intervals (default 1000)")
       ->check(CLI::Range(1U, 100'000U));

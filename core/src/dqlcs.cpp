@@ -61,6 +61,13 @@ bool DqlcsAgent::drives(std::uint32_t module) const {
   return std::find(arch_.peer->members.begin(), arch_.peer->members.end(), module) != arch_.peer->members.end();
 }
 
+NamedStreams DqlcsAgent::random_streams() {
+  NamedStreams out;
+  for (auto& l : learners_) out.push_back({learner_stream_name(l.name()), &l.rng()});
+  out.push_back({"mediator", &mediator_});
+  return out;
+}
+
 void DqlcsAgent::begin_session(std::uint32_t session) {
   session_ = session;
   const Session& s = sessions_[session];

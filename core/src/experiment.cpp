@@ -71,13 +71,15 @@ void ExperimentPlan::resize(std::uint32_t n) {
 
 std::vector<TrialRecord> run_experiment(World& world, Agent& agent, const ExperimentPlan& plan,
                                         const std::function<void(const TrialRecord&)>& on_trial,
-                                        const std::function<bool()>& stop) {
+                                        const std::function<bool()>& stop, std::uint32_t done) {
   std::vector<TrialRecord> out;
-  out.reserve(plan.trials());
-  std::uint32_t t = 0;
-  for (std::uint32_t s = 0; s < plan.sessions.size(); ++s) {
+  if (done >= plan.trials()) return out;
+  out.reserve(plan.trials() - done);
+  const auto [first_session, first_k] = plan.locate(done + 1);
+  std::uint32_t t = done;
+  for (std::uint32_t s = first_session; s < plan.sessions.size(); ++s) {
     agent.begin_session(s);
-    for (std::uint32_t k = 1; k <= plan.sessions[s].trials; ++k) {
+    for (std::uint32_t k = s == first_session ? first_k : 1; k <= plan.sessions[s].trials; ++k) {
       const TrialContext ctx{++t, plan.sessions[s].start_for(k), s};
       TrialRecord rec{t, ctx.start_index, s, world.run_trial(ctx, agent)};
       if (on_trial) on_trial(rec);

@@ -14,6 +14,8 @@
 namespace dqlcs::devices {
 namespace {
 
+std::string sonar_stream_name(const std::string& group) { return "sonar." + group; }
+
 /// The devices of one trial, wired together on the trial's scheduler.
 class Trial final : public TrialEnd {
 public:
@@ -54,10 +56,17 @@ public:
 
 RobotWorld::RobotWorld(WorldModel model, TraceSink* trace)
     : model_(std::move(model)), trace_(trace), start_rng_(model_.seed, "start"), modem_rng_(model_.seed, "modem") {
-  for (const auto& g : model_.robot.groups) sonar_rngs_.emplace_back(model_.seed, "sonar." + g.name);
+  for (const auto& g : model_.robot.groups) sonar_rngs_.emplace_back(model_.seed, sonar_stream_name(g.name));
 }
 
 RobotWorld::~RobotWorld() = default;
+
+NamedStreams RobotWorld::random_streams() {
+  NamedStreams out{{"start", &start_rng_}, {"modem", &modem_rng_}};
+  for (std::size_t i = 0; i < sonar_rngs_.size(); ++i)
+    out.push_back({sonar_stream_name(model_.robot.groups[i].name), &sonar_rngs_[i]});
+  return out;
+}
 
 Percept RobotWorld::sense_at(const Pose& pose) const {
   Percept p;

@@ -85,3 +85,27 @@ TEST_CASE("experiment: the runner begins each session, passes each trial's start
       w2, a2, p, [&](const TrialRecord&) { ++n; }, [&] { return n == 3; });
   CHECK(stopped.size() == 3);
 }
+
+TEST_CASE("experiment: a run resumed after trial n runs trials n+1.. in their sessions with their starts", "[core]") {
+  const ExperimentPlan p = two_sessions();
+  CountingWorld whole_world;
+  SessionAgent whole_agent;
+  const auto whole = run_experiment(whole_world, whole_agent, p);
+  for (const std::uint32_t done : {0U, 3U, 5U, 6U, 8U}) {
+    CountingWorld world;
+    SessionAgent agent;
+    const auto rest = run_experiment(world, agent, p, {}, {}, done);
+    REQUIRE(rest.size() == 9 - done);
+    for (std::size_t i = 0; i < rest.size(); ++i) {
+      CHECK(rest[i].trial == whole[done + i].trial);
+      CHECK(rest[i].session == whole[done + i].session);
+      CHECK(rest[i].start_index == whole[done + i].start_index);
+    }
+    // The session the resumed trial belongs to begins again (its learners set up as in it).
+    CHECK(agent.sessions.front() == (done < 5 ? 0U : 1U));
+  }
+  CountingWorld world;
+  SessionAgent agent;
+  CHECK(run_experiment(world, agent, p, {}, {}, 9).empty());
+  CHECK(agent.sessions.empty());
+}

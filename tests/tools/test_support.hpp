@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace dqlcs::test {
 
@@ -20,8 +21,9 @@ inline std::string read_file(const std::string& path) {
 
 /// `relative` is e.g. "scenarios/thesis/approach_goal.toml". Read from the source tree (its
 /// includes with it), recorded under the relative name, whatever the working directory.
-inline dsl::ScenarioModel shipped(const std::string& relative, std::uint64_t seed) {
-  auto r = dsl::load_scenario_file(std::string(DQLCS_SOURCE_DIR) + "/" + relative);
+inline dsl::ScenarioModel shipped(const std::string& relative, std::uint64_t seed,
+                                  const std::vector<dsl::Override>& overrides = {}) {
+  auto r = dsl::load_scenario_file(std::string(DQLCS_SOURCE_DIR) + "/" + relative, overrides);
   for (const auto& e : r.errors) FAIL(e.to_string());
   REQUIRE(r.ok());
   r.value->file = relative;

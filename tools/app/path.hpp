@@ -9,6 +9,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dqlcs::app {
@@ -35,6 +36,8 @@ public:
   void end_trial(const TrialRecord& t, const devices::Pose& final_pose,
                  const std::optional<devices::EstopContact>& estop);
   [[nodiscard]] const std::vector<PathPoint>& points() const { return points_; }
+  /// Between trials: continue after `points` (a checkpoint's).
+  void restore(std::vector<PathPoint> points) { points_ = std::move(points); }
 
 private:
   const dsl::ScenarioModel& m_;

@@ -1,6 +1,7 @@
 #include "run.hpp"
 
 #include "provenance.hpp"
+#include "rules_io.hpp"
 #include "sha256.hpp"
 #include "svg.hpp"
 #include "sweep.hpp"
@@ -31,6 +32,44 @@ std::string ranges(const std::vector<std::size_t>& v) {
     i = j + 1;
   }
   return out;
+}
+
+/// The run's state between two trials (see RunState).
+RunState snapshot(const dsl::ScenarioModel& m, const NamedStreams& streams, const DqlcsAgent& agent, const RunResult& r,
+                  const std::string& trajectory_rows, const PathRecorder& path) {
+  RunState s;
+  s.done = static_cast<std::uint32_t>(r.trials.size());
+  for (const auto& n : streams) s.streams.emplace_back(n.name, n.stream->state());
+  s.rules = save_rules(m, agent);
+  s.trials = r.trials;
+  s.estops = r.estops;
+  s.counters = r.counters;
+  s.trajectory_rows = trajectory_rows;
+  s.path = path.points();
+  return s;
+}
+
+/// Puts a checkpoint's state back: every stream by its name, the rule bases, the outputs so far.
+void restore(const dsl::ScenarioModel& m, const RunState& s, const NamedStreams& streams, DqlcsAgent& agent,
+             RunResult& r, std::string& trajectory_rows, PathRecorder& path) {
+  std::string names;
+  for (const auto& n : streams) names += (names.empty() ? "" : ", ") + n.name;
+  std::string saved;
+  for (const auto& [name, st] : s.streams) saved += (saved.empty() ? "" : ", ") + name;
+  if (names != saved)
+    throw std::runtime_error(
+        fmt::format("the checkpoint's random streams ({}) are not this scenario's ({})", saved, names));
+  for (std::size_t i = 0; i < streams.size(); ++i) streams[i].stream->restore(s.streams[i].second);
+  auto rules = load_rules(s.rules, std::string(kCheckpointFile), m);
+  if (!rules.ok()) throw std::runtime_error("the checkpoint's rule bases: " + rules.errors.front().to_string());
+  for (auto& [u, rb] : rules.value->modules) agent.learners()[u].rules() = std::move(rb);
+  if (s.done > m.plan.trials() || s.trials.size() != s.done)
+    throw std::runtime_error(fmt::format("the checkpoint is after trial {}; this run has {}", s.done, m.plan.trials()));
+  r.trials = s.trials;
+  r.estops = s.estops;
+  r.counters = s.counters;
+  trajectory_rows = s.trajectory_rows;
+  path.restore(s.path);
 }
 
 } // namespace
@@ -67,7 +106,7 @@ DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert) {
           }
       }
     }
-    learners.emplace_back(md.name, std::move(rules), md.params, RngStream(m.seed, "learner." + md.name));
+    learners.emplace_back(md.name, std::move(rules), md.params, RngStream(m.seed, learner_stream_name(md.name)));
   }
   return DqlcsAgent(std::move(arch), m.plan.sessions, std::move(learners), RngStream(m.seed, "mediator"));
 }
@@ -81,7 +120,7 @@ void TrajectoryRecorder::on_update(const UpdateRecord& r) {
 RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings) {
   RunResult r;
   r.agent = std::make_unique<DqlcsAgent>(make_agent(m, settings.expert));
-  if (settings.start_from != nullptr)
+  if (settings.start_from != nullptr && settings.resume == nullptr)
     for (const auto& [u, rules] : settings.start_from->modules) r.agent->learners()[u].rules() = rules;
   TrajectoryRecorder recorder;
   if (settings.trajectory)
@@ -90,16 +129,29 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
     r.agent->set_observer(settings.observer);
   PathRecorder path(m);
   devices::RobotWorld world(m.world, settings.path ? &path : nullptr);
-  r.trials = run_experiment(world, *r.agent, m.plan, [&](const TrialRecord& t) {
-    r.counters += world.last_counters();
-    r.estops.push_back(world.last_estop());
-    if (settings.path) path.end_trial(t, world.last_pose(), world.last_estop());
-    if (settings.on_trial) settings.on_trial(t);
-  });
+  // The world's streams, then the agent's: every one a run draws from.
+  NamedStreams streams = world.random_streams();
+  for (auto& s : r.agent->random_streams()) streams.push_back(std::move(s));
+  if (settings.resume != nullptr) restore(m, *settings.resume, streams, *r.agent, r, recorder.csv, path);
+
+  const std::uint32_t total = m.plan.trials();
+  const std::uint32_t every = settings.on_checkpoint ? settings.checkpoint_every : 0;
+  run_experiment(
+      world, *r.agent, m.plan,
+      [&](const TrialRecord& t) {
+        r.trials.push_back(t);
+        r.counters += world.last_counters();
+        r.estops.push_back(world.last_estop());
+        if (settings.path) path.end_trial(t, world.last_pose(), world.last_estop());
+        if (settings.on_trial) settings.on_trial(t);
+        if (every > 0 && t.trial % every == 0 && t.trial < total)
+          settings.on_checkpoint(snapshot(m, streams, *r.agent, r, recorder.csv, path));
+      },
+      {}, settings.resume != nullptr ? settings.resume->done : 0);
   r.agent->set_observer(nullptr);
   r.command = settings.command;
   r.load_rules_file = settings.load_rules_file;
-  if (!settings.load_rules_file.empty()) r.load_rules_sha256 = sha256_hex(settings.load_rules_bytes);
+  r.load_rules_sha256 = settings.load_rules_sha256;
   if (settings.path) {
     r.path = path.points();
     r.path_trials = settings.path_trials;

@@ -1,6 +1,7 @@
 #pragma once
 // What `dqlcs run` does, as a library: build the learners and the timed world from a compiled
 // scenario, run the sessions' trials, and write the output files. Tests call it in-process.
+#include "checkpoint.hpp"
 #include "dqlcs/core/dqlcs.hpp"
 #include "dqlcs/core/experiment.hpp"
 #include "dqlcs/devices/robot_world.hpp"
@@ -56,9 +57,16 @@ struct RunSettings {
   UpdateObserver* observer = nullptr;     ///< also sees every learner update (not with `trajectory`)
   std::string command;                    ///< the command line, recorded in summary.json (empty: none)
   std::string load_rules_file;            ///< the file `start_from` was read from, as given
-  std::string load_rules_bytes;           ///< its bytes (hashed into summary.json)
+  std::string load_rules_sha256;          ///< the SHA-256 of its bytes, for summary.json
   /// Called after every trial (progress output).
   std::function<void(const TrialRecord&)> on_trial;
+  /// Continue a run from its state after trial `resume->done` (a checkpoint's) instead of from
+  /// the first trial; `start_from` is not applied again, the state's rule bases stand.
+  const RunState* resume = nullptr;
+  /// With `on_checkpoint`: after every checkpoint_every-th trial but the last, it is handed the
+  /// run's state, all that a resumed run needs to continue exactly.
+  std::uint32_t checkpoint_every = 0;
+  std::function<void(const RunState&)> on_checkpoint;
 };
 
 /// Runs every session's trials.

@@ -80,6 +80,9 @@ public:
   [[nodiscard]] const std::vector<Qlcs>& learners() const { return learners_; }
   std::vector<Qlcs>& learners() { return learners_; }
   void set_observer(UpdateObserver* o) { observer_ = o; }
+  /// Every random stream of the learners and the mediator, by the name it was seeded from; between
+  /// trials they and the rule bases are all the agent carries from one trial to the next.
+  NamedStreams random_streams();
 
 private:
   struct Pending {

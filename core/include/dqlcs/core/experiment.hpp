@@ -81,10 +81,12 @@ struct TrialRecord {
 };
 
 /// Runs the plan's sessions in order; `on_trial` sees each trial as it ends, and when `stop`
-/// answers true after a trial the run ends there.
+/// answers true after a trial the run ends there. With `done` > 0 the run resumes after trial
+/// `done`: the agent and world must hold the state they had then (a checkpoint's), and only the
+/// trials from `done` + 1 on are run and returned.
 std::vector<TrialRecord> run_experiment(World& world, Agent& agent, const ExperimentPlan& plan,
                                         const std::function<void(const TrialRecord&)>& on_trial = {},
-                                        const std::function<bool()>& stop = {});
+                                        const std::function<bool()>& stop = {}, std::uint32_t done = 0);
 
 /// Mean cycles of trials first..last (1-based, inclusive) in `records`.
 double mean_cycles(const std::vector<TrialRecord>& records, std::uint32_t first, std::uint32_t last);

@@ -28,6 +28,9 @@ struct QUpdate {
   double q_after = 0.0;
 };
 
+/// The name of module `module`'s random stream under the scenario seed.
+inline std::string learner_stream_name(const std::string& module) { return "learner." + module; }
+
 class Qlcs {
 public:
   Qlcs(std::string name, RuleBase rules, QlcsParams params, RngStream rng);
@@ -50,6 +53,8 @@ public:
   /// Step 10: Q(s,a) <- (1-α)Q(s,a) + α(c + γV(y)), V(y) = 0 when `next_state` is nullopt
   /// (the goal was reached or the trial ended on the E-stop); the result is clamped at 0.
   QUpdate update(std::uint32_t rule, double cost, std::optional<std::uint32_t> next_state);
+  /// The learner's own random stream (ε-greedy draws and ties), for a checkpoint.
+  RngStream& rng() { return rng_; }
 
 private:
   void eligible_or_cover(std::uint32_t state);

@@ -4,7 +4,9 @@
 // Every device and learner draws from its own stream, derived from (scenario seed, stream name).
 #include <array>
 #include <cstdint>
+#include <string>
 #include <string_view>
+#include <vector>
 
 namespace dqlcs {
 
@@ -52,6 +54,21 @@ public:
     return r;
   }
 
+  /// Everything that decides the stream's future draws: the engine's words and the polar
+  /// method's spare normal value (a checkpoint saves this and resumes the stream exactly).
+  struct State {
+    std::array<std::uint64_t, 4> words{};
+    double spare = 0.0;
+    bool has_spare = false;
+    bool operator==(const State&) const = default;
+  };
+  [[nodiscard]] State state() const { return {s_, spare_, has_spare_}; }
+  void restore(const State& st) {
+    s_ = st.words;
+    spare_ = st.spare;
+    has_spare_ = st.has_spare;
+  }
+
   std::uint64_t next_u64();
   /// Uniform integer in [0, n), n >= 1, without modulo bias (Lemire's method with rejection).
   std::uint64_t below(std::uint64_t n);
@@ -71,5 +88,13 @@ private:
   double spare_ = 0.0;
   bool has_spare_ = false;
 };
+
+/// A stream by the name it was seeded from (stream_seed), as a device or learner lists its own
+/// for a checkpoint.
+struct NamedStream {
+  std::string name;
+  RngStream* stream = nullptr;
+};
+using NamedStreams = std::vector<NamedStream>;
 
 } // namespace dqlcs

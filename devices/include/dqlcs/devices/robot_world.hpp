@@ -62,6 +62,9 @@ public:
   /// The decoded sensor message the world would send with the robot at `pose` (no timing, no
   /// misses): for tests and calibration, never for the learner.
   [[nodiscard]] Percept sense_at(const Pose& pose) const;
+  /// The devices' random streams (start jitter, modem faults, each sonar group's misses) by the
+  /// name each was seeded from: between trials, all the world carries from one trial to the next.
+  NamedStreams random_streams();
 
 private:
   WorldModel model_;

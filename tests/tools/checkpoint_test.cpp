@@ -1,0 +1,121 @@
+// Checkpoints: a run resumed from its state after trial k writes the files an uninterrupted run
+// writes, byte for byte; a damaged checkpoint is refused.
+#include "app/checkpoint.hpp"
+#include "app/run.hpp"
+
+#include "test_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <map>
+
+using namespace dqlcs;
+using namespace dqlcs::app;
+
+namespace {
+
+/// Runs `m` whole with every output on, keeping the state at each checkpoint.
+RunResult run_keeping_states(const dsl::ScenarioModel& m, std::uint32_t every, std::map<std::uint32_t, RunState>& at) {
+  RunSettings s;
+  s.trajectory = true;
+  s.path = true;
+  s.checkpoint_every = every;
+  s.on_checkpoint = [&](const RunState& st) { at.emplace(st.done, st); };
+  return run_scenario(m, s);
+}
+
+/// The state after its trip through a checkpoint file.
+RunState through_text(const RunState& st) {
+  Checkpoint c;
+  c.tool = "test";
+  c.args.scenario = "x.toml";
+  c.args.sets = {"a.b=1", "c=two words"};
+  c.state = st;
+  std::string error;
+  auto back = parse_checkpoint(checkpoint_text(c), error);
+  INFO(error);
+  REQUIRE(back);
+  CHECK(back->args.sets == c.args.sets);
+  CHECK(checkpoint_text(*back) == checkpoint_text(c));
+  return back->state;
+}
+
+void check_resumes_exactly(const dsl::ScenarioModel& m, std::uint32_t every) {
+  std::map<std::uint32_t, RunState> states;
+  const RunResult whole = run_keeping_states(m, every, states);
+  const auto expected = output_files(m, whole, false);
+  REQUIRE(states.size() == (m.plan.trials() - 1) / every);
+  for (const auto& [done, st] : states) {
+    INFO(m.name << " resumed after trial " << done);
+    const RunState back = through_text(st);
+    RunSettings s;
+    s.trajectory = true;
+    s.path = true;
+    s.resume = &back;
+    const auto resumed = output_files(m, run_scenario(m, s), false);
+    REQUIRE(resumed.size() == expected.size());
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+      INFO(expected[i].first);
+      CHECK(resumed[i].first == expected[i].first);
+      CHECK(resumed[i].second == expected[i].second);
+    }
+  }
+}
+
+} // namespace
+
+TEST_CASE("checkpoint: a run resumed after any checkpoint writes the uninterrupted run's files", "[tools]") {
+  // Sessions and frozen modules (seek), a peer mediator, covering, sonar misses and a lossy,
+  // corrupting link with retransmissions: every random stream and every kind of rule base.
+  check_resumes_exactly(test::shipped("scenarios/thesis/seek_goal_modular.toml", 3), 37);
+  check_resumes_exactly(test::shipped("scenarios/examples/peer.toml", 5), 29);
+  check_resumes_exactly(test::shipped("scenarios/examples/walls_two_beacons.toml", 2,
+                                      {{"robot.sonar.miss_probability", "0.05"},
+                                       {"timing.modem_loss_probability", "0.002"},
+                                       {"timing.modem_corruption_probability", "0.002"}}),
+                        41);
+}
+
+TEST_CASE("checkpoint: the state holds every stream by name, mid-normal-pair spares too", "[tools]") {
+  const auto m = test::shipped("scenarios/examples/three_layers.toml", 1);
+  std::map<std::uint32_t, RunState> states;
+  run_keeping_states(m, 10, states);
+  REQUIRE(states.count(10) == 1);
+  std::vector<std::string> names;
+  for (const auto& [name, st] : states.at(10).streams) names.push_back(name);
+  CHECK(names ==
+        std::vector<std::string>{"start", "modem", "sonar.left", "sonar.middle", "sonar.right", "learner.approach",
+                                 "learner.locate", "learner.avoid", "learner.seek", "learner.drive", "mediator"});
+  RngStream r(7);
+  r.normal(0, 1); // leaves a spare
+  RunState st;
+  st.streams.emplace_back("x", r.state());
+  CHECK(through_text(st).streams.front().second == r.state());
+}
+
+TEST_CASE("checkpoint: a damaged, truncated or foreign file is refused with a reason", "[tools]") {
+  Checkpoint c;
+  c.tool = "test";
+  c.state.done = 0;
+  const std::string text = checkpoint_text(c);
+  std::string error;
+  REQUIRE(parse_checkpoint(text, error));
+  CHECK_FALSE(parse_checkpoint(text.substr(0, text.size() - 10), error));
+  CHECK(error.find("damaged") != std::string::npos);
+  std::string flipped = text;
+  flipped[30] ^= 1;
+  CHECK_FALSE(parse_checkpoint(flipped, error));
+  CHECK(error.find("damaged") != std::string::npos);
+  CHECK_FALSE(parse_checkpoint("trial,session\n1,a\n", error));
+  CHECK(error.find("not a dqlcs checkpoint") != std::string::npos);
+}
+
+TEST_CASE("checkpoint: a state from another scenario is refused, not half-applied", "[tools]") {
+  const auto three = test::shipped("scenarios/examples/three_layers.toml", 1);
+  std::map<std::uint32_t, RunState> states;
+  run_keeping_states(three, 10, states);
+  const auto mono = test::shipped("scenarios/thesis/monolithic.toml", 1);
+  RunSettings s;
+  s.resume = &states.at(10);
+  CHECK_THROWS_WITH(run_scenario(mono, s), Catch::Contains("random streams"));
+}

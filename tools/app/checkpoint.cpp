@@ -1,0 +1,355 @@
+#include "checkpoint.hpp"
+
+#include "sha256.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <bit>
+#include <charconv>
+#include <stdexcept>
+
+namespace dqlcs::app {
+namespace {
+
+constexpr std::string_view kMagic = "dqlcs-checkpoint 1";
+
+/// The counters in the order a checkpoint writes them.
+constexpr std::array<std::uint64_t devices::LinkCounters::*, 13> kCounterFields = {
+    &devices::LinkCounters::modem_chars_up,
+    &devices::LinkCounters::modem_chars_down,
+    &devices::LinkCounters::chars_delivered,
+    &devices::LinkCounters::chars_lost,
+    &devices::LinkCounters::chars_corrupted,
+    &devices::LinkCounters::chars_retransmitted,
+    &devices::LinkCounters::cycles_abandoned,
+    &devices::LinkCounters::packets_mismatched,
+    &devices::LinkCounters::base_commands,
+    &devices::LinkCounters::base_errors,
+    &devices::LinkCounters::sonar_pings,
+    &devices::LinkCounters::cycles,
+    &devices::LinkCounters::events};
+
+/// Appends records: a keyword, then fields, each after one space.
+class Writer {
+public:
+  Writer& key(std::string_view k) {
+    if (!text_.empty()) text_ += '\n';
+    text_ += k;
+    return *this;
+  }
+  Writer& u64(std::uint64_t v) {
+    text_ += fmt::format(" {}", v);
+    return *this;
+  }
+  Writer& i64(std::int64_t v) {
+    text_ += fmt::format(" {}", v);
+    return *this;
+  }
+  Writer& f64(double v) {
+    text_ += fmt::format(" {:016x}", std::bit_cast<std::uint64_t>(v));
+    return *this;
+  }
+  Writer& str(std::string_view s) {
+    text_ += fmt::format(" {}:", s.size());
+    text_ += s;
+    return *this;
+  }
+  [[nodiscard]] std::string finish() const {
+    const std::string body = text_ + '\n';
+    return body + "end " + sha256_hex(body) + '\n';
+  }
+
+private:
+  std::string text_;
+};
+
+struct Damaged : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Reads what Writer wrote, failing with the line it stopped at.
+class Reader {
+public:
+  explicit Reader(std::string_view text) : t_(text) {}
+  void key(std::string_view k) {
+    if (pos_ > 0) expect('\n');
+    const std::string_view got = word();
+    if (got != k) fail(fmt::format("expected a '{}' record, found '{}'", k, got));
+  }
+  std::uint64_t u64() { return number<std::uint64_t>(); }
+  std::int64_t i64() { return number<std::int64_t>(); }
+  std::uint32_t u32() {
+    const std::uint64_t v = u64();
+    if (v > UINT32_MAX) fail("a count out of range");
+    return static_cast<std::uint32_t>(v);
+  }
+  bool flag() {
+    const std::uint64_t v = u64();
+    if (v > 1) fail("a flag that is neither 0 nor 1");
+    return v == 1;
+  }
+  double f64() {
+    expect(' ');
+    const std::string_view w = word();
+    std::uint64_t bits = 0;
+    const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), bits, 16);
+    if (w.size() != 16 || ec != std::errc{} || end != w.data() + w.size()) fail("a malformed number");
+    return std::bit_cast<double>(bits);
+  }
+  std::string str() {
+    expect(' ');
+    const std::size_t colon = t_.find(':', pos_);
+    if (colon == std::string_view::npos) fail("a malformed string");
+    std::size_t n = 0;
+    const auto [end, ec] = std::from_chars(t_.data() + pos_, t_.data() + colon, n);
+    if (ec != std::errc{} || end != t_.data() + colon || n > t_.size() - colon - 1) fail("a malformed string");
+    std::string s(t_.substr(colon + 1, n));
+    for (const char c : s) line_ += c == '\n';
+    pos_ = colon + 1 + n;
+    return s;
+  }
+  /// Nothing may follow the last record but its newline.
+  void finish() {
+    expect('\n');
+    if (pos_ != t_.size()) fail("records after the last one");
+  }
+  [[noreturn]] void fail(const std::string& what) const { throw Damaged(fmt::format("line {}: {}", line_, what)); }
+
+private:
+  void expect(char c) {
+    if (pos_ >= t_.size() || t_[pos_] != c) fail(c == '\n' ? "a record runs on past its fields" : "a missing field");
+    line_ += c == '\n';
+    ++pos_;
+  }
+  std::string_view word() {
+    const std::size_t end = t_.find_first_of(" \n", pos_);
+    const std::string_view w = t_.substr(pos_, end == std::string_view::npos ? std::string_view::npos : end - pos_);
+    pos_ += w.size();
+    return w;
+  }
+  template <class T>
+  T number() {
+    expect(' ');
+    const std::string_view w = word();
+    T v{};
+    const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), v);
+    if (w.empty() || ec != std::errc{} || end != w.data() + w.size()) fail("a malformed number");
+    return v;
+  }
+  std::string_view t_;
+  std::size_t pos_ = 0;
+  std::size_t line_ = 1;
+};
+
+void write_args(Writer& w, const RunArgs& a) {
+  w.key("scenario").str(a.scenario);
+  w.key("seed").u64(a.seed ? 1 : 0).u64(a.seed.value_or(0));
+  w.key("trials").u64(a.trials ? 1 : 0).u64(a.trials.value_or(0));
+  w.key("out").str(a.out);
+  w.key("outputs").u64(a.trajectory).u64(a.path).str(a.path_trials).u64(a.expert);
+  w.key("save_rules").str(a.save_rules);
+  w.key("load_rules").str(a.load_rules);
+  w.key("sets").u64(a.sets.size());
+  for (const auto& s : a.sets) w.str(s);
+  w.key("checkpoint_every").u64(a.checkpoint_every);
+  w.key("command").str(a.command);
+}
+
+RunArgs read_args(Reader& r) {
+  RunArgs a;
+  r.key("scenario");
+  a.scenario = r.str();
+  r.key("seed");
+  if (r.flag())
+    a.seed = r.u64();
+  else
+    r.u64();
+  r.key("trials");
+  if (r.flag())
+    a.trials = r.u32();
+  else
+    r.u32();
+  r.key("out");
+  a.out = r.str();
+  r.key("outputs");
+  a.trajectory = r.flag();
+  a.path = r.flag();
+  a.path_trials = r.str();
+  a.expert = r.flag();
+  r.key("save_rules");
+  a.save_rules = r.str();
+  r.key("load_rules");
+  a.load_rules = r.str();
+  r.key("sets");
+  for (std::uint32_t n = r.u32(); n-- > 0;) a.sets.push_back(r.str());
+  r.key("checkpoint_every");
+  a.checkpoint_every = r.u32();
+  r.key("command");
+  a.command = r.str();
+  return a;
+}
+
+void write_pose(Writer& w, const devices::Pose& p) { w.f64(p.position.x()).f64(p.position.y()).f64(p.heading_rad); }
+
+devices::Pose read_pose(Reader& r) {
+  devices::Pose p;
+  p.position.x() = r.f64();
+  p.position.y() = r.f64();
+  p.heading_rad = r.f64();
+  return p;
+}
+
+void write_state(Writer& w, const RunState& s) {
+  w.key("done").u64(s.done);
+  w.key("streams").u64(s.streams.size());
+  for (const auto& [name, st] : s.streams) {
+    w.key("stream").str(name);
+    for (const auto word : st.words) w.u64(word);
+    w.f64(st.spare).u64(st.has_spare);
+  }
+  w.key("rules").str(s.rules);
+  w.key("counters");
+  for (const auto field : kCounterFields) w.u64(s.counters.*field);
+  w.key("trials").u64(s.trials.size());
+  for (std::size_t i = 0; i < s.trials.size(); ++i) {
+    const TrialRecord& t = s.trials[i];
+    w.key("trial").u64(t.trial).u64(t.start_index).u64(t.session);
+    w.u64(static_cast<std::uint64_t>(t.result.outcome)).u64(t.result.cycles).i64(t.result.duration.ns());
+    w.f64(t.result.cost);
+    const auto& e = i < s.estops.size() ? s.estops[i] : std::nullopt;
+    w.u64(e ? 1 : 0);
+    if (e) {
+      w.str(e->object).f64(e->point.x()).f64(e->point.y());
+      write_pose(w, e->robot);
+    }
+  }
+  w.key("trajectory").str(s.trajectory_rows);
+  w.key("path").u64(s.path.size());
+  for (const auto& p : s.path) {
+    w.key("point").u64(p.trial).u64(p.cycle).i64(p.time.ns()).f64(p.x_m).f64(p.y_m).f64(p.heading_rad);
+    w.str(p.condition).str(p.action).str(p.outcome).str(p.estop_cause);
+  }
+}
+
+RunState read_state(Reader& r) {
+  RunState s;
+  r.key("done");
+  s.done = r.u32();
+  r.key("streams");
+  for (std::uint32_t n = r.u32(); n-- > 0;) {
+    r.key("stream");
+    std::string name = r.str();
+    RngStream::State st;
+    for (auto& word : st.words) word = r.u64();
+    st.spare = r.f64();
+    st.has_spare = r.flag();
+    s.streams.emplace_back(std::move(name), st);
+  }
+  r.key("rules");
+  s.rules = r.str();
+  r.key("counters");
+  for (const auto field : kCounterFields) s.counters.*field = r.u64();
+  r.key("trials");
+  for (std::uint32_t n = r.u32(); n-- > 0;) {
+    r.key("trial");
+    TrialRecord t;
+    t.trial = r.u32();
+    t.start_index = r.u32();
+    t.session = r.u32();
+    const std::uint64_t outcome = r.u64();
+    if (outcome > static_cast<std::uint64_t>(Outcome::link_failure)) r.fail("an unknown trial outcome");
+    t.result.outcome = static_cast<Outcome>(outcome);
+    t.result.cycles = r.u32();
+    t.result.duration = SimTime::from_ns(r.i64());
+    t.result.cost = r.f64();
+    std::optional<devices::EstopContact> e;
+    if (r.flag()) {
+      e.emplace();
+      e->object = r.str();
+      e->point.x() = r.f64();
+      e->point.y() = r.f64();
+      e->robot = read_pose(r);
+    }
+    s.trials.push_back(t);
+    s.estops.push_back(std::move(e));
+  }
+  r.key("trajectory");
+  s.trajectory_rows = r.str();
+  r.key("path");
+  for (std::uint32_t n = r.u32(); n-- > 0;) {
+    r.key("point");
+    PathPoint p;
+    p.trial = r.u32();
+    p.cycle = r.u32();
+    p.time = SimTime::from_ns(r.i64());
+    p.x_m = r.f64();
+    p.y_m = r.f64();
+    p.heading_rad = r.f64();
+    p.condition = r.str();
+    p.action = r.str();
+    p.outcome = r.str();
+    p.estop_cause = r.str();
+    s.path.push_back(std::move(p));
+  }
+  if (s.trials.size() != s.done) r.fail("the trial records do not match the trial counter");
+  return s;
+}
+
+} // namespace
+
+std::string checkpoint_text(const Checkpoint& c) {
+  Writer w;
+  w.key("dqlcs-checkpoint").u64(1);
+  w.key("tool").str(c.tool);
+  w.key("cwd").str(c.cwd);
+  write_args(w, c.args);
+  w.key("scenario_sha256").str(c.scenario_sha256);
+  w.key("includes").u64(c.includes.size());
+  for (const auto& [file, hash] : c.includes) w.str(file).str(hash);
+  w.key("load_rules_sha256").str(c.load_rules_sha256);
+  write_state(w, c.state);
+  return w.finish();
+}
+
+std::optional<Checkpoint> parse_checkpoint(std::string_view text, std::string& error) {
+  // The last line hashes all before it: check that first, then read the records.
+  const std::size_t tail = text.size() >= 2 ? text.rfind('\n', text.size() - 2) : std::string_view::npos;
+  if (!text.starts_with(kMagic) || tail == std::string_view::npos) {
+    error = "not a dqlcs checkpoint (its first line is not 'dqlcs-checkpoint 1')";
+    return std::nullopt;
+  }
+  const std::string_view body = text.substr(0, tail + 1);
+  if (text.substr(tail + 1) != "end " + sha256_hex(body) + '\n') {
+    error = "the checkpoint is damaged: it is truncated, or its bytes do not match the hash on its last line";
+    return std::nullopt;
+  }
+  try {
+    Reader r(body);
+    Checkpoint c;
+    r.key("dqlcs-checkpoint");
+    r.u64();
+    r.key("tool");
+    c.tool = r.str();
+    r.key("cwd");
+    c.cwd = r.str();
+    c.args = read_args(r);
+    r.key("scenario_sha256");
+    c.scenario_sha256 = r.str();
+    r.key("includes");
+    for (std::uint32_t n = r.u32(); n-- > 0;) {
+      std::string file = r.str();
+      c.includes.emplace_back(std::move(file), r.str());
+    }
+    r.key("load_rules_sha256");
+    c.load_rules_sha256 = r.str();
+    c.state = read_state(r);
+    r.finish();
+    return c;
+  } catch (const Damaged& e) {
+    error = fmt::format("the checkpoint is malformed at {}", e.what());
+    return std::nullopt;
+  }
+}
+
+} // namespace dqlcs::app
