@@ -11,9 +11,11 @@
 #include "app/timing.hpp"
 
 #include "dqlcs/dsl/scenario.hpp"
+#include "dqlcs/dsl/suggest.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <charconv>
@@ -618,6 +620,36 @@ const CLI::Validator kSeedRange =
         "0..2^63-1")
         .name("SEED");
 
+/// For an ExtrasError: each argument that looks like an option but is none of the subcommand's,
+/// with the nearest that is ("--seeds" on run: "did you mean '--seed'?"); else the stray words.
+void print_unknown_arguments(const CLI::App& app, int argc, char** argv) {
+  const auto chosen = app.get_subcommands();
+  const CLI::App& sub = chosen.empty() ? app : *chosen.front();
+  const std::string who = chosen.empty() ? "dqlcs" : "dqlcs " + sub.get_name();
+  std::vector<std::string> names;
+  for (const CLI::Option* o : sub.get_options()) {
+    for (const auto& l : o->get_lnames()) names.push_back("--" + l);
+    for (const auto& sn : o->get_snames()) names.push_back("-" + sn);
+  }
+  bool any_option = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") break;
+    if (arg.size() < 2 || arg[0] != '-') continue;
+    const std::string name = arg.substr(0, arg.find('='));
+    if (std::find(names.begin(), names.end(), name) != names.end()) continue;
+    any_option = true;
+    std::cerr << fmt::format("{}: error: unknown option '{}'{}\n", who, name, dqlcs::dsl::did_you_mean(name, names));
+  }
+  if (!any_option) {
+    std::string words;
+    for (const auto& w : app.remaining(true)) words += (words.empty() ? "'" : ", '") + w + "'";
+    std::cerr << fmt::format("{}: error: unexpected argument{} {}\n", who, app.remaining_size(true) == 1 ? "" : "s",
+                             words);
+  }
+  std::cerr << fmt::format("Run '{} --help' for the options.\n", who);
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"dqlcs: a deterministic discrete-event simulator of Curly, the thesis's B12 robot, learning with a\n"
                "(distributed) Q-learning classifier system. Scenarios are TOML files: see docs/scenario-reference.md.",
@@ -807,7 +839,26 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::ExtrasError& e) {
+    // Arguments no option takes: name the nearest option (or subcommand) of each unknown one.
+    print_unknown_arguments(app, argc, argv);
+    return kBadInput;
   } catch (const CLI::ParseError& e) {
+    if (app.get_subcommands().empty() && argc > 1) {
+      std::vector<std::string> commands;
+      for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; }))
+        commands.push_back(c->get_name());
+      const bool option = argv[1][0] == '-';
+      std::cerr << fmt::format("dqlcs: error: unknown {} '{}'{}\nThe commands are {}; 'dqlcs COMMAND --help' says "
+                               "what each takes.\n",
+                               option ? "option" : "command", argv[1],
+                               option ? "" : dqlcs::dsl::did_you_mean(argv[1], commands), fmt::join(commands, ", "));
+      return kBadInput;
+    }
+    if (argc == 1) { // no command at all: what there is to do
+      std::cerr << app.help();
+      return kBadInput;
+    }
     app.exit(e);
     return kBadInput;
   }

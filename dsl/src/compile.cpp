@@ -28,6 +28,12 @@ std::string group_names(const devices::RobotDef& robot) {
   return s;
 }
 
+std::vector<std::string> module_names(const ScenarioModel& m) {
+  std::vector<std::string> names;
+  for (const auto& md : m.arch.modules) names.push_back(md.name);
+  return names;
+}
+
 class Compiler {
 public:
   Compiler(const ScenarioSpec& s, std::vector<Diagnostic>& out) : s_(s), d_(s.file, out, &s.includes) {}
@@ -141,14 +147,25 @@ private:
     }
   }
 
-  std::optional<SensorRef> sensor(const Located<std::string>& name) {
+  /// `also`: other names that may stand where the sensor does (a module input's modules).
+  std::optional<SensorRef> sensor(const Located<std::string>& name, std::vector<std::string> also = {}) {
     auto r = resolve_sensor(s_.robot, name.value);
-    if (!r)
+    if (!r) {
+      for (const auto& g : s_.robot.groups)
+        for (const char* kind : {"range", "goal1", "goal2", "obstacle"}) also.push_back(g.name + "." + kind);
       d_.error(name.loc,
-               fmt::format("unknown sensor '{}': write <group>.<range|goal1|goal2|obstacle> with a group "
+               fmt::format("unknown sensor '{}'{}: write <group>.<range|goal1|goal2|obstacle> with a group "
                            "of robot.groups ({})",
-                           name.value, group_names(s_.robot)));
+                           name.value, did_you_mean(name.value, also), group_names(s_.robot)));
+    }
     return r;
+  }
+
+  /// "no module is named 'x'", with the nearest module name.
+  void no_module(const Located<std::string>& name, std::string_view where) {
+    std::vector<std::string> names;
+    for (const auto& ms : s_.modules) names.push_back(ms.name.value);
+    d_.error(name.loc, fmt::format("{}: no module is named '{}'{}", where, name.value, did_you_mean(name.value, names)));
   }
 
   std::uint32_t width(SensorRef r) const { return sensor_width(r, range_bits_); }
@@ -267,7 +284,7 @@ private:
         if (auto mi = m.module_index(n.value)) {
           in.from_module = true;
           in.module = *mi;
-        } else if (auto r = sensor(n)) {
+        } else if (auto r = sensor(n, module_names(m))) {
           in.sensor = *r;
         } else {
           continue;
@@ -323,7 +340,7 @@ private:
       for (const auto& n : s_.peer_members.value) {
         const auto mi = m.module_index(n.value);
         if (!mi) {
-          d_.error(n.loc, fmt::format("architecture.members: no module is named '{}'", n.value));
+          no_module(n, "architecture.members");
           continue;
         }
         const ModuleDef& md = mods[*mi];
@@ -379,7 +396,7 @@ private:
         if (auto mi = m.module_index(n.value))
           t.modules.push_back(*mi);
         else
-          d_.error(n.loc, fmt::format("costs.terms: no module is named '{}'", n.value));
+          no_module(n, "costs.terms");
       }
       out.terms.push_back(t);
     }
@@ -444,7 +461,7 @@ private:
           d_.error(ss.drive->loc,
                    fmt::format("module '{}' cannot drive the robot: it has no actions = [...]", ss.drive->value));
       } else {
-        d_.error(ss.drive->loc, fmt::format("drive: no module is named '{}'", ss.drive->value));
+        no_module(*ss.drive, "drive");
       }
     } else if (!m.arch.peer) {
       def.driver = root(m);
@@ -468,7 +485,7 @@ private:
       for (const auto& n : ss.learn->value) {
         const auto mi = m.module_index(n.value);
         if (!mi)
-          d_.error(n.loc, fmt::format("learn: no module is named '{}'", n.value));
+          no_module(n, "learn");
         else if (!active[*mi])
           d_.error(n.loc,
                    fmt::format("learn: module '{}' takes no part in this session (the driving module does not "

@@ -2,6 +2,7 @@
 // Strict reading of toml++ tables: typed look-ups with locations, range checks, and every key
 // that was not asked for reported as an unknown key at its own location.
 #include "dqlcs/dsl/scenario.hpp"
+#include "dqlcs/dsl/suggest.hpp"
 
 #include <toml++/toml.h>
 
@@ -244,38 +245,9 @@ public:
     for (auto&& [k, v] : t_) {
       if (used_.count(std::string(k.str())) != 0 || retired_.count(std::string(k.str())) != 0) continue;
       std::string message = fmt::format("unknown key '{}' in [{}]", k.str(), path_.empty() ? "top level" : path_);
-      if (const auto near = closest_known(k.str())) message += fmt::format("; did you mean '{}'?", *near);
+      message += did_you_mean(k.str(), std::vector<std::string>(used_.begin(), used_.end()));
       d_.error(loc_of(k.source()), message);
     }
-  }
-
-  /// Of the keys this table can hold (every key the reader asked for), the one nearest `key` by
-  /// edit distance (insertions, deletions, substitutions and swaps of neighbours), if it is near.
-  [[nodiscard]] std::optional<std::string> closest_known(std::string_view key) const {
-    std::optional<std::string> best;
-    std::size_t best_distance = std::max<std::size_t>(2, key.size() / 3) + 1;
-    for (const auto& known : used_) {
-      const std::size_t d = edit_distance(key, known);
-      if (d < best_distance) {
-        best_distance = d;
-        best = known;
-      }
-    }
-    return best;
-  }
-
-  /// Optimal string alignment distance: Levenshtein, plus the swap of two neighbours ("cylces").
-  static std::size_t edit_distance(std::string_view a, std::string_view b) {
-    std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
-    for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-    for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i)
-      for (std::size_t j = 1; j <= b.size(); ++j) {
-        d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-          d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-      }
-    return d[a.size()][b.size()];
   }
 
   static std::string type_name(const toml::node& n) {

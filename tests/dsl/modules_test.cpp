@@ -95,7 +95,7 @@ TEST_CASE("dsl modules: a module needs actions or output_bits", "[dsl]") {
 
 TEST_CASE("dsl modules: an input that is neither a module nor a sensor is an error at its name", "[dsl]") {
   const std::string t = replace(kHead + kModules + kSession, "[\"near\", \"look\"]", "[\"near\", \"lok\"]");
-  scenario_should_fail(t, where(t, "\"lok\""), "unknown sensor 'lok'");
+  scenario_should_fail(t, where(t, "\"lok\""), "unknown sensor 'lok'; did you mean 'look'?");
 }
 
 TEST_CASE("dsl modules: two modules read by nobody need drive = to say which moves the robot", "[dsl]") {
@@ -107,6 +107,9 @@ TEST_CASE("dsl modules: a session cannot teach a module its driver does not read
   const std::string t =
       replace(kHead + kModules + kSession, "trials = 2\n", "trials = 2\ndrive = \"top\"\nlearn = [\"ghost\"]\n");
   scenario_should_fail(t, where(t, "\"ghost\""), "learn: no module is named 'ghost'");
+  const std::string u =
+      replace(kHead + kModules + kSession, "trials = 2\n", "trials = 2\ndrive = \"top\"\nlearn = [\"nera\"]\n");
+  scenario_should_fail(u, where(u, "\"nera\""), "learn: no module is named 'nera'; did you mean 'near'?");
 }
 
 TEST_CASE("dsl modules: a thinker without actions cannot drive", "[dsl]") {

@@ -101,7 +101,9 @@ TEST_CASE("dsl: a missing required key is an error at its table", "[dsl]") {
 
 TEST_CASE("dsl: an unknown sensor name is an error at the name", "[dsl]") {
   const std::string t = replace(kBase, "inputs = [\"middle.range\"]", "inputs = [\"midle.range\"]");
-  scenario_should_fail(t, where(t, "\"midle.range\""), "unknown sensor 'midle.range'");
+  scenario_should_fail(t, where(t, "\"midle.range\""), "unknown sensor 'midle.range'; did you mean 'middle.range'?");
+  const std::string u = replace(kBase, "inputs = [\"middle.range\"]", "inputs = [\"middle.rnage\"]");
+  scenario_should_fail(u, where(u, "\"middle.rnage\""), "did you mean 'middle.range'?");
 }
 
 TEST_CASE("dsl: an action table that does not fill its bits is an error", "[dsl]") {

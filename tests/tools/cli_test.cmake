@@ -31,9 +31,18 @@ expect_run(0 ARGS -V STDOUT "dqlcs 0.3.0")
 expect_run(0 ARGS run --help STDOUT "--trajectory")
 expect_run(0 ARGS run --help STDOUT "--path")
 expect_run(0 ARGS check --help STDOUT "file:line:col")
-expect_run(2 ARGS STDERR "subcommand")
-expect_run(2 ARGS run)
-expect_run(2 ARGS frobnicate)
+expect_run(2 ARGS STDERR "Usage: dqlcs ") # nothing to do: what there is
+expect_run(2 ARGS run STDERR "give a scenario file, or --resume DIR")
+expect_run(2 ARGS frobnicate STDERR "unknown command 'frobnicate'\nThe commands are run, check")
+# A misspelt command or option gets the nearest real one.
+expect_run(2 ARGS rn x STDERR "unknown command 'rn'; did you mean 'run'\\?")
+expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --seeds 3
+           STDERR "dqlcs run: error: unknown option '--seeds'; did you mean '--seed'\\?")
+expect_run(2 ARGS sweep scenarios/thesis/approach_goal.toml --trails=4
+           STDERR "unknown option '--trails'; did you mean '--trials'\\?")
+expect_run(2 ARGS run scenarios/thesis/approach_goal.toml stray STDERR "unexpected argument 'stray'")
+expect_run(2 ARGS run --resume "${WORK}/nowhere" STDERR "there is no checkpoint.dqlcs in it")
+expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --resume "${WORK}/nowhere" STDERR "excludes")
 expect_run(0 ARGS check scenarios/thesis/approach_goal.toml STDOUT "ok: scenario 'approach_goal'")
 
 file(WRITE "${WORK}/bad.toml" "[scenario]\nname = \"bad\"\nseed = \"one\"\n")
