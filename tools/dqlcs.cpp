@@ -49,7 +49,9 @@ std::optional<dqlcs::dsl::ScenarioModel> load(const std::string& path, const std
     overrides.push_back(*o);
   }
   auto r = dqlcs::dsl::load_scenario_file(path, overrides);
-  for (auto& e : r.errors) {
+  constexpr std::size_t kShown = 25; // every error of the file, up to this many
+  for (std::size_t i = 0; i < std::min(kShown, r.errors.size()); ++i) {
+    auto& e = r.errors[i];
     // An error without a place in the file came from an override: name the argument it came from
     // (the last that sets the key: it is the one that stands).
     if (e.loc.line == 0)
@@ -66,7 +68,11 @@ std::optional<dqlcs::dsl::ScenarioModel> load(const std::string& path, const std
     std::cerr << e.to_string() << '\n';
   }
   if (!r.ok()) {
-    if (r.errors.size() > 1) std::cerr << fmt::format("{} errors; nothing was run\n", r.errors.size());
+    if (r.errors.size() > kShown)
+      std::cerr << fmt::format("... and {} more: {} errors; nothing was run\n", r.errors.size() - kShown,
+                               r.errors.size());
+    else if (r.errors.size() > 1)
+      std::cerr << fmt::format("{} errors; nothing was run\n", r.errors.size());
     return std::nullopt;
   }
   for (const auto& w : r.value->warnings) std::cerr << w.to_string() << '\n';

@@ -154,9 +154,9 @@ private:
       for (const auto& g : s_.robot.groups)
         for (const char* kind : {"range", "goal1", "goal2", "obstacle"}) also.push_back(g.name + "." + kind);
       d_.error(name.loc,
-               fmt::format("unknown sensor '{}'{}: write <group>.<range|goal1|goal2|obstacle> with a group "
-                           "of robot.groups ({})",
-                           name.value, did_you_mean(name.value, also), group_names(s_.robot)));
+               fmt::format("unknown sensor '{}': write <group>.<range|goal1|goal2|obstacle> with a group "
+                           "of robot.groups ({}){}",
+                           name.value, group_names(s_.robot), did_you_mean(name.value, also)));
     }
     return r;
   }

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -645,15 +646,31 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
     });
     section(top, "expert", false, [&](TableReader& r) { read_expert(r, s); });
   }
-  if (result.errors.empty()) result.value = std::move(s);
+  // Read to the end: with key or type errors the spec is still there, so that the compile step
+  // can report its errors too (ok() stays false).
+  result.value = std::move(s);
   return result;
 }
 
 Result<ScenarioModel> load_scenario(std::string_view text, const std::string& file,
                                     const std::vector<Override>& overrides) {
   auto spec = parse_scenario(text, file, overrides);
-  if (!spec.ok()) return Result<ScenarioModel>{std::nullopt, std::move(spec.errors)};
-  return compile_scenario(*spec.value);
+  if (spec.ok()) return compile_scenario(*spec.value);
+  Result<ScenarioModel> r{std::nullopt, std::move(spec.errors)};
+  if (!spec.value) return r; // a syntax or include error: there is no document to read further
+  // Every error at once: the compile step's too, but none on a line that already has an error
+  // and none without a place (a value that could not be read would only be reported again, as
+  // missing or wrong, at its key or nowhere).
+  auto compiled = compile_scenario(*spec.value);
+  const std::size_t read_errors = r.errors.size();
+  for (auto& e : compiled.errors) {
+    const bool echo =
+        e.loc.line == 0 ||
+        std::any_of(r.errors.begin(), r.errors.begin() + static_cast<std::ptrdiff_t>(read_errors),
+                    [&](const Diagnostic& p) { return p.file == e.file && p.loc.line == e.loc.line; });
+    if (!echo && !e.warning) r.errors.push_back(std::move(e));
+  }
+  return r;
 }
 
 Result<ScenarioModel> load_scenario_file(const std::string& path, const std::vector<Override>& overrides) {

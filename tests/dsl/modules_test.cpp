@@ -95,7 +95,8 @@ TEST_CASE("dsl modules: a module needs actions or output_bits", "[dsl]") {
 
 TEST_CASE("dsl modules: an input that is neither a module nor a sensor is an error at its name", "[dsl]") {
   const std::string t = replace(kHead + kModules + kSession, "[\"near\", \"look\"]", "[\"near\", \"lok\"]");
-  scenario_should_fail(t, where(t, "\"lok\""), "unknown sensor 'lok'; did you mean 'look'?");
+  scenario_should_fail(t, where(t, "\"lok\""), "unknown sensor 'lok'");
+  scenario_should_fail(t, where(t, "\"lok\""), "did you mean 'look'?"); // a module's name is near too
 }
 
 TEST_CASE("dsl modules: two modules read by nobody need drive = to say which moves the robot", "[dsl]") {

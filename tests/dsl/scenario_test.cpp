@@ -101,7 +101,7 @@ TEST_CASE("dsl: a missing required key is an error at its table", "[dsl]") {
 
 TEST_CASE("dsl: an unknown sensor name is an error at the name", "[dsl]") {
   const std::string t = replace(kBase, "inputs = [\"middle.range\"]", "inputs = [\"midle.range\"]");
-  scenario_should_fail(t, where(t, "\"midle.range\""), "unknown sensor 'midle.range'; did you mean 'middle.range'?");
+  scenario_should_fail(t, where(t, "\"midle.range\""), "did you mean 'middle.range'?");
   const std::string u = replace(kBase, "inputs = [\"middle.range\"]", "inputs = [\"middle.rnage\"]");
   scenario_should_fail(u, where(u, "\"middle.rnage\""), "did you mean 'middle.range'?");
 }
@@ -252,4 +252,23 @@ TEST_CASE("dsl: a translation that crosses half the way to the nearest object in
   CHECK(w.to_string().find(": warning: translation 'fwd' carries the robot 0.28 m a cycle (0.220 m/s × 1.26 s") !=
         std::string::npos);
   CHECK(w.message.find("more than half the 0.42 m from start 1 to the nearest object") != std::string::npos);
+}
+
+TEST_CASE("dsl: a file's key errors and its semantic errors are reported together", "[dsl]") {
+  // A misspelt key (read step) and an unknown sensor (compile step): both, in one pass.
+  std::string t = replace(kBase, "inputs = [\"middle.range\"]", "inputs = [\"midle.range\"]");
+  t = replace(t, "[scenario]\n", "[scenario]\ndescriptoin = \"x\"\n");
+  const auto r = dsl::load_scenario(t, "two.toml");
+  REQUIRE(r.errors.size() == 2);
+  CHECK(r.errors[0].message.find("unknown key 'descriptoin'") != std::string::npos);
+  CHECK(r.errors[1].message.find("unknown sensor 'midle.range'") != std::string::npos);
+  CHECK(r.errors[1].loc.line == where(t, "\"midle.range\"").line);
+}
+
+TEST_CASE("dsl: a value that cannot be read is not reported again by the compile step", "[dsl]") {
+  // inputs of the wrong type: one error at it, not a second "needs at least one input" there.
+  const std::string t = replace(kBase, "inputs = [\"middle.range\"]", "inputs = \"middle.range\"");
+  const auto r = dsl::load_scenario(t, "one.toml");
+  REQUIRE(r.errors.size() == 1);
+  CHECK(r.errors[0].loc.line == where(t, "\"middle.range\"").line);
 }

@@ -52,6 +52,13 @@ if(EXISTS "${WORK}/bad-out")
   message(FATAL_ERROR "a bad scenario must not create its output directory")
 endif()
 expect_run(2 ARGS check "${WORK}/missing.toml" STDERR "missing.toml: error: cannot open")
+# Every error of a file at once, up to 25, then how many more.
+set(many "[scenario]\nname = \"many\"\n")
+foreach(i RANGE 1 30)
+  string(APPEND many "key${i} = 1\n")
+endforeach()
+file(WRITE "${WORK}/many.toml" "${many}")
+expect_run(2 ARGS check "${WORK}/many.toml" STDERR "unknown key 'key1' in \\[scenario\\].*\\.\\.\\. and [0-9]+ more: [0-9]+ errors")
 
 expect_run(0 ARGS run scenarios/thesis/locate_goal.toml --trials 3 --seed 4 --trajectory --path --quiet --out "${WORK}/lg"
            STDOUT "locate_goal: seed 4, 3 trials")
