@@ -310,6 +310,8 @@ struct TimingArgs {
   std::string trace;
   std::string format = "text";
   std::string vary;
+  std::string seeds; ///< --vary over these seeds
+  unsigned jobs = 0; ///< 0: all cores
   std::string plot;
 };
 
@@ -347,10 +349,33 @@ int timing(const TimingArgs& a) {
       std::cerr << "dqlcs timing: error: --trace records one run; it does not go with --vary\n";
       return kBadInput;
     }
-    auto model = load(a.scenario);
+    for (const auto& v : values) {
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (end != v.c_str() + v.size() || !std::isfinite(x)) {
+        std::cerr << fmt::format("dqlcs timing: error: --vary {}: '{}' is not a number; --vary sweeps a numeric "
+                                 "key (use --set for any other)\n",
+                                 key, v);
+        return kBadInput;
+      }
+    }
+    auto model = load(a.scenario, a.sets);
     if (!model) return kBadInput;
+    dqlcs::app::WhatIfSettings ws;
+    for (const auto& text : a.sets) ws.sets.push_back(*dqlcs::dsl::parse_override(text)); // load() checked them
+    if (!a.seeds.empty()) {
+      ws.seeds = dqlcs::app::parse_seeds(a.seeds);
+      if (ws.seeds.empty()) {
+        std::cerr << "dqlcs timing: error: --seeds takes seeds like 1-30 or 1,4,9, not '" << a.seeds << "'\n";
+        return kBadInput;
+      }
+    } else if (a.seed) {
+      ws.seeds = {*a.seed};
+    }
+    ws.max_cycles = a.cycles;
+    ws.jobs = a.jobs > 0 ? a.jobs : std::max(1U, std::thread::hardware_concurrency());
     std::vector<dqlcs::dsl::Diagnostic> errors;
-    const auto rows = dqlcs::app::what_if(a.scenario, key, values, a.seed, a.cycles, errors);
+    const auto rows = dqlcs::app::what_if(a.scenario, key, values, ws, errors);
     for (const auto& e : errors) std::cerr << e.to_string() << '\n';
     if (!errors.empty()) return kBadInput;
     std::cout << dqlcs::app::format_what_if(key, rows, format);
@@ -363,6 +388,10 @@ int timing(const TimingArgs& a) {
     dqlcs::app::write_file_atomically(plot, dqlcs::app::what_if_svg(model->name, key, rows));
     if (format == dqlcs::app::Format::text) std::cout << "wrote " << plot << '\n';
     return kOk;
+  }
+  if (!a.seeds.empty()) {
+    std::cerr << "dqlcs timing: error: --seeds goes with --vary; one timing run takes one --seed\n";
+    return kBadInput;
   }
   auto model = load(a.scenario, a.sets);
   if (!model) return kBadInput;
@@ -753,6 +782,11 @@ int main(int argc, char** argv) {
       ->add_option("--vary", ta.vary,
                    "What-if sweep: KEY=V1,V2,... over any numeric scenario key, e.g. timing.modem_baud=1200,2400,9600")
       ->type_name("KEY=V1,V2,...");
+  timing_cmd
+      ->add_option("--seeds", ta.seeds,
+                   "With --vary: run each value over these seeds (e.g. 1-30) and show the median [IQR]")
+      ->type_name("SEEDS");
+  timing_cmd->add_option("--jobs", ta.jobs, "With --vary: threads (default: all cores); no result depends on it");
   timing_cmd->add_option("--set", ta.sets, "Override a scenario key, KEY=VALUE (repeatable)")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);

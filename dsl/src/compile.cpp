@@ -165,7 +165,8 @@ private:
   void no_module(const Located<std::string>& name, std::string_view where) {
     std::vector<std::string> names;
     for (const auto& ms : s_.modules) names.push_back(ms.name.value);
-    d_.error(name.loc, fmt::format("{}: no module is named '{}'{}", where, name.value, did_you_mean(name.value, names)));
+    d_.error(name.loc,
+             fmt::format("{}: no module is named '{}'{}", where, name.value, did_you_mean(name.value, names)));
   }
 
   std::uint32_t width(SensorRef r) const { return sensor_width(r, range_bits_); }

@@ -664,8 +664,7 @@ Result<ScenarioModel> load_scenario(std::string_view text, const std::string& fi
   auto compiled = compile_scenario(*spec.value);
   const std::size_t read_errors = r.errors.size();
   for (auto& e : compiled.errors) {
-    const bool echo =
-        e.loc.line == 0 ||
+    const bool echo = e.loc.line == 0 ||
         std::any_of(r.errors.begin(), r.errors.begin() + static_cast<std::ptrdiff_t>(read_errors),
                     [&](const Diagnostic& p) { return p.file == e.file && p.loc.line == e.loc.line; });
     if (!echo && !e.warning) r.errors.push_back(std::move(e));

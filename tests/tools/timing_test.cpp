@@ -93,27 +93,74 @@ TEST_CASE("timing: the trace is trace-event JSON with a track per device and a h
 TEST_CASE("timing: halving the baud rate lengthens every modem character by bits/baud", "[tools]") {
   std::vector<dsl::Diagnostic> errors;
   const std::string file = std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/approach_goal.toml";
-  const auto rows = app::what_if(file, "timing.modem_baud", {"2400", "1200"}, 1, 200, errors);
+  app::WhatIfSettings ws;
+  ws.seeds = {1};
+  ws.max_cycles = 200;
+  const auto rows = app::what_if(file, "timing.modem_baud", {"2400", "1200"}, ws, errors);
   REQUIRE(errors.empty());
   REQUIRE(rows.size() == 2);
+  const auto measure = [&](std::size_t row, std::string_view column) {
+    for (std::size_t q = 0; q < app::kWhatIfMeasures.size(); ++q)
+      if (app::kWhatIfMeasures[q].column == column) return rows[row].measures[q]->median;
+    FAIL("no measure " << column);
+    return 0.0;
+  };
   // 27 modem characters lie on each translation cycle's critical path: request, 6 sensor
   // characters, 5 polling acks, 4 + 9 command characters and 2 readies.
   const double extra_ms = 27 * (10.0 / 1200 - 10.0 / 2400) * 1e3;
-  CHECK(rows[1].modem_ms_per_cycle - rows[0].modem_ms_per_cycle == Approx(extra_ms).epsilon(1e-6));
-  CHECK(rows[1].cycle_time_s > rows[0].cycle_time_s);
+  CHECK(measure(1, "modem_ms_per_cycle") - measure(0, "modem_ms_per_cycle") == Approx(extra_ms).epsilon(1e-6));
+  CHECK(measure(1, "cycle_time_ms") > measure(0, "cycle_time_ms"));
   // The base keeps moving while the host talks: a slower link carries the robot further per action.
-  CHECK(rows[1].metres_per_cycle > rows[0].metres_per_cycle);
+  CHECK(measure(1, "metres_per_cycle") > measure(0, "metres_per_cycle"));
   const std::string table = app::format_what_if("timing.modem_baud", rows, app::Format::csv);
-  CHECK(table.rfind("timing.modem_baud,cycle_time_ms,modem_ms_per_cycle", 0) == 0);
+  CHECK(table.rfind("timing.modem_baud,seeds,cycle_time_ms,cycle_time_ms_q1,cycle_time_ms_q3,cycle_time_ms_n,", 0) ==
+        0);
   const std::string svg = app::what_if_svg("approach_goal", "timing.modem_baud", rows);
   CHECK(svg.find("<svg") == 0);
   CHECK(svg.find("how learning responds") != std::string::npos);
+  CHECK(svg.find("timing.modem_baud (log scale)") != std::string::npos); // a baud rate: log axis
+}
+
+TEST_CASE("timing: --vary over seeds gives medians and quartiles; no goal is missing, not zero", "[tools]") {
+  std::vector<dsl::Diagnostic> errors;
+  const std::string file = std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/approach_goal.toml";
+  app::WhatIfSettings ws;
+  ws.seeds = {1, 2, 3, 4, 5};
+  ws.jobs = 2;
+  // Two actions a trial cannot carry the robot from 6-7 units to the goal: no trial reaches it.
+  ws.sets = {{"trials.count", "3"}, {"trials.max_cycles", "2"}};
+  const auto rows = app::what_if(file, "timing.hold_s", {"0.25", "0.5"}, ws, errors);
+  for (const auto& e : errors) FAIL(e.to_string());
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0].seeds == 5);
+  const auto& cycle = rows[0].measures[0];
+  REQUIRE(cycle);
+  CHECK(cycle->n == 5);
+  CHECK(cycle->q1 <= cycle->median);
+  CHECK(cycle->median <= cycle->q3);
+  // --set was applied: each run has 3 trials of at most 2 cycles.
+  CHECK(rows[0].measures[5]->max <= 2.0);
+  CHECK_FALSE(rows[0].measures[8]); // seconds_to_goal: no seed reached the goal
+  const std::string csv = app::format_what_if("timing.hold_s", rows, app::Format::csv);
+  CHECK(csv.find(",,,,0\n") != std::string::npos); // empty, with n = 0
+  CHECK(app::format_what_if("timing.hold_s", rows, app::Format::json).find("\"seconds_to_goal\": null") !=
+        std::string::npos);
+  const std::string text = app::format_what_if("timing.hold_s", rows, app::Format::text);
+  CHECK(text.find("no goal") != std::string::npos);
+  CHECK(text.find("median [IQR] over 5 seeds") == 0);
+  CHECK_FALSE(app::what_if_log_axis("timing.hold_s", rows)); // 2x: linear
+  // The same on one thread.
+  ws.jobs = 1;
+  const auto again = app::what_if(file, "timing.hold_s", {"0.25", "0.5"}, ws, errors);
+  CHECK(app::format_what_if("timing.hold_s", again, app::Format::csv) == csv);
 }
 
 TEST_CASE("timing: a what-if value out of range is a scenario error naming the override", "[tools]") {
   std::vector<dsl::Diagnostic> errors;
   const std::string file = std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/approach_goal.toml";
-  const auto rows = app::what_if(file, "timing.modem_baud", {"10"}, 1, 10, errors);
+  app::WhatIfSettings ws;
+  ws.max_cycles = 10;
+  const auto rows = app::what_if(file, "timing.modem_baud", {"10"}, ws, errors);
   CHECK(rows.empty());
   REQUIRE(errors.size() == 1);
   CHECK(errors[0].message.find("timing.modem_baud = 10 is out of range") != std::string::npos);

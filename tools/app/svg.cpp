@@ -28,7 +28,10 @@ std::string tick_label(double v, double step) {
 } // namespace
 
 std::string line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
-                       const std::vector<Series>& series, const std::vector<std::pair<double, std::string>>& dividers) {
+                       const std::vector<Series>& series, const std::vector<std::pair<double, std::string>>& dividers,
+                       bool log_x) {
+  // On a log axis every x is placed by its logarithm (x > 0), and ticks stand at 1, 2 and 5 × 10^k.
+  const auto fx = [log_x](double x) { return log_x ? std::log10(x) : x; };
   // The legend sits right of the plot; a long series name widens the picture rather than being cut.
   std::size_t longest = 0;
   for (const auto& s : series) longest = std::max(longest, s.name.size());
@@ -49,21 +52,37 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
   };
   for (const auto& s : series)
     for (std::size_t i = 0; i < s.points.size(); ++i) {
-      extend(s.points[i].first, s.points[i].second);
+      const double x = fx(s.points[i].first);
+      extend(x, s.points[i].second);
       if (i < s.band.size()) {
-        extend(s.points[i].first, s.band[i].first);
-        extend(s.points[i].first, s.band[i].second);
+        extend(x, s.band[i].first);
+        extend(x, s.band[i].second);
       }
     }
   y0 = std::min(y0, 0.0);
   if (x1 == x0) x1 = x0 + 1;
   if (y1 == y0) y1 = y0 + 1;
   const double xs = nice_step(x1 - x0, 8), ys = nice_step(y1 - y0, 6);
-  x0 = std::floor(x0 / xs) * xs;
-  x1 = std::ceil(x1 / xs) * xs;
+  // x ticks, as (position on the axis, label).
+  std::vector<std::pair<double, std::string>> x_ticks;
+  if (log_x) {
+    const double pad = 0.04 * (x1 - x0);
+    x0 -= pad;
+    x1 += pad;
+    for (int k = static_cast<int>(std::floor(x0)); k <= static_cast<int>(std::ceil(x1)); ++k)
+      for (const double mant : {1.0, 2.0, 5.0}) {
+        const double v = mant * std::pow(10.0, k);
+        if (std::log10(v) >= x0 && std::log10(v) <= x1) x_ticks.emplace_back(std::log10(v), fmt::format("{:g}", v));
+      }
+  } else {
+    x0 = std::floor(x0 / xs) * xs;
+    x1 = std::ceil(x1 / xs) * xs;
+    for (double x = x0; x <= x1 + xs / 2; x += xs) x_ticks.emplace_back(x, tick_label(x, xs));
+  }
   y1 = std::ceil(y1 / ys) * ys;
   const double pw = w - left - right, ph = h - top - bottom;
-  auto px = [&](double x) { return left + (x - x0) / (x1 - x0) * pw; };
+  auto pxl = [&](double x) { return left + (x - x0) / (x1 - x0) * pw; }; // from an axis position
+  auto px = [&](double x) { return pxl(fx(x)); };                        // from a data value
   auto py = [&](double y) { return top + ph - (y - y0) / (y1 - y0) * ph; };
 
   std::string svg = fmt::format(
@@ -71,10 +90,10 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
       "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       "<text x=\"{2}\" y=\"22\" font-size=\"15\" text-anchor=\"middle\">{3}</text>\n",
       w, h, left + pw / 2, xml_escape(title));
-  for (double x = x0; x <= x1 + xs / 2; x += xs)
+  for (const auto& [x, label] : x_ticks)
     svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#ddd\"/>"
                        "<text x=\"{0:.1f}\" y=\"{3:.1f}\" text-anchor=\"middle\">{4}</text>\n",
-                       px(x), top, top + ph, top + ph + 16, tick_label(x, xs));
+                       pxl(x), top, top + ph, top + ph + 16, label);
   for (double y = y0; y <= y1 + ys / 2; y += ys)
     svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"#ddd\"/>"
                        "<text x=\"{3:.1f}\" y=\"{4:.1f}\" text-anchor=\"end\">{5}</text>\n",

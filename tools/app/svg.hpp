@@ -23,10 +23,11 @@ struct Series {
 };
 
 /// A line chart with axes, "nice" ticks, axis labels and a legend; `dividers` are labelled
-/// vertical lines at the given x (e.g. where a session begins).
+/// vertical lines at the given x (e.g. where a session begins). With `log_x` the x axis is
+/// logarithmic (every x must then be > 0).
 std::string line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
                        const std::vector<Series>& series,
-                       const std::vector<std::pair<double, std::string>>& dividers = {});
+                       const std::vector<std::pair<double, std::string>>& dividers = {}, bool log_x = false);
 
 /// Several charts of line_chart's size in one SVG document, one above the other.
 std::string stack_charts(const std::vector<std::string>& charts);

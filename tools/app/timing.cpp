@@ -6,8 +6,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <mutex>
 #include <set>
+#include <thread>
 
 namespace dqlcs::app {
 namespace {
@@ -413,12 +418,60 @@ std::string chrome_trace_json(const TraceRecorder& t, const std::string& process
   return out + "\n]}\n";
 }
 
+const std::array<WhatIfMeasure, 10> kWhatIfMeasures = {{
+    {"cycle_time_ms", "cycle ms", 1},
+    {"modem_ms_per_cycle", "modem ms", 1},
+    {"moving", "moving", 3},
+    {"metres_per_cycle", "m/cycle", 3},
+    {"degrees_per_cycle", "deg/cycle", 2},
+    {"mean_cycles", "cycles/trial", 2},
+    {"mean_cycles_last10", "cycles/trial last 10", 2},
+    {"goal_rate", "goal rate", 3},
+    {"seconds_to_goal", "s to goal", 2},
+    {"seconds_to_goal_last10", "s to goal last 10", 2},
+}};
+
+namespace {
+
+/// One run's measures, in kWhatIfMeasures order.
+std::vector<std::optional<double>> measures_of(const TimingReport& r) {
+  double modem_share = 0.0;
+  for (const auto& p : r.phases)
+    if (starts_with(p.track, "modem")) modem_share += p.share;
+  const auto& t = r.trial_records;
+  const auto n = static_cast<std::uint32_t>(t.size());
+  double goals = 0, secs = 0, goals10 = 0, secs10 = 0;
+  for (const auto& x : t)
+    if (x.result.outcome == Outcome::goal) {
+      goals += 1;
+      secs += x.result.duration.seconds();
+      if (x.trial + 10 > n) {
+        goals10 += 1;
+        secs10 += x.result.duration.seconds();
+      }
+    }
+  return {r.cycle_mean_s * 1e3,
+          modem_share * r.cycle_mean_s * 1e3,
+          r.moving,
+          r.metres_per_cycle,
+          r.degrees_per_cycle,
+          mean_cycles(t, 1, n),
+          mean_cycles(t, n > 10 ? n - 9 : 1, n),
+          n == 0 ? 0.0 : goals / n,
+          goals > 0 ? std::optional(secs / goals) : std::nullopt,
+          goals10 > 0 ? std::optional(secs10 / goals10) : std::nullopt};
+}
+
+} // namespace
+
 std::vector<WhatIfRow> what_if(const std::string& scenario_path, const std::string& key,
-                               const std::vector<std::string>& values, std::optional<std::uint64_t> seed,
-                               std::optional<std::uint64_t> max_cycles, std::vector<dsl::Diagnostic>& errors) {
-  std::vector<WhatIfRow> rows;
+                               const std::vector<std::string>& values, const WhatIfSettings& settings,
+                               std::vector<dsl::Diagnostic>& errors) {
+  std::vector<dsl::ScenarioModel> models;
   for (const auto& v : values) {
-    auto loaded = dsl::load_scenario_file(scenario_path, {dsl::Override{key, v}});
+    std::vector<dsl::Override> overrides = settings.sets;
+    overrides.push_back({key, v});
+    auto loaded = dsl::load_scenario_file(scenario_path, overrides);
     if (!loaded.ok()) {
       for (auto& e : loaded.errors) {
         e.message += fmt::format(" (with {}={})", key, v);
@@ -426,38 +479,47 @@ std::vector<WhatIfRow> what_if(const std::string& scenario_path, const std::stri
       }
       continue;
     }
-    dsl::ScenarioModel& m = *loaded.value;
-    if (seed) m.set_seed(*seed);
-    const TimingRun run = run_timing(m, max_cycles);
-    const TimingReport& r = run.report;
-    WhatIfRow row;
-    row.value = v;
-    row.cycle_time_s = r.cycle_mean_s;
-    double modem_share = 0.0;
-    for (const auto& p : r.phases)
-      if (starts_with(p.track, "modem")) modem_share += p.share;
-    row.modem_ms_per_cycle = modem_share * r.cycle_mean_s * 1e3;
-    row.moving = r.moving;
-    row.metres_per_cycle = r.metres_per_cycle;
-    row.degrees_per_cycle = r.degrees_per_cycle;
-    const auto& t = r.trial_records;
-    const auto n = static_cast<std::uint32_t>(t.size());
-    row.mean_cycles = mean_cycles(t, 1, n);
-    row.mean_cycles_last10 = mean_cycles(t, n > 10 ? n - 9 : 1, n);
-    double goals = 0, secs = 0, goals10 = 0, secs10 = 0;
-    for (const auto& x : t)
-      if (x.result.outcome == Outcome::goal) {
-        goals += 1;
-        secs += x.result.duration.seconds();
-        if (x.trial + 10 > n) {
-          goals10 += 1;
-          secs10 += x.result.duration.seconds();
-        }
+    models.push_back(std::move(*loaded.value));
+  }
+  if (!errors.empty()) return {};
+  const std::vector<std::uint64_t> seeds =
+      settings.seeds.empty() ? std::vector<std::uint64_t>{models.front().seed} : settings.seeds;
+  // Every (value, seed) run in its own slot: the threads only decide the order they run in.
+  std::vector<std::vector<std::optional<double>>> runs(models.size() * seeds.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex lock;
+  std::exception_ptr failure;
+  const auto worker = [&] {
+    for (std::size_t k = next++; k < runs.size(); k = next++) {
+      try {
+        dsl::ScenarioModel m = models[k / seeds.size()];
+        m.set_seed(seeds[k % seeds.size()]);
+        runs[k] = measures_of(run_timing(m, settings.max_cycles).report);
+      } catch (...) {
+        const std::lock_guard<std::mutex> g(lock);
+        if (!failure) failure = std::current_exception();
       }
-    row.goal_rate = n == 0 ? 0.0 : goals / n;
-    row.seconds_to_goal = goals > 0 ? secs / goals : 0.0;
-    row.seconds_to_goal_last10 = goals10 > 0 ? secs10 / goals10 : 0.0;
-    rows.push_back(row);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < std::max(1U, std::min<unsigned>(settings.jobs, static_cast<unsigned>(runs.size()))); ++t)
+    pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+
+  std::vector<WhatIfRow> rows;
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    WhatIfRow row;
+    row.value = values[i];
+    row.seeds = seeds.size();
+    for (std::size_t q = 0; q < kWhatIfMeasures.size(); ++q) {
+      std::vector<double> xs;
+      for (std::size_t j = 0; j < seeds.size(); ++j)
+        if (const auto& x = runs[i * seeds.size() + j][q]) xs.push_back(*x);
+      row.measures.push_back(xs.empty() ? std::nullopt : std::optional(summarize(xs)));
+    }
+    rows.push_back(std::move(row));
   }
   return rows;
 }
@@ -465,62 +527,95 @@ std::vector<WhatIfRow> what_if(const std::string& scenario_path, const std::stri
 std::string format_what_if(const std::string& key, const std::vector<WhatIfRow>& rows, Format f) {
   std::string out;
   if (f == Format::csv) {
-    out = fmt::format("{},cycle_time_ms,modem_ms_per_cycle,moving,metres_per_cycle,degrees_per_cycle,mean_cycles,"
-                      "mean_cycles_last10,goal_rate,seconds_to_goal,seconds_to_goal_last10\n",
-                      key);
-    for (const auto& r : rows)
-      out +=
-          fmt::format("{},{:.3f},{:.3f},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f}\n", csv_field(r.value),
-                      r.cycle_time_s * 1e3, r.modem_ms_per_cycle, r.moving, r.metres_per_cycle, r.degrees_per_cycle,
-                      r.mean_cycles, r.mean_cycles_last10, r.goal_rate, r.seconds_to_goal, r.seconds_to_goal_last10);
+    out = key + ",seeds";
+    for (const auto& q : kWhatIfMeasures) out += fmt::format(",{0},{0}_q1,{0}_q3,{0}_n", q.column);
+    out += '\n';
+    for (const auto& r : rows) {
+      out += fmt::format("{},{}", csv_field(r.value), r.seeds);
+      for (const auto& m : r.measures)
+        out += m ? fmt::format(",{},{},{},{}", m->median, m->q1, m->q3, m->n) : std::string(",,,,0");
+      out += '\n';
+    }
     return out;
   }
   if (f == Format::json) {
-    out = fmt::format("{{\"format\": \"dqlcs-whatif/1\", \"key\": {}, \"rows\": [\n", json_string(key));
+    out = fmt::format("{{\"format\": \"dqlcs-whatif/2\", \"key\": {}, \"rows\": [\n", json_string(key));
     for (std::size_t i = 0; i < rows.size(); ++i) {
-      const auto& r = rows[i];
-      out += fmt::format("  {{\"value\": {}, \"cycle_time_ms\": {}, \"modem_ms_per_cycle\": {}, \"moving\": {}, "
-                         "\"metres_per_cycle\": {}, \"degrees_per_cycle\": {}, \"mean_cycles\": {}, "
-                         "\"mean_cycles_last10\": {}, \"goal_rate\": {}, \"seconds_to_goal\": {}, "
-                         "\"seconds_to_goal_last10\": {}}}{}\n",
-                         json_string(r.value), r.cycle_time_s * 1e3, r.modem_ms_per_cycle, r.moving, r.metres_per_cycle,
-                         r.degrees_per_cycle, r.mean_cycles, r.mean_cycles_last10, r.goal_rate, r.seconds_to_goal,
-                         r.seconds_to_goal_last10, i + 1 < rows.size() ? "," : "");
+      out += fmt::format("  {{\"value\": {}, \"seeds\": {}", json_string(rows[i].value), rows[i].seeds);
+      for (std::size_t q = 0; q < kWhatIfMeasures.size(); ++q) {
+        const auto& m = rows[i].measures[q];
+        out += fmt::format(
+            ", \"{}\": {}", kWhatIfMeasures[q].column,
+            m ? fmt::format("{{\"median\": {}, \"q1\": {}, \"q3\": {}, \"n\": {}}}", m->median, m->q1, m->q3, m->n)
+              : std::string("null"));
+      }
+      out += fmt::format("}}{}\n", i + 1 < rows.size() ? "," : "");
     }
     return out + "]}\n";
   }
-  out = fmt::format("{:<16} {:>10} {:>10} {:>7} {:>8} {:>8} {:>12} {:>8} {:>7} {:>10} {:>8}\n", key, "cycle ms",
-                    "modem ms", "moving", "m/cycle", "°/cycle", "cycles/trial", "last 10", "goals", "s to goal",
-                    "last 10");
-  for (const auto& r : rows)
-    out += fmt::format(
-        "{:<16} {:>10.3f} {:>10.3f} {:>6.1f}% {:>8.3f} {:>8.2f} {:>12.2f} {:>8.2f} {:>6.1f}% {:>10.2f} {:>8.2f}\n",
-        r.value, r.cycle_time_s * 1e3, r.modem_ms_per_cycle, 100 * r.moving, r.metres_per_cycle, r.degrees_per_cycle,
-        r.mean_cycles, r.mean_cycles_last10, 100 * r.goal_rate, r.seconds_to_goal, r.seconds_to_goal_last10);
+  // Text: a column per measure, each as wide as its widest cell.
+  std::vector<std::vector<std::string>> cells;
+  std::vector<std::string> head{key};
+  for (const auto& q : kWhatIfMeasures) head.emplace_back(q.heading);
+  cells.push_back(head);
+  for (const auto& r : rows) {
+    std::vector<std::string> line{r.value};
+    for (std::size_t q = 0; q < kWhatIfMeasures.size(); ++q) {
+      const auto& m = r.measures[q];
+      const int d = kWhatIfMeasures[q].decimals;
+      line.push_back(!m                 ? std::string("no goal")
+                         : r.seeds == 1 ? fmt::format("{:.{}f}", m->median, d)
+                                        : fmt::format("{:.{}f} [{:.{}f}-{:.{}f}]", m->median, d, m->q1, d, m->q3, d));
+    }
+    cells.push_back(line);
+  }
+  std::vector<std::size_t> width(head.size(), 0);
+  for (const auto& line : cells)
+    for (std::size_t c = 0; c < line.size(); ++c) width[c] = std::max(width[c], line[c].size());
+  if (!rows.empty() && rows.front().seeds > 1)
+    out = fmt::format("median [IQR] over {} seeds; s to goal over the seeds that reached it\n", rows.front().seeds);
+  for (const auto& line : cells) {
+    for (std::size_t c = 0; c < line.size(); ++c)
+      out += c == 0 ? fmt::format("{:<{}}", line[c], width[c]) : fmt::format("  {:>{}}", line[c], width[c]);
+    out += '\n';
+  }
   return out;
 }
 
-std::string what_if_svg(const std::string& scenario, const std::string& key, const std::vector<WhatIfRow>& rows) {
-  auto value_of = [](const std::string& v) { return std::strtod(v.c_str(), nullptr); };
-  Series cycle{"cycle time (ms)", {}, "#1f77b4", true, true};
-  Series modem{"modem per cycle (ms)", {}, "#ff7f0e", true, true};
-  Series cycles{"cycles / trial", {}, "#2ca02c", true, true};
-  Series last{"cycles, last 10", {}, "#98df8a", true, true};
-  Series secs{"s to goal", {}, "#d62728", true, true};
-  Series secs_last{"s to goal, last 10", {}, "#ff9896", true, true};
-  for (const auto& r : rows) {
-    const double x = value_of(r.value);
-    cycle.points.emplace_back(x, r.cycle_time_s * 1e3);
-    modem.points.emplace_back(x, r.modem_ms_per_cycle);
-    cycles.points.emplace_back(x, r.mean_cycles);
-    last.points.emplace_back(x, r.mean_cycles_last10);
-    secs.points.emplace_back(x, r.seconds_to_goal);
-    secs_last.points.emplace_back(x, r.seconds_to_goal_last10);
+bool what_if_log_axis(const std::string& key, const std::vector<WhatIfRow>& rows) {
+  double lo = 0, hi = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const double v = std::strtod(rows[i].value.c_str(), nullptr);
+    if (!(v > 0)) return false;
+    lo = i == 0 ? v : std::min(lo, v);
+    hi = i == 0 ? v : std::max(hi, v);
   }
-  return stack_charts({line_chart(fmt::format("{}: the execution cycle against {}", scenario, key), key, "milliseconds",
-                                  {cycle, modem}),
-                       line_chart(fmt::format("{}: how learning responds to {}", scenario, key), key,
-                                  "cycles, or simulated seconds", {cycles, last, secs, secs_last})});
+  return !rows.empty() && (key.find("baud") != std::string::npos || hi >= 16 * lo);
+}
+
+std::string what_if_svg(const std::string& scenario, const std::string& key, const std::vector<WhatIfRow>& rows) {
+  // Measure index, legend name, colour; a measure no seed has at a value leaves a gap there.
+  const auto series = [&](std::size_t q, std::string name, std::string color) {
+    Series s{std::move(name), {}, std::move(color), true, true};
+    s.id = std::string(kWhatIfMeasures[q].column);
+    const bool bands = !rows.empty() && rows.front().seeds > 1;
+    for (const auto& r : rows)
+      if (const auto& m = r.measures[q]) {
+        s.points.emplace_back(std::strtod(r.value.c_str(), nullptr), m->median);
+        if (bands) s.band.emplace_back(m->q1, m->q3);
+      }
+    return s;
+  };
+  const bool log_x = what_if_log_axis(key, rows);
+  const std::string x_label = log_x ? key + " (log scale)" : key;
+  return stack_charts(
+      {line_chart(fmt::format("{}: the execution cycle against {}", scenario, key), x_label, "milliseconds",
+                  {series(0, "cycle time (ms)", "#1f77b4"), series(1, "modem per cycle (ms)", "#ff7f0e")}, {}, log_x),
+       line_chart(fmt::format("{}: how learning responds to {}", scenario, key), x_label,
+                  "cycles, or simulated seconds",
+                  {series(5, "cycles / trial", "#2ca02c"), series(6, "cycles / trial, last 10", "#98df8a"),
+                   series(8, "s to goal", "#d62728"), series(9, "s to goal, last 10", "#ff9896")},
+                  {}, log_x)});
 }
 
 } // namespace dqlcs::app
