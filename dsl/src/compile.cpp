@@ -666,30 +666,37 @@ std::uint32_t ScenarioModel::field(std::uint32_t m, std::uint32_t state, std::si
   return arch.field(m, state, i);
 }
 
-std::string ScenarioModel::interpretation(std::uint32_t m, std::uint32_t state, std::uint32_t action) const {
+std::string ScenarioModel::condition_reading(std::uint32_t m, std::uint32_t state) const {
   const ModuleDef& md = arch.modules[m];
   const ModuleInfo& mi = info[m];
   auto value_text = [&](std::size_t i) {
     const std::uint32_t v = field(m, state, i);
     return md.inputs[i].from_module ? bit_string(v, arch.modules[md.inputs[i].module].output_bits) : std::to_string(v);
   };
+  if (auto it = mi.condition_labels.find(state); it != mi.condition_labels.end()) return it->second;
   std::string cond;
-  if (auto it = mi.condition_labels.find(state); it != mi.condition_labels.end()) {
-    cond = it->second;
-  } else if (!mi.condition_template.empty()) {
+  if (!mi.condition_template.empty()) {
     cond = mi.condition_template;
     for (std::size_t i = 0; i < mi.input_names.size(); ++i) {
       const std::string key = "{" + mi.input_names[i] + "}";
       const std::string value = value_text(i);
       for (auto p = cond.find(key); p != std::string::npos; p = cond.find(key, p)) cond.replace(p, key.size(), value);
     }
-  } else {
-    for (std::size_t i = 0; i < mi.input_names.size(); ++i)
-      cond += fmt::format("{}{} {} {}", i == 0 ? "" : " and ", mi.input_names[i],
-                          md.inputs[i].from_module ? "says" : "=", value_text(i));
+    return cond;
   }
-  const std::string act = md.actions ? md.actions->label(action) : "output " + bit_string(action, md.output_bits);
-  return fmt::format("If {}, {}", cond, act);
+  for (std::size_t i = 0; i < mi.input_names.size(); ++i)
+    cond += fmt::format("{}{} {} {}", i == 0 ? "" : " and ", mi.input_names[i], md.inputs[i].from_module ? "says" : "=",
+                        value_text(i));
+  return cond;
+}
+
+std::string ScenarioModel::action_reading(std::uint32_t m, std::uint32_t action) const {
+  const ModuleDef& md = arch.modules[m];
+  return md.actions ? md.actions->label(action) : "output " + bit_string(action, md.output_bits);
+}
+
+std::string ScenarioModel::interpretation(std::uint32_t m, std::uint32_t state, std::uint32_t action) const {
+  return fmt::format("If {}, {}", condition_reading(m, state), action_reading(m, action));
 }
 
 } // namespace dqlcs::dsl

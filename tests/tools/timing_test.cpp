@@ -42,6 +42,28 @@ TEST_CASE("timing: the closed form agrees with the simulated cycle time within o
   }
 }
 
+TEST_CASE("timing: a trace's decisions are the module driving in their trial's session", "[tools]") {
+  // Shaping: approach drives session 1 (40 trials), locate session 2, the combiner session 3.
+  const auto m = test::shipped("scenarios/thesis/seek_goal_modular.toml", 1);
+  const auto run = app::run_timing(m, std::nullopt);
+  const test::Json doc = test::JsonParser(app::chrome_trace_json(run.trace, m, run.report.trial_records, "t")).parse();
+  std::map<std::string, std::size_t> by_module;
+  for (const auto& e : doc.at("traceEvents").array())
+    if (e.at("ph").str() == "i" && e.at("name").str() == "decide") {
+      const std::string module = e.at("args").at("module").str();
+      const auto u = m.module_index(module);
+      REQUIRE(u);
+      CHECK(e.at("args").at("condition").str().size() == m.arch.condition_bits(*u));
+      ++by_module[module];
+    }
+  std::size_t expected_drivers = 0;
+  for (const auto& s : m.plan.sessions) expected_drivers += s.driver ? 1 : 0;
+  CHECK(by_module.size() == expected_drivers);
+  std::size_t in_session_1 = 0;
+  for (const auto& t : run.report.trial_records) in_session_1 += t.session == 0 ? t.result.cycles : 0;
+  CHECK(by_module.at(m.arch.modules[*m.plan.sessions[0].driver].name) == in_session_1);
+}
+
 TEST_CASE("timing: --cycles stops after the trial that reaches the count", "[tools]") {
   const auto m = test::shipped("scenarios/thesis/approach_goal.toml", 1);
   const auto r = app::run_timing(m, 40).report;
@@ -53,7 +75,7 @@ TEST_CASE("timing: the trace is trace-event JSON with a track per device and a h
           "[tools]") {
   const auto m = test::shipped("scenarios/thesis/locate_goal.toml", 1);
   const auto run = app::run_timing(m, 60);
-  const std::string text = app::chrome_trace_json(run.trace, "dqlcs test");
+  const std::string text = app::chrome_trace_json(run.trace, m, run.report.trial_records, "dqlcs test");
   const test::Json doc = test::JsonParser(text).parse();
   const auto& events = doc.at("traceEvents").array();
   std::map<double, std::string> track;
@@ -78,8 +100,11 @@ TEST_CASE("timing: the trace is trace-event JSON with a track per device and a h
       if (track[e.at("tid").num()] == "host") host_total_us += e.at("dur").num();
     }
     if (ph == "i" && e.at("name").str() == "decide") {
-      CHECK(e.at("args").has("state"));
-      CHECK(e.at("args").has("action"));
+      // The condition as its bit string and what it reads as (locate_goal's labels), the action likewise.
+      CHECK(e.at("args").at("condition").str().size() == m.arch.condition_bits(0));
+      CHECK(e.at("args").at("reads").str().find("goal") != std::string::npos);
+      CHECK(e.at("args").at("action").str().size() == m.arch.modules[0].output_bits);
+      CHECK(e.at("args").at("detail").str().find(e.at("args").at("condition").str() + " (") == 0);
       ++decisions;
     }
   }

@@ -11,16 +11,10 @@
 #include <limits>
 
 namespace dqlcs::app {
-namespace {
-
-/// The module that drives in session `s` (of a peer group: its first member, whose condition and
-/// action widths all members share).
 std::uint32_t driving_module(const dsl::ScenarioModel& m, std::uint32_t s) {
   const Session& session = m.plan.sessions[s];
   return session.driver ? *session.driver : (m.arch.peer ? m.arch.peer->members.front() : 0);
 }
-
-} // namespace
 
 void PathRecorder::record(const devices::TraceEvent& e) {
   using devices::Phase;

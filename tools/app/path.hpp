@@ -14,6 +14,10 @@
 
 namespace dqlcs::app {
 
+/// The module that drives in session `s` (of a peer group: its first member, whose condition and
+/// action widths all members share): whose condition and action a decision in the trace is.
+std::uint32_t driving_module(const dsl::ScenarioModel& m, std::uint32_t s);
+
 /// One row of path.csv: a decision, or (with `outcome` set) where the trial ended.
 struct PathPoint {
   std::uint32_t trial = 0;

@@ -208,11 +208,9 @@ std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std:
   s += consumers.empty() ? "\n" : ",feeds\n";
   for (std::size_t i = 0; i < rb.size(); ++i) {
     const Classifier& c = rb[i];
-    const std::string action_text =
-        md.actions ? md.actions->label(c.action) : "output " + bit_string(c.action, md.output_bits);
     const std::string interp = c.condition.care == ((1U << c.condition.length) - 1U)
         ? m.interpretation(u, c.condition.bits, c.action)
-        : "If " + c.condition.to_string() + ", " + action_text;
+        : "If " + c.condition.to_string() + ", " + m.action_reading(u, c.action);
     s += fmt::format("{},{},{},{},{},{},{}", i + 1, c.condition.to_string(), bit_string(c.action, rb.action_bits()),
                      c.q, c.visits, best[i] ? 1 : 0, csv_field(interp));
     if (!consumers.empty()) s += fmt::format(",{}", csv_field(feeds[c.action]));

@@ -60,7 +60,7 @@ TimingRun run_timing(const dsl::ScenarioModel& m, std::optional<std::uint64_t> m
       world, agent, m.plan,
       [&](const TrialRecord& t) {
         elapsed += t.result.duration;
-        run.trace.set_offset(elapsed); // the next trial's times follow this one's
+        run.trace.begin_trial(elapsed); // the next trial's times follow this one's
         total += world.last_counters();
       },
       [&] { return max_cycles && total.cycles >= *max_cycles; });
@@ -354,7 +354,8 @@ std::string format_report(const TimingReport& r, Format f) {
   return out;
 }
 
-std::string chrome_trace_json(const TraceRecorder& t, const std::string& process_name) {
+std::string chrome_trace_json(const TraceRecorder& t, const dsl::ScenarioModel& m,
+                              const std::vector<TrialRecord>& trials, const std::string& process_name) {
   using devices::Phase;
   const auto& groups = t.group_names();
   // Tracks in order of first appearance; then the device tracks in a fixed order before the rest.
@@ -398,7 +399,24 @@ std::string chrome_trace_json(const TraceRecorder& t, const std::string& process
       if (instant != (pass == 1)) continue;
       const std::string name = json_string(devices::phase_name(e, groups));
       const std::string cat = json_string(tracks[track_of_event[i]]);
-      std::string args = fmt::format("\"detail\": {}", json_string(devices::detail(e)));
+      std::string detail = devices::detail(e);
+      std::string decision;
+      if (e.phase == Phase::decide) {
+        // The trial the event belongs to, so its session and the module whose decision it is.
+        const auto trial = static_cast<std::size_t>(
+            std::upper_bound(t.trial_starts().begin(), t.trial_starts().end(), i) - t.trial_starts().begin());
+        const std::uint32_t u = driving_module(m, trial < trials.size() ? trials[trial].session : 0);
+        const std::string condition = bit_string(e.state, m.arch.condition_bits(u));
+        const std::string action = bit_string(e.action_bits, m.arch.modules[u].output_bits);
+        detail = fmt::format("{} ({}) -> {} ({}), stall {}", condition, m.condition_reading(u, e.state), action,
+                             m.action_reading(u, e.action_bits), e.stall_counter);
+        decision = fmt::format(", \"module\": {}, \"condition\": {}, \"reads\": {}, \"action\": {}, \"does\": {}, "
+                               "\"stall_counter\": {}",
+                               json_string(m.arch.modules[u].name), json_string(condition),
+                               json_string(m.condition_reading(u, e.state)), json_string(action),
+                               json_string(m.action_reading(u, e.action_bits)), e.stall_counter);
+      }
+      std::string args = fmt::format("\"detail\": {}{}", json_string(detail), decision);
       if (!instant) {
         out += fmt::format(
             ",\n{{\"name\": {}, \"cat\": {}, \"ph\": \"X\", \"ts\": {}, \"dur\": {}, \"pid\": 1, \"tid\": {}, "
@@ -406,10 +424,6 @@ std::string chrome_trace_json(const TraceRecorder& t, const std::string& process
             name, cat, micros(e.start.ns()), micros(e.duration().ns()), tid[track_of_event[i]], args);
         continue;
       }
-      // Decisions carry the decoded state and the chosen action as arguments of their own.
-      if (e.phase == Phase::decide)
-        args += fmt::format(", \"state\": {}, \"action\": {}, \"stall_counter\": {}", e.state, e.action_bits,
-                            e.stall_counter);
       out += fmt::format(
           ",\n{{\"name\": {}, \"cat\": {}, \"ph\": \"i\", \"s\": \"t\", \"ts\": {}, \"pid\": 1, \"tid\": {}, "
           "\"args\": {{{}}}}}",

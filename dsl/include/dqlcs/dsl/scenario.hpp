@@ -195,6 +195,11 @@ struct ScenarioModel {
 
   /// "If <condition reading>, <action reading>" for module `m` (Tables 6.3, 6.4).
   [[nodiscard]] std::string interpretation(std::uint32_t m, std::uint32_t state, std::uint32_t action) const;
+  /// What module m's condition string `state` reads as: its [labels] entry, else its template
+  /// filled in, else each input's value ("goal is 2 units away", "middle.range = 2").
+  [[nodiscard]] std::string condition_reading(std::uint32_t m, std::uint32_t state) const;
+  /// What module m's action string does: its action tables' labels, or "output 01".
+  [[nodiscard]] std::string action_reading(std::uint32_t m, std::uint32_t action) const;
   /// The value of module m's i-th input within one of its condition strings.
   [[nodiscard]] std::uint32_t field(std::uint32_t m, std::uint32_t state, std::size_t i) const;
   /// The modules that read module m's output.
