@@ -80,3 +80,9 @@ add_test(NAME outputs.read_by_python_csv
 add_test(NAME run.resume_after_kill
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/resume-after-kill.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR})
 set_tests_properties(run.resume_after_kill PROPERTIES TIMEOUT 300)
+
+# The reference's examples, each put in place of its section in the reference's whole scenario,
+# pass `dqlcs check` (Python 3.11's tomllib, from tools/setup.sh's python3).
+add_test(NAME docs.reference_examples_check
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check-reference-snippets.py $<TARGET_FILE:dqlcs>
+          ${PROJECT_SOURCE_DIR}/docs/scenario-reference.md ${CMAKE_CURRENT_BINARY_DIR}/reference-examples)
