@@ -117,6 +117,47 @@ public:
                                a.label.value, step, v, cycle.seconds(), nearest, start_name),
                    m.warnings);
     }
+    // A turn wider, in one cycle, than the goal detectors' joint field of view can carry a beacon
+    // from one side of it to the other between two looks.
+    if (!s_.rotation) return;
+    double view = std::numeric_limits<double>::infinity();
+    for (const auto& b : m.world.map.beacons) view = std::min(view, detector_view(m, b.frequency));
+    if (!std::isfinite(view)) return;
+    for (const auto& a : s_.rotation->value) {
+      const auto counts = hex4_value(a.velocity.value);
+      if (!counts) continue;
+      const double w = *counts * m.world.robot.base.rotation_radps_per_count;
+      const double turn = w * cycle.seconds();
+      if (turn > view)
+        d_.warning(a.velocity.loc,
+                   fmt::format("rotation '{}' turns the robot {:.0f}° a cycle ({:.1f}°/s × {:.2f} s, the whole "
+                               "execution cycle): more than the {:.0f}° the goal detectors see together, so a "
+                               "beacon can pass from one side to the other between two looks",
+                               a.label.value, devices::to_deg(turn), devices::to_deg(w), cycle.seconds(),
+                               devices::to_deg(view)),
+                   m.warnings);
+    }
+  }
+
+  /// The widest angle, about the robot, that the goal detectors tuned to `frequency` see without
+  /// a gap (their cones merged); infinity when no detector is tuned to it.
+  static double detector_view(const ScenarioModel& m, int frequency) {
+    std::vector<std::pair<double, double>> cones;
+    for (const auto& g : m.world.robot.groups)
+      for (const auto* d : {&g.goal1, &g.goal2})
+        if (d->frequency == frequency) cones.emplace_back(g.angle_rad - d->fov_rad / 2, g.angle_rad + d->fov_rad / 2);
+    if (cones.empty()) return std::numeric_limits<double>::infinity();
+    std::sort(cones.begin(), cones.end());
+    double widest = 0.0;
+    auto [lo, hi] = cones.front();
+    for (const auto& [a, b] : cones) {
+      if (a > hi) {
+        widest = std::max(widest, hi - lo);
+        lo = a;
+      }
+      hi = std::max(hi, b);
+    }
+    return std::max(widest, hi - lo);
   }
 
 private:

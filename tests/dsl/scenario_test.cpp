@@ -254,6 +254,32 @@ TEST_CASE("dsl: a translation that crosses half the way to the nearest object in
   CHECK(w.message.find("more than half the 0.42 m from start 1 to the nearest object") != std::string::npos);
 }
 
+TEST_CASE("dsl: a turn wider in one cycle than the goal detectors see together is a warning", "[dsl]") {
+  // One group: a 45° goal2 cone. 400 counts × 0.1°/s = 40°/s over the 1.26 s cycle is 51°; 300 is 38°.
+  const std::string rotations = R"([actions]
+rotation = [
+  { label = "spin", command = "R+", velocity = "0190" },
+  { label = "turn", command = "R-", velocity = "012C" },
+]
+)";
+  const std::string t = replace(kBase, "[actions]\n", rotations);
+  const auto r = load_scenario(t, "s.toml");
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  REQUIRE(r.value->warnings.size() == 1);
+  const auto& w = r.value->warnings[0];
+  CHECK(w.loc.line == where(t, "velocity = \"0190\"").line);
+  CHECK(w.message.find("rotation 'spin' turns the robot 51° a cycle (40.0°/s × 1.26 s") == 0);
+  CHECK(w.message.find("more than the 45° the goal detectors see together") != std::string::npos);
+  // Three groups 30° apart, each seeing 45°, see 105° together: no warning.
+  std::string three = replace(t, "[[robot.groups]]\nname = \"middle\"\n",
+                              "groups = [ { name = \"left\", angle_deg = 30 }, { name = \"middle\" }, "
+                              "{ name = \"right\", angle_deg = -30 } ]\n");
+  const auto wide = load_scenario(three, "s.toml");
+  for (const auto& e : wide.errors) FAIL(e.to_string());
+  CHECK(wide.value->warnings.empty());
+}
+
 TEST_CASE("dsl: a file's key errors and its semantic errors are reported together", "[dsl]") {
   // A misspelt key (read step) and an unknown sensor (compile step): both, in one pass.
   std::string t = replace(kBase, "inputs = [\"middle.range\"]", "inputs = [\"midle.range\"]");
