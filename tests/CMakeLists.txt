@@ -86,3 +86,7 @@ set_tests_properties(run.resume_after_kill PROPERTIES TIMEOUT 300)
 add_test(NAME docs.reference_examples_check
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check-reference-snippets.py $<TARGET_FILE:dqlcs>
           ${PROJECT_SOURCE_DIR}/docs/scenario-reference.md ${CMAKE_CURRENT_BINARY_DIR}/reference-examples)
+
+# The README's gnuplot line, run after a run as a reader would (Debian's gnuplot-nox, from tools/setup.sh).
+add_test(NAME readme.gnuplot_line_plots_cycles
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/readme-gnuplot.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR})
