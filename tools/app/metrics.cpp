@@ -25,8 +25,8 @@ std::vector<std::string> block_names(const dsl::ScenarioModel& m, std::uint32_t 
   return names;
 }
 
-const char* const kSessionMetrics[] = {"auc",       "criterion_trials", "criterion_cycles", "relapse",
-                                       "goal_rate", "trials",           "cycles",           "sim_s"};
+const char* const kSessionMetrics[] = {"auc",        "criterion_trials", "criterion_cycles", "relapse", "goal_rate",
+                                       "estop_rate", "trials",           "cycles",           "sim_s"};
 
 /// Criterion and relapse of trials [first, last] (global, 1-based): trials and cycles from `first`
 /// until the running mean of `window` first falls to the criterion, and whether the session ends
@@ -56,7 +56,7 @@ CriterionResult criterion(const std::vector<TrialRecord>& t, std::uint32_t first
 }
 
 struct Totals {
-  double trials = 0, cycles = 0, goals = 0;
+  double trials = 0, cycles = 0, goals = 0, estops = 0;
   std::int64_t ns = 0;
 };
 Totals totals(const std::vector<TrialRecord>& t, std::uint32_t first, std::uint32_t last) {
@@ -66,6 +66,7 @@ Totals totals(const std::vector<TrialRecord>& t, std::uint32_t first, std::uint3
     x.trials += 1;
     x.cycles += r.cycles;
     x.goals += r.outcome == Outcome::goal;
+    x.estops += r.outcome == Outcome::estop;
     x.ns += r.duration.ns();
   }
   return x;
@@ -76,7 +77,7 @@ Totals totals(const std::vector<TrialRecord>& t, std::uint32_t first, std::uint3
 const char* const kMetricHelp =
     "lastN (mean cycles of the final session's last N trials), auc (its whole-curve mean), criterion (trials "
     "from the run's first, training included, until the running mean of 10 falls to --criterion), "
-    "criterion_cycles, relapse, goal_rate, total_trials, total_cycles, total_sim_s; or a seeds.csv column "
+    "criterion_cycles, relapse, goal_rate, estop_rate, total_trials, total_cycles, total_sim_s; or a seeds.csv column "
     "such as seek.auc";
 
 MetricColumns metric_columns(const dsl::ScenarioModel& m, const MetricSettings& s) {
@@ -108,6 +109,7 @@ std::vector<double> run_metrics(const dsl::ScenarioModel& m, const std::vector<T
     v.push_back(c.cycles + cycles_before);
     v.push_back(c.relapse);
     v.push_back(x.goals / x.trials);
+    v.push_back(x.estops / x.trials);
     v.push_back(x.trials);
     v.push_back(x.cycles);
     v.push_back(static_cast<double>(x.ns) / 1e9);
@@ -143,8 +145,9 @@ int metric_column(const dsl::ScenarioModel& m, const MetricSettings& s, const st
   std::string column = metric;
   if (metric.rfind("last", 0) == 0 && metric.size() > 4 && metric.find('.') == std::string::npos)
     column = fin + "." + metric;
-  else if (metric == "auc" || metric == "goal_rate" || metric == "criterion_cycles" || metric == "relapse")
-    column = metric == "auc" || metric == "goal_rate" ? fin + "." + metric : "run." + metric;
+  else if (metric == "auc" || metric == "goal_rate" || metric == "estop_rate" || metric == "criterion_cycles" ||
+           metric == "relapse")
+    column = metric == "auc" || metric == "goal_rate" || metric == "estop_rate" ? fin + "." + metric : "run." + metric;
   else if (metric == "criterion")
     column = "run.criterion_trials";
   else if (metric == "total_trials" || metric == "total_cycles" || metric == "total_sim_s")

@@ -33,7 +33,7 @@ std::vector<double> run_metrics(const dsl::ScenarioModel& m, const std::vector<T
                                 const MetricSettings& s);
 
 /// `compare --metric` names a column relative to the scenario: `lastN`, `auc`, `criterion`,
-/// `criterion_cycles`, `relapse`, `goal_rate` of the final session with training counted where it
+/// `criterion_cycles`, `relapse`, `goal_rate`, `estop_rate` of the final session with training counted where it
 /// applies (criterion: trials from the run's first; the others: the final session), and
 /// `total_trials`, `total_cycles`, `total_sim_s` of the whole run; or a column name as seeds.csv
 /// has it (`seek.auc`, `run.cycles`). -1 when the name means nothing here.
