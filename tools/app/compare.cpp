@@ -26,7 +26,7 @@ std::string meaning_of(const std::string& metric, const MetricSettings& s) {
   if (metric == "criterion_cycles") return "cycles until the criterion, training included (never: ranked last)";
   if (metric == "relapse") return "1 when the final session ends above twice the criterion after reaching it";
   if (metric == "goal_rate") return "share of the final session's trials that reach the goal";
-  if (metric == "estop_rate") return "share of the final session's trials that end on the E-stop; lower is better";
+  if (metric == "estop_rate") return "share of the final session's trials that end on the E-stop";
   if (metric == "total_trials") return "trials in all sessions, training included";
   if (metric == "total_cycles") return "cycles in all sessions, training included";
   if (metric == "total_sim_s") return "simulated robot seconds in all sessions, training included";
