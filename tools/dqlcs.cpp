@@ -703,7 +703,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("scenario", ra.scenario, "Scenario file (TOML); not with --resume")->type_name("FILE");
   run_cmd->add_option("--seed", ra.seed, "Seed of every random stream (default: the scenario's [scenario] seed)")
       ->check(kSeedRange);
-  run_cmd->add_option("--trials", ra.trials, "Number of trials (more than the scenario's extend its last start block)")
+  run_cmd
+      ->add_option("--trials", ra.trials,
+                   "Number of trials (default: the scenario's; more extend its last start block)")
       ->check(CLI::Range(1U, 10'000'000U));
   run_cmd->add_option("--out", ra.out, "Output directory (default: out/<scenario name>)")->type_name("DIR");
   run_cmd->add_flag("--trajectory", ra.trajectory,
@@ -774,11 +776,14 @@ int main(int argc, char** argv) {
       "timing", "Time the command computer's execution cycle: per-phase table, critical path, closed-form check");
   timing_cmd->add_option("scenario", ta.scenario, "Scenario file (TOML)")->type_name("FILE")->required();
   timing_cmd->add_option("--seed", ta.seed, "Seed of every random stream (default: the scenario's)")->check(kSeedRange);
-  timing_cmd->add_option("--cycles", ta.cycles, "Stop after the trial in which this many action cycles are reached")
+  timing_cmd
+      ->add_option("--cycles", ta.cycles,
+                   "Stop after the trial in which this many action cycles are reached (default: run every trial)")
       ->check(CLI::PositiveNumber);
   timing_cmd->add_option("--trace", ta.trace, "Write the run's events as Chrome trace-event JSON (Perfetto)")
       ->type_name("FILE");
-  timing_cmd->add_option("--format", ta.format, "Table format")->check(CLI::IsMember({"text", "csv", "json"}));
+  timing_cmd->add_option("--format", ta.format, "Table format (default text)")
+      ->check(CLI::IsMember({"text", "csv", "json"}));
   timing_cmd
       ->add_option("--vary", ta.vary,
                    "What-if sweep: KEY=V1,V2,... over any numeric scenario key, e.g. timing.modem_baud=1200,2400,9600")
@@ -799,7 +804,9 @@ int main(int argc, char** argv) {
       "sweep", "Run scenarios over many seeds in parallel: learning curves and metrics over seeds, as median [IQR]");
   sweep_cmd->add_option("scenarios", sa.scenarios, "Scenario files (TOML)")->type_name("FILE")->required();
   sweep_cmd->add_option("--seeds", sa.seeds, "Seeds, e.g. 1-1000 or 1,4,9 (default 1-30)")->type_name("SEEDS");
-  sweep_cmd->add_option("--trials", sa.trials, "Trials of each run (cuts the plan, or extends its last start block)")
+  sweep_cmd
+      ->add_option("--trials", sa.trials,
+                   "Trials of each run (default: the scenario's; fewer cut the plan, more extend its last start block)")
       ->check(CLI::Range(1U, 10'000'000U));
   sweep_cmd
       ->add_option("--set", sa.sets,
@@ -840,7 +847,9 @@ int main(int argc, char** argv) {
   compare_cmd
       ->add_option("--metric", ca.metric, std::string("What to compare (default last20): ") + dqlcs::app::kMetricHelp)
       ->type_name("METRIC");
-  compare_cmd->add_option("--trials", ca.trials, "Trials of each run (cuts the plan, or extends its last start block)")
+  compare_cmd
+      ->add_option("--trials", ca.trials,
+                   "Trials of each run (default: the scenario's; fewer cut the plan, more extend its last start block)")
       ->check(CLI::Range(1U, 10'000'000U));
   compare_cmd->add_option("--set", ca.sets, "Override a scenario key in every scenario, KEY=VALUE (repeatable)")
       ->type_name("KEY=VALUE")
@@ -850,7 +859,8 @@ int main(int argc, char** argv) {
   compare_cmd->add_option("--bootstrap", ca.bootstrap, "Resamples of the median difference's interval (default 2000)")
       ->check(CLI::Range(1U, 100'000U));
   compare_cmd->add_option("--jobs", ca.jobs, "Threads (default: all cores); no result depends on it");
-  compare_cmd->add_option("--format", ca.format, "text, csv or json")->check(CLI::IsMember({"text", "csv", "json"}));
+  compare_cmd->add_option("--format", ca.format, "What stdout gets (default text)")
+      ->check(CLI::IsMember({"text", "csv", "json"}));
   compare_cmd->add_option("--plot", ca.plot, "Write an SVG of the median learning curves with IQR bands")
       ->type_name("FILE");
 
