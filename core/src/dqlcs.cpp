@@ -82,10 +82,13 @@ void DqlcsAgent::begin_session(std::uint32_t session) {
   for (std::size_t m = 0; m < learners_.size(); ++m) {
     const bool learns = s.learns[m];
     learners_[m].set_learning(learns && arch_.modules[m].params.learning);
-    // A frozen module is a fixed reactive map (§6.2.2.3): its lowest-Q rule, the first on ties.
-    const bool reactive = !learns && s.frozen_greedy;
-    learners_[m].set_epsilon(reactive ? 0.0 : arch_.modules[m].params.epsilon);
-    learners_[m].set_first_on_ties(reactive || arch_.modules[m].params.first_on_ties);
+    // A frozen module is a fixed reactive map (§6.2.2.3): its lowest-Q rule (ε = 0 when greedy),
+    // ties broken as the session says; a learning module keeps its own ε and tie-breaking.
+    learners_[m].set_epsilon(!learns && s.frozen_greedy ? 0.0 : arch_.modules[m].params.epsilon);
+    if (learns)
+      learners_[m].set_ties(arch_.modules[m].params.ties);
+    else
+      learners_[m].set_ties(s.frozen_ties, stream_seed(s.freeze_seed, arch_.modules[m].name));
   }
 }
 

@@ -26,8 +26,59 @@ std::uint32_t Qlcs::select(std::uint32_t state) {
   best_.clear();
   for (const auto i : eligible_)
     if (rules_[i].q == lowest) best_.push_back(i);
-  if (best_.size() == 1 || params_.first_on_ties) return best_.front();
-  return best_[rng_.below(best_.size())];
+  switch (params_.ties) {
+  case TieBreak::random: return best_.size() == 1 ? best_.front() : best_[rng_.below(best_.size())];
+  case TieBreak::first: return best_.front();
+  case TieBreak::fixed_random: {
+    if (best_.size() == 1) return best_.front();
+    RngStream draw(SplitMix64(fixed_seed_ ^ (0x9E3779B97F4A7C15ULL * (std::uint64_t{state} + 1))).next());
+    return best_[draw.below(best_.size())];
+  }
+  case TieBreak::unused_string: {
+    const auto it = std::lower_bound(own_string_.begin(), own_string_.end(), std::make_pair(state, 0U));
+    if (it != own_string_.end() && it->first == state)
+      for (const auto i : eligible_)
+        if (rules_[i].action == it->second) return i;
+    return best_.front();
+  }
+  }
+  return best_.front();
+}
+
+void Qlcs::set_ties(TieBreak t, std::uint64_t fixed_seed) {
+  params_.ties = t;
+  fixed_seed_ = fixed_seed;
+  own_string_.clear();
+  if (t != TieBreak::unused_string) return;
+  // Per exact condition, in ascending order: whether a rule of it was updated, and its best rule's action.
+  struct Seen {
+    bool updated = false;
+    double q = 0.0;
+    std::uint32_t action = 0;
+  };
+  std::vector<std::pair<std::uint32_t, Seen>> conditions;
+  [[maybe_unused]] const std::uint32_t all = (1U << rules_.condition_bits()) - 1U;
+  for (std::size_t i = 0; i < rules_.size(); ++i) {
+    const Classifier& c = rules_[i];
+    assert(c.condition.care == all && "unused_string needs exact conditions");
+    auto it = std::lower_bound(conditions.begin(), conditions.end(), c.condition.bits,
+                               [](const auto& a, std::uint32_t b) { return a.first < b; });
+    if (it == conditions.end() || it->first != c.condition.bits)
+      it = conditions.insert(it, {c.condition.bits, Seen{false, c.q, c.action}});
+    else if (c.q < it->second.q)
+      it->second.q = c.q, it->second.action = c.action;
+    it->second.updated = it->second.updated || c.visits > 0;
+  }
+  std::vector<bool> used(std::size_t{1} << rules_.action_bits(), false);
+  for (const auto& [state, seen] : conditions)
+    if (seen.updated) used[seen.action] = true;
+  std::uint32_t next = 0;
+  for (const auto& [state, seen] : conditions) {
+    if (seen.updated) continue;
+    while (next < used.size() && used[next]) ++next;
+    if (next == used.size()) break;
+    own_string_.emplace_back(state, next++);
+  }
 }
 
 double Qlcs::value(std::uint32_t state) {

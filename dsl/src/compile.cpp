@@ -492,6 +492,11 @@ private:
     def.name = name;
     def.max_cycles = ss.max_cycles;
     def.frozen_greedy = ss.frozen.value == "greedy";
+    const std::string ties = ss.frozen_ties ? ss.frozen_ties->value : def.frozen_greedy ? "first" : "random";
+    def.frozen_ties = ties == "first" ? TieBreak::first
+        : ties == "fixed_random"      ? TieBreak::fixed_random
+        : ties == "unused"            ? TieBreak::unused_string
+                                      : TieBreak::random;
     def.credit = ss.credit.value == "routed" ? Credit::routed : Credit::holistic;
     const auto& mods = m.arch.modules;
     if (ss.drive) {
@@ -537,6 +542,14 @@ private:
           def.learns[*mi] = true;
       }
     }
+    // An own string for each never-updated condition needs the conditions known at the freeze.
+    if (def.frozen_ties == TieBreak::unused_string)
+      for (std::size_t u = 0; u < mods.size(); ++u)
+        if (active[u] && !def.learns[u] && mods[u].cover)
+          d_.error(ss.frozen_ties->loc,
+                   fmt::format("frozen_ties = \"unused\" needs every frozen module to keep all its rules, but "
+                               "module '{}' has rules = \"cover\"",
+                               mods[u].name));
     const std::optional<CostsSpec>& cs = ss.costs ? ss.costs : s_.costs;
     if (cs)
       def.costs = costs(*cs, m);

@@ -152,6 +152,19 @@ public:
     return std::nullopt;
   }
 
+  /// A string that must be one of `choices`: an error naming them (and the nearest) otherwise.
+  std::optional<Located<std::string>> choice(std::string_view key, const std::vector<std::string>& choices,
+                                             bool required = false) {
+    auto v = string(key, required);
+    if (!v || std::find(choices.begin(), choices.end(), v->value) != choices.end()) return v;
+    std::string list;
+    for (std::size_t i = 0; i < choices.size(); ++i)
+      list += fmt::format("{}\"{}\"", i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ", choices[i]);
+    d_.error(v->loc,
+             fmt::format("{} must be {}, not \"{}\"{}", name(key), list, v->value, did_you_mean(v->value, choices)));
+    return std::nullopt;
+  }
+
   bool boolean_into(std::string_view key, bool& dst) {
     const toml::node* n = node(key);
     if (n == nullptr) return false;

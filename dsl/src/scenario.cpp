@@ -222,12 +222,7 @@ void read_module(TableReader& r, ModuleSpec& m, bool in_modules) {
   r.number_into("epsilon", m.qlcs.epsilon, 0.0, 1.0);
   r.number_into("q_init", m.qlcs.q_init, 0.0, 1e12);
   r.boolean_into("learning", m.qlcs.learning);
-  if (auto v = r.string("rules")) {
-    if (v->value != "all" && v->value != "cover")
-      r.diags().error(v->loc, fmt::format("{} must be \"all\" or \"cover\", not \"{}\"", r.name("rules"), v->value));
-    else
-      m.rules = *v;
-  }
+  if (auto v = r.choice("rules", {"all", "cover"})) m.rules = *v;
 }
 
 CostsSpec read_costs(TableReader& r) {
@@ -325,20 +320,9 @@ void read_session(TableReader& r, SessionSpec& s) {
   read_trial_count(r, "trials", s.trials);
   s.drive = r.string("drive");
   s.learn = r.strings("learn");
-  if (auto v = r.string("frozen")) {
-    if (v->value != "greedy" && v->value != "epsilon")
-      r.diags().error(v->loc,
-                      fmt::format("{} must be \"greedy\" or \"epsilon\", not \"{}\"", r.name("frozen"), v->value));
-    else
-      s.frozen = *v;
-  }
-  if (auto v = r.string("credit")) {
-    if (v->value != "holistic" && v->value != "routed")
-      r.diags().error(v->loc,
-                      fmt::format("{} must be \"holistic\" or \"routed\", not \"{}\"", r.name("credit"), v->value));
-    else
-      s.credit = *v;
-  }
+  if (auto v = r.choice("frozen", {"greedy", "epsilon"})) s.frozen = *v;
+  s.frozen_ties = r.choice("frozen_ties", {"first", "random", "fixed_random", "unused"});
+  if (auto v = r.choice("credit", {"holistic", "routed"})) s.credit = *v;
   read_max_cycles(r, s.max_cycles);
   if (auto t = r.table("costs")) {
     TableReader c(*t, r.name("costs"), r.diags());
@@ -352,12 +336,7 @@ void read_session(TableReader& r, SessionSpec& s) {
 }
 
 void read_architecture(TableReader& r, ScenarioSpec& s) {
-  if (auto v = r.string("kind", true)) {
-    if (v->value != "dol" && v->value != "peer")
-      r.diags().error(v->loc, fmt::format("architecture.kind must be \"dol\" or \"peer\", not \"{}\"", v->value));
-    else
-      s.architecture = *v;
-  }
+  if (auto v = r.choice("kind", {"dol", "peer"}, true)) s.architecture = *v;
   if (auto v = r.strings("members")) s.peer_members = *v;
   r.number_into("mediator_epsilon", s.mediator_epsilon, 0.0, 1.0);
 }

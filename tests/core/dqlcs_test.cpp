@@ -252,3 +252,29 @@ TEST_CASE("dqlcs: peers each nominate and only the chosen nominator is reinforce
   for (const auto& r : log.rows) reinforced.insert(*r.module);
   CHECK(reinforced.size() > 1); // the mediator's choice moves between peers
 }
+
+TEST_CASE("dqlcs: a session's frozen_ties decides what a frozen thinker tells the combiner", "[core]") {
+  // The approach thinker learned output 0 at ranges 0 and 2-7; range 1 (the goal's, where no
+  // action is ever credited) was never updated, so its two rules tie at Q 0.
+  const auto combiner_sees = [](TieBreak ties) {
+    Architecture a = dol();
+    std::vector<Qlcs> learners = learners_for(a);
+    RuleBase& rb = learners[0].rules();
+    for (std::size_t i = 0; i < rb.size(); ++i)
+      if (rb[i].condition.bits != 1) {
+        rb[i].q = rb[i].action == 0 ? 0.0 : 1.0;
+        rb[i].visits = 1;
+      }
+    Session s = session(2, {false, false, true});
+    s.frozen_ties = ties;
+    Log log;
+    DqlcsAgent agent(a, {s}, std::move(learners), RngStream(1, "mediator"), &log);
+    agent.begin_trial({1, 0, 0});
+    agent.on_percept(reading(1));
+    agent.on_percept(reading(3));
+    REQUIRE(log.rows.size() == 1); // the combiner's update of its range-1 decision
+    return log.rows[0].inputs;
+  };
+  CHECK(combiner_sees(TieBreak::first) == "approach=0 locate=0");         // aliased with every learned range
+  CHECK(combiner_sees(TieBreak::unused_string) == "approach=1 locate=0"); // a string of its own
+}

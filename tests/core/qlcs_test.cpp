@@ -85,3 +85,72 @@ TEST_CASE("qlcs: the same seed gives the same selections", "[core]") {
   for (int i = 0; i < 100; ++i)
     CHECK(a.select(static_cast<std::uint32_t>(i % 4)) == b.select(static_cast<std::uint32_t>(i % 4)));
 }
+
+TEST_CASE("qlcs: first-on-ties takes the first of the lowest in classifier order", "[core]") {
+  Qlcs q = make(0.5, 0.9, 0.0);
+  q.set_ties(TieBreak::first);
+  q.rules()[4].q = 3; // state 01: rules 4..7 with Q 3, 1, 1, 2: the first of the lowest is rule 5
+  q.rules()[5].q = 1;
+  q.rules()[6].q = 1;
+  q.rules()[7].q = 2;
+  for (int i = 0; i < 20; ++i) CHECK(q.select(0b01) == 5);
+}
+
+TEST_CASE("qlcs: fixed-random ties draw once per condition, the same in any order, off the module's stream", "[core]") {
+  // 3-bit conditions, 2-bit actions, every Q equal: each state's four rules tie.
+  auto fresh = [] {
+    Qlcs q("m", RuleBase::enumerate_all(3, 2, 0.0), QlcsParams{0.5, 0.9, 0.0, 0.0, false}, RngStream(3, "m"));
+    q.set_ties(TieBreak::fixed_random, 42);
+    return q;
+  };
+  Qlcs a = fresh();
+  const RngStream::State before = a.rng().state();
+  std::vector<std::uint32_t> forward;
+  for (std::uint32_t s = 0; s < 8; ++s) forward.push_back(a.select(s));
+  // The draws are pinned: the same with any compiler and standard library.
+  CHECK(forward == std::vector<std::uint32_t>{3, 5, 11, 13, 19, 20, 27, 31});
+  for (std::uint32_t s = 0; s < 8; ++s) CHECK(forward[s] / 4 == s); // a rule of that state
+  Qlcs b = fresh();
+  for (std::uint32_t s = 8; s-- > 0;) CHECK(b.select(s) == forward[s]); // backwards: the same
+  for (int k = 0; k < 5; ++k) CHECK(a.select(6) == forward[6]);         // again and again: the same
+  // Only the ε draw touches the module's stream: one Bernoulli per selection, no index.
+  Qlcs c = fresh();
+  RngStream expect = RngStream::from_state(before.words);
+  c.select(0);
+  expect.bernoulli(0.0);
+  CHECK(c.rng().state() == expect.state());
+  // Another seed, other picks.
+  Qlcs d = fresh();
+  d.set_ties(TieBreak::fixed_random, 43);
+  std::size_t same = 0;
+  for (std::uint32_t s = 0; s < 8; ++s) same += d.select(s) == forward[s];
+  CHECK(same < 8);
+}
+
+TEST_CASE("qlcs: unused-string ties give each never-updated condition an output string of its own", "[core]") {
+  // 2-bit conditions, 2-bit actions. Conditions 00 and 01 were updated, their best rules emit 10
+  // and 00; 10 and 11 were never updated: they get the unused strings 01 and 11, in that order.
+  Qlcs q("m", RuleBase::enumerate_all(2, 2, 5.0), QlcsParams{0.5, 0.9, 0.0, 5.0, false}, RngStream(1, "m"));
+  q.rules()[0b00 * 4 + 0b10].q = 1.0;
+  q.rules()[0b00 * 4 + 0b10].visits = 3;
+  q.rules()[0b01 * 4 + 0b11].visits = 1; // updated, but Q still 5: its best is the first, 00
+  q.set_ties(TieBreak::unused_string);
+  CHECK(q.rules()[q.select(0b00)].action == 0b10);
+  CHECK(q.rules()[q.select(0b01)].action == 0b00);
+  CHECK(q.rules()[q.select(0b10)].action == 0b01);
+  CHECK(q.rules()[q.select(0b11)].action == 0b11);
+  // With three strings in use only one is left: the first never-updated condition gets it, the
+  // next falls back to first on ties.
+  q.rules()[0b01 * 4 + 0b01].q = 0.5;
+  q.rules()[0b00 * 4 + 0b11].q = 0.5; // condition 00's best is now 11
+  q.set_ties(TieBreak::unused_string);
+  // In use: 11 (condition 00), 01 (condition 01). Left: 00, 10.
+  CHECK(q.rules()[q.select(0b10)].action == 0b00);
+  CHECK(q.rules()[q.select(0b11)].action == 0b10);
+  q.rules()[0b10 * 4 + 0b10].visits = 1; // condition 10 updated too (best: 00 at Q 5): in use 11, 01, 00
+  q.set_ties(TieBreak::unused_string);
+  CHECK(q.rules()[q.select(0b11)].action == 0b10);
+  q.rules()[0b10 * 4 + 0b10].q = 0.1; // condition 10's best is 10: every string in use, 11 takes the first
+  q.set_ties(TieBreak::unused_string);
+  CHECK(q.rules()[q.select(0b11)].action == 0b00);
+}

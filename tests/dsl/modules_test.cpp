@@ -172,3 +172,30 @@ starts = [ { trials = [1, 3], position_m = [0.0, 0.0] } ]
   CHECK(m.plan.sessions[1].goal.clauses[0].sensor.kind == SensorKind::goal2);
   CHECK(m.plan.sessions[0].goal.clauses[0].sensor.kind == SensorKind::range);
 }
+
+TEST_CASE("dsl modules: frozen_ties says how frozen modules break ties; its default follows frozen", "[dsl]") {
+  const auto ties_of = [](const std::string& extra) {
+    const std::string t = replace(kHead + kModules + kSession, "trials = 2\n", "trials = 2\n" + extra);
+    const auto r = load_scenario(t, "s.toml");
+    for (const auto& e : r.errors) FAIL(e.to_string());
+    REQUIRE(r.ok());
+    return r.value->plan.sessions[0].frozen_ties;
+  };
+  CHECK(ties_of("") == TieBreak::first); // frozen = "greedy": the thesis's reading
+  CHECK(ties_of("frozen = \"epsilon\"\n") == TieBreak::random);
+  CHECK(ties_of("frozen_ties = \"fixed_random\"\n") == TieBreak::fixed_random);
+  CHECK(ties_of("frozen_ties = \"unused\"\n") == TieBreak::unused_string);
+  CHECK(ties_of("frozen = \"epsilon\"\nfrozen_ties = \"first\"\n") == TieBreak::first);
+  const std::string bad = replace(kHead + kModules + kSession, "trials = 2\n", "trials = 2\nfrozen_ties = \"unusd\"\n");
+  scenario_should_fail(bad, where(bad, "\"unusd\""),
+                       "sessions[1].frozen_ties must be \"first\", \"random\", \"fixed_random\" or \"unused\", not "
+                       "\"unusd\"; did you mean 'unused'?");
+}
+
+TEST_CASE("dsl modules: unused-string ties need frozen modules that keep all their rules", "[dsl]") {
+  std::string t =
+      replace(kHead + kModules + kSession, "trials = 2\n", "trials = 2\nlearn = [\"top\"]\nfrozen_ties = \"unused\"\n");
+  t = replace(t, "inputs = [\"middle.range\"]\noutput_bits = 1\n",
+              "inputs = [\"middle.range\"]\noutput_bits = 1\nrules = \"cover\"\n");
+  scenario_should_fail(t, where(t, "\"unused\""), "module 'near' has rules = \"cover\"");
+}

@@ -108,7 +108,9 @@ DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert) {
     }
     learners.emplace_back(md.name, std::move(rules), md.params, RngStream(m.seed, learner_stream_name(md.name)));
   }
-  return DqlcsAgent(std::move(arch), m.plan.sessions, std::move(learners), RngStream(m.seed, "mediator"));
+  std::vector<Session> sessions = m.plan.sessions;
+  for (auto& s : sessions) s.freeze_seed = stream_seed(m.seed, "freeze." + s.name);
+  return DqlcsAgent(std::move(arch), std::move(sessions), std::move(learners), RngStream(m.seed, "mediator"));
 }
 
 void TrajectoryRecorder::on_update(const UpdateRecord& r) {

@@ -2,6 +2,7 @@
 // The trial/experiment runner (§6): trials in sequence against an abstract world, Q-values carried
 // over from trial to trial (the agent keeps them), start poses chosen by trial ranges.
 #include "dqlcs/core/agent.hpp"
+#include "dqlcs/core/qlcs.hpp"
 #include "dqlcs/core/sim_time.hpp"
 #include "dqlcs/core/task.hpp"
 
@@ -54,7 +55,12 @@ struct Session {
   std::vector<StartBlock> starts{};      ///< must cover 1..trials; the last matching block wins
   std::optional<std::uint32_t> driver{}; ///< the module whose actions move the robot; nullopt: the peer group
   std::vector<bool> learns{};            ///< per module
-  bool frozen_greedy = true; ///< modules that do not learn select their lowest-Q rule (ε = 0, first on ties)
+  bool frozen_greedy = true;             ///< modules that do not learn select their lowest-Q rule (ε = 0)
+  /// How modules that do not learn break ties among their lowest-Q rules (first: the thesis).
+  TieBreak frozen_ties = TieBreak::first;
+  /// Seeds TieBreak::fixed_random's draws, per module (stream_seed(freeze_seed, module name));
+  /// set from the scenario seed and the session's name by whoever builds the agent.
+  std::uint64_t freeze_seed = 0;
   Credit credit = Credit::holistic;
   CostModel costs{};
   GoalTest goal{};

@@ -6,17 +6,28 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dqlcs {
 
+/// How the greedy choice is made among eligible rules of equally lowest Q (§5.3.4 leaves it open).
+enum class TieBreak : std::uint8_t {
+  random,       ///< uniformly at random, a fresh draw from the module's stream each time (a learning module)
+  first,        ///< the first in classifier order: the thesis's literal reading for a frozen module (§6.2.2.3)
+  fixed_random, ///< uniformly at random, drawn once per condition: the same rule every time (set_ties' seed)
+  /// First on ties, except that each condition none of whose rules was ever updated chooses an
+  /// output string of its own, one that no updated condition's best rule uses (see set_ties).
+  unused_string,
+};
+
 struct QlcsParams {
-  double alpha = 0.5;         ///< learning factor α, 0 <= α <= 1 (the thesis gives no value; ours)
-  double gamma = 0.9;         ///< discount factor γ, 0 <= γ <= 1 (ours)
-  double epsilon = 0.1;       ///< probability of a uniformly random eligible rule (§5.3.4: 10%)
-  double q_init = 0.0;        ///< initial Q of every classifier (§5.3.6: 0)
-  bool learning = true;       ///< false: Q-values are frozen, updates only report
-  bool first_on_ties = false; ///< true: ties among the lowest go to the first in classifier order
+  double alpha = 0.5;               ///< learning factor α, 0 <= α <= 1 (the thesis gives no value; ours)
+  double gamma = 0.9;               ///< discount factor γ, 0 <= γ <= 1 (ours)
+  double epsilon = 0.1;             ///< probability of a uniformly random eligible rule (§5.3.4: 10%)
+  double q_init = 0.0;              ///< initial Q of every classifier (§5.3.6: 0)
+  bool learning = true;             ///< false: Q-values are frozen, updates only report
+  TieBreak ties = TieBreak::random; ///< among the lowest; a session may change it for a frozen module
 };
 
 /// The outcome of one update of the classifier chosen in the previous clock cycle.
@@ -41,12 +52,18 @@ public:
   [[nodiscard]] const QlcsParams& params() const { return params_; }
   void set_learning(bool on) { params_.learning = on; }
   void set_epsilon(double e) { params_.epsilon = e; }
-  void set_first_on_ties(bool on) { params_.first_on_ties = on; }
+  /// From now on, ties are broken by `t`. fixed_random draws each condition's rule from
+  /// `fixed_seed` and the state alone (not from the module's stream: the same rule however
+  /// often and in whatever order states are met). unused_string looks at the rule base as it is
+  /// now, which must hold exact conditions only: the conditions with an updated rule keep their
+  /// best rule (first on ties); the others, in ascending order, each get the next output string,
+  /// ascending, that none of those best rules emits, while any is left; the rest, first on ties.
+  void set_ties(TieBreak t, std::uint64_t fixed_seed = 0);
 
   /// Steps 2, 3 and 11 of §4.1.3: the eligible set of `state` (covering if empty), then the
-  /// lowest-Q rule with probability 1-ε (ties broken uniformly at random, or to the first with
-  /// first_on_ties), else a uniformly random eligible rule. Draws exactly one Bernoulli, then one
-  /// index when there is a choice to make.
+  /// lowest-Q rule with probability 1-ε (ties broken as params().ties says), else a uniformly
+  /// random eligible rule. Draws exactly one Bernoulli, then, with TieBreak::random, one index
+  /// when there is a choice to make.
   std::uint32_t select(std::uint32_t state);
   /// V(state) = lowest Q among the classifiers matching `state` (covering if none match).
   double value(std::uint32_t state);
@@ -65,6 +82,8 @@ private:
   RngStream rng_;
   std::vector<std::uint32_t> eligible_;
   std::vector<std::uint32_t> best_;
+  std::uint64_t fixed_seed_ = 0;                                    ///< TieBreak::fixed_random
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> own_string_; ///< unused_string: (state, action), by state
 };
 
 } // namespace dqlcs

@@ -124,6 +124,7 @@ struct SessionSpec {
   std::optional<Located<std::string>> drive;
   std::optional<Located<std::vector<Located<std::string>>>> learn;
   Located<std::string> frozen{"greedy", {}};
+  std::optional<Located<std::string>> frozen_ties; ///< default: "first" when frozen greedy, "random" when epsilon
   Located<std::string> credit{"holistic", {}};
   std::uint32_t max_cycles = 50;
   std::optional<CostsSpec> costs;
