@@ -34,6 +34,7 @@ add_executable(dqlcs_tests
   tools/sweep_test.cpp
   tools/report_test.cpp
   tools/checkpoint_test.cpp
+  tools/aliasing_test.cpp
   dsl/override_test.cpp
   dsl/modules_test.cpp
   dsl/include_test.cpp

@@ -1,5 +1,6 @@
 // The dqlcs command: run and check TOML scenarios of the thesis's robot-learning experiments.
 // Exit status: 0 ok, 2 bad usage or bad scenario, 1 anything else.
+#include "app/aliasing.hpp"
 #include "app/compare.hpp"
 #include "app/provenance.hpp"
 #include "app/report.hpp"
@@ -18,6 +19,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -422,14 +424,34 @@ struct SweepArgs {
 };
 
 /// The scenarios of a sweep or comparison, overrides and --trials applied; names must differ,
-/// since each names its output directory.
+/// since each names its output directory. A scenario given as FILE@KEY=VALUE[@KEY=VALUE...] is a
+/// variant: FILE with those overrides on top of --set, named <name>-<last key>-<value>..., so that
+/// one file can be compared with itself under another choice.
 std::optional<std::vector<dqlcs::dsl::ScenarioModel>> load_all(const std::vector<std::string>& paths,
                                                                const std::vector<std::string>& sets,
                                                                std::optional<std::uint32_t> trials) {
   std::vector<dqlcs::dsl::ScenarioModel> models;
-  for (const auto& s : paths) {
-    auto m = load(s, sets);
+  for (const auto& arg : paths) {
+    const std::size_t slash = arg.rfind('/');
+    const std::size_t at = arg.find('@', slash == std::string::npos ? 0 : slash);
+    const std::string file = arg.substr(0, at);
+    std::vector<std::string> variant;
+    for (std::size_t p = at; p != std::string::npos;) {
+      const std::size_t next = arg.find('@', p + 1);
+      variant.push_back(arg.substr(p + 1, next == std::string::npos ? std::string::npos : next - p - 1));
+      p = next;
+    }
+    std::vector<std::string> all_sets = sets;
+    all_sets.insert(all_sets.end(), variant.begin(), variant.end());
+    auto m = load(file, all_sets);
     if (!m) return std::nullopt;
+    for (const auto& v : variant) { // load() checked each is KEY=VALUE
+      const auto o = dqlcs::dsl::parse_override(v);
+      std::string part = o->key.substr(o->key.rfind('.') + 1) + "-" + o->value;
+      for (char& c : part)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') c = '_';
+      m->name += "-" + part;
+    }
     if (trials) m->plan.resize(*trials);
     for (const auto& other : models)
       if (other.name == m->name) {
@@ -457,6 +479,14 @@ std::optional<dqlcs::app::SweepSettings> sweep_settings(const std::string& seeds
   for (const auto& s : sets)
     if (auto o = dqlcs::dsl::parse_override(s)) st.overrides.push_back(*o);
   return st;
+}
+
+/// A combiner's aliasing (probe.aliased_decisions, ...), for every scenario whose final
+/// session's driver reads other modules; over the last-N trials of the settings as they stand.
+void add_aliasing_probe(dqlcs::app::SweepSettings& st) {
+  st.probe = [last = st.metrics.last](const dqlcs::dsl::ScenarioModel& m) {
+    return dqlcs::app::aliasing_probe(m, last);
+  };
 }
 
 /// What sweep and compare both start from: the seeds, the settings and the loaded scenarios.
@@ -487,6 +517,7 @@ int sweep(const SweepArgs& a) {
   auto* st = &in->settings;
   st->metrics.last = a.last;
   st->bootstrap = a.bootstrap;
+  add_aliasing_probe(*st);
   if (a.keep_runs) {
     if (a.out.empty()) {
       std::cerr << "dqlcs sweep: error: --keep-runs keeps each run under --out DIR; give --out\n";
@@ -534,8 +565,10 @@ int compare(const CompareArgs& a) {
   auto* st = &in->settings;
   if (const std::uint32_t n = dqlcs::app::last_n_of(a.metric)) st->metrics.last = n;
   st->bootstrap = 0; // compare shows no per-trial intervals: draw none
+  add_aliasing_probe(*st);
   for (const auto& m : *models)
-    if (dqlcs::app::metric_column(m, st->metrics, a.metric) < 0) {
+    if (dqlcs::app::metric_column(m, st->metrics, a.metric) < 0 &&
+        (a.metric.rfind("probe.", 0) != 0 || st->probe(m).names.empty())) {
       std::cerr << fmt::format("dqlcs compare: error: unknown metric '{}' for scenario '{}'; use {}\n", a.metric,
                                m.name, dqlcs::app::kMetricHelp);
       return kBadInput;

@@ -218,3 +218,15 @@ expect_run(2 ARGS report --seeds 1-2 --out "${WORK}/rep" --scenarios "${WORK}/no
 if(EXISTS "${WORK}/rep")
   message(FATAL_ERROR "a report that cannot start must not create its output directory")
 endif()
+
+# One file compared with itself under another choice: FILE@KEY=VALUE is a variant, named for it.
+expect_run(0 ARGS compare scenarios/thesis/approach_goal.toml scenarios/thesis/approach_goal.toml@learner.epsilon=0.2
+           --seeds 1-5 --trials 10 STDOUT "approach_goal-epsilon-0_2 ")
+expect_run(2 ARGS compare scenarios/thesis/approach_goal.toml scenarios/thesis/approach_goal.toml@learner.epsilom=0.2
+           --seeds 1-5 STDERR "did you mean 'epsilon'")
+# A metric that some seeds lack (relapse, where the criterion was never reached) prints no nan.
+execute_process(COMMAND "${DQLCS}" compare scenarios/thesis/approach_goal.toml scenarios/thesis/locate_goal.toml
+                        --seeds 1-5 --metric relapse WORKING_DIRECTORY "${SRC}" OUTPUT_VARIABLE relapse RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0 OR relapse MATCHES "nan")
+  message(FATAL_ERROR "compare --metric relapse printed nan or failed:\n${relapse}")
+endif()

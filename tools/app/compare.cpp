@@ -1,5 +1,7 @@
 #include "compare.hpp"
 
+#include "aliasing.hpp"
+
 #include "svg.hpp"
 #include "text.hpp"
 #include "timing.hpp"
@@ -30,6 +32,7 @@ std::string meaning_of(const std::string& metric, const MetricSettings& s) {
   if (metric == "total_trials") return "trials in all sessions, training included";
   if (metric == "total_cycles") return "cycles in all sessions, training included";
   if (metric == "total_sim_s") return "simulated robot seconds in all sessions, training included";
+  if (const std::string m = aliasing_meaning(metric); !m.empty()) return m;
   return "the seeds.csv column " + metric;
 }
 
@@ -38,6 +41,17 @@ std::string num(double v) {
   return fmt::format("{:.2f}", v);
 }
 
+} // namespace
+
+namespace {
+/// The values a metric has: relapse is NaN where the criterion was never reached, and such seeds
+/// take no part in a median or a test.
+std::vector<double> applicable(const std::vector<double>& values) {
+  std::vector<double> out;
+  for (const double x : values)
+    if (!std::isnan(x)) out.push_back(x);
+  return out;
+}
 } // namespace
 
 std::uint32_t last_n_of(const std::string& metric) {
@@ -57,6 +71,11 @@ Comparison compare(const std::vector<ScenarioSweep>& sweeps, const SweepSettings
     ComparedScenario cs;
     cs.name = s.model.name;
     cs.column = metric_column(s.model, settings.metrics, metric);
+    if (cs.column < 0) { // a probe's column, by its seeds.csv name
+      const auto& names = s.columns.names;
+      const auto it = std::find(names.begin(), names.end(), metric);
+      if (it != names.end()) cs.column = static_cast<int>(it - names.begin());
+    }
     if (cs.column < 0) throw std::invalid_argument(fmt::format("scenario '{}' has no metric '{}'", cs.name, metric));
     c.higher_is_better = s.columns.higher_is_better[static_cast<std::size_t>(cs.column)];
     cs.values = column_values(s, cs.column);
@@ -68,13 +87,7 @@ Comparison compare(const std::vector<ScenarioSweep>& sweeps, const SweepSettings
       PairComparison p;
       p.a = i;
       p.b = j;
-      const auto& a = c.scenarios[i].values;
-      const auto& b = c.scenarios[j].values;
-      std::vector<double> fa, fb; // relapse is NaN where it does not apply: compare where it does
-      for (const double x : a)
-        if (!std::isnan(x)) fa.push_back(x);
-      for (const double x : b)
-        if (!std::isnan(x)) fb.push_back(x);
+      const std::vector<double> fa = applicable(c.scenarios[i].values), fb = applicable(c.scenarios[j].values);
       p.test = mann_whitney(fa, fb);
       const double ma = summarize(fa).median, mb = summarize(fb).median;
       p.median_difference = std::isinf(ma) || std::isinf(mb) ? (ma == mb      ? 0.0
@@ -101,8 +114,9 @@ std::string format_comparison(const Comparison& c, Format f) {
       const auto& a = c.scenarios[p.a];
       const auto& b = c.scenarios[p.b];
       out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_field(c.metric), csv_field(a.name),
-                         csv_field(b.name), a.values.size(), b.values.size(), csv_number(summarize(a.values).median),
-                         csv_number(summarize(b.values).median), csv_number(p.median_difference),
+                         csv_field(b.name), applicable(a.values).size(), applicable(b.values).size(),
+                         csv_number(summarize(applicable(a.values)).median),
+                         csv_number(summarize(applicable(b.values)).median), csv_number(p.median_difference),
                          csv_number(p.difference_ci.lo), csv_number(p.difference_ci.hi), p.test.u, p.test.p,
                          p.test.exact ? 1 : 0, p.test.z, p.test.a12, a12_magnitude(p.test.a12), csv_field(p.better));
     }
@@ -114,7 +128,7 @@ std::string format_comparison(const Comparison& c, Format f) {
                       json_string(c.metric), json_string(c.meaning), c.higher_is_better, json_string(c.seeds_text),
                       c.seeds);
     for (std::size_t i = 0; i < c.scenarios.size(); ++i) {
-      const Summary s = summarize(c.scenarios[i].values);
+      const Summary s = summarize(applicable(c.scenarios[i].values));
       out += fmt::format("{}\n  {{\"name\": {}, \"median\": {}, \"q1\": {}, \"q3\": {}}}", i == 0 ? "" : ",",
                          json_string(c.scenarios[i].name), json_number(s.median), json_number(s.q1), json_number(s.q3));
     }
@@ -133,18 +147,25 @@ std::string format_comparison(const Comparison& c, Format f) {
   }
   out = fmt::format("Metric {}: {}; {} is better. Over {} seeds ({}).\n\n", c.metric, c.meaning,
                     c.higher_is_better ? "higher" : "lower", c.seeds, c.seeds_text);
-  out += fmt::format("{:<24} {:>26}\n", "scenario", "median [q1-q3]");
+  // Name columns as wide as the longest name (a variant's name is long).
+  std::size_t name_w = 24, pair_w = 44;
+  for (const auto& s : c.scenarios) name_w = std::max(name_w, s.name.size());
+  for (const auto& p : c.pairs)
+    pair_w = std::max(pair_w, c.scenarios[p.a].name.size() + 4 + c.scenarios[p.b].name.size());
+  out += fmt::format("{:<{}} {:>26}\n", "scenario", name_w, "median [q1-q3]");
   for (const auto& s : c.scenarios) {
-    const Summary m = summarize(s.values);
-    out += fmt::format("{:<24} {:>26}\n", s.name, fmt::format("{} [{}-{}]", num(m.median), num(m.q1), num(m.q3)));
+    const Summary m = summarize(applicable(s.values));
+    out += fmt::format("{:<{}} {:>26}{}\n", s.name, name_w,
+                       m.n == 0 ? std::string("none") : fmt::format("{} [{}-{}]", num(m.median), num(m.q1), num(m.q3)),
+                       m.n < s.values.size() ? fmt::format("  ({} seeds of {} have it)", m.n, s.values.size()) : "");
   }
-  out += fmt::format("\n{:<44} {:>10} {:>9} {:>6} {:<10} {:>26}  {}\n", "pair (a vs b)", "U", "p", "A12", "effect",
-                     "median a-b [95% CI]", "verdict (p < 0.05)");
+  out += fmt::format("\n{:<{}} {:>10} {:>9} {:>6} {:<10} {:>26}  {}\n", "pair (a vs b)", pair_w, "U", "p", "A12",
+                     "effect", "median a-b [95% CI]", "verdict (p < 0.05)");
   for (const auto& p : c.pairs) {
     const auto& a = c.scenarios[p.a].name;
     const auto& b = c.scenarios[p.b].name;
     out += fmt::format(
-        "{:<44} {:>10.1f} {:>9} {:>6.3f} {:<10} {:>26}  {}\n", a + " vs " + b, p.test.u, p_value_text(p.test.p),
+        "{:<{}} {:>10.1f} {:>9} {:>6.3f} {:<10} {:>26}  {}\n", a + " vs " + b, pair_w, p.test.u, p_value_text(p.test.p),
         p.test.a12, a12_magnitude(p.test.a12),
         fmt::format("{} [{}, {}]", num(p.median_difference), num(p.difference_ci.lo), num(p.difference_ci.hi)),
         p.better.empty() ? "no significant difference" : p.better + " better");

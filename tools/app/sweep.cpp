@@ -199,11 +199,13 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
     s.sha256 = sha256_hex(s.model.source);
     s.include_sha256 = include_hashes(s.model);
     s.columns = metric_columns(s.model, settings.metrics);
-    if (settings.probe)
-      for (const auto& name : settings.probe(s.model).names) {
-        s.columns.names.push_back("probe." + name);
-        s.columns.higher_is_better.push_back(false);
+    if (settings.probe) {
+      const ProbeSpec spec = settings.probe(s.model);
+      for (std::size_t k = 0; k < spec.names.size(); ++k) {
+        s.columns.names.push_back("probe." + spec.names[k]);
+        s.columns.higher_is_better.push_back(k < spec.higher_is_better.size() && spec.higher_is_better[k]);
       }
+    }
     s.seeds = seeds;
     s.per_seed = SeedTable(s.columns.names.size());
     s.curve.resize(s.model.plan.trials());

@@ -34,6 +34,7 @@ public:
 struct ProbeSpec {
   std::vector<std::string> names;
   std::function<std::unique_ptr<RunProbe>()> make; ///< one probe per run
+  std::vector<bool> higher_is_better = {};         ///< per name; missing: lower is better
 };
 
 struct SweepSettings {

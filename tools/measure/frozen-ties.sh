@@ -1,0 +1,21 @@
+#!/bin/sh
+# Issue #8's measurement of frozen_ties: the modular system of seek_goal_modular.toml with each
+# way a frozen thinker breaks ties, against the monolithic and holistic systems, on every metric
+# over the same seeds. Prints one `dqlcs compare` table per metric (a few minutes at 1-1000 on
+# two cores).
+# Usage: tools/measure/frozen-ties.sh [DQLCS] [SEEDS]     (defaults: build/release/tools/dqlcs, 1-1000)
+set -eu
+dqlcs=${1:-build/release/tools/dqlcs}
+seeds=${2:-1-1000}
+modular=scenarios/thesis/seek_goal_modular.toml
+variants="$modular $modular@sessions.seek.frozen_ties=fixed_random $modular@sessions.seek.frozen_ties=unused"
+for metric in last20 auc criterion goal_rate relapse; do
+  "$dqlcs" compare $variants scenarios/thesis/monolithic.toml scenarios/thesis/holistic.toml --seeds "$seeds" \
+    --metric "$metric"
+  echo
+done
+# The combiner's aliasing exists for the modular variants only.
+for probe in probe.aliased_decisions probe.conditions; do
+  "$dqlcs" compare $variants --seeds "$seeds" --metric "$probe"
+  echo
+done
