@@ -20,7 +20,7 @@ endfunction()
 
 expect_run(0 ARGS --help STDOUT "run.*check")
 expect_run(0 ARGS run --help STDOUT "Usage: dqlcs run ") # the program's name, not the path it was started by
-foreach(cmd run check rules timing sweep compare report)
+foreach(cmd run check rules timing sweep compare report calibrate)
   execute_process(COMMAND "${DQLCS}" ${cmd} --help OUTPUT_VARIABLE help RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0 OR help MATCHES "UINT|FLOAT|TEXT:| in \\[")
     message(FATAL_ERROR "dqlcs ${cmd} --help shows the parser's type noise:\n${help}")
@@ -230,3 +230,7 @@ execute_process(COMMAND "${DQLCS}" compare scenarios/thesis/approach_goal.toml s
 if(NOT rc EQUAL 0 OR relapse MATCHES "nan")
   message(FATAL_ERROR "compare --metric relapse printed nan or failed:\n${relapse}")
 endif()
+
+expect_run(0 ARGS calibrate --seeds 1-2 --alpha 0.5 --gamma 0.9,0.95 --out "${WORK}/cal"
+           STDOUT "best fit: alpha 0.5 gamma 0.9[5]?, residual")
+expect_run(2 ARGS calibrate --alpha 0.5,2 STDERR "--alpha takes numbers from 0 to 1")
