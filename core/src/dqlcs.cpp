@@ -11,6 +11,16 @@ std::uint8_t Architecture::condition_bits(std::uint32_t module) const {
   return static_cast<std::uint8_t>(n);
 }
 
+std::uint8_t Architecture::message_bits(std::uint32_t module) const {
+  const ModuleDef& m = modules[module];
+  return static_cast<std::uint8_t>(m.output_bits + (m.message == Message::action ? 0 : condition_bits(module)));
+}
+
+std::uint32_t Architecture::message(std::uint32_t module, std::uint32_t state, std::uint32_t action) const {
+  if (modules[module].message == Message::action) return action;
+  return (action << condition_bits(module)) | state;
+}
+
 std::uint32_t Architecture::encode(std::uint32_t module, const Percept& p,
                                    const std::vector<std::uint32_t>& outputs) const {
   const ModuleDef& m = modules[module];
@@ -50,7 +60,8 @@ std::vector<std::uint32_t> Architecture::closure(std::uint32_t root) const {
 DqlcsAgent::DqlcsAgent(Architecture arch, std::vector<Session> sessions, std::vector<Qlcs> learners, RngStream mediator,
                        UpdateObserver* observer)
     : arch_(std::move(arch)), sessions_(std::move(sessions)), learners_(std::move(learners)), mediator_(mediator),
-      observer_(observer), pending_(arch_.modules.size()), output_(arch_.modules.size(), 0) {
+      observer_(observer), pending_(arch_.modules.size()), output_(arch_.modules.size(), 0),
+      message_(arch_.modules.size(), 0) {
   assert(learners_.size() == arch_.modules.size() && !sessions_.empty());
   begin_session(0);
 }
@@ -102,7 +113,7 @@ void DqlcsAgent::begin_trial(const TrialContext& ctx) {
 }
 
 std::uint32_t DqlcsAgent::encode(std::uint32_t module, const Percept& p) const {
-  return arch_.encode(module, p, output_);
+  return arch_.encode(module, p, message_);
 }
 
 std::string DqlcsAgent::raw_sensors(std::uint32_t module, const Percept& p) const {
@@ -122,7 +133,7 @@ DqlcsAgent::Pending DqlcsAgent::pending_for(std::uint32_t module, std::uint32_t 
   for (const auto& in : m.inputs)
     if (in.from_module)
       out.inputs += (out.inputs.empty() ? "" : " ") + arch_.modules[in.module].name + "=" +
-          bit_string(output_[in.module], arch_.width(m, in));
+          bit_string(message_[in.module], arch_.width(m, in));
   return out;
 }
 
@@ -175,6 +186,7 @@ Decision DqlcsAgent::on_percept(const Percept& p) {
     if (at_goal || (timeout && drives(m))) continue;
     const std::uint32_t rule = learners_[m].select(state);
     output_[m] = learners_[m].rules()[rule].action;
+    message_[m] = arch_.message(m, state, output_[m]);
     if (arch_.peer && !s.driver && drives(m)) {
       nominations.push_back(rule);
       continue;

@@ -312,6 +312,7 @@ private:
       def.output_bits = def.actions ? def.actions->bits()
           : ms.output_bits          ? static_cast<std::uint8_t>(ms.output_bits->value)
                                     : 0;
+      if (ms.message && ms.message->value == "action_and_condition") def.message = Message::action_and_condition;
       m.arch.modules.push_back(def);
       m.info.emplace_back();
     }
@@ -725,7 +726,7 @@ std::string ScenarioModel::condition_reading(std::uint32_t m, std::uint32_t stat
   const ModuleInfo& mi = info[m];
   auto value_text = [&](std::size_t i) {
     const std::uint32_t v = field(m, state, i);
-    return md.inputs[i].from_module ? bit_string(v, arch.modules[md.inputs[i].module].output_bits) : std::to_string(v);
+    return md.inputs[i].from_module ? bit_string(v, arch.width(md, md.inputs[i])) : std::to_string(v);
   };
   if (auto it = mi.condition_labels.find(state); it != mi.condition_labels.end()) return it->second;
   std::string cond;

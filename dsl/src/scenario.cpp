@@ -216,6 +216,7 @@ void read_module(TableReader& r, ModuleSpec& m, bool in_modules) {
       TableReader l(*t, r.name("labels"), r.diags());
       read_labels(l, m);
     }
+    m.message = r.choice("message", {"action", "action_and_condition"});
   }
   r.number_into("alpha", m.qlcs.alpha, 0.0, 1.0);
   r.number_into("gamma", m.qlcs.gamma, 0.0, 1.0);

@@ -278,3 +278,25 @@ TEST_CASE("dqlcs: a session's frozen_ties decides what a frozen thinker tells th
   CHECK(combiner_sees(TieBreak::first) == "approach=0 locate=0");         // aliased with every learned range
   CHECK(combiner_sees(TieBreak::unused_string) == "approach=1 locate=0"); // a string of its own
 }
+
+TEST_CASE("dqlcs: a thinker with message action_and_condition tells its readers its action and its condition",
+          "[core]") {
+  Architecture a = dol();
+  a.modules[0].message = Message::action_and_condition; // approach: 1-bit action, then its 3-bit range
+  CHECK(a.message_bits(0) == 1 + 3);
+  CHECK(a.message_bits(1) == 1);           // locate: its action alone
+  CHECK(a.condition_bits(2) == 4 + 1);     // the combiner reads both
+  CHECK(a.message(0, 0b101, 1) == 0b1101); // action 1, then condition 101
+  CHECK(a.message(1, 0b101, 1) == 1);
+  Log log;
+  DqlcsAgent agent(a, {session(2, {false, false, true})}, learners_for(a), RngStream(1, "mediator"), &log);
+  agent.begin_trial({1, 0, 0});
+  agent.on_percept(reading(5));
+  agent.on_percept(reading(4));
+  REQUIRE(log.rows.size() == 1);
+  const std::string& inputs = log.rows[0].inputs; // "approach=<action>101 locate=<action>"
+  REQUIRE(inputs.size() == std::string("approach=0101 locate=0").size());
+  CHECK(inputs.substr(10, 3) == "101"); // the range the thinker chose in
+  CHECK(log.rows[0].condition.size() == 5);
+  CHECK(log.rows[0].condition.substr(1, 3) == "101");
+}

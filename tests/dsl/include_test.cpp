@@ -1,3 +1,4 @@
+#include "../scratch_dir.hpp"
 #include "dqlcs/dsl/scenario.hpp"
 
 #include <catch2/catch.hpp>
@@ -23,7 +24,7 @@ std::string source(const std::string& relative) {
 
 /// A scratch folder with the thesis's approach scenario at top/approach.toml and Curly at shared/.
 struct Scratch {
-  fs::path dir = fs::temp_directory_path() / "dqlcs-include-test";
+  fs::path dir = dqlcs::test::scratch_dir("dqlcs-include-test");
   Scratch() {
     fs::remove_all(dir);
     fs::create_directories(dir / "top");

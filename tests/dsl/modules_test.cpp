@@ -199,3 +199,17 @@ TEST_CASE("dsl modules: unused-string ties need frozen modules that keep all the
               "inputs = [\"middle.range\"]\noutput_bits = 1\nrules = \"cover\"\n");
   scenario_should_fail(t, where(t, "\"unused\""), "module 'near' has rules = \"cover\"");
 }
+
+TEST_CASE("dsl modules: message = action_and_condition widens what a thinker tells the combiner", "[dsl]") {
+  const std::string t = replace(kHead + kModules + kSession, "inputs = [\"middle.range\"]\noutput_bits = 1\n",
+                                "inputs = [\"middle.range\"]\noutput_bits = 1\nmessage = \"action_and_condition\"\n");
+  const auto r = load_scenario(t, "s.toml");
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  const ScenarioModel& m = *r.value;
+  CHECK(m.arch.modules[0].message == Message::action_and_condition);
+  CHECK(m.arch.condition_bits(2) == (1 + 3) + 1); // near's action and its 3-bit range, then look's action
+  CHECK(m.interpretation(2, 0b10111, 0b01) == "If near says 1011 and look says 1, cw, back");
+  const std::string bad = replace(t, "\"action_and_condition\"", "\"action_and_conditon\"");
+  scenario_should_fail(bad, where(bad, "\"action_and_conditon\""), "did you mean 'action_and_condition'?");
+}

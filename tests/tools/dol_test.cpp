@@ -1,5 +1,6 @@
 // The distributed learners at scenario level: modular shaping's frozen thinkers, saved rule
 // bases, the thesis's comparison of the three architectures, and the sweep.
+#include "../scratch_dir.hpp"
 #include "app/rules_io.hpp"
 
 #include "app/sweep.hpp"
@@ -105,7 +106,7 @@ TEST_CASE("rules: dqlcs rules prints each module's table with the best rules mar
   namespace fs = std::filesystem;
   const auto m = test::shipped("scenarios/thesis/holistic.toml", 1);
   const auto r = app::run_scenario(m);
-  const fs::path dir = fs::temp_directory_path() / "dqlcs-rules-print";
+  const fs::path dir = test::scratch_dir("dqlcs-rules-print");
   fs::remove_all(dir);
   app::write_outputs_atomically(dir.string(), app::output_files(m, r, false));
   std::vector<std::string> errors;

@@ -1,3 +1,4 @@
+#include "../scratch_dir.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -97,7 +98,7 @@ TEST_CASE("run: rules csv lists classifiers in Table 6.3 order and marks each co
 
 TEST_CASE("run: outputs appear all together or not at all", "[tools]") {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "dqlcs-atomic-test";
+  const fs::path dir = test::scratch_dir("dqlcs-atomic-test");
   fs::remove_all(dir);
   app::write_outputs_atomically(dir.string(), {{"a.csv", "1\n"}, {"b.csv", "2\n"}});
   CHECK(test::read_file((dir / "a.csv").string()) == "1\n");

@@ -185,27 +185,26 @@ std::string trials_csv(const dsl::ScenarioModel& m, const RunResult& r) {
 
 std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std::uint32_t u) {
   const RuleBase& rb = agent.learners()[u].rules();
-  const ModuleDef& md = m.arch.modules[u];
   const std::vector<bool> best = best_of_condition(rb);
   // For a module others read: which of their classifiers each output string feeds (§5.3.1).
   const auto consumers = m.consumers(u);
+  // Which of the readers' classifiers a message of this module feeds (computed once a message).
   std::map<std::uint32_t, std::string> feeds;
-  if (!consumers.empty()) {
-    for (std::uint32_t out = 0; out < (1U << md.output_bits); ++out) {
-      std::string text;
-      for (const auto c : consumers) {
-        const ModuleDef& cd = m.arch.modules[c];
-        std::size_t pos = 0;
-        while (!(cd.inputs[pos].from_module && cd.inputs[pos].module == u)) ++pos;
-        std::vector<std::size_t> hit;
-        const RuleBase& crb = agent.learners()[c].rules();
-        for (std::size_t i = 0; i < crb.size(); ++i)
-          if (m.field(c, crb[i].condition.bits, pos) == out) hit.push_back(i + 1);
-        text += fmt::format("{}{} {}", text.empty() ? "" : "; ", cd.name, hit.empty() ? "none" : ranges(hit));
-      }
-      feeds[out] = text;
+  const auto feeds_of = [&](std::uint32_t message) -> const std::string& {
+    auto [it, fresh] = feeds.try_emplace(message);
+    if (!fresh) return it->second;
+    for (const auto c : consumers) {
+      const ModuleDef& cd = m.arch.modules[c];
+      std::size_t pos = 0;
+      while (!(cd.inputs[pos].from_module && cd.inputs[pos].module == u)) ++pos;
+      std::vector<std::size_t> hit;
+      const RuleBase& crb = agent.learners()[c].rules();
+      for (std::size_t i = 0; i < crb.size(); ++i)
+        if (m.field(c, crb[i].condition.bits, pos) == message) hit.push_back(i + 1);
+      it->second += fmt::format("{}{} {}", it->second.empty() ? "" : "; ", cd.name, hit.empty() ? "none" : ranges(hit));
     }
-  }
+    return it->second;
+  };
   std::string s = "classifier,condition,action,q,visits,best,interpretation";
   s += consumers.empty() ? "\n" : ",feeds\n";
   for (std::size_t i = 0; i < rb.size(); ++i) {
@@ -215,7 +214,7 @@ std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std:
         : "If " + c.condition.to_string() + ", " + m.action_reading(u, c.action);
     s += fmt::format("{},{},{},{},{},{},{}", i + 1, c.condition.to_string(), bit_string(c.action, rb.action_bits()),
                      c.q, c.visits, best[i] ? 1 : 0, csv_field(interp));
-    if (!consumers.empty()) s += fmt::format(",{}", csv_field(feeds[c.action]));
+    if (!consumers.empty()) s += fmt::format(",{}", csv_field(feeds_of(m.arch.message(u, c.condition.bits, c.action))));
     s += '\n';
   }
   return s;

@@ -28,11 +28,18 @@ struct ModuleInput {
   std::uint32_t module = 0; ///< when from_module
 };
 
+/// What a module tells the modules that read it (§5.3.1, §7: the thinker's string length).
+enum class Message : std::uint8_t {
+  action,               ///< its chosen action string (the thesis)
+  action_and_condition, ///< the action string, then the condition it was chosen in (ours): wider, unaliased
+};
+
 struct ModuleDef {
   std::string name;
   std::vector<ModuleInput> inputs;    ///< condition bits, in this order (§5.3.1)
   std::uint8_t range_bits = 3;        ///< width of a sensor range input
   std::uint8_t output_bits = 0;       ///< action string width
+  Message message = Message::action;  ///< what the modules reading it get
   std::optional<ActionCodec> actions; ///< robot-action tables, when the module can drive the robot
   QlcsParams params;                  ///< as declared (a session may freeze the module)
   bool cover = false;                 ///< start with no rules, cover each unseen state
@@ -47,13 +54,17 @@ struct PeerGroup {
 struct Architecture {
   std::vector<ModuleDef> modules;
   std::optional<PeerGroup> peer;
-  /// Bits of one input of module m: a module's output string, or a sensor (sensor_width).
+  /// Bits of one input of module m: a module's message, or a sensor (sensor_width).
   [[nodiscard]] std::uint8_t width(const ModuleDef& m, const ModuleInput& in) const {
-    return in.from_module ? modules[in.module].output_bits : sensor_width(in.sensor, m.range_bits);
+    return in.from_module ? message_bits(in.module) : sensor_width(in.sensor, m.range_bits);
   }
   [[nodiscard]] std::uint8_t condition_bits(std::uint32_t module) const;
+  /// Width of module m's message: its action string, plus its condition with action_and_condition.
+  [[nodiscard]] std::uint8_t message_bits(std::uint32_t module) const;
+  /// Module m's message when it chose `action` in condition `state`.
+  [[nodiscard]] std::uint32_t message(std::uint32_t module, std::uint32_t state, std::uint32_t action) const;
   /// Module m's condition-space state (§5.3.1-§5.3.2): its inputs' values concatenated in the
-  /// order chosen, the first input leftmost; `outputs` holds each module's current output string.
+  /// order chosen, the first input leftmost; `outputs` holds each module's current message.
   [[nodiscard]] std::uint32_t encode(std::uint32_t module, const Percept& p,
                                      const std::vector<std::uint32_t>& outputs) const;
   /// The value of module m's i-th input within one of its states (the inverse of encode).
@@ -110,6 +121,7 @@ private:
   std::vector<std::uint32_t> sensors_seen_;     ///< stall-counter state: the active sensor inputs' values
   std::vector<std::optional<Pending>> pending_; ///< per module: the rule chosen last cycle, to credit
   std::vector<std::uint32_t> output_;           ///< per module: the action string chosen this cycle
+  std::vector<std::uint32_t> message_;          ///< per module: what it tells its readers this cycle
   TrialContext ctx_{};
   std::uint32_t cycles_ = 0;
   double trial_cost_ = 0.0;

@@ -111,6 +111,7 @@ struct ModuleSpec {
   Located<std::vector<Located<std::string>>> inputs;                 ///< sensor names or module names
   std::optional<Located<std::vector<Located<std::string>>>> actions; ///< robot-action tables it drives
   std::optional<Located<std::int64_t>> output_bits;                  ///< a thinker's action width
+  std::optional<Located<std::string>> message;                       ///< "action" or "action_and_condition"
   QlcsParams qlcs;
   Located<std::string> rules{"all", {}};
   std::string condition_template;
