@@ -446,9 +446,23 @@ std::optional<std::vector<dqlcs::dsl::ScenarioModel>> load_all(const std::vector
     all_sets.insert(all_sets.end(), variant.begin(), variant.end());
     auto m = load(file, all_sets);
     if (!m) return std::nullopt;
-    for (const auto& v : variant) { // load() checked each is KEY=VALUE
-      const auto o = dqlcs::dsl::parse_override(v);
-      std::string part = o->key.substr(o->key.rfind('.') + 1) + "-" + o->value;
+    // Each override is named by the shortest end of its key that no other override of the
+    // variant shares ("frozen_ties"; "locate.message" beside "approach.message").
+    std::vector<std::string> keys;
+    for (const auto& v : variant) keys.push_back(dqlcs::dsl::parse_override(v)->key); // load() checked them
+    for (std::size_t k = 0; k < variant.size(); ++k) {
+      std::size_t cut = keys[k].rfind('.');
+      const auto shared = [&](std::size_t from) {
+        const std::string end = keys[k].substr(from);
+        for (std::size_t j = 0; j < keys.size(); ++j)
+          if (j != k && keys[j].size() >= end.size() &&
+              keys[j].compare(keys[j].size() - end.size(), end.size(), end) == 0)
+            return true;
+        return false;
+      };
+      while (cut != std::string::npos && cut > 0 && shared(cut + 1)) cut = keys[k].rfind('.', cut - 1);
+      std::string part = (cut == std::string::npos ? keys[k] : keys[k].substr(cut + 1)) + "-" +
+          dqlcs::dsl::parse_override(variant[k])->value;
       for (char& c : part)
         if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') c = '_';
       m->name += "-" + part;

@@ -1,0 +1,24 @@
+#!/bin/sh
+# Issue #8's measurement of what a thinker tells the combiner: the modular system of
+# seek_goal_modular.toml with each way a frozen thinker breaks ties (sessions.seek.frozen_ties)
+# and with the locate thinker's, or both thinkers', message widened to action and condition
+# (modules.<thinker>.message), against the monolithic and holistic systems, on every metric over
+# the same seeds. Prints one `dqlcs compare` table per metric (about 8 minutes at 1-1000 on two cores).
+# Usage: tools/measure/thinker-messages.sh [DQLCS] [SEEDS]   (defaults: build/release/tools/dqlcs, 1-1000)
+set -eu
+dqlcs=${1:-build/release/tools/dqlcs}
+seeds=${2:-1-1000}
+modular=scenarios/thesis/seek_goal_modular.toml
+variants="$modular $modular@sessions.seek.frozen_ties=fixed_random $modular@sessions.seek.frozen_ties=unused
+  $modular@modules.locate.message=action_and_condition
+  $modular@modules.locate.message=action_and_condition@modules.approach.message=action_and_condition"
+for metric in last20 auc criterion goal_rate relapse; do
+  "$dqlcs" compare $variants scenarios/thesis/monolithic.toml scenarios/thesis/holistic.toml --seeds "$seeds" \
+    --metric "$metric"
+  echo
+done
+# The combiner's aliasing exists for the modular variants only.
+for probe in probe.aliased_decisions probe.conditions; do
+  "$dqlcs" compare $variants --seeds "$seeds" --metric "$probe"
+  echo
+done
