@@ -57,10 +57,10 @@ void Qlcs::set_ties(TieBreak t, std::uint64_t fixed_seed) {
     std::uint32_t action = 0;
   };
   std::vector<std::pair<std::uint32_t, Seen>> conditions;
-  [[maybe_unused]] const std::uint32_t all = (1U << rules_.condition_bits()) - 1U;
+  const std::uint32_t all = (1U << rules_.condition_bits()) - 1U;
   for (std::size_t i = 0; i < rules_.size(); ++i) {
     const Classifier& c = rules_[i];
-    assert(c.condition.care == all && "unused_string needs exact conditions");
+    if (c.condition.care != all) continue; // a general condition (a loaded '#') takes no part
     auto it = std::lower_bound(conditions.begin(), conditions.end(), c.condition.bits,
                                [](const auto& a, std::uint32_t b) { return a.first < b; });
     if (it == conditions.end() || it->first != c.condition.bits)

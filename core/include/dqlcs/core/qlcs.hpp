@@ -54,8 +54,8 @@ public:
   void set_epsilon(double e) { params_.epsilon = e; }
   /// From now on, ties are broken by `t`. fixed_random draws each condition's rule from
   /// `fixed_seed` and the state alone (not from the module's stream: the same rule however
-  /// often and in whatever order states are met). unused_string looks at the rule base as it is
-  /// now, which must hold exact conditions only: the conditions with an updated rule keep their
+  /// often and in whatever order states are met). unused_string looks at the exact conditions of
+  /// the rule base as it is now (a general one takes no part): the conditions with an updated rule keep their
   /// best rule (first on ties); the others, in ascending order, each get the next output string,
   /// ascending, that none of those best rules emits, while any is left; the rest, first on ties.
   void set_ties(TieBreak t, std::uint64_t fixed_seed = 0);
