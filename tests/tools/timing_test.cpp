@@ -64,6 +64,24 @@ TEST_CASE("timing: a trace's decisions are the module driving in their trial's s
   CHECK(by_module.at(m.arch.modules[*m.plan.sessions[0].driver].name) == in_session_1);
 }
 
+TEST_CASE("timing: a trace's E-stop names what the robot came close to", "[tools]") {
+  const auto m = test::shipped("scenarios/examples/first_day.toml", 1);
+  const auto run = app::run_timing(m, 300);
+  const test::Json doc = test::JsonParser(app::chrome_trace_json(run.trace, m, run.report.trial_records, "t")).parse();
+  std::size_t estops = 0;
+  for (const auto& e : doc.at("traceEvents").array())
+    if (e.at("ph").str() == "i" && e.at("args").has("object")) {
+      const std::string object = e.at("args").at("object").str();
+      CHECK((object.rfind("wall ", 0) == 0 || object.rfind("obstacle ", 0) == 0 || object.rfind("beacon ", 0) == 0));
+      CHECK(e.at("args").at("detail").str().rfind(object + " at (", 0) == 0);
+      ++estops;
+    }
+  std::size_t expected = 0;
+  for (const auto& t : run.report.trial_records) expected += t.result.outcome == Outcome::estop;
+  CHECK(estops >= expected); // a goal trial can trip the E-stop during its final KI too
+  CHECK(expected > 0);
+}
+
 TEST_CASE("timing: --cycles stops after the trial that reaches the count", "[tools]") {
   const auto m = test::shipped("scenarios/thesis/approach_goal.toml", 1);
   const auto r = app::run_timing(m, 40).report;

@@ -416,6 +416,12 @@ std::string chrome_trace_json(const TraceRecorder& t, const dsl::ScenarioModel& 
                                json_string(m.condition_reading(u, e.state)), json_string(action),
                                json_string(m.action_reading(u, e.action_bits)), e.stall_counter);
       }
+      if (e.phase == Phase::estop) { // what the robot came close to, by its scenario name
+        const std::string object = devices::object_name(m.world.map, e.object);
+        detail = fmt::format("{} at ({:.3f}, {:.3f}) m, heading {:.1f}°", object, e.x_m, e.y_m,
+                             devices::to_deg(e.heading_rad) + 0.0);
+        decision = fmt::format(", \"object\": {}", json_string(object));
+      }
       std::string args = fmt::format("\"detail\": {}{}", json_string(detail), decision);
       if (!instant) {
         out += fmt::format(
