@@ -69,6 +69,13 @@ TEST_CASE("checkpoint: a run resumed after any checkpoint writes the uninterrupt
   // corrupting link with retransmissions: every random stream and every kind of rule base.
   check_resumes_exactly(test::shipped("scenarios/thesis/seek_goal_modular.toml", 3), 37);
   check_resumes_exactly(test::shipped("scenarios/examples/peer.toml", 5), 29);
+  // Tie-breaks fixed at the freeze and widened messages come back the same after a resume.
+  check_resumes_exactly(
+      test::shipped("scenarios/thesis/seek_goal_modular.toml", 4,
+                    {{"sessions.seek.frozen_ties", "unused"}, {"modules.locate.message", "action_and_condition"}}),
+      43);
+  check_resumes_exactly(
+      test::shipped("scenarios/thesis/seek_goal_modular.toml", 4, {{"sessions.seek.frozen_ties", "fixed_random"}}), 61);
   check_resumes_exactly(test::shipped("scenarios/examples/walls_two_beacons.toml", 2,
                                       {{"robot.sonar.miss_probability", "0.05"},
                                        {"timing.modem_loss_probability", "0.002"},
