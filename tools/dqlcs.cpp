@@ -463,9 +463,13 @@ std::optional<std::vector<dqlcs::dsl::ScenarioModel>> load_all(const std::vector
       while (cut != std::string::npos && cut > 0 && shared(cut + 1)) cut = keys[k].rfind('.', cut - 1);
       std::string part = (cut == std::string::npos ? keys[k] : keys[k].substr(cut + 1)) + "-" +
           dqlcs::dsl::parse_override(variant[k])->value;
-      for (char& c : part)
-        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') c = '_';
-      m->name += "-" + part;
+      std::string safe; // an array's brackets and quotes go, its commas become '_'
+      for (const char c : part)
+        if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')
+          safe += c;
+        else if (c != '[' && c != ']' && c != '"' && c != '\'' && c != ' ')
+          safe += '_';
+      m->name += "-" + safe;
     }
     if (trials) m->plan.resize(*trials);
     for (const auto& other : models)

@@ -215,6 +215,17 @@ Decision DqlcsAgent::on_percept(const Percept& p) {
   previous_sensors_ = std::move(sensors);
 
   std::uint32_t driver = s.driver ? *s.driver : 0;
+  if (s.driver && s.delegate > 0.0 && !s.delegates.empty()) {
+    // Delegation: at most one mover this cycle; only a mover's choice is credited next cycle.
+    std::optional<std::uint32_t> delegated;
+    if (mediator_.bernoulli(s.delegate)) delegated = s.delegates[mediator_.below(s.delegates.size())];
+    for (const auto m : s.delegates)
+      if (m != delegated) pending_[m].reset();
+    if (delegated) {
+      pending_[driver].reset();
+      driver = *delegated;
+    }
+  }
   if (!s.driver) {
     // The Peer mediator: the lowest-Q nomination with probability 1-ε (ties at random), else any.
     const auto& members = arch_.peer->members;

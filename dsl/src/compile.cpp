@@ -543,6 +543,33 @@ private:
           def.learns[*mi] = true;
       }
     }
+    // Delegation: the modules the driver reads that can move the robot.
+    if (ss.delegate && ss.delegate->value > 0.0) {
+      def.delegate = ss.delegate->value;
+      if (!def.driver) {
+        d_.error(ss.delegate->loc, "delegate needs a driving module, not drive = \"peer\"");
+      } else if (ss.delegates) {
+        for (const auto& n : ss.delegates->value) {
+          const auto mi = m.module_index(n.value);
+          if (!mi)
+            no_module(n, "delegates");
+          else if (*mi == *def.driver || !active[*mi])
+            d_.error(n.loc, fmt::format("delegates: module '{}' is not one the driving module reads", n.value));
+          else if (!mods[*mi].actions)
+            d_.error(n.loc,
+                     fmt::format("delegates: module '{}' has no actions = [...] to move the robot with", n.value));
+          else
+            def.delegates.push_back(*mi);
+        }
+      } else {
+        for (const auto u : m.arch.closure(*def.driver))
+          if (u != *def.driver && mods[u].actions) def.delegates.push_back(u);
+        if (def.delegates.empty())
+          d_.error(ss.delegate->loc, "delegate: no module the driving module reads has actions = [...] to delegate to");
+      }
+    } else if (ss.delegates) {
+      d_.error(ss.delegates->loc, "delegates goes with delegate = <probability above 0>");
+    }
     // An own string for each never-updated condition needs the conditions known at the freeze.
     if (def.frozen_ties == TieBreak::unused_string)
       for (std::size_t u = 0; u < mods.size(); ++u)

@@ -324,6 +324,11 @@ void read_session(TableReader& r, SessionSpec& s) {
   if (auto v = r.choice("frozen", {"greedy", "epsilon"})) s.frozen = *v;
   s.frozen_ties = r.choice("frozen_ties", {"first", "random", "fixed_random", "unused"});
   if (auto v = r.choice("credit", {"holistic", "routed"})) s.credit = *v;
+  if (const toml::node* n = r.node("delegate")) {
+    double d = 0.0;
+    if (r.number_into("delegate", d, 0.0, 1.0)) s.delegate = Located<double>{d, loc_of(*n)};
+  }
+  s.delegates = r.strings("delegates");
   read_max_cycles(r, s.max_cycles);
   if (auto t = r.table("costs")) {
     TableReader c(*t, r.name("costs"), r.diags());
@@ -452,7 +457,15 @@ bool apply_override(toml::table& doc, const Override& o, std::string& error) {
     t->insert_or_assign(key, dbl);
   else if (v == "true" || v == "false")
     t->insert_or_assign(key, v == "true");
-  else
+  else if (v.size() >= 2 && v.front() == '[' && v.back() == ']') { // an array, in TOML syntax
+    try {
+      toml::table parsed = toml::parse("value = " + v, std::string_view("--set"));
+      t->insert_or_assign(key, std::move(*parsed.get_as<toml::array>("value")));
+    } catch (const toml::parse_error&) {
+      error = fmt::format("cannot set {}: '{}' is not a TOML array (write [\"a\", \"b\"] or [1, 2])", o.key, v);
+      return false;
+    }
+  } else
     t->insert_or_assign(key, v);
   return true;
 }

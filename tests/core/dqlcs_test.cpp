@@ -300,3 +300,43 @@ TEST_CASE("dqlcs: a thinker with message action_and_condition tells its readers 
   CHECK(log.rows[0].condition.size() == 5);
   CHECK(log.rows[0].condition.substr(1, 3) == "101");
 }
+
+TEST_CASE("dqlcs: with delegation a thinker sometimes moves the robot, and only a mover is credited", "[core]") {
+  Architecture a = dol();
+  ActionCodec c;
+  c.translation = two_translations();
+  a.modules[0].actions = c; // approach can move the robot with its own translation
+  const auto run = [&](double delegate) {
+    Session s = session(2, {true, true, true});
+    s.delegate = delegate;
+    s.delegates = delegate > 0 ? std::vector<std::uint32_t>{0} : std::vector<std::uint32_t>{};
+    Log log;
+    DqlcsAgent agent(a, {s}, learners_for(a), RngStream(1, "mediator"), &log);
+    agent.begin_trial({1, 0, 0});
+    std::vector<std::size_t> axes; // the moves' command counts: 1 for approach's, 2 for the combiner's
+    for (int i = 0; i < 40; ++i)
+      axes.push_back(agent.on_percept(reading(static_cast<std::uint8_t>(2 + i % 5))).action.count);
+    std::vector<std::string> credited; // by module name (the records point into the agent)
+    for (const auto& r : log.rows) credited.push_back(*r.module);
+    return std::make_pair(axes, credited);
+  };
+  // Always delegated: approach moves the robot every cycle and alone is credited (locate, which
+  // cannot move it, still is; the combiner never is).
+  const auto [always, always_rows] = run(1.0);
+  for (const auto n : always) CHECK(n == 1);
+  for (const auto& m : always_rows) CHECK(m != "combiner");
+  CHECK(std::count(always_rows.begin(), always_rows.end(), "approach") == 39);
+  // Sometimes: both movers appear, each credited only for its own moves.
+  const auto [some, some_rows] = run(0.3);
+  const auto by_approach = std::count(some.begin(), some.end(), 1U);
+  CHECK(by_approach > 0);
+  CHECK(by_approach < 40);
+  const auto approach_credits = std::count(some_rows.begin(), some_rows.end(), "approach");
+  const auto combiner_credits = std::count(some_rows.begin(), some_rows.end(), "combiner");
+  CHECK(approach_credits + combiner_credits == 39); // one mover a cycle, every cycle but the last credited
+  CHECK(approach_credits == by_approach - (some.back() == 1 ? 1 : 0));
+  // No delegation draws nothing from the mediator's stream: the same moves as a plain session.
+  const auto [none, none_rows] = run(0.0);
+  for (const auto n : none) CHECK(n == 2);
+  CHECK(std::count(none_rows.begin(), none_rows.end(), "approach") == 39); // a plain session credits all
+}

@@ -213,3 +213,25 @@ TEST_CASE("dsl modules: message = action_and_condition widens what a thinker tel
   const std::string bad = replace(t, "\"action_and_condition\"", "\"action_and_conditon\"");
   scenario_should_fail(bad, where(bad, "\"action_and_conditon\""), "did you mean 'action_and_condition'?");
 }
+
+TEST_CASE("dsl modules: delegate needs modules the driver reads that can move the robot", "[dsl]") {
+  const auto with = [](const std::string& extra) {
+    return replace(kHead + kModules + kSession, "trials = 2\n", "trials = 2\n" + extra);
+  };
+  const std::string none = with("delegate = 0.3\n");
+  scenario_should_fail(none, where(none, "0.3"), "no module the driving module reads has actions");
+  const std::string alone = with("delegates = [\"near\"]\n");
+  scenario_should_fail(alone, where(alone, "delegates = [", 12), "delegates goes with delegate");
+  const std::string named = with("delegate = 0.3\ndelegates = [\"near\"]\n");
+  scenario_should_fail(named, where(named, "delegates = [", 13), "module 'near' has no actions");
+  const std::string out_of_range = with("delegate = 1.5\n");
+  scenario_should_fail(out_of_range, where(out_of_range, "1.5"), "out of range");
+  // A thinker with its own table can be delegated to; by default every such module the driver reads.
+  std::string ok = replace(with("delegate = 0.25\n"), "inputs = [\"middle.range\"]\noutput_bits = 1\n",
+                           "inputs = [\"middle.range\"]\nactions = [\"translation\"]\n");
+  const auto r = load_scenario(ok, "s.toml");
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  CHECK(r.value->plan.sessions[0].delegate == 0.25);
+  CHECK(r.value->plan.sessions[0].delegates == std::vector<std::uint32_t>{0});
+}

@@ -3,7 +3,8 @@
 # seek_goal_modular.toml with each way a frozen thinker breaks ties (sessions.seek.frozen_ties)
 # and with the locate thinker's, or both thinkers', message widened to action and condition
 # (modules.<thinker>.message), against the monolithic and holistic systems, on every metric over
-# the same seeds. Prints one `dqlcs compare` table per metric (about 8 minutes at 1-1000 on two cores).
+# the same seeds; then fine-tuning the whole hierarchy with and without delegation. Prints one
+# `dqlcs compare` table per metric (about 9 minutes at 1-1000 on two cores).
 # Usage: tools/measure/thinker-messages.sh [DQLCS] [SEEDS]   (defaults: build/release/tools/dqlcs, 1-1000)
 set -eu
 dqlcs=${1:-build/release/tools/dqlcs}
@@ -17,6 +18,11 @@ for metric in last20 auc criterion goal_rate relapse; do
     --metric "$metric"
   echo
 done
+# Fine-tuning the hierarchy: the thinkers learn on in the seek session, without and with delegation.
+learn='@sessions.seek.learn=["combiner","approach","locate"]'
+"$dqlcs" compare "$modular$learn" "$modular$learn@sessions.seek.delegate=0.1" "$modular$learn@sessions.seek.delegate=0.3" \
+  "$modular" scenarios/thesis/monolithic.toml --seeds "$seeds"
+echo
 # The combiner's aliasing exists for the modular variants only.
 for probe in probe.aliased_decisions probe.conditions; do
   "$dqlcs" compare $variants --seeds "$seeds" --metric "$probe"

@@ -62,6 +62,14 @@ struct Session {
   /// set from the scenario seed and the session's name by whoever builds the agent.
   std::uint64_t freeze_seed = 0;
   Credit credit = Credit::holistic;
+  /// Delegation (ours, a shaping method between holistic and modular, §7): each cycle, with this
+  /// probability (drawn from the mediator's stream; no draw at 0), one of `delegates` — modules
+  /// the driver reads that have robot actions — moves the robot with its own action instead of
+  /// the driver. Then each of `delegates` is credited only for the cycles its action moved the
+  /// robot, and the driver only for the cycles it drove: no module is charged for a move it did
+  /// not choose.
+  double delegate = 0.0;
+  std::vector<std::uint32_t> delegates{};
   CostModel costs{};
   GoalTest goal{};
   std::uint32_t max_cycles = 50; ///< at most this many actions a trial (§6.1)

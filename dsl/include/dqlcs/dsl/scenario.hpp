@@ -127,6 +127,8 @@ struct SessionSpec {
   Located<std::string> frozen{"greedy", {}};
   std::optional<Located<std::string>> frozen_ties; ///< default: "first" when frozen greedy, "random" when epsilon
   Located<std::string> credit{"holistic", {}};
+  std::optional<Located<double>> delegate;                             ///< 0..1
+  std::optional<Located<std::vector<Located<std::string>>>> delegates; ///< module names
   std::uint32_t max_cycles = 50;
   std::optional<CostsSpec> costs;
   std::optional<Located<std::vector<GoalClauseSpec>>> goal;
