@@ -20,9 +20,12 @@ for metric in last20 auc criterion goal_rate relapse; do
 done
 # Fine-tuning the hierarchy: the thinkers learn on in the seek session, without and with delegation.
 learn='@sessions.seek.learn=["combiner","approach","locate"]'
-"$dqlcs" compare "$modular$learn" "$modular$learn@sessions.seek.delegate=0.1" "$modular$learn@sessions.seek.delegate=0.3" \
-  "$modular" scenarios/thesis/monolithic.toml --seeds "$seeds"
-echo
+for metric in last20 auc criterion goal_rate relapse; do
+  "$dqlcs" compare "$modular$learn" "$modular$learn@sessions.seek.delegate=0.1" \
+    "$modular$learn@sessions.seek.delegate=0.3" "$modular" scenarios/thesis/monolithic.toml --seeds "$seeds" \
+    --metric "$metric"
+  echo
+done
 # The combiner's aliasing exists for the modular variants only.
 for probe in probe.aliased_decisions probe.conditions; do
   "$dqlcs" compare $variants --seeds "$seeds" --metric "$probe"
