@@ -402,8 +402,8 @@ int timing(const TimingArgs& a) {
   const dqlcs::app::TimingRun run = dqlcs::app::run_timing(*model, a.cycles);
   std::cout << dqlcs::app::format_report(run.report, format);
   if (!a.trace.empty()) {
-    dqlcs::app::write_file_atomically(
-        a.trace, dqlcs::app::chrome_trace_json(run.trace, *model, run.report.trial_records, "dqlcs " + model->name));
+    dqlcs::app::write_file_atomically(a.trace,
+                                      dqlcs::app::chrome_trace_json(run.trace, *model, "dqlcs " + model->name));
     if (format == dqlcs::app::Format::text)
       std::cout << "wrote " << a.trace << " (open it in ui.perfetto.dev or chrome://tracing)\n";
   }

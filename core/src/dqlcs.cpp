@@ -179,8 +179,10 @@ Decision DqlcsAgent::on_percept(const Percept& p) {
   // Inputs first: credit each module's last choice with V(its condition now), then choose anew.
   std::vector<std::uint32_t> nominations; // Peer: the members' chosen rules, in member order
   std::uint32_t driver_state = 0;
+  std::vector<std::uint32_t> states(arch_.modules.size(), 0); // this cycle's, per active module
   for (const auto m : order_) {
     const std::uint32_t state = encode(m, p);
+    states[m] = state;
     credit(m, cost_for(m, p, total), state, at_goal);
     if (drives(m)) driver_state = state;
     if (at_goal || (timeout && drives(m))) continue;
@@ -196,6 +198,7 @@ Decision DqlcsAgent::on_percept(const Percept& p) {
 
   Decision d;
   d.state = driver_state;
+  d.module = s.driver ? *s.driver : 0;
   if (at_goal) {
     d.kind = Decision::Kind::goal;
     return d;
@@ -246,6 +249,8 @@ Decision DqlcsAgent::on_percept(const Percept& p) {
   }
   ++cycles_;
   d.kind = Decision::Kind::act;
+  d.module = driver;
+  d.state = states[driver];
   d.action_bits = output_[driver];
   d.action = arch_.modules[driver].actions->decode(d.action_bits);
   d.stall_counter = stall_counter_;

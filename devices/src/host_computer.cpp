@@ -183,6 +183,7 @@ void HostComputer::decide() { // the learner cycle on the decoded message
     trace_.record({.phase = Phase::decide,
                    .start = now,
                    .end = now,
+                   .module = d.module,
                    .state = d.state,
                    .action_bits = d.action_bits,
                    .stall_counter = d.stall_counter});

@@ -95,3 +95,28 @@ TEST_CASE("trials.csv: the seed, and for an E-stop what it came close to, where,
   CHECK(csv.find(",3,beacon goal,") != std::string::npos);
   CHECK(csv.find(",goal,") != std::string::npos);
 }
+
+TEST_CASE("path: a delegated cycle shows the condition and action of the module that moved the robot", "[tools]") {
+  // reward_vector: the combiner (4 condition bits, 4 action bits) drives; the thinkers approach
+  // and locate (3 condition bits, 2 action bits each) move the robot in half the cycles.
+  const auto m = test::shipped("scenarios/examples/reward_vector.toml", 1, {{"sessions.routed.delegate", "0.5"}});
+  app::RunSettings s;
+  s.path = true;
+  auto mm = m;
+  mm.plan.resize(5);
+  const auto r = app::run_scenario(mm, s);
+  std::size_t by_thinker = 0, by_combiner = 0;
+  for (const auto& p : r.path) {
+    if (!p.outcome.empty()) continue; // a trial's end row
+    if (p.action.size() == 2) {
+      CHECK(p.condition.size() == 3);
+      ++by_thinker;
+    } else {
+      CHECK(p.action.size() == 4);
+      CHECK(p.condition.size() == 4);
+      ++by_combiner;
+    }
+  }
+  CHECK(by_thinker > 0);
+  CHECK(by_combiner > 0);
+}

@@ -46,7 +46,7 @@ TEST_CASE("timing: a trace's decisions are the module driving in their trial's s
   // Shaping: approach drives session 1 (40 trials), locate session 2, the combiner session 3.
   const auto m = test::shipped("scenarios/thesis/seek_goal_modular.toml", 1);
   const auto run = app::run_timing(m, std::nullopt);
-  const test::Json doc = test::JsonParser(app::chrome_trace_json(run.trace, m, run.report.trial_records, "t")).parse();
+  const test::Json doc = test::JsonParser(app::chrome_trace_json(run.trace, m, "t")).parse();
   std::map<std::string, std::size_t> by_module;
   for (const auto& e : doc.at("traceEvents").array())
     if (e.at("ph").str() == "i" && e.at("name").str() == "decide") {
@@ -67,7 +67,7 @@ TEST_CASE("timing: a trace's decisions are the module driving in their trial's s
 TEST_CASE("timing: a trace's E-stop names what the robot came close to", "[tools]") {
   const auto m = test::shipped("scenarios/examples/first_day.toml", 1);
   const auto run = app::run_timing(m, 300);
-  const test::Json doc = test::JsonParser(app::chrome_trace_json(run.trace, m, run.report.trial_records, "t")).parse();
+  const test::Json doc = test::JsonParser(app::chrome_trace_json(run.trace, m, "t")).parse();
   std::size_t estops = 0;
   for (const auto& e : doc.at("traceEvents").array())
     if (e.at("ph").str() == "i" && e.at("args").has("object")) {
@@ -93,7 +93,7 @@ TEST_CASE("timing: the trace is trace-event JSON with a track per device and a h
           "[tools]") {
   const auto m = test::shipped("scenarios/thesis/locate_goal.toml", 1);
   const auto run = app::run_timing(m, 60);
-  const std::string text = app::chrome_trace_json(run.trace, m, run.report.trial_records, "dqlcs test");
+  const std::string text = app::chrome_trace_json(run.trace, m, "dqlcs test");
   const test::Json doc = test::JsonParser(text).parse();
   const auto& events = doc.at("traceEvents").array();
   std::map<double, std::string> track;

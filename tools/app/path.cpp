@@ -11,10 +11,6 @@
 #include <limits>
 
 namespace dqlcs::app {
-std::uint32_t driving_module(const dsl::ScenarioModel& m, std::uint32_t s) {
-  const Session& session = m.plan.sessions[s];
-  return session.driver ? *session.driver : (m.arch.peer ? m.arch.peer->members.front() : 0);
-}
 
 void PathRecorder::record(const devices::TraceEvent& e) {
   using devices::Phase;
@@ -26,20 +22,18 @@ void PathRecorder::record(const devices::TraceEvent& e) {
     p.x_m = sensed_.x_m;
     p.y_m = sensed_.y_m;
     p.heading_rad = sensed_.heading_rad;
-    trial_.push_back({p, e.state, e.action_bits});
+    // The condition and action of the module that moved the robot (the driver, a peer, a delegate).
+    p.condition = bit_string(e.state, m_.arch.condition_bits(e.module));
+    p.action = bit_string(e.action_bits, m_.arch.modules[e.module].output_bits);
+    trial_.push_back(std::move(p));
   }
 }
 
 void PathRecorder::end_trial(const TrialRecord& t, const devices::Pose& final_pose,
                              const std::optional<devices::EstopContact>& estop) {
-  const std::uint32_t driver = driving_module(m_, t.session);
-  const std::uint8_t cb = m_.arch.condition_bits(driver);
-  const std::uint8_t ab = m_.arch.modules[driver].output_bits;
   for (auto& d : trial_) {
-    d.point.trial = t.trial;
-    d.point.condition = bit_string(d.state, cb);
-    d.point.action = bit_string(d.action_bits, ab);
-    points_.push_back(std::move(d.point));
+    d.trial = t.trial;
+    points_.push_back(std::move(d));
   }
   PathPoint end;
   end.trial = t.trial;

@@ -14,10 +14,6 @@
 
 namespace dqlcs::app {
 
-/// The module that drives in session `s` (of a peer group: its first member, whose condition and
-/// action widths all members share): whose condition and action a decision in the trace is.
-std::uint32_t driving_module(const dsl::ScenarioModel& m, std::uint32_t s);
-
 /// One row of path.csv: a decision, or (with `outcome` set) where the trial ended.
 struct PathPoint {
   std::uint32_t trial = 0;
@@ -46,11 +42,7 @@ public:
 private:
   const dsl::ScenarioModel& m_;
   std::vector<PathPoint> points_;
-  struct Decided {
-    PathPoint point;
-    std::uint32_t state, action_bits; ///< written as bit strings once the trial's session is known
-  };
-  std::vector<Decided> trial_;   ///< the running trial's decisions
+  std::vector<PathPoint> trial_; ///< the running trial's decisions
   devices::TraceEvent sensed_{}; ///< the running cycle's first ping
   std::uint32_t decisions_ = 0;
 };

@@ -354,8 +354,7 @@ std::string format_report(const TimingReport& r, Format f) {
   return out;
 }
 
-std::string chrome_trace_json(const TraceRecorder& t, const dsl::ScenarioModel& m,
-                              const std::vector<TrialRecord>& trials, const std::string& process_name) {
+std::string chrome_trace_json(const TraceRecorder& t, const dsl::ScenarioModel& m, const std::string& process_name) {
   using devices::Phase;
   const auto& groups = t.group_names();
   // Tracks in order of first appearance; then the device tracks in a fixed order before the rest.
@@ -402,10 +401,7 @@ std::string chrome_trace_json(const TraceRecorder& t, const dsl::ScenarioModel& 
       std::string detail = devices::detail(e);
       std::string decision;
       if (e.phase == Phase::decide) {
-        // The trial the event belongs to, so its session and the module whose decision it is.
-        const auto trial = static_cast<std::size_t>(
-            std::upper_bound(t.trial_starts().begin(), t.trial_starts().end(), i) - t.trial_starts().begin());
-        const std::uint32_t u = driving_module(m, trial < trials.size() ? trials[trial].session : 0);
+        const std::uint32_t u = e.module; // whose action moved the robot: the driver, a peer, a delegate
         const std::string condition = bit_string(e.state, m.arch.condition_bits(u));
         const std::string action = bit_string(e.action_bits, m.arch.modules[u].output_bits);
         detail = fmt::format("{} ({}) -> {} ({}), stall {}", condition, m.condition_reading(u, e.state), action,

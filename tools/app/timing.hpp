@@ -27,12 +27,7 @@ public:
   void record(const devices::TraceEvent& e) override;
   /// A new trial begins: times recorded from now on are shifted by `offset` (the run time at
   /// which it begins).
-  void begin_trial(SimTime offset) {
-    offset_ = offset;
-    trial_starts_.push_back(events_.size());
-  }
-  /// Per trial after the first: the index of its first event.
-  [[nodiscard]] const std::vector<std::size_t>& trial_starts() const { return trial_starts_; }
+  void begin_trial(SimTime offset) { offset_ = offset; }
 
   [[nodiscard]] const std::vector<devices::TraceEvent>& events() const { return events_; }
   [[nodiscard]] const std::vector<std::string>& group_names() const { return group_names_; }
@@ -41,7 +36,6 @@ private:
   std::vector<std::string> group_names_;
   SimTime offset_{};
   std::vector<devices::TraceEvent> events_;
-  std::vector<std::size_t> trial_starts_;
 };
 
 /// The names of the scenario's sensor groups, in packet order.
@@ -100,10 +94,9 @@ std::string format_report(const TimingReport& r, Format f);
 
 /// The Chrome trace-event JSON of a recording (opens in Perfetto and chrome://tracing): one
 /// track (thread) per device, "X" events for spans, "i" events for instants. A decision shows
-/// the driving module's condition and action as bit strings with what they read as (`m`'s
-/// labels), `trials` (the run's, in order) telling which session, so which module, it was.
-std::string chrome_trace_json(const TraceRecorder& t, const dsl::ScenarioModel& m,
-                              const std::vector<TrialRecord>& trials, const std::string& process_name);
+/// the condition and action of the module that moved the robot as bit strings, with what they
+/// read as (`m`'s labels); an E-stop, what the robot came close to.
+std::string chrome_trace_json(const TraceRecorder& t, const dsl::ScenarioModel& m, const std::string& process_name);
 
 /// A measure of a what-if sweep: its column in csv and json, its heading in the text table.
 struct WhatIfMeasure {

@@ -23,7 +23,8 @@ struct Decision {
   };
   Kind kind = Kind::act;
   RobotAction action;
-  std::uint32_t state = 0;         ///< the decoded state the decision was made in
+  std::uint32_t module = 0;        ///< the module whose action moves the robot (the driver, or a delegate)
+  std::uint32_t state = 0;         ///< the decoded state the decision was made in (that module's condition)
   std::uint32_t action_bits = 0;   ///< the chosen action string
   std::uint32_t stall_counter = 0; ///< §5.3.5: consecutive cycles the decoded state has repeated
 };
