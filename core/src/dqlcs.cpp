@@ -61,7 +61,7 @@ DqlcsAgent::DqlcsAgent(Architecture arch, std::vector<Session> sessions, std::ve
                        UpdateObserver* observer)
     : arch_(std::move(arch)), sessions_(std::move(sessions)), learners_(std::move(learners)), mediator_(mediator),
       observer_(observer), pending_(arch_.modules.size()), output_(arch_.modules.size(), 0),
-      message_(arch_.modules.size(), 0) {
+      message_(arch_.modules.size(), 0), state_(arch_.modules.size(), 0) {
   assert(learners_.size() == arch_.modules.size() && !sessions_.empty());
   begin_session(0);
 }
@@ -179,10 +179,9 @@ Decision DqlcsAgent::on_percept(const Percept& p) {
   // Inputs first: credit each module's last choice with V(its condition now), then choose anew.
   std::vector<std::uint32_t> nominations; // Peer: the members' chosen rules, in member order
   std::uint32_t driver_state = 0;
-  std::vector<std::uint32_t> states(arch_.modules.size(), 0); // this cycle's, per active module
   for (const auto m : order_) {
     const std::uint32_t state = encode(m, p);
-    states[m] = state;
+    state_[m] = state;
     credit(m, cost_for(m, p, total), state, at_goal);
     if (drives(m)) driver_state = state;
     if (at_goal || (timeout && drives(m))) continue;
@@ -250,7 +249,7 @@ Decision DqlcsAgent::on_percept(const Percept& p) {
   ++cycles_;
   d.kind = Decision::Kind::act;
   d.module = driver;
-  d.state = states[driver];
+  d.state = state_[driver];
   d.action_bits = output_[driver];
   d.action = arch_.modules[driver].actions->decode(d.action_bits);
   d.stall_counter = stall_counter_;

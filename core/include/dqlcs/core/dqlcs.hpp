@@ -122,6 +122,7 @@ private:
   std::vector<std::optional<Pending>> pending_; ///< per module: the rule chosen last cycle, to credit
   std::vector<std::uint32_t> output_;           ///< per module: the action string chosen this cycle
   std::vector<std::uint32_t> message_;          ///< per module: what it tells its readers this cycle
+  std::vector<std::uint32_t> state_;            ///< per module: its condition this cycle (no allocation a cycle)
   TrialContext ctx_{};
   std::uint32_t cycles_ = 0;
   double trial_cost_ = 0.0;
