@@ -376,16 +376,24 @@ std::optional<Override> parse_override(std::string_view text) {
 namespace {
 
 /// The element of an array of tables whose `name` is `want`; null (with the names there) when none is.
-toml::table* named_entry(toml::array& arr, std::string_view want, std::string& names) {
+toml::table* named_entry(toml::array& arr, std::string_view want, std::vector<std::string>& names) {
   for (auto& node : arr) {
     toml::table* e = node.as_table();
     if (e == nullptr) continue;
     const auto name = (*e)["name"].value<std::string>();
     if (!name) continue;
     if (*name == want) return e;
-    names += (names.empty() ? "'" : ", '") + *name + "'";
+    names.push_back(*name);
   }
   return nullptr;
+}
+
+/// " (there are 'a', 'b'); did you mean 'a'?" after "no entry is named `want`".
+std::string other_names(std::string_view want, const std::vector<std::string>& names) {
+  if (names.empty()) return "";
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "'" : ", '") + n + "'";
+  return " (there are " + list + ")" + did_you_mean(want, names);
 }
 
 /// Moves the start blocks of a session whose trial count goes from `from` to `to`: blocks past
@@ -426,11 +434,11 @@ bool apply_override(toml::table& doc, const Override& o, std::string& error) {
       }
       const std::string want(rest.substr(0, next));
       rest.remove_prefix(next + 1);
-      std::string names;
+      std::vector<std::string> names;
       t = named_entry(*arr, want, names);
       if (t == nullptr) {
-        error = fmt::format("cannot set {}: no entry of '{}' is named '{}'{}", o.key, part, want,
-                            names.empty() ? "" : " (there are " + names + ")");
+        error =
+            fmt::format("cannot set {}: no entry of '{}' is named '{}'{}", o.key, part, want, other_names(want, names));
         return false;
       }
       continue;
@@ -473,15 +481,38 @@ bool apply_override(toml::table& doc, const Override& o, std::string& error) {
 constexpr std::size_t kMaxIncludeDepth = 8;
 
 /// Moves every key of `over` into `base`: tables merge key by key, anything else (a value, an
-/// array, an array of tables) replaces what `base` had. Moving keeps each node's source location.
-void merge_into(toml::table& base, toml::table& over) {
+/// array, an array of tables) replaces what `base` had. A table where `base` has an array of
+/// tables patches entries by name, as --set does: `[sessions.seek]` over an included
+/// `[[sessions]]` merges into the entry named "seek" (an unknown name is an error). Moving keeps
+/// each node's source location.
+void merge_into(toml::table& base, toml::table& over, Diags& d) {
   for (auto&& [key, value] : over) {
     toml::table* into = base.get_as<toml::table>(key);
     toml::table* from = value.as_table();
-    if (into != nullptr && from != nullptr)
-      merge_into(*into, *from);
-    else
+    toml::array* entries = base.get_as<toml::array>(key);
+    if (into != nullptr && from != nullptr) {
+      merge_into(*into, *from, d);
+    } else if (entries != nullptr && entries->is_array_of_tables() && from != nullptr) {
+      for (auto&& [name, patch] : *from) {
+        toml::table* fields = patch.as_table();
+        std::vector<std::string> names;
+        toml::table* entry = named_entry(*entries, name.str(), names);
+        if (fields == nullptr) {
+          d.error(loc_of(patch),
+                  fmt::format("{}.{} patches the entry of [[{}]] named '{}': write a table of keys "
+                              "to change, e.g. [{}.{}]",
+                              key.str(), name.str(), key.str(), name.str(), key.str(), name.str()));
+        } else if (entry == nullptr) {
+          d.error(loc_of(*fields),
+                  fmt::format("[{}.{}]: no included entry of [[{}]] is named '{}'{}", key.str(), name.str(), key.str(),
+                              name.str(), other_names(name.str(), names)));
+        } else {
+          merge_into(*entry, *fields, d);
+        }
+      }
+    } else {
       base.insert_or_assign(key, std::move(value));
+    }
   }
 }
 
@@ -538,10 +569,10 @@ void expand_includes(toml::table& doc, const std::string& file, std::vector<std:
     chain.push_back(path);
     expand_includes(sub, path, chain, includes, out);
     chain.pop_back();
-    merge_into(merged, sub);
+    merge_into(merged, sub, d);
   }
   doc.erase("include");
-  merge_into(merged, doc);
+  merge_into(merged, doc, d);
   doc = std::move(merged);
 }
 

@@ -107,3 +107,51 @@ TEST_CASE("dsl include: a missing file, a cycle and a wrong type are errors at t
   REQUIRE_FALSE(r.ok());
   CHECK(r.errors.front().message == "include must be a file name or an array of file names");
 }
+
+namespace {
+
+/// The thesis's modular scenario at top/modular.toml and a file at top/variant.toml that
+/// includes it with `patch` after.
+std::string modular_variant(const Scratch& s, const std::string& patch) {
+  s.write("top/modular.toml", source("scenarios/thesis/seek_goal_modular.toml"));
+  return s.write("top/variant.toml", "include = \"modular.toml\"\n\n" + patch);
+}
+
+} // namespace
+
+TEST_CASE("dsl include: a table named after an entry patches that entry of an included array of tables", "[dsl]") {
+  const Scratch s;
+  const auto r = load_scenario_file(modular_variant(s,
+                                                    "[sessions.seek]\nfrozen_ties = \"unused\"\n\n"
+                                                    "[modules.locate]\nmessage = \"action_and_condition\"\n"));
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  const auto& m = *r.value;
+  REQUIRE(m.plan.sessions.size() == 3); // patched, not replaced: every session is still there
+  CHECK(m.plan.sessions[2].name == "seek");
+  CHECK(m.plan.sessions[2].frozen_ties == dqlcs::TieBreak::unused_string);
+  CHECK(m.plan.sessions[2].trials ==
+        load_scenario_file((s.dir / "top/modular.toml").string()).value->plan.sessions[2].trials);
+  REQUIRE(m.arch.modules.size() == 3);
+  CHECK(m.arch.modules[1].name == "locate");
+  CHECK(m.arch.modules[1].message == dqlcs::Message::action_and_condition);
+  CHECK(m.arch.modules[0].message == dqlcs::Message::action);
+  CHECK(m.arch.modules[1].params.alpha == 0.5); // the rest of the entry is kept
+}
+
+TEST_CASE("dsl include: patching an entry no included array has is an error at the table, naming those there",
+          "[dsl]") {
+  const Scratch s;
+  const std::string file = modular_variant(s, "[sessions.seeek]\nfrozen_ties = \"unused\"\n");
+  const auto r = load_scenario_file(file);
+  REQUIRE_FALSE(r.ok());
+  REQUIRE(r.errors.size() == 1);
+  CHECK(r.errors[0].file == file);
+  CHECK(r.errors[0].loc.line == 3);
+  CHECK(r.errors[0].message ==
+        "[sessions.seeek]: no included entry of [[sessions]] is named 'seeek' (there are 'approach', 'locate', "
+        "'seek'); did you mean 'seek'?");
+  const auto v = load_scenario_file(modular_variant(s, "sessions.seek = 3\n"));
+  REQUIRE_FALSE(v.ok());
+  CHECK(v.errors[0].message.find("write a table of keys to change, e.g. [sessions.seek]") != std::string::npos);
+}

@@ -72,7 +72,7 @@ TEST_CASE("dsl overrides: a name that is not in the list is an error that lists 
   REQUIRE_FALSE(r.ok());
   CHECK(r.errors[0].message ==
         "cannot set modules.locat.epsilon: no entry of 'modules' is named 'locat' (there are 'approach', 'locate', "
-        "'combiner')");
+        "'combiner'); did you mean 'locate'?");
   r = load_scenario(modular(), kModular, {{"sessions.trials", "3"}});
   REQUIRE_FALSE(r.ok());
   CHECK(r.errors[0].message ==

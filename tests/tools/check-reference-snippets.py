@@ -5,7 +5,9 @@ docs/scenario-reference.md opens with a whole scenario in a ```toml block; every
 block is one section's example. Each example is put in place of its sections in the whole
 scenario (its top-level keys replace the scenario's; [[modules]] replaces [learner] and its
 [labels] and [expert], [[sessions]] replaces [trials]) and the result must pass `dqlcs check`
-with exit status 0. An include is resolved from the docs folder, as a reader's file beside it would.
+with exit status 0. An example that includes a whole scenario (a file with [scenario]) is a whole
+file and is checked alone. An include is resolved from the docs folder, as a reader's file beside
+it would.
 
 Usage: check-reference-snippets.py DQLCS REFERENCE.md WORKDIR
 """
@@ -45,6 +47,15 @@ def toml_text(doc):
     return "\n".join(lines) + "\n"
 
 
+def includes_a_scenario(doc, docs):
+    inc = doc.get("include", [])
+    for p in inc if isinstance(inc, list) else [inc]:
+        with open(os.path.normpath(os.path.join(docs, p)), "rb") as f:
+            if "scenario" in tomllib.load(f):
+                return True
+    return False
+
+
 def main():
     dqlcs, reference, work = sys.argv[1], sys.argv[2], sys.argv[3]
     shutil.rmtree(work, ignore_errors=True)
@@ -82,6 +93,11 @@ def main():
         except tomllib.TOMLDecodeError as e:
             failures.append(f"{reference}:{line}: not TOML: {e}")
             continue
+        section = [h for l, h in headings if l < line][-1]
+        checked.add(section)
+        if includes_a_scenario(part, docs):
+            check(f"line-{line}", part, line)
+            continue
         doc = dict(base)
         if "modules" in part:
             for k in ("learner", "labels", "expert"):
@@ -89,8 +105,6 @@ def main():
         if "sessions" in part:
             doc.pop("trials", None)
         doc.update(part)
-        section = [h for l, h in headings if l < line][-1]
-        checked.add(section)
         check(f"line-{line}", doc, line)
     # Every section about the scenario file has its example.
     for l, h in headings:
