@@ -39,6 +39,7 @@ add_executable(dqlcs_tests
   dsl/override_test.cpp
   dsl/modules_test.cpp
   dsl/include_test.cpp
+  dsl/text_file_test.cpp
 )
 target_link_libraries(dqlcs_tests PRIVATE dqlcs::app Catch2::Catch2 fmt::fmt dqlcs_warnings dqlcs_determinism)
 target_compile_definitions(dqlcs_tests PRIVATE DQLCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

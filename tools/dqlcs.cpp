@@ -14,6 +14,7 @@
 
 #include "dqlcs/dsl/scenario.hpp"
 #include "dqlcs/dsl/suggest.hpp"
+#include "dqlcs/dsl/text_file.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -146,17 +147,19 @@ private:
 /// cannot be resumed by this build.
 std::optional<dqlcs::app::Checkpoint> read_checkpoint(const std::string& dir) {
   const std::string file = (std::filesystem::path(dir) / dqlcs::app::kCheckpointFile).string();
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
+  if (!std::filesystem::exists(file)) {
     std::cerr << fmt::format("dqlcs run: error: --resume {}: there is no {} in it; a run leaves one only with "
                              "--checkpoint-every N, until it finishes\n",
                              dir, dqlcs::app::kCheckpointFile);
     return std::nullopt;
   }
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
   std::string error;
-  auto c = dqlcs::app::parse_checkpoint(bytes.str(), error);
+  const auto bytes = dqlcs::dsl::read_text_file(file, dqlcs::dsl::kMaxRulesBytes, error);
+  if (!bytes) {
+    std::cerr << fmt::format("dqlcs run: error: --resume {}: {} {}\n", dir, file, error);
+    return std::nullopt;
+  }
+  auto c = dqlcs::app::parse_checkpoint(*bytes, error);
   if (!c) {
     std::cerr << fmt::format("dqlcs run: error: {}: {}\n", file, error);
     return std::nullopt;
@@ -221,6 +224,12 @@ int run(dqlcs::app::RunArgs a) {
     std::cerr << a.scenario << ": error: --expert needs an [expert] table of rules in the scenario\n";
     return kBadInput;
   }
+  if (a.expert && model->arch.modules.size() > 1) {
+    std::cerr << a.scenario
+              << ": error: --expert scripts a single [learner]; with [[modules]], [expert] is the "
+                 "aliasing probe's reference (dqlcs sweep and compare)\n";
+    return kBadInput;
+  }
   if (out.empty()) out = shown_out = a.out.empty() ? fmt::format("out/{}", model->name) : a.out;
   const std::uint32_t n = model->plan.trials();
 
@@ -233,10 +242,7 @@ int run(dqlcs::app::RunArgs a) {
     for (const auto& e : loaded.errors) std::cerr << e.to_string() << '\n';
     if (!loaded.ok()) return kBadInput;
     start_rules = std::move(loaded.value);
-    std::ifstream in(a.load_rules, std::ios::binary);
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    settings.load_rules_sha256 = dqlcs::app::sha256_hex(bytes.str());
+    settings.load_rules_sha256 = start_rules->sha256;
   }
   settings.start_from = start_rules ? &*start_rules : nullptr;
   settings.load_rules_file = a.load_rules;

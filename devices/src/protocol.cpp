@@ -1,5 +1,7 @@
 #include "dqlcs/devices/protocol.hpp"
 
+#include <algorithm>
+
 #include "dqlcs/core/sensor_packet.hpp"
 
 namespace dqlcs::devices {
@@ -63,6 +65,25 @@ SimTime closed_form_cycle(const TimingDef& t, std::size_t groups, SimTime time_o
       (frame(protocol::direction_chars) + frame(protocol::velocity_chars)) * static_cast<std::int64_t>(motor_commands);
   total += t.stretched_hold(stall_counter); // step 12: the hold and its stall extension
   return total;
+}
+
+double worst_case_trial_seconds(const TimingDef& t, std::size_t groups, SimTime longest_echoes,
+                                std::uint32_t max_cycles) {
+  constexpr std::size_t motor_commands = 2; // a rotation and a translation
+  const double protocol = (closed_form_cycle(t, groups, longest_echoes, motor_commands, 0) - t.hold).seconds();
+  double retries = 0.0;
+  if (t.faults.enabled()) {
+    const SimTime cm = t.modem.char_time();
+    const double items = static_cast<double>(1 + 2 * groups + 2 * motor_commands); // request, characters, frames
+    const SimTime longest_item = cm * static_cast<std::int64_t>(protocol::velocity_chars + protocol::frame_overhead) +
+        frame_answer_time(t, protocol::velocity_chars);
+    retries =
+        items * static_cast<double>(t.faults.max_retransmissions) * (t.faults.ack_timeout + longest_item).seconds();
+  }
+  double holds = 0.0;
+  for (std::uint32_t k = 0; k < max_cycles; ++k)
+    holds += t.hold.seconds() * std::max(1.0, t.stall_factor * static_cast<double>(k));
+  return static_cast<double>(max_cycles) * (protocol + retries) + holds;
 }
 
 } // namespace dqlcs::devices

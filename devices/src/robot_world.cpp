@@ -90,10 +90,10 @@ TrialResult RobotWorld::run_trial(const TrialContext& ctx, Agent& agent) {
   Trial trial(model_, Tracer(trace_), counters_, modem_rng_, sonar_rngs_, agent, start);
   trial.estop.arm();
   trial.host.start();
-  trial.sched.run_until(model_.trial_time_limit);
+  trial.sched.run_until(model_.timing.trial_limit);
   if (!trial.finished)
     throw std::runtime_error(fmt::format("robot world: trial {} did not end within {} s of simulated time", ctx.trial,
-                                         model_.trial_time_limit.seconds()));
+                                         model_.timing.trial_limit.seconds()));
   trial.base.advance_to(trial.sched.now());
   trial.base_link.close_motion();
   last_pose_ = trial.base.pose();

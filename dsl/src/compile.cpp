@@ -76,6 +76,7 @@ public:
     modules(m);
     if (d_.count() == 0) graph(m);
     if (d_.count() == 0) sessions(m);
+    if (d_.count() == 0) trial_duration(m);
     if (d_.count() == 0) labels(m);
     if (d_.count() == 0) expert(m);
     if (d_.count() == 0) motion_per_cycle(m);
@@ -639,6 +640,26 @@ private:
     }
   }
 
+  /// Every session's worst-case trial fits in [timing] trial_limit_s, so a trial that outlasts
+  /// it is a stuck protocol, never a scenario's long but legitimate trial.
+  void trial_duration(const ScenarioModel& m) {
+    const auto& t = m.world.timing;
+    const SimTime echoes = devices::longest_echoes(m.world.robot.groups);
+    for (std::size_t i = 0; i < m.plan.sessions.size(); ++i) {
+      const Session& session = m.plan.sessions[i];
+      const double worst =
+          devices::worst_case_trial_seconds(t, m.world.robot.groups.size(), echoes, session.max_cycles);
+      if (worst <= t.trial_limit.seconds()) continue;
+      d_.error(s_.has_trials ? s_.implicit.loc : s_.sessions[i].loc,
+               fmt::format("session '{}': a trial of up to {} cycles can last {:.4g} s of simulated time (every cycle "
+                           "at its longest{}, the hold stretched by a stall counter rising every cycle), more than "
+                           "[timing] trial_limit_s = {:g}: lower max_cycles, hold_s or stall_factor, or raise "
+                           "trial_limit_s (at most 1e6)",
+                           session.name, session.max_cycles, worst,
+                           t.faults.enabled() ? ", retransmissions included" : "", t.trial_limit.seconds()));
+    }
+  }
+
   // ---------------------------------------------------------------- labels and the expert
   bool condition_fits(const Located<std::string>& text, std::uint8_t bits, bool allow_hash) {
     auto c = Condition::parse(text.value);
@@ -678,27 +699,65 @@ private:
     }
   }
 
+  /// [expert]: with [learner], a scripted policy over its condition; with [[modules]], what
+  /// the final session's driver should do in each raw sensor state (the aliasing probe's reference).
   void expert(ScenarioModel& m) {
     if (s_.expert.empty()) return;
     if (!s_.single_learner) {
-      d_.error(s_.expert.front().condition.loc, "[expert] scripts a single [learner]; it does not go with [[modules]]");
+      const Session& last = m.plan.sessions.back();
+      if (!last.driver) {
+        d_.error(s_.expert.front().condition.loc,
+                 "[expert] with [[modules]] describes the final session's driver, "
+                 "and that session has none");
+        return;
+      }
+      m.expert_module = *last.driver;
+    }
+    const std::uint32_t u = m.expert_module;
+    const ModuleDef& md = m.arch.modules[u];
+    const std::uint32_t raw = raw_bits(m.arch, u);
+    if (raw > kMaxConditionBits) {
+      d_.error(s_.expert.front().condition.loc,
+               fmt::format("[expert] would need conditions over {} raw sensor bits of module '{}'; at most {} can be "
+                           "written",
+                           raw, md.name, kMaxConditionBits));
       return;
     }
-    const ModuleDef& md = m.arch.modules.front();
     for (const auto& r : s_.expert) {
-      if (!condition_fits(r.condition, m.arch.condition_bits(0), true)) continue;
-      std::optional<std::uint32_t> action;
+      if (!condition_fits(r.condition, static_cast<std::uint8_t>(raw), true)) continue;
+      ExpertRule rule{*Condition::parse(r.condition.value), {}};
       const std::uint32_t count = 1U << md.output_bits;
-      for (std::uint32_t a = 0; a < count && !action; ++a)
-        if (md.actions->label(a) == r.action.value) action = a;
-      if (!action) {
+      for (std::uint32_t a = 0; a < count; ++a)
+        if (md.actions && label_matches(r.action.value, md.actions->label(a))) rule.actions.push_back(a);
+      if (rule.actions.empty()) {
         d_.error(r.action.loc,
-                 fmt::format("expert action \"{}\" is not an action label (labels read like \"{}\")", r.action.value,
-                             md.actions->label(0)));
+                 !md.actions ? fmt::format("module '{}' has no actions for [expert] to name", md.name)
+                             : fmt::format("expert action \"{}\" matches no action label (labels read like "
+                                           "\"{}\"; * matches any text)",
+                                           r.action.value, md.actions->label(0)));
         continue;
       }
-      m.expert.emplace_back(*Condition::parse(r.condition.value), *action);
+      m.expert.push_back(std::move(rule));
     }
+  }
+
+  /// The raw sensor bits behind module u's condition: its sensors, and those of the modules it reads.
+  static std::uint32_t raw_bits(const Architecture& a, std::uint32_t u) {
+    std::uint32_t bits = 0;
+    for (const auto& in : a.modules[u].inputs)
+      bits += in.from_module ? raw_bits(a, in.module) : a.width(a.modules[u], in);
+    return bits;
+  }
+
+  /// A label pattern: `*` matches any run of characters, everything else itself.
+  static bool label_matches(std::string_view pattern, std::string_view label) {
+    const auto star = pattern.find('*');
+    if (star == std::string_view::npos) return pattern == label;
+    if (label.substr(0, star) != pattern.substr(0, star)) return false;
+    const std::string_view rest = pattern.substr(star + 1);
+    for (std::size_t from = star; from <= label.size(); ++from)
+      if (label_matches(rest, label.substr(from))) return true;
+    return false;
   }
 
   const ScenarioSpec& s_;

@@ -61,6 +61,11 @@ private:
   const std::vector<IncludedFile>* includes_;
 };
 
+/// Every [x, y] of a scenario (beacons, walls, obstacles, starts, sensor offsets) lies within
+/// this many metres of the origin: far beyond any arena, near enough that distances, times of
+/// flight and sensor readings stay finite and exact enough.
+inline constexpr double kMaxCoordinateM = 1.0e4;
+
 /// Reads one table; `path` names it in messages ("robot.sonar", "world.beacons[2]").
 class TableReader {
 public:
@@ -191,7 +196,15 @@ public:
     auto num = [](const toml::node& e) {
       return e.is_integer() ? static_cast<double>(e.as_integer()->get()) : e.as_floating_point()->get();
     };
-    return Located<Eigen::Vector2d>{Eigen::Vector2d(num((*a)[0]), num((*a)[1])), loc_of(*n)};
+    const Eigen::Vector2d v(num((*a)[0]), num((*a)[1]));
+    if (!(std::abs(v.x()) <= kMaxCoordinateM && std::abs(v.y()) <= kMaxCoordinateM)) { // false for nan too
+      d_.error(loc_of(*n),
+               fmt::format("{} = [{}, {}] is out of range: each coordinate must be a finite number of "
+                           "metres within +-{:g}",
+                           name(key), v.x(), v.y(), kMaxCoordinateM));
+      return std::nullopt;
+    }
+    return Located<Eigen::Vector2d>{v, loc_of(*n)};
   }
 
   const toml::table* table(std::string_view key, bool required = false) {

@@ -1,6 +1,8 @@
 // Parse step: TOML text -> ScenarioSpec. Checks syntax, types, ranges and unknown keys; names and
 // cross-references are the compile step's (compile.cpp).
 #include "reader.hpp"
+
+#include "dqlcs/dsl/text_file.hpp"
 #include <filesystem>
 #include <fmt/ranges.h>
 
@@ -33,7 +35,7 @@ void read_sonar(TableReader& r, devices::SonarDef& s) {
   r.number_into("range_unit_m", s.range_unit_m, 0.0, 1e3, true);
   std::int64_t bits = s.range_bits;
   if (r.integer_into("range_bits", bits, 2, 4)) s.range_bits = static_cast<std::uint8_t>(bits);
-  r.number_into("speed_of_sound_mps", s.speed_of_sound_mps, 0.0, 1e5, true);
+  r.number_into("speed_of_sound_mps", s.speed_of_sound_mps, 1.0, 1e5);
   r.number_into("miss_probability", s.miss_probability, 0.0, 1.0);
 }
 
@@ -165,6 +167,8 @@ void read_timing(TableReader& r, devices::TimingDef& t) {
   if (r.integer_into("max_retransmissions", v, 0, 1000)) t.faults.max_retransmissions = static_cast<std::uint32_t>(v);
   v = t.faults.link_failure_after;
   if (r.integer_into("link_failure_after", v, 1, 1000)) t.faults.link_failure_after = static_cast<std::uint32_t>(v);
+  d = t.trial_limit.seconds();
+  if (r.number_into("trial_limit_s", d, 0.0, 1e6, true)) t.trial_limit = SimTime::from_seconds(d);
 }
 
 std::optional<Located<std::vector<ActionSpec>>> read_action_table(TableReader& r, std::string_view key) {
@@ -226,10 +230,14 @@ void read_module(TableReader& r, ModuleSpec& m, bool in_modules) {
   if (auto v = r.choice("rules", {"all", "cover"})) m.rules = *v;
 }
 
+/// The largest cost a scenario may name (an E-stop, a penalty, per unit): with at most 10^6
+/// cycles a trial, a few terms and range values under 16, a trial's total stays near 1e20.
+constexpr double kMaxCost = 1e12;
+
 CostsSpec read_costs(TableReader& r) {
   CostsSpec c;
   c.loc = r.loc();
-  r.number_into("estop", c.estop, 0.0, 1e12);
+  r.number_into("estop", c.estop, 0.0, kMaxCost);
   r.each_table("terms", [&](const toml::table& t, const std::string& p) {
     TableReader tr(t, p, r.diags());
     PenaltySpec spec;
@@ -239,6 +247,12 @@ CostsSpec read_costs(TableReader& r) {
     spec.per_unit = tr.number("per_unit");
     spec.when = tr.integer("when");
     spec.cost = tr.number("cost");
+    for (const auto& [key, x] : {std::pair{"per_unit", &spec.per_unit}, std::pair{"cost", &spec.cost}})
+      if (*x && (*x)->value > kMaxCost)
+        r.diags().error((*x)->loc,
+                        fmt::format("{} = {:g} is out of range: a penalty is at most {:g}, so that a "
+                                    "trial's total cost and every Q-value stay finite",
+                                    tr.name(key), (*x)->value, kMaxCost));
     if (auto v = tr.strings("modules")) spec.modules = v->value;
     for (const auto* x : {&spec.per_unit, &spec.cost})
       if (*x && (*x)->value < 0.0)
@@ -549,17 +563,16 @@ void expand_includes(toml::table& doc, const std::string& file, std::vector<std:
       d.error(at, fmt::format("includes nest deeper than {} files", kMaxIncludeDepth));
       continue;
     }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-      d.error(at, fmt::format("cannot open the included file '{}'", path));
+    std::string error;
+    const auto text = read_text_file(path, kMaxScenarioBytes, error);
+    if (!text) {
+      d.error(at, fmt::format("the included file '{}' {}", path, error));
       continue;
     }
-    std::ostringstream text;
-    text << in.rdbuf();
-    includes.push_back(IncludedFile{path, file, at, text.str()});
+    includes.push_back(IncludedFile{path, file, at, *text});
     toml::table sub;
     try {
-      sub = toml::parse(text.str(), path);
+      sub = toml::parse(*text, path);
     } catch (const toml::parse_error& e) {
       Diagnostic diag{path, loc_of(e.source()), std::string(e.description())};
       diag.included_from = include_chain(includes, path);
@@ -697,11 +710,10 @@ Result<ScenarioModel> load_scenario(std::string_view text, const std::string& fi
 }
 
 Result<ScenarioModel> load_scenario_file(const std::string& path, const std::vector<Override>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Result<ScenarioModel>{std::nullopt, {Diagnostic::of_file(path, "cannot open the scenario file")}};
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return load_scenario(ss.str(), path, overrides);
+  std::string error;
+  const auto text = read_text_file(path, kMaxScenarioBytes, error);
+  if (!text) return Result<ScenarioModel>{std::nullopt, {Diagnostic::of_file(path, "the scenario file " + error)}};
+  return load_scenario(*text, path, overrides);
 }
 
 } // namespace dqlcs::dsl

@@ -96,7 +96,7 @@ TEST_CASE("dsl include: a missing file, a cycle and a wrong type are errors at t
   const Scratch s;
   auto r = load_scenario_file(s.approach("../shared/curly.toml", "../shared/nothing.toml"));
   REQUIRE_FALSE(r.ok());
-  CHECK(r.errors.front().message.find("cannot open the included file") != std::string::npos);
+  CHECK(r.errors.front().message.find("cannot be opened: No such file or directory") != std::string::npos);
   CHECK(r.errors.front().loc.line > 0);
   s.write("shared/a.toml", "include = \"b.toml\"\n");
   s.write("shared/b.toml", "include = \"a.toml\"\n");

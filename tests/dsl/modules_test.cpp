@@ -235,3 +235,32 @@ TEST_CASE("dsl modules: delegate needs modules the driver reads that can move th
   CHECK(r.value->plan.sessions[0].delegate == 0.25);
   CHECK(r.value->plan.sessions[0].delegates == std::vector<std::uint32_t>{0});
 }
+
+TEST_CASE("dsl modules: [expert] describes the driver over its raw sensor bits, with * in action labels", "[dsl]") {
+  const std::string expert = "\n[expert]\nrules = [ { condition = \"###1\", action = \"ccw*\" }, "
+                             "{ condition = \"####\", action = \"*, fwd\" } ]\n";
+  const auto r = load_scenario(kHead + kModules + kSession + expert, "s.toml");
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  const ScenarioModel& m = *r.value;
+  CHECK(m.expert_module == 2);
+  REQUIRE(m.expert.size() == 2);
+  CHECK(m.expert[0].condition.length == 4); // near's middle.range (3 bits), then look's middle.goal2
+  const auto labels = [&](const ExpertRule& rule) {
+    std::vector<std::string> out;
+    for (const auto a : rule.actions) out.push_back(m.arch.modules[2].actions->label(a));
+    return out;
+  };
+  CHECK(labels(m.expert[0]) == std::vector<std::string>{"ccw, fwd", "ccw, back"});
+  CHECK(labels(m.expert[1]) == std::vector<std::string>{"cw, fwd", "ccw, fwd"});
+}
+
+TEST_CASE("dsl modules: an [expert] condition is as wide as the driver's raw sensors, and a label must match",
+          "[dsl]") {
+  const std::string t =
+      kHead + kModules + kSession + "\n[expert]\nrules = [ { condition = \"##\", action = \"*\" } ]\n";
+  scenario_should_fail(t, where(t, "\"##\""), "condition \"##\" must be 4 characters of 0, 1 or #");
+  const std::string u =
+      kHead + kModules + kSession + "\n[expert]\nrules = [ { condition = \"####\", action = \"fly*\" } ]\n";
+  scenario_should_fail(u, where(u, "\"fly*\""), "expert action \"fly*\" matches no action label");
+}

@@ -165,7 +165,7 @@ TEST_CASE("dsl: two sensor groups of one name are an error at the second", "[dsl
 
 TEST_CASE("dsl: an expert action must be one of the action labels", "[dsl]") {
   const std::string t = kBase + "\n[expert]\nrules = [ { condition = \"###\", action = \"fly\" } ]\n";
-  scenario_should_fail(t, where(t, "\"fly\""), "expert action \"fly\" is not an action label");
+  scenario_should_fail(t, where(t, "\"fly\""), "expert action \"fly\" matches no action label");
 }
 
 TEST_CASE("dsl: a negative penalty is an error: all reinforcement is a cost", "[dsl]") {
@@ -183,7 +183,8 @@ TEST_CASE("dsl: every error of a file is reported - not just the first", "[dsl]"
 TEST_CASE("dsl: a missing file is an error value naming the file", "[dsl]") {
   const auto r = load_scenario_file("/nonexistent/x.toml");
   REQUIRE(r.errors.size() == 1);
-  CHECK(r.errors[0].to_string() == "/nonexistent/x.toml: error: cannot open the scenario file");
+  CHECK(r.errors[0].to_string() ==
+        "/nonexistent/x.toml: error: the scenario file cannot be opened: No such file or directory");
 }
 
 TEST_CASE("dsl: every shipped scenario compiles", "[dsl]") {
@@ -197,7 +198,7 @@ TEST_CASE("dsl: every shipped scenario compiles", "[dsl]") {
       CHECK(r.ok());
       ++n;
     }
-  CHECK(n == 11); // a scenario added or removed changes this on purpose
+  CHECK(n == 13); // a scenario added or removed changes this on purpose
 }
 
 TEST_CASE("dsl: locate goal's inputs are left - middle - right Goal 2 - as in the thesis", "[dsl]") {

@@ -51,7 +51,7 @@ expect_run(2 ARGS run "${WORK}/bad.toml" --out "${WORK}/bad-out")
 if(EXISTS "${WORK}/bad-out")
   message(FATAL_ERROR "a bad scenario must not create its output directory")
 endif()
-expect_run(2 ARGS check "${WORK}/missing.toml" STDERR "missing.toml: error: cannot open")
+expect_run(2 ARGS check "${WORK}/missing.toml" STDERR "missing.toml: error: the scenario file cannot be opened: No such file or directory")
 # Every error of a file at once, up to 25, then how many more.
 set(many "[scenario]\nname = \"many\"\n")
 foreach(i RANGE 1 30)
@@ -94,6 +94,7 @@ if(NOT rc EQUAL 0 OR NOT n EQUAL 10 OR out MATCHES "trial [0-9]+/")
 endif()
 expect_run(0 ARGS run scenarios/thesis/approach_goal.toml --trials 5 --quiet --out "${WORK}/progress-q")
 expect_run(2 ARGS run scenarios/examples/walls_two_beacons.toml --expert --out "${WORK}/wb" STDERR "--expert needs")
+expect_run(2 ARGS run scenarios/thesis/seek_goal_modular.toml --expert --out "${WORK}/sgm-expert" STDERR "--expert scripts a single \\[learner\\]")
 
 # dqlcs timing
 expect_run(0 ARGS timing --help STDOUT "--vary")

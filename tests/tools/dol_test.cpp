@@ -264,3 +264,19 @@ TEST_CASE("rules: a rule base of another scenario gives one error a module, not 
   CHECK(r.errors[1].message == "1023 more rows of module 'monolithic' not read after its first error (line 3)");
   CHECK(r.errors[1].loc.line == 4);
 }
+
+TEST_CASE("the modular examples are seek_goal_modular with one choice changed, run for run", "[tools]") {
+  const std::vector<std::pair<const char*, dsl::Override>> examples = {
+      {"scenarios/examples/modular_unused_strings.toml", {"sessions.seek.frozen_ties", "unused"}},
+      {"scenarios/examples/modular_locate_message.toml", {"modules.locate.message", "action_and_condition"}},
+  };
+  for (const auto& [file, choice] : examples) {
+    const auto example = test::shipped(file, 4);
+    const auto variant = test::shipped("scenarios/thesis/seek_goal_modular.toml", 4, {choice});
+    const auto thesis = test::shipped("scenarios/thesis/seek_goal_modular.toml", 4);
+    const auto a = app::run_scenario(example);
+    const auto b = app::run_scenario(variant);
+    CHECK(app::trials_csv(example, a) == app::trials_csv(variant, b));
+    CHECK(app::trials_csv(example, a) != app::trials_csv(thesis, app::run_scenario(thesis))); // the choice matters
+  }
+}

@@ -162,7 +162,7 @@ TEST_CASE("run: every shipped scenario runs its first trials to a sane end", "[t
       }
       ++n;
     }
-  CHECK(n == 11); // five thesis scenarios, six examples
+  CHECK(n == 13); // five thesis scenarios, eight examples
 }
 
 TEST_CASE("check --print: the effective scenario is TOML that loads again and runs the same trials", "[tools]") {

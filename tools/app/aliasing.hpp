@@ -19,6 +19,13 @@ namespace dqlcs::app {
 ///   raw_states: distinct raw sensor states the driver decided in during the final session;
 ///   conditions: distinct driver conditions they fell into.
 inline const std::vector<std::string> kAliasingColumns = {"aliased_decisions", "raw_states", "conditions"};
+/// With an [expert] (what the driver should do in each raw state), two more:
+///   conflicted_decisions: the share of those late decisions made in a condition that stood, in the
+///     final session, for two raw states whose allowed actions have none in common (states no
+///     expert rule matches are left out): aliasing that costs, as opposed to harmless merging;
+///   expert_agreement: of the late decisions in raw states the expert covers, the share whose
+///     action it allows.
+inline const std::vector<std::string> kExpertColumns = {"conflicted_decisions", "expert_agreement"};
 
 /// What an aliasing column means, for compare's heading; empty for another name.
 std::string aliasing_meaning(const std::string& column);

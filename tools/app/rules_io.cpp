@@ -1,5 +1,8 @@
 #include "rules_io.hpp"
 
+#include "dqlcs/dsl/text_file.hpp"
+#include "sha256.hpp"
+
 #include <fmt/format.h>
 
 #include <charconv>
@@ -14,14 +17,6 @@ namespace {
 
 constexpr std::string_view kVersion = "# dqlcs-rules 1";
 constexpr std::string_view kHeader = "module,classifier,condition,action,q,visits";
-
-std::string read_all(const std::string& path, bool& ok) {
-  std::ifstream in(path, std::ios::binary);
-  ok = static_cast<bool>(in);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// Splits a CSV line honouring double quotes; records where each field starts (0-based column).
 std::vector<std::pair<std::string, std::size_t>> csv_fields(const std::string& line) {
@@ -181,10 +176,12 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
 }
 
 dsl::Result<SavedRules> load_rules_file(const std::string& path, const dsl::ScenarioModel& m) {
-  bool ok = false;
-  const std::string text = read_all(path, ok);
-  if (!ok) return dsl::Result<SavedRules>{std::nullopt, {dsl::Diagnostic::of_file(path, "cannot open the rule file")}};
-  return load_rules(text, path, m);
+  std::string error;
+  const auto text = dsl::read_text_file(path, dsl::kMaxRulesBytes, error);
+  if (!text) return dsl::Result<SavedRules>{std::nullopt, {dsl::Diagnostic::of_file(path, "the rule file " + error)}};
+  auto r = load_rules(*text, path, m);
+  if (r.value) r.value->sha256 = sha256_hex(*text);
+  return r;
 }
 
 std::string print_rule_tables(const std::string& path, std::vector<std::string>& errors, const RuleFilter& filter) {
@@ -207,13 +204,13 @@ std::string print_rule_tables(const std::string& path, std::vector<std::string>&
   }
   std::string out;
   for (const auto& f : files) {
-    bool ok = false;
-    const std::string text = read_all(f.string(), ok);
-    if (!ok) {
-      errors.push_back(f.string() + ": error: cannot open");
+    std::string error;
+    const auto text = dsl::read_text_file(f.string(), dsl::kMaxRulesBytes, error);
+    if (!text) {
+      errors.push_back(f.string() + ": error: the rule table " + error);
       continue;
     }
-    std::istringstream in(text);
+    std::istringstream in(*text);
     std::string line;
     std::getline(in, line);
     const bool saved = line == kVersion;

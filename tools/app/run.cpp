@@ -99,9 +99,9 @@ DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert) {
       md.params.epsilon = 0.0;
       for (std::size_t i = 0; i < rules.size(); ++i) {
         Classifier& c = rules[i];
-        for (const auto& [cond, action] : m.expert)
-          if (cond.matches(c.condition.bits)) {
-            c.q = c.action == action ? 0.0 : 1.0;
+        for (const auto& rule : m.expert)
+          if (rule.condition.matches(c.condition.bits)) {
+            c.q = c.action == rule.actions.front() ? 0.0 : 1.0; // the first action the label matches
             break;
           }
       }
@@ -369,7 +369,7 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
                      r.command.empty() ? std::string("null") : json_string(r.command), m.seed,
                      expert ? "\"expert\"" : "\"qlcs\"", n, goal, timeout, estop, link_failure,
                      mean_cycles(r.trials, 1, n), mean_cycles(r.trials, 1, k), mean_cycles(r.trials, n - k + 1, n),
-                     sessions, starts, cost, exact_seconds(total), counters_json(r.counters), modules);
+                     sessions, starts, json_number(cost), exact_seconds(total), counters_json(r.counters), modules);
 }
 
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,

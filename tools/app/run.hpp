@@ -45,6 +45,7 @@ struct RunResult {
 /// A rule base read from a file, for the modules it names (dqlcs-rules format, see rules_io.hpp).
 struct SavedRules {
   std::vector<std::pair<std::uint32_t, RuleBase>> modules;
+  std::string sha256; ///< of the file's bytes, when read from a file
 };
 
 struct RunSettings {

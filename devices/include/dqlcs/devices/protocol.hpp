@@ -44,6 +44,10 @@ struct TimingDef {
   SimTime hold = SimTime::from_ms(1000);          ///< action duration before the next request (§5.3.5; ours)
   double stall_factor = 1.0;                      ///< hold × max(1, stall_factor × stall counter) (§5.3.5)
   LinkFaultDef faults;                            ///< radio link faults and recovery (ours)
+  /// Simulated time a trial may last ([timing] trial_limit_s). The compile step refuses a scenario
+  /// whose worst-case trial could last longer, so a trial still running then is a stuck protocol:
+  /// the run stops with an error.
+  SimTime trial_limit = SimTime::from_s(7200);
   /// The hold the host keeps after a decision with this stall counter (§5.3.5: "the duration of
   /// the present clock cycle is extended by a factor of this error value").
   [[nodiscard]] SimTime stretched_hold(std::uint32_t stall_counter) const {
@@ -103,5 +107,13 @@ enum class CommandKind : std::uint8_t {
 /// direction and a velocity frame) and its stall counter.
 [[nodiscard]] SimTime closed_form_cycle(const TimingDef& t, std::size_t groups, SimTime time_of_flight,
                                         std::size_t motor_commands, std::uint32_t stall_counter);
+
+/// An upper bound, in seconds (a real number: it may exceed what SimTime holds), on the simulated
+/// time of a trial of `max_cycles` cycles: every cycle at its longest (both motor commands, every
+/// ping at its longest echo; with link faults, every character and frame retransmitted the most
+/// times allowed) and the stall counter rising every cycle, so cycle k holds hold × max(1,
+/// stall_factor × k). The compile step compares it with trial_limit.
+[[nodiscard]] double worst_case_trial_seconds(const TimingDef& t, std::size_t groups, SimTime longest_echoes,
+                                              std::uint32_t max_cycles);
 
 } // namespace dqlcs::devices

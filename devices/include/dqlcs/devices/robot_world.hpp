@@ -41,7 +41,6 @@ struct WorldModel {
   TimingDef timing;
   std::vector<StartPose> starts;
   std::uint64_t seed = 1;
-  SimTime trial_time_limit = SimTime::from_s(7200); ///< a protocol stuck this long is a bug
 };
 
 class RobotWorld final : public World {

@@ -101,7 +101,13 @@ struct StartSpec {
 
 struct ExpertRuleSpec {
   Located<std::string> condition; ///< over {0,1,#}
-  Located<std::string> action;    ///< an action label as the rule tables print it
+  Located<std::string> action;    ///< an action label as the rule tables print it; `*` matches any text
+};
+
+/// One [expert] rule, compiled: the action strings its label pattern matches, in classifier order.
+struct ExpertRule {
+  Condition condition; ///< over the raw sensor bits (through the thinkers a module reads)
+  std::vector<std::uint32_t> actions;
 };
 
 /// A learning module: [learner] (the one module of a monolithic system) or one of [[modules]].
@@ -193,9 +199,10 @@ struct ScenarioModel {
   std::uint64_t seed = 1;
   devices::WorldModel world;
   Architecture arch;
-  std::vector<ModuleInfo> info; ///< per module
-  ExperimentPlan plan;          ///< the sessions: trials, start poses, driver, learners, credit, costs, goal
-  std::vector<std::pair<Condition, std::uint32_t>> expert; ///< scripted policy of a single learner
+  std::vector<ModuleInfo> info;    ///< per module
+  ExperimentPlan plan;             ///< the sessions: trials, start poses, driver, learners, credit, costs, goal
+  std::vector<ExpertRule> expert;  ///< [expert]: first match wins; over expert_module's raw sensor bits
+  std::uint32_t expert_module = 0; ///< the single learner, or the final session's driver
 
   /// "If <condition reading>, <action reading>" for module `m` (Tables 6.3, 6.4).
   [[nodiscard]] std::string interpretation(std::uint32_t m, std::uint32_t state, std::uint32_t action) const;
