@@ -46,6 +46,11 @@ target_compile_definitions(dqlcs_tests PRIVATE DQLCS_SOURCE_DIR="${PROJECT_SOURC
 catch_discover_tests(dqlcs_tests)
 
 # The command-line program, as a user runs it: exit codes, help, and error text.
+# Every bad input of the hardening issue: exit 2, located, nothing written, earlier outputs kept.
+add_test(NAME cli.bad_inputs_refused
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/bad-inputs.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/bad-inputs)
+
 add_test(NAME cli.exit_codes_and_messages
   COMMAND ${CMAKE_COMMAND} -DDQLCS=$<TARGET_FILE:dqlcs> -DSRC=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli
           -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.cmake)

@@ -373,9 +373,10 @@ int timing(const TimingArgs& a) {
     dqlcs::app::WhatIfSettings ws;
     for (const auto& text : a.sets) ws.sets.push_back(*dqlcs::dsl::parse_override(text)); // load() checked them
     if (!a.seeds.empty()) {
-      ws.seeds = dqlcs::app::parse_seeds(a.seeds);
+      std::string error;
+      ws.seeds = dqlcs::app::parse_seeds(a.seeds, error);
       if (ws.seeds.empty()) {
-        std::cerr << "dqlcs timing: error: --seeds takes seeds like 1-30 or 1,4,9, not '" << a.seeds << "'\n";
+        std::cerr << "dqlcs timing: error: " << error << '\n';
         return kBadInput;
       }
     } else if (a.seed) {
@@ -493,9 +494,10 @@ std::optional<std::vector<dqlcs::dsl::ScenarioModel>> load_all(const std::vector
 std::optional<dqlcs::app::SweepSettings> sweep_settings(const std::string& seeds_text,
                                                         const std::vector<std::string>& sets, unsigned jobs,
                                                         std::vector<std::uint64_t>& seeds) {
-  seeds = dqlcs::app::parse_seeds(seeds_text);
+  std::string error;
+  seeds = dqlcs::app::parse_seeds(seeds_text, error);
   if (seeds.empty()) {
-    std::cerr << "dqlcs: error: --seeds takes a list such as 1-30 or 1,4,9\n";
+    std::cerr << "dqlcs: error: " << error << '\n';
     return std::nullopt;
   }
   dqlcs::app::SweepSettings st;

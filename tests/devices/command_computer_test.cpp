@@ -142,3 +142,21 @@ TEST_CASE("command computer: after an E-stop a request is answered by the E-stop
   CHECK(answers[0].start > estops[0].start);
   for (const auto& c : log.of(Phase::sensor_char)) CHECK(c.start < estops[0].start); // none after
 }
+
+TEST_CASE("protocol: the worst-case trial is every cycle at its longest with the stall counter rising", "[devices]") {
+  TimingDef t;
+  t.hold = SimTime::from_ms(1000);
+  t.stall_factor = 0.5;
+  const SimTime tof = SimTime::from_ms(50);
+  const double protocol = (closed_form_cycle(t, 3, tof, 2, 0) - t.hold).seconds();
+  // Cycles 0..3 hold 1 × max(1, 0.5 k): 1, 1, 1, 1.5 s.
+  CHECK(worst_case_trial_seconds(t, 3, tof, 4) == Approx(4 * protocol + 4.5));
+  // With link faults, each of the 1 + 6 + 4 items may be sent again max_retransmissions times,
+  // each after the acknowledgement timeout.
+  t.faults.loss_probability = 0.1;
+  CHECK(worst_case_trial_seconds(t, 3, tof, 4) >
+        4 * protocol + 4.5 + 4 * 11 * t.faults.max_retransmissions * t.faults.ack_timeout.seconds());
+  // A stall counter that rises every cycle makes the holds grow with the square of max_cycles.
+  t.faults.loss_probability = 0.0;
+  CHECK(worst_case_trial_seconds(t, 3, tof, 1000) > 0.5 * 1000.0 * 999.0 / 2.0);
+}

@@ -200,7 +200,7 @@ if(NOT sweep_json MATCHES "\"timing.hold_s=0.8\"")
 endif()
 expect_run(2 ARGS sweep scenarios/thesis/approach_goal.toml --seeds 1-2 --keep-runs STDERR "--keep-runs keeps each run under --out")
 expect_run(2 ARGS sweep scenarios/thesis/approach_goal.toml scenarios/thesis/approach_goal.toml --seeds 1 STDERR "both named 'approach_goal'")
-expect_run(2 ARGS sweep scenarios/thesis/approach_goal.toml --seeds 5-1 STDERR "--seeds takes a list")
+expect_run(2 ARGS sweep scenarios/thesis/approach_goal.toml --seeds 5-1 STDERR "--seeds takes seeds like 1-30.*5-1 ends before it starts")
 expect_run(2 ARGS sweep scenarios/thesis/seek_goal_modular.toml --set modules.x.alpha=1 STDERR "no entry of 'modules' is named 'x' \\(there are 'approach', 'locate', 'combiner'\\)")
 expect_run(2 ARGS compare scenarios/thesis/approach_goal.toml --seeds 1-2 STDERR "two or more scenarios")
 expect_run(2 ARGS compare scenarios/thesis/approach_goal.toml scenarios/thesis/locate_goal.toml --seeds 1-2 --metric speed

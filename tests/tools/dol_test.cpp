@@ -176,9 +176,17 @@ TEST_CASE("sweep: every output file is the same for one thread and for three", "
     }
   }
   CHECK(app::format_sweep(a, one, app::Format::csv) == app::format_sweep(b, three, app::Format::csv));
-  CHECK(app::parse_seeds("1-3,7") == std::vector<std::uint64_t>{1, 2, 3, 7});
-  CHECK(app::parse_seeds("3-1").empty());
-  CHECK(app::parse_seeds("x").empty());
+  std::string error;
+  CHECK(app::parse_seeds("1-3,7", error) == std::vector<std::uint64_t>{1, 2, 3, 7});
+  CHECK(app::parse_seeds("3-1", error).empty());
+  CHECK(error.find("3-1 ends before it starts") != std::string::npos);
+  CHECK(app::parse_seeds("x", error).empty());
+  // The top of the range: 2^63 - 1 is a seed, 2^64 - 1 is not, and nothing wraps.
+  CHECK(app::parse_seeds("9223372036854775806-9223372036854775807", error) ==
+        std::vector<std::uint64_t>{9223372036854775806ULL, 9223372036854775807ULL});
+  CHECK(app::parse_seeds("18446744073709551615", error).empty());
+  CHECK(app::parse_seeds("1-1000000,1000001", error).empty());
+  CHECK(error.find("too many seeds") != std::string::npos);
 }
 
 TEST_CASE("reward vector: a thinker is charged only the penalty terms routed to it", "[tools]") {

@@ -119,8 +119,14 @@ std::string compact_seeds(const std::vector<std::uint64_t>& seeds) {
 
 } // namespace
 
-std::vector<std::uint64_t> parse_seeds(const std::string& text) {
+std::vector<std::uint64_t> parse_seeds(const std::string& text, std::string& error) {
   std::vector<std::uint64_t> out;
+  const auto fail = [&](std::string why) {
+    error = fmt::format("--seeds takes seeds like 1-30 or 1,4,9 (each a whole number from 0 to {}, at most {} in "
+                        "all), not '{}': {}",
+                        kMaxSeed, kMaxSeeds, text, why);
+    return std::vector<std::uint64_t>{};
+  };
   std::size_t p = 0;
   while (p <= text.size()) {
     const auto comma = text.find(',', p);
@@ -129,15 +135,21 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
     std::uint64_t a = 0, b = 0;
     const auto read = [](const std::string& s, std::uint64_t& v) {
       const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-      return !s.empty() && ec == std::errc{} && end == s.data() + s.size();
+      return !s.empty() && ec == std::errc{} && end == s.data() + s.size() && v <= kMaxSeed;
     };
     if (dash == std::string::npos) {
-      if (!read(part, a)) return {};
+      if (!read(part, a)) return fail(fmt::format("'{}' is not a seed", part));
       b = a;
-    } else if (!read(part.substr(0, dash), a) || !read(part.substr(dash + 1), b) || b < a || b - a > 1'000'000) {
-      return {};
+    } else if (!read(part.substr(0, dash), a) || !read(part.substr(dash + 1), b)) {
+      return fail(fmt::format("'{}' is not a range of seeds", part));
+    } else if (b < a) {
+      return fail(fmt::format("{} ends before it starts", part));
     }
-    for (std::uint64_t s = a; s <= b; ++s) out.push_back(s);
+    if (b - a >= kMaxSeeds - out.size()) return fail("too many seeds");
+    for (std::uint64_t s = a;; ++s) { // never past b, so no wrap at the top of the range
+      out.push_back(s);
+      if (s == b) break;
+    }
     if (comma == std::string::npos) break;
     p = comma + 1;
   }

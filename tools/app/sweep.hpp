@@ -120,8 +120,10 @@ enum class Format : std::uint8_t;
 /// The table printed on stdout (text), or every scenario's metric summaries (csv, json).
 std::string format_sweep(const std::vector<ScenarioSweep>& rows, const SweepSettings& settings, Format f);
 
-/// "1-30", "1,2,5", "3": the seeds; empty on bad text.
-std::vector<std::uint64_t> parse_seeds(const std::string& text);
+inline constexpr std::uint64_t kMaxSeed = 9'223'372'036'854'775'807; ///< as `run --seed` takes (2^63 - 1)
+inline constexpr std::uint64_t kMaxSeeds = 1'000'000;                ///< seeds in one --seeds list
+/// "1-30", "1,2,5", "3": the seeds; empty, with `error` saying why, on bad text.
+std::vector<std::uint64_t> parse_seeds(const std::string& text, std::string& error);
 
 /// The tool's version, as `dqlcs --version` prints it and outputs record it.
 extern const char* const kToolVersion;
