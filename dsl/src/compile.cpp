@@ -372,11 +372,27 @@ private:
       if (colour[u] == 0) visit(visit, u);
     if (cyclic) return;
 
+    std::uint64_t enumerated = 0; // classifiers of every rules = "all" module
     for (std::uint32_t u = 0; u < mods.size(); ++u) {
-      if (m.arch.condition_bits(u) > kMaxConditionBits)
+      const std::uint32_t cbits = m.arch.condition_bits(u);
+      if (cbits > kMaxConditionBits) {
         d_.error(s_.modules[u].inputs.loc,
-                 fmt::format("module '{}' has a {}-bit condition; at most {} bits are supported", mods[u].name,
-                             m.arch.condition_bits(u), kMaxConditionBits));
+                 fmt::format("module '{}' has a {}-bit condition; at most {} bits are supported", mods[u].name, cbits,
+                             kMaxConditionBits));
+        continue;
+      }
+      if (mods[u].cover) continue;
+      const std::uint64_t rules = std::uint64_t{1} << (cbits + mods[u].output_bits);
+      enumerated += rules;
+      if (rules > kMaxEnumeratedRules || enumerated > 2 * kMaxEnumeratedRules)
+        d_.error(
+            s_.modules[u].inputs.loc,
+            fmt::format("module '{}' would enumerate {} classifiers ({}-bit condition, {}-bit action; about {} "
+                        "MiB){}: at most {} a module and {} in all. Use fewer or narrower inputs, or rules = "
+                        "\"cover\", which creates a condition's rules when it is first met",
+                        mods[u].name, rules, cbits, mods[u].output_bits, rules * sizeof(Classifier) >> 20,
+                        rules > kMaxEnumeratedRules ? "" : fmt::format(", {} with the modules before it", enumerated),
+                        kMaxEnumeratedRules, 2 * kMaxEnumeratedRules));
     }
     if (s_.architecture.value == "peer") {
       PeerGroup g;

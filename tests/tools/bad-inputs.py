@@ -38,6 +38,9 @@ FILE_CASES = [
      r"each coordinate must be a finite number", "bad.toml:4:"),
     ("a huge coordinate", '[world]\nbeacons = [ { name = "goal", position_m = [1e308, 0.0] } ]',
      r"within \+-10000", "bad.toml:4:"),
+    ("a rule base too large to hold", '[robot]\nsonar = { range_bits = 4 }\n[learner]\ninputs = [' +
+     ", ".join(f'"{g}.{k}"' for k in ("range", "goal1", "goal2", "obstacle") for g in ("left", "middle", "right")) + "]",
+     r"would enumerate 8388608 classifiers", "bad.toml:6:"),
     ("a name that escapes --out", '[scenario]\nname = "../../escaped"', r"names output files", "bad.toml:4:"),
     ("an empty name", '[scenario]\nname = ""', r"names output files", "bad.toml:4:"),
     ("a module name with a slash", '[learner]\nname = "a/b"', r"module name 'a/b' names output files", "bad.toml:4:"),

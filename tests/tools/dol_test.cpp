@@ -13,9 +13,11 @@
 
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 using namespace dqlcs;
 
@@ -99,6 +101,39 @@ TEST_CASE("rules: a bad rule file is an error at its line and column", "[tools]"
   rules_should_fail(head + "approach,2,000,00,0,0\n", 3, 10, "classifier number must be 1");
   rules_should_fail(head + "approach,1,000,00,0\n", 3, 1, "a row has 6 fields");
   rules_should_fail(head + "approach,1,000,00,0,0\n", 3, 1, "keeps all 32 rules, the file has 1");
+  rules_should_fail("", 1, 1, "the file has no header line and no rules");
+  rules_should_fail(head + "approach,1,###,00,0,0\n", 3, 12, "\"###\" is not exact");
+  rules_should_fail(head + "approach,1,000,00,0,0\napproach,2,000,00,0,0\n", 4, 12,
+                    "already has a classifier \"000\" -> \"00\"");
+}
+
+TEST_CASE("rules: dqlcs rules stops at a bad row of any table, at its line, whatever the file is named", "[tools]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = test::scratch_dir("dqlcs-rules-print-test");
+  fs::create_directories(dir);
+  const auto print = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    std::vector<std::string> errors;
+    const std::string out = app::print_rule_tables((dir / name).string(), errors);
+    return std::pair{out, errors};
+  };
+  auto [out, errors] = print("bad.csv", "classifier,condition,action,q\n1,000,00,2.5\n2,0\n3,001,00,1\n");
+  REQUIRE(errors.size() == 1);
+  CHECK(errors[0] ==
+        (dir / "bad.csv").string() +
+            ":3:1: error: a row has 2 fields, the header 4 (the table is "
+            "printed up to here)");
+  CHECK(out.find("Rule table of module 'bad'") != std::string::npos);
+  CHECK(out.find("2.50") != std::string::npos);
+  std::tie(out, errors) = print("q.rules",
+                                "# dqlcs-rules 1\n# scenario: x\nmodule,classifier,condition,action,q,"
+                                "visits\nm,1,000,00,nan,0\n");
+  REQUIRE(errors.size() == 1);
+  CHECK(errors[0].find("q.rules:4:1: error: q \"nan\" is not a finite number") != std::string::npos);
+  std::tie(out, errors) = print("c.csv", "classifier,condition,action,q\n1,0x1,00,1\n");
+  REQUIRE(errors.size() == 1);
+  CHECK(errors[0].find(":2:1: error: condition \"0x1\" is not a string of 0, 1 and #") != std::string::npos);
+  fs::remove_all(dir);
 }
 
 TEST_CASE("rules: dqlcs rules prints each module's table with the best rules marked and what thinkers feed",

@@ -10,7 +10,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
+#include <tuple>
 
 namespace dqlcs::app {
 namespace {
@@ -73,6 +75,7 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
   std::map<std::string, std::uint32_t> failed;                            // module name -> the line of its first error
   std::map<std::string, std::pair<std::uint32_t, std::uint32_t>> skipped; // -> first skipped line, rows
   std::map<std::uint32_t, std::vector<Classifier>> rules;
+  std::map<std::uint32_t, std::set<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>>> seen; // care, bits, action
   std::istringstream in{std::string(text)};
   std::string line;
   std::uint32_t n = 0;
@@ -149,6 +152,20 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
         error(n, f[5].second, fmt::format("visits must be a whole number, not \"{}\"", vis));
         return;
       }
+      if (!m.arch.modules[*u].cover && cond->specificity() != cbits) {
+        error(n, f[2].second,
+              fmt::format("module '{}' keeps every rule (rules = \"all\"), one per exact condition and action; "
+                          "\"{}\" is not exact",
+                          f[0].first, f[2].first));
+        return;
+      }
+      if (!seen[*u].emplace(cond->care, cond->bits, act->bits).second) {
+        error(n, f[2].second,
+              fmt::format("module '{}' already has a classifier \"{}\" -> \"{}\"; each condition and action "
+                          "appear once",
+                          f[0].first, f[2].first, f[3].first));
+        return;
+      }
       list.push_back(Classifier{*cond, act->bits, q, visits});
     }();
     if (r.errors.size() > errors_before) failed.emplace(f[0].first, n);
@@ -157,7 +174,7 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
     error(where.first, 0,
           fmt::format("{} more row{} of module '{}' not read after its first error (line {})", where.second,
                       where.second == 1 ? "" : "s", name, failed.at(name)));
-  if (!header && r.errors.empty()) error(n, 0, "the file has no header line and no rules");
+  if (!header && r.errors.empty()) error(std::max<std::uint32_t>(n, 1), 0, "the file has no header line and no rules");
   if (!r.errors.empty()) return r;
   SavedRules saved;
   for (auto& [u, list] : rules) {
@@ -183,6 +200,33 @@ dsl::Result<SavedRules> load_rules_file(const std::string& path, const dsl::Scen
   if (r.value) r.value->sha256 = sha256_hex(*text);
   return r;
 }
+
+namespace {
+
+/// Why a row of a rule table cannot be printed: its field count, or a field that is not what its
+/// column holds; empty when it is fine.
+std::string bad_row(const std::vector<std::pair<std::string, std::size_t>>& v,
+                    const std::vector<std::pair<std::string, std::size_t>>& head,
+                    const std::map<std::string, std::size_t>& col) {
+  if (v.size() != head.size()) return fmt::format("a row has {} fields, the header {}", v.size(), head.size());
+  const auto& condition = v[col.at("condition")].first;
+  const auto& action = v[col.at("action")].first;
+  if (condition.empty() || condition.find_first_not_of("01#") != std::string::npos)
+    return fmt::format("condition \"{}\" is not a string of 0, 1 and #", condition);
+  if (action.empty() || action.find_first_not_of("01") != std::string::npos)
+    return fmt::format("action \"{}\" is not a string of 0 and 1", action);
+  const auto& q = v[col.at("q")].first;
+  char* end = nullptr;
+  const double value = std::strtod(q.c_str(), &end);
+  if (q.empty() || end != q.c_str() + q.size() || !std::isfinite(value))
+    return fmt::format("q \"{}\" is not a finite number", q);
+  const auto& number = v[col.at("classifier")].first;
+  if (number.empty() || number.find_first_not_of("0123456789") != std::string::npos)
+    return fmt::format("classifier \"{}\" is not a whole number", number);
+  return {};
+}
+
+} // namespace
 
 std::string print_rule_tables(const std::string& path, std::vector<std::string>& errors, const RuleFilter& filter) {
   for (const char c : filter.condition)
@@ -213,11 +257,11 @@ std::string print_rule_tables(const std::string& path, std::vector<std::string>&
     std::istringstream in(*text);
     std::string line;
     std::getline(in, line);
+    std::uint32_t line_number = 1; // of `line`
     const bool saved = line == kVersion;
-    if (saved) {
-      while (std::getline(in, line) && (line.empty() || line[0] == '#')) {
+    if (saved)
+      while (std::getline(in, line) && (++line_number, line.empty() || line[0] == '#')) {
       }
-    }
     const auto head = csv_fields(line);
     std::map<std::string, std::size_t> col;
     for (std::size_t i = 0; i < head.size(); ++i) col[head[i].first] = i;
@@ -226,7 +270,8 @@ std::string print_rule_tables(const std::string& path, std::vector<std::string>&
         errors.push_back(fmt::format("{}: error: not a rule table (no '{}' column)", f.string(), need));
         return out;
       }
-    const std::string module = saved ? std::string() : f.stem().string().substr(6);
+    const std::string stem = f.stem().string();
+    const std::string module = saved ? std::string() : stem.rfind("rules-", 0) == 0 ? stem.substr(6) : stem;
     std::string current;
     auto title = [&](const std::string& name) {
       out += fmt::format("\nRule table of module '{}' ({})\n", name, f.filename().string());
@@ -234,11 +279,18 @@ std::string print_rule_tables(const std::string& path, std::vector<std::string>&
     };
     if (!saved) title(module);
     while (std::getline(in, line)) {
+      ++line_number;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
       if (line.empty()) continue;
       const auto v = csv_fields(line);
       auto get = [&](const char* k) {
         return col.count(k) && col.at(k) < v.size() ? v[col.at(k)].first : std::string();
       };
+      if (const std::string bad = bad_row(v, head, col); !bad.empty()) {
+        errors.push_back(
+            fmt::format("{}:{}:1: error: {} (the table is printed up to here)", f.string(), line_number, bad));
+        break;
+      }
       if (saved && get("module") != current) {
         current = get("module");
         title(current);

@@ -12,6 +12,9 @@ namespace dqlcs {
 /// Bit strings are held right-aligned in an integer, most significant (leftmost) bit first.
 inline constexpr std::uint8_t kMaxConditionBits = 24;
 inline constexpr std::uint8_t kMaxActionBits = 16;
+/// A module that enumerates every rule (rules = "all") holds at most this many classifiers
+/// (2^22, 128 MiB), and a scenario's such modules twice that together.
+inline constexpr std::uint64_t kMaxEnumeratedRules = std::uint64_t{1} << 22;
 
 /// A string of `length` bits rendered as '0'/'1', leftmost = most significant.
 std::string bit_string(std::uint32_t bits, std::uint8_t length);
