@@ -30,6 +30,8 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <memory>
+#include <set>
 #include <sstream>
 #include <sys/ioctl.h>
 #include <thread>
@@ -274,6 +276,12 @@ int run(dqlcs::app::RunArgs a) {
     goals += t.result.outcome == dqlcs::Outcome::goal;
     progress.update(t.trial, goals, to_string(t.result.outcome), t.result.cycles);
   };
+  std::string out_error;
+  const auto out_dir = dqlcs::app::OutputDir::open(out, out_error); // before the run: a bad --out fails at once
+  if (!out_dir) {
+    std::cerr << "dqlcs run: error: " << out_error << '\n';
+    return kBadInput;
+  }
   const std::string checkpoint = (fs::path(out) / dqlcs::app::kCheckpointFile).string();
   if (a.checkpoint_every > 0) {
     dqlcs::app::Checkpoint c;
@@ -291,14 +299,15 @@ int run(dqlcs::app::RunArgs a) {
   }
   dqlcs::app::RunResult r = dqlcs::app::run_scenario(*model, settings);
 
-  const auto files = dqlcs::app::output_files(*model, r, a.expert);
-  dqlcs::app::write_outputs_atomically(out, files);
-  if (!a.save_rules.empty()) {
+  auto files = dqlcs::app::output_files(*model, r, a.expert);
+  // --save-rules into --out belongs to the set; elsewhere it is a file of its own.
+  const fs::path rules_path = fs::path(a.save_rules).lexically_normal();
+  const bool rules_in_set = !a.save_rules.empty() && rules_path.parent_path() == fs::path(out).lexically_normal();
+  if (rules_in_set) files.emplace_back(rules_path.filename().string(), dqlcs::app::save_rules(*model, *r.agent));
+  out_dir->replace(files); // the old set, and any checkpoint in it, go
+  if (rules_in_set) files.pop_back();
+  if (!a.save_rules.empty() && !rules_in_set)
     dqlcs::app::write_file_atomically(a.save_rules, dqlcs::app::save_rules(*model, *r.agent));
-  }
-  // The outputs are whole: a checkpoint left in their folder would only resume what is done.
-  std::error_code gone;
-  fs::remove(checkpoint, gone);
 
   const std::uint32_t k = std::min<std::uint32_t>(10, n);
   std::cout << fmt::format("{}: seed {}, {} trials: {} goal, {} not; mean cycles first {} {:.2f}, last {} {:.2f}\n",
@@ -545,18 +554,39 @@ int sweep(const SweepArgs& a) {
   st->metrics.last = a.last;
   st->bootstrap = a.bootstrap;
   add_aliasing_probe(*st);
-  if (a.keep_runs) {
-    if (a.out.empty()) {
-      std::cerr << "dqlcs sweep: error: --keep-runs keeps each run under --out DIR; give --out\n";
-      return kBadInput;
+  if (a.keep_runs && a.out.empty()) {
+    std::cerr << "dqlcs sweep: error: --keep-runs keeps each run under --out DIR; give --out\n";
+    return kBadInput;
+  }
+  // Each scenario's folder under --out is checked and locked before any run, and its set (runs
+  // included) appears at once when the sweep is done.
+  std::vector<dqlcs::app::OutputDir> dirs;
+  std::vector<std::unique_ptr<dqlcs::app::OutputSet>> sets;
+  if (!a.out.empty()) {
+    std::set<std::string> names;
+    for (const auto& m : *models) {
+      if (!names.insert(m.name).second) {
+        std::cerr << fmt::format("dqlcs sweep: error: two scenarios are named '{}'; their outputs would share "
+                                 "{}/{}: give one a --set scenario.name or a FILE@KEY=VALUE variant\n",
+                                 m.name, a.out, m.name);
+        return kBadInput;
+      }
+      std::string error;
+      auto dir = dqlcs::app::OutputDir::open(a.out + "/" + m.name, error);
+      if (!dir) {
+        std::cerr << "dqlcs sweep: error: " << error << '\n';
+        return kBadInput;
+      }
+      dirs.push_back(std::move(*dir));
+      sets.push_back(std::make_unique<dqlcs::app::OutputSet>(dirs.back().path()));
+      if (a.keep_runs) st->keep_runs.push_back(sets.back()->staging());
     }
-    st->keep_runs = a.out;
   }
   const auto rows = dqlcs::app::sweep(*models, seeds, *st);
   const auto format = parse_format(a.format);
   std::cout << dqlcs::app::format_sweep(rows, *st, format);
   if (!a.out.empty()) {
-    for (const auto& r : rows) dqlcs::app::write_sweep(a.out + "/" + r.model.name, r, *st);
+    for (std::size_t i = 0; i < rows.size(); ++i) dqlcs::app::write_sweep(*sets[i], rows[i], *st);
     if (format == dqlcs::app::Format::text) {
       std::cout << "wrote";
       for (const auto& r : rows)
@@ -632,10 +662,16 @@ int report(const ReportArgs& a) {
   rs.bootstrap = a.bootstrap;
   rs.overrides = st->overrides;
   std::vector<std::string> errors;
+  std::string out_error;
+  const auto out_dir = dqlcs::app::OutputDir::open(a.out, out_error);
+  if (!out_dir) {
+    std::cerr << "dqlcs report: error: " << out_error << '\n';
+    return kBadInput;
+  }
   const auto rep = dqlcs::app::run_report(rs, errors);
   for (const auto& e : errors) std::cerr << e << '\n';
   if (!rep) return kBadInput;
-  dqlcs::app::write_outputs_atomically(a.out, rep->files);
+  out_dir->replace(rep->files);
   std::size_t holding = 0;
   for (const auto& v : rep->verdicts) {
     holding += v.holds;
@@ -689,11 +725,20 @@ int calibrate(const CalibrateArgs& a) {
   const auto thesis = dqlcs::app::read_thesis_rules(a.scenarios + "/thesis-tables.csv", errors);
   for (const auto& e : errors) std::cerr << e << '\n';
   if (!errors.empty()) return kBadInput;
+  std::optional<dqlcs::app::OutputDir> out_dir;
+  if (!a.out.empty()) {
+    std::string out_error;
+    out_dir = dqlcs::app::OutputDir::open(a.out, out_error);
+    if (!out_dir) {
+      std::cerr << "dqlcs calibrate: error: " << out_error << '\n';
+      return kBadInput;
+    }
+  }
   const auto c = dqlcs::app::calibrate(*approach, *locate, thesis, *alphas, *gammas, seeds, *st);
   std::cout << dqlcs::app::calibration_text(c);
   if (!a.out.empty()) {
-    dqlcs::app::write_outputs_atomically(
-        a.out, {{"calibration.csv", dqlcs::app::calibration_csv(c)}, {"residual.svg", dqlcs::app::calibration_svg(c)}});
+    out_dir->replace(
+        {{"calibration.csv", dqlcs::app::calibration_csv(c)}, {"residual.svg", dqlcs::app::calibration_svg(c)}});
     std::cout << fmt::format("wrote {}/calibration.csv and {}/residual.svg\n", a.out, a.out);
   }
   return kOk;

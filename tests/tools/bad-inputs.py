@@ -13,6 +13,7 @@ import re
 import shutil
 import subprocess
 import sys
+import time
 
 dqlcs, src, work = (os.path.abspath(a) for a in sys.argv[1:4])
 approach = os.path.join(src, "scenarios/thesis/approach_goal.toml")
@@ -108,6 +109,25 @@ def main():
         expect(what, ["run", "bad.toml"], message, where)
     for what, args, message in COMMAND_CASES:
         expect(what, [fifo if a == "FIFO" else a for a in args], message, None)
+    # Two runs into one --out: the second fails at once, the first finishes with its whole set.
+    busy = os.path.join(work, "busy")
+    first = subprocess.Popen([dqlcs, "run", approach, "--trials", "150000", "--quiet", "--out", busy],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, cwd=work)
+    for _ in range(200):
+        if os.path.isdir(busy):
+            break
+        time.sleep(0.05)
+    time.sleep(0.2)
+    second = subprocess.run([dqlcs, "run", approach, "--trials", "3", "--quiet", "--out", busy],
+                            capture_output=True, text=True, cwd=work, timeout=60)
+    still_running = first.poll() is None
+    first.wait(timeout=600)
+    if still_running and (second.returncode != 2 or "another dqlcs process is writing into it" not in second.stderr):
+        failures.append(f"a second run into a busy --out: exit {second.returncode}, stderr: {second.stderr.strip()}")
+    if first.returncode != 0 or not os.path.exists(os.path.join(busy, "summary.json")):
+        failures.append(f"the first run into a busy --out did not finish whole: {first.stderr.read().decode()}")
+    if not still_running:
+        print("note: the first run ended before the second started; the lock went untested", file=sys.stderr)
     for f in failures:
         print(f, file=sys.stderr)
     if failures:

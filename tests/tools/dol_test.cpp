@@ -143,7 +143,7 @@ TEST_CASE("rules: dqlcs rules prints each module's table with the best rules mar
   const auto r = app::run_scenario(m);
   const fs::path dir = test::scratch_dir("dqlcs-rules-print");
   fs::remove_all(dir);
-  app::write_outputs_atomically(dir.string(), app::output_files(m, r, false));
+  app::write_output_set(dir.string(), app::output_files(m, r, false));
   std::vector<std::string> errors;
   const std::string text = app::print_rule_tables(dir.string(), errors);
   CHECK(errors.empty());

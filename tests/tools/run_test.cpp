@@ -5,7 +5,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 using namespace dqlcs;
@@ -98,22 +100,55 @@ TEST_CASE("run: rules csv lists classifiers in Table 6.3 order and marks each co
 
 TEST_CASE("run: outputs appear all together or not at all", "[tools]") {
   namespace fs = std::filesystem;
-  const fs::path dir = test::scratch_dir("dqlcs-atomic-test");
-  fs::remove_all(dir);
-  app::write_outputs_atomically(dir.string(), {{"a.csv", "1\n"}, {"b.csv", "2\n"}});
+  const fs::path parent = test::scratch_dir("dqlcs-atomic-test");
+  const fs::path dir = parent / "out";
+  fs::remove_all(parent);
+  const auto entries = [](const fs::path& d) {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(d)) names.insert(e.path().filename().string());
+    return names;
+  };
+  app::write_output_set(dir.string(), {{"a.csv", "1\n"}, {"b.csv", "2\n"}});
   CHECK(test::read_file((dir / "a.csv").string()) == "1\n");
   CHECK(test::read_file((dir / "b.csv").string()) == "2\n");
-  // A file name that cannot be created (its folder would be the file a.csv) makes the whole write
-  // fail and leaves nothing new behind.
-  CHECK_THROWS(app::write_outputs_atomically(dir.string(), {{"c.csv", "3\n"}, {"a.csv/d.csv", "4\n"}}));
-  std::size_t entries = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    (void)e;
-    ++entries;
-  }
-  CHECK(entries == 2);
-  CHECK_FALSE(fs::exists(dir / "c.csv"));
-  fs::remove_all(dir);
+  CHECK(test::read_file((dir / ".dqlcs").string()).find("\na.csv\nb.csv\n") != std::string::npos);
+  // A file name that cannot be created (its folder would be the file c.csv) makes the whole write
+  // fail and leaves the old set as it was, with nothing staged beside it.
+  CHECK_THROWS(app::write_output_set(dir.string(), {{"c.csv", "3\n"}, {"c.csv/d.csv", "4\n"}}));
+  CHECK(entries(dir) == std::set<std::string>{".dqlcs", "a.csv", "b.csv"});
+  CHECK(entries(parent) == std::set<std::string>{"out"});
+  // A new set replaces the old one whole: no file of the old set stays behind.
+  app::write_output_set(dir.string(), {{"c.csv", "3\n"}, {"data/d.csv", "4\n"}});
+  CHECK(entries(dir) == std::set<std::string>{".dqlcs", "c.csv", "data"});
+  CHECK(entries(parent) == std::set<std::string>{"out"});
+  // A folder of someone else's files is never replaced.
+  fs::create_directories(parent / "mine");
+  std::ofstream(parent / "mine" / "notes.txt") << "mine\n";
+  CHECK_THROWS_WITH(app::write_output_set((parent / "mine").string(), {{"a.csv", "1\n"}}),
+                    Catch::Contains("holds files dqlcs did not write"));
+  CHECK(entries(parent / "mine") == std::set<std::string>{"notes.txt"});
+  fs::remove_all(parent);
+}
+
+TEST_CASE("run: --out is checked and locked before the work starts", "[tools]") {
+  namespace fs = std::filesystem;
+  const fs::path parent = test::scratch_dir("dqlcs-out-lock-test");
+  fs::remove_all(parent);
+  fs::create_directories(parent);
+  std::string error;
+  auto first = app::OutputDir::open((parent / "out").string(), error);
+  REQUIRE(first);
+  CHECK(fs::is_directory(parent / "out"));
+  CHECK_FALSE(app::OutputDir::open((parent / "out").string(), error)); // a second writer, at once
+  CHECK(error.find("another dqlcs process is writing into it") != std::string::npos);
+  first->replace({{"a.csv", "1\n"}});
+  first.reset(); // released
+  CHECK(app::OutputDir::open((parent / "out").string(), error));
+  std::ofstream(parent / "file") << "x";
+  CHECK_FALSE(app::OutputDir::open((parent / "file").string(), error));
+  CHECK(error.find("it is a file, not a folder") != std::string::npos);
+  CHECK_FALSE(app::OutputDir::open("/proc/dqlcs-out", error));
+  fs::remove_all(parent);
 }
 
 TEST_CASE("run: the expert policy is greedy and never learns", "[tools]") {

@@ -399,39 +399,4 @@ std::vector<std::pair<std::string, std::string>> output_files(const dsl::Scenari
   return files;
 }
 
-void write_file_atomically(const std::string& path, const std::string& contents) {
-  const std::filesystem::path p(path);
-  write_outputs_atomically(p.has_parent_path() ? p.parent_path().string() : ".", {{p.filename().string(), contents}});
-}
-
-void write_outputs_atomically(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files) {
-  std::vector<OutputFile> writers;
-  for (const auto& [name, contents] : files)
-    writers.push_back({name, [&c = contents](std::ostream& out) { out << c; }});
-  write_outputs_atomically(dir, writers);
-}
-
-void write_outputs_atomically(const std::string& dir, const std::vector<OutputFile>& files) {
-  namespace fs = std::filesystem;
-  fs::create_directories(dir);
-  const std::string tag = fmt::format(".dqlcs-tmp-{}", static_cast<long>(::getpid()));
-  std::vector<fs::path> written;
-  try {
-    for (const auto& f : files) {
-      const fs::path tmp = fs::path(dir) / (f.name + tag);
-      fs::create_directories(tmp.parent_path()); // a name may hold folders: data/curve.csv
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      written.push_back(tmp);
-      f.write(out);
-      out.close();
-      if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    }
-    for (std::size_t i = 0; i < files.size(); ++i) fs::rename(written[i], fs::path(dir) / files[i].name);
-  } catch (...) {
-    std::error_code ec;
-    for (const auto& p : written) fs::remove(p, ec);
-    throw;
-  }
-}
-
 } // namespace dqlcs::app

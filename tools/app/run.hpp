@@ -6,6 +6,7 @@
 #include "dqlcs/core/experiment.hpp"
 #include "dqlcs/devices/robot_world.hpp"
 #include "dqlcs/dsl/scenario.hpp"
+#include "output_dir.hpp"
 #include "path.hpp"
 
 #include <functional>
@@ -96,21 +97,6 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
 /// path.svg (trials 1 and 17, as Fig. 6.6, or as many of them as ran).
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,
                                                               bool expert);
-
-/// A file to write, by a function that streams its contents.
-struct OutputFile {
-  std::string name;
-  std::function<void(std::ostream&)> write;
-};
-/// As below, each file's contents streamed by its writer (a large file need not be held in memory).
-void write_outputs_atomically(const std::string& dir, const std::vector<OutputFile>& files);
-
-/// Writes `files` (name -> contents) into `dir` (created if missing) so that either all appear or
-/// none: each is written to a temporary name first and renamed once all are written. Throws on failure.
-void write_outputs_atomically(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files);
-
-/// One file, the same way (its folder created if missing).
-void write_file_atomically(const std::string& path, const std::string& contents);
 
 /// Mean cycles of the last `n` trials of session `s`.
 double mean_cycles_last(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& t, std::uint32_t s,

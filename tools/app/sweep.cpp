@@ -271,8 +271,8 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
           d.best.push_back(best_of_condition(rb));
         }
         if (!settings.keep_runs.empty())
-          write_outputs_atomically(fmt::format("{}/{}/runs/seed-{}", settings.keep_runs, m.name, seeds[j]),
-                                   output_files(m, r, false));
+          write_output_set(fmt::format("{}/runs/seed-{}", settings.keep_runs.at(i), seeds[j]),
+                           output_files(m, r, false));
         const std::lock_guard<std::mutex> g(lock);
         pending.emplace(k, std::move(d));
         for (auto it = pending.find(merged); it != pending.end(); it = pending.find(merged)) {
@@ -396,7 +396,7 @@ std::vector<std::pair<std::string, std::string>> sweep_files(const ScenarioSweep
   return files_of(s, settings, true);
 }
 
-void write_sweep(const std::string& dir, const ScenarioSweep& s, const SweepSettings& settings) {
+void write_sweep(OutputSet& set, const ScenarioSweep& s, const SweepSettings& settings) {
   std::vector<OutputFile> files;
   for (auto& [name, text] : files_of(s, settings, false)) {
     if (name == "seeds.csv")
@@ -404,7 +404,8 @@ void write_sweep(const std::string& dir, const ScenarioSweep& s, const SweepSett
     else
       files.push_back({name, [t = std::move(text)](std::ostream& out) { out << t; }});
   }
-  write_outputs_atomically(dir, files);
+  set.write(files);
+  set.commit();
 }
 
 std::string format_sweep(const std::vector<ScenarioSweep>& rows, const SweepSettings& settings, Format f) {

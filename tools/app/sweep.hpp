@@ -41,7 +41,9 @@ struct SweepSettings {
   MetricSettings metrics;
   unsigned jobs = 1;
   std::uint32_t bootstrap = 1000; ///< resamples of each per-trial bootstrap interval (0: none drawn)
-  std::string keep_runs;          ///< when set: each run's `dqlcs run` files in <keep_runs>/<scenario>/runs/seed-<N>/
+  /// When set, per scenario (in order): the folder each run's `dqlcs run` files go in, as
+  /// runs/seed-<N>/ (the staging folder of the scenario's output set).
+  std::vector<std::string> keep_runs;
   std::vector<dsl::Override> overrides; ///< as applied to every scenario (recorded in sweep.json)
   std::string seeds_text;               ///< the --seeds text, recorded
   /// Per scenario: its probe, or a spec without names for none.
@@ -111,7 +113,7 @@ std::vector<std::pair<std::string, std::string>> sweep_files(const ScenarioSweep
 /// Writes `s`'s seeds.csv, a row at a time.
 void write_seeds_csv(std::ostream& out, const ScenarioSweep& s);
 /// Writes sweep_files() into `dir` atomically, streaming seeds.csv from the seed table.
-void write_sweep(const std::string& dir, const ScenarioSweep& s, const SweepSettings& settings);
+void write_sweep(OutputSet& set, const ScenarioSweep& s, const SweepSettings& settings);
 
 /// A column's values over seeds.
 std::vector<double> column_values(const ScenarioSweep& s, int column);

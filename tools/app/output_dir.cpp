@@ -1,0 +1,225 @@
+#include "output_dir.hpp"
+
+#include "sweep.hpp" // kToolVersion
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include <fcntl.h>
+#include <pthread.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+namespace dqlcs::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string reason() { return std::strerror(errno); }
+
+/// Blocks the signals that end a run while the set is swapped in, and delivers them after.
+class HoldSignals {
+public:
+  HoldSignals() {
+    sigset_t s;
+    sigemptyset(&s);
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&s, sig);
+    pthread_sigmask(SIG_BLOCK, &s, &old_);
+  }
+  ~HoldSignals() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+  HoldSignals(const HoldSignals&) = delete;
+  HoldSignals& operator=(const HoldSignals&) = delete;
+
+private:
+  sigset_t old_{};
+};
+
+/// `.<name>.dqlcs-new-` beside `dir`: the prefix of its sets being written.
+fs::path staging_prefix(const fs::path& dir) {
+  return dir.parent_path() / ("." + dir.filename().string() + ".dqlcs-new-");
+}
+
+/// Removes the staging folders of writers that no longer run (killed with SIGKILL, say).
+void remove_leftovers(const fs::path& dir) {
+  const fs::path prefix = staging_prefix(dir);
+  const fs::path parent = prefix.parent_path().empty() ? fs::path(".") : prefix.parent_path();
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    const std::string name = e.path().filename().string();
+    const std::string want = prefix.filename().string();
+    if (name.rfind(want, 0) != 0) continue;
+    const long pid = std::strtol(name.c_str() + want.size(), nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove_all(e.path(), ec);
+  }
+}
+
+void write_one(const fs::path& path, const std::function<void(std::ostream&)>& write) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error(fmt::format("cannot create {}: {}", path.string(), reason()));
+  errno = 0;
+  write(out);
+  out.flush();
+  if (!out)
+    throw std::runtime_error(fmt::format("cannot write {}: {}", path.string(), errno ? reason() : "write failed"));
+  out.close();
+  if (!out)
+    throw std::runtime_error(fmt::format("cannot write {}: {}", path.string(), errno ? reason() : "write failed"));
+}
+
+/// Whether dqlcs may replace `dir`: missing, empty, or a set it wrote (its manifest; or, from
+/// before manifests, one of the files a run, sweep, report or calibration writes).
+bool replaceable(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return true;
+  if (fs::is_empty(dir, ec)) return true;
+  for (const char* mark :
+       {kManifestFile, "summary.json", "sweep.json", "report.json", "calibration.csv", "checkpoint.dqlcs"})
+    if (fs::exists(dir / mark, ec)) return true;
+  return false;
+}
+
+} // namespace
+
+OutputSet::OutputSet(const std::string& dir_text) : dir_(fs::path(dir_text).lexically_normal().string()) {
+  const fs::path dir(dir_);
+  if (!replaceable(dir))
+    throw std::runtime_error(fmt::format("{} holds files dqlcs did not write; give a new or empty folder", dir_text));
+  if (dir.has_parent_path()) fs::create_directories(dir.parent_path());
+  remove_leftovers(dir);
+  staging_ = staging_prefix(dir).string() + std::to_string(::getpid());
+  std::error_code ec;
+  fs::remove_all(staging_, ec);
+  fs::create_directories(staging_);
+}
+
+OutputSet::~OutputSet() {
+  std::error_code ec;
+  if (!committed_) fs::remove_all(staging_, ec);
+}
+
+void OutputSet::write(const std::vector<OutputFile>& files) const {
+  for (const auto& f : files) {
+    const fs::path p = fs::path(staging_) / f.name;
+    fs::create_directories(p.parent_path());
+    write_one(p, f.write);
+  }
+}
+
+void OutputSet::commit() {
+  const fs::path dir(dir_), staging(staging_);
+  std::vector<std::string> names;
+  for (const auto& e : fs::recursive_directory_iterator(staging))
+    if (e.is_regular_file()) names.push_back(fs::relative(e.path(), staging).generic_string());
+  std::sort(names.begin(), names.end());
+  write_one(staging / kManifestFile, [&](std::ostream& out) {
+    out << fmt::format("# dqlcs {} output set: these files, written together\n", kToolVersion);
+    for (const auto& n : names) out << n << '\n';
+  });
+  const HoldSignals hold;
+  if (!fs::exists(dir)) {
+    fs::rename(staging, dir);
+  } else {
+    if (!fs::is_directory(dir)) throw std::runtime_error(fmt::format("{} is not a folder", dir_));
+    if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, dir.c_str(), RENAME_EXCHANGE) != 0)
+      throw std::runtime_error(fmt::format("cannot put the new set in place of {}: {}", dir_, reason()));
+  }
+  committed_ = true;
+  std::error_code ec;
+  fs::remove_all(staging, ec); // the old set, if there was one
+}
+
+void write_output_set(const std::string& dir, const std::vector<OutputFile>& files) {
+  OutputSet set(dir);
+  set.write(files);
+  set.commit();
+}
+
+void write_output_set(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<OutputFile> writers;
+  for (const auto& [name, contents] : files)
+    writers.push_back({name, [&c = contents](std::ostream& out) { out << c; }});
+  write_output_set(dir, writers);
+}
+
+void write_file_atomically(const std::string& path, const std::string& contents) {
+  const fs::path p(path);
+  if (p.has_parent_path()) fs::create_directories(p.parent_path());
+  const fs::path tmp = fs::path(path + fmt::format(".dqlcs-tmp-{}", static_cast<long>(::getpid())));
+  try {
+    write_one(tmp, [&](std::ostream& out) { out << contents; });
+    fs::rename(tmp, p);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+}
+
+std::optional<OutputDir> OutputDir::open(const std::string& dir, std::string& error) {
+  std::error_code ec;
+  const fs::path p(dir);
+  if (fs::exists(p, ec) && !fs::is_directory(p, ec)) {
+    error = fmt::format("--out {}: it is a file, not a folder", dir);
+    return std::nullopt;
+  }
+  if (!replaceable(p)) {
+    error = fmt::format("--out {}: it holds files dqlcs did not write (no {} in it); give a new or empty folder, "
+                        "since a run replaces its --out folder as a whole",
+                        dir, kManifestFile);
+    return std::nullopt;
+  }
+  const bool created = fs::create_directories(p, ec);
+  if (ec) {
+    error = fmt::format("--out {}: cannot create it: {}", dir, ec.message());
+    return std::nullopt;
+  }
+  // The set is written beside the folder: its parent must take new entries.
+  const fs::path parent = p.lexically_normal().has_parent_path() ? p.lexically_normal().parent_path() : fs::path(".");
+  if (::access(parent.c_str(), W_OK) != 0 || ::access(p.c_str(), W_OK) != 0) {
+    error = fmt::format("--out {}: cannot write there: {}", dir, reason());
+    return std::nullopt;
+  }
+  const int fd = ::open(p.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) {
+    error = fmt::format("--out {}: cannot open it: {}", dir, reason());
+    return std::nullopt;
+  }
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    error = errno == EWOULDBLOCK
+        ? fmt::format("--out {}: another dqlcs process is writing into it; wait for it, or give another folder", dir)
+        : fmt::format("--out {}: cannot lock it: {}", dir, reason());
+    ::close(fd);
+    return std::nullopt;
+  }
+  return OutputDir(dir, fd, created);
+}
+
+OutputDir& OutputDir::operator=(OutputDir&& o) noexcept {
+  if (this != &o) {
+    release();
+    dir_ = std::move(o.dir_);
+    fd_ = std::exchange(o.fd_, -1);
+    created_ = std::exchange(o.created_, false);
+  }
+  return *this;
+}
+
+void OutputDir::release() {
+  if (fd_ < 0) return;
+  std::error_code ec;
+  if (created_ && fs::is_empty(dir_, ec)) fs::remove(dir_, ec);
+  ::close(fd_); // closing releases the lock
+  fd_ = -1;
+}
+
+OutputDir::~OutputDir() { release(); }
+
+} // namespace dqlcs::app
