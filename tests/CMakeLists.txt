@@ -35,6 +35,7 @@ add_executable(dqlcs_tests
   tools/report_test.cpp
   tools/checkpoint_test.cpp
   tools/aliasing_test.cpp
+  tools/pool_test.cpp
   tools/calibrate_test.cpp
   dsl/override_test.cpp
   dsl/modules_test.cpp

@@ -1,5 +1,7 @@
 #include "sweep.hpp"
 
+#include "pool.hpp"
+
 #include "provenance.hpp"
 #include "run.hpp"
 #include "sha256.hpp"
@@ -286,10 +288,7 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
       }
     }
   };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < std::max(1U, settings.jobs); ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  run_on_threads(settings.jobs, tasks, worker);
   if (failure) std::rethrow_exception(failure);
   for (auto& s : out) {
     RngStream rng(0, "bootstrap.curve." + s.model.name);

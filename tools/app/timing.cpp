@@ -1,5 +1,7 @@
 #include "timing.hpp"
 
+#include "pool.hpp"
+
 #include "svg.hpp"
 #include "text.hpp"
 
@@ -517,11 +519,7 @@ std::vector<WhatIfRow> what_if(const std::string& scenario_path, const std::stri
       }
     }
   };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < std::max(1U, std::min<unsigned>(settings.jobs, static_cast<unsigned>(runs.size()))); ++t)
-    pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  run_on_threads(settings.jobs, runs.size(), worker);
   if (failure) std::rethrow_exception(failure);
 
   std::vector<WhatIfRow> rows;
