@@ -31,7 +31,18 @@ add_library(dqlcs_warnings INTERFACE)
 target_compile_options(dqlcs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   $<$<BOOL:${DQLCS_WERROR}>:-Werror>
   # GCC 12 at -O3 reports -Wrestrict inside std::string's own assign (GCC bug 105651): not our code.
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
+  # Under the sanitizers GCC 12 reports -Wmaybe-uninitialized inside libstdc++'s <regex> (reached
+  # through Catch2): false positives in library code, not ours.
+  $<$<AND:$<BOOL:${DQLCS_SANITIZE}>,$<CXX_COMPILER_ID:GNU>>:-Wno-maybe-uninitialized>)
+
+# The sanitize preset: AddressSanitizer and UndefinedBehaviorSanitizer on everything built here,
+# every undefined behaviour fatal.
+option(DQLCS_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(DQLCS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_subdirectory(core)
 add_subdirectory(devices)
