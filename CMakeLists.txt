@@ -53,3 +53,9 @@ if(DQLCS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The libFuzzer target on the scenario loader (the fuzz preset: clang++, the tree instrumented).
+option(DQLCS_FUZZ "Build tests/fuzz/scenario_fuzz (needs clang++)" OFF)
+if(DQLCS_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

@@ -47,6 +47,10 @@ target_compile_definitions(dqlcs_tests PRIVATE DQLCS_SOURCE_DIR="${PROJECT_SOURC
 catch_discover_tests(dqlcs_tests)
 
 # The command-line program, as a user runs it: exit codes, help, and error text.
+# Every input that ever failed the fuzzer is a scenario or a located error, never a crash.
+add_test(NAME fuzz.regressions_stay_fixed
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/check-regressions.sh $<TARGET_FILE:dqlcs> ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions)
+
 # Every bad input of the hardening issue: exit 2, located, nothing written, earlier outputs kept.
 add_test(NAME cli.bad_inputs_refused
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/bad-inputs.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}

@@ -3,7 +3,7 @@
 # Usage: tools/setup.sh        (as root on Debian 12; uses sudo when not root)
 set -euo pipefail
 pkgs=(g++ cmake ninja-build git libeigen3-dev catch2 libfmt-dev libtomlplusplus-dev libcli11-dev libbenchmark-dev libsystemc-dev
-      clang clang-format python3 chromium time gnuplot-nox) # clang: the tree must build with it too; clang-format: the style test; python3: the tests that read the outputs and the reference as a script would; chromium: the test that opens the report page as a reader would; time: tools/bench; gnuplot-nox: the test that runs the README's plotting line
+      clang libclang-rt-14-dev clang-format python3 chromium time gnuplot-nox) # clang: the tree must build with it too; libclang-rt-14-dev: libFuzzer for tests/fuzz; clang-format: the style test; python3: the tests that read the outputs and the reference as a script would; chromium: the test that opens the report page as a reader would; time: tools/bench; gnuplot-nox: the test that runs the README's plotting line
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

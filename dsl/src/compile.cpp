@@ -720,6 +720,7 @@ private:
   void expert(ScenarioModel& m) {
     if (s_.expert.empty()) return;
     if (!s_.single_learner) {
+      if (m.plan.sessions.empty()) return; // no trials: an error reported where they are read
       const Session& last = m.plan.sessions.back();
       if (!last.driver) {
         d_.error(s_.expert.front().condition.loc,
