@@ -47,6 +47,14 @@ target_compile_definitions(dqlcs_tests PRIVATE DQLCS_SOURCE_DIR="${PROJECT_SOURC
 catch_discover_tests(dqlcs_tests)
 
 # The command-line program, as a user runs it: exit codes, help, and error text.
+# Shipped scenarios mutated key by key: each variant is refused with a located error or runs to a
+# sane end. About 1.5 min, so labelled slow (the sanitize preset leaves it out).
+add_test(NAME cli.mutated_scenarios_refused_or_sane
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/mutate-scenarios.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/mutate scenarios/thesis/approach_goal.toml scenarios/thesis/seek_goal_modular.toml
+          scenarios/examples/walls_two_beacons.toml scenarios/examples/peer.toml)
+set_tests_properties(cli.mutated_scenarios_refused_or_sane PROPERTIES LABELS slow TIMEOUT 1200)
+
 # Every input that ever failed the fuzzer is a scenario or a located error, never a crash.
 add_test(NAME fuzz.regressions_stay_fixed
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/check-regressions.sh $<TARGET_FILE:dqlcs> ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions)
@@ -66,11 +74,11 @@ add_test(NAME golden.debug_build_matches
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/check-debug-build.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/debug-check)
 set_tests_properties(golden.debug_build_matches PROPERTIES LABELS slow TIMEOUT 1800)
 
-# And from clang++ (Debian's clang, from tools/setup.sh): the tree builds with both compilers
-# under warnings-as-errors, and both give the same bytes.
+# And from clang++ (Debian's clang, from tools/setup.sh): the whole tree, tests and benchmarks
+# included, builds with both compilers under warnings-as-errors, and both give the same bytes.
 add_test(NAME golden.clang_build_matches
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/check-debug-build.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/clang-check
-          Release clang++)
+          Release clang++ all)
 set_tests_properties(golden.clang_build_matches PROPERTIES LABELS slow TIMEOUT 1800)
 
 # The report page as a reader opens it: headless Chromium, offline (Debian's chromium, from tools/setup.sh).

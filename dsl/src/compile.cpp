@@ -284,6 +284,8 @@ private:
   // ---------------------------------------------------------------- modules and their graph
   void modules(ScenarioModel& m) {
     const auto& specs = s_.modules;
+    if (specs.empty() && !s_.single_learner) // (absent altogether: the reader already said so)
+      d_.error(s_.modules_loc, "[[modules]] is empty: a scenario needs at least one learning module");
     for (std::size_t i = 0; i < specs.size(); ++i) {
       const ModuleSpec& ms = specs[i];
       ModuleDef def;
@@ -646,6 +648,10 @@ private:
   void sessions(ScenarioModel& m) {
     if (s_.has_trials) {
       session(s_.implicit, "main", m);
+      return;
+    }
+    if (s_.sessions.empty()) {
+      d_.error(s_.sessions_loc, "[[sessions]] is empty: a scenario needs at least one session");
       return;
     }
     for (std::size_t i = 0; i < s_.sessions.size(); ++i) {

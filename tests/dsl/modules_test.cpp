@@ -264,3 +264,11 @@ TEST_CASE("dsl modules: an [expert] condition is as wide as the driver's raw sen
       kHead + kModules + kSession + "\n[expert]\nrules = [ { condition = \"####\", action = \"fly*\" } ]\n";
   scenario_should_fail(u, where(u, "\"fly*\""), "expert action \"fly*\" matches no action label");
 }
+
+TEST_CASE("dsl modules: an empty [[sessions]] or [[modules]] array is an error where it is written", "[dsl]") {
+  // At the top: after a table header, `sessions = []` would belong to that table.
+  const std::string top = "sessions = []\n" + kHead + kModules;
+  scenario_should_fail(top, where(top, "[]"), "[[sessions]] is empty: a scenario needs at least one session");
+  const std::string none = "modules = []\n" + kHead + kSession;
+  scenario_should_fail(none, where(none, "[]"), "[[modules]] is empty: a scenario needs at least one learning module");
+}

@@ -2,17 +2,24 @@
 # Builds dqlcs in a separate tree - Debug by default, or another build type and compiler - and
 # checks that it reproduces tests/golden/ byte for byte: Debug and Release, g++ and clang++ must
 # not differ in any output.
-# Usage: check-debug-build.sh SOURCE_DIR BUILD_DIR [BUILD_TYPE] [CXX]
+# With "all" last, the whole tree is built (tests and benchmarks too, under warnings-as-errors).
+# Usage: check-debug-build.sh SOURCE_DIR BUILD_DIR [BUILD_TYPE] [CXX] [all]
 set -euo pipefail
 src=$1
 build=$2
 type=${3:-Debug}
 cxx=${4:-}
+whole=${5:-}
 compiler=()
 [ -z "$cxx" ] || compiler=(-DCMAKE_CXX_COMPILER="$cxx")
-cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE="$type" "${compiler[@]}" -DDQLCS_BUILD_TESTS=OFF \
-      -DDQLCS_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build "$build" --target dqlcs >/dev/null
+if [ "$whole" = all ]; then
+  cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE="$type" "${compiler[@]}" >/dev/null
+  cmake --build "$build" >/dev/null
+else
+  cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE="$type" "${compiler[@]}" -DDQLCS_BUILD_TESTS=OFF \
+        -DDQLCS_BUILD_BENCHMARKS=OFF >/dev/null
+  cmake --build "$build" --target dqlcs >/dev/null
+fi
 # Run exactly as tools/regen-golden.sh does (summary.json records the command line), in a
 # scratch folder that sees the scenarios through a link, so the golden files are never touched.
 work=$(mktemp -d)
