@@ -18,33 +18,8 @@ import subprocess
 import sys
 import tomllib
 
-
-def toml_value(v):
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, (int, float)):
-        return repr(v)
-    if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if isinstance(v, list):
-        return "[" + ", ".join(toml_value(x) for x in v) + "]"
-    if isinstance(v, dict):
-        return "{ " + ", ".join(f"{toml_key(k)} = {toml_value(x)}" for k, x in v.items()) + " }"
-    raise TypeError(type(v))
-
-
-def toml_key(k):
-    return k if re.fullmatch(r"[A-Za-z0-9_-]+", k) else toml_value(k)
-
-
-def toml_text(doc):
-    """Top-level values first, then one table per top-level table, every value inline."""
-    lines = [f"{toml_key(k)} = {toml_value(v)}" for k, v in doc.items() if not isinstance(v, dict)]
-    for k, v in doc.items():
-        if isinstance(v, dict):
-            lines.append(f"\n[{toml_key(k)}]")
-            lines += [f"{toml_key(kk)} = {toml_value(vv)}" for kk, vv in v.items()]
-    return "\n".join(lines) + "\n"
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+import toml_text  # noqa: E402 (beside this script)
 
 
 def includes_a_scenario(doc, docs):
@@ -79,7 +54,7 @@ def main():
             doc = {"include": paths if isinstance(inc, list) else paths[0], **{k: v for k, v in doc.items() if k != "include"}}
         path = os.path.join(work, f"{name}.toml")
         with open(path, "w", encoding="utf-8") as f:
-            f.write(toml_text(doc))
+            f.write(toml_text.text(doc))
         r = subprocess.run([dqlcs, "check", path], capture_output=True, text=True)
         if r.returncode != 0:
             failures.append(f"{reference}:{line}: the example does not pass check:\n{r.stderr}")

@@ -20,34 +20,10 @@ import subprocess
 import sys
 import tomllib
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+import toml_text  # noqa: E402 (beside this script)
+
 NUMBERS = [0, -1, 1e308, math.nan, math.inf, -0.0, 2**63 - 1]
-
-
-def value(v):
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if math.isnan(v):
-            return "nan"
-        if math.isinf(v):
-            return "inf" if v > 0 else "-inf"
-        return repr(v)
-    if isinstance(v, str):
-        return json.dumps(v)  # a TOML basic string is JSON's string syntax for these characters
-    if isinstance(v, list):
-        return "[" + ", ".join(value(x) for x in v) + "]"
-    if isinstance(v, dict):
-        return "{ " + ", ".join(f"{json.dumps(k)} = {value(x)}" for k, x in v.items()) + " }"
-    raise TypeError(type(v))
-
-
-def toml_text(doc):
-    top = [f"{json.dumps(k)} = {value(v)}" for k, v in doc.items() if not isinstance(v, dict)]
-    tables = [f"\n[{json.dumps(k)}]\n" + "".join(f"{json.dumps(kk)} = {value(vv)}\n" for kk, vv in v.items())
-              for k, v in doc.items() if isinstance(v, dict)]
-    return "\n".join(top) + "\n" + "".join(tables)
 
 
 def paths(node, at=()):
@@ -124,7 +100,7 @@ def main():
         for i, (what, variant) in enumerate(variants(doc)):
             path = os.path.join(work, f"v{i}.toml")
             with open(path, "w", encoding="utf-8") as f:
-                f.write(toml_text(variant))
+                f.write(toml_text.text(variant))
             checked += 1
             r = subprocess.run([dqlcs, "check", path], capture_output=True, text=True, timeout=60)
             if r.returncode == 2:
