@@ -415,7 +415,7 @@ int timing(const TimingArgs& a) {
   auto model = load(a.scenario, a.sets);
   if (!model) return kBadInput;
   if (a.seed) model->set_seed(*a.seed);
-  const dqlcs::app::TimingRun run = dqlcs::app::run_timing(*model, a.cycles);
+  const dqlcs::app::TimingRun run = dqlcs::app::run_timing(*model, a.cycles, !a.trace.empty());
   std::cout << dqlcs::app::format_report(run.report, format);
   if (!a.trace.empty()) {
     dqlcs::app::write_file_atomically(a.trace,

@@ -45,7 +45,7 @@ TEST_CASE("timing: the closed form agrees with the simulated cycle time within o
 TEST_CASE("timing: a trace's decisions are the module driving in their trial's session", "[tools]") {
   // Shaping: approach drives session 1 (40 trials), locate session 2, the combiner session 3.
   const auto m = test::shipped("scenarios/thesis/seek_goal_modular.toml", 1);
-  const auto run = app::run_timing(m, std::nullopt);
+  const auto run = app::run_timing(m, std::nullopt, true);
   const test::Json doc = test::JsonParser(app::chrome_trace_json(run.trace, m, "t")).parse();
   std::map<std::string, std::size_t> by_module;
   for (const auto& e : doc.at("traceEvents").array())
@@ -66,7 +66,7 @@ TEST_CASE("timing: a trace's decisions are the module driving in their trial's s
 
 TEST_CASE("timing: a trace's E-stop names what the robot came close to", "[tools]") {
   const auto m = test::shipped("scenarios/examples/first_day.toml", 1);
-  const auto run = app::run_timing(m, 300);
+  const auto run = app::run_timing(m, 300, true);
   const test::Json doc = test::JsonParser(app::chrome_trace_json(run.trace, m, "t")).parse();
   std::size_t estops = 0;
   for (const auto& e : doc.at("traceEvents").array())
@@ -92,7 +92,7 @@ TEST_CASE("timing: --cycles stops after the trial that reaches the count", "[too
 TEST_CASE("timing: the trace is trace-event JSON with a track per device and a host track that tiles the run",
           "[tools]") {
   const auto m = test::shipped("scenarios/thesis/locate_goal.toml", 1);
-  const auto run = app::run_timing(m, 60);
+  const auto run = app::run_timing(m, 60, true);
   const std::string text = app::chrome_trace_json(run.trace, m, "dqlcs test");
   const test::Json doc = test::JsonParser(text).parse();
   const auto& events = doc.at("traceEvents").array();
@@ -232,4 +232,45 @@ TEST_CASE("timing: a motion segment that spans many cycles counts in each of the
   CHECK(r.action_cycles == 100);
   CHECK(r.moving == Approx(1.0));
   CHECK(r.metres_per_cycle == Approx(0.1));
+}
+
+TEST_CASE("timing: durations counted by value give the min, median and max of the sorted values", "[tools]") {
+  // Many repeats and more values than one compaction holds, in an order far from sorted.
+  app::DurationCounts counts;
+  std::vector<std::int64_t> all;
+  RngStream rng(5, "durations");
+  for (int i = 0; i < 20000; ++i) {
+    const auto v = static_cast<std::int64_t>(rng.next_u64() % (i % 3 == 0 ? 7 : 50000)) - 300;
+    counts.add(SimTime::from_ns(v));
+    all.push_back(v);
+    if (i == 0 || i == 4095 || i == 9999 || i == 19999) {
+      std::vector<std::int64_t> sorted = all;
+      std::sort(sorted.begin(), sorted.end());
+      REQUIRE(counts.size() == sorted.size());
+      CHECK(counts.min().ns() == sorted.front());
+      CHECK(counts.max().ns() == sorted.back());
+      CHECK(counts.median().ns() == sorted[sorted.size() / 2]);
+    }
+  }
+}
+
+TEST_CASE("timing: analysed a trial at a time, a run reports exactly what its whole trace does", "[tools]") {
+  // The trials' last cycles are closed by the next trial's first sensing: with link faults, some
+  // trials end on a lost character and the next begins with the request still in flight.
+  auto modular = test::shipped("scenarios/thesis/seek_goal_modular.toml", 4);
+  auto faulty = test::shipped("scenarios/thesis/approach_goal.toml", 2);
+  faulty.world.timing.faults.loss_probability = 0.1;
+  faulty.world.timing.faults.corruption_probability = 0.05;
+  for (const auto* m : {&modular, &faulty}) {
+    const auto run = app::run_timing(*m, std::nullopt, true);
+    REQUIRE(run.report.trials > 50);
+    auto whole = app::analyse(*m, run.trace);
+    whole.counters = run.report.counters;
+    whole.trials = run.report.trials;
+    CHECK(app::format_report(run.report, app::Format::json) == app::format_report(whole, app::Format::json));
+    // Without the trace kept, the same report.
+    CHECK(app::format_report(app::run_timing(*m, std::nullopt).report, app::Format::json) ==
+          app::format_report(run.report, app::Format::json));
+    CHECK(app::run_timing(*m, std::nullopt).trace.events().empty());
+  }
 }

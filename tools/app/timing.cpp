@@ -26,12 +26,6 @@ std::string micros(std::int64_t ns) {
 
 bool starts_with(std::string_view s, std::string_view p) { return s.substr(0, p.size()) == p; }
 
-SimTime median_of(std::vector<SimTime> v) {
-  if (v.empty()) return SimTime{};
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 /// Host timeline phases other than these are waits that other tracks explain.
 bool host_phase_counts(devices::Phase p) {
   return p == devices::Phase::compute || p == devices::Phase::hold || p == devices::Phase::stall_extension;
@@ -39,11 +33,65 @@ bool host_phase_counts(devices::Phase p) {
 
 } // namespace
 
+void DurationCounts::add(SimTime t) {
+  fresh_.push_back(t.ns());
+  ++n_;
+  if (fresh_.size() >= std::max<std::size_t>(4096, counts_.size())) compact();
+}
+
+void DurationCounts::compact() const {
+  if (fresh_.empty()) return;
+  std::sort(fresh_.begin(), fresh_.end());
+  std::vector<std::pair<std::int64_t, std::uint64_t>> merged;
+  merged.reserve(counts_.size() + fresh_.size());
+  std::size_t i = 0, j = 0;
+  while (i < counts_.size() || j < fresh_.size()) {
+    std::pair<std::int64_t, std::uint64_t> next;
+    if (j == fresh_.size() || (i < counts_.size() && counts_[i].first <= fresh_[j])) {
+      next = counts_[i++];
+    } else {
+      next = {fresh_[j++], 1};
+    }
+    if (!merged.empty() && merged.back().first == next.first)
+      merged.back().second += next.second;
+    else
+      merged.push_back(next);
+  }
+  counts_ = std::move(merged);
+  fresh_.clear();
+}
+
+SimTime DurationCounts::min() const {
+  compact();
+  return SimTime::from_ns(counts_.front().first);
+}
+
+SimTime DurationCounts::max() const {
+  compact();
+  return SimTime::from_ns(counts_.back().first);
+}
+
+SimTime DurationCounts::median() const {
+  compact();
+  std::uint64_t seen = 0;
+  for (const auto& [value, count] : counts_) {
+    seen += count;
+    if (seen > n_ / 2) return SimTime::from_ns(value);
+  }
+  return SimTime::from_ns(counts_.back().first);
+}
+
 void TraceRecorder::record(const devices::TraceEvent& e) {
   devices::TraceEvent shifted = e;
   shifted.start += offset_;
   shifted.end += offset_;
-  events_.push_back(shifted);
+  if (keep_) events_.push_back(shifted);
+  if (analysis_ != nullptr) trial_.push_back(shifted);
+}
+
+void TraceRecorder::begin_trial(SimTime offset) {
+  if (analysis_ != nullptr) analysis_->add_trial(std::exchange(trial_, {}));
+  offset_ = offset;
 }
 
 std::vector<std::string> group_names(const dsl::ScenarioModel& m) {
@@ -52,8 +100,9 @@ std::vector<std::string> group_names(const dsl::ScenarioModel& m) {
   return names;
 }
 
-TimingRun run_timing(const dsl::ScenarioModel& m, std::optional<std::uint64_t> max_cycles) {
-  TimingRun run{TimingReport{}, TraceRecorder(group_names(m))};
+TimingRun run_timing(const dsl::ScenarioModel& m, std::optional<std::uint64_t> max_cycles, bool keep_trace) {
+  TimingAnalysis analysis(m);
+  TimingRun run{TimingReport{}, TraceRecorder(group_names(m), keep_trace, &analysis)};
   DqlcsAgent agent = make_agent(m);
   devices::RobotWorld world(m.world, &run.trace);
   devices::LinkCounters total;
@@ -66,62 +115,65 @@ TimingRun run_timing(const dsl::ScenarioModel& m, std::optional<std::uint64_t> m
         total += world.last_counters();
       },
       [&] { return max_cycles && total.cycles >= *max_cycles; });
-  run.report = analyse(m, run.trace);
+  run.report = analysis.finish();
   run.report.counters = total;
   run.report.trials = records.size();
   run.report.trial_records = std::move(records);
   return run;
 }
 
-TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
+TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& trace) {
+  TimingAnalysis a(m);
+  a.add_trial(trace.events());
+  return a.finish();
+}
+
+TimingAnalysis::TimingAnalysis(const dsl::ScenarioModel& m) : m_(&m), groups_(group_names(m)) {}
+
+void TimingAnalysis::add_trial(std::vector<devices::TraceEvent> events) {
+  // The trial's first sensing closes the open trials' last cycle; what the trial recorded before
+  // it still belongs to that cycle (the request that starts it, in flight on the modem).
+  std::optional<std::int64_t> first_sense;
+  for (const auto& e : events) {
+    if (devices::is_instant(e.phase)) continue;
+    run_end_ = std::max(run_end_, e.end.ns());
+    if (e.phase == devices::Phase::sense && (!first_sense || e.start.ns() < *first_sense)) first_sense = e.start.ns();
+  }
+  if (!first_sense) { // no cycle begins here: the open cycle goes on through it
+    open_.insert(open_.end(), events.begin(), events.end());
+    return;
+  }
+  if (!open_.empty()) {
+    for (const auto& e : events)
+      if (e.start.ns() < *first_sense) open_.push_back(e);
+    analyse_cycles(open_, *first_sense);
+  }
+  open_ = std::move(events);
+}
+
+void TimingAnalysis::analyse_cycles(const std::vector<devices::TraceEvent>& ev, std::int64_t end_ns) {
   using devices::Phase;
   using devices::Track;
-  TimingReport r;
-  r.scenario = m.name;
-  r.seed = m.seed;
-  r.modem_char = m.world.timing.modem.char_time();
-  const std::vector<devices::TraceEvent>& ev = tr.events();
-  const std::vector<std::string>& groups = tr.group_names();
-
   // Spans in time order (stable: emission order among equal starts); instants in emission order.
   std::vector<std::size_t> order;
   std::vector<std::size_t> instants;
   for (std::size_t i = 0; i < ev.size(); ++i) (devices::is_instant(ev[i].phase) ? instants : order).push_back(i);
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ev[a].start < ev[b].start; });
 
-  std::int64_t run_end = 0;
   std::vector<std::int64_t> cycle_starts;
   std::vector<const devices::TraceEvent*> motion_segments; // the base track: in time order, never overlapping
   for (const std::size_t i : order) {
     const auto& s = ev[i];
-    run_end = std::max(run_end, s.end.ns());
     if (s.phase == Phase::sense) cycle_starts.push_back(s.start.ns());
     if (s.phase == Phase::moving) motion_segments.push_back(&s);
   }
-  r.sim_time_s = static_cast<double>(run_end) * 1e-9;
-
-  struct Acc {
-    std::string track;
-    std::vector<SimTime> per_cycle;
-    std::int64_t critical_ns = 0;
-    std::uint64_t critical_cycles = 0;
-    double offset_sum = 0.0;
-  };
-  std::map<std::string, Acc> acc;
-  std::vector<SimTime> cycle_times;
-  std::int64_t idle_ns = 0, total_ns = 0, moving_ns = 0, link_ns = 0, sensing_ns = 0, compute_ns = 0, hold_ns = 0;
-  double analytic_sum = 0.0;
-  double simulated_sum = 0.0; // over the same cycles as analytic_sum
-  double metres_sum = 0.0;
-  double degrees_sum = 0.0;
-  std::int64_t analytic_max_diff = 0;
 
   std::size_t cursor = 0;
   std::size_t instant_cursor = 0;
   std::size_t motion_cursor = 0;
   for (std::size_t c = 0; c < cycle_starts.size(); ++c) {
     const std::int64_t c0 = cycle_starts[c];
-    const std::int64_t c1 = c + 1 < cycle_starts.size() ? cycle_starts[c + 1] : run_end;
+    const std::int64_t c1 = c + 1 < cycle_starts.size() ? cycle_starts[c + 1] : end_ns;
     // The spans that start inside the cycle.
     while (cursor < order.size() && ev[order[cursor]].start.ns() < c0) ++cursor;
     std::vector<const devices::TraceEvent*> in;
@@ -164,7 +216,7 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
         if (s->end.ns() < at) latest_end = std::max(latest_end, s->end.ns());
       }
       if (best == nullptr) {
-        idle_ns += at - latest_end;
+        idle_ns_ += at - latest_end;
         at = latest_end;
         continue;
       }
@@ -179,7 +231,7 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
     std::set<devices::CommandKind> commanded; // direction commands the host sent (an E-stop discards them)
     bool retransmitted = false;
     for (const auto* s : in) {
-      const std::string name = devices::phase_name(*s, groups);
+      const std::string name = devices::phase_name(*s, groups_);
       const Track track = devices::track_of(s->phase);
       const std::int64_t d = s->duration().ns();
       auto& [dur, crit] = cycle_phase[name];
@@ -188,58 +240,68 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
         crit += d;
         if (track == Track::modem_down || track == Track::modem_up || track == Track::serial_switch ||
             track == Track::base_link)
-          link_ns += d;
+          link_ns_ += d;
         else if (track == Track::sonar || track == Track::command_computer)
-          sensing_ns += d;
+          sensing_ns_ += d;
         else if (s->phase == Phase::compute)
-          compute_ns += d;
+          compute_ns_ += d;
         else if (s->phase == Phase::hold || s->phase == Phase::stall_extension)
-          hold_ns += d;
+          hold_ns_ += d;
       }
       if (!first_start.count(name)) first_start[name] = s->start.ns() - c0;
       if (track == Track::sonar) tof += s->duration();
       if (s->phase == Phase::command_to_base && devices::is_direction(s->command)) ++motor_commands;
       if (s->phase == Phase::frame_char && devices::is_direction(s->command)) commanded.insert(s->command);
       retransmitted = retransmitted || s->retransmission;
-      if (acc.find(name) == acc.end()) acc[name].track = devices::track_name(*s, groups);
+      if (acc_.find(name) == acc_.end()) acc_[name].track = devices::track_name(*s, groups_);
     }
     for (const auto& [name, dc] : cycle_phase) {
-      Acc& a = acc[name];
-      a.per_cycle.push_back(SimTime::from_ns(dc.first));
+      Acc& a = acc_[name];
+      a.per_cycle.add(SimTime::from_ns(dc.first));
       a.critical_ns += dc.second;
       a.critical_cycles += dc.second > 0;
       a.offset_sum += static_cast<double>(first_start[name]);
     }
     const SimTime cycle = SimTime::from_ns(c1 - c0);
-    cycle_times.push_back(cycle);
-    total_ns += c1 - c0;
-    moving_ns += moving;
-    metres_sum += metres;
-    degrees_sum += degrees;
+    cycle_times_.add(cycle);
+    total_ns_ += c1 - c0;
+    moving_ns_ += moving;
+    metres_sum_ += metres;
+    degrees_sum_ += degrees;
     // The closed form is the regular cycle: one with retransmissions, or whose commands the E-stop
     // discarded, is left out of the cross-check (and counted).
     if (motor_commands != commanded.size() || retransmitted) {
-      ++r.analytic_skipped;
+      ++analytic_skipped_;
     } else {
       const SimTime analytic =
-          devices::closed_form_cycle(m.world.timing, m.world.robot.groups.size(), tof, motor_commands, stall);
-      analytic_sum += analytic.seconds();
-      simulated_sum += cycle.seconds();
-      analytic_max_diff = std::max(analytic_max_diff, std::abs((analytic - cycle).ns()));
+          devices::closed_form_cycle(m_->world.timing, m_->world.robot.groups.size(), tof, motor_commands, stall);
+      analytic_sum_ += analytic.seconds();
+      simulated_sum_ += cycle.seconds();
+      analytic_max_diff_ = std::max(analytic_max_diff_, std::abs((analytic - cycle).ns()));
     }
   }
+}
 
-  r.action_cycles = cycle_times.size();
-  for (auto& [name, a] : acc) {
-    if (a.per_cycle.empty()) continue;
+TimingReport TimingAnalysis::finish() {
+  if (!open_.empty()) analyse_cycles(open_, run_end_);
+  open_.clear();
+  TimingReport r;
+  r.scenario = m_->name;
+  r.seed = m_->seed;
+  r.modem_char = m_->world.timing.modem.char_time();
+  r.sim_time_s = static_cast<double>(run_end_) * 1e-9;
+  r.analytic_skipped = analytic_skipped_;
+  r.action_cycles = cycle_times_.size();
+  for (auto& [name, a] : acc_) {
+    if (a.per_cycle.size() == 0) continue;
     PhaseStats p;
     p.name = name;
     p.track = a.track;
     p.cycles = a.per_cycle.size();
-    p.min = *std::min_element(a.per_cycle.begin(), a.per_cycle.end());
-    p.max = *std::max_element(a.per_cycle.begin(), a.per_cycle.end());
-    p.median = median_of(a.per_cycle);
-    p.share = total_ns == 0 ? 0.0 : static_cast<double>(a.critical_ns) / static_cast<double>(total_ns);
+    p.min = a.per_cycle.min();
+    p.max = a.per_cycle.max();
+    p.median = a.per_cycle.median();
+    p.share = total_ns_ == 0 ? 0.0 : static_cast<double>(a.critical_ns) / static_cast<double>(total_ns_);
     p.critical_cycles = a.critical_cycles;
     p.mean_offset_ns = a.offset_sum / static_cast<double>(a.per_cycle.size());
     r.phases.push_back(p);
@@ -247,25 +309,25 @@ TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& tr) {
   std::sort(r.phases.begin(), r.phases.end(), [](const PhaseStats& a, const PhaseStats& b) {
     return a.mean_offset_ns != b.mean_offset_ns ? a.mean_offset_ns < b.mean_offset_ns : a.name < b.name;
   });
-  r.idle = SimTime::from_ns(idle_ns);
-  if (!cycle_times.empty()) {
-    r.cycle_min = *std::min_element(cycle_times.begin(), cycle_times.end());
-    r.cycle_max = *std::max_element(cycle_times.begin(), cycle_times.end());
-    r.cycle_median = median_of(cycle_times);
-    const double n = static_cast<double>(cycle_times.size());
-    r.cycle_mean_s = static_cast<double>(total_ns) * 1e-9 / n;
+  r.idle = SimTime::from_ns(idle_ns_);
+  if (cycle_times_.size() > 0) {
+    r.cycle_min = cycle_times_.min();
+    r.cycle_max = cycle_times_.max();
+    r.cycle_median = cycle_times_.median();
+    const double n = static_cast<double>(cycle_times_.size());
+    r.cycle_mean_s = static_cast<double>(total_ns_) * 1e-9 / n;
     const double regular = n - static_cast<double>(r.analytic_skipped);
-    r.analytic_mean_s = regular > 0 ? analytic_sum / regular : 0.0;
-    r.analytic_simulated_mean_s = regular > 0 ? simulated_sum / regular : 0.0;
-    r.metres_per_cycle = metres_sum / n;
-    r.degrees_per_cycle = degrees_sum / n;
-    r.analytic_max_difference = SimTime::from_ns(analytic_max_diff);
-    const double total = static_cast<double>(total_ns);
-    r.moving = static_cast<double>(moving_ns) / total;
-    r.link = static_cast<double>(link_ns) / total;
-    r.sensing = static_cast<double>(sensing_ns) / total;
-    r.compute = static_cast<double>(compute_ns) / total;
-    r.holding = static_cast<double>(hold_ns) / total;
+    r.analytic_mean_s = regular > 0 ? analytic_sum_ / regular : 0.0;
+    r.analytic_simulated_mean_s = regular > 0 ? simulated_sum_ / regular : 0.0;
+    r.metres_per_cycle = metres_sum_ / n;
+    r.degrees_per_cycle = degrees_sum_ / n;
+    r.analytic_max_difference = SimTime::from_ns(analytic_max_diff_);
+    const double total = static_cast<double>(total_ns_);
+    r.moving = static_cast<double>(moving_ns_) / total;
+    r.link = static_cast<double>(link_ns_) / total;
+    r.sensing = static_cast<double>(sensing_ns_) / total;
+    r.compute = static_cast<double>(compute_ns_) / total;
+    r.holding = static_cast<double>(hold_ns_) / total;
   }
   r.cycles_per_second = r.sim_time_s > 0 ? static_cast<double>(r.action_cycles) / r.sim_time_s : 0.0;
   return r;

@@ -12,31 +12,13 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace dqlcs::app {
-
-/// Keeps every event of a run, shifted by the start of the running trial.
-class TraceRecorder final : public devices::TraceSink {
-public:
-  /// `group_names`: the sensor groups, in packet order (they name the sonar tracks).
-  explicit TraceRecorder(std::vector<std::string> group_names) : group_names_(std::move(group_names)) {}
-  void record(const devices::TraceEvent& e) override;
-  /// A new trial begins: times recorded from now on are shifted by `offset` (the run time at
-  /// which it begins).
-  void begin_trial(SimTime offset) { offset_ = offset; }
-
-  [[nodiscard]] const std::vector<devices::TraceEvent>& events() const { return events_; }
-  [[nodiscard]] const std::vector<std::string>& group_names() const { return group_names_; }
-
-private:
-  std::vector<std::string> group_names_;
-  SimTime offset_{};
-  std::vector<devices::TraceEvent> events_;
-};
 
 /// The names of the scenario's sensor groups, in packet order.
 std::vector<std::string> group_names(const dsl::ScenarioModel& m);
@@ -78,15 +60,97 @@ struct TimingReport {
   std::vector<TrialRecord> trial_records;
 };
 
+/// Durations counted by value, for their min, median and max exactly: memory grows with the
+/// distinct values, not the count (a phase of fixed length costs nothing per cycle).
+class DurationCounts {
+public:
+  void add(SimTime t);
+  [[nodiscard]] std::uint64_t size() const { return n_; }
+  /// Precondition: size() > 0. The median is the element at size()/2 of the sorted values.
+  [[nodiscard]] SimTime min() const;
+  [[nodiscard]] SimTime median() const;
+  [[nodiscard]] SimTime max() const;
+
+private:
+  void compact() const;
+  mutable std::vector<std::pair<std::int64_t, std::uint64_t>> counts_; ///< sorted by value, after compact()
+  mutable std::vector<std::int64_t> fresh_;                            ///< added since
+  std::uint64_t n_ = 0;
+};
+
+/// The analysis of a run's trace, fed a trial's events at a time and holding only the trial
+/// still open: a cycle runs from one sensing to the next, so a trial's last cycle is closed by
+/// the next trial's first sensing (or the run's end). Memory is then bounded by the longest
+/// trial plus DurationCounts, whatever the number of trials.
+class TimingAnalysis {
+public:
+  explicit TimingAnalysis(const dsl::ScenarioModel& m);
+  /// The next trial's events, in the order they were recorded, on the run's clock.
+  void add_trial(std::vector<devices::TraceEvent> events);
+  /// The report of every trial added (the analysis is spent).
+  [[nodiscard]] TimingReport finish();
+
+private:
+  struct Acc {
+    std::string track;
+    DurationCounts per_cycle;
+    std::int64_t critical_ns = 0;
+    std::uint64_t critical_cycles = 0;
+    double offset_sum = 0.0;
+  };
+  /// The cycles that begin in `ev`, the last of them ending at `end_ns`.
+  void analyse_cycles(const std::vector<devices::TraceEvent>& ev, std::int64_t end_ns);
+
+  const dsl::ScenarioModel* m_;
+  std::vector<std::string> groups_;
+  std::vector<devices::TraceEvent> open_; ///< the trials whose last cycle is not yet closed
+  std::int64_t run_end_ = 0;              ///< the latest end of a span so far
+  std::map<std::string, Acc> acc_;
+  DurationCounts cycle_times_;
+  std::uint64_t analytic_skipped_ = 0;
+  std::int64_t idle_ns_ = 0, total_ns_ = 0, moving_ns_ = 0, link_ns_ = 0, sensing_ns_ = 0, compute_ns_ = 0,
+               hold_ns_ = 0;
+  double analytic_sum_ = 0.0;
+  double simulated_sum_ = 0.0; ///< over the same cycles as analytic_sum_
+  double metres_sum_ = 0.0;
+  double degrees_sum_ = 0.0;
+  std::int64_t analytic_max_diff_ = 0;
+};
+
+/// A run's trace events, shifted by the start of the running trial: kept (for
+/// chrome_trace_json), handed a trial at a time to a TimingAnalysis, or both.
+class TraceRecorder final : public devices::TraceSink {
+public:
+  /// `group_names`: the sensor groups, in packet order (they name the sonar tracks).
+  explicit TraceRecorder(std::vector<std::string> group_names, bool keep = true, TimingAnalysis* analysis = nullptr)
+      : group_names_(std::move(group_names)), keep_(keep), analysis_(analysis) {}
+  void record(const devices::TraceEvent& e) override;
+  /// The running trial has ended (its events go to the analysis); the next one begins at
+  /// `offset` on the run's clock (the times recorded from now on are shifted by it).
+  void begin_trial(SimTime offset);
+
+  [[nodiscard]] const std::vector<devices::TraceEvent>& events() const { return events_; }
+  [[nodiscard]] const std::vector<std::string>& group_names() const { return group_names_; }
+
+private:
+  std::vector<std::string> group_names_;
+  bool keep_ = true;
+  TimingAnalysis* analysis_ = nullptr;
+  SimTime offset_{};
+  std::vector<devices::TraceEvent> events_; ///< with keep_
+  std::vector<devices::TraceEvent> trial_;  ///< the running trial's, for the analysis
+};
+
 /// Runs the scenario's trials (stopping after the trial in which `max_cycles` action cycles are
-/// reached, when given), recording every span, and analyses them.
+/// reached, when given), analysing every span as its trial ends. With `keep_trace` the trace is
+/// kept too (for chrome_trace_json): then memory grows with the run, otherwise it does not.
 struct TimingRun {
   TimingReport report;
   TraceRecorder trace;
 };
-TimingRun run_timing(const dsl::ScenarioModel& m, std::optional<std::uint64_t> max_cycles);
+TimingRun run_timing(const dsl::ScenarioModel& m, std::optional<std::uint64_t> max_cycles, bool keep_trace = false);
 
-/// The analysis of a recorded run.
+/// The analysis of a recorded run, as one trial.
 TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& trace);
 
 enum class Format : std::uint8_t { text, csv, json };
