@@ -266,11 +266,8 @@ int run(dqlcs::app::RunArgs a) {
       settings.path_trials.push_back(t);
     }
   }
-  std::uint32_t goals = 0;
-  if (resumed) {
-    settings.resume = &resumed->state;
-    for (const auto& t : resumed->state.trials) goals += t.result.outcome == dqlcs::Outcome::goal;
-  }
+  if (resumed) settings.resume = &resumed->state;
+  std::uint32_t goals = 0; // for the progress line; a resumed run's earlier goals are counted at the end
   Progress progress(n, settings.resume != nullptr ? settings.resume->done : 0, a.quiet);
   settings.on_trial = [&](const dqlcs::TrialRecord& t) {
     goals += t.result.outcome == dqlcs::Outcome::goal;
@@ -282,7 +279,13 @@ int run(dqlcs::app::RunArgs a) {
     std::cerr << "dqlcs run: error: " << out_error << '\n';
     return kBadInput;
   }
+  // The new set is written beside --out as the run goes; a checkpointed run writes its growing
+  // files into --out itself, beside the checkpoint (checkpoint-trials.csv ...), so that they
+  // outlive a killed run, and they join the set at the end.
+  dqlcs::app::OutputSet set(out);
   const std::string checkpoint = (fs::path(out) / dqlcs::app::kCheckpointFile).string();
+  settings.stream_dir = a.checkpoint_every > 0 ? out : set.staging();
+  settings.stream_prefix = a.checkpoint_every > 0 ? "checkpoint-" : "";
   if (a.checkpoint_every > 0) {
     dqlcs::app::Checkpoint c;
     c.tool = dqlcs::app::kToolVersion;
@@ -304,16 +307,22 @@ int run(dqlcs::app::RunArgs a) {
   const fs::path rules_path = fs::path(a.save_rules).lexically_normal();
   const bool rules_in_set = !a.save_rules.empty() && rules_path.parent_path() == fs::path(out).lexically_normal();
   if (rules_in_set) files.emplace_back(rules_path.filename().string(), dqlcs::app::save_rules(*model, *r.agent));
-  out_dir->replace(files); // the old set, and any checkpoint in it, go
+  for (const auto& [name, file] : r.streamed)
+    if (fs::path(file).parent_path() != fs::path(set.staging())) set.adopt(file, name);
+  set.write(files);
+  set.commit(); // the old set, and any checkpoint in it, go
   if (rules_in_set) files.pop_back();
   if (!a.save_rules.empty() && !rules_in_set)
     dqlcs::app::write_file_atomically(a.save_rules, dqlcs::app::save_rules(*model, *r.agent));
 
+  goals = 0;
+  for (const auto& t : r.trials) goals += t.result.outcome == dqlcs::Outcome::goal;
   const std::uint32_t k = std::min<std::uint32_t>(10, n);
   std::cout << fmt::format("{}: seed {}, {} trials: {} goal, {} not; mean cycles first {} {:.2f}, last {} {:.2f}\n",
                            model->name, model->seed, n, goals, n - goals, k, dqlcs::mean_cycles(r.trials, 1, k), k,
                            dqlcs::mean_cycles(r.trials, n - k + 1, n));
   std::cout << "wrote";
+  for (const auto& f : r.streamed) std::cout << ' ' << (fs::path(shown_out) / f.first).string();
   for (const auto& f : files) std::cout << ' ' << (fs::path(shown_out) / f.first).string();
   if (!a.save_rules.empty()) std::cout << ' ' << a.save_rules;
   std::cout << '\n';
@@ -936,7 +945,10 @@ int main(int argc, char** argv) {
       ->add_option("--cycles", ta.cycles,
                    "Stop after the trial in which this many action cycles are reached (default: run every trial)")
       ->check(CLI::PositiveNumber);
-  timing_cmd->add_option("--trace", ta.trace, "Write the run's events as Chrome trace-event JSON (Perfetto)")
+  timing_cmd
+      ->add_option("--trace", ta.trace,
+                   "Write the run's events as Chrome trace-event JSON (Perfetto); they are held in memory, so bound "
+                   "the run with --cycles")
       ->type_name("FILE");
   timing_cmd->add_option("--format", ta.format, "Table format (default text)")
       ->check(CLI::IsMember({"text", "csv", "json"}));

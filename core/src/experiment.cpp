@@ -69,24 +69,34 @@ void ExperimentPlan::resize(std::uint32_t n) {
   sessions = kept;
 }
 
-std::vector<TrialRecord> run_experiment(World& world, Agent& agent, const ExperimentPlan& plan,
-                                        const std::function<void(const TrialRecord&)>& on_trial,
-                                        const std::function<bool()>& stop, std::uint32_t done) {
-  std::vector<TrialRecord> out;
-  if (done >= plan.trials()) return out;
-  out.reserve(plan.trials() - done);
+void run_trials(World& world, Agent& agent, const ExperimentPlan& plan,
+                const std::function<void(const TrialRecord&)>& on_trial, const std::function<bool()>& stop,
+                std::uint32_t done) {
+  if (done >= plan.trials()) return;
   const auto [first_session, first_k] = plan.locate(done + 1);
   std::uint32_t t = done;
   for (std::uint32_t s = first_session; s < plan.sessions.size(); ++s) {
     agent.begin_session(s);
     for (std::uint32_t k = s == first_session ? first_k : 1; k <= plan.sessions[s].trials; ++k) {
       const TrialContext ctx{++t, plan.sessions[s].start_for(k), s};
-      TrialRecord rec{t, ctx.start_index, s, world.run_trial(ctx, agent)};
+      const TrialRecord rec{t, ctx.start_index, s, world.run_trial(ctx, agent)};
       if (on_trial) on_trial(rec);
-      out.push_back(rec);
-      if (stop && stop()) return out;
+      if (stop && stop()) return;
     }
   }
+}
+
+std::vector<TrialRecord> run_experiment(World& world, Agent& agent, const ExperimentPlan& plan,
+                                        const std::function<void(const TrialRecord&)>& on_trial,
+                                        const std::function<bool()>& stop, std::uint32_t done) {
+  std::vector<TrialRecord> out;
+  run_trials(
+      world, agent, plan,
+      [&](const TrialRecord& rec) {
+        if (on_trial) on_trial(rec);
+        out.push_back(rec);
+      },
+      stop, done);
   return out;
 }
 

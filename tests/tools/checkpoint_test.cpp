@@ -3,10 +3,13 @@
 #include "app/checkpoint.hpp"
 #include "app/run.hpp"
 
+#include "../scratch_dir.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
 #include <map>
 
 using namespace dqlcs;
@@ -14,11 +17,25 @@ using namespace dqlcs::app;
 
 namespace {
 
-/// Runs `m` whole with every output on, keeping the state at each checkpoint.
-RunResult run_keeping_states(const dsl::ScenarioModel& m, std::uint32_t every, std::map<std::uint32_t, RunState>& at) {
+namespace fs = std::filesystem;
+
+/// Every file of a run: those it streamed into its folder, read back, and the others.
+std::map<std::string, std::string> files_of(const dsl::ScenarioModel& m, const RunResult& r) {
+  std::map<std::string, std::string> files;
+  for (const auto& [name, path] : r.streamed) files[name] = test::read_file(path);
+  for (auto& [name, text] : output_files(m, r, false)) files[name] = std::move(text);
+  return files;
+}
+
+/// Runs `m` whole with every output on, streaming into `dir`, keeping the state at each checkpoint.
+RunResult run_keeping_states(const dsl::ScenarioModel& m, std::uint32_t every, std::map<std::uint32_t, RunState>& at,
+                             const fs::path& dir) {
+  fs::remove_all(dir);
+  fs::create_directories(dir);
   RunSettings s;
   s.trajectory = true;
   s.path = true;
+  s.stream_dir = dir.string();
   s.checkpoint_every = every;
   s.on_checkpoint = [&](const RunState& st) { at.emplace(st.done, st); };
   return run_scenario(m, s);
@@ -41,25 +58,33 @@ RunState through_text(const RunState& st) {
 }
 
 void check_resumes_exactly(const dsl::ScenarioModel& m, std::uint32_t every) {
+  const fs::path scratch = test::scratch_dir("dqlcs-checkpoint-test");
   std::map<std::uint32_t, RunState> states;
-  const RunResult whole = run_keeping_states(m, every, states);
-  const auto expected = output_files(m, whole, false);
+  const auto expected = files_of(m, run_keeping_states(m, every, states, scratch / "whole"));
   REQUIRE(states.size() == (m.plan.trials() - 1) / every);
+  REQUIRE(expected.count("trajectory.csv") == 1);
   for (const auto& [done, st] : states) {
     INFO(m.name << " resumed after trial " << done);
     const RunState back = through_text(st);
+    // The files as a killed run leaves them: the whole run's, which the resumed run cuts back.
+    const fs::path dir = scratch / "resumed";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    for (const char* f : {"trials.csv", "trajectory.csv", "path.csv"}) fs::copy_file(scratch / "whole" / f, dir / f);
     RunSettings s;
     s.trajectory = true;
     s.path = true;
+    s.stream_dir = dir.string();
     s.resume = &back;
-    const auto resumed = output_files(m, run_scenario(m, s), false);
+    const auto resumed = files_of(m, run_scenario(m, s));
     REQUIRE(resumed.size() == expected.size());
-    for (std::size_t i = 0; i < expected.size(); ++i) {
-      INFO(expected[i].first);
-      CHECK(resumed[i].first == expected[i].first);
-      CHECK(resumed[i].second == expected[i].second);
+    for (const auto& [name, text] : expected) {
+      INFO(name);
+      REQUIRE(resumed.count(name) == 1);
+      CHECK(resumed.at(name) == text);
     }
   }
+  fs::remove_all(scratch);
 }
 
 } // namespace
@@ -86,7 +111,8 @@ TEST_CASE("checkpoint: a run resumed after any checkpoint writes the uninterrupt
 TEST_CASE("checkpoint: the state holds every stream by name, mid-normal-pair spares too", "[tools]") {
   const auto m = test::shipped("scenarios/examples/three_layers.toml", 1);
   std::map<std::uint32_t, RunState> states;
-  run_keeping_states(m, 10, states);
+  run_keeping_states(m, 10, states, test::scratch_dir("dqlcs-checkpoint-streams"));
+  fs::remove_all(test::scratch_dir("dqlcs-checkpoint-streams"));
   REQUIRE(states.count(10) == 1);
   std::vector<std::string> names;
   for (const auto& [name, st] : states.at(10).streams) names.push_back(name);
@@ -120,9 +146,20 @@ TEST_CASE("checkpoint: a damaged, truncated or foreign file is refused with a re
 TEST_CASE("checkpoint: a state from another scenario is refused, not half-applied", "[tools]") {
   const auto three = test::shipped("scenarios/examples/three_layers.toml", 1);
   std::map<std::uint32_t, RunState> states;
-  run_keeping_states(three, 10, states);
+  const fs::path dir = test::scratch_dir("dqlcs-checkpoint-foreign");
+  run_keeping_states(three, 10, states, dir);
   const auto mono = test::shipped("scenarios/thesis/monolithic.toml", 1);
   RunSettings s;
+  s.trajectory = true;
+  s.path = true;
+  s.stream_dir = dir.string();
   s.resume = &states.at(10);
   CHECK_THROWS_WITH(run_scenario(mono, s), Catch::Contains("random streams"));
+  // Its own scenario, but a file the state marks has changed: refused too.
+  const std::string trials = test::read_file((dir / "trials.csv").string());
+  std::ofstream((dir / "trials.csv").string(), std::ios::binary | std::ios::trunc) << "x" << trials.substr(1);
+  CHECK_THROWS_WITH(run_scenario(three, s), Catch::Contains("has changed since the checkpoint"));
+  std::ofstream((dir / "trials.csv").string(), std::ios::binary | std::ios::trunc) << trials.substr(0, 100);
+  CHECK_THROWS_WITH(run_scenario(three, s), Catch::Contains("is shorter"));
+  fs::remove_all(dir);
 }

@@ -72,7 +72,7 @@ TEST_CASE("rules: load then save without learning gives the same file - and the 
   s.start_from = &*reloaded.value;
   const auto replay2 = app::run_scenario(frozen, s);
   CHECK(replay2.trajectory_csv == replay1.trajectory_csv);
-  CHECK(app::trials_csv(frozen, replay2) == app::trials_csv(frozen, replay1));
+  CHECK(app::trials_csv(replay2) == app::trials_csv(replay1));
   // A trained policy, replayed without learning, does better than the untrained start did.
   CHECK(mean_cycles(replay1.trials, 1, 10) < mean_cycles(first.trials, 1, 10));
 }
@@ -253,7 +253,7 @@ TEST_CASE("peer and three-layer examples run and reproduce themselves", "[tools]
     m.plan.resize(10);
     const auto a = app::run_scenario(m);
     const auto b = app::run_scenario(m);
-    CHECK(app::trials_csv(m, a) == app::trials_csv(m, b));
+    CHECK(app::trials_csv(a) == app::trials_csv(b));
     CHECK(a.trials.size() == 10);
   }
 }
@@ -319,7 +319,7 @@ TEST_CASE("the modular examples are seek_goal_modular with one choice changed, r
     const auto thesis = test::shipped("scenarios/thesis/seek_goal_modular.toml", 4);
     const auto a = app::run_scenario(example);
     const auto b = app::run_scenario(variant);
-    CHECK(app::trials_csv(example, a) == app::trials_csv(variant, b));
-    CHECK(app::trials_csv(example, a) != app::trials_csv(thesis, app::run_scenario(thesis))); // the choice matters
+    CHECK(app::trials_csv(a) == app::trials_csv(b));
+    CHECK(app::trials_csv(a) != app::trials_csv(app::run_scenario(thesis))); // the choice matters
   }
 }

@@ -1,8 +1,12 @@
 #include "app/path.hpp"
 #include "app/run.hpp"
+#include "app/text.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <sstream>
 
 #include <cmath>
 
@@ -17,23 +21,23 @@ TEST_CASE("path: a row per decision and an end row per trial, with the trial's o
   const auto run = app::run_scenario(m, s);
   std::size_t expected_rows = 0;
   for (const auto& t : run.trials) expected_rows += t.result.cycles + 1;
-  REQUIRE(run.path.size() == expected_rows);
+  REQUIRE(run.path_points.size() == expected_rows);
   std::size_t i = 0;
   bool estop_seen = false;
   for (const auto& t : run.trials) {
     const auto& start = m.world.starts[t.start_index];
     INFO("trial " << t.trial);
     for (std::uint32_t c = 1; c <= t.result.cycles; ++c, ++i) {
-      const auto& p = run.path[i];
+      const auto& p = run.path_points[i];
       CHECK(p.trial == t.trial);
       CHECK(p.cycle == c);
       CHECK(p.outcome.empty());
       CHECK(p.condition.size() == 3); // the middle sonar's 3-bit range
       if (c == 1)
         CHECK((Eigen::Vector2d(p.x_m, p.y_m) - start.pose.position).norm() <= start.jitter_m * std::sqrt(2.0) + 1e-9);
-      if (c > 1) CHECK(p.time > run.path[i - 1].time);
+      if (c > 1) CHECK(p.time > run.path_points[i - 1].time);
     }
-    const auto& end = run.path[i++];
+    const auto& end = run.path_points[i++];
     CHECK(end.outcome == to_string(t.result.outcome));
     CHECK(end.time == t.result.duration);
     if (t.result.outcome == Outcome::estop) CHECK(!end.estop_cause.empty()); // (a goal trial may graze it too)
@@ -47,7 +51,7 @@ TEST_CASE("path: recording the path changes no result", "[tools]") {
   m.plan.resize(25);
   app::RunSettings with;
   with.path = true;
-  CHECK(app::trials_csv(m, app::run_scenario(m, with)) == app::trials_csv(m, app::run_scenario(m)));
+  CHECK(app::trials_csv(app::run_scenario(m, with)) == app::trials_csv(app::run_scenario(m)));
 }
 
 TEST_CASE("path: the figure draws the room and trials 1 and 17", "[tools]") {
@@ -73,23 +77,41 @@ TEST_CASE("path: the figure draws the room and trials 1 and 17", "[tools]") {
 TEST_CASE("trials.csv: the seed, and for an E-stop what it came close to, where, and the robot's heading", "[tools]") {
   auto m = test::shipped("scenarios/thesis/approach_goal.toml", 3);
   m.plan.resize(40);
-  const auto run = app::run_scenario(m);
-  const std::string csv = app::trials_csv(m, run);
+  app::RunSettings with_path;
+  with_path.path = true; // the end row of each trial: where the robot stopped
+  const auto run = app::run_scenario(m, with_path);
+  const std::string csv = app::trials_csv(run);
   CHECK(
       csv.rfind(
           "trial,session,start,cycles,outcome,sim_time_s,cost,seed,estop_cause,estop_x_m,estop_y_m,estop_heading_deg\n",
           0) == 0);
+  std::istringstream rows(csv);
+  std::string row;
+  std::getline(rows, row);
   std::size_t estops = 0;
   for (std::size_t i = 0; i < run.trials.size(); ++i) {
-    if (run.trials[i].result.outcome != Outcome::estop) continue;
+    REQUIRE(std::getline(rows, row));
+    const auto f = app::csv_split(row);
+    REQUIRE(f.size() == 12);
+    CHECK(f[7] == "3");
+    if (run.trials[i].result.outcome != Outcome::estop) {
+      CHECK(f[8].empty());
+      continue;
+    }
     ++estops;
-    REQUIRE(run.estops[i]);
-    CHECK(run.estops[i]->object == "beacon goal"); // approach goal's room holds nothing else
-    // The contact point lies on the beacon's housing, and the robot within the clearance of it.
+    CHECK(f[8] == "beacon goal"); // approach goal's room holds nothing else
+    // The contact point lies on the beacon's housing (to the csv's millimetre), and the robot,
+    // where its trial ended, within the clearance of it.
     const auto& b = m.world.map.beacons[0];
-    CHECK((run.estops[i]->point - b.position).norm() == Approx(b.radius_m));
-    CHECK((run.estops[i]->robot.position - run.estops[i]->point).norm() <=
-          m.world.robot.radius_m + m.world.robot.estop.clearance_m + 1e-9);
+    const devices::Vec2 point(std::stod(f[9]), std::stod(f[10]));
+    CHECK((point - b.position).norm() == Approx(b.radius_m).margin(1e-3));
+    const auto end = std::find_if(run.path_points.begin(), run.path_points.end(), [&](const app::PathPoint& p) {
+      return p.trial == run.trials[i].trial && !p.outcome.empty();
+    });
+    REQUIRE(end != run.path_points.end());
+    CHECK(end->estop_cause == "beacon goal");
+    CHECK((devices::Vec2(end->x_m, end->y_m) - point).norm() <=
+          m.world.robot.radius_m + m.world.robot.estop.clearance_m + 2e-3);
   }
   CHECK(estops > 0);
   CHECK(csv.find(",3,beacon goal,") != std::string::npos);
@@ -106,7 +128,7 @@ TEST_CASE("path: a delegated cycle shows the condition and action of the module 
   mm.plan.resize(5);
   const auto r = app::run_scenario(mm, s);
   std::size_t by_thinker = 0, by_combiner = 0;
-  for (const auto& p : r.path) {
+  for (const auto& p : r.path_points) {
     if (!p.outcome.empty()) continue; // a trial's end row
     if (p.action.size() == 2) {
       CHECK(p.condition.size() == 3);

@@ -214,7 +214,7 @@ TEST_CASE("check --print: the effective scenario is TOML that loads again and ru
     auto b = *again.value;
     a.plan.resize(12);
     b.plan.resize(12);
-    CHECK(app::trials_csv(a, app::run_scenario(a)) == app::trials_csv(b, app::run_scenario(b)));
+    CHECK(app::trials_csv(app::run_scenario(a)) == app::trials_csv(app::run_scenario(b)));
   }
 }
 

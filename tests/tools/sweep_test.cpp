@@ -112,6 +112,21 @@ TEST_CASE("sha256: the FIPS 180-4 test vectors", "[tools]") {
         "41edece42d63e8d9bf515a9ba6932e1c20cbc9f5a5d134645adb5db1b9737ea3"); // several blocks
 }
 
+TEST_CASE("sha256: a digest fed in pieces is the digest of the whole, at any point", "[tools]") {
+  const std::string text(1000, 'a');
+  for (const std::size_t piece : {1, 7, 55, 56, 63, 64, 65, 999}) {
+    app::Sha256 h;
+    for (std::size_t at = 0; at < text.size(); at += piece) {
+      h.update(std::string_view(text).substr(at, piece));
+      const std::size_t so_far = std::min(text.size(), at + piece);
+      if (so_far % 100 == 0 || so_far == text.size()) {
+        INFO(piece << " " << so_far);
+        CHECK(h.hex() == app::sha256_hex(text.substr(0, so_far)));
+      }
+    }
+  }
+}
+
 TEST_CASE("sweep: curve.csv and seeds.csv recompute from the seeds' own runs", "[tools]") {
   auto m = test::shipped("scenarios/thesis/approach_goal.toml", 1);
   m.plan.resize(12);

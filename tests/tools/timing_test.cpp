@@ -215,7 +215,7 @@ TEST_CASE("link faults: a trial the link ends is written as link_failure in tria
   m.world.timing.faults.loss_probability = 0.33;
   m.plan.resize(30);
   const auto run = app::run_scenario(m);
-  CHECK(app::trials_csv(m, run).find(",link_failure,") != std::string::npos);
+  CHECK(app::trials_csv(run).find(",link_failure,") != std::string::npos);
 }
 
 TEST_CASE("timing: a motion segment that spans many cycles counts in each of them", "[tools]") {

@@ -12,7 +12,7 @@
 namespace dqlcs::app {
 namespace {
 
-constexpr std::string_view kMagic = "dqlcs-checkpoint 1";
+constexpr std::string_view kMagic = "dqlcs-checkpoint 2";
 
 /// The counters in the order a checkpoint writes them.
 constexpr std::array<std::uint64_t devices::LinkCounters::*, 13> kCounterFields = {
@@ -190,16 +190,6 @@ RunArgs read_args(Reader& r) {
   return a;
 }
 
-void write_pose(Writer& w, const devices::Pose& p) { w.f64(p.position.x()).f64(p.position.y()).f64(p.heading_rad); }
-
-devices::Pose read_pose(Reader& r) {
-  devices::Pose p;
-  p.position.x() = r.f64();
-  p.position.y() = r.f64();
-  p.heading_rad = r.f64();
-  return p;
-}
-
 void write_state(Writer& w, const RunState& s) {
   w.key("done").u64(s.done);
   w.key("streams").u64(s.streams.size());
@@ -211,22 +201,10 @@ void write_state(Writer& w, const RunState& s) {
   w.key("rules").str(s.rules);
   w.key("counters");
   for (const auto field : kCounterFields) w.u64(s.counters.*field);
-  w.key("trials").u64(s.trials.size());
-  for (std::size_t i = 0; i < s.trials.size(); ++i) {
-    const TrialRecord& t = s.trials[i];
-    w.key("trial").u64(t.trial).u64(t.start_index).u64(t.session);
-    w.u64(static_cast<std::uint64_t>(t.result.outcome)).u64(t.result.cycles).i64(t.result.duration.ns());
-    w.f64(t.result.cost);
-    const auto& e = i < s.estops.size() ? s.estops[i] : std::nullopt;
-    w.u64(e ? 1 : 0);
-    if (e) {
-      w.str(e->object).f64(e->point.x()).f64(e->point.y());
-      write_pose(w, e->robot);
-    }
-  }
-  w.key("trajectory").str(s.trajectory_rows);
-  w.key("path").u64(s.path.size());
-  for (const auto& p : s.path) {
+  w.key("files").u64(s.files.size());
+  for (const auto& f : s.files) w.key("file").str(f.name).u64(f.bytes).str(f.sha256);
+  w.key("drawn").u64(s.drawn.size());
+  for (const auto& p : s.drawn) {
     w.key("point").u64(p.trial).u64(p.cycle).i64(p.time.ns()).f64(p.x_m).f64(p.y_m).f64(p.heading_rad);
     w.str(p.condition).str(p.action).str(p.outcome).str(p.estop_cause);
   }
@@ -250,33 +228,16 @@ RunState read_state(Reader& r) {
   s.rules = r.str();
   r.key("counters");
   for (const auto field : kCounterFields) s.counters.*field = r.u64();
-  r.key("trials");
+  r.key("files");
   for (std::uint32_t n = r.u32(); n-- > 0;) {
-    r.key("trial");
-    TrialRecord t;
-    t.trial = r.u32();
-    t.start_index = r.u32();
-    t.session = r.u32();
-    const std::uint64_t outcome = r.u64();
-    if (outcome > static_cast<std::uint64_t>(Outcome::link_failure)) r.fail("an unknown trial outcome");
-    t.result.outcome = static_cast<Outcome>(outcome);
-    t.result.cycles = r.u32();
-    t.result.duration = SimTime::from_ns(r.i64());
-    t.result.cost = r.f64();
-    std::optional<devices::EstopContact> e;
-    if (r.flag()) {
-      e.emplace();
-      e->object = r.str();
-      e->point.x() = r.f64();
-      e->point.y() = r.f64();
-      e->robot = read_pose(r);
-    }
-    s.trials.push_back(t);
-    s.estops.push_back(std::move(e));
+    r.key("file");
+    FileMark f;
+    f.name = r.str();
+    f.bytes = r.u64();
+    f.sha256 = r.str();
+    s.files.push_back(std::move(f));
   }
-  r.key("trajectory");
-  s.trajectory_rows = r.str();
-  r.key("path");
+  r.key("drawn");
   for (std::uint32_t n = r.u32(); n-- > 0;) {
     r.key("point");
     PathPoint p;
@@ -290,9 +251,8 @@ RunState read_state(Reader& r) {
     p.action = r.str();
     p.outcome = r.str();
     p.estop_cause = r.str();
-    s.path.push_back(std::move(p));
+    s.drawn.push_back(std::move(p));
   }
-  if (s.trials.size() != s.done) r.fail("the trial records do not match the trial counter");
   return s;
 }
 
@@ -300,7 +260,7 @@ RunState read_state(Reader& r) {
 
 std::string checkpoint_text(const Checkpoint& c) {
   Writer w;
-  w.key("dqlcs-checkpoint").u64(1);
+  w.key("dqlcs-checkpoint").u64(2);
   w.key("tool").str(c.tool);
   w.key("cwd").str(c.cwd);
   write_args(w, c.args);
@@ -316,7 +276,7 @@ std::optional<Checkpoint> parse_checkpoint(std::string_view text, std::string& e
   // The last line hashes all before it: check that first, then read the records.
   const std::size_t tail = text.size() >= 2 ? text.rfind('\n', text.size() - 2) : std::string_view::npos;
   if (!text.starts_with(kMagic) || tail == std::string_view::npos) {
-    error = "not a dqlcs checkpoint (its first line is not 'dqlcs-checkpoint 1')";
+    error = "not a dqlcs checkpoint of this version (its first line is not 'dqlcs-checkpoint 2')";
     return std::nullopt;
   }
   const std::string_view body = text.substr(0, tail + 1);

@@ -1,11 +1,13 @@
 #pragma once
 // Checkpoints of a long run (`dqlcs run --checkpoint-every N`, `dqlcs run --resume DIR`): between
 // two trials a run carries only its random streams' states, its rule bases, its trial counter
-// (which fixes the session) and the outputs it has accumulated. A checkpoint saves exactly that,
-// with the run's arguments and the hashes of the files it read, so that a resumed run writes
-// byte-identical files to one that was never interrupted.
+// (which fixes the session) and the outputs it has written so far. A checkpoint saves the first
+// three, and how far each output file reached (its size and hash: the files themselves are
+// beside it, checkpoint-trials.csv and so on), with the run's arguments and the hashes of the
+// files it read, so that a resumed run writes byte-identical files to one that was never
+// interrupted, and a checkpoint costs the same at trial 100 as at trial 100,000.
 //
-// Format "dqlcs-checkpoint 1": a text file of records, one a line, each a keyword and its fields
+// Format "dqlcs-checkpoint 2": a text file of records, one a line, each a keyword and its fields
 // separated by single spaces. A string is written as its length, a colon and its bytes
 // ("5:hello"), so it may hold spaces and newlines; a double as the 16 hex digits of its bits, so
 // it comes back exact. The last line, "end <sha256>", hashes everything before it: a truncated or
@@ -48,16 +50,23 @@ struct RunArgs {
   std::string command;                ///< recorded in summary.json
 };
 
-/// All a run carries from one trial to the next, taken after trial `done`.
+/// A file a run writes as it goes, as far as a checkpoint counts it.
+struct FileMark {
+  std::string name; ///< in the output set: trials.csv, trajectory.csv, path.csv
+  std::uint64_t bytes = 0;
+  std::string sha256; ///< of those bytes
+};
+
+/// All a run carries from one trial to the next, taken after trial `done`. What grows with the
+/// run is in the files it writes as it goes (RunSettings::stream_dir), of which the state holds
+/// only how far they reached: its size does not grow with the trials.
 struct RunState {
   std::uint32_t done = 0;                                        ///< trials run so far
   std::vector<std::pair<std::string, RngStream::State>> streams; ///< the world's, then the agent's
   std::string rules;                                             ///< every module's rule base (dqlcs-rules text)
-  std::vector<TrialRecord> trials;
-  std::vector<std::optional<devices::EstopContact>> estops; ///< per trial
-  devices::LinkCounters counters;                           ///< summed over the trials
-  std::string trajectory_rows;                              ///< trajectory.csv so far, without its header
-  std::vector<PathPoint> path;                              ///< path.csv's points so far
+  devices::LinkCounters counters;                                ///< summed over the trials
+  std::vector<FileMark> files;  ///< trials.csv, then trajectory.csv and path.csv if recorded
+  std::vector<PathPoint> drawn; ///< the points so far of the trials path.svg draws
 };
 
 struct Checkpoint {

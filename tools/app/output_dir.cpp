@@ -136,17 +136,125 @@ void OutputSet::commit() {
   fs::remove_all(staging, ec); // the old set, if there was one
 }
 
+void OutputSet::adopt(const std::string& path, const std::string& name) const {
+  const fs::path to = fs::path(staging_) / name;
+  fs::create_directories(to.parent_path());
+  std::error_code ec;
+  fs::create_hard_link(path, to, ec);
+  if (ec) fs::copy_file(path, to, fs::copy_options::overwrite_existing);
+}
+
+RowStream RowStream::create(const std::string& path) {
+  RowStream s;
+  s.path_ = path;
+  s.fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (s.fd_ < 0) throw std::runtime_error(fmt::format("cannot create {}: {}", path, reason()));
+  return s;
+}
+
+RowStream RowStream::resume(const std::string& path, std::uint64_t bytes, const std::string& sha256,
+                            const std::function<void(std::string_view)>& line) {
+  RowStream s;
+  s.path_ = path;
+  s.fd_ = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
+  if (s.fd_ < 0) throw std::runtime_error(fmt::format("cannot open {}: {}", path, reason()));
+  std::string chunk(1 << 16, '\0');
+  std::string partial; // a line not yet ended
+  while (s.bytes_ < bytes) {
+    const auto want = static_cast<std::size_t>(std::min<std::uint64_t>(chunk.size(), bytes - s.bytes_));
+    const ::ssize_t got = ::read(s.fd_, chunk.data(), want);
+    if (got < 0) throw std::runtime_error(fmt::format("cannot read {}: {}", path, reason()));
+    if (got == 0)
+      throw std::runtime_error(
+          fmt::format("{} is shorter ({} bytes) than when the checkpoint was written ({})", path, s.bytes_, bytes));
+    const std::string_view piece(chunk.data(), static_cast<std::size_t>(got));
+    s.sha_.update(piece);
+    s.bytes_ += piece.size();
+    if (line) {
+      std::size_t from = 0;
+      for (std::size_t nl = piece.find('\n'); nl != std::string_view::npos; nl = piece.find('\n', from)) {
+        partial += piece.substr(from, nl - from);
+        line(partial);
+        partial.clear();
+        from = nl + 1;
+      }
+      partial += piece.substr(from);
+    }
+  }
+  if (s.sha_.hex() != sha256)
+    throw std::runtime_error(fmt::format("{} has changed since the checkpoint was written", path));
+  if (::ftruncate(s.fd_, static_cast<::off_t>(bytes)) != 0 || ::lseek(s.fd_, 0, SEEK_END) < 0)
+    throw std::runtime_error(fmt::format("cannot cut {} back to the checkpoint's: {}", path, reason()));
+  return s;
+}
+
+RowStream::RowStream(RowStream&& o) noexcept
+    : path_(std::move(o.path_)), fd_(std::exchange(o.fd_, -1)), buffer_(std::move(o.buffer_)), bytes_(o.bytes_),
+      sha_(o.sha_) {}
+
+RowStream& RowStream::operator=(RowStream&& o) noexcept {
+  if (this != &o) {
+    if (fd_ >= 0) ::close(fd_);
+    path_ = std::move(o.path_);
+    fd_ = std::exchange(o.fd_, -1);
+    buffer_ = std::move(o.buffer_);
+    bytes_ = o.bytes_;
+    sha_ = o.sha_;
+  }
+  return *this;
+}
+
+RowStream::~RowStream() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void RowStream::append(std::string_view rows) {
+  buffer_ += rows;
+  bytes_ += rows.size();
+  sha_.update(rows);
+  if (!in_memory() && buffer_.size() >= (1U << 20)) write_buffer();
+}
+
+void RowStream::write_buffer() {
+  for (std::size_t at = 0; at < buffer_.size();) {
+    const ::ssize_t n = ::write(fd_, buffer_.data() + at, buffer_.size() - at);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw std::runtime_error(fmt::format("cannot write {}: {}", path_, n < 0 ? reason() : "write failed"));
+    at += static_cast<std::size_t>(n);
+  }
+  buffer_.clear();
+}
+
+void RowStream::sync() {
+  if (in_memory()) return;
+  write_buffer();
+  if (::fsync(fd_) != 0) throw std::runtime_error(fmt::format("cannot write {}: {}", path_, reason()));
+}
+
+void RowStream::close() {
+  if (fd_ < 0) return;
+  write_buffer();
+  const int fd = std::exchange(fd_, -1);
+  if (::close(fd) != 0) throw std::runtime_error(fmt::format("cannot write {}: {}", path_, reason()));
+}
+
 void write_output_set(const std::string& dir, const std::vector<OutputFile>& files) {
   OutputSet set(dir);
   set.write(files);
   set.commit();
 }
 
-void write_output_set(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files) {
+void OutputSet::write(const std::vector<std::pair<std::string, std::string>>& files) const {
   std::vector<OutputFile> writers;
   for (const auto& [name, contents] : files)
     writers.push_back({name, [&c = contents](std::ostream& out) { out << c; }});
-  write_output_set(dir, writers);
+  write(writers);
+}
+
+void write_output_set(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files) {
+  OutputSet set(dir);
+  set.write(files);
+  set.commit();
 }
 
 void write_file_atomically(const std::string& path, const std::string& contents) {

@@ -3,6 +3,9 @@
 // work starts, so a bad --out or a second run into it fails at once; written into a fresh folder
 // beside it and swapped in with one rename, so a killed, concurrent or disk-full run never
 // leaves a mixed or half-written set, and no file of an earlier set stays behind.
+#include "sha256.hpp"
+
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <ostream>
@@ -38,12 +41,56 @@ public:
   /// Where the set is being written: a caller may put folders of its own there too (runs/).
   [[nodiscard]] const std::string& staging() const { return staging_; }
   void write(const std::vector<OutputFile>& files) const;
+  void write(const std::vector<std::pair<std::string, std::string>>& files) const;
+  /// Puts the file at `path` in the set as `name` (a hard link: the file is not copied, and stays
+  /// where it is; a copy when the two are on different file systems).
+  void adopt(const std::string& path, const std::string& name) const;
   /// Adds the manifest (every file of the staging folder) and swaps the set in.
   void commit();
 
 private:
   std::string dir_, staging_;
   bool committed_ = false;
+};
+
+/// The rows of an output that grows with a run (trials.csv, trajectory.csv, path.csv), as they
+/// are made: held in memory, or appended to a file so that memory does not grow with the run.
+/// Either way the SHA-256 of the bytes so far is kept, for a checkpoint to name them.
+class RowStream {
+public:
+  RowStream() = default; ///< in memory
+  /// A new, empty file at `path` (one already there is replaced).
+  static RowStream create(const std::string& path);
+  /// The file at `path` cut back to its first `bytes`, which must hash to `sha256` (a
+  /// checkpoint's mark), to be continued; each of those bytes' lines is handed to `line`
+  /// without its newline. Throws with the reason when the file is shorter or its bytes differ.
+  static RowStream resume(const std::string& path, std::uint64_t bytes, const std::string& sha256,
+                          const std::function<void(std::string_view)>& line = {});
+  RowStream(RowStream&& o) noexcept;
+  RowStream& operator=(RowStream&& o) noexcept;
+  RowStream(const RowStream&) = delete;
+  RowStream& operator=(const RowStream&) = delete;
+  ~RowStream();
+
+  void append(std::string_view rows);
+  /// Everything appended is on the disk (written and fsync'ed): a checkpoint may count it.
+  void sync();
+  /// Writes what is buffered and closes the file; throws with the reason ("No space left on device").
+  void close();
+  [[nodiscard]] std::uint64_t bytes() const { return bytes_; }
+  [[nodiscard]] std::string sha256() const { return sha_.hex(); }
+  [[nodiscard]] bool in_memory() const { return path_.empty(); }
+  [[nodiscard]] const std::string& path() const { return path_; }
+  /// In memory: every row; in a file: what is not yet written.
+  [[nodiscard]] const std::string& text() const { return buffer_; }
+
+private:
+  void write_buffer();
+  std::string path_;
+  int fd_ = -1;
+  std::string buffer_;
+  std::uint64_t bytes_ = 0;
+  Sha256 sha_;
 };
 
 /// An OutputSet of exactly `files`, committed.

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace dqlcs::app {
 
@@ -29,12 +30,10 @@ void PathRecorder::record(const devices::TraceEvent& e) {
   }
 }
 
-void PathRecorder::end_trial(const TrialRecord& t, const devices::Pose& final_pose,
-                             const std::optional<devices::EstopContact>& estop) {
-  for (auto& d : trial_) {
-    d.trial = t.trial;
-    points_.push_back(std::move(d));
-  }
+std::vector<PathPoint> PathRecorder::end_trial(const TrialRecord& t, const devices::Pose& final_pose,
+                                               const std::optional<devices::EstopContact>& estop) {
+  std::vector<PathPoint> points = std::exchange(trial_, {});
+  for (auto& d : points) d.trial = t.trial;
   PathPoint end;
   end.trial = t.trial;
   end.cycle = t.result.cycles;
@@ -44,16 +43,19 @@ void PathRecorder::end_trial(const TrialRecord& t, const devices::Pose& final_po
   end.heading_rad = final_pose.heading_rad;
   end.outcome = std::string(to_string(t.result.outcome));
   if (estop) end.estop_cause = estop->object;
-  points_.push_back(std::move(end));
-  trial_.clear();
+  points.push_back(std::move(end));
   decisions_ = 0;
+  return points;
+}
+
+std::string path_row(const PathPoint& p) {
+  return fmt::format("{},{},{},{},{},{},{},{},{},{}\n", p.trial, p.cycle, exact_seconds(p.time), p.x_m, p.y_m,
+                     devices::to_deg(p.heading_rad) + 0.0, p.condition, p.action, p.outcome, csv_field(p.estop_cause));
 }
 
 std::string path_csv(const std::vector<PathPoint>& points) {
-  std::string s = "trial,cycle,time_s,x_m,y_m,heading_deg,condition,action,outcome,estop_cause\n";
-  for (const auto& p : points)
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", p.trial, p.cycle, exact_seconds(p.time), p.x_m, p.y_m,
-                     devices::to_deg(p.heading_rad) + 0.0, p.condition, p.action, p.outcome, csv_field(p.estop_cause));
+  std::string s(kPathCsvHeader);
+  for (const auto& p : points) s += path_row(p);
   return s;
 }
 

@@ -9,6 +9,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -32,22 +33,22 @@ class PathRecorder final : public devices::TraceSink {
 public:
   explicit PathRecorder(const dsl::ScenarioModel& m) : m_(m) {}
   void record(const devices::TraceEvent& e) override;
-  /// The trial just ended at `final_pose`, its E-stop (if any) at `estop`.
-  void end_trial(const TrialRecord& t, const devices::Pose& final_pose,
-                 const std::optional<devices::EstopContact>& estop);
-  [[nodiscard]] const std::vector<PathPoint>& points() const { return points_; }
-  /// Between trials: continue after `points` (a checkpoint's).
-  void restore(std::vector<PathPoint> points) { points_ = std::move(points); }
+  /// The trial just ended at `final_pose`, its E-stop (if any) at `estop`: its points, the
+  /// decisions and then the end row.
+  std::vector<PathPoint> end_trial(const TrialRecord& t, const devices::Pose& final_pose,
+                                   const std::optional<devices::EstopContact>& estop);
 
 private:
   const dsl::ScenarioModel& m_;
-  std::vector<PathPoint> points_;
   std::vector<PathPoint> trial_; ///< the running trial's decisions
   devices::TraceEvent sensed_{}; ///< the running cycle's first ping
   std::uint32_t decisions_ = 0;
 };
 
 /// path.csv: trial,cycle,time_s,x_m,y_m,heading_deg,condition,action,outcome,estop_cause.
+inline constexpr std::string_view kPathCsvHeader =
+    "trial,cycle,time_s,x_m,y_m,heading_deg,condition,action,outcome,estop_cause\n";
+std::string path_row(const PathPoint& p);
 std::string path_csv(const std::vector<PathPoint>& points);
 
 /// The room (walls, obstacles, beacons, start poses) with the paths of `trials` drawn over it,

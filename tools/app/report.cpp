@@ -659,7 +659,7 @@ std::optional<Report> run_report(const ReportSettings& settings, std::vector<std
   RunSettings path_run;
   path_run.path = true;
   const RunResult paths = run_scenario(path_model, path_run);
-  files.emplace_back("data/" + path_model.name + "/path.csv", path_csv(paths.path));
+  files.emplace_back("data/" + path_model.name + "/path.csv", path_csv(paths.path_points));
   const auto& S = rep.sweeps;
   const auto span_text = [](const ScenarioSweep& s) {
     std::string t;
@@ -687,7 +687,7 @@ std::optional<Report> run_report(const ReportSettings& settings, std::vector<std
        "Fig. 6.11: the locate rule base's Q-values by classifier number (Table 6.4's order), at the end of each seed's "
        "run"},
       {"fig-6.6-approach-paths.svg",
-       path_svg(path_model, paths.path, {1, 17},
+       path_svg(path_model, paths.path_points, {1, 17},
                 fmt::format("Fig. 6.6 ({}): paths of trials 1 and 17, seed {}", path_model.name, path_model.seed)),
        fmt::format(
            "Fig. 6.6, paths from the translation experiment (§6.2.2.1): the robot's true position each time its "

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -34,24 +35,45 @@ std::string ranges(const std::vector<std::size_t>& v) {
   return out;
 }
 
+namespace fs = std::filesystem;
+
+/// The files a run writes as it goes (see RunSettings::stream_dir), in the set's order.
+struct RunFiles {
+  RowStream trials, trajectory, path;
+
+  /// The streams of `settings`' files, in the order a checkpoint marks them.
+  std::vector<std::pair<std::string_view, RowStream*>> wanted(const RunSettings& settings) {
+    std::vector<std::pair<std::string_view, RowStream*>> v{{"trials.csv", &trials}};
+    if (settings.trajectory) v.emplace_back("trajectory.csv", &trajectory);
+    if (settings.path) v.emplace_back("path.csv", &path);
+    return v;
+  }
+};
+
+std::string stream_file(const RunSettings& settings, std::string_view name) {
+  return (fs::path(settings.stream_dir) / (settings.stream_prefix + std::string(name))).string();
+}
+
 /// The run's state between two trials (see RunState).
-RunState snapshot(const dsl::ScenarioModel& m, const NamedStreams& streams, const DqlcsAgent& agent, const RunResult& r,
-                  const std::string& trajectory_rows, const PathRecorder& path) {
+RunState snapshot(const dsl::ScenarioModel& m, const RunSettings& settings, const NamedStreams& streams,
+                  const DqlcsAgent& agent, const RunResult& r, RunFiles& files) {
   RunState s;
   s.done = static_cast<std::uint32_t>(r.trials.size());
   for (const auto& n : streams) s.streams.emplace_back(n.name, n.stream->state());
   s.rules = save_rules(m, agent);
-  s.trials = r.trials;
-  s.estops = r.estops;
   s.counters = r.counters;
-  s.trajectory_rows = trajectory_rows;
-  s.path = path.points();
+  for (const auto& [name, rows] : files.wanted(settings)) {
+    rows->sync();
+    s.files.push_back({std::string(name), rows->bytes(), rows->sha256()});
+  }
+  s.drawn = r.path_points;
   return s;
 }
 
-/// Puts a checkpoint's state back: every stream by its name, the rule bases, the outputs so far.
-void restore(const dsl::ScenarioModel& m, const RunState& s, const NamedStreams& streams, DqlcsAgent& agent,
-             RunResult& r, std::string& trajectory_rows, PathRecorder& path) {
+/// Puts a checkpoint's state back: every stream by its name, the rule bases, the files so far
+/// (cut back to the state's marks) and the trials' records read back from trials.csv.
+void restore(const dsl::ScenarioModel& m, const RunSettings& settings, const RunState& s, const NamedStreams& streams,
+             DqlcsAgent& agent, RunResult& r, RunFiles& files) {
   std::string names;
   for (const auto& n : streams) names += (names.empty() ? "" : ", ") + n.name;
   std::string saved;
@@ -59,18 +81,48 @@ void restore(const dsl::ScenarioModel& m, const RunState& s, const NamedStreams&
   if (names != saved)
     throw std::runtime_error(
         fmt::format("the checkpoint's random streams ({}) are not this scenario's ({})", saved, names));
+  if (s.done > m.plan.trials())
+    throw std::runtime_error(fmt::format("the checkpoint is after trial {}; this run has {}", s.done, m.plan.trials()));
+  const auto wanted = files.wanted(settings);
+  std::string want_names, marked;
+  for (const auto& [name, rows] : wanted) want_names += (want_names.empty() ? "" : ", ") + std::string(name);
+  for (const auto& f : s.files) marked += (marked.empty() ? "" : ", ") + f.name;
+  if (want_names != marked)
+    throw std::runtime_error(fmt::format("the checkpoint's files ({}) are not this run's ({})", marked, want_names));
+  for (std::size_t i = 0; i < wanted.size(); ++i) {
+    const FileMark& f = s.files[i];
+    const std::string file = stream_file(settings, f.name);
+    std::size_t line = 0;
+    const auto read_trial = [&](std::string_view row) {
+      if (line++ == 0) return; // the header
+      const auto t = parse_trial_row(m, row);
+      if (!t || t->trial != r.trials.size() + 1)
+        throw std::runtime_error(fmt::format("{}:{}: not this run's trial {}", file, line, r.trials.size() + 1));
+      r.trials.push_back(*t);
+    };
+    *wanted[i].second = RowStream::resume(file, f.bytes, f.sha256,
+                                          i == 0 ? std::function<void(std::string_view)>(read_trial) : nullptr);
+  }
+  if (r.trials.size() != s.done)
+    throw std::runtime_error(fmt::format("the checkpoint is after trial {}, but {} holds {} trials", s.done,
+                                         stream_file(settings, "trials.csv"), r.trials.size()));
   for (std::size_t i = 0; i < streams.size(); ++i) streams[i].stream->restore(s.streams[i].second);
   auto rules = load_rules(s.rules, std::string(kCheckpointFile), m);
   if (!rules.ok()) throw std::runtime_error("the checkpoint's rule bases: " + rules.errors.front().to_string());
   for (auto& [u, rb] : rules.value->modules) agent.learners()[u].rules() = std::move(rb);
-  if (s.done > m.plan.trials() || s.trials.size() != s.done)
-    throw std::runtime_error(fmt::format("the checkpoint is after trial {}; this run has {}", s.done, m.plan.trials()));
-  r.trials = s.trials;
-  r.estops = s.estops;
   r.counters = s.counters;
-  trajectory_rows = s.trajectory_rows;
-  path.restore(s.path);
+  r.path_points = s.drawn;
 }
+
+/// Hands each learner update to trajectory.csv.
+class TrajectoryRows final : public UpdateObserver {
+public:
+  explicit TrajectoryRows(RowStream& rows) : rows_(rows) {}
+  void on_update(const UpdateRecord& r) override { rows_.append(trajectory_row(r)); }
+
+private:
+  RowStream& rows_;
+};
 
 } // namespace
 
@@ -113,20 +165,26 @@ DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert) {
   return DqlcsAgent(std::move(arch), std::move(sessions), std::move(learners), RngStream(m.seed, "mediator"));
 }
 
-void TrajectoryRecorder::on_update(const UpdateRecord& r) {
-  csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", r.trial, r.cycle, *r.module, r.condition, r.action,
+std::string trajectory_row(const UpdateRecord& r) {
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", r.trial, r.cycle, *r.module, r.condition, r.action,
                      r.cost, r.next_condition.empty() ? "estop" : r.next_condition, r.terminal ? 1 : 0, r.q_before,
                      r.q_after, r.sensors, csv_field(r.inputs));
 }
 
 RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings) {
+  const bool in_memory = settings.stream_dir.empty();
+  if (in_memory && (settings.resume != nullptr || (settings.on_checkpoint && settings.checkpoint_every > 0)))
+    throw std::logic_error("run_scenario: checkpoints and resuming need RunSettings::stream_dir");
   RunResult r;
+  r.trajectory = settings.trajectory;
+  r.path = settings.path;
   r.agent = std::make_unique<DqlcsAgent>(make_agent(m, settings.expert));
   if (settings.start_from != nullptr && settings.resume == nullptr)
     for (const auto& [u, rules] : settings.start_from->modules) r.agent->learners()[u].rules() = rules;
-  TrajectoryRecorder recorder;
+  RunFiles files;
+  TrajectoryRows trajectory(files.trajectory);
   if (settings.trajectory)
-    r.agent->set_observer(&recorder);
+    r.agent->set_observer(&trajectory);
   else if (settings.observer != nullptr)
     r.agent->set_observer(settings.observer);
   PathRecorder path(m);
@@ -134,54 +192,110 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
   // The world's streams, then the agent's: every one a run draws from.
   NamedStreams streams = world.random_streams();
   for (auto& s : r.agent->random_streams()) streams.push_back(std::move(s));
-  if (settings.resume != nullptr) restore(m, *settings.resume, streams, *r.agent, r, recorder.csv, path);
+  if (settings.resume != nullptr) {
+    restore(m, settings, *settings.resume, streams, *r.agent, r, files);
+  } else {
+    for (const auto& [name, rows] : files.wanted(settings)) {
+      if (!in_memory) *rows = RowStream::create(stream_file(settings, name));
+      rows->append(name == "trials.csv"     ? kTrialsCsvHeader
+                       : name == "path.csv" ? kPathCsvHeader
+                                            : kTrajectoryCsvHeader);
+    }
+  }
 
   const std::uint32_t total = m.plan.trials();
   const std::uint32_t every = settings.on_checkpoint ? settings.checkpoint_every : 0;
-  run_experiment(
+  // The trials path.svg draws, when path.csv streams: the others' points are not kept.
+  const auto drawn = [&](std::uint32_t trial) {
+    for (const std::uint32_t t : settings.path_trials)
+      if (t == trial || (t == 0 && trial == total)) return true;
+    return false;
+  };
+  run_trials(
       world, *r.agent, m.plan,
       [&](const TrialRecord& t) {
         r.trials.push_back(t);
         r.counters += world.last_counters();
-        r.estops.push_back(world.last_estop());
-        if (settings.path) path.end_trial(t, world.last_pose(), world.last_estop());
+        files.trials.append(trial_row(m, t, world.last_estop()));
+        if (settings.path)
+          for (auto& p : path.end_trial(t, world.last_pose(), world.last_estop())) {
+            if (!in_memory) files.path.append(path_row(p)); // in memory, path_points is path.csv
+            if (in_memory || drawn(t.trial)) r.path_points.push_back(std::move(p));
+          }
         if (settings.on_trial) settings.on_trial(t);
         if (every > 0 && t.trial % every == 0 && t.trial < total)
-          settings.on_checkpoint(snapshot(m, streams, *r.agent, r, recorder.csv, path));
+          settings.on_checkpoint(snapshot(m, settings, streams, *r.agent, r, files));
       },
       {}, settings.resume != nullptr ? settings.resume->done : 0);
   r.agent->set_observer(nullptr);
   r.command = settings.command;
   r.load_rules_file = settings.load_rules_file;
   r.load_rules_sha256 = settings.load_rules_sha256;
-  if (settings.path) {
-    r.path = path.points();
-    r.path_trials = settings.path_trials;
+  if (settings.path) r.path_trials = settings.path_trials;
+  if (in_memory) {
+    r.trials_csv = files.trials.text();
+    r.trajectory_csv = files.trajectory.text();
+  } else {
+    for (const auto& [name, rows] : files.wanted(settings)) {
+      rows->close();
+      r.streamed.emplace_back(std::string(name), rows->path());
+    }
   }
-  if (settings.trajectory)
-    r.trajectory_csv =
-        "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after,sensors,inputs\n" +
-        recorder.csv;
   return r;
 }
 
-std::string trials_csv(const dsl::ScenarioModel& m, const RunResult& r) {
+std::string trial_row(const dsl::ScenarioModel& m, const TrialRecord& t,
+                      const std::optional<devices::EstopContact>& estop) {
+  const auto& start = m.world.starts[t.start_index];
   std::string s =
-      "trial,session,start,cycles,outcome,sim_time_s,cost,seed,estop_cause,estop_x_m,estop_y_m,estop_heading_deg\n";
-  for (std::size_t i = 0; i < r.trials.size(); ++i) {
-    const TrialRecord& t = r.trials[i];
-    const auto& start = m.world.starts[t.start_index];
-    s += fmt::format("{},{},{},{},{},{},{},{},", t.trial, csv_field(m.plan.sessions[t.session].name),
-                     csv_field(start.name.empty() ? std::to_string(t.start_index + 1) : start.name), t.result.cycles,
-                     to_string(t.result.outcome), exact_seconds(t.result.duration), t.result.cost, m.seed);
-    if (i < r.estops.size() && r.estops[i])
-      s += fmt::format("{},{:.3f},{:.3f},{:.1f}\n", csv_field(r.estops[i]->object), r.estops[i]->point.x(),
-                       r.estops[i]->point.y(), devices::to_deg(r.estops[i]->robot.heading_rad) + 0.0);
-    else
-      s += ",,,\n";
-  }
-  return s;
+      fmt::format("{},{},{},{},{},{},{},{},", t.trial, csv_field(m.plan.sessions[t.session].name),
+                  csv_field(start.name.empty() ? std::to_string(t.start_index + 1) : start.name), t.result.cycles,
+                  to_string(t.result.outcome), exact_seconds(t.result.duration), t.result.cost, m.seed);
+  if (estop)
+    return s +
+        fmt::format("{},{:.3f},{:.3f},{:.1f}\n", csv_field(estop->object), estop->point.x(), estop->point.y(),
+                    devices::to_deg(estop->robot.heading_rad) + 0.0);
+  return s + ",,,\n";
 }
+
+std::optional<TrialRecord> parse_trial_row(const dsl::ScenarioModel& m, std::string_view row) {
+  const std::vector<std::string> f = csv_split(row);
+  if (f.size() != 12) return std::nullopt;
+  const auto whole = [](const std::string& text, auto& v) {
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    return ec == std::errc{} && end == text.data() + text.size();
+  };
+  TrialRecord t;
+  if (!whole(f[0], t.trial) || !whole(f[3], t.result.cycles) || !whole(f[6], t.result.cost)) return std::nullopt;
+  const auto [session, in_session] = m.plan.locate(t.trial);
+  t.session = session;
+  if (t.trial == 0 || t.trial > m.plan.trials() || m.plan.sessions[session].name != f[1]) return std::nullopt;
+  t.start_index = m.plan.sessions[session].start_for(in_session);
+  const auto& start = m.world.starts[t.start_index];
+  if (f[2] != (start.name.empty() ? std::to_string(t.start_index + 1) : start.name)) return std::nullopt;
+  bool known = false;
+  for (const Outcome o : {Outcome::goal, Outcome::timeout, Outcome::estop, Outcome::link_failure})
+    if (f[4] == to_string(o)) {
+      t.result.outcome = o;
+      known = true;
+    }
+  // sim_time_s: whole seconds, a point, nine digits of nanoseconds (exact_seconds).
+  const std::size_t point = f[5].find('.');
+  std::int64_t seconds = 0, nanos = 0;
+  if (!known || point == std::string::npos || f[5].size() != point + 10 || !whole(f[5].substr(0, point), seconds) ||
+      !whole(f[5].substr(point + 1), nanos) || seconds < 0)
+    return std::nullopt;
+  t.result.duration = SimTime::from_ns(seconds * 1'000'000'000 + nanos);
+  // What the record writes again must be the row (the seed column included): nothing is lost.
+  std::string again = trial_row(m, t, std::nullopt);
+  again.pop_back();
+  const std::vector<std::string> g = csv_split(again);
+  for (std::size_t i = 0; i < 8; ++i)
+    if (g[i] != f[i]) return std::nullopt;
+  return t;
+}
+
+std::string trials_csv(const RunResult& r) { return r.trials_csv; }
 
 std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std::uint32_t u) {
   const RuleBase& rb = agent.learners()[u].rules();
@@ -374,14 +488,18 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
 
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,
                                                               bool expert) {
-  std::vector<std::pair<std::string, std::string>> files = {{"trials.csv", trials_csv(m, r)}};
+  const auto streamed = [&](std::string_view name) {
+    return std::any_of(r.streamed.begin(), r.streamed.end(), [&](const auto& f) { return f.first == name; });
+  };
+  std::vector<std::pair<std::string, std::string>> files;
+  if (!streamed("trials.csv")) files.emplace_back("trials.csv", r.trials_csv);
   for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u)
     files.emplace_back("rules-" + m.arch.modules[u].name + ".csv", rules_csv(m, *r.agent, u));
   files.emplace_back("summary.json", summary_json(m, r, expert));
   files.emplace_back("learning-curve.svg", learning_curve_svg(m, r.trials));
-  if (!r.trajectory_csv.empty()) files.emplace_back("trajectory.csv", r.trajectory_csv);
-  if (!r.path.empty()) {
-    files.emplace_back("path.csv", path_csv(r.path));
+  if (r.trajectory && !streamed("trajectory.csv")) files.emplace_back("trajectory.csv", r.trajectory_csv);
+  if (r.path) {
+    if (!streamed("path.csv")) files.emplace_back("path.csv", path_csv(r.path_points));
     std::vector<std::uint32_t> shown;
     for (const std::uint32_t t : r.path_trials) {
       const auto trial = t == 0 ? static_cast<std::uint32_t>(r.trials.size()) : t;
@@ -393,7 +511,7 @@ std::vector<std::pair<std::string, std::string>> output_files(const dsl::Scenari
       which += (i == 0 ? "" : i + 1 == shown.size() ? " and " : ", ") + std::to_string(shown[i]);
     files.emplace_back(
         "path.svg",
-        path_svg(m, r.path, shown,
+        path_svg(m, r.path_points, shown,
                  fmt::format("{}: paths of trial{} {} (Fig. 6.6)", m.name, shown.size() == 1 ? "" : "s", which)));
   }
   return files;

@@ -23,24 +23,39 @@ namespace dqlcs::app {
 /// policy instead: greedy, no learning, Q = 0 for the expert's action and 1 for the others.
 DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert = false);
 
-/// Collects learner updates in memory (for trajectory.csv).
-class TrajectoryRecorder final : public UpdateObserver {
-public:
-  void on_update(const UpdateRecord& r) override;
-  std::string csv;
-};
+/// trajectory.csv's header; a row per learner update (RunSettings::trajectory).
+inline constexpr std::string_view kTrajectoryCsvHeader =
+    "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after,sensors,inputs\n";
+std::string trajectory_row(const UpdateRecord& r);
+
+/// trials.csv's header; a row per trial (see trials_csv).
+inline constexpr std::string_view kTrialsCsvHeader =
+    "trial,session,start,cycles,outcome,sim_time_s,cost,seed,estop_cause,estop_x_m,estop_y_m,estop_heading_deg\n";
+std::string trial_row(const dsl::ScenarioModel& m, const TrialRecord& t,
+                      const std::optional<devices::EstopContact>& estop);
+/// A trials.csv row read back (what a resumed run's earlier trials were); nullopt when it is not
+/// one of `m`'s.
+std::optional<TrialRecord> parse_trial_row(const dsl::ScenarioModel& m, std::string_view row);
 
 struct RunResult {
+  /// Every trial's record: the 40 bytes a trial that summary.json and learning-curve.svg are
+  /// computed from, the only thing a run holds that grows with its length.
   std::vector<TrialRecord> trials;
   devices::LinkCounters counters; ///< link and device counters summed over the trials
   std::unique_ptr<DqlcsAgent> agent;
-  std::string trajectory_csv;             ///< empty unless asked for
-  std::vector<PathPoint> path;            ///< empty unless asked for
+  bool trajectory = false; ///< trajectory.csv was recorded
+  bool path = false;       ///< path.csv was recorded
+  /// Without RunSettings::stream_dir, the files that grow with the run, whole: trials.csv, and
+  /// trajectory.csv when recorded.
+  std::string trials_csv, trajectory_csv;
+  /// Without stream_dir, every point of path.csv; with it, the points of the trials path.svg draws.
+  std::vector<PathPoint> path_points;
   std::vector<std::uint32_t> path_trials; ///< the trials path.svg draws (RunSettings::path_trials)
-  std::string command;                    ///< RunSettings::command
-  std::string load_rules_file;            ///< RunSettings::load_rules_file, and its bytes' SHA-256
+  /// With stream_dir: the files the run wrote as it went, each as (its name in the set, where it is).
+  std::vector<std::pair<std::string, std::string>> streamed;
+  std::string command;         ///< RunSettings::command
+  std::string load_rules_file; ///< RunSettings::load_rules_file, and its bytes' SHA-256
   std::string load_rules_sha256;
-  std::vector<std::optional<devices::EstopContact>> estops; ///< per trial: what its E-stop came close to
 };
 
 /// A rule base read from a file, for the modules it names (dqlcs-rules format, see rules_io.hpp).
@@ -62,11 +77,19 @@ struct RunSettings {
   std::string load_rules_sha256;          ///< the SHA-256 of its bytes, for summary.json
   /// Called after every trial (progress output).
   std::function<void(const TrialRecord&)> on_trial;
+  /// Where trials.csv, trajectory.csv and path.csv are written as the run goes, so that memory
+  /// does not grow with them (named `stream_prefix` + the name; RunResult::streamed lists them).
+  /// Empty: they are kept in RunResult.
+  std::string stream_dir;
+  std::string stream_prefix;
   /// Continue a run from its state after trial `resume->done` (a checkpoint's) instead of from
-  /// the first trial; `start_from` is not applied again, the state's rule bases stand.
+  /// the first trial; `start_from` is not applied again, the state's rule bases stand. The files
+  /// in stream_dir are cut back to the state's marks and continued; the earlier trials' records
+  /// are read back from trials.csv.
   const RunState* resume = nullptr;
-  /// With `on_checkpoint`: after every checkpoint_every-th trial but the last, it is handed the
-  /// run's state, all that a resumed run needs to continue exactly.
+  /// With `on_checkpoint` (and stream_dir): after every checkpoint_every-th trial but the last,
+  /// it is handed the run's state, all that a resumed run needs to continue exactly, the files
+  /// in stream_dir written to the disk as far as it counts them.
   std::uint32_t checkpoint_every = 0;
   std::function<void(const RunState&)> on_checkpoint;
 };
@@ -80,8 +103,8 @@ std::string counters_json(const devices::LinkCounters& c);
 /// The output files' contents.
 /// trials.csv: trial,session,start,cycles,outcome,sim_time_s,cost,seed, and for a trial an E-stop
 /// ended, estop_cause,estop_x_m,estop_y_m,estop_heading_deg (the object, its nearest point, the
-/// robot's heading).
-std::string trials_csv(const dsl::ScenarioModel& m, const RunResult& r);
+/// robot's heading). Of a run kept in memory.
+std::string trials_csv(const RunResult& r);
 /// Per classifier: whether it is the best of its condition, the first of lowest Q among the
 /// classifiers with the same condition (the `best` column of the rule tables).
 std::vector<bool> best_of_condition(const RuleBase& rb);
@@ -94,7 +117,8 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
 
 /// The files `dqlcs run` writes, in order: trials.csv, one rules-<module>.csv per module,
 /// summary.json, learning-curve.svg and, when the run recorded them, trajectory.csv, path.csv and
-/// path.svg (trials 1 and 17, as Fig. 6.6, or as many of them as ran).
+/// path.svg (trials 1 and 17, as Fig. 6.6, or as many of them as ran); those the run streamed
+/// (RunResult::streamed) left out.
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,
                                                               bool expert);
 

@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cstdint>
-#include <vector>
 
 namespace dqlcs::app {
 namespace {
@@ -21,41 +20,56 @@ constexpr std::uint32_t rotr(std::uint32_t x, int n) { return (x >> n) | (x << (
 
 } // namespace
 
-std::string sha256_hex(std::string_view bytes) {
-  std::array<std::uint32_t, 8> h = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                    0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-  std::vector<std::uint8_t> msg(bytes.begin(), bytes.end());
-  const std::uint64_t bits = static_cast<std::uint64_t>(bytes.size()) * 8;
-  msg.push_back(0x80);
-  while (msg.size() % 64 != 56) msg.push_back(0);
-  for (int i = 7; i >= 0; --i) msg.push_back(static_cast<std::uint8_t>(bits >> (8 * i)));
+void Sha256::block(const std::uint8_t* p) {
   std::array<std::uint32_t, 64> w{};
-  for (std::size_t block = 0; block < msg.size(); block += 64) {
-    for (std::size_t i = 0; i < 16; ++i)
-      w[i] = std::uint32_t{msg[block + 4 * i]} << 24 | std::uint32_t{msg[block + 4 * i + 1]} << 16 |
-          std::uint32_t{msg[block + 4 * i + 2]} << 8 | std::uint32_t{msg[block + 4 * i + 3]};
-    for (std::size_t i = 16; i < 64; ++i) {
-      const std::uint32_t s0 = rotr(w[i - 15], 7) ^ rotr(w[i - 15], 18) ^ (w[i - 15] >> 3);
-      const std::uint32_t s1 = rotr(w[i - 2], 17) ^ rotr(w[i - 2], 19) ^ (w[i - 2] >> 10);
-      w[i] = w[i - 16] + s0 + w[i - 7] + s1;
-    }
-    std::array<std::uint32_t, 8> v = h;
-    for (std::size_t i = 0; i < 64; ++i) {
-      const std::uint32_t s1 = rotr(v[4], 6) ^ rotr(v[4], 11) ^ rotr(v[4], 25);
-      const std::uint32_t ch = (v[4] & v[5]) ^ (~v[4] & v[6]);
-      const std::uint32_t t1 = v[7] + s1 + ch + kRound[i] + w[i];
-      const std::uint32_t s0 = rotr(v[0], 2) ^ rotr(v[0], 13) ^ rotr(v[0], 22);
-      const std::uint32_t maj = (v[0] & v[1]) ^ (v[0] & v[2]) ^ (v[1] & v[2]);
-      const std::uint32_t t2 = s0 + maj;
-      v = {t1 + t2, v[0], v[1], v[2], v[3] + t1, v[4], v[5], v[6]};
-    }
-    for (std::size_t i = 0; i < 8; ++i) h[i] += v[i];
+  for (std::size_t i = 0; i < 16; ++i)
+    w[i] = std::uint32_t{p[4 * i]} << 24 | std::uint32_t{p[4 * i + 1]} << 16 | std::uint32_t{p[4 * i + 2]} << 8 |
+        std::uint32_t{p[4 * i + 3]};
+  for (std::size_t i = 16; i < 64; ++i) {
+    const std::uint32_t s0 = rotr(w[i - 15], 7) ^ rotr(w[i - 15], 18) ^ (w[i - 15] >> 3);
+    const std::uint32_t s1 = rotr(w[i - 2], 17) ^ rotr(w[i - 2], 19) ^ (w[i - 2] >> 10);
+    w[i] = w[i - 16] + s0 + w[i - 7] + s1;
   }
+  std::array<std::uint32_t, 8> v = h_;
+  for (std::size_t i = 0; i < 64; ++i) {
+    const std::uint32_t s1 = rotr(v[4], 6) ^ rotr(v[4], 11) ^ rotr(v[4], 25);
+    const std::uint32_t ch = (v[4] & v[5]) ^ (~v[4] & v[6]);
+    const std::uint32_t t1 = v[7] + s1 + ch + kRound[i] + w[i];
+    const std::uint32_t s0 = rotr(v[0], 2) ^ rotr(v[0], 13) ^ rotr(v[0], 22);
+    const std::uint32_t maj = (v[0] & v[1]) ^ (v[0] & v[2]) ^ (v[1] & v[2]);
+    const std::uint32_t t2 = s0 + maj;
+    v = {t1 + t2, v[0], v[1], v[2], v[3] + t1, v[4], v[5], v[6]};
+  }
+  for (std::size_t i = 0; i < 8; ++i) h_[i] += v[i];
+}
+
+Sha256& Sha256::update(std::string_view bytes) {
+  bytes_ += bytes.size();
+  for (const char c : bytes) {
+    pending_[fill_++] = static_cast<std::uint8_t>(c);
+    if (fill_ == 64) {
+      block(pending_.data());
+      fill_ = 0;
+    }
+  }
+  return *this;
+}
+
+std::string Sha256::hex() const {
+  Sha256 done = *this; // padding: 0x80, zeros to 56 mod 64, the length in bits
+  const std::uint64_t bits = bytes_ * 8;
+  done.update(std::string_view("\x80", 1));
+  while (done.fill_ != 56) done.update(std::string_view("\0", 1));
+  std::string length;
+  for (int i = 7; i >= 0; --i) length += static_cast<char>(static_cast<std::uint8_t>(bits >> (8 * i)));
+  done.update(length);
   static constexpr char kHex[] = "0123456789abcdef";
   std::string out;
-  for (const std::uint32_t x : h)
+  for (const std::uint32_t x : done.h_)
     for (int i = 28; i >= 0; i -= 4) out += kHex[(x >> i) & 0xF];
   return out;
 }
+
+std::string sha256_hex(std::string_view bytes) { return Sha256().update(bytes).hex(); }
 
 } // namespace dqlcs::app

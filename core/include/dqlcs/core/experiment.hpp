@@ -102,6 +102,10 @@ std::vector<TrialRecord> run_experiment(World& world, Agent& agent, const Experi
                                         const std::function<void(const TrialRecord&)>& on_trial = {},
                                         const std::function<bool()>& stop = {}, std::uint32_t done = 0);
 
+/// As run_experiment, keeping nothing: each trial is only handed to `on_trial`.
+void run_trials(World& world, Agent& agent, const ExperimentPlan& plan,
+                const std::function<void(const TrialRecord&)>& on_trial, const std::function<bool()>& stop = {},
+                std::uint32_t done = 0);
 /// Mean cycles of trials first..last (1-based, inclusive) in `records`.
 double mean_cycles(const std::vector<TrialRecord>& records, std::uint32_t first, std::uint32_t last);
 
