@@ -101,6 +101,9 @@ add_test(NAME outputs.read_by_python_csv
 add_test(NAME run.resume_after_kill
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/resume-after-kill.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR})
 set_tests_properties(run.resume_after_kill PROPERTIES TIMEOUT 300)
+add_test(NAME run.disk_full_leaves_the_previous_set
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/disk-full.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR})
+set_tests_properties(run.disk_full_leaves_the_previous_set PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 # The reference's examples, each put in place of its section in the reference's whole scenario,
 # pass `dqlcs check` (Python 3.11's tomllib, from tools/setup.sh's python3).

@@ -439,7 +439,18 @@ bool apply_override(toml::table& doc, const Override& o, std::string& error) {
   for (auto dot = rest.find('.'); dot != std::string_view::npos; dot = rest.find('.')) {
     const std::string part(rest.substr(0, dot));
     rest.remove_prefix(dot + 1);
-    if (!t->contains(part)) t->insert(part, toml::table{});
+    if (!t->contains(part)) {
+      // An array of tables is entered by name: one the scenario lacks has no entry to set.
+      if (part == "sessions" || part == "modules" || part == "starts") {
+        error =
+            fmt::format("cannot set {}: the scenario has no [[{}]] to name an entry of{}", o.key, part,
+                        part == "sessions" && doc.contains("trials") ? "; it is one session, [trials]: set trials.<key>"
+                            : part == "modules" && doc.contains("learner") ? "; it has one [learner]: set learner.<key>"
+                                                                           : "");
+        return false;
+      }
+      t->insert(part, toml::table{});
+    }
     if (toml::array* arr = t->get(part)->as_array()) {
       const auto next = rest.find('.');
       if (next == std::string_view::npos) {

@@ -82,6 +82,18 @@ TEST_CASE("dsl overrides: a name that is not in the list is an error that lists 
   CHECK(r.errors[0].message.find("unknown key 'trails'") != std::string::npos);
 }
 
+TEST_CASE("dsl overrides: an entry of a list the scenario does not have says what it has instead", "[dsl]") {
+  auto r = load_scenario(approach(), kApproach, {{"sessions.main.trials", "5"}});
+  REQUIRE_FALSE(r.ok());
+  REQUIRE(r.errors.size() == 1); // not also "sessions must be an array" from a table it made up
+  CHECK(r.errors[0].message ==
+        "cannot set sessions.main.trials: the scenario has no [[sessions]] to name an entry "
+        "of; it is one session, [trials]: set trials.<key>");
+  r = load_scenario(approach(), kApproach, {{"modules.approach.epsilon", "0.1"}});
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.errors[0].message.find("no [[modules]] to name an entry of; it has one [learner]") != std::string::npos);
+}
+
 TEST_CASE("dsl overrides: a module name that would leave the output folder is refused", "[dsl]") {
   const auto r = load_scenario(modular(), kModular, {{"modules.combiner.name", "x/y"}});
   REQUIRE_FALSE(r.ok());
