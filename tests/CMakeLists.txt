@@ -32,6 +32,7 @@ add_executable(dqlcs_tests
   tools/path_test.cpp
   tools/dol_test.cpp
   tools/sweep_test.cpp
+  tools/shard_test.cpp
   tools/report_test.cpp
   tools/checkpoint_test.cpp
   tools/aliasing_test.cpp
@@ -104,6 +105,12 @@ set_tests_properties(run.resume_after_kill PROPERTIES TIMEOUT 300)
 add_test(NAME run.disk_full_leaves_the_previous_set
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/disk-full.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR})
 set_tests_properties(run.disk_full_leaves_the_previous_set PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+add_test(NAME sweep.shards_merge_to_one_sweep
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/shards.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep.shards_merge_to_one_sweep PROPERTIES TIMEOUT 600)
+add_test(NAME sweep.slurm_cluster_recipe
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/slurm-cluster.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep.slurm_cluster_recipe PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS slow)
 
 # The reference's examples, each put in place of its section in the reference's whole scenario,
 # pass `dqlcs check` (Python 3.11's tomllib, from tools/setup.sh's python3).

@@ -3,7 +3,7 @@
 # Usage: tools/setup.sh        (as root on Debian 12; uses sudo when not root)
 set -euo pipefail
 pkgs=(g++ cmake ninja-build git libeigen3-dev catch2 libfmt-dev libtomlplusplus-dev libcli11-dev libbenchmark-dev libsystemc-dev
-      clang libclang-rt-14-dev clang-format python3 chromium time gnuplot-nox) # clang: the tree must build with it too; libclang-rt-14-dev: libFuzzer for tests/fuzz; clang-format: the style test; python3: the tests that read the outputs and the reference as a script would; chromium: the test that opens the report page as a reader would; time: tools/bench; gnuplot-nox: the test that runs the README's plotting line
+      clang libclang-rt-14-dev clang-format python3 chromium time gnuplot-nox slurm-wlm munge parallel) # clang: the tree must build with it too; libclang-rt-14-dev: libFuzzer for tests/fuzz; clang-format: the style test; python3: the tests that read the outputs and the reference as a script would; chromium: the test that opens the report page as a reader would; time: tools/bench; gnuplot-nox: the test that runs the README's plotting line; slurm-wlm, munge, parallel: the cluster recipes' tests (tools/cluster/)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -17,4 +17,14 @@ SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
+# slurm-wlm and munge would start their daemons as they install, where an init system lets them;
+# the tests start daemons of their own (ports, key and socket of their own), so none is started
+# here: a policy-rc.d that refuses, for the time of the install, unless the machine has one.
+policy=/usr/sbin/policy-rc.d
+if [ ! -e "$policy" ]; then
+  printf '#!/bin/sh\n# tools/setup.sh: no service starts while dqlcs installs its packages\nexit 101\n' |
+    $SUDO tee "$policy" >/dev/null
+  $SUDO chmod 755 "$policy"
+  trap '$SUDO rm -f "$policy"' EXIT
+fi
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -80,8 +80,8 @@ bool replaceable(const fs::path& dir) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) return true;
   if (fs::is_empty(dir, ec)) return true;
-  for (const char* mark :
-       {kManifestFile, "summary.json", "sweep.json", "report.json", "calibration.csv", "checkpoint.dqlcs"})
+  for (const char* mark : {kManifestFile, "summary.json", "sweep.json", "report.json", "calibration.csv",
+                           "checkpoint.dqlcs", "shard.dqlcs"})
     if (fs::exists(dir / mark, ec)) return true;
   return false;
 }
@@ -284,7 +284,13 @@ std::optional<OutputDir> OutputDir::open(const std::string& dir, std::string& er
                         dir, kManifestFile);
     return std::nullopt;
   }
-  const bool created = fs::create_directories(p, ec);
+  // The topmost folder this call creates: it and those under it go again if left empty.
+  fs::path created;
+  for (fs::path a = p.lexically_normal(); !a.empty() && !fs::exists(a, ec); a = a.parent_path()) {
+    created = a;
+    if (a == a.parent_path()) break;
+  }
+  fs::create_directories(p, ec);
   if (ec) {
     error = fmt::format("--out {}: cannot create it: {}", dir, ec.message());
     return std::nullopt;
@@ -307,7 +313,7 @@ std::optional<OutputDir> OutputDir::open(const std::string& dir, std::string& er
     ::close(fd);
     return std::nullopt;
   }
-  return OutputDir(dir, fd, created);
+  return OutputDir(dir, fd, created.string());
 }
 
 OutputDir& OutputDir::operator=(OutputDir&& o) noexcept {
@@ -315,7 +321,7 @@ OutputDir& OutputDir::operator=(OutputDir&& o) noexcept {
     release();
     dir_ = std::move(o.dir_);
     fd_ = std::exchange(o.fd_, -1);
-    created_ = std::exchange(o.created_, false);
+    created_ = std::exchange(o.created_, {});
   }
   return *this;
 }
@@ -323,7 +329,11 @@ OutputDir& OutputDir::operator=(OutputDir&& o) noexcept {
 void OutputDir::release() {
   if (fd_ < 0) return;
   std::error_code ec;
-  if (created_ && fs::is_empty(dir_, ec)) fs::remove(dir_, ec);
+  if (!created_.empty()) // a failed run leaves no empty folder behind, nor the parents it made
+    for (fs::path d = fs::path(dir_).lexically_normal(); !d.empty() && fs::is_empty(d, ec); d = d.parent_path()) {
+      fs::remove(d, ec);
+      if (d == fs::path(created_) || ec) break;
+    }
   ::close(fd_); // closing releases the lock
   fd_ = -1;
 }

@@ -103,12 +103,12 @@ void write_file_atomically(const std::string& path, const std::string& contents)
 /// --out, checked and locked for the life of the object (an advisory lock on the folder).
 class OutputDir {
 public:
-  /// Creates `dir` when missing (and removes it again, if still empty, when released: a failed
-  /// run leaves no empty folder behind). Nullopt with `error` when it is not a folder, cannot be written,
-  /// holds files dqlcs did not write, or another dqlcs process holds its lock.
+  /// Creates `dir` when missing (and removes it again, if still empty, when released, with the
+  /// parents it made: a failed run leaves no empty folder behind). Nullopt with `error` when it is not a folder, cannot
+  /// be written, holds files dqlcs did not write, or another dqlcs process holds its lock.
   static std::optional<OutputDir> open(const std::string& dir, std::string& error);
   OutputDir(OutputDir&& o) noexcept
-      : dir_(std::move(o.dir_)), fd_(std::exchange(o.fd_, -1)), created_(std::exchange(o.created_, false)) {}
+      : dir_(std::move(o.dir_)), fd_(std::exchange(o.fd_, -1)), created_(std::exchange(o.created_, {})) {}
   OutputDir& operator=(OutputDir&& o) noexcept;
   OutputDir(const OutputDir&) = delete;
   ~OutputDir();
@@ -117,11 +117,12 @@ public:
   void replace(const std::vector<std::pair<std::string, std::string>>& files) const { write_output_set(dir_, files); }
 
 private:
-  OutputDir(std::string dir, int fd, bool created) : dir_(std::move(dir)), fd_(fd), created_(created) {}
+  OutputDir(std::string dir, int fd, std::string created)
+      : dir_(std::move(dir)), fd_(fd), created_(std::move(created)) {}
   void release();
   std::string dir_;
   int fd_ = -1;
-  bool created_ = false; ///< this object made the folder
+  std::string created_; ///< the topmost folder of dir_'s path this object made (empty: none)
 };
 
 } // namespace dqlcs::app

@@ -25,17 +25,9 @@ namespace dqlcs::app {
 
 const char* const kToolVersion = "dqlcs 0.3.0";
 
-namespace {
+namespace {} // namespace
 
-/// What a finished run leaves behind: enough to aggregate, nothing of its learners or world.
-struct RunDigest {
-  std::vector<double> metrics;
-  std::vector<std::pair<std::uint32_t, Outcome>> trials; ///< cycles and outcome of each trial
-  std::vector<std::vector<Classifier>> rules;            ///< per ModuleOverSeeds, the final rule base
-  std::vector<std::vector<bool>> best;
-};
-
-void merge(ScenarioSweep& s, std::size_t seed_index, RunDigest&& d) {
+void add_run(ScenarioSweep& s, std::size_t seed_index, RunDigest&& d) {
   if (seed_index != s.per_seed.rows()) throw std::logic_error("sweep: runs merged out of seed order");
   s.per_seed.append(d.metrics);
   if (seed_index == 0)
@@ -64,6 +56,8 @@ void merge(ScenarioSweep& s, std::size_t seed_index, RunDigest&& d) {
     }
   }
 }
+
+namespace {
 
 /// "p [q1–q3]" of a column, "never" for infinite values.
 std::string cell(const std::vector<double>& values, bool rate = false) {
@@ -204,8 +198,8 @@ void write_seeds_csv(std::ostream& out, const ScenarioSweep& s) {
   }
 }
 
-std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, const std::vector<std::uint64_t>& seeds,
-                                 const SweepSettings& settings) {
+std::vector<ScenarioSweep> begin_sweep(const std::vector<dsl::ScenarioModel>& models,
+                                       const std::vector<std::uint64_t>& seeds, const SweepSettings& settings) {
   std::vector<ScenarioSweep> out(models.size());
   for (std::size_t i = 0; i < models.size(); ++i) {
     ScenarioSweep& s = out[i];
@@ -234,6 +228,46 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
       s.rules.push_back(std::move(mod));
     }
   }
+  return out;
+}
+
+RunDigest run_digest(const ScenarioSweep& s, std::uint64_t seed, const SweepSettings& settings,
+                     const std::string& keep_run) {
+  dsl::ScenarioModel m = s.model;
+  m.set_seed(seed);
+  const ProbeSpec spec = settings.probe ? settings.probe(m) : ProbeSpec{};
+  std::unique_ptr<RunProbe> probe = spec.make ? spec.make() : nullptr;
+  RunSettings rs;
+  rs.observer = probe.get();
+  const RunResult r = run_scenario(m, rs);
+  RunDigest d;
+  d.metrics = run_metrics(m, r.trials, settings.metrics);
+  if (probe) {
+    const auto extra = probe->values(m, r);
+    if (extra.size() != spec.names.size()) throw std::logic_error("sweep: a probe gave the wrong number of values");
+    d.metrics.insert(d.metrics.end(), extra.begin(), extra.end());
+  }
+  d.trials.reserve(r.trials.size());
+  for (const auto& t : r.trials) d.trials.emplace_back(t.result.cycles, t.result.outcome);
+  for (const auto& mod : s.rules) {
+    const RuleBase& rb = r.agent->learners()[mod.module].rules();
+    d.rules.push_back(rb.rules());
+    d.best.push_back(best_of_condition(rb));
+  }
+  if (!keep_run.empty()) write_output_set(keep_run, output_files(m, r, false));
+  return d;
+}
+
+void end_sweep(std::vector<ScenarioSweep>& out, const SweepSettings& settings) {
+  for (auto& s : out) {
+    RngStream rng(0, "bootstrap.curve." + s.model.name);
+    for (auto& p : s.curve) p.median_ci = bootstrap_median_ci(p.cycles, settings.bootstrap, rng);
+  }
+}
+
+std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, const std::vector<std::uint64_t>& seeds,
+                                 const SweepSettings& settings) {
+  std::vector<ScenarioSweep> out = begin_sweep(models, seeds, settings);
   const std::size_t tasks = models.size() * seeds.size();
   std::size_t next = 0, merged = 0;
   std::map<std::size_t, RunDigest> pending; // finished runs waiting for their turn to merge
@@ -250,35 +284,14 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
       const std::size_t i = k / seeds.size();
       const std::size_t j = k % seeds.size();
       try {
-        dsl::ScenarioModel m = out[i].model;
-        m.set_seed(seeds[j]);
-        const ProbeSpec spec = settings.probe ? settings.probe(m) : ProbeSpec{};
-        std::unique_ptr<RunProbe> probe = spec.make ? spec.make() : nullptr;
-        RunSettings rs;
-        rs.observer = probe.get();
-        const RunResult r = run_scenario(m, rs);
-        RunDigest d;
-        d.metrics = run_metrics(m, r.trials, settings.metrics);
-        if (probe) {
-          const auto extra = probe->values(m, r);
-          if (extra.size() != spec.names.size())
-            throw std::logic_error("sweep: a probe gave the wrong number of values");
-          d.metrics.insert(d.metrics.end(), extra.begin(), extra.end());
-        }
-        d.trials.reserve(r.trials.size());
-        for (const auto& t : r.trials) d.trials.emplace_back(t.result.cycles, t.result.outcome);
-        for (const auto& mod : out[i].rules) {
-          const RuleBase& rb = r.agent->learners()[mod.module].rules();
-          d.rules.push_back(rb.rules());
-          d.best.push_back(best_of_condition(rb));
-        }
-        if (!settings.keep_runs.empty())
-          write_output_set(fmt::format("{}/runs/seed-{}", settings.keep_runs.at(i), seeds[j]),
-                           output_files(m, r, false));
+        RunDigest d =
+            run_digest(out[i], seeds[j], settings,
+                       settings.keep_runs.empty() ? std::string()
+                                                  : fmt::format("{}/runs/seed-{}", settings.keep_runs.at(i), seeds[j]));
         const std::lock_guard<std::mutex> g(lock);
         pending.emplace(k, std::move(d));
         for (auto it = pending.find(merged); it != pending.end(); it = pending.find(merged)) {
-          merge(out[merged / seeds.size()], merged % seeds.size(), std::move(it->second));
+          add_run(out[merged / seeds.size()], merged % seeds.size(), std::move(it->second));
           pending.erase(it);
           ++merged;
         }
@@ -290,10 +303,7 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
   };
   run_on_threads(settings.jobs, tasks, worker);
   if (failure) std::rethrow_exception(failure);
-  for (auto& s : out) {
-    RngStream rng(0, "bootstrap.curve." + s.model.name);
-    for (auto& p : s.curve) p.median_ci = bootstrap_median_ci(p.cycles, settings.bootstrap, rng);
-  }
+  end_sweep(out, settings);
   return out;
 }
 

@@ -102,6 +102,24 @@ struct ScenarioSweep {
   std::vector<std::uint32_t> example_cycles; ///< cycles of each trial of the first seed's run
 };
 
+/// What a finished run leaves behind: enough to aggregate, nothing of its learners or world.
+struct RunDigest {
+  std::vector<double> metrics;                           ///< in the scenario's MetricColumns order
+  std::vector<std::pair<std::uint32_t, Outcome>> trials; ///< cycles and outcome of each trial
+  std::vector<std::vector<Classifier>> rules;            ///< per ModuleOverSeeds, the final rule base
+  std::vector<std::vector<bool>> best;                   ///< per ModuleOverSeeds, best_of_condition
+};
+
+/// The steps of sweep(), for runs made elsewhere (shards, `dqlcs merge`): the scenarios'
+/// aggregates, empty; one run's digest (its `dqlcs run` files written into `keep_run` when
+/// given); a digest added, in seed order; the curve's bootstrap intervals, after the last run.
+std::vector<ScenarioSweep> begin_sweep(const std::vector<dsl::ScenarioModel>& models,
+                                       const std::vector<std::uint64_t>& seeds, const SweepSettings& settings);
+RunDigest run_digest(const ScenarioSweep& s, std::uint64_t seed, const SweepSettings& settings,
+                     const std::string& keep_run = {});
+void add_run(ScenarioSweep& s, std::size_t seed_index, RunDigest&& d);
+void end_sweep(std::vector<ScenarioSweep>& out, const SweepSettings& settings);
+
 /// Runs every scenario with every seed. Throws what a run throws.
 std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, const std::vector<std::uint64_t>& seeds,
                                  const SweepSettings& settings);
