@@ -715,6 +715,15 @@ int sweep_shard(const SweepArgs& a, SweepInputs& in) {
   } else {
     dqlcs::app::write_file_atomically(manifest_file, dqlcs::app::shard_manifest_text(manifest));
   }
+  // A shard killed mid-write (SIGKILL) leaves a run's temporary file, never a partial run: the
+  // lock says no other process writes here, so they go.
+  for (const auto& m : in.models) {
+    const fs::path runs = fs::path(a.out) / "runs" / m.name;
+    std::error_code ec;
+    if (fs::is_directory(runs, ec))
+      for (const auto& e : fs::directory_iterator(runs))
+        if (e.path().filename().string().find(".dqlcs-tmp-") != std::string::npos) fs::remove(e.path(), ec);
+  }
   auto rows = dqlcs::app::begin_sweep(in.models, in.seeds, in.settings);
   const auto mine = dqlcs::app::shard_runs(in.models, in.seeds.size(), manifest.index, manifest.count);
   const auto file_of = [&](std::size_t k) {

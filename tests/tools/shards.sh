@@ -1,8 +1,9 @@
 #!/bin/sh
 # Sweep shards on one machine: four shards merged equal one sweep byte for byte; a doctored set of
 # shard folders (a run missing, a run twice, a damaged run, a scenario edited since) is refused
-# with the file named, writing nothing; a shard stopped by SIGTERM loses no finished run, and
-# resumed it merges to the same files; the GNU parallel recipe gives the same files too.
+# with the file named, writing nothing; a shard stopped by SIGTERM loses no finished run, one
+# killed by SIGKILL leaves no partial run, and resumed either merges to the same files; the GNU
+# parallel recipe gives the same files too, here and through its --sshlogin path.
 # Usage: shards.sh DQLCS SOURCE_DIR
 set -eu
 dqlcs=$1
@@ -77,7 +78,30 @@ grep -q "were done" resumed.txt || fail "unexpected resume output: $(cat resumed
 diff -r long long-merged || fail "the resumed shard's merge differs from one sweep's"
 echo "stopped by SIGTERM ($(cut -c1-90 err)...), resumed: identical"
 
-# The GNU parallel recipe.
+# Killed outright (SIGKILL: no chance to tidy up), then resumed.
+rm -rf long-1
+"$dqlcs" sweep scenarios/thesis/seek_goal_modular.toml --seeds 1-200 --shard 1/2 --out long-1 --jobs 2 >/dev/null 2>&1 &
+pid=$!
+i=0
+while [ "$(ls long-1/runs/seek_goal_modular 2>/dev/null | wc -l)" -lt 5 ]; do
+  i=$((i + 1))
+  [ $i -lt 3000 ] || fail "the shard wrote no runs"
+  sleep 0.01
+done
+kill -9 $pid
+wait $pid 2>/dev/null || true
+"$dqlcs" sweep scenarios/thesis/seek_goal_modular.toml --seeds 1-200 --shard 1/2 --out long-1 --resume >/dev/null
+if ls -a long-1/runs/seek_goal_modular | grep -v '\.run$' | grep -qv '^\.\.\{0,1\}$'; then
+  fail "the resumed shard left a killed one's temporary file"
+fi
+rm -rf long-merged
+"$dqlcs" merge long-0 long-1 --out long-merged >/dev/null
+diff -r long long-merged || fail "the shard resumed after SIGKILL merges to other files"
+echo "killed with SIGKILL, resumed: identical"
+
+# The GNU parallel recipe, here and through its ssh path (':' is this machine to parallel).
 "$src/tools/cluster/parallel-sweep.sh" --shards 3 --dir par --dqlcs "$dqlcs" -- "$@" >/dev/null
 diff -r whole par/merged || fail "the GNU parallel recipe's files differ from one sweep's"
-echo "tools/cluster/parallel-sweep.sh: identical"
+"$src/tools/cluster/parallel-sweep.sh" --shards 2 --dir par-ssh --dqlcs "$dqlcs" --sshlogin 2/: -- "$@" >/dev/null
+diff -r whole par-ssh/merged || fail "the GNU parallel recipe over --sshlogin gives other files"
+echo "tools/cluster/parallel-sweep.sh: identical, also with --sshlogin"
