@@ -2,6 +2,7 @@ add_library(dqlcs_core
   src/scheduler.cpp
   src/rng.cpp
   src/sensor_packet.cpp
+  src/bba.cpp
   src/classifier.cpp
   src/qlcs.cpp
   src/task.cpp

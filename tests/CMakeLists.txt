@@ -7,6 +7,7 @@ add_executable(dqlcs_tests
   core/scheduler_test.cpp
   core/rng_test.cpp
   core/sensor_packet_test.cpp
+  core/bba_test.cpp
   core/classifier_test.cpp
   core/qlcs_test.cpp
   core/task_test.cpp

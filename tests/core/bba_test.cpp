@@ -1,0 +1,153 @@
+// Holland's LCS economy (§3.4–§3.8): one tick worked by hand, the bucket brigade's payment to a
+// supplier and its support, pass-through, specificity, and the conservation of strength.
+#include "dqlcs/core/bba.hpp"
+#include "dqlcs/core/rng.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace dqlcs;
+
+namespace {
+
+BbaClassifier rule(std::vector<const char*> conditions, const char* action, bool external, double strength) {
+  BbaClassifier c;
+  for (const char* cond : conditions) c.conditions.push_back(*Condition::parse(cond));
+  c.action = *Condition::parse(action);
+  c.external = external;
+  c.strength = strength;
+  return c;
+}
+
+/// Draws handed out in order, as a roulette wheel would take them.
+struct Draws {
+  std::vector<double> values;
+  std::size_t next = 0;
+  double operator()() { return values.at(next++); }
+};
+
+} // namespace
+
+TEST_CASE("bba: specificity is the specified condition bits over l times k (eq. 3.4)", "[core]") {
+  CHECK(specificity(rule({"1#0#"}, "0000", true, 1)) == 0.5);
+  CHECK(specificity(rule({"11##", "####"}, "0000", true, 1)) == 0.25);
+  CHECK(specificity(rule({"####"}, "0000", true, 1)) == 0.0);
+  CHECK(specificity(rule({"1010", "0101"}, "0000", true, 1)) == 1.0);
+}
+
+TEST_CASE("bba: one tick by hand: bids, the roulette draw, the taxes and the payment for the detectors' message",
+          "[core]") {
+  // 1010 on the board: 1### (P 1/4, S 10) bids 0.25 and 10## (P 1/2, S 20) bids 1.0; 0### is not
+  // eligible. A draw of 0.5 lands at 0.625 of the wheel's 1.25: past the first bid, so 10## wins.
+  const std::vector<BbaClassifier> rules{rule({"1###"}, "0#1#", true, 10), rule({"10##"}, "1111", true, 20),
+                                         rule({"0###"}, "0000", false, 10)};
+  const BbaParams p{.board_size = 1, .bid = 0.1, .head_tax = 0.01, .bid_tax = 0.02, .producer_tax = 0.05};
+  BucketBrigade lcs(4, rules, p);
+  Draws draws{{0.5}};
+  const BbaTick t = lcs.tick(0b1010, std::ref(draws));
+  CHECK(t.eligible == std::vector<std::uint32_t>{0, 1});
+  REQUIRE(t.bids.size() == 2);
+  CHECK(t.bids[0] == Approx(0.25));
+  CHECK(t.bids[1] == Approx(1.0));
+  CHECK(t.winners == std::vector<std::uint32_t>{1});
+  CHECK(t.effector == std::vector<std::uint32_t>{0b1111});
+  // Head tax 1% of everyone; bid tax 2% of the bidders; the winner's producer tax 5% for its one
+  // win; it pays its bid of 1.0 for the detectors' message, which leaves the economy.
+  const auto& s = lcs.classifiers();
+  CHECK(s[0].strength == Approx(10 - 0.1 - 0.2));
+  CHECK(s[1].strength == Approx(20 - 1.0 - 0.2 - 0.4 - 1.0));
+  CHECK(s[2].strength == Approx(10 - 0.1));
+  CHECK(lcs.total_taxes() == Approx(2.0));
+  CHECK(lcs.total_paid_to_detectors() == Approx(1.0));
+  CHECK(s[1].wins == 1);
+  // The payoff goes to the one that posted the external message.
+  const auto paid = lcs.payoff(5.0);
+  REQUIRE(paid.size() == 1);
+  CHECK(paid[0].classifier == 1);
+  CHECK(s[1].strength == Approx(17.4 + 5.0));
+
+  // The other draw: 0.1 lands inside the first bid. And with q = 2, both win, without replacement.
+  BucketBrigade again(4, rules, p);
+  Draws low{{0.1}};
+  CHECK(again.tick(0b1010, std::ref(low)).winners == std::vector<std::uint32_t>{0});
+  BbaParams two = p;
+  two.board_size = 2;
+  BucketBrigade both(4, rules, two);
+  Draws d2{{0.5, 0.99}};
+  CHECK(both.tick(0b1010, std::ref(d2)).winners == std::vector<std::uint32_t>{1, 0});
+}
+
+TEST_CASE("bba: a consumer pays its supplier its bid, with the supplier's winning bid as support, and '#' passes "
+          "the message through",
+          "[core]") {
+  // a (1###) posts 0111 as an internal message; next tick z (0111) matches it: its support is a's
+  // winning bid 0.25, so it bids 0.1 × 1 × 8 × 1.25 = 1.0, wins, and pays it all to a.
+  const std::vector<BbaClassifier> rules{rule({"1###"}, "0111", false, 10), rule({"0111"}, "1#00", true, 8)};
+  BucketBrigade lcs(4, rules, {.board_size = 1, .bid = 0.1});
+  Draws draws{{0.3, 0.9}};
+  const BbaTick t1 = lcs.tick(0b1010, std::ref(draws));
+  CHECK(t1.winners == std::vector<std::uint32_t>{0});
+  CHECK(t1.effector.empty());
+  CHECK(lcs.board() == std::vector<BbaMessage>{{0b0111, 1}});
+  CHECK(lcs.classifiers()[0].strength == Approx(9.75));
+  const BbaTick t2 = lcs.tick(0b1010, std::ref(draws));
+  REQUIRE(t2.bids.size() == 2);
+  CHECK(t2.bids[0] == Approx(0.1 * 0.25 * 9.75)); // a again, on the detectors' message: no support
+  CHECK(t2.bids[1] == Approx(1.0));
+  CHECK(t2.winners == std::vector<std::uint32_t>{1});
+  CHECK(t2.effector == std::vector<std::uint32_t>{0b1100}); // 1#00 with the 1 of 0111 passed through
+  CHECK(lcs.classifiers()[0].strength == Approx(10.75));
+  CHECK(lcs.classifiers()[1].strength == Approx(7.0));
+  CHECK(lcs.board().empty());
+  lcs.end_trial();
+  CHECK(lcs.board().empty());
+}
+
+TEST_CASE("bba: over a long run, strength changes by the payoff minus the taxes minus the detectors' share, and "
+          "only winners pay",
+          "[core]") {
+  RngStream rng(11, "bba.test");
+  std::vector<BbaClassifier> rules;
+  const auto symbol = [&] { return "01#"[rng.uniform_int(0, 2)]; };
+  for (int i = 0; i < 40; ++i) {
+    std::string c1(5, '#'), c2(5, '#'), a(5, '#');
+    for (auto* s : {&c1, &c2, &a})
+      for (char& ch : *s) ch = symbol();
+    std::vector<std::string> conds{c1};
+    if (i % 3 == 0) conds.push_back(c2);
+    BbaClassifier r;
+    for (const auto& c : conds) r.conditions.push_back(*Condition::parse(c));
+    r.action = *Condition::parse(a);
+    r.external = i % 2 == 0;
+    r.strength = 5.0 + static_cast<double>(i);
+    rules.push_back(r);
+  }
+  const BbaParams p{.board_size = 3, .bid = 0.2, .head_tax = 0.005, .bid_tax = 0.01, .producer_tax = 0.002};
+  BucketBrigade lcs(5, rules, p);
+  double start = 0.0, changes = 0.0;
+  for (const auto& r : rules) start += r.strength;
+  for (int k = 0; k < 3000; ++k) {
+    const BbaTick t = lcs.tick(static_cast<std::uint32_t>(rng.uniform_int(0, 31)), [&] { return rng.uniform01(); });
+    for (const auto& a : t.accounts) {
+      changes += a.after - a.before;
+      if (a.bid_paid > 0.0) CHECK(std::find(t.winners.begin(), t.winners.end(), a.classifier) != t.winners.end());
+      CHECK(a.after >= 0.0);
+    }
+    for (const auto& a : lcs.payoff(rng.uniform_real(-2.0, 3.0))) changes += a.after - a.before;
+    if (k % 50 == 49) lcs.end_trial();
+  }
+  double end = 0.0;
+  for (const auto& r : lcs.classifiers()) end += r.strength;
+  const double expected = lcs.total_payoff() - lcs.total_taxes() - lcs.total_paid_to_detectors();
+  CHECK(end - start == Approx(changes).epsilon(1e-9));
+  CHECK(end - start == Approx(expected).epsilon(1e-9));
+  CHECK(lcs.total_taxes() > 0.0);
+}
+
+TEST_CASE("bba: rules whose conditions or action differ from the message length are refused (§3.6.2)", "[core]") {
+  CHECK_THROWS(BucketBrigade(4, {rule({"1###"}, "011", true, 1)}, {}));
+  CHECK_THROWS(BucketBrigade(4, {rule({"1###", "11"}, "0111", true, 1)}, {}));
+  CHECK_THROWS(BucketBrigade(4, {rule({"1###"}, "0111", true, 1)}, {.board_size = 1, .bid = 1.5}));
+}
