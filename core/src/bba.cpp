@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace dqlcs {
 
@@ -50,6 +51,40 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
     if (m.size() != rules_[i].conditions.size()) continue;
     t.eligible.push_back(i);
     matched.push_back(std::move(m));
+  }
+  // Covering (§3.7.1): a message no classifier matches gets one that does (cover detector); a
+  // board that only internal actions would answer gets one with an external action for the
+  // detectors' message (cover effector).
+  if (params_.cover && (t.eligible.empty() || std::none_of(t.eligible.begin(), t.eligible.end(), [&](std::uint32_t i) {
+                          return rules_[i].external;
+                        }))) {
+    const bool detector = t.eligible.empty();
+    const std::uint32_t message = board.back().bits;
+    std::string condition;
+    for (int b = bits_ - 1; b >= 0; --b) {
+      const char bit = (message >> b) & 1U ? '1' : '0';
+      condition += detector && params_.cover_hash > 0.0 && draw() < params_.cover_hash ? '#' : bit;
+    }
+    std::string action;
+    for (int b = bits_ - 1; b >= 0; --b) action += draw() < 0.5 ? '0' : '1';
+    BbaClassifier c;
+    c.conditions.push_back(*Condition::parse(condition));
+    c.action = *Condition::parse(action);
+    c.external = true;
+    c.strength = params_.initial_strength;
+    const BbaBirth birth =
+        place(std::move(c), detector ? BbaBirth::By::cover_detector : BbaBirth::By::cover_effector, t.eligible);
+    const auto gone = std::find(t.eligible.begin(), t.eligible.end(), birth.classifier);
+    if (gone != t.eligible.end()) { // every classifier was eligible: the weakest of them made room
+      matched.erase(matched.begin() + (gone - t.eligible.begin()));
+      t.eligible.erase(gone);
+    }
+    for (auto& msg : board)
+      if (birth.died && msg.supplier == birth.classifier + 1) msg.supplier = 0; // its supplier is gone
+    const auto at = std::lower_bound(t.eligible.begin(), t.eligible.end(), birth.classifier);
+    matched.insert(matched.begin() + (at - t.eligible.begin()), std::vector<std::size_t>{board.size() - 1});
+    t.eligible.insert(at, birth.classifier);
+    t.births.push_back(birth);
   }
   // The suppliers each eligible classifier would pay: those of its matched messages, each once.
   const auto suppliers_of = [&](std::size_t e) {
@@ -140,7 +175,105 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
   for (const std::size_t e : won) last_bid_[t.eligible[e]] = t.bids[e];
   internal_ = std::move(next_internal);
   last_external_ = std::move(external);
+  // Step 7: the genetic algorithm, on its schedule.
+  if (params_.ga_period > 0 && ++ticks_ % params_.ga_period == 0)
+    for (auto& b : genetic_step(draw)) t.births.push_back(std::move(b));
   return t;
+}
+
+BbaBirth BucketBrigade::place(BbaClassifier c, BbaBirth::By by, const std::vector<std::uint32_t>& keep) {
+  BbaBirth birth;
+  birth.by = by;
+  born_total_ += c.strength;
+  if (params_.capacity == 0 || rules_.size() < params_.capacity) {
+    birth.classifier = static_cast<std::uint32_t>(rules_.size());
+    rules_.push_back(std::move(c));
+    last_bid_.push_back(0.0);
+    return birth;
+  }
+  // The weakest not kept (first on ties); the weakest of all when every one is kept.
+  std::optional<std::uint32_t> weakest;
+  for (int pass = 0; pass < 2 && !weakest; ++pass)
+    for (std::uint32_t i = 0; i < rules_.size(); ++i) {
+      if (pass == 0 && std::find(keep.begin(), keep.end(), i) != keep.end()) continue;
+      if (!weakest || rules_[i].strength < rules_[*weakest].strength) weakest = i;
+    }
+  const std::uint32_t i = *weakest;
+  birth.classifier = i;
+  died_total_ += rules_[i].strength;
+  birth.died = std::move(rules_[i]);
+  rules_[i] = std::move(c);
+  last_bid_[i] = 0.0;
+  // What the dead classifier posted is paid for to no one, and earns it no payoff.
+  for (auto& msg : internal_)
+    if (msg.supplier == i + 1) msg.supplier = 0;
+  last_external_.erase(std::remove(last_external_.begin(), last_external_.end(), i), last_external_.end());
+  return birth;
+}
+
+namespace {
+
+/// A classifier's genome: its conditions, then its action, as symbols.
+std::string genome(const BbaClassifier& c) {
+  std::string g;
+  for (const auto& cond : c.conditions) g += cond.to_string();
+  return g + c.action.to_string();
+}
+
+BbaClassifier from_genome(const std::string& g, const BbaClassifier& shape) {
+  BbaClassifier c;
+  std::size_t at = 0;
+  for (const auto& cond : shape.conditions) {
+    c.conditions.push_back(*Condition::parse(g.substr(at, cond.length)));
+    at += cond.length;
+  }
+  c.action = *Condition::parse(g.substr(at));
+  c.external = shape.external;
+  return c;
+}
+
+} // namespace
+
+std::vector<BbaBirth> BucketBrigade::genetic_step(const std::function<double()>& draw) {
+  if (rules_.size() < 2) return {};
+  const auto roulette = [&](std::optional<std::uint32_t> except) {
+    double total = 0.0;
+    for (std::uint32_t i = 0; i < rules_.size(); ++i)
+      if (i != except) total += rules_[i].strength;
+    const double r = draw() * total;
+    std::uint32_t pick = except == 0U ? 1U : 0U;
+    double acc = 0.0;
+    for (std::uint32_t i = 0; i < rules_.size(); ++i) {
+      if (i == except || rules_[i].strength <= 0.0) continue;
+      pick = i;
+      acc += rules_[i].strength;
+      if (r < acc) break;
+    }
+    return pick;
+  };
+  const std::uint32_t p1 = roulette(std::nullopt);
+  const std::uint32_t p2 = roulette(p1);
+  // Offspring of the same shape as their parents (the genomes are as long when the conditions
+  // are as many; otherwise each child keeps its own parent's shape and no crossing is done).
+  std::string g1 = genome(rules_[p1]), g2 = genome(rules_[p2]);
+  if (draw() < params_.crossover && g1.size() == g2.size() && g1.size() >= 2) {
+    const auto point =
+        std::min(g1.size() - 1, 1 + static_cast<std::size_t>(draw() * static_cast<double>(g1.size() - 1)));
+    for (std::size_t k = point; k < g1.size(); ++k) std::swap(g1[k], g2[k]);
+  }
+  for (std::string* g : {&g1, &g2})
+    for (char& ch : *g)
+      if (draw() < params_.mutation) {
+        const char* others = ch == '0' ? "1#" : ch == '1' ? "0#" : "01";
+        ch = others[draw() < 0.5 ? 0 : 1];
+      }
+  const double strength = (rules_[p1].strength + rules_[p2].strength) / 2.0;
+  BbaClassifier c1 = from_genome(g1, rules_[p1]), c2 = from_genome(g2, rules_[p2]);
+  c1.strength = c2.strength = strength;
+  std::vector<BbaBirth> births;
+  births.push_back(place(std::move(c1), BbaBirth::By::genetic, {p1, p2}));
+  births.push_back(place(std::move(c2), BbaBirth::By::genetic, {p1, p2, births.front().classifier}));
+  return births;
 }
 
 std::vector<BbaEntry> BucketBrigade::payoff(double amount) {

@@ -105,8 +105,8 @@ TEST_CASE("bba: a consumer pays its supplier its bid, with the supplier's winnin
   CHECK(lcs.board().empty());
 }
 
-TEST_CASE("bba: over a long run, strength changes by the payoff minus the taxes minus the detectors' share, and "
-          "only winners pay",
+TEST_CASE("bba: over a long run with rule discovery, strength changes by the payoff minus the taxes minus the "
+          "detectors' share, plus births, minus deaths, and only winners pay",
           "[core]") {
   RngStream rng(11, "bba.test");
   std::vector<BbaClassifier> rules;
@@ -124,7 +124,12 @@ TEST_CASE("bba: over a long run, strength changes by the payoff minus the taxes 
     r.strength = 5.0 + static_cast<double>(i);
     rules.push_back(r);
   }
-  const BbaParams p{.board_size = 3, .bid = 0.2, .head_tax = 0.005, .bid_tax = 0.01, .producer_tax = 0.002};
+  BbaParams p{.board_size = 3, .bid = 0.2, .head_tax = 0.005, .bid_tax = 0.01, .producer_tax = 0.002};
+  // Rule discovery on, in a list of at most 44: births and deaths enter the balance too.
+  p.capacity = 44;
+  p.cover = true;
+  p.ga_period = 25;
+  p.mutation = 0.05;
   BucketBrigade lcs(5, rules, p);
   double start = 0.0, changes = 0.0;
   for (const auto& r : rules) start += r.strength;
@@ -140,10 +145,96 @@ TEST_CASE("bba: over a long run, strength changes by the payoff minus the taxes 
   }
   double end = 0.0;
   for (const auto& r : lcs.classifiers()) end += r.strength;
-  const double expected = lcs.total_payoff() - lcs.total_taxes() - lcs.total_paid_to_detectors();
-  CHECK(end - start == Approx(changes).epsilon(1e-9));
+  const double expected =
+      lcs.total_payoff() - lcs.total_taxes() - lcs.total_paid_to_detectors() + lcs.total_born() - lcs.total_died();
+  CHECK(lcs.classifiers().size() == 44);
+  CHECK(lcs.total_died() > 0.0);
   CHECK(end - start == Approx(expected).epsilon(1e-9));
+  CHECK(end - start == Approx(changes + lcs.total_born() - lcs.total_died()).epsilon(1e-9)); // the accounts add up
   CHECK(lcs.total_taxes() > 0.0);
+}
+
+TEST_CASE("bba: the cover detector makes a matching rule from the draws when nothing matches the message", "[core]") {
+  BbaParams p{.board_size = 1, .bid = 0.1};
+  p.cover = true;
+  BucketBrigade lcs(4, {rule({"0###"}, "0000", true, 10)}, p);
+  // Condition bits of 1010 from the left: '#' where the draw is below 1/3; action bits: 0 below 1/2.
+  Draws draws{{0.9, 0.1, 0.9, 0.9, 0.2, 0.7, 0.7, 0.2, 0.5}};
+  const BbaTick t = lcs.tick(0b1010, std::ref(draws));
+  REQUIRE(t.births.size() == 1);
+  CHECK(t.births[0].by == BbaBirth::By::cover_detector);
+  CHECK(t.births[0].classifier == 1);
+  CHECK_FALSE(t.births[0].died);
+  const auto& born = lcs.classifiers()[1];
+  CHECK(born.conditions[0].to_string() == "1#10");
+  CHECK(born.action.to_string() == "0110");
+  CHECK(born.external);
+  CHECK(t.winners == std::vector<std::uint32_t>{1});
+  CHECK(t.effector == std::vector<std::uint32_t>{0b0110});
+  CHECK(lcs.total_born() == 10.0);
+  CHECK(draws.next == draws.values.size());
+}
+
+TEST_CASE("bba: the cover effector answers a board only internal actions match; at capacity a birth replaces the "
+          "weakest",
+          "[core]") {
+  BbaParams p{.board_size = 1, .bid = 0.1};
+  p.cover = true;
+  BucketBrigade lcs(4, {rule({"1###"}, "0000", false, 10)}, p);
+  Draws draws{{0.7, 0.2, 0.7, 0.2, 0.99}}; // the action's bits, then the wheel: 0.25 vs 1.0
+  const BbaTick t = lcs.tick(0b1010, std::ref(draws));
+  REQUIRE(t.births.size() == 1);
+  CHECK(t.births[0].by == BbaBirth::By::cover_effector);
+  CHECK(lcs.classifiers()[1].conditions[0].to_string() == "1010"); // the message itself
+  CHECK(lcs.classifiers()[1].action.to_string() == "1010");
+  CHECK(t.eligible == std::vector<std::uint32_t>{0, 1});
+  CHECK(t.winners == std::vector<std::uint32_t>{1});
+
+  p.capacity = 2;
+  p.cover_hash = 0.0; // no draws for the condition
+  BucketBrigade full(4, {rule({"0###"}, "0000", true, 5), rule({"01##"}, "0000", true, 3)}, p);
+  Draws d2{{0.2, 0.2, 0.2, 0.2, 0.5}};
+  const BbaTick t2 = full.tick(0b1010, std::ref(d2));
+  REQUIRE(t2.births.size() == 1);
+  CHECK(t2.births[0].classifier == 1);
+  REQUIRE(t2.births[0].died);
+  CHECK(t2.births[0].died->strength == 3.0);
+  CHECK(full.classifiers().size() == 2);
+  CHECK(full.classifiers()[1].conditions[0].to_string() == "1010");
+  CHECK(full.total_died() == 3.0);
+}
+
+TEST_CASE("bba: the genetic step: parents by strength, crossover at the drawn point, mutation, the weakest "
+          "replaced",
+          "[core]") {
+  BbaParams p{.board_size = 1, .bid = 0.1};
+  p.capacity = 4;
+  p.mutation = 0.2;
+  BucketBrigade lcs(4,
+                    {rule({"11##"}, "0000", true, 6), rule({"00##"}, "1111", true, 3),
+                     rule({"####"}, "####", true, 0.5), rule({"1010"}, "0101", true, 0.5)},
+                    p);
+  // Parents: 0.1 of the wheel's 10 is in X (6); then 0.5 of the others' 4 is in Y (3). Crossed
+  // (0.2 < 1) at 1 + floor(0.5 × 7) = 4: the actions swap. The first symbol of the first child
+  // mutates (0.1 < 0.2), to the second of the others of '1': '#'. Nothing else mutates.
+  std::vector<double> v{0.1, 0.5, 0.2, 0.5, 0.1, 0.7};
+  v.insert(v.end(), 15, 0.9);
+  Draws draws{v};
+  const auto births = lcs.genetic_step(std::ref(draws));
+  CHECK(draws.next == v.size());
+  REQUIRE(births.size() == 2);
+  CHECK(births[0].classifier == 2); // the weakest, first on ties
+  CHECK(births[1].classifier == 3);
+  const auto& c = lcs.classifiers();
+  CHECK(c[2].conditions[0].to_string() == "#1##");
+  CHECK(c[2].action.to_string() == "1111");
+  CHECK(c[3].conditions[0].to_string() == "00##");
+  CHECK(c[3].action.to_string() == "0000");
+  CHECK(c[2].strength == 4.5);
+  CHECK(c[3].strength == 4.5);
+  CHECK(c[0].conditions[0].to_string() == "11##"); // the parents stay
+  CHECK(lcs.total_born() == 9.0);
+  CHECK(lcs.total_died() == 1.0);
 }
 
 TEST_CASE("bba: rules whose conditions or action differ from the message length are refused (§3.6.2)", "[core]") {

@@ -1,8 +1,8 @@
 #pragma once
 // Holland's learning classifier system (§3.1–§3.8): a message board, classifiers with one or more
 // conditions, bidding by strength, specificity and support (eq. 3.3–3.5), rule taxes and the
-// bucket brigade (§3.6). This is the economy alone, one tick at a time; the robot's host, the
-// scenario keys and rule discovery build on it (the Holland issue, in parts).
+// bucket brigade (§3.6), with rule discovery (§3.7: covering and the genetic algorithm). This is
+// the learner alone, one tick at a time; the robot's host and the scenario keys build on it.
 //
 // A tick, as §3.8 steps it: the detector message joins the internal messages the last tick's
 // winners left on the board (step 1); every classifier whose conditions are all matched, each by
@@ -22,6 +22,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 namespace dqlcs {
@@ -51,6 +52,15 @@ struct BbaParams {
   double head_tax = 0.0;        ///< fraction of S every classifier pays every tick
   double bid_tax = 0.0;         ///< fraction of S every bidder pays
   double producer_tax = 0.0;    ///< fraction of S a winner pays for each of its wins so far
+  // Rule discovery (§3.7): off by default, as a list of every rule needs none.
+  std::uint32_t capacity =
+      0;              ///< n (eq. 3.2): at most this many classifiers; a birth then replaces the weakest (0: no bound)
+  bool cover = false; ///< the cover-detector and cover-effector operators (§3.7.1)
+  double cover_hash = 1.0 / 3.0;  ///< chance that a covering condition's bit is '#'
+  double initial_strength = 10.0; ///< a covering classifier's strength
+  std::uint32_t ga_period = 0;    ///< a genetic step after every this many ticks (§3.7.2; 0: none)
+  double crossover = 1.0;         ///< chance that the two offspring are crossed
+  double mutation = 0.01;         ///< chance that a symbol of an offspring changes
 };
 
 /// One classifier's account in one tick (what trajectory.csv will show).
@@ -63,7 +73,16 @@ struct BbaEntry {
   double payoff = 0.0;
 };
 
+/// A classifier made by rule discovery, and the one it took the place of.
+struct BbaBirth {
+  enum class By : std::uint8_t { cover_detector, cover_effector, genetic };
+  By by = By::cover_detector;
+  std::uint32_t classifier = 0;      ///< its place in the list
+  std::optional<BbaClassifier> died; ///< what was there before (nullopt: the list grew)
+};
+
 struct BbaTick {
+  std::vector<BbaBirth> births;        ///< covering (before the bids) and the genetic step (after)
   std::vector<std::uint32_t> eligible; ///< 0-based, in list order
   std::vector<double> bids;            ///< per eligible
   std::vector<std::uint32_t> winners;  ///< in the order drawn
@@ -77,22 +96,37 @@ public:
   BucketBrigade(std::uint8_t message_bits, std::vector<BbaClassifier> classifiers, BbaParams params);
 
   /// One execution cycle for the detector message `detected`. `draw` gives uniform numbers in
-  /// [0, 1) for the roulette wheel, one a winner.
+  /// [0, 1), taken in this order: covering's (a condition's bits, from the leftmost, one each
+  /// while `cover_hash` > 0; then the action's), the roulette wheel's, one a winner, and the
+  /// genetic step's (see genetic_step).
   BbaTick tick(std::uint32_t detected, const std::function<double()>& draw);
   /// The environment's payoff for the last tick's external messages, in equal shares to the
   /// classifiers that posted them; its accounts.
   std::vector<BbaEntry> payoff(double amount);
   /// A trial's end: the board is wiped, no support carries over.
   void end_trial();
+  /// The genetic algorithm's step (§3.7.2), which tick() runs every `ga_period` ticks: two
+  /// parents drawn in proportion to strength (two draws, the second among the others); with
+  /// chance `crossover` (a draw), their genomes (conditions, then action) swap tails at a point
+  /// drawn over 1..L−1; each symbol of each offspring, in order, changes with chance `mutation`
+  /// (a draw; a second picks which of the other two symbols); each offspring, with the parents'
+  /// mean strength, takes the place of the weakest classifier (first on ties) that is neither a
+  /// parent nor the other offspring, or grows the list while it is below capacity.
+  std::vector<BbaBirth> genetic_step(const std::function<double()>& draw);
 
   [[nodiscard]] const std::vector<BbaClassifier>& classifiers() const { return rules_; }
   [[nodiscard]] const std::vector<BbaMessage>& board() const { return internal_; }
-  /// Since construction: payoff received, taxes paid, bids paid for detector messages.
+  /// Since construction: payoff received, taxes paid, bids paid for detector messages, and the
+  /// strength that rule discovery brought in with births and took out with deaths.
   [[nodiscard]] double total_payoff() const { return payoff_total_; }
   [[nodiscard]] double total_taxes() const { return taxes_total_; }
   [[nodiscard]] double total_paid_to_detectors() const { return to_detectors_total_; }
+  [[nodiscard]] double total_born() const { return born_total_; }
+  [[nodiscard]] double total_died() const { return died_total_; }
 
 private:
+  /// Puts `c` in the list: appended below capacity, else in place of the weakest not in `keep`.
+  BbaBirth place(BbaClassifier c, BbaBirth::By by, const std::vector<std::uint32_t>& keep);
   std::uint8_t bits_;
   std::uint32_t mask_;
   std::vector<BbaClassifier> rules_;
@@ -100,7 +134,8 @@ private:
   std::vector<BbaMessage> internal_;         ///< the last winners' internal messages
   std::vector<double> last_bid_;             ///< per classifier: its winning bid last tick (0: it did not win)
   std::vector<std::uint32_t> last_external_; ///< who posted the last tick's external messages
-  double payoff_total_ = 0.0, taxes_total_ = 0.0, to_detectors_total_ = 0.0;
+  std::uint64_t ticks_ = 0;
+  double payoff_total_ = 0.0, taxes_total_ = 0.0, to_detectors_total_ = 0.0, born_total_ = 0.0, died_total_ = 0.0;
 };
 
 } // namespace dqlcs
