@@ -103,7 +103,24 @@ QUpdate Qlcs::update(std::uint32_t rule, double cost, std::optional<std::uint32_
     ++c.visits;
   }
   u.q_after = c.q;
+  if (params_.learning && params_.structural_weight > 0.0) {
+    const double rate = params_.structural_weight * params_.alpha;
+    const Condition& updated_condition = rules_[rule].condition;
+    const std::uint32_t action = rules_[rule].action;
+    for (std::size_t i = 0; i < rules_.size(); ++i) {
+      Classifier& k = rules_[i];
+      if (i == rule || k.action != action) continue;
+      const int d = symbol_distance(k.condition, updated_condition);
+      if (d >= 1 && d <= static_cast<int>(params_.structural_distance))
+        k.q = std::max(0.0, k.q + rate * (target - k.q));
+    }
+  }
   return u;
+}
+
+int symbol_distance(const Condition& a, const Condition& b) {
+  const std::uint32_t differ = (a.care ^ b.care) | (a.care & b.care & (a.bits ^ b.bits));
+  return __builtin_popcount(differ);
 }
 
 } // namespace dqlcs

@@ -14,7 +14,10 @@ double interpolate(std::uint64_t n, double p, At at) {
   const double pos = std::clamp(p, 0.0, 1.0) * static_cast<double>(n - 1);
   const auto i = static_cast<std::uint64_t>(pos);
   const double frac = pos - static_cast<double>(i);
-  return i + 1 < n ? at(i) * (1.0 - frac) + at(i + 1) * frac : at(i);
+  if (i + 1 >= n || frac == 0.0) return at(i);
+  const double lo = at(i), hi = at(i + 1);
+  if (std::isinf(lo) && lo == hi) return lo; // "never" between two nevers, not inf × 0 = NaN
+  return lo * (1.0 - frac) + hi * frac;
 }
 
 double median_of(std::vector<double>& v) {

@@ -227,6 +227,10 @@ void read_module(TableReader& r, ModuleSpec& m, bool in_modules) {
   r.number_into("epsilon", m.qlcs.epsilon, 0.0, 1.0);
   r.number_into("q_init", m.qlcs.q_init, 0.0, 1e12);
   r.boolean_into("learning", m.qlcs.learning);
+  r.number_into("structural_weight", m.qlcs.structural_weight, 0.0, 1.0);
+  std::int64_t distance = m.qlcs.structural_distance;
+  if (r.integer_into("structural_distance", distance, 1, kMaxConditionBits))
+    m.qlcs.structural_distance = static_cast<std::uint32_t>(distance);
   if (auto v = r.choice("rules", {"all", "cover"})) m.rules = *v;
 }
 

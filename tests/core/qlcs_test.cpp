@@ -154,3 +154,34 @@ TEST_CASE("qlcs: unused-string ties give each never-updated condition an output 
   q.set_ties(TieBreak::unused_string);
   CHECK(q.rules()[q.select(0b11)].action == 0b00);
 }
+
+TEST_CASE("qlcs: structural credit moves the close classifiers of the same action by w·α toward the target", "[core]") {
+  // 3-bit conditions, 2-bit actions. Update 000 → action 0 with cost 1, terminal: Q 0 → 0.5.
+  // With w = 0.5 and distance 1, the same action at 001, 010 and 100 moves 0.5 × 0.5 of the way:
+  // 0.25; 011 (two positions off) and the other actions stay at 0; visits count only the update.
+  QlcsParams p{0.5, 0.9, 0.0, 0.0, true};
+  p.structural_weight = 0.5;
+  p.structural_distance = 1;
+  Qlcs q("m", RuleBase::enumerate_all(3, 2, 0.0), p, RngStream(3, "m"));
+  const auto index = [](std::uint32_t state, std::uint32_t action) { return state * 4 + action; };
+  q.update(index(0b000, 0), 1.0, std::nullopt);
+  CHECK(q.rules()[index(0b000, 0)].q == 0.5);
+  for (const std::uint32_t s : {0b001U, 0b010U, 0b100U}) {
+    CHECK(q.rules()[index(s, 0)].q == 0.25);
+    CHECK(q.rules()[index(s, 0)].visits == 0);
+    CHECK(q.rules()[index(s, 1)].q == 0.0);
+  }
+  CHECK(q.rules()[index(0b011, 0)].q == 0.0);
+  CHECK(q.rules()[index(0b111, 0)].q == 0.0);
+
+  p.structural_distance = 2;
+  Qlcs wide("m", RuleBase::enumerate_all(3, 2, 0.0), p, RngStream(3, "m"));
+  wide.update(index(0b000, 0), 1.0, std::nullopt);
+  CHECK(wide.rules()[index(0b011, 0)].q == 0.25);
+  CHECK(wide.rules()[index(0b111, 0)].q == 0.0);
+
+  // A '#' differs from a bit: "0#1" is 1 from "001" and 2 from "000".
+  CHECK(symbol_distance(*Condition::parse("0#1"), *Condition::parse("001")) == 1);
+  CHECK(symbol_distance(*Condition::parse("0#1"), *Condition::parse("000")) == 2);
+  CHECK(symbol_distance(*Condition::parse("0#1"), *Condition::parse("0#1")) == 0);
+}

@@ -146,3 +146,17 @@ TEST_CASE("stats: the P2 estimate is exact for five values and close for many", 
   CHECK(q1.value() == Approx(quantile(v, 0.25)).margin(1.5));
   CHECK(q3.value() == Approx(quantile(v, 0.75)).margin(1.5));
 }
+
+TEST_CASE("stats: quantiles over 'never' (+inf) values are never NaN", "[core]") {
+  const double never = std::numeric_limits<double>::infinity();
+  const Summary all = summarize({never, never, never, never, never});
+  CHECK(all.median == never);
+  CHECK(all.q1 == never);
+  CHECK(all.q3 == never);
+  // An order statistic hit exactly next to a never: the statistic itself, not finite × 1 + inf × 0.
+  const Summary some = summarize({3.0, 5.0, never, never, never});
+  CHECK(some.q1 == 5.0);
+  CHECK(some.median == never);
+  CHECK(summarize({1.0, 2.0, 3.0, never}).median == 2.5);
+  CHECK(summarize({1.0, 2.0, never, never}).median == never);
+}

@@ -94,6 +94,22 @@ TEST_CASE("dsl: an out-of-range value is an error at the value", "[dsl]") {
   scenario_should_fail(t, where(t, "1.5"), "out of range");
 }
 
+TEST_CASE("dsl: structural credit's weight and distance reach the learner, and are checked where written", "[dsl]") {
+  const std::string ok =
+      replace(kBase, "epsilon = 0.1", "epsilon = 0.1\nstructural_weight = 0.25\nstructural_distance = 2");
+  const auto r = load_scenario(ok, "t.toml");
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  CHECK(r.value->arch.modules[0].params.structural_weight == 0.25);
+  CHECK(r.value->arch.modules[0].params.structural_distance == 2);
+  const std::string heavy = replace(kBase, "epsilon = 0.1", "epsilon = 0.1\nstructural_weight = 1.5");
+  scenario_should_fail(heavy, where(heavy, "structural_weight = 1.5", 20),
+                       "learner.structural_weight = 1.5 is out of range");
+  const std::string far = replace(kBase, "epsilon = 0.1", "epsilon = 0.1\nstructural_distance = 0");
+  scenario_should_fail(far, where(far, "structural_distance = 0", 22),
+                       "learner.structural_distance = 0 is out of range");
+}
+
 TEST_CASE("dsl: a missing required key is an error at its table", "[dsl]") {
   const std::string t = replace(kBase, "inputs = [\"middle.range\"]\n", "");
   scenario_should_fail(t, where(t, "[learner]"), "missing required key 'inputs' in [learner]");

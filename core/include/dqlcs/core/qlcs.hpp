@@ -28,7 +28,15 @@ struct QlcsParams {
   double q_init = 0.0;              ///< initial Q of every classifier (§5.3.6: 0)
   bool learning = true;             ///< false: Q-values are frozen, updates only report
   TieBreak ties = TieBreak::random; ///< among the lowest; a session may change it for a frozen module
+  /// Structural credit (§7, ours): each update also moves, by this fraction of α, the Q of every
+  /// classifier with the same action whose condition differs from the updated one's in 1 to
+  /// `structural_distance` positions (a symbol of {0,1,#} each). 0: none, the thesis.
+  double structural_weight = 0.0;
+  std::uint32_t structural_distance = 1;
 };
+
+/// Positions at which two conditions of one length hold different symbols ('#' counts as one).
+int symbol_distance(const Condition& a, const Condition& b);
 
 /// The outcome of one update of the classifier chosen in the previous clock cycle.
 struct QUpdate {
@@ -68,7 +76,9 @@ public:
   /// V(state) = lowest Q among the classifiers matching `state` (covering if none match).
   double value(std::uint32_t state);
   /// Step 10: Q(s,a) <- (1-α)Q(s,a) + α(c + γV(y)), V(y) = 0 when `next_state` is nullopt
-  /// (the goal was reached or the trial ended on the E-stop); the result is clamped at 0.
+  /// (the goal was reached or the trial ended on the E-stop); the result is clamped at 0. With
+  /// structural credit, the close classifiers then get Q <- Q + wα(c + γV(y) − Q), clamped at 0,
+  /// and no visit.
   QUpdate update(std::uint32_t rule, double cost, std::optional<std::uint32_t> next_state);
   /// The learner's own random stream (ε-greedy draws and ties), for a checkpoint.
   RngStream& rng() { return rng_; }
