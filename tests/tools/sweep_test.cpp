@@ -9,6 +9,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <limits>
+
 #include <cmath>
 #include <sstream>
 
@@ -229,4 +231,24 @@ TEST_CASE("compare: the same seeds give the same U, p and interval whatever the 
   const std::string svg = app::comparison_svg(app::sweep({a, b}, seeds, one), c1);
   CHECK(svg.find("<polygon") != std::string::npos); // the IQR bands
   CHECK(svg.find("approach_slow") != std::string::npos);
+}
+
+TEST_CASE("compare: a difference with a side that never reached the criterion reads as which side never did",
+          "[tools]") {
+  app::Comparison c;
+  c.metric = "criterion";
+  c.meaning = "trials";
+  c.seeds = 3;
+  c.scenarios = {{"a", 0, {10, 12, 14}}, {"b", 0, {std::numeric_limits<double>::infinity(), 20, 30}}};
+  app::PairComparison p;
+  p.a = 0;
+  p.b = 1;
+  p.median_difference = -std::numeric_limits<double>::infinity();
+  p.difference_ci = {-std::numeric_limits<double>::infinity(), -6.0};
+  p.better = "a";
+  c.pairs = {p};
+  const std::string text = app::format_comparison(c, app::Format::text);
+  INFO(text);
+  CHECK(text.find("b never [b never, -6.00]") != std::string::npos);
+  CHECK(text.find("-never [") == std::string::npos); // not "-never [-never, ...]"
 }

@@ -41,6 +41,12 @@ std::string num(double v) {
   return fmt::format("{:.2f}", v);
 }
 
+/// A difference a − b: infinite where one side never reached what the other did.
+std::string difference(double v) {
+  if (std::isinf(v)) return v > 0 ? "a never" : "b never";
+  return fmt::format("{:.2f}", v);
+}
+
 } // namespace
 
 namespace {
@@ -164,11 +170,11 @@ std::string format_comparison(const Comparison& c, Format f) {
   for (const auto& p : c.pairs) {
     const auto& a = c.scenarios[p.a].name;
     const auto& b = c.scenarios[p.b].name;
-    out += fmt::format(
-        "{:<{}} {:>10.1f} {:>9} {:>6.3f} {:<10} {:>26}  {}\n", a + " vs " + b, pair_w, p.test.u, p_value_text(p.test.p),
-        p.test.a12, a12_magnitude(p.test.a12),
-        fmt::format("{} [{}, {}]", num(p.median_difference), num(p.difference_ci.lo), num(p.difference_ci.hi)),
-        p.better.empty() ? "no significant difference" : p.better + " better");
+    out += fmt::format("{:<{}} {:>10.1f} {:>9} {:>6.3f} {:<10} {:>26}  {}\n", a + " vs " + b, pair_w, p.test.u,
+                       p_value_text(p.test.p), p.test.a12, a12_magnitude(p.test.a12),
+                       fmt::format("{} [{}, {}]", difference(p.median_difference), difference(p.difference_ci.lo),
+                                   difference(p.difference_ci.hi)),
+                       p.better.empty() ? "no significant difference" : p.better + " better");
   }
   out +=
       "\nU counts seed pairs (x from a, y from b) with x > y, ties ½; A12 = U / (n_a n_b), so A12 < 0.5 means a's "
