@@ -55,14 +55,18 @@ grep -q "shard 2/4 is missing" err || fail "a missing shard: $(cat err)"
 # A shard stopped by SIGTERM mid-way, then resumed.
 "$dqlcs" sweep scenarios/thesis/seek_goal_modular.toml --seeds 1-200 --out long >/dev/null
 "$dqlcs" sweep scenarios/thesis/seek_goal_modular.toml --seeds 1-200 --shard 0/2 --out long-0 >/dev/null
-"$dqlcs" sweep scenarios/thesis/seek_goal_modular.toml --seeds 1-200 --shard 1/2 --out long-1 --jobs 2 >/dev/null 2>err &
-pid=$!
-i=0
-while [ "$(ls long-1/runs/seek_goal_modular 2>/dev/null | wc -l)" -lt 5 ]; do
-  i=$((i + 1))
-  [ $i -lt 3000 ] || fail "the shard wrote no runs"
-  sleep 0.01
-done
+# Shard 1/2 started in the background, once it has written its first runs: its pid in $pid.
+start_long_shard() {
+  "$dqlcs" sweep scenarios/thesis/seek_goal_modular.toml --seeds 1-200 --shard 1/2 --out long-1 --jobs 2 >/dev/null 2>err &
+  pid=$!
+  i=0
+  while [ "$(ls long-1/runs/seek_goal_modular 2>/dev/null | wc -l)" -lt 5 ]; do
+    i=$((i + 1))
+    [ $i -lt 3000 ] || fail "the shard wrote no runs"
+    sleep 0.01
+  done
+}
+start_long_shard
 kill -TERM $pid
 status=0
 wait $pid || status=$?
@@ -80,14 +84,7 @@ echo "stopped by SIGTERM ($(cut -c1-90 err)...), resumed: identical"
 
 # Killed outright (SIGKILL: no chance to tidy up), then resumed.
 rm -rf long-1
-"$dqlcs" sweep scenarios/thesis/seek_goal_modular.toml --seeds 1-200 --shard 1/2 --out long-1 --jobs 2 >/dev/null 2>&1 &
-pid=$!
-i=0
-while [ "$(ls long-1/runs/seek_goal_modular 2>/dev/null | wc -l)" -lt 5 ]; do
-  i=$((i + 1))
-  [ $i -lt 3000 ] || fail "the shard wrote no runs"
-  sleep 0.01
-done
+start_long_shard
 kill -9 $pid
 wait $pid 2>/dev/null || true
 "$dqlcs" sweep scenarios/thesis/seek_goal_modular.toml --seeds 1-200 --shard 1/2 --out long-1 --resume >/dev/null
