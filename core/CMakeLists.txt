@@ -5,6 +5,7 @@ add_library(dqlcs_core
   src/bba.cpp
   src/classifier.cpp
   src/qlcs.cpp
+  src/learner.cpp
   src/task.cpp
   src/dqlcs.cpp
   src/experiment.cpp

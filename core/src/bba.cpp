@@ -35,6 +35,7 @@ BucketBrigade::BucketBrigade(std::uint8_t message_bits, std::vector<BbaClassifie
 
 BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()>& draw) {
   BbaTick t;
+  ++ticks_;
   // Step 1: the board, the detector message after the internal ones.
   std::vector<BbaMessage> board = internal_;
   board.push_back({detected & mask_, 0});
@@ -89,8 +90,15 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
   // The suppliers each eligible classifier would pay: those of its matched messages, each once.
   const auto suppliers_of = [&](std::size_t e) {
     std::vector<std::uint32_t> s;
-    for (const std::size_t msg : matched[e])
-      if (std::find(s.begin(), s.end(), board[msg].supplier) == s.end()) s.push_back(board[msg].supplier);
+    const auto add = [&](std::uint32_t supplier) {
+      if (std::find(s.begin(), s.end(), supplier) == s.end()) s.push_back(supplier);
+    };
+    for (const std::size_t msg : matched[e]) {
+      if (msg + 1 == board.size() && params_.environment_suppliers && !last_external_.empty())
+        for (const std::uint32_t i : last_external_) add(i + 1); // the detectors' message: who changed the world
+      else
+        add(board[msg].supplier);
+    }
     return s;
   };
   // Step 3: bids, eq. 3.3, support U from the suppliers' winning bids of the last tick; a bid
@@ -107,6 +115,12 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
   std::vector<std::size_t> left(t.eligible.size());
   for (std::size_t e = 0; e < left.size(); ++e) left[e] = e;
   std::vector<std::size_t> won; // indexes into eligible
+  if (!params_.learning) {      // frozen: the highest bids, first on ties
+    std::stable_sort(left.begin(), left.end(), [&](std::size_t a, std::size_t b) { return t.bids[a] > t.bids[b]; });
+    left.resize(std::min<std::size_t>(left.size(), params_.board_size));
+    won = left;
+    left.clear();
+  }
   while (!left.empty() && won.size() < params_.board_size) {
     double total = 0.0;
     for (const std::size_t e : left) total += t.bids[e];
@@ -138,6 +152,13 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
     } else {
       next_internal.push_back(msg);
     }
+  }
+  std::fill(last_bid_.begin(), last_bid_.end(), 0.0);
+  if (!params_.learning) {
+    for (const std::size_t e : won) last_bid_[t.eligible[e]] = t.bids[e];
+    internal_ = std::move(next_internal);
+    last_external_ = std::move(external);
+    return t;
   }
   // Step 6: credit, every amount from the strengths at the tick's start.
   std::vector<BbaEntry> acct(rules_.size());
@@ -171,12 +192,11 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
     taxes_total_ += a.taxes;
     if (a.after != a.before || a.bid_paid != 0.0 || a.received != 0.0) t.accounts.push_back(a);
   }
-  std::fill(last_bid_.begin(), last_bid_.end(), 0.0);
   for (const std::size_t e : won) last_bid_[t.eligible[e]] = t.bids[e];
   internal_ = std::move(next_internal);
   last_external_ = std::move(external);
   // Step 7: the genetic algorithm, on its schedule.
-  if (params_.ga_period > 0 && ++ticks_ % params_.ga_period == 0)
+  if (params_.ga_period > 0 && ticks_ % params_.ga_period == 0)
     for (auto& b : genetic_step(draw)) t.births.push_back(std::move(b));
   return t;
 }
@@ -185,6 +205,9 @@ BbaBirth BucketBrigade::place(BbaClassifier c, BbaBirth::By by, const std::vecto
   BbaBirth birth;
   birth.by = by;
   born_total_ += c.strength;
+  birth.strength = c.strength;
+  ++births_[static_cast<std::size_t>(by)];
+  c.born = ticks_;
   if (params_.capacity == 0 || rules_.size() < params_.capacity) {
     birth.classifier = static_cast<std::uint32_t>(rules_.size());
     rules_.push_back(std::move(c));
@@ -201,6 +224,7 @@ BbaBirth BucketBrigade::place(BbaClassifier c, BbaBirth::By by, const std::vecto
   const std::uint32_t i = *weakest;
   birth.classifier = i;
   died_total_ += rules_[i].strength;
+  ++deaths_;
   birth.died = std::move(rules_[i]);
   rules_[i] = std::move(c);
   last_bid_[i] = 0.0;
@@ -278,7 +302,7 @@ std::vector<BbaBirth> BucketBrigade::genetic_step(const std::function<double()>&
 
 std::vector<BbaEntry> BucketBrigade::payoff(double amount) {
   std::vector<BbaEntry> accounts;
-  if (last_external_.empty()) return accounts;
+  if (last_external_.empty() || !params_.learning) return accounts;
   const double share = amount / static_cast<double>(last_external_.size());
   for (const std::uint32_t i : last_external_) {
     BbaEntry a;
@@ -297,6 +321,34 @@ void BucketBrigade::end_trial() {
   internal_.clear();
   last_external_.clear();
   std::fill(last_bid_.begin(), last_bid_.end(), 0.0);
+}
+
+BucketBrigade::Ledger BucketBrigade::ledger() const {
+  Ledger l;
+  l.ticks = ticks_;
+  l.payoff = payoff_total_;
+  l.taxes = taxes_total_;
+  l.to_detectors = to_detectors_total_;
+  l.born = born_total_;
+  l.died = died_total_;
+  std::copy(std::begin(births_), std::end(births_), std::begin(l.births));
+  l.deaths = deaths_;
+  return l;
+}
+
+void BucketBrigade::restore(std::vector<BbaClassifier> classifiers, const Ledger& l) {
+  rules_ = std::move(classifiers);
+  last_bid_.assign(rules_.size(), 0.0);
+  internal_.clear();
+  last_external_.clear();
+  ticks_ = l.ticks;
+  payoff_total_ = l.payoff;
+  taxes_total_ = l.taxes;
+  to_detectors_total_ = l.to_detectors;
+  born_total_ = l.born;
+  died_total_ = l.died;
+  std::copy(std::begin(l.births), std::end(l.births), std::begin(births_));
+  deaths_ = l.deaths;
 }
 
 } // namespace dqlcs

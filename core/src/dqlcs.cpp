@@ -57,8 +57,8 @@ std::vector<std::uint32_t> Architecture::closure(std::uint32_t root) const {
   return order;
 }
 
-DqlcsAgent::DqlcsAgent(Architecture arch, std::vector<Session> sessions, std::vector<Qlcs> learners, RngStream mediator,
-                       UpdateObserver* observer)
+DqlcsAgent::DqlcsAgent(Architecture arch, std::vector<Session> sessions, std::vector<ModuleLearner> learners,
+                       RngStream mediator, UpdateObserver* observer)
     : arch_(std::move(arch)), sessions_(std::move(sessions)), learners_(std::move(learners)), mediator_(mediator),
       observer_(observer), pending_(arch_.modules.size()), output_(arch_.modules.size(), 0),
       message_(arch_.modules.size(), 0), state_(arch_.modules.size(), 0) {
@@ -92,7 +92,7 @@ void DqlcsAgent::begin_session(std::uint32_t session) {
   }
   for (std::size_t m = 0; m < learners_.size(); ++m) {
     const bool learns = s.learns[m];
-    learners_[m].set_learning(learns && arch_.modules[m].params.learning);
+    learners_[m].set_learning(learns && arch_.modules[m].learns());
     // A frozen module is a fixed reactive map (§6.2.2.3): its lowest-Q rule (ε = 0 when greedy),
     // ties broken as the session says; a learning module keeps its own ε and tie-breaking.
     learners_[m].set_epsilon(!learns && s.frozen_greedy ? 0.0 : arch_.modules[m].params.epsilon);
@@ -108,6 +108,8 @@ void DqlcsAgent::begin_trial(const TrialContext& ctx) {
   cycles_ = 0;
   trial_cost_ = 0.0;
   for (auto& p : pending_) p.reset();
+  for (auto& l : learners_)
+    if (l.kind() == LearnerKind::bba) l.bba().end_trial(); // the board is wiped between trials
   previous_sensors_.reset();
   stall_counter_ = 0;
 }
@@ -143,10 +145,59 @@ double DqlcsAgent::cost_for(std::uint32_t module, const Percept& p, double total
   return s.costs.cost_for(p, module);
 }
 
+void DqlcsAgent::drop(std::uint32_t module) {
+  if (pending_[module] && learners_[module].kind() == LearnerKind::bba) learners_[module].bba().withdraw();
+  pending_[module].reset();
+}
+
+void DqlcsAgent::observe(std::uint32_t module, std::uint32_t cycle, EconomyRecord::Event e, const BbaEntry& a,
+                         bool won) {
+  EconomyRecord r;
+  r.trial = ctx_.trial;
+  r.cycle = cycle;
+  r.module = &learners_[module].name();
+  r.event = e;
+  r.classifier = a.classifier + 1;
+  r.won = won;
+  r.before = a.before;
+  r.after = a.after;
+  r.bid_paid = a.bid_paid;
+  r.taxes = a.taxes;
+  r.received = a.received;
+  r.payoff = a.payoff;
+  observer_->on_economy(r);
+}
+
+void DqlcsAgent::observe(std::uint32_t module, std::uint32_t cycle, const BbaTick& t) {
+  if (observer_ == nullptr) return;
+  // Births and deaths as rows of their own, so that a classifier's rows chain (each one's
+  // `before` the last one's `after`): covering's before the tick's accounts, the GA's after.
+  const auto births = [&](bool genetic) {
+    for (const auto& b : t.births) {
+      if ((b.by == BbaBirth::By::genetic) != genetic) continue;
+      if (b.died) observe(module, cycle, EconomyRecord::Event::died, {b.classifier, b.died->strength, 0.0}, false);
+      observe(module, cycle, EconomyRecord::Event::born, {b.classifier, 0.0, b.strength}, false);
+    }
+  };
+  births(false);
+  for (const auto& a : t.accounts)
+    observe(module, cycle, EconomyRecord::Event::tick, a,
+            std::find(t.winners.begin(), t.winners.end(), a.classifier) != t.winners.end());
+  births(true);
+}
+
 void DqlcsAgent::credit(std::uint32_t module, double cost, std::optional<std::uint32_t> next_state, bool terminal) {
   auto& pending = pending_[module];
   if (!pending) return;
-  Qlcs& q = learners_[module];
+  if (learners_[module].kind() == LearnerKind::bba) {
+    // The goal is sensed in a state (next_state is set); an E-stop has none.
+    BbaLearner& b = learners_[module].bba();
+    for (const auto& a : b.reinforce(cost, terminal && next_state.has_value()))
+      if (observer_ != nullptr) observe(module, cycles_, EconomyRecord::Event::payoff, a, false);
+    pending.reset();
+    return;
+  }
+  Qlcs& q = learners_[module].qlcs();
   const QUpdate u = q.update(pending->rule, cost, terminal ? std::nullopt : next_state);
   if (observer_ != nullptr && q.params().learning) { // a frozen module's non-updates are not written
     const std::uint8_t cbits = arch_.condition_bits(module);
@@ -177,7 +228,7 @@ Decision DqlcsAgent::on_percept(const Percept& p) {
   const bool timeout = !at_goal && cycles_ >= s.max_cycles;
 
   // Inputs first: credit each module's last choice with V(its condition now), then choose anew.
-  std::vector<std::uint32_t> nominations; // Peer: the members' chosen rules, in member order
+  std::vector<ModuleChoice> nominations; // Peer: the members' choices, in member order
   std::uint32_t driver_state = 0;
   for (const auto m : order_) {
     const std::uint32_t state = encode(m, p);
@@ -185,14 +236,12 @@ Decision DqlcsAgent::on_percept(const Percept& p) {
     credit(m, cost_for(m, p, total), state, at_goal);
     if (drives(m)) driver_state = state;
     if (at_goal || (timeout && drives(m))) continue;
-    const std::uint32_t rule = learners_[m].select(state);
-    output_[m] = learners_[m].rules()[rule].action;
+    ModuleChoice c = learners_[m].select(state);
+    if (c.tick) observe(m, cycles_ + 1, *c.tick);
+    output_[m] = c.action;
     message_[m] = arch_.message(m, state, output_[m]);
-    if (arch_.peer && !s.driver && drives(m)) {
-      nominations.push_back(rule);
-      continue;
-    }
-    pending_[m] = pending_for(m, rule, state, p);
+    pending_[m] = pending_for(m, c.rule, state, p);
+    if (arch_.peer && !s.driver && drives(m)) nominations.push_back(std::move(c));
   }
 
   Decision d;
@@ -203,7 +252,7 @@ Decision DqlcsAgent::on_percept(const Percept& p) {
     return d;
   }
   if (timeout) {
-    for (auto& x : pending_) x.reset(); // choices made for a cycle that will not run
+    for (std::uint32_t m = 0; m < pending_.size(); ++m) drop(m); // choices made for a cycle that will not run
     d.kind = Decision::Kind::timeout;
     return d;
   }
@@ -222,9 +271,9 @@ Decision DqlcsAgent::on_percept(const Percept& p) {
     std::optional<std::uint32_t> delegated;
     if (mediator_.bernoulli(s.delegate)) delegated = s.delegates[mediator_.below(s.delegates.size())];
     for (const auto m : s.delegates)
-      if (m != delegated) pending_[m].reset();
+      if (m != delegated) drop(m);
     if (delegated) {
-      pending_[driver].reset();
+      drop(driver);
       driver = *delegated;
     }
   }
@@ -235,16 +284,16 @@ Decision DqlcsAgent::on_percept(const Percept& p) {
     if (mediator_.bernoulli(arch_.peer->epsilon)) {
       pick = mediator_.below(members.size());
     } else {
-      double lowest = learners_[members[0]].rules()[nominations[0]].q;
-      for (std::size_t i = 1; i < members.size(); ++i)
-        lowest = std::min(lowest, learners_[members[i]].rules()[nominations[i]].q);
+      double lowest = nominations[0].rank;
+      for (std::size_t i = 1; i < members.size(); ++i) lowest = std::min(lowest, nominations[i].rank);
       std::vector<std::size_t> best;
       for (std::size_t i = 0; i < members.size(); ++i)
-        if (learners_[members[i]].rules()[nominations[i]].q == lowest) best.push_back(i);
+        if (nominations[i].rank == lowest) best.push_back(i);
       pick = best.size() == 1 ? best[0] : best[mediator_.below(best.size())];
     }
     driver = members[pick];
-    pending_[driver] = pending_for(driver, nominations[pick], encode(driver, p), p); // only the nominator is reinforced
+    for (std::size_t i = 0; i < members.size(); ++i) // only the nominator is reinforced
+      if (i != pick) drop(members[i]);
   }
   ++cycles_;
   d.kind = Decision::Kind::act;

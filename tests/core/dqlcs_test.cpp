@@ -46,11 +46,12 @@ ModuleDef module(std::string name, std::vector<ModuleInput> inputs, std::uint8_t
 ModuleInput sensor(std::uint8_t group, SensorKind k) { return ModuleInput{false, {group, k}, 0}; }
 ModuleInput from(std::uint32_t m) { return ModuleInput{true, {}, m}; }
 
-std::vector<Qlcs> learners_for(const Architecture& a) {
-  std::vector<Qlcs> out;
+std::vector<ModuleLearner> learners_for(const Architecture& a) {
+  std::vector<ModuleLearner> out;
   for (std::uint32_t u = 0; u < a.modules.size(); ++u)
-    out.emplace_back(a.modules[u].name, RuleBase::enumerate_all(a.condition_bits(u), a.modules[u].output_bits, 0.0),
-                     a.modules[u].params, RngStream(1, a.modules[u].name));
+    out.emplace_back(Qlcs(a.modules[u].name,
+                          RuleBase::enumerate_all(a.condition_bits(u), a.modules[u].output_bits, 0.0),
+                          a.modules[u].params, RngStream(1, a.modules[u].name)));
   return out;
 }
 
@@ -197,7 +198,7 @@ TEST_CASE("dqlcs: holistic credit gives every module the whole cost - routed cre
 TEST_CASE("dqlcs: a frozen module keeps its Q-values and chooses greedily", "[core]") {
   Architecture a = dol();
   a.modules[0].params.epsilon = 1.0; // would always explore, were it not frozen
-  std::vector<Qlcs> learners = learners_for(a);
+  std::vector<ModuleLearner> learners = learners_for(a);
   for (std::size_t i = 0; i < learners[0].rules().size(); ++i)
     learners[0].rules()[i].q = static_cast<double>(i % 2); // output 0 best
   const std::vector<Classifier> before = learners[0].rules().rules();
@@ -258,7 +259,7 @@ TEST_CASE("dqlcs: a session's frozen_ties decides what a frozen thinker tells th
   // action is ever credited) was never updated, so its two rules tie at Q 0.
   const auto combiner_sees = [](TieBreak ties) {
     Architecture a = dol();
-    std::vector<Qlcs> learners = learners_for(a);
+    std::vector<ModuleLearner> learners = learners_for(a);
     RuleBase& rb = learners[0].rules();
     for (std::size_t i = 0; i < rb.size(); ++i)
       if (rb[i].condition.bits != 1) {

@@ -140,10 +140,19 @@ std::vector<bool> best_of_condition(const RuleBase& rb) {
 
 DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert) {
   Architecture arch = m.arch;
-  std::vector<Qlcs> learners;
+  std::vector<ModuleLearner> learners;
   for (std::uint32_t u = 0; u < arch.modules.size(); ++u) {
     ModuleDef& md = arch.modules[u];
     const std::uint8_t cbits = arch.condition_bits(u);
+    RngStream rng(m.seed, learner_stream_name(md.name));
+    if (md.learner == LearnerKind::bba && !(expert && u == 0)) { // the expert is a fixed QLCS map
+      learners.emplace_back(BbaLearner(md.name, cbits, md.output_bits,
+                                       md.cover
+                                           ? std::vector<BbaClassifier>{}
+                                           : BbaLearner::enumerate_all(cbits, md.output_bits, md.bba.initial_strength),
+                                       md.bba, rng));
+      continue;
+    }
     RuleBase rules = md.cover && !expert ? RuleBase(cbits, md.output_bits)
                                          : RuleBase::enumerate_all(cbits, md.output_bits, md.params.q_init);
     if (expert && u == 0) {
@@ -158,7 +167,7 @@ DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert) {
           }
       }
     }
-    learners.emplace_back(md.name, std::move(rules), md.params, RngStream(m.seed, learner_stream_name(md.name)));
+    learners.emplace_back(Qlcs(md.name, std::move(rules), md.params, rng));
   }
   std::vector<Session> sessions = m.plan.sessions;
   for (auto& s : sessions) s.freeze_seed = stream_seed(m.seed, "freeze." + s.name);

@@ -48,10 +48,29 @@ struct UpdateRecord {
   std::string inputs;
 };
 
-/// Receives every learner update (e.g. to write trajectory.csv).
+/// One change to a bucket-brigade classifier's strength, as written to economy.csv.
+struct EconomyRecord {
+  enum class Event : std::uint8_t {
+    tick,   ///< the bidding and credit of a tick: bid paid, taxes, payments received
+    payoff, ///< the environment's payoff for the last tick's external message
+    born,   ///< rule discovery made it (before = 0)
+    died,   ///< rule discovery replaced it (after = 0)
+  };
+  std::uint32_t trial = 0;
+  std::uint32_t cycle = 0; ///< 1-based: the cycle whose action the tick chose, or whose outcome is paid
+  const std::string* module = nullptr;
+  Event event = Event::tick;
+  std::uint32_t classifier = 0; ///< 1-based, its place in the list
+  bool won = false;             ///< it won this tick's bidding
+  double before = 0.0, after = 0.0;
+  double bid_paid = 0.0, taxes = 0.0, received = 0.0, payoff = 0.0;
+};
+
+/// Receives every learner update (e.g. to write trajectory.csv and economy.csv).
 class UpdateObserver {
 public:
   virtual void on_update(const UpdateRecord& r) = 0;
+  virtual void on_economy(const EconomyRecord& /*r*/) {}
 
 protected:
   ~UpdateObserver() = default;

@@ -34,6 +34,7 @@ struct BbaClassifier {
   bool external = true;              ///< tag: external actions go to the effectors, internal ones stay
   double strength = 10.0;            ///< S
   std::uint64_t wins = 0;            ///< bids won; the producer tax grows with them
+  std::uint64_t born = 0;            ///< the tick of its birth by rule discovery (0: in the list from the start)
 };
 
 /// Specificity, eq. 3.4: the specified (non-#) condition bits over l·k.
@@ -52,6 +53,12 @@ struct BbaParams {
   double head_tax = 0.0;        ///< fraction of S every classifier pays every tick
   double bid_tax = 0.0;         ///< fraction of S every bidder pays
   double producer_tax = 0.0;    ///< fraction of S a winner pays for each of its wins so far
+  /// §3.6.2: a classifier whose external message changed the environment is the supplier of the
+  /// detectors' next message, so the next tick's winners on that message pay it (the chain runs
+  /// through the world). false: the detectors' messages have supplier 0 (§3.4's footnote) and
+  /// what is paid for them leaves the economy.
+  bool environment_suppliers = true;
+  bool learning = true; ///< false: frozen, the highest bids win (first on ties), no strength changes
   // Rule discovery (§3.7): off by default, as a list of every rule needs none.
   std::uint32_t capacity =
       0;              ///< n (eq. 3.2): at most this many classifiers; a birth then replaces the weakest (0: no bound)
@@ -78,6 +85,7 @@ struct BbaBirth {
   enum class By : std::uint8_t { cover_detector, cover_effector, genetic };
   By by = By::cover_detector;
   std::uint32_t classifier = 0;      ///< its place in the list
+  double strength = 0.0;             ///< what it was born with
   std::optional<BbaClassifier> died; ///< what was there before (nullopt: the list grew)
 };
 
@@ -105,6 +113,9 @@ public:
   std::vector<BbaEntry> payoff(double amount);
   /// A trial's end: the board is wiped, no support carries over.
   void end_trial();
+  /// The last tick's external messages did not reach the effectors: they earn no payoff and
+  /// supply no detector message.
+  void withdraw_external() { last_external_.clear(); }
   /// The genetic algorithm's step (§3.7.2), which tick() runs every `ga_period` ticks: two
   /// parents drawn in proportion to strength (two draws, the second among the others); with
   /// chance `crossover` (a draw), their genomes (conditions, then action) swap tails at a point
@@ -123,6 +134,20 @@ public:
   [[nodiscard]] double total_paid_to_detectors() const { return to_detectors_total_; }
   [[nodiscard]] double total_born() const { return born_total_; }
   [[nodiscard]] double total_died() const { return died_total_; }
+  /// Everything of the economy a run carries across trials besides the list (for a checkpoint).
+  struct Ledger {
+    std::uint64_t ticks = 0;
+    double payoff = 0.0, taxes = 0.0, to_detectors = 0.0, born = 0.0, died = 0.0;
+    std::uint64_t births[3] = {0, 0, 0}; ///< by BbaBirth::By
+    std::uint64_t deaths = 0;
+    bool operator==(const Ledger&) const = default;
+  };
+  [[nodiscard]] Ledger ledger() const;
+  /// Between trials: the list and the ledger back as a checkpoint saved them.
+  void restore(std::vector<BbaClassifier> classifiers, const Ledger& l);
+  std::vector<BbaClassifier>& classifiers() { return rules_; }
+  [[nodiscard]] const BbaParams& params() const { return params_; }
+  void set_learning(bool on) { params_.learning = on; }
 
 private:
   /// Puts `c` in the list: appended below capacity, else in place of the weakest not in `keep`.
@@ -136,6 +161,8 @@ private:
   std::vector<std::uint32_t> last_external_; ///< who posted the last tick's external messages
   std::uint64_t ticks_ = 0;
   double payoff_total_ = 0.0, taxes_total_ = 0.0, to_detectors_total_ = 0.0, born_total_ = 0.0, died_total_ = 0.0;
+  std::uint64_t births_[3] = {0, 0, 0};
+  std::uint64_t deaths_ = 0;
 };
 
 } // namespace dqlcs

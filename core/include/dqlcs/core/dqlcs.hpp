@@ -12,6 +12,7 @@
 // Sessions (§4.2.3.4, §6.2) say which module drives, which learn, from which cost and goal.
 #include "dqlcs/core/agent.hpp"
 #include "dqlcs/core/experiment.hpp"
+#include "dqlcs/core/learner.hpp"
 #include "dqlcs/core/qlcs.hpp"
 #include "dqlcs/core/task.hpp"
 
@@ -36,13 +37,17 @@ enum class Message : std::uint8_t {
 
 struct ModuleDef {
   std::string name;
-  std::vector<ModuleInput> inputs;    ///< condition bits, in this order (§5.3.1)
-  std::uint8_t range_bits = 3;        ///< width of a sensor range input
-  std::uint8_t output_bits = 0;       ///< action string width
-  Message message = Message::action;  ///< what the modules reading it get
-  std::optional<ActionCodec> actions; ///< robot-action tables, when the module can drive the robot
-  QlcsParams params;                  ///< as declared (a session may freeze the module)
-  bool cover = false;                 ///< start with no rules, cover each unseen state
+  std::vector<ModuleInput> inputs;         ///< condition bits, in this order (§5.3.1)
+  std::uint8_t range_bits = 3;             ///< width of a sensor range input
+  std::uint8_t output_bits = 0;            ///< action string width
+  Message message = Message::action;       ///< what the modules reading it get
+  std::optional<ActionCodec> actions;      ///< robot-action tables, when the module can drive the robot
+  LearnerKind learner = LearnerKind::qlcs; ///< its credit scheme
+  QlcsParams params;                       ///< a QLCS module's, as declared (a session may freeze the module)
+  BbaModuleParams bba;                     ///< a bucket-brigade module's
+  bool cover = false;                      ///< start with no rules, cover each unseen state
+  /// Whether the module learns at all, as declared (a session may still freeze it).
+  [[nodiscard]] bool learns() const { return learner == LearnerKind::qlcs ? params.learning : bba.economy.learning; }
 };
 
 /// Peer architecture (§4.2.2): members nominate, the mediator chooses.
@@ -75,8 +80,8 @@ struct Architecture {
 
 class DqlcsAgent final : public Agent {
 public:
-  /// `learners[i]` is module i's QLCS; `mediator` draws the Peer mediator's choices.
-  DqlcsAgent(Architecture arch, std::vector<Session> sessions, std::vector<Qlcs> learners, RngStream mediator,
+  /// `learners[i]` is module i's learner; `mediator` draws the Peer mediator's choices.
+  DqlcsAgent(Architecture arch, std::vector<Session> sessions, std::vector<ModuleLearner> learners, RngStream mediator,
              UpdateObserver* observer = nullptr);
 
   void begin_session(std::uint32_t session) override;
@@ -88,8 +93,8 @@ public:
 
   [[nodiscard]] const Architecture& architecture() const { return arch_; }
   [[nodiscard]] const std::vector<Session>& sessions() const { return sessions_; }
-  [[nodiscard]] const std::vector<Qlcs>& learners() const { return learners_; }
-  std::vector<Qlcs>& learners() { return learners_; }
+  [[nodiscard]] const std::vector<ModuleLearner>& learners() const { return learners_; }
+  std::vector<ModuleLearner>& learners() { return learners_; }
   void set_observer(UpdateObserver* o) { observer_ = o; }
   /// Every random stream of the learners and the mediator, by the name it was seeded from; between
   /// trials they and the rule bases are all the agent carries from one trial to the next.
@@ -110,10 +115,15 @@ private:
   double cost_for(std::uint32_t module, const Percept& p, double total) const;
   void credit(std::uint32_t module, double cost, std::optional<std::uint32_t> next_state, bool terminal);
   [[nodiscard]] bool drives(std::uint32_t module) const;
+  /// Module m's choice of this cycle will not be executed or credited.
+  void drop(std::uint32_t module);
+  /// Hands a bucket-brigade tick's births, deaths and accounts to the observer.
+  void observe(std::uint32_t module, std::uint32_t cycle, const BbaTick& t);
+  void observe(std::uint32_t module, std::uint32_t cycle, EconomyRecord::Event e, const BbaEntry& a, bool won);
 
   Architecture arch_;
   std::vector<Session> sessions_;
-  std::vector<Qlcs> learners_;
+  std::vector<ModuleLearner> learners_;
   RngStream mediator_;
   UpdateObserver* observer_;
   std::uint32_t session_ = 0;

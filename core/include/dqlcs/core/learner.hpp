@@ -1,0 +1,118 @@
+#pragma once
+// A learning module's credit scheme (§7's first conclusion compares the two): the QLCS of §4.1.3,
+// or Holland's bucket brigade (§3.1–§3.8) put on the robot. Both choose an action string for a
+// condition and answer for it next cycle with the robot's cost; the agent (dqlcs.hpp) sees them
+// through ModuleLearner alone.
+#include "dqlcs/core/bba.hpp"
+#include "dqlcs/core/qlcs.hpp"
+#include "dqlcs/core/rng.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace dqlcs {
+
+enum class LearnerKind : std::uint8_t {
+  qlcs, ///< Q-learning credit (the thesis's system; the default)
+  bba,  ///< Holland's message board, bidding, taxes and bucket brigade
+};
+
+/// "qlcs" or "bba", as scenarios and rule files spell it.
+const char* learner_kind_name(LearnerKind k);
+
+/// A module of the robot learning by the bucket brigade. The costs the QLCS minimises become the
+/// payoff the economy maximises: payoff = payoff_offset − cost each cycle, plus goal_payoff when
+/// the goal is sensed (an E-stop pays payoff_offset − its cost; a strength never falls below 0).
+struct BbaModuleParams {
+  BbaParams economy;            ///< board, bid, taxes and rule discovery (bba.hpp)
+  double payoff_offset = 0.0;   ///< K of payoff = K − cost (ours)
+  double goal_payoff = 1000.0;  ///< the environment payoff function's bonus at the goal (§3.6.2; ours)
+  double initial_strength = 10; ///< the strength of every classifier of rules = "all"
+};
+
+/// One module's bucket-brigade classifier system on the robot. Its messages are
+/// max(condition, action) bits long, so that conditions and actions are as long as a message
+/// (§3.6.2): the detectors' message is the module's condition right-aligned, and the output
+/// interface (§3.3) decodes the rightmost action bits of the first external message of a tick.
+class BbaLearner {
+public:
+  BbaLearner(std::string name, std::uint8_t condition_bits, std::uint8_t action_bits,
+             std::vector<BbaClassifier> classifiers, BbaModuleParams params, RngStream rng);
+  /// Every exact condition with every action, external, in the QLCS's classifier order
+  /// (conditions ascending, actions ascending within each).
+  static std::vector<BbaClassifier> enumerate_all(std::uint8_t condition_bits, std::uint8_t action_bits,
+                                                  double strength);
+
+  struct Choice {
+    std::uint32_t action = 0;                ///< the decoded action string (0 when no external message was posted)
+    std::optional<std::uint32_t> classifier; ///< who posted it, 0-based
+    double bid = 0.0;                        ///< its bid
+    BbaTick tick;
+  };
+  /// One tick of the economy on the module's condition `state`; its draws come from the module's stream.
+  Choice select(std::uint32_t state);
+  /// The environment's payoff for the last tick's external message (see BbaModuleParams).
+  std::vector<BbaEntry> reinforce(double cost, bool at_goal);
+  /// The last tick's external message was not executed: no payoff will reach it.
+  void withdraw() { lcs_.withdraw_external(); }
+  void end_trial() { lcs_.end_trial(); }
+
+  [[nodiscard]] const std::string& name() const { return name_; }
+  [[nodiscard]] std::uint8_t condition_bits() const { return condition_bits_; }
+  [[nodiscard]] std::uint8_t action_bits() const { return action_bits_; }
+  [[nodiscard]] std::uint8_t message_bits() const { return std::max(condition_bits_, action_bits_); }
+  [[nodiscard]] const BbaModuleParams& params() const { return params_; }
+  [[nodiscard]] const BucketBrigade& economy() const { return lcs_; }
+  BucketBrigade& economy() { return lcs_; }
+  RngStream& rng() { return rng_; }
+
+private:
+  std::string name_;
+  std::uint8_t condition_bits_, action_bits_;
+  BbaModuleParams params_;
+  BucketBrigade lcs_;
+  RngStream rng_;
+};
+
+/// What one module chose in one cycle.
+struct ModuleChoice {
+  std::uint32_t rule = 0;   ///< the QLCS classifier, or the BBA classifier that posted the action
+  std::uint32_t action = 0; ///< the action string
+  double rank = 0.0;        ///< lower is better, among one Peer group's nominations: Q, or minus the bid
+  std::optional<BbaTick> tick;
+};
+
+/// A module's learner, of either kind.
+class ModuleLearner {
+public:
+  ModuleLearner(Qlcs q) : impl_(std::move(q)) {}       // NOLINT(google-explicit-constructor)
+  ModuleLearner(BbaLearner b) : impl_(std::move(b)) {} // NOLINT(google-explicit-constructor)
+
+  [[nodiscard]] LearnerKind kind() const { return impl_.index() == 0 ? LearnerKind::qlcs : LearnerKind::bba; }
+  [[nodiscard]] const std::string& name() const;
+  RngStream& rng();
+  /// Learning on or off; a frozen QLCS also takes ε and tie-breaking, which the bucket brigade
+  /// has none of (frozen, its highest bids win, first on ties).
+  void set_learning(bool on);
+  void set_epsilon(double e);
+  void set_ties(TieBreak t, std::uint64_t fixed_seed = 0);
+  [[nodiscard]] bool learning() const;
+  ModuleChoice select(std::uint32_t state);
+
+  [[nodiscard]] const Qlcs& qlcs() const { return std::get<Qlcs>(impl_); }
+  Qlcs& qlcs() { return std::get<Qlcs>(impl_); }
+  [[nodiscard]] const BbaLearner& bba() const { return std::get<BbaLearner>(impl_); }
+  BbaLearner& bba() { return std::get<BbaLearner>(impl_); }
+  /// The QLCS's rule base (a QLCS module only).
+  [[nodiscard]] const RuleBase& rules() const { return qlcs().rules(); }
+  RuleBase& rules() { return qlcs().rules(); }
+
+private:
+  std::variant<Qlcs, BbaLearner> impl_;
+};
+
+} // namespace dqlcs
