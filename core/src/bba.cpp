@@ -31,6 +31,13 @@ BucketBrigade::BucketBrigade(std::uint8_t message_bits, std::vector<BbaClassifie
       throw std::invalid_argument("BucketBrigade: every condition and action is as long as a message");
     if (!(c.strength >= 0.0)) throw std::invalid_argument("BucketBrigade: strengths are >= 0");
   }
+  start_total_ = total_strength();
+}
+
+double BucketBrigade::total_strength() const {
+  double s = 0.0;
+  for (const auto& c : rules_) s += c.strength;
+  return s;
 }
 
 BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()>& draw) {
@@ -101,13 +108,20 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
     }
     return s;
   };
-  // Step 3: bids, eq. 3.3, support U from the suppliers' winning bids of the last tick; a bid
+  // Step 3: bids, eq. 3.3, support U from the winning bids of the last tick that posted the
+  // internal messages matched (the detectors' message brings none, even from the environment's
+  // suppliers: a chain through the world would otherwise raise every bid by the last one); a bid
   // never exceeds the bidder's strength.
   for (std::size_t e = 0; e < t.eligible.size(); ++e) {
     const BbaClassifier& c = rules_[t.eligible[e]];
     double support = 0.0;
-    for (const std::uint32_t s : suppliers_of(e))
-      if (s != 0) support += last_bid_[s - 1];
+    std::vector<std::uint32_t> counted;
+    for (const std::size_t msg : matched[e]) {
+      const std::uint32_t s = board[msg].supplier;
+      if (s == 0 || std::find(counted.begin(), counted.end(), s) != counted.end()) continue;
+      counted.push_back(s);
+      support += last_bid_[s - 1];
+    }
     t.bids.push_back(std::min(c.strength, params_.bid * specificity(c) * c.strength * (1.0 + support)));
   }
   // The roulette wheel, eq. 3.5, without replacement: one draw a winner; when every bid left is
@@ -326,6 +340,7 @@ void BucketBrigade::end_trial() {
 BucketBrigade::Ledger BucketBrigade::ledger() const {
   Ledger l;
   l.ticks = ticks_;
+  l.start = start_total_;
   l.payoff = payoff_total_;
   l.taxes = taxes_total_;
   l.to_detectors = to_detectors_total_;
@@ -336,11 +351,17 @@ BucketBrigade::Ledger BucketBrigade::ledger() const {
   return l;
 }
 
-void BucketBrigade::restore(std::vector<BbaClassifier> classifiers, const Ledger& l) {
+void BucketBrigade::restore(std::vector<BbaClassifier> classifiers, const std::optional<Ledger>& saved) {
   rules_ = std::move(classifiers);
   last_bid_.assign(rules_.size(), 0.0);
   internal_.clear();
   last_external_.clear();
+  Ledger l;
+  if (saved)
+    l = *saved;
+  else
+    l.start = total_strength();
+  start_total_ = l.start;
   ticks_ = l.ticks;
   payoff_total_ = l.payoff;
   taxes_total_ = l.taxes;

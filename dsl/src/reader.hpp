@@ -265,6 +265,15 @@ public:
       if (k.str() == key) d_.error(loc_of(k.source()), fmt::format("{} is no longer read: {}", name(key), why));
   }
 
+  /// Where the table holds `key`, which it may hold but this setting does not read (the caller
+  /// warns); not an unknown key.
+  std::optional<SourceLoc> unread(std::string_view key) {
+    used_.insert(std::string(key));
+    for (auto&& [k, v] : t_)
+      if (k.str() == key) return loc_of(k.source());
+    return std::nullopt;
+  }
+
   void finish() {
     if (finished_) return;
     finished_ = true;

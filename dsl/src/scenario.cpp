@@ -201,6 +201,56 @@ void read_labels(TableReader& r, ModuleSpec& m) {
   }
 }
 
+/// The keys of one learner kind that the other refuses (learning is both kinds').
+constexpr const char* kQlcsKeys[] = {"alpha", "gamma", "epsilon", "q_init", "structural_weight", "structural_distance"};
+constexpr const char* kBbaKeys[] = {
+    "board_size",       "bid",           "head_tax",    "bid_tax",  "producer_tax", "environment_suppliers",
+    "initial_strength", "payoff_offset", "goal_payoff", "capacity", "cover_hash",   "ga_period",
+    "crossover",        "mutation"};
+
+/// The largest strength, payoff or payoff offset: far from overflow over 10^6-cycle trials.
+constexpr double kMaxStrength = 1e12;
+
+/// A bucket-brigade module's keys (§3.4–§3.7; bba.hpp and learner.hpp give their meaning).
+void read_bba(TableReader& r, BbaModuleParams& b) {
+  BbaParams& e = b.economy;
+  std::int64_t q = e.board_size;
+  if (r.integer_into("board_size", q, 1, 64)) e.board_size = static_cast<std::uint32_t>(q);
+  if (auto v = r.number("bid")) {
+    if (!(v->value > 0.0 && v->value < 1.0))
+      r.diags().error(v->loc,
+                      fmt::format("{} = {} is out of range: the bid fraction b of eq. 3.3 is > 0 and < 1",
+                                  r.name("bid"), v->value));
+    else
+      e.bid = v->value;
+  }
+  r.number_into("head_tax", e.head_tax, 0.0, 1.0);
+  if (auto v = r.number("bid_tax")) {
+    if (v->value < 0.0 || e.head_tax + v->value > 1.0)
+      r.diags().error(v->loc,
+                      fmt::format("{} = {} is out of range: must be >= 0, and head_tax + bid_tax <= 1 "
+                                  "(here head_tax is {})",
+                                  r.name("bid_tax"), v->value, e.head_tax));
+    else
+      e.bid_tax = v->value;
+  }
+  r.number_into("producer_tax", e.producer_tax, 0.0, 1.0);
+  r.boolean_into("environment_suppliers", e.environment_suppliers);
+  r.boolean_into("learning", e.learning);
+  r.number_into("initial_strength", b.initial_strength, 0.0, kMaxStrength, true);
+  e.initial_strength = b.initial_strength;
+  r.number_into("payoff_offset", b.payoff_offset, -kMaxStrength, kMaxStrength);
+  r.number_into("goal_payoff", b.goal_payoff, -kMaxStrength, kMaxStrength);
+  std::int64_t n = e.capacity;
+  if (r.integer_into("capacity", n, 0, static_cast<std::int64_t>(kMaxEnumeratedRules)))
+    e.capacity = static_cast<std::uint32_t>(n);
+  r.number_into("cover_hash", e.cover_hash, 0.0, 1.0);
+  std::int64_t period = e.ga_period;
+  if (r.integer_into("ga_period", period, 0, 1'000'000'000)) e.ga_period = static_cast<std::uint32_t>(period);
+  r.number_into("crossover", e.crossover, 0.0, 1.0);
+  r.number_into("mutation", e.mutation, 0.0, 1.0);
+}
+
 /// [learner] or one entry of [[modules]].
 void read_module(TableReader& r, ModuleSpec& m, bool in_modules) {
   m.loc = r.loc();
@@ -222,15 +272,24 @@ void read_module(TableReader& r, ModuleSpec& m, bool in_modules) {
     }
     m.message = r.choice("message", {"action", "action_and_condition"});
   }
-  r.number_into("alpha", m.qlcs.alpha, 0.0, 1.0);
-  r.number_into("gamma", m.qlcs.gamma, 0.0, 1.0);
-  r.number_into("epsilon", m.qlcs.epsilon, 0.0, 1.0);
-  r.number_into("q_init", m.qlcs.q_init, 0.0, 1e12);
-  r.boolean_into("learning", m.qlcs.learning);
-  r.number_into("structural_weight", m.qlcs.structural_weight, 0.0, 1.0);
-  std::int64_t distance = m.qlcs.structural_distance;
-  if (r.integer_into("structural_distance", distance, 1, kMaxConditionBits))
-    m.qlcs.structural_distance = static_cast<std::uint32_t>(distance);
+  if (auto v = r.choice("learner", {"qlcs", "bba"})) m.learner = *v;
+  if (m.learner.value == "bba") {
+    read_bba(r, m.bba);
+    for (const char* key : kQlcsKeys)
+      if (auto at = r.unread(key)) m.unread.push_back({key, *at});
+  } else {
+    r.number_into("alpha", m.qlcs.alpha, 0.0, 1.0);
+    r.number_into("gamma", m.qlcs.gamma, 0.0, 1.0);
+    r.number_into("epsilon", m.qlcs.epsilon, 0.0, 1.0);
+    r.number_into("q_init", m.qlcs.q_init, 0.0, 1e12);
+    r.boolean_into("learning", m.qlcs.learning);
+    r.number_into("structural_weight", m.qlcs.structural_weight, 0.0, 1.0);
+    std::int64_t distance = m.qlcs.structural_distance;
+    if (r.integer_into("structural_distance", distance, 1, kMaxConditionBits))
+      m.qlcs.structural_distance = static_cast<std::uint32_t>(distance);
+    for (const char* key : kBbaKeys)
+      if (auto at = r.unread(key)) m.unread.push_back({key, *at});
+  }
   if (auto v = r.choice("rules", {"all", "cover"})) m.rules = *v;
 }
 

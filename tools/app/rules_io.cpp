@@ -19,6 +19,9 @@ namespace {
 
 constexpr std::string_view kVersion = "# dqlcs-rules 1";
 constexpr std::string_view kHeader = "module,classifier,condition,action,q,visits";
+constexpr std::string_view kBbaHeader = "module,learner,classifier,condition,action,tag,strength,wins,born";
+constexpr std::string_view kLedgerHeader =
+    "module,learner,ticks,start,payoff,taxes,to_detectors,born,died,cover_detector,cover_effector,genetic,deaths";
 
 /// Splits a CSV line honouring double quotes; records where each field starts (0-based column).
 std::vector<std::pair<std::string, std::size_t>> csv_fields(const std::string& line) {
@@ -53,15 +56,45 @@ std::vector<std::pair<std::string, std::size_t>> csv_fields(const std::string& l
 
 } // namespace
 
+std::string bba_conditions(const BbaClassifier& c) {
+  std::string s;
+  for (const auto& cond : c.conditions) s += (s.empty() ? "" : " ") + cond.to_string();
+  return s;
+}
+
 std::string save_rules(const dsl::ScenarioModel& m, const DqlcsAgent& agent) {
   std::string out = fmt::format("{}\n# scenario: {}\n{}\n", kVersion, m.name, kHeader);
+  std::string bba, ledger;
   for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u) {
-    const RuleBase& rb = agent.learners()[u].rules();
+    const ModuleLearner& l = agent.learners()[u];
+    const std::string& name = m.arch.modules[u].name;
+    if (l.kind() == LearnerKind::bba) {
+      const BucketBrigade& e = l.bba().economy();
+      for (std::size_t i = 0; i < e.classifiers().size(); ++i) {
+        const BbaClassifier& c = e.classifiers()[i];
+        bba += fmt::format("{},bba,{},{},{},{},{},{},{}\n", name, i + 1, bba_conditions(c), c.action.to_string(),
+                           c.external ? "external" : "internal", c.strength, c.wins, c.born);
+      }
+      const auto g = e.ledger();
+      ledger += fmt::format("{},bba,{},{},{},{},{},{},{},{},{},{},{}\n", name, g.ticks, g.start, g.payoff, g.taxes,
+                            g.to_detectors, g.born, g.died, g.births[0], g.births[1], g.births[2], g.deaths);
+      continue;
+    }
+    const RuleBase& rb = l.rules();
     for (std::size_t i = 0; i < rb.size(); ++i)
-      out += fmt::format("{},{},{},{},{},{}\n", m.arch.modules[u].name, i + 1, rb[i].condition.to_string(),
+      out += fmt::format("{},{},{},{},{},{}\n", name, i + 1, rb[i].condition.to_string(),
                          bit_string(rb[i].action, rb.action_bits()), rb[i].q, rb[i].visits);
   }
+  // Bucket-brigade modules (learner = "bba") in tables of their own: the classifiers, then each
+  // module's ledger (what a checkpoint needs to go on exactly).
+  if (!bba.empty()) out += fmt::format("{}\n{}{}\n{}", kBbaHeader, bba, kLedgerHeader, ledger);
   return out;
+}
+
+void install_rules(const SavedRules& saved, DqlcsAgent& agent, bool ledgers) {
+  for (const auto& [u, rb] : saved.modules) agent.learners()[u].rules() = rb;
+  for (const auto& b : saved.bba)
+    agent.learners()[b.module].bba().economy().restore(b.classifiers, ledgers ? b.ledger : std::nullopt);
 }
 
 dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& file, const dsl::ScenarioModel& m) {
@@ -75,10 +108,84 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
   std::map<std::string, std::uint32_t> failed;                            // module name -> the line of its first error
   std::map<std::string, std::pair<std::uint32_t, std::uint32_t>> skipped; // -> first skipped line, rows
   std::map<std::uint32_t, std::vector<Classifier>> rules;
+  std::map<std::uint32_t, std::vector<BbaClassifier>> bba_rules;
+  std::map<std::uint32_t, BucketBrigade::Ledger> ledgers;
+  enum class Table : std::uint8_t { none, qlcs, bba, ledger } table = Table::none;
+  using Fields = std::vector<std::pair<std::string, std::size_t>>;
+  std::uint32_t n = 0;
+  const auto real = [&](const Fields& f, std::size_t i, double& out, bool non_negative) {
+    char* end = nullptr;
+    out = std::strtod(f[i].first.c_str(), &end);
+    if (f[i].first.empty() || end != f[i].first.c_str() + f[i].first.size() || !std::isfinite(out) ||
+        (non_negative && out < 0.0)) {
+      error(n, f[i].second, fmt::format("\"{}\" is not a finite number{}", f[i].first, non_negative ? " >= 0" : ""));
+      return false;
+    }
+    return true;
+  };
+  const auto whole = [&](const Fields& f, std::size_t i, std::uint64_t& out) {
+    const auto& v = f[i].first;
+    const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
+    if (v.empty() || ec != std::errc{} || end != v.data() + v.size()) {
+      error(n, f[i].second, fmt::format("\"{}\" is not a whole number", v));
+      return false;
+    }
+    return true;
+  };
+  // A bucket-brigade classifier: its conditions (space-separated) and action over 0, 1, # of the
+  // module's message length, its tag, strength, wins and birth tick.
+  const auto read_bba_row = [&](const Fields& f, std::uint32_t u, std::vector<BbaClassifier>& list) {
+    const std::uint8_t bits = std::max(m.arch.condition_bits(u), m.arch.modules[u].output_bits);
+    std::uint64_t number = 0;
+    if (!whole(f, 2, number)) return;
+    if (number != list.size() + 1) {
+      error(n, f[2].second,
+            fmt::format("classifier number must be {} (classifiers of '{}' are numbered in order)", list.size() + 1,
+                        f[0].first));
+      return;
+    }
+    BbaClassifier c;
+    std::istringstream conds(f[3].first);
+    for (std::string one; conds >> one;) {
+      const auto cond = Condition::parse(one);
+      if (!cond || cond->length != bits) {
+        error(n, f[3].second,
+              fmt::format("module '{}' has {}-bit messages: each condition is {} symbols of 0, 1, # (several "
+                          "separated by spaces); \"{}\" does not fit",
+                          f[0].first, bits, bits, one));
+        return;
+      }
+      c.conditions.push_back(*cond);
+    }
+    if (c.conditions.empty()) {
+      error(n, f[3].second, "a classifier has at least one condition");
+      return;
+    }
+    const auto act = Condition::parse(f[4].first);
+    if (!act || act->length != bits) {
+      error(n, f[4].second,
+            fmt::format("module '{}' has {}-bit messages: an action is {} symbols of 0, 1, #; \"{}\" does not fit",
+                        f[0].first, bits, bits, f[4].first));
+      return;
+    }
+    c.action = *act;
+    if (f[5].first != "external" && f[5].first != "internal") {
+      error(n, f[5].second, fmt::format("tag must be \"external\" or \"internal\", not \"{}\"", f[5].first));
+      return;
+    }
+    c.external = f[5].first == "external";
+    if (!real(f, 6, c.strength, true) || !whole(f, 7, c.wins) || !whole(f, 8, c.born)) return;
+    list.push_back(std::move(c));
+  };
+  const auto read_ledger_row = [&](const Fields& f, BucketBrigade::Ledger& g) {
+    (void)(whole(f, 2, g.ticks) && real(f, 3, g.start, true) && real(f, 4, g.payoff, false) &&
+           real(f, 5, g.taxes, true) && real(f, 6, g.to_detectors, true) && real(f, 7, g.born, true) &&
+           real(f, 8, g.died, true) && whole(f, 9, g.births[0]) && whole(f, 10, g.births[1]) &&
+           whole(f, 11, g.births[2]) && whole(f, 12, g.deaths));
+  };
   std::map<std::uint32_t, std::set<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>>> seen; // care, bits, action
   std::istringstream in{std::string(text)};
   std::string line;
-  std::uint32_t n = 0;
   bool header = false;
   while (std::getline(in, line)) {
     ++n;
@@ -91,14 +198,22 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
       continue;
     }
     if (line.empty() || line[0] == '#') continue;
-    if (!header) {
-      if (line != kHeader) error(n, 0, fmt::format("the header must be \"{}\"", kHeader));
+    if (line == kHeader || line == kBbaHeader || line == kLedgerHeader) {
+      table = line == kHeader ? Table::qlcs : line == kBbaHeader ? Table::bba : Table::ledger;
       header = true;
       continue;
     }
+    if (!header) {
+      error(n, 0, fmt::format("the header must be \"{}\"", kHeader));
+      header = true;
+      table = Table::qlcs;
+      continue;
+    }
     const auto f = csv_fields(line);
-    if (f.size() != 6) {
-      error(n, 0, fmt::format("a row has 6 fields ({}), not {}", kHeader, f.size()));
+    const std::string_view head = table == Table::qlcs ? kHeader : table == Table::bba ? kBbaHeader : kLedgerHeader;
+    const std::size_t fields = static_cast<std::size_t>(std::count(head.begin(), head.end(), ',')) + 1;
+    if (f.size() != fields) {
+      error(n, 0, fmt::format("a row has {} fields ({}), not {}", fields, head, f.size()));
       continue;
     }
     if (failed.count(f[0].first) != 0) {
@@ -112,6 +227,28 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
       const auto u = m.module_index(f[0].first);
       if (!u) {
         error(n, f[0].second, fmt::format("no module of scenario '{}' is named '{}'", m.name, f[0].first));
+        return;
+      }
+      // The learner kind: the table says it (the bucket brigade's also in its learner column).
+      const LearnerKind row_kind = table == Table::qlcs ? LearnerKind::qlcs : LearnerKind::bba;
+      if (table != Table::qlcs && f[1].first != "bba") {
+        error(n, f[1].second, fmt::format("learner must be \"bba\" in this table, not \"{}\"", f[1].first));
+        return;
+      }
+      if (m.arch.modules[*u].learner != row_kind) {
+        error(n, f[0].second,
+              fmt::format("module '{}' has learner = \"{}\" in scenario '{}', but this is a {} row: a rule base "
+                          "of one learner kind cannot be loaded into the other",
+                          f[0].first, learner_kind_name(m.arch.modules[*u].learner), m.name,
+                          learner_kind_name(row_kind)));
+        return;
+      }
+      if (table == Table::bba) {
+        read_bba_row(f, *u, bba_rules[*u]);
+        return;
+      }
+      if (table == Table::ledger) {
+        read_ledger_row(f, ledgers[*u]);
         return;
       }
       const std::uint8_t cbits = m.arch.condition_bits(*u);
@@ -187,6 +324,10 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
       continue;
     }
     saved.modules.emplace_back(u, RuleBase::from_rules(cbits, abits, std::move(list)));
+  }
+  for (auto& [u, list] : bba_rules) {
+    const auto it = ledgers.find(u);
+    saved.bba.push_back({u, std::move(list), it == ledgers.end() ? std::nullopt : std::optional(it->second)});
   }
   if (r.errors.empty()) r.value = std::move(saved);
   return r;

@@ -5,7 +5,13 @@
 //     module,classifier,condition,action,q,visits
 // one row per classifier, modules in any order, each module's classifiers numbered 1..n in
 // classifier order. Q-values are written in shortest round-trip form, so loading and saving
-// again without learning gives the same file.
+// again without learning gives the same file. Bucket-brigade modules (learner = "bba") follow in
+// a table of their own, whose rows carry the learner kind,
+//     module,learner,classifier,condition,action,tag,strength,wins,born
+// (several conditions separated by spaces; tag external or internal; born the tick of birth, 0
+// for the list's first classifiers), then their ledgers,
+//     module,learner,ticks,start,payoff,taxes,to_detectors,born,died,cover_detector,cover_effector,genetic,deaths
+// A row of one learner kind for a module of the other is an error.
 #include "dqlcs/core/dqlcs.hpp"
 #include "dqlcs/dsl/scenario.hpp"
 #include "run.hpp"
@@ -17,6 +23,11 @@ namespace dqlcs::app {
 
 /// Every module's rule base.
 std::string save_rules(const dsl::ScenarioModel& m, const DqlcsAgent& agent);
+/// A bucket-brigade classifier's conditions, separated by spaces.
+std::string bba_conditions(const BbaClassifier& c);
+/// Puts saved rule bases into the agent's modules; with `ledgers`, each bucket brigade's ledger
+/// too (a checkpoint; a warm start begins a fresh ledger).
+void install_rules(const SavedRules& saved, DqlcsAgent& agent, bool ledgers);
 
 /// Reads a rule file against the scenario's modules: unknown modules, wrong condition or action
 /// widths, bad characters, negative or malformed Q-values and out-of-order classifiers are errors

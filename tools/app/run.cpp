@@ -39,12 +39,14 @@ namespace fs = std::filesystem;
 
 /// The files a run writes as it goes (see RunSettings::stream_dir), in the set's order.
 struct RunFiles {
-  RowStream trials, trajectory, path;
+  RowStream trials, trajectory, economy, path;
+  bool bba = false; ///< the scenario has a bucket-brigade module: economy.csv goes with trajectory.csv
 
   /// The streams of `settings`' files, in the order a checkpoint marks them.
   std::vector<std::pair<std::string_view, RowStream*>> wanted(const RunSettings& settings) {
     std::vector<std::pair<std::string_view, RowStream*>> v{{"trials.csv", &trials}};
     if (settings.trajectory) v.emplace_back("trajectory.csv", &trajectory);
+    if (settings.trajectory && bba) v.emplace_back("economy.csv", &economy);
     if (settings.path) v.emplace_back("path.csv", &path);
     return v;
   }
@@ -109,19 +111,21 @@ void restore(const dsl::ScenarioModel& m, const RunSettings& settings, const Run
   for (std::size_t i = 0; i < streams.size(); ++i) streams[i].stream->restore(s.streams[i].second);
   auto rules = load_rules(s.rules, std::string(kCheckpointFile), m);
   if (!rules.ok()) throw std::runtime_error("the checkpoint's rule bases: " + rules.errors.front().to_string());
-  for (auto& [u, rb] : rules.value->modules) agent.learners()[u].rules() = std::move(rb);
+  install_rules(*rules.value, agent, true);
   r.counters = s.counters;
   r.path_points = s.drawn;
 }
 
-/// Hands each learner update to trajectory.csv.
+/// Hands each learner update to trajectory.csv, each change of a bucket brigade's strengths to economy.csv.
 class TrajectoryRows final : public UpdateObserver {
 public:
-  explicit TrajectoryRows(RowStream& rows) : rows_(rows) {}
+  TrajectoryRows(RowStream& rows, RowStream& economy) : rows_(rows), economy_(economy) {}
   void on_update(const UpdateRecord& r) override { rows_.append(trajectory_row(r)); }
+  void on_economy(const EconomyRecord& r) override { economy_.append(economy_row(r)); }
 
 private:
   RowStream& rows_;
+  RowStream& economy_;
 };
 
 } // namespace
@@ -174,6 +178,18 @@ DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert) {
   return DqlcsAgent(std::move(arch), std::move(sessions), std::move(learners), RngStream(m.seed, "mediator"));
 }
 
+bool has_bba(const dsl::ScenarioModel& m) {
+  return std::any_of(m.arch.modules.begin(), m.arch.modules.end(),
+                     [](const ModuleDef& d) { return d.learner == LearnerKind::bba; });
+}
+
+std::string economy_row(const EconomyRecord& r) {
+  static constexpr const char* kEvents[] = {"tick", "payoff", "born", "died"};
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", r.trial, r.cycle, *r.module,
+                     kEvents[static_cast<std::size_t>(r.event)], r.classifier, r.won ? 1 : 0, r.before, r.after,
+                     r.bid_paid, r.taxes, r.received, r.payoff);
+}
+
 std::string trajectory_row(const UpdateRecord& r) {
   return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", r.trial, r.cycle, *r.module, r.condition, r.action,
                      r.cost, r.next_condition.empty() ? "estop" : r.next_condition, r.terminal ? 1 : 0, r.q_before,
@@ -189,9 +205,10 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
   r.path = settings.path;
   r.agent = std::make_unique<DqlcsAgent>(make_agent(m, settings.expert));
   if (settings.start_from != nullptr && settings.resume == nullptr)
-    for (const auto& [u, rules] : settings.start_from->modules) r.agent->learners()[u].rules() = rules;
+    install_rules(*settings.start_from, *r.agent, false);
   RunFiles files;
-  TrajectoryRows trajectory(files.trajectory);
+  files.bba = has_bba(m);
+  TrajectoryRows trajectory(files.trajectory, files.economy);
   if (settings.trajectory)
     r.agent->set_observer(&trajectory);
   else if (settings.observer != nullptr)
@@ -206,9 +223,10 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
   } else {
     for (const auto& [name, rows] : files.wanted(settings)) {
       if (!in_memory) *rows = RowStream::create(stream_file(settings, name));
-      rows->append(name == "trials.csv"     ? kTrialsCsvHeader
-                       : name == "path.csv" ? kPathCsvHeader
-                                            : kTrajectoryCsvHeader);
+      rows->append(name == "trials.csv"        ? kTrialsCsvHeader
+                       : name == "path.csv"    ? kPathCsvHeader
+                       : name == "economy.csv" ? kEconomyCsvHeader
+                                               : kTrajectoryCsvHeader);
     }
   }
 
@@ -244,6 +262,7 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
   if (in_memory) {
     r.trials_csv = files.trials.text();
     r.trajectory_csv = files.trajectory.text();
+    r.economy_csv = files.economy.text();
   } else {
     for (const auto& [name, rows] : files.wanted(settings)) {
       rows->close();
@@ -306,7 +325,42 @@ std::optional<TrialRecord> parse_trial_row(const dsl::ScenarioModel& m, std::str
 
 std::string trials_csv(const RunResult& r) { return r.trials_csv; }
 
+namespace {
+
+/// A bucket-brigade module's rule table: strength, specificity (eq. 3.4), wins and birth tick;
+/// `best` marks the strongest classifier of each condition (first on ties).
+std::string bba_rules_csv(const dsl::ScenarioModel& m, const BbaLearner& l, std::uint32_t u) {
+  const auto& list = l.economy().classifiers();
+  std::map<std::string, std::size_t> best_of;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    auto [it, fresh] = best_of.try_emplace(bba_conditions(list[i]), i);
+    if (!fresh && list[i].strength > list[it->second].strength) it->second = i;
+  }
+  std::vector<bool> best(list.size(), false);
+  for (const auto& [key, i] : best_of) best[i] = true;
+  const std::uint32_t cmask = (1U << l.condition_bits()) - 1U, amask = (1U << l.action_bits()) - 1U;
+  std::string s = "classifier,condition,action,tag,strength,specificity,wins,born,best,interpretation\n";
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const BbaClassifier& c = list[i];
+    const Condition& first = c.conditions.front();
+    // An exact condition on the detectors' message whose action the effectors decode reads as
+    // Tables 6.3/6.4 do; anything else is spelled out.
+    const bool plain = c.conditions.size() == 1 && c.external && first.care == ((1U << first.length) - 1U) &&
+        (first.bits & ~cmask) == 0 && (c.action.care & amask) == amask;
+    const std::string interp = plain ? m.interpretation(u, first.bits, c.action.bits & amask)
+        : c.external ? "If " + bba_conditions(c) + ", post " + c.action.to_string() + " to the effectors"
+                     : "If " + bba_conditions(c) + ", post " + c.action.to_string() + " to the board";
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", i + 1, bba_conditions(c), c.action.to_string(),
+                     c.external ? "external" : "internal", c.strength, specificity(c), c.wins, c.born, best[i] ? 1 : 0,
+                     csv_field(interp));
+  }
+  return s;
+}
+
+} // namespace
+
 std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std::uint32_t u) {
+  if (agent.learners()[u].kind() == LearnerKind::bba) return bba_rules_csv(m, agent.learners()[u].bba(), u);
   const RuleBase& rb = agent.learners()[u].rules();
   const std::vector<bool> best = best_of_condition(rb);
   // For a module others read: which of their classifiers each output string feeds (§5.3.1).
@@ -321,9 +375,21 @@ std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std:
       std::size_t pos = 0;
       while (!(cd.inputs[pos].from_module && cd.inputs[pos].module == u)) ++pos;
       std::vector<std::size_t> hit;
-      const RuleBase& crb = agent.learners()[c].rules();
-      for (std::size_t i = 0; i < crb.size(); ++i)
-        if (m.field(c, crb[i].condition.bits, pos) == message) hit.push_back(i + 1);
+      const RuleBase* crb_ptr =
+          agent.learners()[c].kind() == LearnerKind::qlcs ? &agent.learners()[c].rules() : nullptr;
+      if (agent.learners()[c].kind() == LearnerKind::bba) {
+        // A bucket-brigade reader: its classifiers whose (first) condition's exact part has this message.
+        const auto& list = agent.learners()[c].bba().economy().classifiers();
+        const std::uint32_t all = (1U << m.arch.condition_bits(c)) - 1U;
+        for (std::size_t i = 0; i < list.size(); ++i) {
+          const Condition& k = list[i].conditions.front();
+          if ((k.care & all) == all && m.field(c, k.bits & all, pos) == message) hit.push_back(i + 1);
+        }
+      } else {
+        const RuleBase& crb = *crb_ptr;
+        for (std::size_t i = 0; i < crb.size(); ++i)
+          if (m.field(c, crb[i].condition.bits, pos) == message) hit.push_back(i + 1);
+      }
       it->second += fmt::format("{}{} {}", it->second.empty() ? "" : "; ", cd.name, hit.empty() ? "none" : ranges(hit));
     }
     return it->second;
@@ -454,11 +520,28 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
     }
   }
   std::string modules;
-  for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u)
-    modules +=
-        fmt::format("{}{{\"name\": {}, \"classifiers\": {}, \"condition_bits\": {}, \"action_bits\": {}}}",
-                    u == 0 ? "" : ", ", json_string(m.arch.modules[u].name), r.agent->learners()[u].rules().size(),
-                    m.arch.condition_bits(u), m.arch.modules[u].output_bits);
+  for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u) {
+    const ModuleLearner& l = r.agent->learners()[u];
+    const bool bba = l.kind() == LearnerKind::bba;
+    modules += fmt::format("{}{{\"name\": {}, \"classifiers\": {}, \"condition_bits\": {}, \"action_bits\": {}",
+                           u == 0 ? "" : ", ", json_string(m.arch.modules[u].name),
+                           bba ? l.bba().economy().classifiers().size() : l.rules().size(), m.arch.condition_bits(u),
+                           m.arch.modules[u].output_bits);
+    if (bba) {
+      // The economy's books (§3.6): strength now = start + payoff − taxes − what was paid for
+      // detector messages + births − deaths (the bucket brigade's payments are transfers).
+      const BucketBrigade& e = l.bba().economy();
+      const auto g = e.ledger();
+      modules += fmt::format(
+          ", \"learner\": \"bba\", \"economy\": {{\"ticks\": {}, \"strength_start\": {}, \"strength_end\": {}, "
+          "\"payoff\": {}, \"taxes\": {}, \"paid_for_detector_messages\": {}, \"born\": {}, \"died\": {}, "
+          "\"births\": {{\"cover_detector\": {}, \"cover_effector\": {}, \"genetic\": {}}}, \"deaths\": {}}}",
+          g.ticks, json_number(g.start), json_number(e.total_strength()), json_number(g.payoff), json_number(g.taxes),
+          json_number(g.to_detectors), json_number(g.born), json_number(g.died), g.births[0], g.births[1], g.births[2],
+          g.deaths);
+    }
+    modules += "}";
+  }
   return fmt::format("{{\n"
                      "  \"format\": \"dqlcs-summary/3\",\n"
                      "  \"tool\": {},\n"
@@ -507,6 +590,7 @@ std::vector<std::pair<std::string, std::string>> output_files(const dsl::Scenari
   files.emplace_back("summary.json", summary_json(m, r, expert));
   files.emplace_back("learning-curve.svg", learning_curve_svg(m, r.trials));
   if (r.trajectory && !streamed("trajectory.csv")) files.emplace_back("trajectory.csv", r.trajectory_csv);
+  if (r.trajectory && has_bba(m) && !streamed("economy.csv")) files.emplace_back("economy.csv", r.economy_csv);
   if (r.path) {
     if (!streamed("path.csv")) files.emplace_back("path.csv", path_csv(r.path_points));
     std::vector<std::uint32_t> shown;

@@ -27,6 +27,13 @@ DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert = false);
 inline constexpr std::string_view kTrajectoryCsvHeader =
     "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after,sensors,inputs\n";
 std::string trajectory_row(const UpdateRecord& r);
+/// economy.csv's header: with --trajectory and a bucket-brigade module, a row per change of a
+/// classifier's strength (EconomyRecord): in a tick, by the payoff, by a birth or a death.
+inline constexpr std::string_view kEconomyCsvHeader =
+    "trial,cycle,module,event,classifier,won,strength_before,strength_after,bid_paid,taxes,received,payoff\n";
+std::string economy_row(const EconomyRecord& r);
+/// Whether a module of `m` learns by the bucket brigade (and a run writes economy.csv with its trajectory).
+bool has_bba(const dsl::ScenarioModel& m);
 
 /// trials.csv's header; a row per trial (see trials_csv).
 inline constexpr std::string_view kTrialsCsvHeader =
@@ -47,7 +54,7 @@ struct RunResult {
   bool path = false;       ///< path.csv was recorded
   /// Without RunSettings::stream_dir, the files that grow with the run, whole: trials.csv, and
   /// trajectory.csv when recorded.
-  std::string trials_csv, trajectory_csv;
+  std::string trials_csv, trajectory_csv, economy_csv;
   /// Without stream_dir, every point of path.csv; with it, the points of the trials path.svg draws.
   std::vector<PathPoint> path_points;
   std::vector<std::uint32_t> path_trials; ///< the trials path.svg draws (RunSettings::path_trials)
@@ -60,8 +67,14 @@ struct RunResult {
 
 /// A rule base read from a file, for the modules it names (dqlcs-rules format, see rules_io.hpp).
 struct SavedRules {
-  std::vector<std::pair<std::uint32_t, RuleBase>> modules;
-  std::string sha256; ///< of the file's bytes, when read from a file
+  std::vector<std::pair<std::uint32_t, RuleBase>> modules; ///< Q-learning modules
+  struct Bba {
+    std::uint32_t module = 0;
+    std::vector<BbaClassifier> classifiers;
+    std::optional<BucketBrigade::Ledger> ledger; ///< when the file has one (save_rules writes it)
+  };
+  std::vector<Bba> bba; ///< bucket-brigade modules
+  std::string sha256;   ///< of the file's bytes, when read from a file
 };
 
 struct RunSettings {

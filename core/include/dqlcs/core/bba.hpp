@@ -137,14 +137,18 @@ public:
   /// Everything of the economy a run carries across trials besides the list (for a checkpoint).
   struct Ledger {
     std::uint64_t ticks = 0;
+    double start = 0.0; ///< the list's total strength when the economy began
     double payoff = 0.0, taxes = 0.0, to_detectors = 0.0, born = 0.0, died = 0.0;
     std::uint64_t births[3] = {0, 0, 0}; ///< by BbaBirth::By
     std::uint64_t deaths = 0;
     bool operator==(const Ledger&) const = default;
   };
   [[nodiscard]] Ledger ledger() const;
-  /// Between trials: the list and the ledger back as a checkpoint saved them.
-  void restore(std::vector<BbaClassifier> classifiers, const Ledger& l);
+  /// Between trials: the list back, and the ledger as a checkpoint saved it (nullopt: a fresh
+  /// economy begins with this list, a warm start).
+  void restore(std::vector<BbaClassifier> classifiers, const std::optional<Ledger>& l);
+  /// The list's total strength now.
+  [[nodiscard]] double total_strength() const;
   std::vector<BbaClassifier>& classifiers() { return rules_; }
   [[nodiscard]] const BbaParams& params() const { return params_; }
   void set_learning(bool on) { params_.learning = on; }
@@ -160,6 +164,7 @@ private:
   std::vector<double> last_bid_;             ///< per classifier: its winning bid last tick (0: it did not win)
   std::vector<std::uint32_t> last_external_; ///< who posted the last tick's external messages
   std::uint64_t ticks_ = 0;
+  double start_total_ = 0.0;
   double payoff_total_ = 0.0, taxes_total_ = 0.0, to_detectors_total_ = 0.0, born_total_ = 0.0, died_total_ = 0.0;
   std::uint64_t births_[3] = {0, 0, 0};
   std::uint64_t deaths_ = 0;

@@ -118,7 +118,10 @@ struct ModuleSpec {
   std::optional<Located<std::vector<Located<std::string>>>> actions; ///< robot-action tables it drives
   std::optional<Located<std::int64_t>> output_bits;                  ///< a thinker's action width
   std::optional<Located<std::string>> message;                       ///< "action" or "action_and_condition"
+  Located<std::string> learner{"qlcs", {}};                          ///< "qlcs" or "bba"
   QlcsParams qlcs;
+  BbaModuleParams bba;
+  std::vector<Located<std::string>> unread; ///< keys of the other learner kind, which it does not read
   Located<std::string> rules{"all", {}};
   std::string condition_template;
   std::vector<std::pair<Located<std::string>, std::string>> condition_labels;
