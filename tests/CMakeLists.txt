@@ -8,6 +8,7 @@ add_executable(dqlcs_tests
   core/rng_test.cpp
   core/sensor_packet_test.cpp
   core/bba_test.cpp
+  core/learner_test.cpp
   core/classifier_test.cpp
   core/qlcs_test.cpp
   core/task_test.cpp
@@ -37,6 +38,7 @@ add_executable(dqlcs_tests
   tools/report_test.cpp
   tools/checkpoint_test.cpp
   tools/aliasing_test.cpp
+  tools/bba_test.cpp
   tools/pool_test.cpp
   tools/calibrate_test.cpp
   dsl/override_test.cpp

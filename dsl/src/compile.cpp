@@ -305,15 +305,17 @@ private:
       def.cover = ms.rules.value == "cover";
       def.bba.economy.cover = def.cover; // a bucket brigade that starts empty covers each unmatched message
       // The other kind's keys are not read: a warning, so that `--set learner.learner=bba` runs
-      // a Q-learning scenario by the bucket brigade as it stands.
+      // a Q-learning scenario by the bucket brigade as it stands; silently when an included file
+      // set them (a scenario that includes a Q-learning one to run it by the bucket brigade).
       for (const auto& key : ms.unread)
-        d_.warning(key.loc,
-                   def.learner == LearnerKind::bba
-                       ? fmt::format("module '{}' has learner = \"bba\": {} (a Q-learning key) is not read", def.name,
-                                     key.value)
-                       : fmt::format("module '{}' learns by Q-learning: {} (a key of learner = \"bba\") is not read",
-                                     def.name, key.value),
-                   m.warnings);
+        if (!d_.included(key.loc))
+          d_.warning(key.loc,
+                     def.learner == LearnerKind::bba
+                         ? fmt::format("module '{}' has learner = \"bba\": {} (a Q-learning key) is not read", def.name,
+                                       key.value)
+                         : fmt::format("module '{}' learns by Q-learning: {} (a key of learner = \"bba\") is not read",
+                                       def.name, key.value),
+                     m.warnings);
       const std::string where = s_.single_learner ? "learner.actions" : fmt::format("modules[{}].actions", i + 1);
       if (ms.actions) def.actions = codec(*ms.actions, where);
       if (ms.actions && ms.output_bits && def.actions && def.actions->bits() != ms.output_bits->value)

@@ -45,6 +45,8 @@ public:
     to.push_back(std::move(d));
   }
   [[nodiscard]] std::size_t count() const { return out_.size(); }
+  /// Whether `loc` lies in an included file rather than the scenario's own.
+  [[nodiscard]] bool included(SourceLoc loc) const { return loc.file && !loc.file->empty() && *loc.file != file_; }
 
 private:
   Diagnostic located(SourceLoc loc, std::string message) const {

@@ -242,3 +242,73 @@ TEST_CASE("bba: rules whose conditions or action differ from the message length 
   CHECK_THROWS(BucketBrigade(4, {rule({"1###", "11"}, "0111", true, 1)}, {}));
   CHECK_THROWS(BucketBrigade(4, {rule({"1###"}, "0111", true, 1)}, {.board_size = 1, .bid = 1.5}));
 }
+
+TEST_CASE("bba: with environment suppliers, the next tick's winner pays the classifier whose external message "
+          "changed the world",
+          "[core]") {
+  // Two one-step rules, both external; x (1###, S 10) wins tick 1 and posts to the effectors. In
+  // tick 2, y (0###, S 20) wins on the detectors' next message and pays its bid, 0.1 × 0.25 × 20
+  // = 0.5, to x: the chain runs through the world (§3.6.2). Without environment suppliers, to no one.
+  const std::vector<BbaClassifier> rules{rule({"1###"}, "0001", true, 10), rule({"0###"}, "0010", true, 20)};
+  for (const bool through_world : {true, false}) {
+    BucketBrigade lcs(4, rules, {.board_size = 1, .bid = 0.1, .environment_suppliers = through_world});
+    Draws draws{{0.5, 0.5}};
+    CHECK(lcs.tick(0b1000, std::ref(draws)).winners == std::vector<std::uint32_t>{0});
+    CHECK(lcs.classifiers()[0].strength == Approx(9.75)); // the first tick's bid leaves the economy
+    const BbaTick t = lcs.tick(0b0100, std::ref(draws));
+    CHECK(t.winners == std::vector<std::uint32_t>{1});
+    CHECK(lcs.classifiers()[1].strength == Approx(19.5));
+    CHECK(lcs.classifiers()[0].strength == Approx(through_world ? 10.25 : 9.75));
+    CHECK(lcs.total_paid_to_detectors() == Approx(through_world ? 0.25 : 0.75));
+    // A withdrawn message (not executed) supplies nothing and earns no payoff.
+    lcs.withdraw_external();
+    CHECK(lcs.payoff(100.0).empty());
+  }
+}
+
+TEST_CASE("bba: a frozen economy posts its highest bid, first on ties, and changes no strength", "[core]") {
+  const std::vector<BbaClassifier> rules{rule({"1###"}, "0001", true, 10), rule({"10##"}, "0010", true, 10),
+                                         rule({"10##"}, "0011", true, 10)};
+  BucketBrigade lcs(4, rules, {.board_size = 1, .bid = 0.1, .head_tax = 0.1, .learning = false});
+  const auto never = [] { return 0.0; }; // a frozen tick takes no draw from the wheel
+  for (int k = 0; k < 3; ++k) {
+    const BbaTick t = lcs.tick(0b1010, never);
+    CHECK(t.winners == std::vector<std::uint32_t>{1}); // 10## outbids 1###; of the two, the first
+    CHECK(t.accounts.empty());
+    CHECK(lcs.payoff(50.0).empty());
+  }
+  for (const auto& c : lcs.classifiers()) CHECK(c.strength == 10.0);
+}
+
+TEST_CASE("bba: the ledger and the list come back from a checkpoint as they were", "[core]") {
+  RngStream rng(5, "bba.ledger");
+  const std::vector<BbaClassifier> rules{rule({"1###"}, "0001", true, 10), rule({"0###"}, "0010", true, 20)};
+  BbaParams p{.board_size = 1, .bid = 0.1, .head_tax = 0.01};
+  p.ga_period = 7;
+  p.capacity = 4;
+  BucketBrigade a(4, rules, p);
+  const auto draw = [&] { return rng.uniform01(); };
+  for (int k = 0; k < 20; ++k) {
+    a.tick(static_cast<std::uint32_t>(k % 16), draw);
+    a.payoff(1.0);
+  }
+  a.end_trial();
+  BucketBrigade b(4, rules, p);
+  b.restore(a.classifiers(), a.ledger());
+  CHECK(b.ledger() == a.ledger());
+  CHECK(a.ledger().start == 30.0);
+  CHECK(a.ledger().births[2] == 4); // two genetic steps (ticks 7 and 14), two offspring each
+  RngStream copy = rng;
+  const auto again = [&] { return copy.uniform01(); };
+  for (int k = 0; k < 10; ++k) {
+    a.tick(static_cast<std::uint32_t>(k), draw);
+    b.tick(static_cast<std::uint32_t>(k), again);
+  }
+  CHECK(b.ledger() == a.ledger());
+  CHECK(b.total_strength() == a.total_strength());
+  // A warm start (no ledger) begins fresh books on the list it is given.
+  BucketBrigade c(4, rules, p);
+  c.restore(a.classifiers(), std::nullopt);
+  CHECK(c.ledger().ticks == 0);
+  CHECK(c.ledger().start == a.total_strength());
+}

@@ -315,3 +315,62 @@ TEST_CASE("dsl: a value that cannot be read is not reported again by the compile
   REQUIRE(r.errors.size() == 1);
   CHECK(r.errors[0].loc.line == where(t, "\"middle.range\"").line);
 }
+
+TEST_CASE("dsl: learner = \"bba\" takes the bucket brigade's keys, and the Q-learner's keys only warn", "[dsl]") {
+  const std::string bba =
+      replace(kBase, "epsilon = 0.1",
+              "epsilon = 0.1\nlearner = \"bba\"\nboard_size = 2\nbid = 0.2\nhead_tax = 0.01\nbid_tax = 0.05\n"
+              "producer_tax = 0.001\nenvironment_suppliers = false\ninitial_strength = 20\npayoff_offset = 30\n"
+              "goal_payoff = 500\ncapacity = 100\ncover_hash = 0.5\nga_period = 50\ncrossover = 0.7\nmutation = 0.02");
+  const auto r = load_scenario(bba, "t.toml");
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  const ModuleDef& d = r.value->arch.modules[0];
+  CHECK(d.learner == LearnerKind::bba);
+  CHECK(d.bba.economy.board_size == 2);
+  CHECK(d.bba.economy.bid == 0.2);
+  CHECK(d.bba.economy.head_tax == 0.01);
+  CHECK(d.bba.economy.bid_tax == 0.05);
+  CHECK(d.bba.economy.producer_tax == 0.001);
+  CHECK_FALSE(d.bba.economy.environment_suppliers);
+  CHECK(d.bba.initial_strength == 20);
+  CHECK(d.bba.economy.initial_strength == 20);
+  CHECK(d.bba.payoff_offset == 30);
+  CHECK(d.bba.goal_payoff == 500);
+  CHECK(d.bba.economy.capacity == 100);
+  CHECK(d.bba.economy.cover_hash == 0.5);
+  CHECK(d.bba.economy.ga_period == 50);
+  CHECK(d.bba.economy.crossover == 0.7);
+  CHECK(d.bba.economy.mutation == 0.02);
+  CHECK_FALSE(d.bba.economy.cover); // rules = "all"
+  // epsilon is the Q-learner's: not read, and said so at the key.
+  REQUIRE(r.value->warnings.size() == 1);
+  CHECK(r.value->warnings[0].loc.line == where(bba, "epsilon = 0.1").line);
+  CHECK(r.value->warnings[0].message.find("epsilon (a Q-learning key) is not read") != std::string::npos);
+  // And the other way: a bucket-brigade key on a Q-learning module warns too.
+  const auto q = load_scenario(replace(kBase, "epsilon = 0.1", "epsilon = 0.1\nbid = 0.2"), "t.toml");
+  REQUIRE(q.ok());
+  REQUIRE(q.value->warnings.size() == 1);
+  CHECK(q.value->warnings[0].message.find("bid (a key of learner = \"bba\") is not read") != std::string::npos);
+  // rules = "cover" starts the list empty and turns the cover operators on.
+  const auto cover = load_scenario(replace(bba, "capacity = 100", "capacity = 100\nrules = \"cover\""), "t.toml");
+  REQUIRE(cover.ok());
+  CHECK(cover.value->arch.modules[0].bba.economy.cover);
+}
+
+TEST_CASE("dsl: a bucket-brigade key out of range is an error at its value", "[dsl]") {
+  const auto fails = [](const std::string& key_value, std::uint32_t column, const std::string& words) {
+    const std::string t = replace(kBase, "epsilon = 0.1", "learner = \"bba\"\nhead_tax = 0.5\n" + key_value);
+    scenario_should_fail(t, where(t, key_value, column), words);
+  };
+  fails("bid = 1.0", 6, "learner.bid = 1 is out of range: the bid fraction b of eq. 3.3 is > 0 and < 1");
+  fails("bid = 0", 6, "the bid fraction b");
+  fails("bid_tax = 0.6", 10, "head_tax + bid_tax <= 1");
+  fails("board_size = 0", 13, "learner.board_size = 0 is out of range");
+  fails("initial_strength = 0", 19, "learner.initial_strength = 0 is out of range");
+  fails("mutation = 2", 11, "learner.mutation = 2 is out of range");
+  fails("capacity = -1", 11, "learner.capacity = -1 is out of range");
+  fails("goal_payoff = 1e13", 14, "learner.goal_payoff = 10000000000000 is out of range");
+  const std::string kind = replace(kBase, "epsilon = 0.1", "learner = \"holland\"");
+  scenario_should_fail(kind, where(kind, "\"holland\""), "learner.learner");
+}

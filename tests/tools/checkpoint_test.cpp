@@ -70,7 +70,8 @@ void check_resumes_exactly(const dsl::ScenarioModel& m, std::uint32_t every) {
     const fs::path dir = scratch / "resumed";
     fs::remove_all(dir);
     fs::create_directories(dir);
-    for (const char* f : {"trials.csv", "trajectory.csv", "path.csv"}) fs::copy_file(scratch / "whole" / f, dir / f);
+    for (const char* f : {"trials.csv", "trajectory.csv", "economy.csv", "path.csv"})
+      if (fs::exists(scratch / "whole" / f)) fs::copy_file(scratch / "whole" / f, dir / f);
     RunSettings s;
     s.trajectory = true;
     s.path = true;
@@ -106,6 +107,16 @@ TEST_CASE("checkpoint: a run resumed after any checkpoint writes the uninterrupt
                                        {"timing.modem_loss_probability", "0.002"},
                                        {"timing.modem_corruption_probability", "0.002"}}),
                         41);
+}
+
+TEST_CASE("checkpoint: a bucket-brigade run resumes exactly: its strengths, births and ledger", "[tools]") {
+  // The modular system by the bucket brigade, the combiner with rule discovery (economy.csv
+  // streams too), and the thinkers frozen in the seek session.
+  const std::vector<dsl::Override> bba{{"modules.approach.learner", "bba"}, {"modules.locate.learner", "bba"},
+                                       {"modules.combiner.learner", "bba"}, {"modules.combiner.capacity", "80"},
+                                       {"modules.combiner.rules", "cover"}, {"modules.combiner.ga_period", "25"}};
+  const auto m = test::shipped("scenarios/thesis/seek_goal_modular.toml", 6, bba);
+  check_resumes_exactly(m, 47);
 }
 
 TEST_CASE("checkpoint: the state holds every stream by name, mid-normal-pair spares too", "[tools]") {

@@ -49,6 +49,9 @@ public:
   }
   std::vector<double> values(const dsl::ScenarioModel& /*m*/, const RunResult& r) override {
     const auto& t = r.trials;
+    // Visits are a QLCS's: a bucket-brigade module (--set learner.learner=bba) has none to count.
+    if ((kind_ == kLocate || kind_ == kMonolithic) && r.agent->learners()[0].kind() != LearnerKind::qlcs)
+      return std::vector<double>(names(kind_).size(), kNaN);
     const auto n = static_cast<std::uint32_t>(t.size());
     switch (kind_) {
     case kApproach:
