@@ -1246,7 +1246,8 @@ int main(int argc, char** argv) {
       ->type_name("PATH")
       ->required();
   dqlcs::app::RuleFilter rule_filter;
-  rules_cmd->add_flag("--best", rule_filter.best, "Only the best (lowest-Q) rule of each condition");
+  rules_cmd->add_flag("--best", rule_filter.best,
+                      "Only the best rule of each condition: the lowest Q, or a bucket brigade's strongest");
   rules_cmd->add_flag("--visited", rule_filter.visited, "Only rules whose Q-value was updated at least once");
   rules_cmd
       ->add_option("--condition", rule_filter.condition,

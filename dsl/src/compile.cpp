@@ -400,6 +400,12 @@ private:
       }
       if (mods[u].cover) continue;
       const std::uint64_t rules = std::uint64_t{1} << (cbits + mods[u].output_bits);
+      if (mods[u].learner == LearnerKind::bba && mods[u].bba.economy.capacity != 0 &&
+          mods[u].bba.economy.capacity < rules)
+        d_.error(s_.modules[u].loc,
+                 fmt::format("module '{}' keeps all {} rules (rules = \"all\") but capacity = {}: give "
+                             "capacity >= {}, 0 (no bound), or rules = \"cover\"",
+                             mods[u].name, rules, mods[u].bba.economy.capacity, rules));
       enumerated += rules;
       if (rules > kMaxEnumeratedRules || enumerated > 2 * kMaxEnumeratedRules)
         d_.error(
@@ -427,6 +433,14 @@ private:
           d_.error(n.loc,
                    fmt::format("peer '{}' has a {}-bit action; the peers must share their action tables", n.value,
                                md.output_bits));
+        // The mediator compares nominations by one measure: the lowest Q, or the highest bid.
+        if (!g.members.empty() && md.learner != mods[g.members.front()].learner)
+          d_.error(n.loc,
+                   fmt::format("peer '{}' has learner = \"{}\" and peer '{}' learner = \"{}\": the "
+                               "mediator compares the peers' nominations by Q or by bid, so the peers "
+                               "learn alike",
+                               n.value, learner_kind_name(md.learner), mods[g.members.front()].name,
+                               learner_kind_name(mods[g.members.front()].learner)));
         g.members.push_back(*mi);
       }
       if (g.members.size() < 2)

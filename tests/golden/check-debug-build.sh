@@ -27,8 +27,9 @@ trap 'rm -rf "$work"' EXIT
 ln -s "$(cd "$src" && pwd)/scenarios" "$work/scenarios"
 dqlcs=$(cd "$build/tools" && pwd)/dqlcs
 status=0
-for s in $(cat "$src/tests/golden/scenarios.txt"); do
-  (cd "$work" && "$dqlcs" run "scenarios/thesis/$s.toml" --seed 7 --trajectory --quiet --out "tests/golden/$s" >/dev/null)
+for f in $(cat "$src/tests/golden/scenarios.txt"); do
+  s=$(basename "$f")
+  (cd "$work" && "$dqlcs" run "scenarios/$f.toml" --seed 7 --trajectory --quiet --out "tests/golden/$s" >/dev/null)
   out="$work/tests/golden"
   if ! diff <(ls "$src/tests/golden/$s") <(ls "$out/$s") >/dev/null; then
     echo "$type build ($cxx) writes other files than tests/golden/$s:"

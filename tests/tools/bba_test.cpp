@@ -1,5 +1,6 @@
 // Holland's bucket brigade on the robot (learner = "bba", #9): the economy adds up on every thesis
 // scenario, its rows chain, no classifier pays without winning, and rule bases keep their kind.
+#include "../scratch_dir.hpp"
 #include "app/rules_io.hpp"
 #include "test_support.hpp"
 
@@ -7,11 +8,15 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 
 using namespace dqlcs;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -163,4 +168,26 @@ TEST_CASE("bba: a saved rule base loads back into the bucket brigade, and not in
   const auto other = app::load_rules(app::save_rules(q, *rq.agent), "q.rules", m);
   REQUIRE_FALSE(other.ok());
   CHECK(other.errors.front().message.find("module 'approach' has learner = \"bba\"") != std::string::npos);
+}
+
+TEST_CASE("bba: the rule table shows strength, specificity, wins and births, and dqlcs rules prints it", "[tools]") {
+  const auto m = by_bucket_brigade("scenarios/thesis/approach_goal.toml", 1);
+  const app::RunResult r = app::run_scenario(m, {});
+  const std::string csv = app::rules_csv(m, *r.agent, 0);
+  CHECK(csv.rfind("classifier,condition,action,tag,strength,specificity,wins,born,best,interpretation\n"
+                  "1,000,000,external,10,1,0,0,1,\"If goal is 0 units away, forward fast\"\n",
+                  0) == 0);
+  const fs::path file = test::scratch_dir("dqlcs-bba-rules") / "rules-approach.csv";
+  fs::create_directories(file.parent_path());
+  std::ofstream(file) << csv;
+  std::vector<std::string> errors;
+  app::RuleFilter best;
+  best.best = true;
+  const std::string printed = app::print_rule_tables(file.string(), errors, best);
+  fs::remove_all(file.parent_path());
+  CHECK(errors.empty());
+  CHECK(printed.find("Holland's bucket brigade") != std::string::npos);
+  CHECK(printed.find("strength    wins") != std::string::npos);
+  // One best rule per condition: 8 conditions.
+  CHECK(std::count(printed.begin(), printed.end(), '*') == 8 + 1);
 }

@@ -10,12 +10,16 @@
 using namespace dqlcs;
 
 namespace {
-void check_golden(const std::string& name, std::uint64_t seed) {
-  const auto m = test::shipped("scenarios/thesis/" + name + ".toml", seed);
+/// `name` is the scenario's file under scenarios/thesis/, or `folder/name` under scenarios/; its
+/// golden folder is tests/golden/<name>.
+void check_golden(std::string name, std::uint64_t seed) {
+  const std::string scenario = "scenarios/" + (name.find('/') == std::string::npos ? "thesis/" + name : name) + ".toml";
+  name = name.substr(name.find('/') + 1);
+  const auto m = test::shipped(scenario, seed);
   app::RunSettings s;
   s.trajectory = true;
   // As tools/regen-golden.sh runs it, from the source folder: summary.json records the command.
-  s.command = "dqlcs run scenarios/thesis/" + name + ".toml --seed 7 --trajectory --quiet --out tests/golden/" + name;
+  s.command = "dqlcs run " + scenario + " --seed 7 --trajectory --quiet --out tests/golden/" + name;
   const auto files = app::output_files(m, app::run_scenario(m, s), false);
   // The same set of files: a file the run no longer writes, or a new one, fails as a change does.
   std::set<std::string> produced, expected;
@@ -49,7 +53,21 @@ TEST_CASE("golden: seek goal modular at seed 7 matches tests/golden/seek_goal_mo
   check_golden("seek_goal_modular", 7);
 }
 
+TEST_CASE("golden: the bucket brigade's approach goal at seed 7 matches tests/golden/bba_approach_goal", "[golden]") {
+  check_golden("examples/bba_approach_goal", 7);
+}
+
+TEST_CASE("golden: the bucket brigade's locate goal at seed 7 matches tests/golden/bba_locate_goal", "[golden]") {
+  check_golden("examples/bba_locate_goal", 7);
+}
+
+TEST_CASE("golden: the bucket brigade's monolithic docking at seed 7 matches tests/golden/bba_monolithic", "[golden]") {
+  check_golden("examples/bba_monolithic", 7);
+}
+
 TEST_CASE("golden: every scenario of tests/golden/scenarios.txt has a golden test", "[golden]") {
   const std::string list = test::read_file(std::string(DQLCS_SOURCE_DIR) + "/tests/golden/scenarios.txt");
-  CHECK(list == "approach_goal\nlocate_goal\nmonolithic\nholistic\nseek_goal_modular\n");
+  CHECK(list ==
+        "thesis/approach_goal\nthesis/locate_goal\nthesis/monolithic\nthesis/holistic\nthesis/seek_goal_modular\n"
+        "examples/bba_approach_goal\nexamples/bba_locate_goal\nexamples/bba_monolithic\n");
 }

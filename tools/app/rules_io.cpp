@@ -352,15 +352,17 @@ std::string bad_row(const std::vector<std::pair<std::string, std::size_t>>& v,
   if (v.size() != head.size()) return fmt::format("a row has {} fields, the header {}", v.size(), head.size());
   const auto& condition = v[col.at("condition")].first;
   const auto& action = v[col.at("action")].first;
-  if (condition.empty() || condition.find_first_not_of("01#") != std::string::npos)
+  const bool bba = col.count("strength") != 0; // a bucket brigade's: several conditions, '#' in actions
+  if (condition.empty() || condition.find_first_not_of(bba ? "01# " : "01#") != std::string::npos)
     return fmt::format("condition \"{}\" is not a string of 0, 1 and #", condition);
-  if (action.empty() || action.find_first_not_of("01") != std::string::npos)
+  if (action.empty() || action.find_first_not_of(bba ? "01#" : "01") != std::string::npos)
     return fmt::format("action \"{}\" is not a string of 0 and 1", action);
-  const auto& q = v[col.at("q")].first;
+  const char* value_column = col.count("q") ? "q" : "strength";
+  const auto& q = v[col.at(value_column)].first;
   char* end = nullptr;
   const double value = std::strtod(q.c_str(), &end);
   if (q.empty() || end != q.c_str() + q.size() || !std::isfinite(value))
-    return fmt::format("q \"{}\" is not a finite number", q);
+    return fmt::format("{} \"{}\" is not a finite number", value_column, q);
   const auto& number = v[col.at("classifier")].first;
   if (number.empty() || number.find_first_not_of("0123456789") != std::string::npos)
     return fmt::format("classifier \"{}\" is not a whole number", number);
@@ -403,26 +405,42 @@ std::string print_rule_tables(const std::string& path, std::vector<std::string>&
     if (saved)
       while (std::getline(in, line) && (++line_number, line.empty() || line[0] == '#')) {
       }
-    const auto head = csv_fields(line);
+    auto head = csv_fields(line);
     std::map<std::string, std::size_t> col;
-    for (std::size_t i = 0; i < head.size(); ++i) col[head[i].first] = i;
-    for (const char* need : {"classifier", "condition", "action", "q"})
-      if (!col.count(need)) {
-        errors.push_back(fmt::format("{}: error: not a rule table (no '{}' column)", f.string(), need));
-        return out;
-      }
+    // The columns of `head`; false when it is not a rule table's (a Q-learner's or a bucket brigade's).
+    const auto columns = [&] {
+      col.clear();
+      for (std::size_t i = 0; i < head.size(); ++i) col[head[i].first] = i;
+      for (const char* need : {"classifier", "condition", "action", col.count("strength") ? "strength" : "q"})
+        if (!col.count(need)) {
+          errors.push_back(fmt::format("{}: error: not a rule table (no '{}' column)", f.string(), need));
+          return false;
+        }
+      return true;
+    };
+    if (!columns()) return out;
     const std::string stem = f.stem().string();
     const std::string module = saved ? std::string() : stem.rfind("rules-", 0) == 0 ? stem.substr(6) : stem;
     std::string current;
     auto title = [&](const std::string& name) {
-      out += fmt::format("\nRule table of module '{}' ({})\n", name, f.filename().string());
-      out += fmt::format("{:>6}  {:<14} {:>12} {:>7}  {}\n", "#", "binary", "Q-value", "visits", "interpretation");
+      const bool bba = col.count("strength") != 0;
+      out += fmt::format("\nRule table of module '{}' ({}{})\n", name, f.filename().string(),
+                         bba ? ", Holland's bucket brigade" : "");
+      out += fmt::format("{:>6}  {:<14} {:>12} {:>7}  {}\n", "#", "binary", bba ? "strength" : "Q-value",
+                         bba ? "wins" : "visits", "interpretation");
     };
     if (!saved) title(module);
     while (std::getline(in, line)) {
       ++line_number;
       if (!line.empty() && line.back() == '\r') line.pop_back();
       if (line.empty()) continue;
+      if (saved && line.rfind("module,learner,ticks,", 0) == 0) break; // the ledgers: not rules
+      if (saved && line.rfind("module,learner,", 0) == 0) {            // the bucket brigades' table
+        head = csv_fields(line);
+        if (!columns()) return out;
+        current.clear();
+        continue;
+      }
       const auto v = csv_fields(line);
       auto get = [&](const char* k) {
         return col.count(k) && col.at(k) < v.size() ? v[col.at(k)].first : std::string();
@@ -443,7 +461,8 @@ std::string print_rule_tables(const std::string& path, std::vector<std::string>&
         return out;
       }
       if (filter.best && !best) continue;
-      if (filter.visited && (get("visits").empty() || get("visits") == "0")) continue;
+      const std::string visits = get(col.count("wins") ? "wins" : "visits");
+      if (filter.visited && (visits.empty() || visits == "0")) continue;
       if (!filter.condition.empty()) {
         const std::string cond = get("condition");
         if (cond.size() != filter.condition.size()) {
@@ -457,14 +476,16 @@ std::string print_rule_tables(const std::string& path, std::vector<std::string>&
           match = match && (filter.condition[i] == '#' || filter.condition[i] == cond[i]);
         if (!match) continue;
       }
-      double q = std::strtod(get("q").c_str(), nullptr);
+      double q = std::strtod(get(col.count("q") ? "q" : "strength").c_str(), nullptr);
       std::string interp = get("interpretation");
       if (!get("feeds").empty()) interp += "  -> feeds " + get("feeds");
       out += fmt::format("{:>6}{} {:<14} {:>12.2f} {:>7}  {}\n", get("classifier"), best ? " *" : "  ",
-                         get("condition") + " " + get("action"), q, get("visits"), interp);
+                         get("condition") + " " + get("action"), q, visits, interp);
     }
   }
-  if (!out.empty()) out += "\n* the best (lowest-Q) rule of its condition\n";
+  if (!out.empty())
+    out += "\n* the best rule of its condition: the lowest Q (a Q-learner), the highest strength (a bucket "
+           "brigade)\n";
   return out;
 }
 

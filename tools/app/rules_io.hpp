@@ -37,7 +37,7 @@ dsl::Result<SavedRules> load_rules_file(const std::string& path, const dsl::Scen
 
 /// Which rules `dqlcs rules` prints (all, by default).
 struct RuleFilter {
-  bool best = false;     ///< only the best (lowest-Q) rule of each condition
+  bool best = false;     ///< only the best rule of each condition (lowest Q, or highest strength)
   bool visited = false;  ///< only rules whose Q-value was updated at least once
   std::string condition; ///< only conditions matching this pattern: 0 and 1 must agree, # matches either
 };
