@@ -1086,8 +1086,11 @@ int check(const std::string& path, const std::vector<std::string>& sets, bool pr
     const auto& md = m.arch.modules[u];
     const std::uint64_t classifiers = std::uint64_t{1} << (m.arch.condition_bits(u) + md.output_bits);
     std::cout << fmt::format(
-        "  module '{}': {}-bit condition, {}-bit action, {}{}\n", md.name, m.arch.condition_bits(u), md.output_bits,
-        md.cover ? "covering" : fmt::format("{} classifiers", classifiers), md.actions ? ", has robot actions" : "");
+        "  module '{}': {}-bit condition, {}-bit action, {}{}{}\n", md.name, m.arch.condition_bits(u), md.output_bits,
+        md.cover ? "covering" : fmt::format("{} classifiers", classifiers), md.actions ? ", has robot actions" : "",
+        md.learner == dqlcs::LearnerKind::bba ? fmt::format(", learns by the bucket brigade ({}-bit messages)",
+                                                            std::max(m.arch.condition_bits(u), md.output_bits))
+                                              : "");
   }
   for (std::uint32_t s = 0; s < m.plan.sessions.size(); ++s) {
     const auto& sd = m.plan.sessions[s];

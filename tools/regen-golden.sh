@@ -10,4 +10,5 @@ for f in $(cat tests/golden/scenarios.txt); do
   s=$(basename "$f")
   rm -rf "tests/golden/$s"
   "$dqlcs" run "scenarios/$f.toml" --seed 7 --trajectory --quiet --out "tests/golden/$s"
+  rm -f "tests/golden/$s/.dqlcs" # the output set's manifest: not an output
 done

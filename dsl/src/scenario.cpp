@@ -246,7 +246,15 @@ void read_bba(TableReader& r, BbaModuleParams& b) {
     e.capacity = static_cast<std::uint32_t>(n);
   r.number_into("cover_hash", e.cover_hash, 0.0, 1.0);
   std::int64_t period = e.ga_period;
-  if (r.integer_into("ga_period", period, 0, 1'000'000'000)) e.ga_period = static_cast<std::uint32_t>(period);
+  if (r.integer_into("ga_period", period, 0, 1'000'000'000)) {
+    e.ga_period = static_cast<std::uint32_t>(period);
+    // The genetic algorithm replaces the weakest (§3.7.2): without a bound the list would only grow.
+    if (period > 0 && e.capacity == 0)
+      r.diags().error(r.integer("ga_period")->loc,
+                      fmt::format("{} = {} needs capacity = N: the genetic algorithm's offspring replace the "
+                                  "weakest classifiers of a list of at most N",
+                                  r.name("ga_period"), period));
+  }
   r.number_into("crossover", e.crossover, 0.0, 1.0);
   r.number_into("mutation", e.mutation, 0.0, 1.0);
 }

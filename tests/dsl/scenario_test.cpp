@@ -214,7 +214,7 @@ TEST_CASE("dsl: every shipped scenario compiles", "[dsl]") {
       CHECK(r.ok());
       ++n;
     }
-  CHECK(n == 13); // a scenario added or removed changes this on purpose
+  CHECK(n == 16); // a scenario added or removed changes this on purpose
 }
 
 TEST_CASE("dsl: locate goal's inputs are left - middle - right Goal 2 - as in the thesis", "[dsl]") {
@@ -370,6 +370,7 @@ TEST_CASE("dsl: a bucket-brigade key out of range is an error at its value", "[d
   fails("initial_strength = 0", 19, "learner.initial_strength = 0 is out of range");
   fails("mutation = 2", 11, "learner.mutation = 2 is out of range");
   fails("capacity = -1", 11, "learner.capacity = -1 is out of range");
+  fails("ga_period = 10", 12, "learner.ga_period = 10 needs capacity = N");
   fails("goal_payoff = 1e13", 14, "learner.goal_payoff = 10000000000000 is out of range");
   const std::string kind = replace(kBase, "epsilon = 0.1", "learner = \"holland\"");
   scenario_should_fail(kind, where(kind, "\"holland\""), "learner.learner");

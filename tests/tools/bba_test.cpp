@@ -76,19 +76,24 @@ public:
 
 } // namespace
 
-TEST_CASE("bba: on every thesis scenario the books balance: strength changes by payoff minus taxes, payments are "
+TEST_CASE("bba: on every thesis scenario (and Peer, three layers) the books balance: strength changes by payoff minus "
+          "taxes, payments are "
           "transfers, and only winners pay",
           "[tools]") {
   for (const char* file :
        {"scenarios/thesis/approach_goal.toml", "scenarios/thesis/locate_goal.toml", "scenarios/thesis/monolithic.toml",
-        "scenarios/thesis/holistic.toml", "scenarios/thesis/seek_goal_modular.toml"}) {
+        "scenarios/thesis/holistic.toml", "scenarios/thesis/seek_goal_modular.toml",
+        // and the other architectures: Peer, three layers
+        "scenarios/examples/peer.toml", "scenarios/examples/three_layers.toml"}) {
     INFO(file);
     for (const bool through_world : {true, false}) {
       const auto plain = test::shipped(file, 3);
       std::vector<dsl::Override> extra =
           on_every_module(plain, "environment_suppliers", through_world ? "true" : "false");
+      // Every tax at work; the head tax (a row for every classifier every tick) on the small lists only.
       for (const auto& [key, value] : {std::pair{"head_tax", "0.001"}, {"bid_tax", "0.01"}, {"producer_tax", "0.0001"}})
-        for (auto& o : on_every_module(plain, key, value)) extra.push_back(std::move(o)); // every tax at work
+        if (std::string(key) != "head_tax" || (plain.arch.modules.size() == 1 && plain.arch.condition_bits(0) <= 3))
+          for (auto& o : on_every_module(plain, key, value)) extra.push_back(std::move(o));
       const auto m = by_bucket_brigade(file, 3, extra);
       Books books;
       app::RunSettings rs;

@@ -197,7 +197,7 @@ TEST_CASE("run: every shipped scenario runs its first trials to a sane end", "[t
       }
       ++n;
     }
-  CHECK(n == 13); // five thesis scenarios, eight examples
+  CHECK(n == 16); // five thesis scenarios, eleven examples
 }
 
 TEST_CASE("check --print: the effective scenario is TOML that loads again and runs the same trials", "[tools]") {

@@ -6,8 +6,13 @@
 # {0, 50}; bid_tax (which discounts, as γ does: S = (R + b·S')/(b + tax)) in {0, 0.05};
 # environment_suppliers (§3.6.2's chain through the world, or §3.4's supplier 0) both ways: 64
 # points, on the approach, locate and monolithic tasks. Each point's median of the metric over
-# the seeds is printed per task, with the Q-learner's first; the point chosen is the one of the
-# lowest sum of its three ranks (ties: lower sum of medians). About 5 minutes on two cores.
+# the seeds is printed per task, with the Q-learner's first, in the order of the sum of a point's
+# three ranks; then each task's best point: the lowest median there, ties broken by that sum.
+# scenarios/examples/bba_<task>.toml take their task's best point. The best sum of ranks is not
+# used: it goes to a point that learns approach and locate best of all and fails the monolithic
+# task (its median seed times out in all of the last 20 trials, as at every point with
+# environment_suppliers = false, which pays a rule for its own step only: enough for the two
+# one-behaviour tasks). About 15 minutes on two cores.
 # Usage: tools/measure/bba-search.sh [DQLCS] [SEEDS] [METRIC]   (defaults: build/release/tools/dqlcs, 1001-1100, last20)
 set -eu
 dqlcs=${1:-build/release/tools/dqlcs}
@@ -47,6 +52,15 @@ cat "$tmp"/*.csv | awk -F, '
     printf "%-90s %9.2f %9.2f %9.2f\n", "qlcs (the thesis scenario as it is)", med["approach_goal,qlcs"], med["locate_goal,qlcs"], med["monolithic,qlcs"]
     for (p in points) if (p != "qlcs") {
       s = rank["approach_goal," p] + rank["locate_goal," p] + rank["monolithic," p]
+      sum[p] = s
       printf "%-90s %9.2f %9.2f %9.2f %5d\n", p, med["approach_goal," p], med["locate_goal," p], med["monolithic," p], s | "sort -k5,5n -k2,2n"
+    }
+    close("sort -k5,5n -k2,2n")
+    print ""
+    for (t in tasks) {
+      best = ""
+      for (p in points) if (p != "qlcs")
+        if (best == "" || med[t "," p] < med[t "," best] || (med[t "," p] == med[t "," best] && (sum[p] < sum[best] || (sum[p] == sum[best] && p < best)))) best = p
+      printf "best for %-14s %s (%.2f; the QLCS %.2f)\n", t ":", best, med[t "," best], med[t ",qlcs"]
     }
   }'
