@@ -57,7 +57,9 @@ cat "$tmp"/*.csv | awk -F, '
     }
     close("sort -k5,5n -k2,2n")
     print ""
-    for (t in tasks) {
+    split("approach_goal locate_goal monolithic", order, " ")
+    for (k = 1; k <= 3; ++k) {
+      t = order[k]
       best = ""
       for (p in points) if (p != "qlcs")
         if (best == "" || med[t "," p] < med[t "," best] || (med[t "," p] == med[t "," best] && (sum[p] < sum[best] || (sum[p] == sum[best] && p < best)))) best = p
