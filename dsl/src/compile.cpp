@@ -413,7 +413,12 @@ private:
             fmt::format("module '{}' would enumerate {} classifiers ({}-bit condition, {}-bit action; about {} "
                         "MiB){}: at most {} a module and {} in all. Use fewer or narrower inputs, or rules = "
                         "\"cover\", which creates a condition's rules when it is first met",
-                        mods[u].name, rules, cbits, mods[u].output_bits, rules * sizeof(Classifier) >> 20,
+                        mods[u].name, rules, cbits, mods[u].output_bits,
+                        // a bucket brigade's classifier holds its conditions on the heap
+                        rules *
+                                (mods[u].learner == LearnerKind::bba ? sizeof(BbaClassifier) + sizeof(Condition)
+                                                                     : sizeof(Classifier)) >>
+                            20,
                         rules > kMaxEnumeratedRules ? "" : fmt::format(", {} with the modules before it", enumerated),
                         kMaxEnumeratedRules, 2 * kMaxEnumeratedRules));
     }
