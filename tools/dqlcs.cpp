@@ -1194,7 +1194,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1U, 10'000'000U));
   run_cmd->add_option("--out", ra.out, "Output directory (default: out/<scenario name>)")->type_name("DIR");
   run_cmd->add_flag("--trajectory", ra.trajectory,
-                    "Also write trajectory.csv: one row per learner update, full precision; with a learner = \"bba\" module also economy.csv: one row per change of a classifier's strength");
+                    "Also write trajectory.csv: one row per learner update, full precision; with a learner = \"bba\" "
+                    "module also economy.csv: one row per change of a classifier's strength");
   run_cmd->add_flag("--path", ra.path,
                     "Also write path.csv (the robot's true pose at each decision, its condition and action, how each "
                     "trial ended and what set off an E-stop) and path.svg (trials 1 and 17 over the room, Fig. 6.6)");
