@@ -1085,9 +1085,17 @@ int check(const std::string& path, const std::vector<std::string>& sets, bool pr
   for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u) {
     const auto& md = m.arch.modules[u];
     const std::uint64_t classifiers = std::uint64_t{1} << (m.arch.condition_bits(u) + md.output_bits);
+    const dqlcs::RuleDiscovery& d = md.discovery();
+    std::string discovery;
+    if (md.cover && d.cover_hash > 0.0) discovery += fmt::format(" ('#' at {:g})", d.cover_hash);
+    if (d.capacity != 0) discovery += fmt::format(", at most {} classifiers", d.capacity);
+    if (d.ga_period != 0)
+      discovery += fmt::format(", a genetic step every {} {}", d.ga_period,
+                               md.learner == dqlcs::LearnerKind::bba ? "ticks" : "selections of a trial");
     std::cout << fmt::format(
-        "  module '{}': {}-bit condition, {}-bit action, {}{}{}\n", md.name, m.arch.condition_bits(u), md.output_bits,
-        md.cover ? "covering" : fmt::format("{} classifiers", classifiers), md.actions ? ", has robot actions" : "",
+        "  module '{}': {}-bit condition, {}-bit action, {}{}{}{}\n", md.name, m.arch.condition_bits(u), md.output_bits,
+        md.cover ? "covering" : fmt::format("{} classifiers", classifiers), discovery,
+        md.actions ? ", has robot actions" : "",
         md.learner == dqlcs::LearnerKind::bba ? fmt::format(", learns by the bucket brigade ({}-bit messages)",
                                                             std::max(m.arch.condition_bits(u), md.output_bits))
                                               : "");

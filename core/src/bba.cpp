@@ -1,4 +1,5 @@
 #include "dqlcs/core/bba.hpp"
+#include "dqlcs/core/rng.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -71,7 +72,7 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
     std::string condition;
     for (int b = bits_ - 1; b >= 0; --b) {
       const char bit = (message >> b) & 1U ? '1' : '0';
-      condition += detector && params_.cover_hash > 0.0 && draw() < params_.cover_hash ? '#' : bit;
+      condition += detector && params_.discovery.cover_hash > 0.0 && draw() < params_.discovery.cover_hash ? '#' : bit;
     }
     std::string action;
     for (int b = bits_ - 1; b >= 0; --b) action += draw() < 0.5 ? '0' : '1';
@@ -124,8 +125,8 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
     }
     t.bids.push_back(std::min(c.strength, params_.bid * specificity(c) * c.strength * (1.0 + support)));
   }
-  // The roulette wheel, eq. 3.5, without replacement: one draw a winner; when every bid left is
-  // 0, the first left wins.
+  // The roulette wheel, eq. 3.5, without replacement: one draw a winner (uniform among those
+  // left when every bid left is 0).
   std::vector<std::size_t> left(t.eligible.size());
   for (std::size_t e = 0; e < left.size(); ++e) left[e] = e;
   std::vector<std::size_t> won; // indexes into eligible
@@ -135,18 +136,11 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
     won = left;
     left.clear();
   }
+  std::vector<double> bids_left;
   while (!left.empty() && won.size() < params_.board_size) {
-    double total = 0.0;
-    for (const std::size_t e : left) total += t.bids[e];
-    const double r = draw() * total;
-    std::size_t pick = 0;
-    double acc = 0.0;
-    for (std::size_t k = 0; k < left.size(); ++k) {
-      if (t.bids[left[k]] <= 0.0) continue;
-      pick = k; // the last with a bid, should rounding carry r to the total
-      acc += t.bids[left[k]];
-      if (r < acc) break;
-    }
+    bids_left.clear();
+    for (const std::size_t e : left) bids_left.push_back(t.bids[e]);
+    const std::size_t pick = roulette_wheel(bids_left, draw());
     won.push_back(left[pick]);
     left.erase(left.begin() + static_cast<std::ptrdiff_t>(pick));
   }
@@ -210,7 +204,7 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
   internal_ = std::move(next_internal);
   last_external_ = std::move(external);
   // Step 7: the genetic algorithm, on its schedule.
-  if (params_.ga_period > 0 && ticks_ % params_.ga_period == 0)
+  if (params_.discovery.ga_period > 0 && ticks_ % params_.discovery.ga_period == 0)
     for (auto& b : genetic_step(draw)) t.births.push_back(std::move(b));
   return t;
 }
@@ -222,7 +216,7 @@ BbaBirth BucketBrigade::place(BbaClassifier c, BbaBirth::By by, const std::vecto
   birth.strength = c.strength;
   ++births_[static_cast<std::size_t>(by)];
   c.born = ticks_;
-  if (params_.capacity == 0 || rules_.size() < params_.capacity) {
+  if (params_.discovery.capacity == 0 || rules_.size() < params_.discovery.capacity) {
     birth.classifier = static_cast<std::uint32_t>(rules_.size());
     rules_.push_back(std::move(c));
     last_bid_.push_back(0.0);
@@ -274,34 +268,30 @@ BbaClassifier from_genome(const std::string& g, const BbaClassifier& shape) {
 
 std::vector<BbaBirth> BucketBrigade::genetic_step(const std::function<double()>& draw) {
   if (rules_.size() < 2) return {};
+  // Parents by strength (eq. 3.5's wheel over the list, the first parent left out for the second).
   const auto roulette = [&](std::optional<std::uint32_t> except) {
-    double total = 0.0;
+    std::vector<double> strength;
+    std::vector<std::uint32_t> who;
     for (std::uint32_t i = 0; i < rules_.size(); ++i)
-      if (i != except) total += rules_[i].strength;
-    const double r = draw() * total;
-    std::uint32_t pick = except == 0U ? 1U : 0U;
-    double acc = 0.0;
-    for (std::uint32_t i = 0; i < rules_.size(); ++i) {
-      if (i == except || rules_[i].strength <= 0.0) continue;
-      pick = i;
-      acc += rules_[i].strength;
-      if (r < acc) break;
-    }
-    return pick;
+      if (i != except) {
+        strength.push_back(rules_[i].strength);
+        who.push_back(i);
+      }
+    return who[roulette_wheel(strength, draw())];
   };
   const std::uint32_t p1 = roulette(std::nullopt);
   const std::uint32_t p2 = roulette(p1);
   // Offspring of the same shape as their parents (the genomes are as long when the conditions
   // are as many; otherwise each child keeps its own parent's shape and no crossing is done).
   std::string g1 = genome(rules_[p1]), g2 = genome(rules_[p2]);
-  if (draw() < params_.crossover && g1.size() == g2.size() && g1.size() >= 2) {
+  if (draw() < params_.discovery.crossover && g1.size() == g2.size() && g1.size() >= 2) {
     const auto point =
         std::min(g1.size() - 1, 1 + static_cast<std::size_t>(draw() * static_cast<double>(g1.size() - 1)));
     for (std::size_t k = point; k < g1.size(); ++k) std::swap(g1[k], g2[k]);
   }
   for (std::string* g : {&g1, &g2})
     for (char& ch : *g)
-      if (draw() < params_.mutation) {
+      if (draw() < params_.discovery.mutation) {
         const char* others = ch == '0' ? "1#" : ch == '1' ? "0#" : "01";
         ch = others[draw() < 0.5 ? 0 : 1];
       }

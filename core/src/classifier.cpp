@@ -88,11 +88,14 @@ void RuleBase::eligible(std::uint32_t state, std::vector<std::uint32_t>& out) co
     if (rules_[i].condition.matches(state)) out.push_back(static_cast<std::uint32_t>(i));
 }
 
-void RuleBase::cover(std::uint32_t state, double q_init) {
+void RuleBase::add(Classifier c) {
   dense_ = false;
-  const std::uint32_t actions = 1U << action_bits_;
-  for (std::uint32_t a = 0; a < actions; ++a)
-    rules_.push_back(Classifier{Condition::exact(state, condition_bits_), a, q_init, 0});
+  rules_.push_back(c);
+}
+
+void RuleBase::replace(std::size_t i, Classifier c) {
+  dense_ = false;
+  rules_[i] = c;
 }
 
 } // namespace dqlcs

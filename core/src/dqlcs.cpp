@@ -109,7 +109,10 @@ void DqlcsAgent::begin_trial(const TrialContext& ctx) {
   trial_cost_ = 0.0;
   for (auto& p : pending_) p.reset();
   for (auto& l : learners_)
-    if (l.kind() == LearnerKind::bba) l.bba().end_trial(); // the board is wiped between trials
+    if (l.kind() == LearnerKind::bba)
+      l.bba().end_trial(); // the board is wiped between trials
+    else
+      l.qlcs().begin_trial();
   previous_sensors_.reset();
   stall_counter_ = 0;
 }
@@ -147,6 +150,8 @@ double DqlcsAgent::cost_for(std::uint32_t module, const Percept& p, double total
 
 void DqlcsAgent::drop(std::uint32_t module) {
   if (pending_[module] && learners_[module].kind() == LearnerKind::bba) learners_[module].bba().withdraw();
+  if (pending_[module] && learners_[module].kind() == LearnerKind::qlcs)
+    learners_[module].qlcs().withdraw(pending_[module]->rule);
   pending_[module].reset();
 }
 

@@ -10,14 +10,67 @@ Qlcs::Qlcs(std::string name, RuleBase rules, QlcsParams params, RngStream rng)
 
 void Qlcs::eligible_or_cover(std::uint32_t state) {
   rules_.eligible(state, eligible_);
-  if (eligible_.empty()) {
-    rules_.cover(state, params_.q_init);
-    rules_.eligible(state, eligible_);
-  }
+  const std::uint32_t actions = 1U << rules_.action_bits();
+  std::vector<bool> offered(actions, false);
+  std::uint32_t missing = actions;
+  for (const auto i : eligible_)
+    if (!offered[rules_[i].action]) offered[rules_[i].action] = true, --missing;
+  if (missing == 0) return;
+  const RuleDiscovery& d = params_.discovery;
+  Condition condition = Condition::exact(state, rules_.condition_bits());
+  if (d.cover_hash > 0.0)
+    for (int b = rules_.condition_bits() - 1; b >= 0; --b)
+      if (rng_.uniform01() < d.cover_hash) condition.care &= ~(1U << b), condition.bits &= ~(1U << b);
+  std::vector<std::uint32_t> keep = eligible_;
+  for (std::uint32_t a = 0; a < actions; ++a)
+    if (!offered[a]) keep.push_back(place(Classifier{condition, a, params_.q_init, 0}, keep));
+  rules_.eligible(state, eligible_);
   assert(!eligible_.empty());
 }
 
+std::uint32_t Qlcs::place(Classifier c, const std::vector<std::uint32_t>& keep) {
+  const std::uint32_t capacity = params_.discovery.capacity;
+  std::optional<std::uint32_t> weakest;
+  if (capacity != 0 && rules_.size() >= capacity) {
+    std::vector<bool> kept(rules_.size(), false);
+    for (const auto i : keep) kept[i] = true;
+    for (const auto i : awaiting_) kept[i] = true;
+    for (std::uint32_t i = 0; i < rules_.size(); ++i) {
+      if (kept[i]) continue;
+      const Classifier& k = rules_[i];
+      if (!weakest || k.visits < rules_[*weakest].visits ||
+          (k.visits == rules_[*weakest].visits && k.q > rules_[*weakest].q))
+        weakest = i;
+    }
+  }
+  if (!weakest) {
+    rules_.add(c);
+    return static_cast<std::uint32_t>(rules_.size() - 1);
+  }
+  rules_.replace(*weakest, c);
+  return *weakest;
+}
+
+void Qlcs::begin_trial() {
+  selections_ = 0;
+  awaiting_.clear();
+}
+
+void Qlcs::withdraw(std::uint32_t rule) {
+  const auto it = std::find(awaiting_.begin(), awaiting_.end(), rule);
+  if (it != awaiting_.end()) awaiting_.erase(it);
+}
+
 std::uint32_t Qlcs::select(std::uint32_t state) {
+  const std::uint32_t rule = choose(state);
+  awaiting_.push_back(rule);
+  if (!params_.learning) return rule;
+  const std::uint32_t period = params_.discovery.ga_period;
+  if (period > 0 && ++selections_ % period == 0) genetic_step(state);
+  return rule;
+}
+
+std::uint32_t Qlcs::choose(std::uint32_t state) {
   eligible_or_cover(state);
   const bool explore = rng_.bernoulli(params_.epsilon);
   if (explore) return eligible_[rng_.below(eligible_.size())];
@@ -43,6 +96,51 @@ std::uint32_t Qlcs::select(std::uint32_t state) {
   }
   }
   return best_.front();
+}
+
+void Qlcs::genetic_step(std::uint32_t state) {
+  const RuleDiscovery& d = params_.discovery;
+  std::vector<std::uint32_t> visited;
+  std::vector<double> strength;
+  for (const auto i : eligible_)
+    if (rules_[i].visits > 0) {
+      visited.push_back(i);
+      strength.push_back(1.0 / (1.0 + rules_[i].q));
+    }
+  if (visited.size() < 2) return;
+  const std::size_t first = roulette_wheel(strength, rng_.uniform01());
+  const std::uint32_t p1 = visited[first];
+  visited.erase(visited.begin() + static_cast<std::ptrdiff_t>(first));
+  strength.erase(strength.begin() + static_cast<std::ptrdiff_t>(first));
+  const std::uint32_t p2 = visited[roulette_wheel(strength, rng_.uniform01())];
+  // Genomes: the condition's symbols, then the action's bits.
+  const std::uint8_t cbits = rules_.condition_bits(), abits = rules_.action_bits();
+  const auto genome = [&](const Classifier& c) { return c.condition.to_string() + bit_string(c.action, abits); };
+  std::string g1 = genome(rules_[p1]), g2 = genome(rules_[p2]);
+  if (rng_.uniform01() < d.crossover && g1.size() >= 2) {
+    const auto point =
+        std::min(g1.size() - 1, 1 + static_cast<std::size_t>(rng_.uniform01() * static_cast<double>(g1.size() - 1)));
+    for (std::size_t k = point; k < g1.size(); ++k) std::swap(g1[k], g2[k]);
+  }
+  const std::string own = bit_string(state, cbits);
+  const double q = (rules_[p1].q + rules_[p2].q) / 2.0;
+  std::vector<std::uint32_t> keep = eligible_;
+  keep.push_back(p1);
+  keep.push_back(p2);
+  for (std::string* g : {&g1, &g2}) {
+    for (std::size_t k = 0; k < g->size(); ++k) {
+      if (!(rng_.uniform01() < d.mutation)) continue;
+      char& x = (*g)[k];
+      x = k < cbits ? (x == '#' ? own[k] : '#') : (x == '0' ? '1' : '0');
+    }
+    Classifier c{*Condition::parse(g->substr(0, cbits)), 0, q, 0};
+    for (std::size_t k = cbits; k < g->size(); ++k) c.action = (c.action << 1) | ((*g)[k] == '1' ? 1U : 0U);
+    const auto& list = rules_.rules();
+    if (std::any_of(list.begin(), list.end(),
+                    [&](const Classifier& k) { return k.condition == c.condition && k.action == c.action; }))
+      continue;
+    keep.push_back(place(c, keep));
+  }
 }
 
 void Qlcs::set_ties(TieBreak t, std::uint64_t fixed_seed) {
@@ -95,6 +193,7 @@ QUpdate Qlcs::update(std::uint32_t rule, double cost, std::optional<std::uint32_
   u.cost = cost;
   u.next_value = next_state ? value(*next_state) : 0.0;
   Classifier& c = rules_[rule];
+  withdraw(rule); // its update is here
   u.q_before = c.q;
   const double target = cost + params_.gamma * u.next_value;
   const double updated = std::max(0.0, (1.0 - params_.alpha) * c.q + params_.alpha * target);

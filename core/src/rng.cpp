@@ -1,5 +1,6 @@
 #include "dqlcs/core/rng.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -76,6 +77,23 @@ double RngStream::normal(double mean, double sd) {
   spare_ = v * f;
   has_spare_ = true;
   return mean + sd * u * f;
+}
+
+std::size_t roulette_wheel(const std::vector<double>& weight, double u) {
+  double total = 0.0;
+  for (const double w : weight) total += w;
+  if (!(total > 0.0))
+    return std::min(weight.size() - 1, static_cast<std::size_t>(u * static_cast<double>(weight.size())));
+  const double r = u * total;
+  std::size_t pick = 0;
+  double acc = 0.0;
+  for (std::size_t k = 0; k < weight.size(); ++k) {
+    if (weight[k] <= 0.0) continue;
+    pick = k; // the last with a weight, should rounding carry r to the total
+    acc += weight[k];
+    if (r < acc) break;
+  }
+  return pick;
 }
 
 } // namespace dqlcs

@@ -398,14 +398,22 @@ private:
                              kMaxConditionBits));
         continue;
       }
+      const std::uint32_t capacity = mods[u].learner == LearnerKind::bba ? mods[u].bba.economy.discovery.capacity
+                                                                         : mods[u].params.discovery.capacity;
+      // A QLCS's covering gives a state one classifier per action: the list must hold one set.
+      const std::uint64_t per_state = std::uint64_t{1} << mods[u].output_bits;
+      if (mods[u].learner == LearnerKind::qlcs && capacity != 0 && capacity < per_state)
+        d_.error(s_.modules[u].loc,
+                 fmt::format("module '{}' has capacity = {}, fewer classifiers than its {} actions: covering "
+                             "gives a state one classifier per action, so give capacity >= {} or 0 (no bound)",
+                             mods[u].name, capacity, per_state, per_state));
       if (mods[u].cover) continue;
       const std::uint64_t rules = std::uint64_t{1} << (cbits + mods[u].output_bits);
-      if (mods[u].learner == LearnerKind::bba && mods[u].bba.economy.capacity != 0 &&
-          mods[u].bba.economy.capacity < rules)
+      if (capacity != 0 && capacity < rules)
         d_.error(s_.modules[u].loc,
                  fmt::format("module '{}' keeps all {} rules (rules = \"all\") but capacity = {}: give "
                              "capacity >= {}, 0 (no bound), or rules = \"cover\"",
-                             mods[u].name, rules, mods[u].bba.economy.capacity, rules));
+                             mods[u].name, rules, capacity, rules));
       enumerated += rules;
       if (rules > kMaxEnumeratedRules || enumerated > 2 * kMaxEnumeratedRules)
         d_.error(

@@ -203,10 +203,9 @@ void read_labels(TableReader& r, ModuleSpec& m) {
 
 /// The keys of one learner kind that the other refuses (learning is both kinds').
 constexpr const char* kQlcsKeys[] = {"alpha", "gamma", "epsilon", "q_init", "structural_weight", "structural_distance"};
-constexpr const char* kBbaKeys[] = {
-    "board_size",       "bid",           "head_tax",    "bid_tax",  "producer_tax", "environment_suppliers",
-    "initial_strength", "payoff_offset", "goal_payoff", "capacity", "cover_hash",   "ga_period",
-    "crossover",        "mutation"};
+constexpr const char* kBbaKeys[] = {"board_size",       "bid",           "head_tax",
+                                    "bid_tax",          "producer_tax",  "environment_suppliers",
+                                    "initial_strength", "payoff_offset", "goal_payoff"};
 
 /// The largest strength, payoff or payoff offset: far from overflow over 10^6-cycle trials.
 constexpr double kMaxStrength = 1e12;
@@ -241,22 +240,26 @@ void read_bba(TableReader& r, BbaModuleParams& b) {
   e.initial_strength = b.initial_strength;
   r.number_into("payoff_offset", b.payoff_offset, -kMaxStrength, kMaxStrength);
   r.number_into("goal_payoff", b.goal_payoff, -kMaxStrength, kMaxStrength);
-  std::int64_t n = e.capacity;
+}
+
+/// Rule discovery's keys (§3.7), the same for both learner kinds.
+void read_discovery(TableReader& r, RuleDiscovery& d) {
+  std::int64_t n = d.capacity;
   if (r.integer_into("capacity", n, 0, static_cast<std::int64_t>(kMaxEnumeratedRules)))
-    e.capacity = static_cast<std::uint32_t>(n);
-  r.number_into("cover_hash", e.cover_hash, 0.0, 1.0);
-  std::int64_t period = e.ga_period;
+    d.capacity = static_cast<std::uint32_t>(n);
+  r.number_into("cover_hash", d.cover_hash, 0.0, 1.0);
+  std::int64_t period = d.ga_period;
   if (r.integer_into("ga_period", period, 0, 1'000'000'000)) {
-    e.ga_period = static_cast<std::uint32_t>(period);
+    d.ga_period = static_cast<std::uint32_t>(period);
     // The genetic algorithm replaces the weakest (§3.7.2): without a bound the list would only grow.
-    if (period > 0 && e.capacity == 0)
+    if (period > 0 && d.capacity == 0)
       r.diags().error(r.integer("ga_period")->loc,
                       fmt::format("{} = {} needs capacity = N: the genetic algorithm's offspring replace the "
                                   "weakest classifiers of a list of at most N",
                                   r.name("ga_period"), period));
   }
-  r.number_into("crossover", e.crossover, 0.0, 1.0);
-  r.number_into("mutation", e.mutation, 0.0, 1.0);
+  r.number_into("crossover", d.crossover, 0.0, 1.0);
+  r.number_into("mutation", d.mutation, 0.0, 1.0);
 }
 
 /// [learner] or one entry of [[modules]].
@@ -283,6 +286,7 @@ void read_module(TableReader& r, ModuleSpec& m, bool in_modules) {
   if (auto v = r.choice("learner", {"qlcs", "bba"})) m.learner = *v;
   if (m.learner.value == "bba") {
     read_bba(r, m.bba);
+    read_discovery(r, m.bba.economy.discovery);
     for (const char* key : kQlcsKeys)
       if (auto at = r.unread(key)) m.unread.push_back({key, *at});
   } else {
@@ -295,6 +299,7 @@ void read_module(TableReader& r, ModuleSpec& m, bool in_modules) {
     std::int64_t distance = m.qlcs.structural_distance;
     if (r.integer_into("structural_distance", distance, 1, kMaxConditionBits))
       m.qlcs.structural_distance = static_cast<std::uint32_t>(distance);
+    read_discovery(r, m.qlcs.discovery);
     for (const char* key : kBbaKeys)
       if (auto at = r.unread(key)) m.unread.push_back({key, *at});
   }

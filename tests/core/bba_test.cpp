@@ -126,10 +126,10 @@ TEST_CASE("bba: over a long run with rule discovery, strength changes by the pay
   }
   BbaParams p{.board_size = 3, .bid = 0.2, .head_tax = 0.005, .bid_tax = 0.01, .producer_tax = 0.002};
   // Rule discovery on, in a list of at most 44: births and deaths enter the balance too.
-  p.capacity = 44;
+  p.discovery.capacity = 44;
   p.cover = true;
-  p.ga_period = 25;
-  p.mutation = 0.05;
+  p.discovery.ga_period = 25;
+  p.discovery.mutation = 0.05;
   BucketBrigade lcs(5, rules, p);
   double start = 0.0, changes = 0.0;
   for (const auto& r : rules) start += r.strength;
@@ -175,6 +175,28 @@ TEST_CASE("bba: the cover detector makes a matching rule from the draws when not
   CHECK(draws.next == draws.values.size());
 }
 
+TEST_CASE("bba: when every bid is 0 the wheel picks uniformly on the same draw, not the first in the list", "[core]") {
+  // Three eligible classifiers, all of strength 0 (as every strength ends when every payoff is
+  // negative): their bids are 0, and the draw u picks the floor(3u)-th.
+  const std::vector<BbaClassifier> rules{rule({"1###"}, "0000", true, 0), rule({"1###"}, "0001", true, 0),
+                                         rule({"1###"}, "0010", true, 0)};
+  const BbaParams p{.board_size = 1, .bid = 0.1};
+  for (const auto& [u, winner] : std::vector<std::pair<double, std::uint32_t>>{{0.0, 0}, {0.4, 1}, {0.99, 2}}) {
+    BucketBrigade lcs(4, rules, p);
+    Draws draws{{u}};
+    const BbaTick t = lcs.tick(0b1010, std::ref(draws));
+    CHECK(t.bids == std::vector<double>{0.0, 0.0, 0.0});
+    CHECK(t.winners == std::vector<std::uint32_t>{winner});
+    CHECK(draws.next == 1);
+  }
+  // A bid above 0 keeps the wheel proportional: the zero bids never win while it is on the wheel.
+  std::vector<BbaClassifier> one = rules;
+  one[2].strength = 10;
+  BucketBrigade lcs(4, one, p);
+  Draws draws{{0.0}};
+  CHECK(lcs.tick(0b1010, std::ref(draws)).winners == std::vector<std::uint32_t>{2});
+}
+
 TEST_CASE("bba: the cover effector answers a board only internal actions match; at capacity a birth replaces the "
           "weakest",
           "[core]") {
@@ -190,8 +212,8 @@ TEST_CASE("bba: the cover effector answers a board only internal actions match; 
   CHECK(t.eligible == std::vector<std::uint32_t>{0, 1});
   CHECK(t.winners == std::vector<std::uint32_t>{1});
 
-  p.capacity = 2;
-  p.cover_hash = 0.0; // no draws for the condition
+  p.discovery.capacity = 2;
+  p.discovery.cover_hash = 0.0; // no draws for the condition
   BucketBrigade full(4, {rule({"0###"}, "0000", true, 5), rule({"01##"}, "0000", true, 3)}, p);
   Draws d2{{0.2, 0.2, 0.2, 0.2, 0.5}};
   const BbaTick t2 = full.tick(0b1010, std::ref(d2));
@@ -208,8 +230,8 @@ TEST_CASE("bba: the genetic step: parents by strength, crossover at the drawn po
           "replaced",
           "[core]") {
   BbaParams p{.board_size = 1, .bid = 0.1};
-  p.capacity = 4;
-  p.mutation = 0.2;
+  p.discovery.capacity = 4;
+  p.discovery.mutation = 0.2;
   BucketBrigade lcs(4,
                     {rule({"11##"}, "0000", true, 6), rule({"00##"}, "1111", true, 3),
                      rule({"####"}, "####", true, 0.5), rule({"1010"}, "0101", true, 0.5)},
@@ -235,6 +257,29 @@ TEST_CASE("bba: the genetic step: parents by strength, crossover at the drawn po
   CHECK(c[0].conditions[0].to_string() == "11##"); // the parents stay
   CHECK(lcs.total_born() == 9.0);
   CHECK(lcs.total_died() == 1.0);
+}
+
+TEST_CASE("bba: the genetic step draws parents uniformly when every strength is 0", "[core]") {
+  BbaParams p{.board_size = 1, .bid = 0.1};
+  p.discovery.capacity = 6;
+  p.discovery.crossover = 0.0;
+  p.discovery.mutation = 0.0;
+  BucketBrigade lcs(4,
+                    {rule({"11##"}, "0000", true, 0), rule({"00##"}, "1111", true, 0), rule({"1010"}, "0011", true, 0),
+                     rule({"0101"}, "1100", true, 0)},
+                    p);
+  // The first parent: 0.6 of four is the third; the second, 0.9 of the other three, the fourth.
+  std::vector<double> v{0.6, 0.9};
+  v.insert(v.end(), 17, 0.5); // the crossover's draw, then one a symbol: no change
+  Draws draws{v};
+  const auto births = lcs.genetic_step(std::ref(draws));
+  REQUIRE(births.size() == 2);
+  const auto& c = lcs.classifiers();
+  REQUIRE(c.size() == 6); // below capacity, the list grows
+  CHECK(c[4].conditions[0].to_string() == "1010");
+  CHECK(c[4].action.to_string() == "0011");
+  CHECK(c[5].conditions[0].to_string() == "0101");
+  CHECK(c[5].action.to_string() == "1100");
 }
 
 TEST_CASE("bba: rules whose conditions or action differ from the message length are refused (§3.6.2)", "[core]") {
@@ -284,8 +329,8 @@ TEST_CASE("bba: the ledger and the list come back from a checkpoint as they were
   RngStream rng(5, "bba.ledger");
   const std::vector<BbaClassifier> rules{rule({"1###"}, "0001", true, 10), rule({"0###"}, "0010", true, 20)};
   BbaParams p{.board_size = 1, .bid = 0.1, .head_tax = 0.01};
-  p.ga_period = 7;
-  p.capacity = 4;
+  p.discovery.ga_period = 7;
+  p.discovery.capacity = 4;
   BucketBrigade a(4, rules, p);
   const auto draw = [&] { return rng.uniform01(); };
   for (int k = 0; k < 20; ++k) {

@@ -29,15 +29,3 @@ TEST_CASE("classifier: enumerate_all numbers rules as Tables 6.3 and 6.4 do", "[
   rb.eligible(0b101, e);
   CHECK(e == std::vector<std::uint32_t>{20, 21, 22, 23});
 }
-
-TEST_CASE("classifier: covering adds one exact rule per action for an unseen state", "[core]") {
-  RuleBase rb(3, 1);
-  std::vector<std::uint32_t> e;
-  rb.eligible(0b110, e);
-  CHECK(e.empty());
-  rb.cover(0b110, 0.0);
-  rb.eligible(0b110, e);
-  REQUIRE(e.size() == 2);
-  CHECK(rb[e[0]].condition.to_string() == "110");
-  CHECK(rb[e[1]].action == 1);
-}

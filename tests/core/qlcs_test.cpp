@@ -185,3 +185,156 @@ TEST_CASE("qlcs: structural credit moves the close classifiers of the same actio
   CHECK(symbol_distance(*Condition::parse("0#1"), *Condition::parse("000")) == 2);
   CHECK(symbol_distance(*Condition::parse("0#1"), *Condition::parse("0#1")) == 0);
 }
+
+namespace {
+Classifier rule(const char* condition, std::uint32_t action, double q, std::uint64_t visits) {
+  return Classifier{*Condition::parse(condition), action, q, visits};
+}
+QlcsParams discovering(std::uint32_t capacity, double cover_hash, std::uint32_t ga_period) {
+  QlcsParams p{0.5, 0.9, 0.0, 0.0, true};
+  p.discovery.capacity = capacity;
+  p.discovery.cover_hash = cover_hash;
+  p.discovery.ga_period = ga_period;
+  return p;
+}
+} // namespace
+
+TEST_CASE("qlcs: covering gives an unseen state one exact classifier per action, drawing nothing", "[core]") {
+  Qlcs q("m", RuleBase(3, 1), QlcsParams{0.5, 0.9, 0.0, 0.0, true}, RngStream(3, "m"));
+  const auto before = q.rng().state();
+  q.value(0b110);
+  CHECK(q.rng().state() == before); // cover_hash 0: no draw
+  REQUIRE(q.rules().size() == 2);
+  CHECK(q.rules()[0].condition.to_string() == "110");
+  CHECK(q.rules()[0].action == 0);
+  CHECK(q.rules()[1].condition.to_string() == "110");
+  CHECK(q.rules()[1].action == 1);
+  q.value(0b110); // covered: nothing more
+  CHECK(q.rules().size() == 2);
+}
+
+TEST_CASE("qlcs: covering adds only the actions the matching classifiers lack, with '#' by chance cover_hash",
+          "[core]") {
+  // "1##" offers action 0 to state 110; action 1 is missing. With cover_hash 0.5 each bit, from
+  // the left, is '#' when its draw is below 0.5; a copy of the module's stream gives the draws.
+  Qlcs q("m", RuleBase::from_rules(3, 1, {rule("1##", 0, 4.0, 2)}), discovering(0, 0.5, 0), RngStream(3, "m"));
+  RngStream copy = q.rng();
+  std::string expected = "110";
+  for (char& bit : expected)
+    if (copy.uniform01() < 0.5) bit = '#';
+  q.value(0b110);
+  REQUIRE(q.rules().size() == 2);
+  CHECK(q.rules()[1].condition.to_string() == expected);
+  CHECK(q.rules()[1].action == 1);
+  CHECK(q.rules()[1].q == 0.0);
+  CHECK(q.rng().state() == copy.state());
+
+  Qlcs all("m", RuleBase(3, 1), discovering(0, 1.0, 0), RngStream(3, "m"));
+  all.value(0b110);
+  CHECK(all.rules()[0].condition.to_string() == "###"); // every bit '#' at cover_hash 1
+}
+
+TEST_CASE("qlcs: at capacity a covering classifier replaces the fewest-visited, then the highest-Q, never a "
+          "rule awaiting its update",
+          "[core]") {
+  // Capacity 4, full. State 11 is covered by one classifier (1 action bit: one missing besides
+  // the one offered by "1#"). Candidates: "00"→0 (visits 1, Q 2), "00"→1 (visits 1, Q 7),
+  // "01"→0 (visits 5, Q 9); "1#" matches and stays. The weakest: fewest visits, then highest Q:
+  // "00"→1.
+  const std::vector<Classifier> list{rule("00", 0, 2.0, 1), rule("00", 1, 7.0, 1), rule("01", 0, 9.0, 5),
+                                     rule("1#", 0, 1.0, 0)};
+  Qlcs q("m", RuleBase::from_rules(2, 1, list), discovering(4, 0.0, 0), RngStream(3, "m"));
+  q.value(0b11);
+  REQUIRE(q.rules().size() == 4);
+  CHECK(q.rules()[1].condition.to_string() == "11");
+  CHECK(q.rules()[1].action == 1);
+
+  // A rule chosen and not yet updated is kept: select 00's lowest Q ("00"→0), then cover 11.
+  Qlcs r("m", RuleBase::from_rules(2, 1, list), discovering(4, 0.0, 0), RngStream(3, "m"));
+  r.rules()[0].visits = 0; // now the weakest by visits, but it will await its update
+  CHECK(r.select(0b00) == 0);
+  r.value(0b11);
+  CHECK(r.rules()[0].condition.to_string() == "00");
+  CHECK(r.rules()[1].condition.to_string() == "11"); // the next weakest went instead
+  // Its update comes (covering nothing); then it may go.
+  r.update(0, 1.0, std::nullopt);
+  CHECK(r.rules()[0].visits == 1);
+}
+
+TEST_CASE("qlcs: the genetic step crosses and mutates two visited classifiers of the eligible set; the "
+          "offspring match the state and start at the parents' mean Q",
+          "[core]") {
+  // State 10, two action bits. Eligible and visited: "1#"→01 (Q 1) and "10"→10 (Q 3); "#0"→00
+  // is eligible but unvisited, "01"→11 does not match. Parents by the wheel on 1/(1+Q).
+  const std::vector<Classifier> list{rule("1#", 0b01, 1.0, 4), rule("10", 0b10, 3.0, 2), rule("#0", 0b00, 0.0, 0),
+                                     rule("01", 0b11, 5.0, 1)};
+  QlcsParams p = discovering(8, 0.0, 0);
+  p.discovery.crossover = 1.0;
+  p.discovery.mutation = 0.3;
+  Qlcs q("m", RuleBase::from_rules(2, 2, list), p, RngStream(11, "m"));
+  q.value(0b10); // the eligible set of 10: 01, 10 and 00 are offered, 11 is covered by "10"→11
+  const std::size_t size = q.rules().size();
+  RngStream copy = q.rng();
+  // The expected draws: the first parent on weights 1/2 and 1/4, the other the second; the
+  // crossover's draw (always), its point 1 + floor(u·3) over the 4 symbols; 4 mutation draws each.
+  const double u1 = copy.uniform01();
+  const bool first_is_a = u1 * 0.75 < 0.5;
+  copy.uniform01(); // the second parent: the one left
+  copy.uniform01(); // crossover (chance 1)
+  const std::size_t point = 1 + static_cast<std::size_t>(copy.uniform01() * 3.0);
+  std::string g1 = first_is_a ? "1#01" : "1010", g2 = first_is_a ? "1010" : "1#01";
+  for (std::size_t k = point; k < 4; ++k) std::swap(g1[k], g2[k]);
+  for (std::string* g : {&g1, &g2})
+    for (std::size_t k = 0; k < 4; ++k)
+      if (copy.uniform01() < 0.3) {
+        char& x = (*g)[k];
+        x = k < 2 ? (x == '#' ? "10"[k] : '#') : (x == '0' ? '1' : '0');
+      }
+  q.genetic_step(0b10);
+  CHECK(q.rng().state() == copy.state());
+  // Each offspring is new unless a classifier of its condition and action is there already.
+  std::vector<std::string> born;
+  for (std::size_t i = size; i < q.rules().size(); ++i) {
+    const Classifier& c = q.rules()[i];
+    born.push_back(c.condition.to_string() + bit_string(c.action, 2));
+    CHECK(c.condition.matches(0b10));
+    CHECK(c.q == 2.0);
+    CHECK(c.visits == 0);
+  }
+  std::vector<std::string> expected;
+  std::set<std::string> present;
+  for (std::size_t i = 0; i < size; ++i)
+    present.insert(q.rules()[i].condition.to_string() + bit_string(q.rules()[i].action, 2));
+  for (const std::string& g : {g1, g2})
+    if (present.insert(g).second) expected.push_back(g);
+  CHECK(born == expected);
+}
+
+TEST_CASE("qlcs: the genetic step follows every ga_period-th selection of a trial, and needs two visited "
+          "parents",
+          "[core]") {
+  const std::vector<Classifier> list{rule("1#", 0, 1.0, 4), rule("1#", 1, 3.0, 2)};
+  QlcsParams p = discovering(6, 0.0, 2);
+  p.discovery.mutation = 0.0;
+  p.discovery.crossover = 0.0; // offspring are copies of their parents: never born
+  Qlcs q("m", RuleBase::from_rules(2, 1, list), p, RngStream(11, "m"));
+  RngStream copy = q.rng();
+  q.select(0b10); // the first selection: a Bernoulli (ε) and no genetic step
+  copy.uniform01();
+  CHECK(q.rng().state() == copy.state());
+  q.select(0b10); // the second: ε's draw, then the step's 2 parents, crossover, 2 × 3 mutations
+  for (int k = 0; k < 10; ++k) copy.uniform01();
+  CHECK(q.rng().state() == copy.state());
+  CHECK(q.rules().size() == 2);
+  q.begin_trial(); // the count starts again
+  q.select(0b10);
+  copy.uniform01();
+  CHECK(q.rng().state() == copy.state());
+
+  // One visited classifier in the eligible set: no step, no draw.
+  Qlcs lone("m", RuleBase::from_rules(2, 1, {rule("1#", 0, 1.0, 4), rule("1#", 1, 3.0, 0)}), p, RngStream(11, "m"));
+  lone.value(0b10); // its eligible set, with nothing to cover
+  RngStream c2 = lone.rng();
+  lone.genetic_step(0b10);
+  CHECK(lone.rng().state() == c2.state());
+}

@@ -214,7 +214,7 @@ TEST_CASE("dsl: every shipped scenario compiles", "[dsl]") {
       CHECK(r.ok());
       ++n;
     }
-  CHECK(n == 16); // a scenario added or removed changes this on purpose
+  CHECK(n == 17); // a scenario added or removed changes this on purpose
 }
 
 TEST_CASE("dsl: locate goal's inputs are left - middle - right Goal 2 - as in the thesis", "[dsl]") {
@@ -337,11 +337,11 @@ TEST_CASE("dsl: learner = \"bba\" takes the bucket brigade's keys, and the Q-lea
   CHECK(d.bba.economy.initial_strength == 20);
   CHECK(d.bba.payoff_offset == 30);
   CHECK(d.bba.goal_payoff == 500);
-  CHECK(d.bba.economy.capacity == 100);
-  CHECK(d.bba.economy.cover_hash == 0.5);
-  CHECK(d.bba.economy.ga_period == 50);
-  CHECK(d.bba.economy.crossover == 0.7);
-  CHECK(d.bba.economy.mutation == 0.02);
+  CHECK(d.bba.economy.discovery.capacity == 100);
+  CHECK(d.bba.economy.discovery.cover_hash == 0.5);
+  CHECK(d.bba.economy.discovery.ga_period == 50);
+  CHECK(d.bba.economy.discovery.crossover == 0.7);
+  CHECK(d.bba.economy.discovery.mutation == 0.02);
   CHECK_FALSE(d.bba.economy.cover); // rules = "all"
   // epsilon is the Q-learner's: not read, and said so at the key.
   REQUIRE(r.value->warnings.size() == 1);
@@ -356,6 +356,50 @@ TEST_CASE("dsl: learner = \"bba\" takes the bucket brigade's keys, and the Q-lea
   const auto cover = load_scenario(replace(bba, "capacity = 100", "capacity = 100\nrules = \"cover\""), "t.toml");
   REQUIRE(cover.ok());
   CHECK(cover.value->arch.modules[0].bba.economy.cover);
+}
+
+TEST_CASE("dsl: rule discovery's keys reach a Q-learning module too, without a warning", "[dsl]") {
+  const std::string t = replace(kBase, "epsilon = 0.1",
+                                "epsilon = 0.1\nrules = \"cover\"\ncapacity = 8\ncover_hash = 0.25\nga_period = 5\n"
+                                "crossover = 0.5\nmutation = 0.1");
+  const auto r = load_scenario(t, "t.toml");
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  CHECK(r.value->warnings.empty());
+  const ModuleDef& d = r.value->arch.modules[0];
+  CHECK(d.params.discovery.capacity == 8);
+  CHECK(d.params.discovery.cover_hash == 0.25);
+  CHECK(d.params.discovery.ga_period == 5);
+  CHECK(d.params.discovery.crossover == 0.5);
+  CHECK(d.params.discovery.mutation == 0.1);
+  CHECK_FALSE(d.enumerated());
+  // The defaults: no bound, exact covering, no genetic step: the thesis.
+  const auto plain = load_scenario(kBase, "t.toml");
+  REQUIRE(plain.ok());
+  const RuleDiscovery& none = plain.value->arch.modules[0].params.discovery;
+  CHECK(none.capacity == 0);
+  CHECK(none.cover_hash == 0.0);
+  CHECK(none.ga_period == 0);
+  CHECK(plain.value->arch.modules[0].enumerated());
+  // A genetic step on a list of every rule: still rules = "all", but the list evolves.
+  const auto evolving =
+      load_scenario(replace(kBase, "epsilon = 0.1", "epsilon = 0.1\ncapacity = 16\nga_period = 5"), "t.toml");
+  for (const auto& e : evolving.errors) FAIL(e.to_string());
+  REQUIRE(evolving.ok());
+  CHECK_FALSE(evolving.value->arch.modules[0].enumerated());
+}
+
+TEST_CASE("dsl: a capacity too small for a state's classifiers, or for every rule, is an error", "[dsl]") {
+  // Two actions: covering gives a state two classifiers.
+  const std::string small = replace(kBase, "epsilon = 0.1", "epsilon = 0.1\nrules = \"cover\"\ncapacity = 1");
+  scenario_should_fail(small, where(small, "[learner]"), "capacity = 1, fewer classifiers than its 2 actions");
+  // rules = "all" holds 2^(3 + 1) = 16 rules, of either learner kind.
+  const std::string all = replace(kBase, "epsilon = 0.1", "epsilon = 0.1\ncapacity = 15");
+  scenario_should_fail(all, where(all, "[learner]"), "keeps all 16 rules (rules = \"all\") but capacity = 15");
+  const std::string bba = replace(kBase, "epsilon = 0.1", "learner = \"bba\"\ncapacity = 15");
+  scenario_should_fail(bba, where(bba, "[learner]"), "keeps all 16 rules");
+  const std::string ga = replace(kBase, "epsilon = 0.1", "epsilon = 0.1\nga_period = 3");
+  scenario_should_fail(ga, where(ga, "ga_period", 12), "learner.ga_period = 3 needs capacity = N");
 }
 
 TEST_CASE("dsl: a bucket-brigade key out of range is an error at its value", "[dsl]") {

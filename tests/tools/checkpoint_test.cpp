@@ -119,6 +119,15 @@ TEST_CASE("checkpoint: a bucket-brigade run resumes exactly: its strengths, birt
   check_resumes_exactly(m, 47);
 }
 
+TEST_CASE("checkpoint: a QLCS with a bounded list, '#' covering and the genetic step resumes exactly", "[tools]") {
+  // The list fills (capacity 300) within the first trials, so births replace classifiers
+  // from then on; the genetic step runs five times a 50-cycle trial.
+  auto m = test::shipped("scenarios/examples/full_sensors_ga.toml", 5,
+                         {{"learner.capacity", "300"}, {"learner.ga_period", "10"}});
+  m.plan.resize(40);
+  check_resumes_exactly(m, 13);
+}
+
 TEST_CASE("checkpoint: the state holds every stream by name, mid-normal-pair spares too", "[tools]") {
   const auto m = test::shipped("scenarios/examples/three_layers.toml", 1);
   std::map<std::uint32_t, RunState> states;

@@ -65,9 +65,15 @@ TEST_CASE("golden: the bucket brigade's monolithic docking at seed 7 matches tes
   check_golden("examples/bba_monolithic", 7);
 }
 
+TEST_CASE("golden: the QLCS with covering and the genetic algorithm on all 21 sensor bits at seed 7 matches "
+          "tests/golden/full_sensors_ga",
+          "[golden]") {
+  check_golden("examples/full_sensors_ga", 7);
+}
+
 TEST_CASE("golden: every scenario of tests/golden/scenarios.txt has a golden test", "[golden]") {
   const std::string list = test::read_file(std::string(DQLCS_SOURCE_DIR) + "/tests/golden/scenarios.txt");
   CHECK(list ==
         "thesis/approach_goal\nthesis/locate_goal\nthesis/monolithic\nthesis/holistic\nthesis/seek_goal_modular\n"
-        "examples/bba_approach_goal\nexamples/bba_locate_goal\nexamples/bba_monolithic\n");
+        "examples/bba_approach_goal\nexamples/bba_locate_goal\nexamples/bba_monolithic\nexamples/full_sensors_ga\n");
 }

@@ -197,7 +197,7 @@ TEST_CASE("run: every shipped scenario runs its first trials to a sane end", "[t
       }
       ++n;
     }
-  CHECK(n == 16); // five thesis scenarios, eleven examples
+  CHECK(n == 17); // five thesis scenarios, twelve examples
 }
 
 TEST_CASE("check --print: the effective scenario is TOML that loads again and runs the same trials", "[tools]") {

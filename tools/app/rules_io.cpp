@@ -289,7 +289,7 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
         error(n, f[5].second, fmt::format("visits must be a whole number, not \"{}\"", vis));
         return;
       }
-      if (!m.arch.modules[*u].cover && cond->specificity() != cbits) {
+      if (m.arch.modules[*u].enumerated() && cond->specificity() != cbits) {
         error(n, f[2].second,
               fmt::format("module '{}' keeps every rule (rules = \"all\"), one per exact condition and action; "
                           "\"{}\" is not exact",
@@ -317,7 +317,7 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
   for (auto& [u, list] : rules) {
     const std::uint8_t cbits = m.arch.condition_bits(u);
     const std::uint8_t abits = m.arch.modules[u].output_bits;
-    if (!m.arch.modules[u].cover && list.size() != (std::size_t{1} << (cbits + abits))) {
+    if (m.arch.modules[u].enumerated() && list.size() != (std::size_t{1} << (cbits + abits))) {
       error(n, 0,
             fmt::format("module '{}' keeps all {} rules, the file has {}", m.arch.modules[u].name,
                         std::size_t{1} << (cbits + abits), list.size()));

@@ -218,9 +218,9 @@ std::vector<ScenarioSweep> begin_sweep(const std::vector<dsl::ScenarioModel>& mo
     s.per_seed = SeedTable(s.columns.names.size());
     s.curve.resize(s.model.plan.trials());
     for (std::uint32_t u = 0; u < s.model.arch.modules.size(); ++u) {
-      // A covering rule base differs in layout from seed to seed; a bucket brigade's strengths
-      // are not Q-values (its rule tables are in each kept run's rules-<module>.csv).
-      if (s.model.arch.modules[u].cover || s.model.arch.modules[u].learner == LearnerKind::bba) continue;
+      // A covering or evolving rule base differs in layout from seed to seed; a bucket brigade's
+      // strengths are not Q-values (its rule tables are in each kept run's rules-<module>.csv).
+      if (!s.model.arch.modules[u].enumerated() || s.model.arch.modules[u].learner == LearnerKind::bba) continue;
       ModuleOverSeeds mod;
       mod.module = u;
       const RuleBase rb =

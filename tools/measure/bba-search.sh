@@ -9,10 +9,10 @@
 # the seeds is printed per task, with the Q-learner's first, in the order of the sum of a point's
 # three ranks; then each task's best point: the lowest median there, ties broken by that sum.
 # scenarios/examples/bba_<task>.toml take their task's best point. The best sum of ranks is not
-# used: it goes to a point that learns approach and locate best of all and fails the monolithic
-# task (its median seed times out in all of the last 20 trials, as at every point with
-# environment_suppliers = false, which pays a rule for its own step only: enough for the two
-# one-behaviour tasks). About 15 minutes on two cores.
+# used: the point it picks is approach's best and 2.3 cycles behind monolithic's best there.
+# Every point with environment_suppliers = false, which pays a rule for its own step only,
+# fails the monolithic task (its median seed times out in all of the last 20 trials) and does
+# worse than the chained points on approach and locate. About 15 minutes on two cores.
 # Usage: tools/measure/bba-search.sh [DQLCS] [SEEDS] [METRIC]   (defaults: build/release/tools/dqlcs, 1001-1100, last20)
 set -eu
 dqlcs=${1:-build/release/tools/dqlcs}

@@ -7,7 +7,8 @@
 // A tick, as §3.8 steps it: the detector message joins the internal messages the last tick's
 // winners left on the board (step 1); every classifier whose conditions are all matched, each by
 // some message, is eligible (step 2) and bids B = b·P·S(t−1)·(1+U) (eq. 3.3); up to q winners are
-// drawn by roulette wheel (eq. 3.5), without replacement (step 3); they post their actions, a
+// drawn by roulette wheel (eq. 3.5), without replacement, uniformly when every bid left is 0
+// (step 3); they post their actions, a
 // '#' passing the matched message's bit through (steps 4–5); then credit (step 6): each winner
 // pays its bid to the suppliers of the messages it matched, in equal shares (a share for a
 // detector message leaves the economy); every classifier pays the head tax, every bidder the bid
@@ -60,14 +61,9 @@ struct BbaParams {
   bool environment_suppliers = true;
   bool learning = true; ///< false: frozen, the highest bids win (first on ties), no strength changes
   // Rule discovery (§3.7): off by default, as a list of every rule needs none.
-  std::uint32_t capacity =
-      0;              ///< n (eq. 3.2): at most this many classifiers; a birth then replaces the weakest (0: no bound)
-  bool cover = false; ///< the cover-detector and cover-effector operators (§3.7.1)
-  double cover_hash = 1.0 / 3.0;  ///< chance that a covering condition's bit is '#'
-  double initial_strength = 10.0; ///< a covering classifier's strength
-  std::uint32_t ga_period = 0;    ///< a genetic step after every this many ticks (§3.7.2; 0: none)
-  double crossover = 1.0;         ///< chance that the two offspring are crossed
-  double mutation = 0.01;         ///< chance that a symbol of an offspring changes
+  bool cover = false;                               ///< the cover-detector and cover-effector operators (§3.7.1)
+  RuleDiscovery discovery{.cover_hash = 1.0 / 3.0}; ///< list bound, covering's '#', the genetic algorithm
+  double initial_strength = 10.0;                   ///< a covering classifier's strength
 };
 
 /// One classifier's account in one tick (what trajectory.csv will show).
@@ -117,7 +113,8 @@ public:
   /// supply no detector message.
   void withdraw_external() { last_external_.clear(); }
   /// The genetic algorithm's step (§3.7.2), which tick() runs every `ga_period` ticks: two
-  /// parents drawn in proportion to strength (two draws, the second among the others); with
+  /// parents drawn in proportion to strength (two draws, the second among the others; uniformly
+  /// when every strength is 0); with
   /// chance `crossover` (a draw), their genomes (conditions, then action) swap tails at a point
   /// drawn over 1..L−1; each symbol of each offspring, in order, changes with chance `mutation`
   /// (a draw; a second picks which of the other two symbols); each offspring, with the parents'

@@ -36,6 +36,17 @@ struct Condition {
   bool operator==(const Condition&) const = default;
 };
 
+/// Rule discovery's settings (§3.7), the same for both learners: a bound on the list, the
+/// chance of '#' in a covering condition, and the genetic algorithm's schedule and rates.
+struct RuleDiscovery {
+  /// n (eq. 3.2): at most this many classifiers; a birth then replaces the weakest (0: no bound).
+  std::uint32_t capacity = 0;
+  double cover_hash = 0.0;     ///< chance that a covering condition's bit is '#' (0: exact)
+  std::uint32_t ga_period = 0; ///< a genetic step after every this many ticks (§3.7.2; 0: none)
+  double crossover = 1.0;      ///< chance that the two offspring are crossed
+  double mutation = 0.01;      ///< chance that a symbol of an offspring changes
+};
+
 struct Classifier {
   Condition condition;
   std::uint32_t action = 0;
@@ -62,8 +73,9 @@ public:
 
   /// Indices of the classifiers whose condition matches `state`, in classifier order.
   void eligible(std::uint32_t state, std::vector<std::uint32_t>& out) const;
-  /// Covering operator (§3.7.1): adds one exact-condition classifier per action for `state`.
-  void cover(std::uint32_t state, double q_init);
+  /// Appends `c`, or puts it in place of classifier `i`.
+  void add(Classifier c);
+  void replace(std::size_t i, Classifier c);
 
 private:
   std::uint8_t condition_bits_;

@@ -48,6 +48,11 @@ struct ModuleDef {
   bool cover = false;                      ///< start with no rules, cover each unseen state
   /// Whether the module learns at all, as declared (a session may still freeze it).
   [[nodiscard]] bool learns() const { return learner == LearnerKind::qlcs ? params.learning : bba.economy.learning; }
+  [[nodiscard]] const RuleDiscovery& discovery() const {
+    return learner == LearnerKind::qlcs ? params.discovery : bba.economy.discovery;
+  }
+  /// Whether its list stays every rule in classifier order (rules = "all" and no genetic step).
+  [[nodiscard]] bool enumerated() const { return !cover && discovery().ga_period == 0; }
 };
 
 /// Peer architecture (§4.2.2): members nominate, the mediator chooses.

@@ -33,6 +33,9 @@ struct QlcsParams {
   /// `structural_distance` positions (a symbol of {0,1,#} each). 0: none, the thesis.
   double structural_weight = 0.0;
   std::uint32_t structural_distance = 1;
+  /// Rule discovery (§3.7 for the QLCS, ours): a bounded list, '#' in covering conditions, and
+  /// the genetic algorithm in the match set, where low Q is high strength. All off: the thesis.
+  RuleDiscovery discovery{};
 };
 
 /// Positions at which two conditions of one length hold different symbols ('#' counts as one).
@@ -68,13 +71,19 @@ public:
   /// ascending, that none of those best rules emits, while any is left; the rest, first on ties.
   void set_ties(TieBreak t, std::uint64_t fixed_seed = 0);
 
-  /// Steps 2, 3 and 11 of §4.1.3: the eligible set of `state` (covering if empty), then the
-  /// lowest-Q rule with probability 1-ε (ties broken as params().ties says), else a uniformly
-  /// random eligible rule. Draws exactly one Bernoulli, then, with TieBreak::random, one index
-  /// when there is a choice to make.
+  /// Steps 2, 3 and 11 of §4.1.3: the eligible set of `state` (covering the actions it lacks,
+  /// see cover), then the lowest-Q rule with probability 1-ε (ties broken as params().ties
+  /// says), else a uniformly random eligible rule. Draws exactly one Bernoulli, then, with
+  /// TieBreak::random, one index when there is a choice to make. While learning, every
+  /// `ga_period`-th selection of a trial is followed by a genetic step in that eligible set.
   std::uint32_t select(std::uint32_t state);
-  /// V(state) = lowest Q among the classifiers matching `state` (covering if none match).
+  /// V(state) = lowest Q among the classifiers matching `state` (covering as select does).
   double value(std::uint32_t state);
+  /// A trial begins: the count of selections that schedules the genetic step starts again, and
+  /// no rule is awaiting its update (so that a checkpoint between trials holds the whole state).
+  void begin_trial();
+  /// The update of `rule`, chosen by select, will not come (its choice was not executed).
+  void withdraw(std::uint32_t rule);
   /// Step 10: Q(s,a) <- (1-α)Q(s,a) + α(c + γV(y)), V(y) = 0 when `next_state` is nullopt
   /// (the goal was reached or the trial ended on the E-stop); the result is clamped at 0. With
   /// structural credit, the close classifiers then get Q <- Q + wα(c + γV(y) − Q), clamped at 0,
@@ -83,8 +92,25 @@ public:
   /// The learner's own random stream (ε-greedy draws and ties), for a checkpoint.
   RngStream& rng() { return rng_; }
 
+  /// The covering operator (§3.7.1): when the classifiers matching `state` lack some action,
+  /// one classifier per missing action, in ascending order, all with one condition: `state`
+  /// with each bit '#' by chance cover_hash (a draw a bit, none when it is 0), at Q = q_init.
+  /// The genetic step (§3.7.2), in the eligible set of `state`: two parents among its visited
+  /// classifiers by the wheel on 1/(1+Q) (low cost to go is high strength); with chance
+  /// `crossover` their genomes (condition, then action bits) swap tails at a point over 1..L−1;
+  /// each symbol mutates with chance `mutation` (a condition's between '#' and the state's bit,
+  /// so an offspring still matches; an action bit flips); each offspring, at the parents' mean
+  /// Q and no visits, joins the list unless a classifier of its condition and action is there.
+  /// A birth at capacity replaces the weakest classifier: the fewest visits, then the highest Q,
+  /// then the first, never one of the eligible set, a rule awaiting its update, a parent or the
+  /// other offspring (when all are, the list grows past capacity rather than lose them).
+  void genetic_step(std::uint32_t state);
+
 private:
   void eligible_or_cover(std::uint32_t state);
+  /// Puts `c` in the list (see genetic_step) and returns its index; `keep` is never replaced.
+  std::uint32_t place(Classifier c, const std::vector<std::uint32_t>& keep);
+  std::uint32_t choose(std::uint32_t state);
 
   std::string name_;
   RuleBase rules_;
@@ -94,6 +120,8 @@ private:
   std::vector<std::uint32_t> best_;
   std::uint64_t fixed_seed_ = 0;                                    ///< TieBreak::fixed_random
   std::vector<std::pair<std::uint32_t, std::uint32_t>> own_string_; ///< unused_string: (state, action), by state
+  std::vector<std::uint32_t> awaiting_; ///< rules chosen this trial and not yet updated: never replaced
+  std::uint32_t selections_ = 0;        ///< this trial's, for the genetic step's schedule
 };
 
 } // namespace dqlcs

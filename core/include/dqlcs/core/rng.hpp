@@ -89,6 +89,11 @@ private:
   bool has_spare_ = false;
 };
 
+/// The roulette wheel of eq. 3.5 on one uniform draw u in [0,1): index k with probability
+/// weight[k] / Σ weight (weights >= 0, at least one). When every weight is 0 the same draw picks
+/// one uniformly, so that no order of the candidates decides.
+std::size_t roulette_wheel(const std::vector<double>& weight, double u);
+
 /// A stream by the name it was seeded from (stream_seed), as a device or learner lists its own
 /// for a checkpoint.
 struct NamedStream {
