@@ -8,12 +8,10 @@
 // winners left on the board (step 1); every classifier whose conditions are all matched, each by
 // some message, is eligible (step 2) and bids B = b·P·S(t−1)·(1+U) (eq. 3.3); up to q winners are
 // drawn by roulette wheel (eq. 3.5), without replacement, uniformly when every bid left is 0
-// (step 3); they post their actions, a
-// '#' passing the matched message's bit through (steps 4–5); then credit (step 6): each winner
-// pays its bid to the suppliers of the messages it matched, in equal shares (a share for a
-// detector message leaves the economy); every classifier pays the head tax, every bidder the bid
-// tax and every winner the producer tax, which grows with its wins. The environment's payoff goes
-// to the classifiers that posted the tick's external messages.
+// (step 3); they post their actions, a '#' passing the matched message's bit through (steps 4–5); then credit (step 6):
+// each winner pays its bid to the suppliers of the messages it matched, in equal shares (a share for a detector message
+// leaves the economy); every classifier pays the head tax, every bidder the bid tax and every winner the producer tax,
+// which grows with its wins. The environment's payoff goes to the classifiers that posted the tick's external messages.
 //
 // Every amount of a tick is computed from the strengths at its start, S(t−1), so the order of
 // the payments does not matter, and each classifier's account is kept: over any run, the total

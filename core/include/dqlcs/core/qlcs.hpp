@@ -72,7 +72,7 @@ public:
   void set_ties(TieBreak t, std::uint64_t fixed_seed = 0);
 
   /// Steps 2, 3 and 11 of §4.1.3: the eligible set of `state` (covering the actions it lacks,
-  /// see cover), then the lowest-Q rule with probability 1-ε (ties broken as params().ties
+  /// see genetic_step), then the lowest-Q rule with probability 1-ε (ties broken as params().ties
   /// says), else a uniformly random eligible rule. Draws exactly one Bernoulli, then, with
   /// TieBreak::random, one index when there is a choice to make. While learning, every
   /// `ga_period`-th selection of a trial is followed by a genetic step in that eligible set.
