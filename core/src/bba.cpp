@@ -17,14 +17,33 @@ double specificity(const BbaClassifier& c) {
   return total == 0 ? 0.0 : static_cast<double>(specified) / static_cast<double>(total);
 }
 
+std::optional<BbaCondition> BbaCondition::parse(std::string_view text) {
+  MessageTag tag = MessageTag::any;
+  if (text.size() >= 2 && text[1] == ':') {
+    if (text[0] != 'd' && text[0] != 'i') return std::nullopt;
+    tag = text[0] == 'd' ? MessageTag::detector : MessageTag::internal;
+    text.remove_prefix(2);
+  }
+  const auto c = Condition::parse(text);
+  if (!c || c->length == 0) return std::nullopt;
+  return BbaCondition(*c, tag);
+}
+
+std::string BbaCondition::tagged() const {
+  const char* prefix = reads == MessageTag::detector ? "d:" : reads == MessageTag::internal ? "i:" : "";
+  return prefix + to_string();
+}
+
 BucketBrigade::BucketBrigade(std::uint8_t message_bits, std::vector<BbaClassifier> classifiers, BbaParams params)
     : bits_(message_bits), mask_(message_bits >= 32 ? ~0U : (1U << message_bits) - 1U), rules_(std::move(classifiers)),
       params_(params), last_bid_(rules_.size(), 0.0) {
   if (message_bits == 0 || message_bits > kMaxConditionBits)
     throw std::invalid_argument("BucketBrigade: a message of 1 to 24 bits");
   if (params_.board_size == 0 || !(params_.bid > 0.0 && params_.bid < 1.0) || params_.head_tax < 0.0 ||
-      params_.bid_tax < 0.0 || params_.producer_tax < 0.0 || params_.head_tax + params_.bid_tax > 1.0)
-    throw std::invalid_argument("BucketBrigade: q >= 1, 0 < b < 1, taxes >= 0 with head + bid tax <= 1");
+      params_.bid_tax < 0.0 || params_.producer_tax < 0.0 || params_.head_tax + params_.bid_tax > 1.0 ||
+      !(params_.chaining >= 0.0 && params_.chaining <= 1.0))
+    throw std::invalid_argument(
+        "BucketBrigade: q >= 1, 0 < b < 1, taxes >= 0 with head + bid tax <= 1, 0 <= chaining <= 1");
   for (const auto& c : rules_) {
     // §3.6.2: conditions and action are all as long as a message.
     if (c.conditions.empty() || c.action.length != bits_ ||
@@ -52,10 +71,10 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
   for (std::uint32_t i = 0; i < rules_.size(); ++i) {
     std::vector<std::size_t> m;
     for (const auto& cond : rules_[i].conditions) {
-      const auto it =
-          std::find_if(board.begin(), board.end(), [&](const BbaMessage& msg) { return cond.matches(msg.bits); });
-      if (it == board.end()) break;
-      m.push_back(static_cast<std::size_t>(it - board.begin()));
+      std::size_t k = 0;
+      while (k < board.size() && !cond.reads_message(board[k].bits, k + 1 == board.size())) ++k;
+      if (k == board.size()) break;
+      m.push_back(k);
     }
     if (m.size() != rules_[i].conditions.size()) continue;
     t.eligible.push_back(i);
@@ -77,7 +96,8 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
     std::string action;
     for (int b = bits_ - 1; b >= 0; --b) action += draw() < 0.5 ? '0' : '1';
     BbaClassifier c;
-    c.conditions.push_back(*Condition::parse(condition));
+    c.conditions.emplace_back(*Condition::parse(condition),
+                              params_.chaining > 0.0 ? MessageTag::detector : MessageTag::any);
     c.action = *Condition::parse(action);
     c.external = true;
     c.strength = params_.initial_strength;
@@ -126,23 +146,29 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
     t.bids.push_back(std::min(c.strength, params_.bid * specificity(c) * c.strength * (1.0 + support)));
   }
   // The roulette wheel, eq. 3.5, without replacement: one draw a winner (uniform among those
-  // left when every bid left is 0).
-  std::vector<std::size_t> left(t.eligible.size());
-  for (std::size_t e = 0; e < left.size(); ++e) left[e] = e;
+  // left when every bid left is 0). The output interface effects one external message a tick
+  // (§3.3), and the robot acts every tick: the first slot goes to an external classifier when
+  // any is eligible, drawn among those alone, and the q − 1 others to internal messages.
   std::vector<std::size_t> won; // indexes into eligible
-  if (!params_.learning) {      // frozen: the highest bids, first on ties
-    std::stable_sort(left.begin(), left.end(), [&](std::size_t a, std::size_t b) { return t.bids[a] > t.bids[b]; });
-    left.resize(std::min<std::size_t>(left.size(), params_.board_size));
-    won = left;
-    left.clear();
-  }
   std::vector<double> bids_left;
-  while (!left.empty() && won.size() < params_.board_size) {
-    bids_left.clear();
-    for (const std::size_t e : left) bids_left.push_back(t.bids[e]);
-    const std::size_t pick = roulette_wheel(bids_left, draw());
-    won.push_back(left[pick]);
-    left.erase(left.begin() + static_cast<std::ptrdiff_t>(pick));
+  for (const bool external : {true, false}) {
+    std::vector<std::size_t> left;
+    for (std::size_t e = 0; e < t.eligible.size(); ++e)
+      if (rules_[t.eligible[e]].external == external) left.push_back(e);
+    const std::size_t slots = external ? std::min<std::size_t>(1, params_.board_size) : params_.board_size - won.size();
+    if (!params_.learning) { // frozen: the highest bids, first on ties
+      std::stable_sort(left.begin(), left.end(), [&](std::size_t a, std::size_t b) { return t.bids[a] > t.bids[b]; });
+      left.resize(std::min(left.size(), slots));
+      won.insert(won.end(), left.begin(), left.end());
+      continue;
+    }
+    for (std::size_t k = 0; k < slots && !left.empty(); ++k) {
+      bids_left.clear();
+      for (const std::size_t e : left) bids_left.push_back(t.bids[e]);
+      const std::size_t pick = roulette_wheel(bids_left, draw());
+      won.push_back(left[pick]);
+      left.erase(left.begin() + static_cast<std::ptrdiff_t>(pick));
+    }
   }
   // Steps 4–5: the winners post, '#' in the action passing the first condition's message through.
   std::vector<BbaMessage> next_internal;
@@ -166,6 +192,8 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
     for (const std::size_t e : won) last_bid_[t.eligible[e]] = t.bids[e];
     internal_ = std::move(next_internal);
     last_external_ = std::move(external);
+    active_.clear();
+    before_.clear();
     return t;
   }
   // Step 6: credit, every amount from the strengths at the tick's start.
@@ -203,6 +231,21 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
   for (const std::size_t e : won) last_bid_[t.eligible[e]] = t.bids[e];
   internal_ = std::move(next_internal);
   last_external_ = std::move(external);
+  // The chaining operator looks at the last tick's winners, then this tick's become the last.
+  if (params_.chaining > 0.0) {
+    for (auto& b : chain(acct, t.winners, draw)) t.births.push_back(std::move(b));
+    before_.clear();
+    for (const Activation& a : active_) before_.push_back(a.classifier);
+    active_.clear();
+    for (const std::size_t e : won) {
+      Activation a{t.eligible[e], t.bids[e], 0.0, {}};
+      for (const std::size_t msg : matched[e]) {
+        const std::uint32_t s = board[msg].supplier;
+        if (msg + 1 != board.size() && s != 0) a.suppliers.push_back(s - 1);
+      }
+      active_.push_back(std::move(a));
+    }
+  }
   // Step 7: the genetic algorithm, on its schedule.
   if (params_.discovery.ga_period > 0 && ticks_ % params_.discovery.ga_period == 0)
     for (auto& b : genetic_step(draw)) t.births.push_back(std::move(b));
@@ -240,7 +283,79 @@ BbaBirth BucketBrigade::place(BbaClassifier c, BbaBirth::By by, const std::vecto
   for (auto& msg : internal_)
     if (msg.supplier == i + 1) msg.supplier = 0;
   last_external_.erase(std::remove(last_external_.begin(), last_external_.end(), i), last_external_.end());
+  // Nor does the chaining operator see it as having been active.
+  std::erase_if(active_, [&](const Activation& a) { return a.classifier == i; });
+  for (Activation& a : active_) std::erase(a.suppliers, i);
+  std::erase(before_, i);
   return birth;
+}
+
+bool BucketBrigade::chained(const BbaClassifier& c1, const BbaClassifier& c2) const {
+  for (const BbaClassifier& a : rules_) {
+    if (a.external || a.conditions != c1.conditions || a.action.specificity() != bits_) continue;
+    for (const BbaClassifier& b : rules_) {
+      if (b.external != c2.external || !(b.action == c2.action) || b.conditions.empty()) continue;
+      const BbaCondition& last = b.conditions.back();
+      if (last.reads != MessageTag::internal || !(static_cast<const Condition&>(last) == a.action)) continue;
+      std::vector<BbaCondition> rest(b.conditions.begin(), b.conditions.end() - 1), own;
+      for (const auto& k : c2.conditions)
+        if (k.reads != MessageTag::internal) own.push_back(k);
+      if (rest == own) return true;
+    }
+  }
+  return false;
+}
+
+std::vector<BbaBirth> BucketBrigade::chain(const std::vector<BbaEntry>& accounts,
+                                           const std::vector<std::uint32_t>& winners,
+                                           const std::function<double()>& draw) {
+  // Payoff from the environment and from this tick's consumers: did C2's post make a profit?
+  std::optional<std::pair<std::uint32_t, std::uint32_t>> pair; // C1, C2
+  for (const Activation& a : active_) {
+    if (!(a.payoff + accounts[a.classifier].received > a.bid)) continue;
+    for (const std::uint32_t c1 : before_) {
+      if (c1 == a.classifier || std::find(a.suppliers.begin(), a.suppliers.end(), c1) != a.suppliers.end() ||
+          chained(rules_[c1], rules_[a.classifier]))
+        continue;
+      if (params_.chaining < 1.0 && !(draw() < params_.chaining)) continue;
+      pair = {c1, a.classifier};
+      break;
+    }
+    if (pair) break;
+  }
+  if (!pair) return {};
+  // M: the lowest message no internal classifier posts, so that each pair's coupling is its own.
+  std::vector<std::uint32_t> used;
+  for (const BbaClassifier& c : rules_)
+    if (!c.external && c.action.specificity() == bits_) used.push_back(c.action.bits);
+  std::sort(used.begin(), used.end());
+  std::uint32_t message = 0;
+  for (const std::uint32_t u : used) {
+    if (u > message) break;
+    if (u == message) ++message;
+  }
+  if (message > mask_) return {}; // every message is some pair's already
+  const auto [c1, c2] = *pair;
+  BbaClassifier first;
+  first.conditions = rules_[c1].conditions;
+  first.action = Condition::exact(message, bits_);
+  first.external = false;
+  first.strength = rules_[c1].strength;
+  BbaClassifier second;
+  for (const auto& k : rules_[c2].conditions)
+    if (k.reads != MessageTag::internal) second.conditions.push_back(k);
+  second.conditions.emplace_back(Condition::exact(message, bits_), MessageTag::internal);
+  second.action = rules_[c2].action;
+  second.external = rules_[c2].external;
+  second.strength = rules_[c2].strength;
+  std::vector<std::uint32_t> keep = winners;
+  keep.push_back(c1);
+  keep.push_back(c2);
+  std::vector<BbaBirth> births;
+  births.push_back(place(std::move(first), BbaBirth::By::chaining, keep));
+  keep.push_back(births.front().classifier);
+  births.push_back(place(std::move(second), BbaBirth::By::chaining, keep));
+  return births;
 }
 
 namespace {
@@ -256,7 +371,7 @@ BbaClassifier from_genome(const std::string& g, const BbaClassifier& shape) {
   BbaClassifier c;
   std::size_t at = 0;
   for (const auto& cond : shape.conditions) {
-    c.conditions.push_back(*Condition::parse(g.substr(at, cond.length)));
+    c.conditions.emplace_back(*Condition::parse(g.substr(at, cond.length)), cond.reads);
     at += cond.length;
   }
   c.action = *Condition::parse(g.substr(at));
@@ -316,6 +431,8 @@ std::vector<BbaEntry> BucketBrigade::payoff(double amount) {
     a.payoff = a.after - a.before;
     rules_[i].strength = a.after;
     payoff_total_ += a.payoff;
+    for (Activation& act : active_)
+      if (act.classifier == i) act.payoff += a.payoff;
     accounts.push_back(a);
   }
   return accounts;
@@ -324,6 +441,8 @@ std::vector<BbaEntry> BucketBrigade::payoff(double amount) {
 void BucketBrigade::end_trial() {
   internal_.clear();
   last_external_.clear();
+  active_.clear();
+  before_.clear();
   std::fill(last_bid_.begin(), last_bid_.end(), 0.0);
 }
 
@@ -346,6 +465,8 @@ void BucketBrigade::restore(std::vector<BbaClassifier> classifiers, const std::o
   last_bid_.assign(rules_.size(), 0.0);
   internal_.clear();
   last_external_.clear();
+  active_.clear();
+  before_.clear();
   Ledger l;
   if (saved)
     l = *saved;

@@ -176,10 +176,12 @@ void DqlcsAgent::observe(std::uint32_t module, std::uint32_t cycle, EconomyRecor
 void DqlcsAgent::observe(std::uint32_t module, std::uint32_t cycle, const BbaTick& t) {
   if (observer_ == nullptr) return;
   // Births and deaths as rows of their own, so that a classifier's rows chain (each one's
-  // `before` the last one's `after`): covering's before the tick's accounts, the GA's after.
-  const auto births = [&](bool genetic) {
+  // `before` the last one's `after`): covering's before the tick's accounts, the chaining
+  // operator's and the GA's after.
+  const auto births = [&](bool after) {
     for (const auto& b : t.births) {
-      if ((b.by == BbaBirth::By::genetic) != genetic) continue;
+      const bool covering = b.by == BbaBirth::By::cover_detector || b.by == BbaBirth::By::cover_effector;
+      if (covering == after) continue;
       if (b.died) observe(module, cycle, EconomyRecord::Event::died, {b.classifier, b.died->strength, 0.0}, false);
       observe(module, cycle, EconomyRecord::Event::born, {b.classifier, 0.0, b.strength}, false);
     }

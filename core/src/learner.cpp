@@ -12,14 +12,14 @@ BbaLearner::BbaLearner(std::string name, std::uint8_t condition_bits, std::uint8
       lcs_(std::max(condition_bits, action_bits), std::move(classifiers), params.economy), rng_(rng) {}
 
 std::vector<BbaClassifier> BbaLearner::enumerate_all(std::uint8_t condition_bits, std::uint8_t action_bits,
-                                                     double strength) {
+                                                     double strength, MessageTag reads) {
   const std::uint8_t bits = std::max(condition_bits, action_bits);
   std::vector<BbaClassifier> out;
   out.reserve(std::size_t{1} << (condition_bits + action_bits));
   for (std::uint32_t s = 0; s < (1U << condition_bits); ++s)
     for (std::uint32_t a = 0; a < (1U << action_bits); ++a) {
       BbaClassifier c;
-      c.conditions.push_back(Condition::exact(s, bits));
+      c.conditions.emplace_back(Condition::exact(s, bits), reads);
       c.action = Condition::exact(a, bits);
       c.strength = strength;
       out.push_back(std::move(c));

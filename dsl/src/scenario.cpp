@@ -203,9 +203,9 @@ void read_labels(TableReader& r, ModuleSpec& m) {
 
 /// The keys of one learner kind that the other refuses (learning is both kinds').
 constexpr const char* kQlcsKeys[] = {"alpha", "gamma", "epsilon", "q_init", "structural_weight", "structural_distance"};
-constexpr const char* kBbaKeys[] = {"board_size",       "bid",           "head_tax",
-                                    "bid_tax",          "producer_tax",  "environment_suppliers",
-                                    "initial_strength", "payoff_offset", "goal_payoff"};
+constexpr const char* kBbaKeys[] = {
+    "board_size",       "bid",           "head_tax",    "bid_tax", "producer_tax", "environment_suppliers",
+    "initial_strength", "payoff_offset", "goal_payoff", "chaining"};
 
 /// The largest strength, payoff or payoff offset: far from overflow over 10^6-cycle trials.
 constexpr double kMaxStrength = 1e12;
@@ -240,6 +240,12 @@ void read_bba(TableReader& r, BbaModuleParams& b) {
   e.initial_strength = b.initial_strength;
   r.number_into("payoff_offset", b.payoff_offset, -kMaxStrength, kMaxStrength);
   r.number_into("goal_payoff", b.goal_payoff, -kMaxStrength, kMaxStrength);
+  // The first slot of the board is the effectors' (bba.hpp): an internal message needs a second.
+  if (r.number_into("chaining", e.chaining, 0.0, 1.0) && e.chaining > 0.0 && e.board_size < 2)
+    r.diags().error(r.number("chaining")->loc,
+                    fmt::format("{} = {} needs board_size >= 2: the chaining operator's classifiers post internal "
+                                "messages, and the board's first slot is the effectors'",
+                                r.name("chaining"), e.chaining));
 }
 
 /// Rule discovery's keys (§3.7), the same for both learner kinds.

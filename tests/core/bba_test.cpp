@@ -14,7 +14,7 @@ namespace {
 
 BbaClassifier rule(std::vector<const char*> conditions, const char* action, bool external, double strength) {
   BbaClassifier c;
-  for (const char* cond : conditions) c.conditions.push_back(*Condition::parse(cond));
+  for (const char* cond : conditions) c.conditions.push_back(*BbaCondition::parse(cond));
   c.action = *Condition::parse(action);
   c.external = external;
   c.strength = strength;
@@ -68,15 +68,23 @@ TEST_CASE("bba: one tick by hand: bids, the roulette draw, the taxes and the pay
   CHECK(paid[0].classifier == 1);
   CHECK(s[1].strength == Approx(17.4 + 5.0));
 
-  // The other draw: 0.1 lands inside the first bid. And with q = 2, both win, without replacement.
+  // The other draw: 0.1 lands inside the first bid. And with q = 2, both win, without
+  // replacement, when one of them is internal; of two external ones only the first drawn, as
+  // the effectors take one message a tick.
   BucketBrigade again(4, rules, p);
   Draws low{{0.1}};
   CHECK(again.tick(0b1010, std::ref(low)).winners == std::vector<std::uint32_t>{0});
   BbaParams two = p;
   two.board_size = 2;
-  BucketBrigade both(4, rules, two);
+  std::vector<BbaClassifier> one_internal = rules;
+  one_internal[0].external = false;
+  BucketBrigade both(4, one_internal, two);
   Draws d2{{0.5, 0.99}};
   CHECK(both.tick(0b1010, std::ref(d2)).winners == std::vector<std::uint32_t>{1, 0});
+  BucketBrigade external(4, rules, two);
+  Draws d1{{0.5}};
+  CHECK(external.tick(0b1010, std::ref(d1)).winners == std::vector<std::uint32_t>{1});
+  CHECK(d1.next == 1);
 }
 
 TEST_CASE("bba: a consumer pays its supplier its bid, with the supplier's winning bid as support, and '#' passes "
@@ -308,6 +316,109 @@ TEST_CASE("bba: with environment suppliers, the next tick's winner pays the clas
     // A withdrawn message (not executed) supplies nothing and earns no payoff.
     lcs.withdraw_external();
     CHECK(lcs.payoff(100.0).empty());
+  }
+}
+
+TEST_CASE("bba: a condition's tag says which messages it reads, and the text keeps it", "[core]") {
+  const auto any = *BbaCondition::parse("0#1");
+  const auto detector = *BbaCondition::parse("d:0#1");
+  const auto internal = *BbaCondition::parse("i:0#1");
+  CHECK(any.reads == MessageTag::any);
+  CHECK(detector.reads == MessageTag::detector);
+  CHECK(internal.reads == MessageTag::internal);
+  for (const auto& c : {any, detector, internal}) CHECK(*BbaCondition::parse(c.tagged()) == c);
+  CHECK(detector.tagged() == "d:0#1");
+  CHECK(any.reads_message(0b001, true));
+  CHECK(any.reads_message(0b011, false));
+  CHECK(detector.reads_message(0b001, true));
+  CHECK_FALSE(detector.reads_message(0b001, false));
+  CHECK(internal.reads_message(0b001, false));
+  CHECK_FALSE(internal.reads_message(0b001, true));
+  CHECK_FALSE(internal.reads_message(0b100, false));
+  CHECK_FALSE(BbaCondition::parse("x:01"));
+  CHECK_FALSE(BbaCondition::parse("d:"));
+  CHECK_FALSE(BbaCondition::parse("d:0a"));
+  // The tag is not a specified position (eq. 3.4 counts the pattern's).
+  CHECK(specificity(rule({"d:1#0", "i:111"}, "000", true, 1)) == Approx(5.0 / 6.0));
+}
+
+TEST_CASE("bba: the triggered chaining operator couples a profitable classifier to the one active before it, once "
+          "(§3.7.3)",
+          "[core]") {
+  // A (d:000 -> 001) then B (d:001 -> 010), both external, at strength 10 and one-step exact; a
+  // board of two, so that an internal message can be posted beside the effectors' one.
+  BbaParams p{.board_size = 2, .bid = 0.1};
+  p.chaining = 1.0; // fires whenever triggered: no draws of its own
+  BucketBrigade lcs(3, {rule({"d:000"}, "001", true, 10), rule({"d:001"}, "010", true, 10)}, p);
+  Draws draws{{0.5, 0.5, 0.5, 0.5, 0.5}};
+  CHECK(lcs.tick(0b000, std::ref(draws)).winners == std::vector<std::uint32_t>{0}); // A bids 1, to the detectors
+  lcs.payoff(0.5);
+  // B wins and pays A its bid 1 through the world: A's post made 0.5 + 1 > 1, but nothing was active before A.
+  BbaTick t = lcs.tick(0b001, std::ref(draws));
+  CHECK(t.winners == std::vector<std::uint32_t>{1});
+  CHECK(t.births.empty());
+  lcs.payoff(5.0); // B: 9 + 5 = 14
+  // Nothing is eligible on 010; B's post made 5 > 1, and A was active before B, not coupled to it:
+  // C1' = d:000 posting the internal message 000, C2' = d:001 and i:000, posting B's 010.
+  t = lcs.tick(0b010, std::ref(draws));
+  CHECK(t.winners.empty());
+  REQUIRE(t.births.size() == 2);
+  CHECK(t.births[0].by == BbaBirth::By::chaining);
+  CHECK(t.births[0].classifier == 2);
+  CHECK(t.births[1].classifier == 3);
+  const auto& list = lcs.classifiers();
+  REQUIRE(list.size() == 4);
+  CHECK(list[2].conditions == std::vector<BbaCondition>{*BbaCondition::parse("d:000")});
+  CHECK(list[2].action.to_string() == "000");
+  CHECK_FALSE(list[2].external);
+  CHECK(list[2].strength == Approx(10.5)); // A's: 10 − 1 + 0.5 + 1
+  CHECK(list[3].conditions == std::vector<BbaCondition>{*BbaCondition::parse("d:001"), *BbaCondition::parse("i:000")});
+  CHECK(list[3].action.to_string() == "010");
+  CHECK(list[3].external);
+  CHECK(list[3].strength == Approx(14.0)); // B's
+  CHECK(lcs.ledger().births[3] == 2);
+  // The chain at work. On 000, A takes the effectors' slot (drawn among the external ones) and C1'
+  // the other (among the internal ones), posting 000; each bids 1.05. On 001, A's d:000 does not
+  // read that internal message; B bids 1.4, and C2', reading both messages, 0.1 × 1 × 14 × (1 +
+  // 1.05) with C1''s winning bid as support; the draw 0.5 falls in C2''s share. It pays half to
+  // C1', half to A, whose external message supplied the detectors' one.
+  t = lcs.tick(0b000, std::ref(draws));
+  CHECK(t.winners == std::vector<std::uint32_t>{0, 2});
+  CHECK(t.effector == std::vector<std::uint32_t>{0b001});
+  CHECK(lcs.board() == std::vector<BbaMessage>{{0b000, 3}});
+  t = lcs.tick(0b001, std::ref(draws));
+  CHECK(t.eligible == std::vector<std::uint32_t>{1, 3});
+  REQUIRE(t.bids.size() == 2);
+  CHECK(t.bids[0] == Approx(1.4));
+  CHECK(t.bids[1] == Approx(2.87));
+  CHECK(t.winners == std::vector<std::uint32_t>{3});
+  CHECK(t.effector == std::vector<std::uint32_t>{0b010});
+  CHECK(list[2].strength == Approx(10.5 - 1.05 + 2.87 / 2));
+  CHECK(list[0].strength == Approx(10.5 - 1.05 + 2.87 / 2));
+  lcs.payoff(5.0);
+  // C2' made a profit; of those active before it, C1' is coupled to it, and A and C2''s
+  // conditions (less the internal one) and action are a pair already: no pair.
+  CHECK(lcs.tick(0b010, std::ref(draws)).births.empty());
+  CHECK(lcs.classifiers().size() == 4);
+  CHECK(draws.next == draws.values.size());
+}
+
+TEST_CASE("bba: the chaining operator takes one draw a trigger below rate 1, and is off at 0", "[core]") {
+  const std::vector<BbaClassifier> rules{rule({"d:000"}, "001", true, 10), rule({"d:001"}, "010", true, 10)};
+  for (const double rate : {0.0, 0.5}) {
+    for (const double d : {0.7, 0.3}) {
+      BbaParams p{.board_size = 2, .bid = 0.1};
+      p.chaining = rate;
+      BucketBrigade lcs(3, rules, p);
+      Draws draws{{0.5, 0.5}};
+      lcs.tick(0b000, std::ref(draws));
+      lcs.tick(0b001, std::ref(draws));
+      lcs.payoff(5.0);
+      if (rate > 0.0) draws.values.push_back(d);
+      const BbaTick t = lcs.tick(0b010, std::ref(draws));
+      CHECK(draws.next == draws.values.size());
+      CHECK(t.births.size() == (rate > 0.0 && d < rate ? 2U : 0U));
+    }
   }
 }
 

@@ -321,7 +321,8 @@ TEST_CASE("dsl: learner = \"bba\" takes the bucket brigade's keys, and the Q-lea
       replace(kBase, "epsilon = 0.1",
               "epsilon = 0.1\nlearner = \"bba\"\nboard_size = 2\nbid = 0.2\nhead_tax = 0.01\nbid_tax = 0.05\n"
               "producer_tax = 0.001\nenvironment_suppliers = false\ninitial_strength = 20\npayoff_offset = 30\n"
-              "goal_payoff = 500\ncapacity = 100\ncover_hash = 0.5\nga_period = 50\ncrossover = 0.7\nmutation = 0.02");
+              "goal_payoff = 500\ncapacity = 100\ncover_hash = 0.5\nga_period = 50\ncrossover = 0.7\nmutation = 0.02\n"
+              "chaining = 0.25");
   const auto r = load_scenario(bba, "t.toml");
   for (const auto& e : r.errors) FAIL(e.to_string());
   REQUIRE(r.ok());
@@ -342,6 +343,7 @@ TEST_CASE("dsl: learner = \"bba\" takes the bucket brigade's keys, and the Q-lea
   CHECK(d.bba.economy.discovery.ga_period == 50);
   CHECK(d.bba.economy.discovery.crossover == 0.7);
   CHECK(d.bba.economy.discovery.mutation == 0.02);
+  CHECK(d.bba.economy.chaining == 0.25);
   CHECK_FALSE(d.bba.economy.cover); // rules = "all"
   // epsilon is the Q-learner's: not read, and said so at the key.
   REQUIRE(r.value->warnings.size() == 1);
@@ -416,6 +418,9 @@ TEST_CASE("dsl: a bucket-brigade key out of range is an error at its value", "[d
   fails("capacity = -1", 11, "learner.capacity = -1 is out of range");
   fails("ga_period = 10", 12, "learner.ga_period = 10 needs capacity = N");
   fails("goal_payoff = 1e13", 14, "learner.goal_payoff = 10000000000000 is out of range");
+  fails("chaining = 1.5", 11, "learner.chaining = 1.5 is out of range");
+  fails("chaining = 0.1", 11, "learner.chaining = 0.1 needs board_size >= 2");
+  fails("chaining = -0.1", 11, "learner.chaining = -0.1 is out of range");
   const std::string kind = replace(kBase, "epsilon = 0.1", "learner = \"holland\"");
   scenario_should_fail(kind, where(kind, "\"holland\""), "learner.learner");
 }

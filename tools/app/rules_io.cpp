@@ -20,7 +20,10 @@ namespace {
 constexpr std::string_view kVersion = "# dqlcs-rules 1";
 constexpr std::string_view kHeader = "module,classifier,condition,action,q,visits";
 constexpr std::string_view kBbaHeader = "module,learner,classifier,condition,action,tag,strength,wins,born";
-constexpr std::string_view kLedgerHeader =
+constexpr std::string_view kLedgerHeader = "module,learner,ticks,start,payoff,taxes,to_detectors,born,died,"
+                                           "cover_detector,cover_effector,genetic,chaining,deaths";
+/// The ledger as files from before the chaining operator have it (no chaining births).
+constexpr std::string_view kOldLedgerHeader =
     "module,learner,ticks,start,payoff,taxes,to_detectors,born,died,cover_detector,cover_effector,genetic,deaths";
 
 /// Splits a CSV line honouring double quotes; records where each field starts (0-based column).
@@ -58,7 +61,7 @@ std::vector<std::pair<std::string, std::size_t>> csv_fields(const std::string& l
 
 std::string bba_conditions(const BbaClassifier& c) {
   std::string s;
-  for (const auto& cond : c.conditions) s += (s.empty() ? "" : " ") + cond.to_string();
+  for (const auto& cond : c.conditions) s += (s.empty() ? "" : " ") + cond.tagged();
   return s;
 }
 
@@ -76,8 +79,9 @@ std::string save_rules(const dsl::ScenarioModel& m, const DqlcsAgent& agent) {
                            c.external ? "external" : "internal", c.strength, c.wins, c.born);
       }
       const auto g = e.ledger();
-      ledger += fmt::format("{},bba,{},{},{},{},{},{},{},{},{},{},{}\n", name, g.ticks, g.start, g.payoff, g.taxes,
-                            g.to_detectors, g.born, g.died, g.births[0], g.births[1], g.births[2], g.deaths);
+      ledger +=
+          fmt::format("{},bba,{},{},{},{},{},{},{},{},{},{},{},{}\n", name, g.ticks, g.start, g.payoff, g.taxes,
+                      g.to_detectors, g.born, g.died, g.births[0], g.births[1], g.births[2], g.births[3], g.deaths);
       continue;
     }
     const RuleBase& rb = l.rules();
@@ -147,10 +151,11 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
     BbaClassifier c;
     std::istringstream conds(f[3].first);
     for (std::string one; conds >> one;) {
-      const auto cond = Condition::parse(one);
+      const auto cond = BbaCondition::parse(one);
       if (!cond || cond->length != bits) {
         error(n, f[3].second,
-              fmt::format("module '{}' has {}-bit messages: each condition is {} symbols of 0, 1, # (several "
+              fmt::format("module '{}' has {}-bit messages: each condition is {} symbols of 0, 1, #, after d: "
+                          "when it reads the detectors' message only, i: an internal one only (several "
                           "separated by spaces); \"{}\" does not fit",
                           f[0].first, bits, bits, one));
         return;
@@ -177,16 +182,17 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
     if (!real(f, 6, c.strength, true) || !whole(f, 7, c.wins) || !whole(f, 8, c.born)) return;
     list.push_back(std::move(c));
   };
-  const auto read_ledger_row = [&](const Fields& f, BucketBrigade::Ledger& g) {
+  const auto read_ledger_row = [&](const Fields& f, BucketBrigade::Ledger& g, bool old) {
+    const std::size_t deaths = old ? 12 : 13;
     (void)(whole(f, 2, g.ticks) && real(f, 3, g.start, true) && real(f, 4, g.payoff, false) &&
            real(f, 5, g.taxes, true) && real(f, 6, g.to_detectors, true) && real(f, 7, g.born, true) &&
            real(f, 8, g.died, true) && whole(f, 9, g.births[0]) && whole(f, 10, g.births[1]) &&
-           whole(f, 11, g.births[2]) && whole(f, 12, g.deaths));
+           whole(f, 11, g.births[2]) && (old || whole(f, 12, g.births[3])) && whole(f, deaths, g.deaths));
   };
   std::map<std::uint32_t, std::set<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>>> seen; // care, bits, action
   std::istringstream in{std::string(text)};
   std::string line;
-  bool header = false;
+  bool header = false, old_ledger = false;
   while (std::getline(in, line)) {
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -198,8 +204,9 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
       continue;
     }
     if (line.empty() || line[0] == '#') continue;
-    if (line == kHeader || line == kBbaHeader || line == kLedgerHeader) {
+    if (line == kHeader || line == kBbaHeader || line == kLedgerHeader || line == kOldLedgerHeader) {
       table = line == kHeader ? Table::qlcs : line == kBbaHeader ? Table::bba : Table::ledger;
+      old_ledger = line == kOldLedgerHeader;
       header = true;
       continue;
     }
@@ -210,7 +217,10 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
       continue;
     }
     const auto f = csv_fields(line);
-    const std::string_view head = table == Table::qlcs ? kHeader : table == Table::bba ? kBbaHeader : kLedgerHeader;
+    const std::string_view head = table == Table::qlcs ? kHeader
+        : table == Table::bba                          ? kBbaHeader
+        : old_ledger                                   ? kOldLedgerHeader
+                                                       : kLedgerHeader;
     const std::size_t fields = static_cast<std::size_t>(std::count(head.begin(), head.end(), ',')) + 1;
     if (f.size() != fields) {
       error(n, 0, fmt::format("a row has {} fields ({}), not {}", fields, head, f.size()));
@@ -248,7 +258,7 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
         return;
       }
       if (table == Table::ledger) {
-        read_ledger_row(f, ledgers[*u]);
+        read_ledger_row(f, ledgers[*u], old_ledger);
         return;
       }
       const std::uint8_t cbits = m.arch.condition_bits(*u);

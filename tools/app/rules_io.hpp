@@ -8,10 +8,13 @@
 // again without learning gives the same file. Bucket-brigade modules (learner = "bba") follow in
 // a table of their own, whose rows carry the learner kind,
 //     module,learner,classifier,condition,action,tag,strength,wins,born
-// (several conditions separated by spaces; tag external or internal; born the tick of birth, 0
-// for the list's first classifiers), then their ledgers,
-//     module,learner,ticks,start,payoff,taxes,to_detectors,born,died,cover_detector,cover_effector,genetic,deaths
-// A row of one learner kind for a module of the other is an error.
+// (several conditions separated by spaces, each after "d:" when it reads the detectors' message
+// only and "i:" an internal one only; tag external or internal; born the tick of birth, 0 for
+// the list's first classifiers), then their ledgers,
+//     module,learner,ticks,start,payoff,taxes,to_detectors,born,died,cover_detector,cover_effector,genetic,
+//     chaining,deaths
+// (a ledger without the chaining column, as files from before the chaining operator have it, is
+// read with none). A row of one learner kind for a module of the other is an error.
 #include "dqlcs/core/dqlcs.hpp"
 #include "dqlcs/dsl/scenario.hpp"
 #include "run.hpp"
@@ -23,7 +26,7 @@ namespace dqlcs::app {
 
 /// Every module's rule base.
 std::string save_rules(const dsl::ScenarioModel& m, const DqlcsAgent& agent);
-/// A bucket-brigade classifier's conditions, separated by spaces.
+/// A bucket-brigade classifier's conditions with their tags, separated by spaces.
 std::string bba_conditions(const BbaClassifier& c);
 /// Puts saved rule bases into the agent's modules; with `ledgers`, each bucket brigade's ledger
 /// too (a checkpoint; a warm start begins a fresh ledger).

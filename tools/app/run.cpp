@@ -150,11 +150,12 @@ DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert) {
     const std::uint8_t cbits = arch.condition_bits(u);
     RngStream rng(m.seed, learner_stream_name(md.name));
     if (md.learner == LearnerKind::bba && !(expert && u == 0)) { // the expert is a fixed QLCS map
-      learners.emplace_back(BbaLearner(md.name, cbits, md.output_bits,
-                                       md.cover
-                                           ? std::vector<BbaClassifier>{}
-                                           : BbaLearner::enumerate_all(cbits, md.output_bits, md.bba.initial_strength),
-                                       md.bba, rng));
+      learners.emplace_back(BbaLearner(
+          md.name, cbits, md.output_bits,
+          md.cover ? std::vector<BbaClassifier>{}
+                   : BbaLearner::enumerate_all(cbits, md.output_bits, md.bba.initial_strength,
+                                               md.bba.economy.chaining > 0.0 ? MessageTag::detector : MessageTag::any),
+          md.bba, rng));
       continue;
     }
     RuleBase rules = md.cover && !expert ? RuleBase(cbits, md.output_bits)
@@ -342,11 +343,11 @@ std::string bba_rules_csv(const dsl::ScenarioModel& m, const BbaLearner& l, std:
   std::string s = "classifier,condition,action,tag,strength,specificity,wins,born,best,interpretation\n";
   for (std::size_t i = 0; i < list.size(); ++i) {
     const BbaClassifier& c = list[i];
-    const Condition& first = c.conditions.front();
+    const BbaCondition& first = c.conditions.front();
     // An exact condition on the detectors' message whose action the effectors decode reads as
     // Tables 6.3/6.4 do; anything else is spelled out.
-    const bool plain = c.conditions.size() == 1 && c.external && first.care == ((1U << first.length) - 1U) &&
-        (first.bits & ~cmask) == 0 && (c.action.care & amask) == amask;
+    const bool plain = c.conditions.size() == 1 && c.external && first.reads != MessageTag::internal &&
+        first.care == ((1U << first.length) - 1U) && (first.bits & ~cmask) == 0 && (c.action.care & amask) == amask;
     const std::string interp = plain ? m.interpretation(u, first.bits, c.action.bits & amask)
         : c.external ? "If " + bba_conditions(c) + ", post " + c.action.to_string() + " to the effectors"
                      : "If " + bba_conditions(c) + ", post " + c.action.to_string() + " to the board";
@@ -382,8 +383,9 @@ std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std:
         const auto& list = agent.learners()[c].bba().economy().classifiers();
         const std::uint32_t all = (1U << m.arch.condition_bits(c)) - 1U;
         for (std::size_t i = 0; i < list.size(); ++i) {
-          const Condition& k = list[i].conditions.front();
-          if ((k.care & all) == all && m.field(c, k.bits & all, pos) == message) hit.push_back(i + 1);
+          const BbaCondition& k = list[i].conditions.front();
+          if (k.reads != MessageTag::internal && (k.care & all) == all && m.field(c, k.bits & all, pos) == message)
+            hit.push_back(i + 1);
         }
       } else {
         const RuleBase& crb = *crb_ptr;
@@ -535,10 +537,11 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
       modules += fmt::format(
           ", \"learner\": \"bba\", \"economy\": {{\"ticks\": {}, \"strength_start\": {}, \"strength_end\": {}, "
           "\"payoff\": {}, \"taxes\": {}, \"paid_for_detector_messages\": {}, \"born\": {}, \"died\": {}, "
-          "\"births\": {{\"cover_detector\": {}, \"cover_effector\": {}, \"genetic\": {}}}, \"deaths\": {}}}",
+          "\"births\": {{\"cover_detector\": {}, \"cover_effector\": {}, \"genetic\": {}, \"chaining\": {}}}, "
+          "\"deaths\": {}}}",
           g.ticks, json_number(g.start), json_number(e.total_strength()), json_number(g.payoff), json_number(g.taxes),
           json_number(g.to_detectors), json_number(g.born), json_number(g.died), g.births[0], g.births[1], g.births[2],
-          g.deaths);
+          g.births[3], g.deaths);
     }
     modules += "}";
   }

@@ -7,11 +7,22 @@
 // A tick, as §3.8 steps it: the detector message joins the internal messages the last tick's
 // winners left on the board (step 1); every classifier whose conditions are all matched, each by
 // some message, is eligible (step 2) and bids B = b·P·S(t−1)·(1+U) (eq. 3.3); up to q winners are
-// drawn by roulette wheel (eq. 3.5), without replacement, uniformly when every bid left is 0
-// (step 3); they post their actions, a '#' passing the matched message's bit through (steps 4–5); then credit (step 6):
-// each winner pays its bid to the suppliers of the messages it matched, in equal shares (a share for a detector message
-// leaves the economy); every classifier pays the head tax, every bidder the bid tax and every winner the producer tax,
-// which grows with its wins. The environment's payoff goes to the classifiers that posted the tick's external messages.
+// drawn by roulette wheel (eq. 3.5), without replacement, uniformly when every bid left is 0: one
+// external classifier first, drawn among the eligible external ones, as the output interface
+// effects one message a tick and the robot acts every tick, then q − 1 internal ones (step 3); they post their actions,
+// a '#' passing the matched message's bit through (steps 4–5); then credit (step 6): each winner pays its bid to the
+// suppliers of the messages it matched, in equal shares (a share for a detector message leaves the economy); every
+// classifier pays the head tax, every bidder the bid tax and every winner the producer tax, which grows with its wins.
+// The environment's payoff goes to the classifiers that posted the tick's external messages.
+//
+// The triggered chaining operator (§3.7.3), when `chaining` > 0, runs in the credit step: a
+// classifier C2 that won the last tick and made a profit on it (the environment's payoff for its
+// post and what this tick's consumers paid it exceed its bid), and a classifier C1 that won the
+// tick before C2's and whose internal message C2 did not read (not coupled to it), trigger it. It
+// makes a coupled pair: C1' with C1's conditions posting a new internal message M (the lowest no
+// internal classifier of the list posts), and C2' with C2's conditions (an internal one among them
+// dropped) and a condition reading M alone, posting C2's action; each with its model's strength.
+// At most one pair a tick, and none for a C1 and C2 an earlier pair was made of.
 //
 // Every amount of a tick is computed from the strengths at its start, S(t−1), so the order of
 // the payments does not matter, and each classifier's account is kept: over any run, the total
@@ -22,18 +33,45 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 namespace dqlcs {
 
+/// Which messages a condition reads: the tag of §3.5, held beside the message's bits, since the
+/// detectors fill every bit of a message. Written before a condition as "d:" or "i:".
+enum class MessageTag : std::uint8_t {
+  any,      ///< the detectors' message and the internal ones alike (Holland's untagged system)
+  detector, ///< the detectors' message only ("d:")
+  internal, ///< an internal message only ("i:"), as the conditions the chaining operator makes
+};
+
+/// One condition of a bucket-brigade classifier: a pattern over {0,1,#} and its tag.
+struct BbaCondition : Condition {
+  MessageTag reads = MessageTag::any;
+  BbaCondition() = default;
+  BbaCondition(Condition c, MessageTag tag = MessageTag::any) // NOLINT(google-explicit-constructor)
+      : Condition(c), reads(tag) {}
+  /// Parses "01#1", "d:01#1" or "i:01#1"; nullopt otherwise.
+  static std::optional<BbaCondition> parse(std::string_view text);
+  /// The pattern with its tag, as parse() reads it.
+  [[nodiscard]] std::string tagged() const;
+  /// Whether it reads `message`, the detectors' message when `detector`.
+  [[nodiscard]] bool reads_message(std::uint32_t message, bool detector) const {
+    return (reads == MessageTag::any || (reads == MessageTag::detector) == detector) && matches(message);
+  }
+  bool operator==(const BbaCondition&) const = default;
+};
+
 /// A classifier of the LCS (§3.5): conditions and action are strings of the message length.
 struct BbaClassifier {
-  std::vector<Condition> conditions; ///< k ≥ 1, each of the message length; all must be matched
-  Condition action;                  ///< of the message length; '#' passes the matched bit through
-  bool external = true;              ///< tag: external actions go to the effectors, internal ones stay
-  double strength = 10.0;            ///< S
-  std::uint64_t wins = 0;            ///< bids won; the producer tax grows with them
-  std::uint64_t born = 0;            ///< the tick of its birth by rule discovery (0: in the list from the start)
+  std::vector<BbaCondition> conditions; ///< k ≥ 1, each of the message length; all must be matched
+  Condition action;                     ///< of the message length; '#' passes the matched bit through
+  bool external = true;                 ///< tag: external actions go to the effectors, internal ones stay
+  double strength = 10.0;               ///< S
+  std::uint64_t wins = 0;               ///< bids won; the producer tax grows with them
+  std::uint64_t born = 0;               ///< the tick of its birth by rule discovery (0: in the list from the start)
 };
 
 /// Specificity, eq. 3.4: the specified (non-#) condition bits over l·k.
@@ -62,6 +100,10 @@ struct BbaParams {
   bool cover = false;                               ///< the cover-detector and cover-effector operators (§3.7.1)
   RuleDiscovery discovery{.cover_hash = 1.0 / 3.0}; ///< list bound, covering's '#', the genetic algorithm
   double initial_strength = 10.0;                   ///< a covering classifier's strength
+  /// The triggered chaining operator (§3.7.3): the chance that it fires when triggered (0: off).
+  /// On, the conditions covering makes read the detectors' message only ("d:"), so that the
+  /// internal messages it creates are read by the conditions made for them alone.
+  double chaining = 0.0;
 };
 
 /// One classifier's account in one tick (what trajectory.csv will show).
@@ -76,7 +118,7 @@ struct BbaEntry {
 
 /// A classifier made by rule discovery, and the one it took the place of.
 struct BbaBirth {
-  enum class By : std::uint8_t { cover_detector, cover_effector, genetic };
+  enum class By : std::uint8_t { cover_detector, cover_effector, genetic, chaining };
   By by = By::cover_detector;
   std::uint32_t classifier = 0;      ///< its place in the list
   double strength = 0.0;             ///< what it was born with
@@ -99,8 +141,9 @@ public:
 
   /// One execution cycle for the detector message `detected`. `draw` gives uniform numbers in
   /// [0, 1), taken in this order: covering's (a condition's bits, from the leftmost, one each
-  /// while `cover_hash` > 0; then the action's), the roulette wheel's, one a winner, and the
-  /// genetic step's (see genetic_step).
+  /// while `cover_hash` > 0; then the action's), the roulette wheel's, one a winner, the chaining
+  /// operator's (one a triggering pair, in winner order, while 0 < `chaining` < 1, until one
+  /// fires), and the genetic step's (see genetic_step).
   BbaTick tick(std::uint32_t detected, const std::function<double()>& draw);
   /// The environment's payoff for the last tick's external messages, in equal shares to the
   /// classifiers that posted them; its accounts.
@@ -134,7 +177,7 @@ public:
     std::uint64_t ticks = 0;
     double start = 0.0; ///< the list's total strength when the economy began
     double payoff = 0.0, taxes = 0.0, to_detectors = 0.0, born = 0.0, died = 0.0;
-    std::uint64_t births[3] = {0, 0, 0}; ///< by BbaBirth::By
+    std::uint64_t births[4] = {0, 0, 0, 0}; ///< by BbaBirth::By
     std::uint64_t deaths = 0;
     bool operator==(const Ledger&) const = default;
   };
@@ -149,6 +192,18 @@ public:
   void set_learning(bool on) { params_.learning = on; }
 
 private:
+  /// A winner of the last tick, as the chaining operator looks back at it.
+  struct Activation {
+    std::uint32_t classifier = 0;         ///< 0-based
+    double bid = 0.0;                     ///< what it paid for its post
+    double payoff = 0.0;                  ///< the environment's payoff for its post
+    std::vector<std::uint32_t> suppliers; ///< who posted the internal messages it read (0-based): it is coupled to them
+  };
+  /// The chaining operator's step (§3.7.3) on the tick's accounts; its births.
+  std::vector<BbaBirth> chain(const std::vector<BbaEntry>& accounts, const std::vector<std::uint32_t>& winners,
+                              const std::function<double()>& draw);
+  /// Whether the list holds a pair the chaining operator made of `c1` and `c2`.
+  [[nodiscard]] bool chained(const BbaClassifier& c1, const BbaClassifier& c2) const;
   /// Puts `c` in the list: appended below capacity, else in place of the weakest not in `keep`.
   BbaBirth place(BbaClassifier c, BbaBirth::By by, const std::vector<std::uint32_t>& keep);
   std::uint8_t bits_;
@@ -158,10 +213,12 @@ private:
   std::vector<BbaMessage> internal_;         ///< the last winners' internal messages
   std::vector<double> last_bid_;             ///< per classifier: its winning bid last tick (0: it did not win)
   std::vector<std::uint32_t> last_external_; ///< who posted the last tick's external messages
+  std::vector<Activation> active_;           ///< the last tick's winners (with chaining on)
+  std::vector<std::uint32_t> before_;        ///< the winners of the tick before it (0-based)
   std::uint64_t ticks_ = 0;
   double start_total_ = 0.0;
   double payoff_total_ = 0.0, taxes_total_ = 0.0, to_detectors_total_ = 0.0, born_total_ = 0.0, died_total_ = 0.0;
-  std::uint64_t births_[3] = {0, 0, 0};
+  std::uint64_t births_[4] = {0, 0, 0, 0};
   std::uint64_t deaths_ = 0;
 };
 

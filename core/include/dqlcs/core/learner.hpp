@@ -43,9 +43,9 @@ public:
   BbaLearner(std::string name, std::uint8_t condition_bits, std::uint8_t action_bits,
              std::vector<BbaClassifier> classifiers, BbaModuleParams params, RngStream rng);
   /// Every exact condition with every action, external, in the QLCS's classifier order
-  /// (conditions ascending, actions ascending within each).
+  /// (conditions ascending, actions ascending within each); the conditions read `reads`.
   static std::vector<BbaClassifier> enumerate_all(std::uint8_t condition_bits, std::uint8_t action_bits,
-                                                  double strength);
+                                                  double strength, MessageTag reads = MessageTag::any);
 
   struct Choice {
     std::uint32_t action = 0;                ///< the decoded action string (0 when no external message was posted)
