@@ -290,18 +290,24 @@ BbaBirth BucketBrigade::place(BbaClassifier c, BbaBirth::By by, const std::vecto
   return birth;
 }
 
-bool BucketBrigade::chained(const BbaClassifier& c1, const BbaClassifier& c2) const {
+std::vector<BbaCondition> BucketBrigade::pair_conditions(const BbaClassifier& c2, std::uint32_t message) const {
+  std::vector<BbaCondition> out;
+  for (const auto& k : c2.conditions)
+    if (k.reads != MessageTag::internal) out.push_back(k);
+  if (params_.chaining_couples) out.emplace_back(Condition::exact(message, bits_), MessageTag::internal);
+  return out;
+}
+
+bool BucketBrigade::chained(std::uint32_t c1, std::uint32_t c2) const {
   for (const BbaClassifier& a : rules_) {
-    if (a.external || a.conditions != c1.conditions || a.action.specificity() != bits_) continue;
-    for (const BbaClassifier& b : rules_) {
-      if (b.external != c2.external || !(b.action == c2.action) || b.conditions.empty()) continue;
-      const BbaCondition& last = b.conditions.back();
-      if (last.reads != MessageTag::internal || !(static_cast<const Condition&>(last) == a.action)) continue;
-      std::vector<BbaCondition> rest(b.conditions.begin(), b.conditions.end() - 1), own;
-      for (const auto& k : c2.conditions)
-        if (k.reads != MessageTag::internal) own.push_back(k);
-      if (rest == own) return true;
-    }
+    if (a.external || a.conditions != rules_[c1].conditions || a.action.specificity() != bits_) continue;
+    // A second half for a's message: C2 itself, when it is one (a coupled pair); another
+    // classifier, for the uncoupled control.
+    const auto want = pair_conditions(rules_[c2], a.action.bits);
+    for (std::uint32_t b = 0; b < rules_.size(); ++b)
+      if ((params_.chaining_couples || b != c2) && rules_[b].external == rules_[c2].external &&
+          rules_[b].action == rules_[c2].action && rules_[b].conditions == want)
+        return true;
   }
   return false;
 }
@@ -315,7 +321,7 @@ std::vector<BbaBirth> BucketBrigade::chain(const std::vector<BbaEntry>& accounts
     if (!(a.payoff + accounts[a.classifier].received > a.bid)) continue;
     for (const std::uint32_t c1 : before_) {
       if (c1 == a.classifier || std::find(a.suppliers.begin(), a.suppliers.end(), c1) != a.suppliers.end() ||
-          chained(rules_[c1], rules_[a.classifier]))
+          chained(c1, a.classifier))
         continue;
       if (params_.chaining < 1.0 && !(draw() < params_.chaining)) continue;
       pair = {c1, a.classifier};
@@ -342,9 +348,7 @@ std::vector<BbaBirth> BucketBrigade::chain(const std::vector<BbaEntry>& accounts
   first.external = false;
   first.strength = rules_[c1].strength;
   BbaClassifier second;
-  for (const auto& k : rules_[c2].conditions)
-    if (k.reads != MessageTag::internal) second.conditions.push_back(k);
-  second.conditions.emplace_back(Condition::exact(message, bits_), MessageTag::internal);
+  second.conditions = pair_conditions(rules_[c2], message);
   second.action = rules_[c2].action;
   second.external = rules_[c2].external;
   second.strength = rules_[c2].strength;

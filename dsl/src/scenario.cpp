@@ -204,8 +204,8 @@ void read_labels(TableReader& r, ModuleSpec& m) {
 /// The keys of one learner kind that the other refuses (learning is both kinds').
 constexpr const char* kQlcsKeys[] = {"alpha", "gamma", "epsilon", "q_init", "structural_weight", "structural_distance"};
 constexpr const char* kBbaKeys[] = {
-    "board_size",       "bid",           "head_tax",    "bid_tax", "producer_tax", "environment_suppliers",
-    "initial_strength", "payoff_offset", "goal_payoff", "chaining"};
+    "board_size",       "bid",           "head_tax",    "bid_tax",  "producer_tax",    "environment_suppliers",
+    "initial_strength", "payoff_offset", "goal_payoff", "chaining", "chaining_couples"};
 
 /// The largest strength, payoff or payoff offset: far from overflow over 10^6-cycle trials.
 constexpr double kMaxStrength = 1e12;
@@ -246,6 +246,7 @@ void read_bba(TableReader& r, BbaModuleParams& b) {
                     fmt::format("{} = {} needs board_size >= 2: the chaining operator's classifiers post internal "
                                 "messages, and the board's first slot is the effectors'",
                                 r.name("chaining"), e.chaining));
+  r.boolean_into("chaining_couples", e.chaining_couples);
 }
 
 /// Rule discovery's keys (§3.7), the same for both learner kinds.

@@ -403,6 +403,34 @@ TEST_CASE("bba: the triggered chaining operator couples a profitable classifier 
   CHECK(draws.next == draws.values.size());
 }
 
+TEST_CASE("bba: the chaining operator's uncoupled control copies C2 without the condition that reads C1''s message",
+          "[core]") {
+  BbaParams p{.board_size = 2, .bid = 0.1};
+  p.chaining = 1.0;
+  p.chaining_couples = false;
+  BucketBrigade lcs(3, {rule({"d:000"}, "001", true, 10), rule({"d:001"}, "010", true, 10)}, p);
+  Draws draws{{0.5, 0.5, 0.5, 0.5, 0.5}};
+  const auto a_then_b = [&] {
+    lcs.tick(0b000, std::ref(draws));
+    lcs.payoff(0.5);
+    lcs.tick(0b001, std::ref(draws));
+    lcs.payoff(5.0);
+    return lcs.tick(0b010, std::ref(draws));
+  };
+  REQUIRE(a_then_b().births.size() == 2);
+  const auto& list = lcs.classifiers();
+  REQUIRE(list.size() == 4);
+  CHECK_FALSE(list[2].external);
+  CHECK(list[2].action.to_string() == "000");
+  CHECK(list[3].conditions == list[1].conditions); // a plain copy of B: d:001
+  CHECK(list[3].action == list[1].action);
+  // A and B once more (C1' takes the internal slot on 000; on 001 B or its copy posts): the same
+  // two make no second pair.
+  draws.values.insert(draws.values.end(), {0.5, 0.5, 0.1});
+  CHECK(a_then_b().births.empty());
+  CHECK(lcs.classifiers().size() == 4);
+}
+
 TEST_CASE("bba: the chaining operator takes one draw a trigger below rate 1, and is off at 0", "[core]") {
   const std::vector<BbaClassifier> rules{rule({"d:000"}, "001", true, 10), rule({"d:001"}, "010", true, 10)};
   for (const double rate : {0.0, 0.5}) {

@@ -214,7 +214,7 @@ TEST_CASE("dsl: every shipped scenario compiles", "[dsl]") {
       CHECK(r.ok());
       ++n;
     }
-  CHECK(n == 17); // a scenario added or removed changes this on purpose
+  CHECK(n == 18); // a scenario added or removed changes this on purpose
 }
 
 TEST_CASE("dsl: locate goal's inputs are left - middle - right Goal 2 - as in the thesis", "[dsl]") {
@@ -322,7 +322,7 @@ TEST_CASE("dsl: learner = \"bba\" takes the bucket brigade's keys, and the Q-lea
               "epsilon = 0.1\nlearner = \"bba\"\nboard_size = 2\nbid = 0.2\nhead_tax = 0.01\nbid_tax = 0.05\n"
               "producer_tax = 0.001\nenvironment_suppliers = false\ninitial_strength = 20\npayoff_offset = 30\n"
               "goal_payoff = 500\ncapacity = 100\ncover_hash = 0.5\nga_period = 50\ncrossover = 0.7\nmutation = 0.02\n"
-              "chaining = 0.25");
+              "chaining = 0.25\nchaining_couples = false");
   const auto r = load_scenario(bba, "t.toml");
   for (const auto& e : r.errors) FAIL(e.to_string());
   REQUIRE(r.ok());
@@ -344,6 +344,7 @@ TEST_CASE("dsl: learner = \"bba\" takes the bucket brigade's keys, and the Q-lea
   CHECK(d.bba.economy.discovery.crossover == 0.7);
   CHECK(d.bba.economy.discovery.mutation == 0.02);
   CHECK(d.bba.economy.chaining == 0.25);
+  CHECK_FALSE(d.bba.economy.chaining_couples);
   CHECK_FALSE(d.bba.economy.cover); // rules = "all"
   // epsilon is the Q-learner's: not read, and said so at the key.
   REQUIRE(r.value->warnings.size() == 1);

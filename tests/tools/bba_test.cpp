@@ -7,6 +7,7 @@
 #include "dqlcs/core/stats.hpp"
 
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -74,6 +75,15 @@ public:
   }
 };
 
+/// Runs `m` with `books` keeping every economy row, and checks the rows.
+app::RunResult run_keeping_books(const dsl::ScenarioModel& m, Books& books) {
+  app::RunSettings rs;
+  rs.observer = &books;
+  app::RunResult r = app::run_scenario(m, rs);
+  books.check_rows();
+  return r;
+}
+
 } // namespace
 
 TEST_CASE("bba: on every thesis scenario (and Peer, three layers) the books balance: strength changes by payoff minus "
@@ -96,11 +106,8 @@ TEST_CASE("bba: on every thesis scenario (and Peer, three layers) the books bala
           for (auto& o : on_every_module(plain, key, value)) extra.push_back(std::move(o));
       const auto m = by_bucket_brigade(file, 3, extra);
       Books books;
-      app::RunSettings rs;
-      rs.observer = &books;
-      const app::RunResult r = app::run_scenario(m, rs);
+      const app::RunResult r = run_keeping_books(m, books);
       CHECK(books.qlcs_updates == 0);
-      books.check_rows();
       CHECK(books.rows > 100);
       for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u) {
         const BucketBrigade& e = r.agent->learners()[u].bba().economy();
@@ -133,10 +140,7 @@ TEST_CASE("bba: with rule discovery the books balance through births and deaths"
                                     {"learner.ga_period", "20"},
                                     {"learner.mutation", "0.05"}});
   Books books;
-  app::RunSettings rs;
-  rs.observer = &books;
-  const app::RunResult r = app::run_scenario(m, rs);
-  books.check_rows();
+  const app::RunResult r = run_keeping_books(m, books);
   const BucketBrigade& e = r.agent->learners()[0].bba().economy();
   const auto g = e.ledger();
   CHECK(e.classifiers().size() <= 12);
@@ -146,6 +150,68 @@ TEST_CASE("bba: with rule discovery the books balance through births and deaths"
   CHECK(g.start == 0.0);
   CHECK(e.total_strength() == Approx(g.payoff - g.taxes - g.to_detectors + g.born - g.died).margin(1e-6));
   CHECK(books.by_module["locate"].change == Approx(e.total_strength()).margin(1e-6));
+}
+
+TEST_CASE("bba: with the chaining operator the books balance, its pairs couple, and the rule file keeps their tags",
+          "[tools]") {
+  const auto m = test::shipped("scenarios/examples/bba_chaining.toml", 5);
+  Books books;
+  const app::RunResult r = run_keeping_books(m, books);
+  const BucketBrigade& e = r.agent->learners()[0].bba().economy();
+  const auto g = e.ledger();
+  CHECK(g.births[3] > 0);
+  CHECK(g.births[3] % 2 == 0); // pairs
+  CHECK(g.births[0] + g.births[1] + g.births[2] == 0);
+  const double scale = std::max(1.0, g.start + g.payoff + g.born);
+  CHECK(e.total_strength() ==
+        Approx(g.payoff - g.taxes - g.to_detectors + g.start + g.born - g.died).margin(1e-9 * scale));
+  CHECK(books.by_module["monolithic"].change == Approx(e.total_strength() - g.start).margin(1e-9 * scale));
+  // The list as the operator left it: the enumerated classifiers read the detectors' message
+  // only; each pair's first half posts a message of its own (a second half copied from an
+  // internal classifier posts that one's), and some classifier reads every internal message.
+  const auto& list = e.classifiers();
+  REQUIRE(list.size() == 1024 + g.births[3]);
+  std::set<std::uint32_t> messages, firsts;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (i < 1024) CHECK(list[i].conditions.front().reads == MessageTag::detector);
+    if (list[i].external) continue;
+    messages.insert(list[i].action.bits);
+    if (i >= 1024 && (i - 1024) % 2 == 0) CHECK(firsts.insert(list[i].action.bits).second);
+    CHECK(std::any_of(list.begin(), list.end(), [&](const BbaClassifier& c) {
+      return c.conditions.back().reads == MessageTag::internal && c.conditions.back().bits == list[i].action.bits;
+    }));
+  }
+  CHECK(firsts.size() == g.births[3] / 2);
+  CHECK(messages == firsts);
+  // Saved and loaded: the tags, the chaining births and every strength come back exactly.
+  const std::string saved = app::save_rules(m, *r.agent);
+  CHECK(saved.find(",1025,d:") != std::string::npos);
+  CHECK(saved.find(" i:") != std::string::npos);
+  const auto back = app::load_rules(saved, "r.rules", m);
+  for (const auto& err : back.errors) FAIL(err.to_string());
+  REQUIRE(back.ok());
+  DqlcsAgent fresh = app::make_agent(m);
+  app::install_rules(*back.value, fresh, true);
+  CHECK(app::save_rules(m, fresh) == saved);
+  CHECK(fresh.learners()[0].bba().economy().ledger() == g);
+  // A ledger from before the chaining column still loads, with no chaining births.
+  std::string old = saved;
+  const std::string head = "cover_detector,cover_effector,genetic,chaining,deaths";
+  old.replace(old.find(head), head.size(), "cover_detector,cover_effector,genetic,deaths");
+  const std::string row = fmt::format(",{},{},{},{}\n", g.births[1], g.births[2], g.births[3], g.deaths);
+  const auto at = old.rfind(row);
+  REQUIRE(at != std::string::npos);
+  old.replace(at, row.size(), fmt::format(",{},{},{}\n", g.births[1], g.births[2], g.deaths));
+  const auto legacy = app::load_rules(old, "old.rules", m);
+  for (const auto& err : legacy.errors) FAIL(err.to_string());
+  REQUIRE(legacy.ok());
+  CHECK(legacy.value->bba.front().ledger->births[3] == 0);
+  // A condition with a tag other than d: or i: is refused at its field.
+  std::string bad = saved;
+  bad.replace(bad.find(",1,d:"), 5, ",1,x:");
+  const auto refused = app::load_rules(bad, "bad.rules", m);
+  REQUIRE_FALSE(refused.ok());
+  CHECK(refused.errors.front().message.find("after d: when it reads the detectors' message only") != std::string::npos);
 }
 
 TEST_CASE("bba: a saved rule base loads back into the bucket brigade, and not into a Q-learner", "[tools]") {

@@ -65,6 +65,11 @@ TEST_CASE("golden: the bucket brigade's monolithic docking at seed 7 matches tes
   check_golden("examples/bba_monolithic", 7);
 }
 
+TEST_CASE("golden: the bucket brigade with the triggered chaining operator at seed 7 matches tests/golden/bba_chaining",
+          "[golden]") {
+  check_golden("examples/bba_chaining", 7);
+}
+
 TEST_CASE("golden: the QLCS with covering and the genetic algorithm on all 21 sensor bits at seed 7 matches "
           "tests/golden/full_sensors_ga",
           "[golden]") {
@@ -75,5 +80,6 @@ TEST_CASE("golden: every scenario of tests/golden/scenarios.txt has a golden tes
   const std::string list = test::read_file(std::string(DQLCS_SOURCE_DIR) + "/tests/golden/scenarios.txt");
   CHECK(list ==
         "thesis/approach_goal\nthesis/locate_goal\nthesis/monolithic\nthesis/holistic\nthesis/seek_goal_modular\n"
-        "examples/bba_approach_goal\nexamples/bba_locate_goal\nexamples/bba_monolithic\nexamples/full_sensors_ga\n");
+        "examples/bba_approach_goal\nexamples/bba_locate_goal\nexamples/bba_monolithic\nexamples/bba_chaining\n"
+        "examples/full_sensors_ga\n");
 }

@@ -197,7 +197,7 @@ TEST_CASE("run: every shipped scenario runs its first trials to a sane end", "[t
       }
       ++n;
     }
-  CHECK(n == 17); // five thesis scenarios, twelve examples
+  CHECK(n == 18); // five thesis scenarios, thirteen examples
 }
 
 TEST_CASE("check --print: the effective scenario is TOML that loads again and runs the same trials", "[tools]") {

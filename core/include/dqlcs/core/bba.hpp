@@ -104,6 +104,10 @@ struct BbaParams {
   /// On, the conditions covering makes read the detectors' message only ("d:"), so that the
   /// internal messages it creates are read by the conditions made for them alone.
   double chaining = 0.0;
+  /// false: a control for the chaining operator, whose C2' is a copy of C2 that does not read
+  /// C1''s message (the pair is not coupled), to tell what the coupling does from what a copy of
+  /// a profitable classifier does.
+  bool chaining_couples = true;
 };
 
 /// One classifier's account in one tick (what trajectory.csv will show).
@@ -202,8 +206,11 @@ private:
   /// The chaining operator's step (§3.7.3) on the tick's accounts; its births.
   std::vector<BbaBirth> chain(const std::vector<BbaEntry>& accounts, const std::vector<std::uint32_t>& winners,
                               const std::function<double()>& draw);
-  /// Whether the list holds a pair the chaining operator made of `c1` and `c2`.
-  [[nodiscard]] bool chained(const BbaClassifier& c1, const BbaClassifier& c2) const;
+  /// The conditions of C2' for C2 and the message M: C2's but an internal one, then one reading M
+  /// (without it, for the uncoupled control).
+  [[nodiscard]] std::vector<BbaCondition> pair_conditions(const BbaClassifier& c2, std::uint32_t message) const;
+  /// Whether the list holds a pair the chaining operator made of classifiers `c1` and `c2`.
+  [[nodiscard]] bool chained(std::uint32_t c1, std::uint32_t c2) const;
   /// Puts `c` in the list: appended below capacity, else in place of the weakest not in `keep`.
   BbaBirth place(BbaClassifier c, BbaBirth::By by, const std::vector<std::uint32_t>& keep);
   std::uint8_t bits_;
