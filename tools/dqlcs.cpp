@@ -1093,7 +1093,8 @@ int check(const std::string& path, const std::vector<std::string>& sets, bool pr
       discovery += fmt::format(", a genetic step every {} {}", d.ga_period,
                                md.learner == dqlcs::LearnerKind::bba ? "ticks" : "selections of a trial");
     if (md.learner == dqlcs::LearnerKind::bba && md.bba.economy.chaining > 0.0)
-      discovery += fmt::format(", the chaining operator at {:g}", md.bba.economy.chaining);
+      discovery += fmt::format(", the chaining operator at {:g}{}", md.bba.economy.chaining,
+                               md.bba.economy.chaining_couples ? "" : " (uncoupled: the control)");
     std::cout << fmt::format(
         "  module '{}': {}-bit condition, {}-bit action, {}{}{}{}\n", md.name, m.arch.condition_bits(u), md.output_bits,
         md.cover ? "covering" : fmt::format("{} classifiers", classifiers), discovery,

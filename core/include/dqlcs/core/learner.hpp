@@ -37,7 +37,7 @@ struct BbaModuleParams {
 /// One module's bucket-brigade classifier system on the robot. Its messages are
 /// max(condition, action) bits long, so that conditions and actions are as long as a message
 /// (§3.6.2): the detectors' message is the module's condition right-aligned, and the output
-/// interface (§3.3) decodes the rightmost action bits of the first external message of a tick.
+/// interface (§3.3) decodes the rightmost action bits of the tick's external message (at most one a tick).
 class BbaLearner {
 public:
   BbaLearner(std::string name, std::uint8_t condition_bits, std::uint8_t action_bits,
