@@ -96,8 +96,7 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
     std::string action;
     for (int b = bits_ - 1; b >= 0; --b) action += draw() < 0.5 ? '0' : '1';
     BbaClassifier c;
-    c.conditions.emplace_back(*Condition::parse(condition),
-                              params_.chaining > 0.0 ? MessageTag::detector : MessageTag::any);
+    c.conditions.emplace_back(*Condition::parse(condition), params_.list_reads());
     c.action = *Condition::parse(action);
     c.external = true;
     c.strength = params_.initial_strength;
@@ -155,8 +154,8 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
     std::vector<std::size_t> left;
     for (std::size_t e = 0; e < t.eligible.size(); ++e)
       if (rules_[t.eligible[e]].external == external) left.push_back(e);
-    const std::size_t slots = external ? std::min<std::size_t>(1, params_.board_size) : params_.board_size - won.size();
-    if (!params_.learning) { // frozen: the highest bids, first on ties
+    const std::size_t slots = external ? 1 : params_.board_size - won.size(); // q >= 1
+    if (!params_.learning) {                                                  // frozen: the highest bids, first on ties
       std::stable_sort(left.begin(), left.end(), [&](std::size_t a, std::size_t b) { return t.bids[a] > t.bids[b]; });
       left.resize(std::min(left.size(), slots));
       won.insert(won.end(), left.begin(), left.end());

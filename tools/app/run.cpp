@@ -152,9 +152,9 @@ DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert) {
     if (md.learner == LearnerKind::bba && !(expert && u == 0)) { // the expert is a fixed QLCS map
       learners.emplace_back(BbaLearner(
           md.name, cbits, md.output_bits,
-          md.cover ? std::vector<BbaClassifier>{}
-                   : BbaLearner::enumerate_all(cbits, md.output_bits, md.bba.initial_strength,
-                                               md.bba.economy.chaining > 0.0 ? MessageTag::detector : MessageTag::any),
+          md.cover
+              ? std::vector<BbaClassifier>{}
+              : BbaLearner::enumerate_all(cbits, md.output_bits, md.bba.initial_strength, md.bba.economy.list_reads()),
           md.bba, rng));
       continue;
     }

@@ -108,6 +108,9 @@ struct BbaParams {
   /// C1''s message (the pair is not coupled), to tell what the coupling does from what a copy of
   /// a profitable classifier does.
   bool chaining_couples = true;
+  /// What the conditions of the list's first classifiers and of covering read: the detectors'
+  /// message only while the chaining operator makes internal messages, any message otherwise.
+  [[nodiscard]] MessageTag list_reads() const { return chaining > 0.0 ? MessageTag::detector : MessageTag::any; }
 };
 
 /// One classifier's account in one tick (what trajectory.csv will show).
