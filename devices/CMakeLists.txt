@@ -11,7 +11,9 @@ add_library(dqlcs_devices
   src/command_computer.cpp
   src/host_computer.cpp
   src/estop_monitor.cpp
+  src/arena.cpp
   src/robot_world.cpp
+  src/group_world.cpp
 )
 add_library(dqlcs::devices ALIAS dqlcs_devices)
 target_include_directories(dqlcs_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

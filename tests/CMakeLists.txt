@@ -19,6 +19,7 @@ add_executable(dqlcs_tests
   devices/sensors_test.cpp
   devices/b12_base_test.cpp
   devices/robot_world_test.cpp
+  devices/group_world_test.cpp
   devices/radio_modem_test.cpp
   devices/serial_switch_test.cpp
   devices/base_link_test.cpp

@@ -66,7 +66,8 @@ void CommandComputer::poll_group() {
   ports_.base.advance_to(sched_.now());
   const bool missed = ports_.sonar_rngs[group_].bernoulli(g.sonar.miss_probability);
   const Pose& robot = ports_.base.pose();
-  const GroupSample s = sample_group(ports_.map, robot, g, missed);
+  const WorldMap& seen = ports_.arena != nullptr ? ports_.arena->view(ports_.self, sched_.now()) : ports_.map;
+  const GroupSample s = sample_group(seen, robot, g, missed);
   readings_[group_] = s.reading;
   ++counters_.sonar_pings;
   const SimTime tof = SimTime::from_seconds(echo_time_s(s.distance, g.sonar));

@@ -140,9 +140,10 @@ Vec2 nearest_point(const WorldMap& map, std::size_t object, const Vec2& p) {
 }
 
 std::string object_name(const WorldMap& map, std::size_t object) {
-  if (object < map.beacons.size()) return "beacon " + map.beacons[object].name;
+  if (object < map.beacons.size()) return (map.beacons[object].robot ? "robot " : "beacon ") + map.beacons[object].name;
   object -= map.beacons.size();
-  if (object < map.circles.size()) return "obstacle " + map.circles[object].name;
+  if (object < map.circles.size())
+    return (map.circles[object].robot ? "robot " : "obstacle ") + map.circles[object].name;
   object -= map.circles.size();
   if (object < map.walls.size()) return "wall " + map.walls[object].name;
   return "";

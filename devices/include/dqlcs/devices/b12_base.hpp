@@ -42,6 +42,11 @@ public:
   [[nodiscard]] double rotation_velocity() const;
   /// The stretch of motion from the current pose at the current velocities.
   [[nodiscard]] Motion motion() const { return Motion{pose_, translation_velocity(), rotation_velocity()}; }
+  /// The stretch of motion from time t (>= time()) on, without advancing the base: how another
+  /// robot sees it (arena.hpp).
+  [[nodiscard]] Motion motion_at(SimTime t) const {
+    return Motion{motion().at((t - time_).seconds()), translation_velocity(), rotation_velocity()};
+  }
   [[nodiscard]] bool moving() const { return translation_count_ != 0 || rotation_count_ != 0; }
 
 private:

@@ -27,6 +27,7 @@
 #include "dqlcs/core/rng.hpp"
 #include "dqlcs/core/scheduler.hpp"
 #include "dqlcs/core/sensor_packet.hpp"
+#include "dqlcs/devices/arena.hpp"
 #include "dqlcs/devices/b12_base.hpp"
 #include "dqlcs/devices/base_link.hpp"
 #include "dqlcs/devices/estop_monitor.hpp"
@@ -52,6 +53,8 @@ struct CommandComputerPorts {
   RadioModem& modem;
   SerialSwitch& serial_switch;
   BaseLink& base_link;
+  Arena* arena = nullptr; ///< with other robots: the sensors see them too (robot `self` of it)
+  std::size_t self = 0;
 };
 
 class CommandComputer final : public EventHandler,

@@ -3,8 +3,11 @@
 // and it raises the command computer's high-priority interrupt. It trips at the exact time the
 // footprint comes within the clearance of an object: whenever the base's velocities change, the
 // time of first contact is solved on the new path (motion.hpp) and one event is scheduled for
-// it; an event made stale by a later change is recognised by its generation and ignored.
+// it; an event made stale by a later change is recognised by its generation and ignored. In an
+// arena of several robots (arena.hpp) it also watches the others: their contact is solved
+// whenever this robot or another changes course, up to a horizon at which it looks again.
 #include "dqlcs/core/scheduler.hpp"
+#include "dqlcs/devices/arena.hpp"
 #include "dqlcs/devices/b12_base.hpp"
 #include "dqlcs/devices/base_link.hpp"
 #include "dqlcs/devices/geometry.hpp"
@@ -35,21 +38,35 @@ protected:
   ~EstopInterrupt() = default;
 };
 
-class EstopMonitor final : public EventHandler, public MotionListener {
+class EstopMonitor final : public EventHandler, public MotionListener, public ContactWatcher {
 public:
   EstopMonitor(Scheduler& sched, const WorldMap& map, double radius_m, const EstopDef& def, B12Base& base,
                EstopInterrupt& line, Tracer trace)
       : sched_(sched), map_(map), radius_m_(radius_m), def_(def), base_(base), line_(line), trace_(trace) {}
   /// Starts watching at now() (the base standing where the trial starts it).
   void arm() { on_motion_changed(); }
+  /// Robot `self` of `arena`: it watches the other robots too, and tells them when it moves.
+  void join(Arena& arena, std::size_t self) {
+    arena_ = &arena;
+    self_ = self;
+  }
   void on_motion_changed() override;
+  void on_neighbour_moved() override { solve(); }
   void on_event(std::uint32_t kind, std::uint64_t arg) override;
   /// Where it tripped, once it has.
   [[nodiscard]] const std::optional<EstopContact>& contact() const { return contact_; }
 
 private:
+  enum Event : std::uint32_t { trip = 0, look_again = 1 };
+  /// Solves the first contact on the current paths and schedules it (or a look again).
+  void solve();
+  /// What the robot sees at now(): the map, and the other robots in an arena.
+  [[nodiscard]] const WorldMap& seen();
+
   Scheduler& sched_;
   const WorldMap& map_;
+  Arena* arena_ = nullptr;
+  std::size_t self_ = 0;
   double radius_m_;
   const EstopDef& def_;
   B12Base& base_;

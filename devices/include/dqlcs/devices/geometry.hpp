@@ -28,12 +28,14 @@ struct Beacon {
   Vec2 position = Vec2::Zero(); ///< metres
   int frequency = 2;            ///< IR frequency channel; a detector sees only its own channel
   double radius_m = 0.10;       ///< housing radius: reflects sonar, trips bumpers and the E-stop
+  bool robot = false;           ///< carried by another robot of the arena (arena.hpp): named "robot <name>"
 };
 
 struct CircleObstacle {
   std::string name;
   Vec2 center = Vec2::Zero();
   double radius_m = 0.25;
+  bool robot = false; ///< another robot's footprint (arena.hpp): named "robot <name>"
 };
 
 struct WallSegment {
@@ -70,7 +72,7 @@ double clearance(const WorldMap& map, const Vec2& center, double radius);
 std::size_t nearest_object(const WorldMap& map, const Vec2& center, double radius);
 /// The point of object `object` (nearest_object's index) nearest to `p`.
 Vec2 nearest_point(const WorldMap& map, std::size_t object, const Vec2& p);
-/// "beacon goal", "obstacle post", "wall north": what nearest_object's index names.
+/// "beacon goal", "obstacle post", "wall north", "robot b": what nearest_object's index names.
 std::string object_name(const WorldMap& map, std::size_t object);
 /// True when a circle obstacle or a wall cuts the straight line from `from` to `to`.
 bool line_of_sight_blocked(const WorldMap& map, const Vec2& from, const Vec2& to);

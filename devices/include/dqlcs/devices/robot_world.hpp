@@ -15,6 +15,7 @@
 #include "dqlcs/devices/trace.hpp"
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +35,8 @@ struct StartPose {
   double jitter_m = 0.0;   ///< uniform ± jitter of x and y, from the "start" RNG stream
   double jitter_rad = 0.0; ///< uniform ± jitter of the heading
 };
+
+struct RobotStreams;
 
 struct WorldModel {
   WorldMap map;
@@ -68,9 +71,7 @@ public:
 private:
   WorldModel model_;
   TraceSink* trace_;
-  RngStream start_rng_;
-  RngStream modem_rng_;
-  std::vector<RngStream> sonar_rngs_;
+  std::unique_ptr<RobotStreams> streams_;
   LinkCounters counters_{};
   Pose last_pose_{};
   std::optional<EstopContact> last_estop_;

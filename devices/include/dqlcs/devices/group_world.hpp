@@ -1,0 +1,63 @@
+#pragma once
+// A group of robots in one timed world (§4.2.1, Gaff's DLCS): every member a copy of the
+// scenario's robot with its own radio link, command computer, host and learner, all in one
+// arena (arena.hpp) on one scheduler. A group trial runs every member that is up concurrently,
+// each on its own execution cycle, and ends when each has reached the goal, timed out or failed.
+// A member that is down is not in the arena.
+#include "dqlcs/devices/robot_world.hpp"
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dqlcs::devices {
+
+/// One robot of the group: where it starts, how its devices are seeded, what the others see.
+struct GroupMember {
+  std::string name;
+  std::vector<StartPose> starts;       ///< as WorldModel::starts: indexed by the trial's start index
+  std::uint64_t seed = 1;              ///< seeds its devices' streams
+  std::optional<int> beacon_frequency; ///< carries an IR beacon on this channel
+};
+
+struct GroupModel {
+  WorldModel world; ///< the arena, the timing and the robot every member is a copy of
+  std::vector<GroupMember> members;
+};
+
+class GroupWorld {
+public:
+  /// `traces`: one sink per member (nullptr or missing: none).
+  explicit GroupWorld(GroupModel model, std::vector<TraceSink*> traces = {});
+  ~GroupWorld();
+  GroupWorld(const GroupWorld&) = delete;
+  GroupWorld& operator=(const GroupWorld&) = delete;
+
+  /// One group trial. Member i runs with `agents[i]` in trial `ctx[i]`; a null agent is a member
+  /// that is down: it sits the trial out, and its result is nullopt.
+  std::vector<std::optional<TrialResult>> run_trial(const std::vector<TrialContext>& ctx,
+                                                    const std::vector<Agent*>& agents);
+
+  [[nodiscard]] const GroupModel& model() const { return model_; }
+  [[nodiscard]] std::size_t size() const { return model_.members.size(); }
+  /// Member i's counters, final pose and E-stop contact in the last group trial it ran.
+  [[nodiscard]] const LinkCounters& last_counters(std::size_t i) const { return counters_[i]; }
+  [[nodiscard]] const Pose& last_pose(std::size_t i) const { return last_pose_[i]; }
+  [[nodiscard]] const std::optional<EstopContact>& last_estop(std::size_t i) const { return last_estop_[i]; }
+  /// Events the last group trial's scheduler ran.
+  [[nodiscard]] std::uint64_t last_events() const { return events_; }
+  /// Every member's device streams, each name prefixed by the member's name and a dot.
+  NamedStreams random_streams();
+
+private:
+  GroupModel model_;
+  std::vector<TraceSink*> traces_;
+  std::vector<std::unique_ptr<RobotStreams>> streams_;
+  std::vector<LinkCounters> counters_;
+  std::vector<Pose> last_pose_;
+  std::vector<std::optional<EstopContact>> last_estop_;
+  std::uint64_t events_ = 0;
+};
+
+} // namespace dqlcs::devices
