@@ -29,6 +29,7 @@ add_executable(dqlcs_tests
   devices/motion_test.cpp
   dsl/scenario_test.cpp
   tools/run_test.cpp
+  tools/group_test.cpp
   tools/thesis_scenarios_test.cpp
   tools/golden_test.cpp
   tools/timing_test.cpp
@@ -46,6 +47,7 @@ add_executable(dqlcs_tests
   dsl/override_test.cpp
   dsl/modules_test.cpp
   dsl/include_test.cpp
+  dsl/robots_test.cpp
   dsl/text_file_test.cpp
 )
 target_link_libraries(dqlcs_tests PRIVATE dqlcs::app Catch2::Catch2 fmt::fmt dqlcs_warnings dqlcs_determinism)
@@ -58,7 +60,8 @@ catch_discover_tests(dqlcs_tests)
 add_test(NAME cli.mutated_scenarios_refused_or_sane
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/mutate-scenarios.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/mutate scenarios/thesis/approach_goal.toml scenarios/thesis/seek_goal_modular.toml
-          scenarios/examples/walls_two_beacons.toml scenarios/examples/peer.toml)
+          scenarios/examples/walls_two_beacons.toml scenarios/examples/peer.toml
+          scenarios/examples/gaff_three_robots.toml)
 set_tests_properties(cli.mutated_scenarios_refused_or_sane PROPERTIES LABELS slow TIMEOUT 1200)
 
 # Every input that ever failed the fuzzer is a scenario or a located error, never a crash.

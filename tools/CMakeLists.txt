@@ -1,7 +1,7 @@
 # The application layer: what `dqlcs` does, as a library the tests link too.
 add_library(dqlcs_app app/run.cpp app/path.cpp app/svg.cpp app/timing.cpp app/sweep.cpp app/rules_io.cpp app/text.cpp
   app/metrics.cpp app/sha256.cpp app/provenance.cpp app/compare.cpp app/report.cpp
-  app/checkpoint.cpp app/aliasing.cpp app/calibrate.cpp app/output_dir.cpp app/shard.cpp)
+  app/group.cpp app/checkpoint.cpp app/aliasing.cpp app/calibrate.cpp app/output_dir.cpp app/shard.cpp)
 find_package(Threads REQUIRED)
 add_library(dqlcs::app ALIAS dqlcs_app)
 target_include_directories(dqlcs_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -3,6 +3,7 @@
 #include "app/aliasing.hpp"
 #include "app/calibrate.hpp"
 #include "app/compare.hpp"
+#include "app/group.hpp"
 #include "app/pool.hpp"
 #include "app/provenance.hpp"
 #include "app/report.hpp"
@@ -47,8 +48,10 @@ constexpr int kOk = 0;
 constexpr int kFailure = 1;
 constexpr int kBadInput = 2;
 
-/// Loads a scenario, with `--set KEY=VALUE` overrides; prints every error.
-std::optional<dqlcs::dsl::ScenarioModel> load(const std::string& path, const std::vector<std::string>& sets = {}) {
+/// Loads a scenario, with `--set KEY=VALUE` overrides; prints every error. A group of robots
+/// ([[robots]], group.hpp) is an error unless `group_ok`: only check and run take one so far.
+std::optional<dqlcs::dsl::ScenarioModel> load(const std::string& path, const std::vector<std::string>& sets = {},
+                                              bool group_ok = false) {
   std::vector<dqlcs::dsl::Override> overrides;
   for (const auto& s : sets) {
     auto o = dqlcs::dsl::parse_override(s);
@@ -86,6 +89,12 @@ std::optional<dqlcs::dsl::ScenarioModel> load(const std::string& path, const std
     return std::nullopt;
   }
   for (const auto& w : r.value->warnings) std::cerr << w.to_string() << '\n';
+  if (!group_ok && !r.value->robots.empty()) {
+    std::cerr << fmt::format("{}: error: a group of {} robots ([[robots]]) runs with dqlcs run; this command takes "
+                             "one robot so far\n",
+                             path, r.value->robots.size());
+    return std::nullopt;
+  }
   return std::move(r.value);
 }
 
@@ -194,6 +203,60 @@ bool same_scenario(const dqlcs::app::Checkpoint& c, const dqlcs::dsl::ScenarioMo
   return changed.empty();
 }
 
+/// `dqlcs run` on a scenario with [[robots]] of two or more (group.hpp).
+int run_group(const dqlcs::app::RunArgs& a, const dqlcs::dsl::ScenarioModel& m) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> unsupported;
+  if (a.expert) unsupported.emplace_back("--expert");
+  if (a.trajectory) unsupported.emplace_back("--trajectory");
+  if (a.path || !a.path_trials.empty()) unsupported.emplace_back("--path");
+  if (!a.save_rules.empty()) unsupported.emplace_back("--save-rules");
+  if (!a.load_rules.empty()) unsupported.emplace_back("--load-rules");
+  if (a.checkpoint_every > 0) unsupported.emplace_back("--checkpoint-every");
+  if (!a.resume.empty()) unsupported.emplace_back("--resume");
+  if (!unsupported.empty()) {
+    std::string list;
+    for (const auto& u : unsupported) list += (list.empty() ? "" : ", ") + u;
+    std::cerr << fmt::format("dqlcs run: error: {} {} not yet for a group of robots ({} has {} [[robots]])\n", list,
+                             unsupported.size() == 1 ? "is" : "are", a.scenario, m.robots.size());
+    return kBadInput;
+  }
+  const std::string out = a.out.empty() ? fmt::format("out/{}", m.name) : a.out;
+  std::string out_error;
+  const auto out_dir = dqlcs::app::OutputDir::open(out, out_error); // before the run: a bad --out fails at once
+  if (!out_dir) {
+    std::cerr << "dqlcs run: error: " << out_error << '\n';
+    return kBadInput;
+  }
+  const std::uint32_t n = m.plan.trials();
+  std::uint32_t goals = 0, ran = 0;
+  Progress progress(n, 0, a.quiet);
+  const auto runs = dqlcs::app::run_group(m, [&](const dqlcs::app::MemberRun&, const dqlcs::app::MemberTrial& t) {
+    goals += t.record.result.outcome == dqlcs::Outcome::goal;
+    ++ran;
+    progress.update(t.group_trial, goals, to_string(t.record.result.outcome), t.record.result.cycles);
+  });
+  const auto files = dqlcs::app::group_output_files(m, runs, a.command);
+  dqlcs::app::OutputSet set(out);
+  set.write(files);
+  set.commit();
+  std::cout << fmt::format("{}: seed {}, {} group trials of {} robots: {} robot trials, {} goal\n", m.name, m.seed, n,
+                           runs.size(), ran, goals);
+  for (const auto& r : runs) {
+    std::uint32_t g = 0;
+    for (const auto& t : r.trials) g += t.record.result.outcome == dqlcs::Outcome::goal;
+    const std::size_t k = std::min<std::size_t>(10, r.trials.size());
+    double last = 0.0;
+    for (std::size_t i = r.trials.size() - k; i < r.trials.size(); ++i) last += r.trials[i].record.result.cycles;
+    std::cout << fmt::format("  {}: {} trials, {} goal; mean cycles last {} {:.2f}\n", r.name, r.trials.size(), g, k,
+                             k == 0 ? 0.0 : last / static_cast<double>(k));
+  }
+  std::cout << "wrote";
+  for (const auto& f : files) std::cout << ' ' << (fs::path(out) / f.first).string();
+  std::cout << '\n';
+  return kOk;
+}
+
 int run(dqlcs::app::RunArgs a) {
   namespace fs = std::filesystem;
   std::optional<dqlcs::app::Checkpoint> resumed;
@@ -221,11 +284,12 @@ int run(dqlcs::app::RunArgs a) {
     std::cerr << "dqlcs run: error: give a scenario file, or --resume DIR to continue a checkpointed run\n";
     return kBadInput;
   }
-  auto model = load(a.scenario, a.sets);
+  auto model = load(a.scenario, a.sets, true);
   if (!model) return kBadInput;
   if (resumed && !same_scenario(*resumed, *model)) return kBadInput;
   if (a.seed) model->set_seed(*a.seed);
   if (a.trials) model->plan.resize(*a.trials);
+  if (!model->robots.empty()) return run_group(a, *model);
   if (a.expert && model->expert.empty()) {
     std::cerr << a.scenario << ": error: --expert needs an [expert] table of rules in the scenario\n";
     return kBadInput;
@@ -1071,7 +1135,7 @@ int calibrate(const CalibrateArgs& a) {
 }
 
 int check(const std::string& path, const std::vector<std::string>& sets, bool print) {
-  auto model = load(path, sets);
+  auto model = load(path, sets, true);
   if (!model) return kBadInput;
   const auto& m = *model;
   if (print) { // the effective scenario alone, so that it can be saved and checked or run again
@@ -1112,6 +1176,17 @@ int check(const std::string& path, const std::vector<std::string>& sets, bool pr
                              sd.driver ? m.arch.modules[*sd.driver].name : std::string("the peers"),
                              learners.empty() ? "none" : learners,
                              sd.credit == dqlcs::Credit::routed ? "routed" : "holistic");
+  }
+  for (std::size_t i = 0; i < m.robots.size(); ++i) {
+    const auto& r = m.robots[i];
+    std::string pose;
+    for (const auto& st : r.starts)
+      pose += fmt::format("{}'{}' at ({:.2f}, {:.2f}) m, {:.0f} deg", pose.empty() ? "" : "; ", st.name,
+                          st.pose.position.x(), st.pose.position.y(), dqlcs::devices::to_deg(st.pose.heading_rad));
+    std::cout << fmt::format("  robot '{}' of {}: seed {}, starts {}{}{}\n", r.name, m.robots.size(), m.member_seed(i),
+                             pose,
+                             r.beacon_frequency ? fmt::format(", carries a beacon on {}", *r.beacon_frequency) : "",
+                             r.down ? fmt::format(", down in trials {}-{}", r.down->first, r.down->second) : "");
   }
   return kOk;
 }

@@ -79,8 +79,83 @@ public:
     if (d_.count() == 0) trial_duration(m);
     if (d_.count() == 0) labels(m);
     if (d_.count() == 0) expert(m);
+    if (d_.count() == 0) robots(m);
     if (d_.count() == 0) motion_per_cycle(m);
     return m;
+  }
+
+  /// [[robots]] (§4.2.1): names, each robot's starts over the scenario's, beacons, breakdowns,
+  /// and no two robots overlapping at a start. A group of one becomes the one robot.
+  void robots(ScenarioModel& m) {
+    if (s_.robots.empty()) return;
+    std::vector<RobotMember> members;
+    for (std::size_t i = 0; i < s_.robots.size(); ++i) {
+      const RobotSpec& rs = s_.robots[i];
+      check_file_name(rs.name, fmt::format("robots[{}].name", i + 1));
+      for (std::size_t j = 0; j < i; ++j)
+        if (s_.robots[j].name.value == rs.name.value)
+          d_.error(rs.name.loc, fmt::format("two robots are named '{}'", rs.name.value));
+      RobotMember r{rs.name.value, m.world.starts, std::nullopt, std::nullopt};
+      for (std::size_t k = 0; k < rs.starts.size(); ++k) {
+        const StartSpec& st = rs.starts[k];
+        bool found = false;
+        for (auto& pose : r.starts)
+          if (pose.name == st.name) {
+            found = true;
+            pose.pose = st.pose.pose;
+            if (rs.start_jitter[k]) {
+              pose.jitter_m = st.pose.jitter_m;
+              pose.jitter_rad = st.pose.jitter_rad;
+            }
+          }
+        if (!found) {
+          std::string names;
+          for (const auto& pose : m.world.starts)
+            if (names.find("'" + pose.name + "'") == std::string::npos)
+              names += (names.empty() ? "" : ", ") + ("'" + pose.name + "'");
+          d_.error(st.loc,
+                   fmt::format("robot '{}': no start is named '{}' (the scenario's starts: {})", rs.name.value, st.name,
+                               names));
+        }
+      }
+      if (rs.beacon) r.beacon_frequency = static_cast<int>(rs.beacon->value);
+      if (rs.down) {
+        const auto [from, to] = rs.down->value;
+        if (to > static_cast<std::int64_t>(m.plan.trials()))
+          d_.error(rs.down->loc,
+                   fmt::format("robot '{}' is down up to trial {}, but the scenario has {} trials", rs.name.value, to,
+                               m.plan.trials()));
+        if (s_.robots.size() == 1)
+          d_.error(rs.down->loc,
+                   fmt::format("robot '{}' is the only robot: down needs others to carry on", rs.name.value));
+        r.down =
+            std::pair<std::uint32_t, std::uint32_t>{static_cast<std::uint32_t>(from), static_cast<std::uint32_t>(to)};
+      }
+      members.push_back(std::move(r));
+    }
+    // No two robots may overlap at a start, wherever their jitter puts them.
+    const double reach = 2.0 * m.world.robot.radius_m + m.world.robot.estop.clearance_m;
+    for (std::size_t k = 0; k < m.world.starts.size(); ++k)
+      for (std::size_t i = 0; i < members.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j) {
+          const auto& a = members[i].starts[k];
+          const auto& b = members[j].starts[k];
+          const double spread = std::sqrt(2.0) * (a.jitter_m + b.jitter_m);
+          const double apart = (a.pose.position - b.pose.position).norm();
+          // At the robot's own entry for this start, if it has one.
+          SourceLoc at = s_.robots[i].loc;
+          for (const auto& st : s_.robots[i].starts)
+            if (st.name == a.name) at = st.loc;
+          if (apart - spread <= reach)
+            d_.error(at,
+                     fmt::format("robots '{}' and '{}' can start within each other's E-stop clearance at start '{}': "
+                                 "{:.3f} m apart, ±{:.3f} m of jitter, {:.3f} m needed",
+                                 members[i].name, members[j].name, a.name, apart, spread, reach));
+        }
+    if (members.size() == 1)
+      m.world.starts = members.front().starts; // a group of one is the robot alone
+    else
+      m.robots = std::move(members);
   }
 
   /// A translation that carries the robot, in one execution cycle, more than this fraction of
@@ -849,6 +924,10 @@ Result<ScenarioModel> compile_scenario(const ScenarioSpec& spec) {
   ScenarioModel m = c.run();
   if (r.errors.empty()) r.value = std::move(m);
   return r;
+}
+
+std::uint64_t ScenarioModel::member_seed(std::size_t i) const {
+  return i == 0 ? seed : stream_seed(seed, "robot." + robots[i].name);
 }
 
 std::optional<std::uint32_t> ScenarioModel::module_index(std::string_view n) const {

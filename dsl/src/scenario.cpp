@@ -366,6 +366,16 @@ Located<std::vector<GoalClauseSpec>> read_goal(TableReader& r) {
   return goal;
 }
 
+/// A start pose's position, heading and jitter (of [trials].starts and [[robots]].starts).
+void read_pose(TableReader& st, devices::StartPose& pose) {
+  if (auto v = st.vec2("position_m", true)) pose.pose.position = v->value;
+  double h = 0.0;
+  if (st.number_into("heading_deg", h, -360.0, 360.0)) pose.pose.heading_rad = devices::wrap_angle(deg(h));
+  st.number_into("jitter_m", pose.jitter_m, 0.0, 100.0);
+  double jd = 0.0;
+  if (st.number_into("jitter_deg", jd, 0.0, 180.0)) pose.jitter_rad = deg(jd);
+}
+
 void read_starts(TableReader& r, Located<std::vector<StartSpec>>& starts) {
   starts.loc = r.loc();
   if (const toml::node* n = r.node("starts")) starts.loc = loc_of(*n);
@@ -386,15 +396,48 @@ void read_starts(TableReader& r, Located<std::vector<StartSpec>>& starts) {
         } else {
           st.missing("trials");
         }
-        if (auto v = st.vec2("position_m", true)) spec.pose.pose.position = v->value;
-        double h = 0.0;
-        if (st.number_into("heading_deg", h, -360.0, 360.0)) spec.pose.pose.heading_rad = devices::wrap_angle(deg(h));
-        st.number_into("jitter_m", spec.pose.jitter_m, 0.0, 100.0);
-        double jd = 0.0;
-        if (st.number_into("jitter_deg", jd, 0.0, 180.0)) spec.pose.jitter_rad = deg(jd);
+        read_pose(st, spec.pose);
         starts.value.push_back(spec);
       },
       true);
+}
+
+void read_robots(TableReader& top, ScenarioSpec& s) {
+  if (const toml::node* n = top.node("robots")) s.robots_loc = loc_of(*n);
+  top.each_table("robots", [&](const toml::table& t, const std::string& p) {
+    TableReader r(t, p, top.diags());
+    RobotSpec robot;
+    robot.loc = r.loc();
+    if (auto v = r.string("name", true)) robot.name = *v;
+    r.each_table("starts", [&](const toml::table& st_table, const std::string& sp) {
+      TableReader st(st_table, sp, r.diags());
+      StartSpec spec;
+      spec.loc = st.loc();
+      if (auto v = st.string("name", true)) spec.name = v->value;
+      spec.pose.name = spec.name;
+      robot.start_jitter.push_back(st.has("jitter_m") || st.has("jitter_deg"));
+      read_pose(st, spec.pose);
+      robot.starts.push_back(spec);
+    });
+    if (const toml::table* b = r.table("beacon")) {
+      TableReader br(*b, p + ".beacon", r.diags());
+      std::int64_t f = 0;
+      if (br.integer_into("frequency", f, 1, 15, true)) robot.beacon = Located<std::int64_t>{f, br.loc()};
+    }
+    if (const toml::table* dn = r.table("down")) {
+      TableReader dr(*dn, p + ".down", r.diags());
+      std::int64_t from = 0, to = 0;
+      const bool ok = dr.integer_into("from_trial", from, 1, std::numeric_limits<std::int32_t>::max(), true) &
+          dr.integer_into("to_trial", to, 1, std::numeric_limits<std::int32_t>::max(), true);
+      if (ok) {
+        if (to < from)
+          r.diags().error(dr.loc(), fmt::format("{}.down: to_trial ({}) is before from_trial ({})", p, to, from));
+        else
+          robot.down = Located<std::pair<std::int64_t, std::int64_t>>{{from, to}, dr.loc()};
+      }
+    }
+    s.robots.push_back(std::move(robot));
+  });
 }
 
 void read_trial_count(TableReader& r, std::string_view key, Located<std::int64_t>& count) {
@@ -776,6 +819,7 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
       read_labels(r, s.modules.front());
     });
     section(top, "expert", false, [&](TableReader& r) { read_expert(r, s); });
+    read_robots(top, s);
   }
   // Read to the end: with key or type errors the spec is still there, so that the compile step
   // can report its errors too (ok() stays false).

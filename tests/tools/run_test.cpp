@@ -1,4 +1,5 @@
 #include "../scratch_dir.hpp"
+#include "app/group.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -172,14 +173,24 @@ TEST_CASE("run: every shipped scenario runs its first trials to a sane end", "[t
       INFO(e.path().string());
       auto m = test::shipped(std::string(dir) + "/" + e.path().filename().string(), 3);
       m.plan.resize(4);
-      const auto r = app::run_scenario(m);
-      REQUIRE(r.trials.size() == 4);
-      for (const auto& t : r.trials) {
+      std::vector<TrialRecord> trials;
+      std::vector<std::pair<std::string, std::string>> files;
+      if (m.robots.empty()) {
+        const auto r = app::run_scenario(m);
+        trials = r.trials;
+        files = app::output_files(m, r, false);
+      } else { // a group: four group trials of every robot
+        const auto runs = app::run_group(m);
+        for (const auto& run : runs)
+          for (const auto& t : run.trials) trials.push_back(t.record);
+        files = app::group_output_files(m, runs, "");
+      }
+      REQUIRE(trials.size() == 4 * std::max<std::size_t>(1, m.robots.size()));
+      for (const auto& t : trials) {
         CHECK(t.result.cycles <= 1000);
         CHECK(std::isfinite(t.result.cost));
         CHECK(t.result.duration > SimTime{});
       }
-      const auto files = app::output_files(m, r, false);
       for (const auto& [name, text] : files) {
         INFO(name);
         // No field or value may be a non-finite number (printed as inf or nan).
@@ -197,7 +208,7 @@ TEST_CASE("run: every shipped scenario runs its first trials to a sane end", "[t
       }
       ++n;
     }
-  CHECK(n == 18); // five thesis scenarios, thirteen examples
+  CHECK(n == 19); // five thesis scenarios, fourteen examples
 }
 
 TEST_CASE("check --print: the effective scenario is TOML that loads again and runs the same trials", "[tools]") {

@@ -198,6 +198,7 @@ std::string trajectory_row(const UpdateRecord& r) {
 }
 
 RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings) {
+  if (!m.robots.empty()) throw std::logic_error("run_scenario: a group of robots runs with run_group (group.hpp)");
   const bool in_memory = settings.stream_dir.empty();
   if (in_memory && (settings.resume != nullptr || (settings.on_checkpoint && settings.checkpoint_every > 0)))
     throw std::logic_error("run_scenario: checkpoints and resuming need RunSettings::stream_dir");

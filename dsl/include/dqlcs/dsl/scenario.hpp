@@ -99,6 +99,16 @@ struct StartSpec {
   devices::StartPose pose;
 };
 
+/// One of [[robots]] (§4.2.1): a copy of [robot] with its own start poses, beacon and breakdown.
+struct RobotSpec {
+  SourceLoc loc;
+  Located<std::string> name;
+  std::vector<StartSpec> starts;               ///< poses replacing the scenario's starts of the same name
+  std::vector<bool> start_jitter;              ///< per entry of `starts`: it gave jitter_m or jitter_deg
+  std::optional<Located<std::int64_t>> beacon; ///< carries an IR beacon on this frequency
+  std::optional<Located<std::pair<std::int64_t, std::int64_t>>> down; ///< from_trial, to_trial (group trials)
+};
+
 struct ExpertRuleSpec {
   Located<std::string> condition; ///< over {0,1,#}
   Located<std::string> action;    ///< an action label as the rule tables print it; `*` matches any text
@@ -179,6 +189,9 @@ struct ScenarioSpec {
   SourceLoc sessions_loc;
 
   std::vector<ExpertRuleSpec> expert;
+
+  std::vector<RobotSpec> robots; ///< [[robots]]: empty for the one robot of [robot]
+  SourceLoc robots_loc;
 };
 
 // ------------------------------------------------------------------ model (validated)
@@ -188,6 +201,18 @@ struct ModuleInfo {
   std::vector<std::string> input_names; ///< "middle.range", or a module's name, in condition order
   std::string condition_template;       ///< e.g. "goal is {middle.range} units away"
   std::map<std::uint32_t, std::string> condition_labels;
+};
+
+/// A robot of a group (§4.2.1), compiled: every member is a copy of the scenario's robot and
+/// runs a copy of its learners.
+struct RobotMember {
+  std::string name;
+  std::vector<devices::StartPose> starts;                        ///< as world.starts, its own poses
+  std::optional<int> beacon_frequency;                           ///< carries an IR beacon on this channel
+  std::optional<std::pair<std::uint32_t, std::uint32_t>> down{}; ///< group trials it sits out (inclusive)
+  [[nodiscard]] bool up_in(std::uint32_t group_trial) const {
+    return !down || group_trial < down->first || group_trial > down->second;
+  }
 };
 
 struct ScenarioModel {
@@ -206,6 +231,12 @@ struct ScenarioModel {
   ExperimentPlan plan;             ///< the sessions: trials, start poses, driver, learners, credit, costs, goal
   std::vector<ExpertRule> expert;  ///< [expert]: first match wins; over expert_module's raw sensor bits
   std::uint32_t expert_module = 0; ///< the single learner, or the final session's driver
+  /// [[robots]] of two or more: the group. A group of one is compiled as the one robot (its
+  /// starts in world.starts), so that it runs exactly as a scenario without [[robots]].
+  std::vector<RobotMember> robots;
+  /// The seed of member i's devices and learners: the scenario's for the first, one derived
+  /// from it and the member's name for every other (so a group of one is the robot alone).
+  [[nodiscard]] std::uint64_t member_seed(std::size_t i) const;
 
   /// "If <condition reading>, <action reading>" for module `m` (Tables 6.3, 6.4).
   [[nodiscard]] std::string interpretation(std::uint32_t m, std::uint32_t state, std::uint32_t action) const;

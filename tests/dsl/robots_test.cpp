@@ -1,0 +1,131 @@
+#include "scenario_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+
+using namespace dqlcs;
+using namespace dqlcs::dsl;
+using dqlcs::test::replace;
+using dqlcs::test::scenario_should_fail;
+using dqlcs::test::where;
+
+namespace {
+
+// A small valid group scenario: two robots, b starting 2 m above a; each error case changes one thing.
+const std::string kGroup = R"(
+[scenario]
+name = "g"
+seed = 5
+
+[world]
+beacons = [ { name = "goal", position_m = [3.0, 0.0] } ]
+
+[robot]
+[[robot.groups]]
+name = "middle"
+
+[actions]
+translation = [
+  { label = "fwd", command = "T+", velocity = "00DC" },
+  { label = "back", command = "T-", velocity = "0050" },
+]
+
+[learner]
+inputs = ["middle.range"]
+actions = ["translation"]
+
+[costs]
+terms = [ { sensor = "middle.range", per_unit = 10.0 } ]
+
+[goal]
+all = [ { sensor = "middle.range", equals = 1 } ]
+
+[trials]
+count = 30
+starts = [ { name = "west", trials = [1, 30], position_m = [0.0, 0.0], jitter_m = 0.1 } ]
+
+[[robots]]
+name = "a"
+
+[[robots]]
+name = "b"
+starts = [ { name = "west", position_m = [0.0, 2.0], heading_deg = 90 } ]
+beacon = { frequency = 1 }
+down = { from_trial = 10, to_trial = 20 }
+)";
+
+ScenarioModel compiled(const std::string& text) {
+  const auto r = load_scenario(text, "s.toml");
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  return *r.value;
+}
+
+} // namespace
+
+TEST_CASE("dsl: [[robots]] compiles into members with their own starts, beacon and breakdown", "[dsl]") {
+  const ScenarioModel m = compiled(kGroup);
+  REQUIRE(m.robots.size() == 2);
+  const RobotMember& a = m.robots[0];
+  const RobotMember& b = m.robots[1];
+  CHECK(a.name == "a");
+  CHECK(a.starts[0].pose.position == m.world.starts[0].pose.position); // a keeps the scenario's start
+  CHECK(b.starts[0].pose.position.y() == 2.0);
+  CHECK(b.starts[0].pose.heading_rad == Approx(devices::deg(90)));
+  CHECK(b.starts[0].jitter_m == 0.1); // no jitter given: the scenario's stands
+  CHECK_FALSE(a.beacon_frequency);
+  CHECK(b.beacon_frequency == 1);
+  CHECK_FALSE(a.down);
+  CHECK(b.up_in(9));
+  CHECK_FALSE(b.up_in(10));
+  CHECK_FALSE(b.up_in(20));
+  CHECK(b.up_in(21));
+  // The first member is seeded with the scenario's seed; the others by their names.
+  CHECK(m.member_seed(0) == 5);
+  CHECK(m.member_seed(1) == stream_seed(5, "robot.b"));
+}
+
+TEST_CASE("dsl: a group of one is the robot alone, at its own starts", "[dsl]") {
+  std::string one = kGroup.substr(0, kGroup.find("[[robots]]"));
+  one += "[[robots]]\nname = \"solo\"\nstarts = [ { name = \"west\", position_m = [0.5, 0.0] } ]\n";
+  const ScenarioModel m = compiled(one);
+  CHECK(m.robots.empty());
+  CHECK(m.world.starts[0].pose.position.x() == 0.5);
+  scenario_should_fail(one + "down = { from_trial = 2, to_trial = 3 }\n",
+                       where(one + "down = { from_trial = 2, to_trial = 3 }\n", "down = {", 7),
+                       "only robot: down needs others");
+}
+
+TEST_CASE("dsl: [[robots]] errors are located", "[dsl]") {
+  SECTION("two robots of one name") {
+    const std::string t = replace(kGroup, "name = \"b\"", "name = \"a\"");
+    scenario_should_fail(t, where(t, "name = \"a\"\nstarts", 7), "two robots are named 'a'");
+  }
+  SECTION("a start the scenario does not have") {
+    const std::string t =
+        replace(kGroup, "{ name = \"west\", position_m = [0.0, 2.0]", "{ name = \"east\", position_m = [0.0, 2.0]");
+    scenario_should_fail(t, where(t, "{ name = \"east\""), "no start is named 'east' (the scenario's starts: 'west')");
+  }
+  SECTION("robots that could start within each other's E-stop clearance") {
+    const std::string t = replace(kGroup, "position_m = [0.0, 2.0]", "position_m = [0.0, 0.6]");
+    scenario_should_fail(t, where(t, "{ name = \"west\", position_m = [0.0, 0.6]"),
+                         "robots 'b' and 'a' can start within each other's E-stop clearance at start 'west'");
+  }
+  SECTION("down beyond the trials") {
+    const std::string t = replace(kGroup, "to_trial = 20", "to_trial = 31");
+    scenario_should_fail(t, where(t, "down = {", 7), "down up to trial 31, but the scenario has 30 trials");
+  }
+  SECTION("down ending before it begins") {
+    const std::string t = replace(kGroup, "to_trial = 20", "to_trial = 9");
+    scenario_should_fail(t, where(t, "down = {", 7), "to_trial (9) is before from_trial (10)");
+  }
+  SECTION("an unknown key") {
+    const std::string t = replace(kGroup, "beacon = { frequency = 1 }", "beacon = { frequency = 1, colour = 2 }");
+    scenario_should_fail(t, where(t, "colour"), "colour");
+  }
+  SECTION("a beacon frequency out of range") {
+    const std::string t = replace(kGroup, "frequency = 1 }", "frequency = 16 }");
+    scenario_should_fail(t, where(t, "16"), "out of range");
+  }
+}

@@ -1,0 +1,116 @@
+#include "app/group.hpp"
+#include "test_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+
+using namespace dqlcs;
+using dqlcs::test::shipped;
+
+namespace {
+
+std::string file_of(const std::vector<std::pair<std::string, std::string>>& files, const std::string& name) {
+  for (const auto& [n, text] : files)
+    if (n == name) return text;
+  FAIL("no " + name);
+  return {};
+}
+
+/// summary.json without the lines that name the scenario file's bytes.
+std::string without_provenance(const std::string& json) {
+  std::string out;
+  std::size_t at = 0;
+  while (at < json.size()) {
+    const std::size_t end = json.find('\n', at);
+    const std::string line = json.substr(at, end - at);
+    if (line.find("\"sha256\"") == std::string::npos && line.find("\"file\"") == std::string::npos) out += line + "\n";
+    at = end == std::string::npos ? json.size() : end + 1;
+  }
+  return out;
+}
+
+} // namespace
+
+TEST_CASE("group: the group runner with one robot gives the robot alone's trials and rules", "[tools]") {
+  const dsl::ScenarioModel alone = shipped("scenarios/thesis/approach_goal.toml", 7);
+  dsl::ScenarioModel group = alone;
+  group.robots.push_back({"curly", alone.world.starts, std::nullopt, std::nullopt});
+  const app::RunResult r = app::run_scenario(alone);
+  const auto runs = app::run_group(group);
+  REQUIRE(runs.size() == 1);
+  REQUIRE(runs[0].trials.size() == r.trials.size());
+  for (std::size_t i = 0; i < r.trials.size(); ++i) {
+    const auto& a = r.trials[i];
+    const auto& b = runs[0].trials[i].record;
+    CHECK(a.trial == b.trial);
+    CHECK(a.result.cycles == b.result.cycles);
+    CHECK(a.result.outcome == b.result.outcome);
+    CHECK(a.result.duration == b.result.duration);
+    CHECK(a.result.cost == b.result.cost);
+  }
+  CHECK(app::rules_csv(alone, *r.agent, 0) == app::rules_csv(group, *runs[0].agent, 0));
+  CHECK(app::counters_json(r.counters) == app::counters_json(runs[0].counters));
+}
+
+TEST_CASE("group: a scenario with one of [[robots]] writes exactly the robot alone's outputs", "[tools]") {
+  const std::string path = std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/approach_goal.toml";
+  const std::string text = dqlcs::test::read_file(path) + "\n[[robots]]\nname = \"curly\"\n";
+  auto loaded = dsl::load_scenario(text, path);
+  for (const auto& e : loaded.errors) FAIL(e.to_string());
+  REQUIRE(loaded.ok());
+  dsl::ScenarioModel one = *loaded.value;
+  one.file = "scenarios/thesis/approach_goal.toml";
+  one.set_seed(7);
+  const dsl::ScenarioModel alone = shipped("scenarios/thesis/approach_goal.toml", 7);
+  const auto a = app::output_files(alone, app::run_scenario(alone), false);
+  const auto b = app::output_files(one, app::run_scenario(one), false);
+  REQUIRE(a.size() == b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    INFO(a[i].first);
+    CHECK(a[i].first == b[i].first);
+    if (a[i].first == "summary.json")
+      CHECK(without_provenance(a[i].second) == without_provenance(b[i].second));
+    else
+      CHECK(a[i].second == b[i].second);
+  }
+}
+
+TEST_CASE("group: three robots run deterministically, a row per robot a group trial", "[tools]") {
+  const dsl::ScenarioModel m = shipped("scenarios/examples/gaff_three_robots.toml", 3);
+  REQUIRE(m.robots.size() == 3);
+  const auto files1 = app::group_output_files(m, app::run_group(m), "");
+  const auto files2 = app::group_output_files(m, app::run_group(m), "");
+  REQUIRE(files1.size() == 6); // trials, three rule tables, summary, learning curve
+  CHECK(files1 == files2);
+  CHECK(files1[1].first == "rules-a-approach.csv");
+  CHECK(files1[3].first == "rules-c-approach.csv");
+  const std::string trials = file_of(files1, "trials.csv");
+  CHECK(trials.rfind(std::string(app::kGroupTrialsCsvHeader), 0) == 0);
+  CHECK(trials.find("\n1,a,1,main,6-7 units,") != std::string::npos);
+  CHECK(trials.find("\n1,b,1,main,6-7 units,") != std::string::npos);
+  CHECK(trials.find("\n100,c,100,main,6-7 units,") != std::string::npos);
+  // The robots differ: each has its own streams and learner.
+  const std::string summary = file_of(files1, "summary.json");
+  CHECK(summary.find("\"format\": \"dqlcs-group-summary/1\"") != std::string::npos);
+  CHECK(summary.find("\"group_trials\": 100") != std::string::npos);
+  CHECK(app::rules_csv(m, *app::run_group(m)[0].agent, 0) != app::rules_csv(m, *app::run_group(m)[1].agent, 0));
+}
+
+TEST_CASE("group: a robot that is down sits its trials out and the others carry on", "[tools]") {
+  const dsl::ScenarioModel m = shipped("scenarios/examples/gaff_three_robots.toml", 3,
+                                       {{"robots.b.down.from_trial", "20"}, {"robots.b.down.to_trial", "39"}});
+  const auto runs = app::run_group(m);
+  CHECK(runs[0].trials.size() == 100);
+  REQUIRE(runs[1].trials.size() == 80);
+  CHECK(runs[2].trials.size() == 100);
+  // b's own count goes on where it stopped: its 20th trial is group trial 40.
+  CHECK(runs[1].trials[18].group_trial == 19);
+  CHECK(runs[1].trials[19].group_trial == 40);
+  CHECK(runs[1].trials[19].robot_trial == 20);
+  const std::string trials = app::group_trials_csv(m, runs);
+  CHECK(trials.find("\n25,b,") == std::string::npos);
+  CHECK(trials.find("\n40,b,20,") != std::string::npos);
+  CHECK(app::group_summary_json(m, runs, "").find("\"down\": {\"from_trial\": 20, \"to_trial\": 39}") !=
+        std::string::npos);
+}

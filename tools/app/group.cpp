@@ -1,0 +1,167 @@
+#include "group.hpp"
+
+#include "provenance.hpp"
+#include "run.hpp"
+#include "sha256.hpp"
+#include "svg.hpp"
+#include "sweep.hpp"
+#include "text.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+
+namespace dqlcs::app {
+
+devices::GroupModel group_model(const dsl::ScenarioModel& m) {
+  devices::GroupModel g;
+  g.world = m.world;
+  for (std::size_t i = 0; i < m.robots.size(); ++i)
+    g.members.push_back({m.robots[i].name, m.robots[i].starts, m.member_seed(i), m.robots[i].beacon_frequency});
+  return g;
+}
+
+std::vector<MemberRun> run_group(const dsl::ScenarioModel& m,
+                                 const std::function<void(const MemberRun&, const MemberTrial&)>& on_trial) {
+  std::vector<MemberRun> runs;
+  for (std::size_t i = 0; i < m.robots.size(); ++i) {
+    dsl::ScenarioModel own = m;
+    own.set_seed(m.member_seed(i));
+    runs.push_back({m.robots[i].name, own.seed, std::make_unique<DqlcsAgent>(make_agent(own)), {}, {}});
+  }
+  devices::GroupWorld world(group_model(m));
+  std::vector<std::uint32_t> done(runs.size(), 0);
+  std::uint32_t session = 0;
+  for (std::uint32_t g = 1; g <= m.plan.trials(); ++g) {
+    const auto [s, k] = m.plan.locate(g);
+    if (g == 1 || s != session)
+      for (auto& r : runs) r.agent->begin_session(s);
+    session = s;
+    const TrialContext ctx{g, m.plan.sessions[s].start_for(k), s};
+    std::vector<TrialContext> ctxs(runs.size(), ctx);
+    std::vector<Agent*> agents;
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      agents.push_back(m.robots[i].up_in(g) ? runs[i].agent.get() : nullptr);
+    const auto results = world.run_trial(ctxs, agents);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      if (!results[i]) continue;
+      MemberTrial t{g, ++done[i], TrialRecord{g, ctx.start_index, s, *results[i]}, world.last_estop(i)};
+      runs[i].counters += world.last_counters(i);
+      runs[i].trials.push_back(t);
+      if (on_trial) on_trial(runs[i], runs[i].trials.back());
+    }
+  }
+  return runs;
+}
+
+namespace {
+
+/// The member trials of every robot in file order: by group trial, then robot.
+std::vector<std::pair<const MemberRun*, const MemberTrial*>> in_order(const std::vector<MemberRun>& runs) {
+  std::vector<std::pair<const MemberRun*, const MemberTrial*>> all;
+  for (const auto& r : runs)
+    for (const auto& t : r.trials) all.emplace_back(&r, &t);
+  std::stable_sort(all.begin(), all.end(),
+                   [](const auto& a, const auto& b) { return a.second->group_trial < b.second->group_trial; });
+  return all;
+}
+
+std::vector<TrialRecord> records(const MemberRun& r) {
+  std::vector<TrialRecord> v;
+  for (const auto& t : r.trials) v.push_back(t.record);
+  return v;
+}
+
+} // namespace
+
+std::string group_trials_csv(const dsl::ScenarioModel& m, const std::vector<MemberRun>& runs) {
+  std::string s(kGroupTrialsCsvHeader);
+  for (const auto& [run, t] : in_order(runs)) {
+    const std::string row = trial_row(m, t->record, t->estop); // "trial,session,..."
+    const std::size_t comma = row.find(',');
+    s += fmt::format("{},{},{}{}", row.substr(0, comma), csv_field(run->name), t->robot_trial, row.substr(comma));
+  }
+  return s;
+}
+
+std::string group_summary_json(const dsl::ScenarioModel& m, const std::vector<MemberRun>& runs,
+                               const std::string& command) {
+  std::string robots;
+  std::array<std::uint32_t, 4> all{};
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const MemberRun& r = runs[i];
+    std::array<std::uint32_t, 4> o{};
+    for (const auto& t : r.trials) ++o[static_cast<std::size_t>(t.record.result.outcome)];
+    for (std::size_t k = 0; k < o.size(); ++k) all[k] += o[k];
+    const std::vector<TrialRecord> rec = records(r);
+    // Mean cycles over the robot's own first and last ten trials (by its trial count).
+    const auto mean_of = [&](std::size_t first, std::size_t last) {
+      double sum = 0.0;
+      for (std::size_t k = first; k < last; ++k) sum += rec[k].result.cycles;
+      return last > first ? sum / static_cast<double>(last - first) : 0.0;
+    };
+    const std::size_t n = rec.size(), k10 = std::min<std::size_t>(10, n);
+    const auto& down = m.robots[i].down;
+    robots += fmt::format(
+        "{}\n    {{\"name\": {}, \"seed\": {}, \"down\": {}, \"trials\": {}, "
+        "\"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}}}, \"mean_cycles\": {}, "
+        "\"mean_cycles_first_10\": {}, \"mean_cycles_last_10\": {}, \"link\": {}}}",
+        i == 0 ? "" : ",", json_string(r.name), r.seed,
+        down ? fmt::format("{{\"from_trial\": {}, \"to_trial\": {}}}", down->first, down->second) : "null", n, o[0],
+        o[1], o[2], o[3], json_number(mean_of(0, n)), json_number(mean_of(0, k10)), json_number(mean_of(n - k10, n)),
+        counters_json(r.counters));
+  }
+  return fmt::format("{{\n"
+                     "  \"format\": \"dqlcs-group-summary/1\",\n"
+                     "  \"tool\": {},\n"
+                     "  \"scenario\": {},\n"
+                     "  \"file\": {},\n"
+                     "  \"sha256\": {},\n"
+                     "  \"includes\": {},\n"
+                     "  \"overrides\": {},\n"
+                     "  \"command\": {},\n"
+                     "  \"seed\": {},\n"
+                     "  \"group_trials\": {},\n"
+                     "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}}},\n"
+                     "  \"robots\": [{}\n  ]\n"
+                     "}}\n",
+                     json_string(kToolVersion), json_string(m.name), json_string(m.file),
+                     json_string(sha256_hex(m.source)), includes_json(m), overrides_json(m.overrides),
+                     command.empty() ? std::string("null") : json_string(command), m.seed, m.plan.trials(), all[0],
+                     all[1], all[2], all[3], robots);
+}
+
+std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<MemberRun>& runs) {
+  static constexpr std::array<const char*, 6> kColors = {"#1f77b4", "#ff7f0e", "#2ca02c",
+                                                         "#d62728", "#9467bd", "#8c564b"};
+  std::vector<Series> lines;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    Series s{runs[i].name, {}, kColors[i % kColors.size()], true, false};
+    // No points for the group trials the robot was down: its line joins across them, under a divider.
+    for (const auto& t : runs[i].trials) s.points.emplace_back(t.group_trial, t.record.result.cycles);
+    lines.push_back(std::move(s));
+  }
+  std::vector<std::pair<double, std::string>> dividers;
+  if (m.plan.sessions.size() > 1)
+    for (std::uint32_t s = 0; s < m.plan.sessions.size(); ++s)
+      dividers.emplace_back(m.plan.span(s).first - 0.5, m.plan.sessions[s].name);
+  for (std::size_t i = 0; i < m.robots.size(); ++i)
+    if (const auto& d = m.robots[i].down) dividers.emplace_back(d->first - 0.5, m.robots[i].name + " down");
+  return line_chart(fmt::format("{} (seed {}): learning curves of {} robots", m.name, m.seed, runs.size()),
+                    "group trial", "cycles to the end of the robot's trial", lines, dividers);
+}
+
+std::vector<std::pair<std::string, std::string>>
+group_output_files(const dsl::ScenarioModel& m, const std::vector<MemberRun>& runs, const std::string& command) {
+  std::vector<std::pair<std::string, std::string>> files;
+  files.emplace_back("trials.csv", group_trials_csv(m, runs));
+  for (const auto& r : runs)
+    for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u)
+      files.emplace_back("rules-" + r.name + "-" + m.arch.modules[u].name + ".csv", rules_csv(m, *r.agent, u));
+  files.emplace_back("summary.json", group_summary_json(m, runs, command));
+  files.emplace_back("learning-curve.svg", group_learning_curve_svg(m, runs));
+  return files;
+}
+
+} // namespace dqlcs::app

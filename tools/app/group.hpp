@@ -1,0 +1,58 @@
+#pragma once
+// A group run (§4.2.1, Gaff's DLCS): the scenario's [[robots]] in one timed world, each robot
+// with its own copy of the learners, group trial after group trial. A robot that is down for a
+// group trial sits it out; the others carry on. Its outputs: trials.csv with a row per robot a
+// group trial, rules-<robot>-<module>.csv, summary.json with a block per robot, and a learning
+// curve with a line per robot.
+#include "dqlcs/core/dqlcs.hpp"
+#include "dqlcs/core/experiment.hpp"
+#include "dqlcs/devices/group_world.hpp"
+#include "dqlcs/dsl/scenario.hpp"
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace dqlcs::app {
+
+/// One robot's trial within a group trial.
+struct MemberTrial {
+  std::uint32_t group_trial = 0; ///< 1-based: the group trial it ran in (the plan's trial number)
+  std::uint32_t robot_trial = 0; ///< 1-based: the trials this robot has run, this one included
+  TrialRecord record;            ///< record.trial is the group trial
+  std::optional<devices::EstopContact> estop;
+};
+
+/// One robot's part of a group run.
+struct MemberRun {
+  std::string name;
+  std::uint64_t seed = 0;
+  std::unique_ptr<DqlcsAgent> agent;
+  std::vector<MemberTrial> trials;
+  devices::LinkCounters counters; ///< summed over its trials
+};
+
+/// Member i's world description: the scenario's robot at the member's starts, seeded by it.
+devices::GroupModel group_model(const dsl::ScenarioModel& m);
+
+/// Runs every group trial of the plan; `on_trial` sees each robot's trial as the group trial ends.
+std::vector<MemberRun> run_group(const dsl::ScenarioModel& m,
+                                 const std::function<void(const MemberRun&, const MemberTrial&)>& on_trial = {});
+
+/// trials.csv of a group: trials.csv's columns with the robot and its own trial count after the trial.
+inline constexpr std::string_view kGroupTrialsCsvHeader =
+    "trial,robot,robot_trial,session,start,cycles,outcome,sim_time_s,cost,seed,estop_cause,estop_x_m,estop_y_m,"
+    "estop_heading_deg\n";
+std::string group_trials_csv(const dsl::ScenarioModel& m, const std::vector<MemberRun>& runs);
+std::string group_summary_json(const dsl::ScenarioModel& m, const std::vector<MemberRun>& runs,
+                               const std::string& command);
+std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<MemberRun>& runs);
+/// trials.csv, rules-<robot>-<module>.csv per robot and module, summary.json, learning-curve.svg.
+std::vector<std::pair<std::string, std::string>>
+group_output_files(const dsl::ScenarioModel& m, const std::vector<MemberRun>& runs, const std::string& command);
+
+} // namespace dqlcs::app
