@@ -10,6 +10,7 @@ add_library(dqlcs_core
   src/dqlcs.cpp
   src/experiment.cpp
   src/stats.cpp
+  src/sharing.cpp
 )
 add_library(dqlcs::core ALIAS dqlcs_core)
 target_include_directories(dqlcs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -13,6 +13,7 @@ add_library(dqlcs_devices
   src/estop_monitor.cpp
   src/arena.cpp
   src/robot_world.cpp
+  src/bus.cpp
   src/group_world.cpp
 )
 add_library(dqlcs::devices ALIAS dqlcs_devices)

@@ -14,12 +14,14 @@ add_executable(dqlcs_tests
   core/task_test.cpp
   core/dqlcs_test.cpp
   core/stats_test.cpp
+  core/sharing_test.cpp
   core/experiment_test.cpp
   devices/geometry_test.cpp
   devices/sensors_test.cpp
   devices/b12_base_test.cpp
   devices/robot_world_test.cpp
   devices/group_world_test.cpp
+  devices/bus_test.cpp
   devices/radio_modem_test.cpp
   devices/serial_switch_test.cpp
   devices/base_link_test.cpp

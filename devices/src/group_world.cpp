@@ -4,13 +4,68 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace dqlcs::devices {
+namespace {
+
+/// A member's part in the exchange: between its host and its learner it counts the cycles and
+/// broadcasts the learner's best classifiers when the sharing policy says; it merges what the
+/// bus brings. The host still hands the learner decoded sensor bytes only.
+class Sharer final : public Agent, public BusReceiver {
+public:
+  Sharer(Agent& learner, ClassifierExchange& exchange, const SharingDef& def, Bus& bus, std::size_t self,
+         SharingCounters& counters, std::uint64_t& cycles)
+      : learner_(learner), exchange_(exchange), def_(def), bus_(bus), self_(self), counters_(counters),
+        cycles_(cycles) {}
+
+  void begin_trial(const TrialContext& ctx) override { learner_.begin_trial(ctx); }
+  Decision on_percept(const Percept& p) override {
+    const Decision d = learner_.on_percept(p);
+    if (d.kind == Decision::Kind::act && def_.every_cycles > 0 && ++cycles_ % def_.every_cycles == 0) broadcast();
+    return d;
+  }
+  void on_estop() override { learner_.on_estop(); }
+  [[nodiscard]] std::uint32_t cycles() const override { return learner_.cycles(); }
+  [[nodiscard]] double trial_cost() const override { return learner_.trial_cost(); }
+
+  void trial_ended() {
+    if (def_.at_trial_end) broadcast();
+  }
+  void on_frame(std::size_t, const SharedClassifier& c) override {
+    ++counters_.received;
+    switch (exchange_.take(c, def_.merge)) {
+    case MergeOutcome::merged: ++counters_.merged; break;
+    case MergeOutcome::kept: ++counters_.kept; break;
+    case MergeOutcome::unmatched: ++counters_.unmatched; break;
+    }
+  }
+
+private:
+  void broadcast() {
+    for (const auto& c : exchange_.offer(def_.best)) {
+      bus_.send(self_, c);
+      ++counters_.offered;
+    }
+  }
+
+  Agent& learner_;
+  ClassifierExchange& exchange_;
+  const SharingDef& def_;
+  Bus& bus_;
+  std::size_t self_;
+  SharingCounters& counters_;
+  std::uint64_t& cycles_;
+};
+
+} // namespace
 
 GroupWorld::GroupWorld(GroupModel model, std::vector<TraceSink*> traces)
     : model_(std::move(model)), traces_(std::move(traces)), counters_(model_.members.size()),
-      last_pose_(model_.members.size()), last_estop_(model_.members.size()) {
+      last_pose_(model_.members.size()), last_estop_(model_.members.size()),
+      bus_rng_(model_.members.empty() ? 0 : model_.members.front().seed, "bus"), sharing_(model_.members.size()),
+      cycles_(model_.members.size(), 0) {
   traces_.resize(model_.members.size(), nullptr);
   for (const auto& m : model_.members)
     streams_.push_back(std::make_unique<RobotStreams>(m.seed, model_.world.robot.groups));
@@ -22,18 +77,28 @@ NamedStreams GroupWorld::random_streams() {
   NamedStreams out;
   for (std::size_t i = 0; i < streams_.size(); ++i)
     for (auto& s : streams_[i]->named(model_.world.robot.groups, model_.members[i].name + ".")) out.push_back(s);
+  out.push_back({"bus", &bus_rng_});
   return out;
 }
 
 std::vector<std::optional<TrialResult>> GroupWorld::run_trial(const std::vector<TrialContext>& ctx,
-                                                              const std::vector<Agent*>& agents) {
+                                                              const std::vector<Agent*>& agents,
+                                                              const std::vector<ClassifierExchange*>& exchanges) {
   const std::size_t n = model_.members.size();
   if (ctx.size() != n || agents.size() != n) throw std::invalid_argument("group world: one context and agent a member");
   std::vector<RobotBody> bodies;
   for (const auto& m : model_.members) bodies.push_back({m.name, model_.world.robot.radius_m, m.beacon_frequency});
   Arena arena(model_.world.map, std::move(bodies));
   Scheduler sched;
+  bus_counters_ = BusCounters{};
+  std::fill(sharing_.begin(), sharing_.end(), SharingCounters{});
+  Bus bus(sched, model_.bus, n, bus_rng_, bus_counters_);
   std::size_t running = 0;
+  // The trial ends when the last member has ended its trial and the bus is idle.
+  bus.on_idle([&] {
+    if (running == 0) sched.stop();
+  });
+  std::vector<std::unique_ptr<Sharer>> sharers(n);
   std::vector<std::unique_ptr<RobotRig>> rigs(n);
   // Members are put in the arena in order, each drawing its start from its own stream.
   for (std::size_t i = 0; i < n; ++i) {
@@ -44,12 +109,20 @@ std::vector<std::optional<TrialResult>> GroupWorld::run_trial(const std::vector<
           fmt::format("group world: robot {} has no start pose {}", m.name, ctx[i].start_index + 1));
     const Pose start = streams_[i]->draw_start(m.starts[ctx[i].start_index]);
     counters_[i] = LinkCounters{};
-    agents[i]->begin_trial(ctx[i]);
+    Agent* learner = agents[i];
+    if (model_.sharing.on() && i < exchanges.size() && exchanges[i] != nullptr) {
+      sharers[i] = std::make_unique<Sharer>(*agents[i], *exchanges[i], model_.sharing, bus, i, sharing_[i], cycles_[i]);
+      bus.attach(i, sharers[i].get());
+      learner = sharers[i].get();
+    }
+    learner->begin_trial(ctx[i]);
     ++running;
+    Sharer* sharer = sharers[i].get();
     rigs[i] = std::make_unique<RobotRig>(
-        sched, model_.world, Tracer(traces_[i]), counters_[i], *streams_[i], *agents[i], start,
-        [&] {
-          if (--running == 0) sched.stop();
+        sched, model_.world, Tracer(traces_[i]), counters_[i], *streams_[i], *learner, start,
+        [&running, &sched, &bus, sharer] {
+          if (sharer != nullptr) sharer->trial_ended();
+          if (--running == 0 && bus.idle()) sched.stop();
         },
         &arena, i);
   }

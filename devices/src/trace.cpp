@@ -31,6 +31,8 @@ Track track_of(Phase p) {
   case Phase::estop_kill: return Track::base_link;
   case Phase::moving: return Track::base;
   case Phase::estop: return Track::estop;
+  case Phase::bus_frame:
+  case Phase::bus_collision: return Track::bus;
   default: return Track::host;
   }
 }
@@ -51,6 +53,7 @@ std::string track_name(const TraceEvent& e, const std::vector<std::string>& grou
   case Track::base: return "base";
   case Track::sonar: return "sonar." + group_names.at(e.index);
   case Track::estop: return "estop";
+  case Track::bus: return "bus";
   }
   return "";
 }
@@ -84,6 +87,8 @@ std::string phase_name(const TraceEvent& e, const std::vector<std::string>& grou
   case Phase::estop_kill: return "kill to base (E-stop)";
   case Phase::moving: return "moving";
   case Phase::estop: return "E-stop";
+  case Phase::bus_frame: return fmt::format("frame from robot {}", e.index + 1);
+  case Phase::bus_collision: return "collision";
   }
   return "";
 }
@@ -102,6 +107,7 @@ std::string detail(const TraceEvent& e) {
   case Track::base: // + 0.0: a velocity of -0 reads as 0
     return fmt::format("{} m/s {} deg/s", e.translation_mps + 0.0, to_deg(e.rotation_radps) + 0.0);
   case Track::sonar: return std::isnan(e.echo_m) ? std::string("no echo") : fmt::format("{:.3f} m", e.echo_m);
+  case Track::bus: return e.lost ? std::string("lost") : std::string();
   default: break;
   }
   if (e.phase == Phase::decide)

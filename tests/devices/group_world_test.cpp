@@ -173,10 +173,89 @@ TEST_CASE("group world: each member's streams are its own and named by it", "[de
   WorldModel m = curly_facing_beacon(9.0);
   GroupWorld g(group_of(m, {at(0, 0, 0), at(0, 3, 0)}));
   const NamedStreams s = g.random_streams();
-  REQUIRE(s.size() == 10);
+  REQUIRE(s.size() == 11);
   CHECK(s[0].name == "a.start");
   CHECK(s[1].name == "a.modem");
   CHECK(s[2].name == "a.sonar.left");
   CHECK(s[5].name == "b.start");
   CHECK(s[0].stream->state() != s[5].stream->state());
+  CHECK(s[10].name == "bus");
+}
+
+namespace {
+
+/// A learner's side of the exchange on a hand-made list: offers `offers` frames, keeps what it takes.
+struct ListExchange final : ClassifierExchange {
+  explicit ListExchange(std::uint32_t module) {
+    for (std::uint32_t k = 0; k < 3; ++k) list.push_back({module, Condition::exact(k, 3), 1, 2, 5.0 + k, 1});
+  }
+  std::vector<SharedClassifier> offer(std::uint32_t m) const override {
+    return {list.begin(), list.begin() + std::min<std::size_t>(m, list.size())};
+  }
+  MergeOutcome take(const SharedClassifier& c, MergeRule) override {
+    taken.push_back(c.module);
+    return MergeOutcome::merged;
+  }
+  std::vector<SharedClassifier> list;
+  std::vector<std::uint32_t> taken;
+};
+
+} // namespace
+
+TEST_CASE("group world: at trial end each member broadcasts its best over the bus, and the trial waits for it",
+          "[devices]") {
+  WorldModel m = curly_facing_beacon(9.0);
+  m.map.beacons.clear();
+  GroupModel gm = group_of(m, {at(0, 0, 0), at(0, 3, 0), at(0, 6, 0)});
+  gm.sharing.at_trial_end = true;
+  gm.sharing.best = 2;
+  GroupWorld g(gm);
+  FixedAgent a(kForward, 2), b(kForward, 3), c(kForward, 3);
+  ListExchange xa(10), xb(11), xc(12);
+  const auto r = g.run_trial({{1, 0}, {1, 0}, {1, 0}}, {&a, &b, &c}, {&xa, &xb, &xc});
+  CHECK(g.last_bus().frames == 6);
+  CHECK(g.last_bus().delivered == 6);
+  CHECK(g.last_bus().bytes == 6 * 16);
+  CHECK(g.last_sharing(0).offered == 2);
+  CHECK(g.last_sharing(0).received == 4);
+  CHECK(g.last_sharing(0).merged == 4);
+  // Each took the others' frames: a's first (it ended first), then b's and c's by priority.
+  CHECK(xa.taken == std::vector<std::uint32_t>{11, 11, 12, 12});
+  CHECK(xb.taken == std::vector<std::uint32_t>{10, 10, 12, 12});
+  // The results are the robots' own: the bus does not stretch a trial.
+  CHECK(r[0]->cycles == 2);
+  RobotWorld alone(m);
+  FixedAgent solo(kForward, 3);
+  CHECK(alone.run_trial({1, 0}, solo).duration == r[1]->duration);
+
+  // A member that is down is off the bus: b's frames reach c alone.
+  FixedAgent b2(kForward, 3), c2(kForward, 3);
+  ListExchange yb(11), yc(12);
+  g.run_trial({{2, 0}, {2, 0}, {2, 0}}, {nullptr, &b2, &c2}, {&xa, &yb, &yc});
+  CHECK(yc.taken == std::vector<std::uint32_t>{11, 11});
+  CHECK(g.last_sharing(0).received == 0);
+  CHECK(g.last_bus().frames == 4);
+}
+
+TEST_CASE("group world: every k cycles a member broadcasts, counting its cycles across trials", "[devices]") {
+  WorldModel m = curly_facing_beacon(9.0);
+  GroupModel gm = group_of(m, {at(0, 0, 0), at(0, 3, 0)});
+  gm.sharing.every_cycles = 4;
+  gm.sharing.best = 1;
+  GroupWorld g(gm);
+  ListExchange xa(1), xb(2);
+  FixedAgent a(kForward, 6), b(kForward, 1);
+  g.run_trial({{1, 0}, {1, 0}}, {&a, &b}, {&xa, &xb});
+  CHECK(g.last_sharing(0).offered == 1); // after cycle 4
+  CHECK(g.last_sharing(1).offered == 0);
+  FixedAgent a2(kForward, 2), b2(kForward, 1);
+  g.run_trial({{2, 0}, {2, 0}}, {&a2, &b2}, {&xa, &xb});
+  CHECK(g.last_sharing(0).offered == 1); // after its 8th cycle, the 2nd of this trial
+  CHECK(xb.taken.size() == 2);
+  // Sharing off: no bus at all.
+  GroupModel off = group_of(m, {at(0, 0, 0), at(0, 3, 0)});
+  GroupWorld quiet(off);
+  FixedAgent a3(kForward, 6), b3(kForward, 1);
+  quiet.run_trial({{1, 0}, {1, 0}}, {&a3, &b3}, {&xa, &xb});
+  CHECK(quiet.last_bus().frames == 0);
 }

@@ -14,6 +14,7 @@
 #include "dqlcs/core/experiment.hpp"
 #include "dqlcs/core/learner.hpp"
 #include "dqlcs/core/qlcs.hpp"
+#include "dqlcs/core/sharing.hpp"
 #include "dqlcs/core/task.hpp"
 
 #include <optional>
@@ -83,7 +84,7 @@ struct Architecture {
   [[nodiscard]] std::vector<std::uint32_t> closure(std::uint32_t root) const;
 };
 
-class DqlcsAgent final : public Agent {
+class DqlcsAgent final : public Agent, public ClassifierExchange {
 public:
   /// `learners[i]` is module i's learner; `mediator` draws the Peer mediator's choices.
   DqlcsAgent(Architecture arch, std::vector<Session> sessions, std::vector<ModuleLearner> learners, RngStream mediator,
@@ -104,6 +105,12 @@ public:
   /// Every random stream of the learners and the mediator, by the name it was seeded from; between
   /// trials they and the rule bases are all the agent carries from one trial to the next.
   NamedStreams random_streams();
+
+  /// Gaff's DLCS (§4.2.1, sharing.hpp): up to `m` best classifiers of each Q-learning module.
+  [[nodiscard]] std::vector<SharedClassifier> offer(std::uint32_t m) const override;
+  /// Merges into module c.module when it is a Q-learning module of the same shape that learns in
+  /// the session; a module that does not learn now keeps its list (kept).
+  MergeOutcome take(const SharedClassifier& c, MergeRule rule) override;
 
 private:
   struct Pending {

@@ -4,6 +4,8 @@
 // arena (arena.hpp) on one scheduler. A group trial runs every member that is up concurrently,
 // each on its own execution cycle, and ends when each has reached the goal, timed out or failed.
 // A member that is down is not in the arena.
+#include "dqlcs/core/sharing.hpp"
+#include "dqlcs/devices/bus.hpp"
 #include "dqlcs/devices/robot_world.hpp"
 
 #include <memory>
@@ -21,9 +23,20 @@ struct GroupMember {
   std::optional<int> beacon_frequency; ///< carries an IR beacon on this channel
 };
 
+/// When the members broadcast classifiers over the bus, and how a receiver merges them (§4.2.1).
+struct SharingDef {
+  bool at_trial_end = false;      ///< a member broadcasts when its trial ends
+  std::uint32_t every_cycles = 0; ///< and after every k-th of its cycles, counted across trials (0: not)
+  std::uint32_t best = 4;         ///< m: its best classifiers of each module a broadcast (sharing.hpp)
+  MergeRule merge = MergeRule::replace_if_better;
+  [[nodiscard]] bool on() const { return at_trial_end || every_cycles > 0; }
+};
+
 struct GroupModel {
   WorldModel world; ///< the arena, the timing and the robot every member is a copy of
   std::vector<GroupMember> members;
+  SharingDef sharing; ///< off: no bus, and every member learns alone
+  BusDef bus;
 };
 
 class GroupWorld {
@@ -35,9 +48,13 @@ public:
   GroupWorld& operator=(const GroupWorld&) = delete;
 
   /// One group trial. Member i runs with `agents[i]` in trial `ctx[i]`; a null agent is a member
-  /// that is down: it sits the trial out, and its result is nullopt.
+  /// that is down: it sits the trial out, and its result is nullopt. With sharing on, member i
+  /// offers and takes classifiers through `exchanges[i]` (nullptr or missing: it does not share);
+  /// a member that is down is off the bus. The group trial ends when every member has ended its
+  /// trial and the bus has carried every frame sent.
   std::vector<std::optional<TrialResult>> run_trial(const std::vector<TrialContext>& ctx,
-                                                    const std::vector<Agent*>& agents);
+                                                    const std::vector<Agent*>& agents,
+                                                    const std::vector<ClassifierExchange*>& exchanges = {});
 
   [[nodiscard]] const GroupModel& model() const { return model_; }
   [[nodiscard]] std::size_t size() const { return model_.members.size(); }
@@ -47,7 +64,12 @@ public:
   [[nodiscard]] const std::optional<EstopContact>& last_estop(std::size_t i) const { return last_estop_[i]; }
   /// Events the last group trial's scheduler ran.
   [[nodiscard]] std::uint64_t last_events() const { return events_; }
-  /// Every member's device streams, each name prefixed by the member's name and a dot.
+  /// What the bus carried in the last group trial, and what member i shared and took in it (none
+  /// when it was down).
+  [[nodiscard]] const BusCounters& last_bus() const { return bus_counters_; }
+  [[nodiscard]] const SharingCounters& last_sharing(std::size_t i) const { return sharing_[i]; }
+  /// Every member's device streams, each name prefixed by the member's name and a dot, then the
+  /// bus's ("bus", seeded from the first member's seed).
   NamedStreams random_streams();
 
 private:
@@ -58,6 +80,10 @@ private:
   std::vector<Pose> last_pose_;
   std::vector<std::optional<EstopContact>> last_estop_;
   std::uint64_t events_ = 0;
+  RngStream bus_rng_;
+  BusCounters bus_counters_;
+  std::vector<SharingCounters> sharing_;
+  std::vector<std::uint64_t> cycles_; ///< per member: cycles run, across trials (for every_cycles)
 };
 
 } // namespace dqlcs::devices

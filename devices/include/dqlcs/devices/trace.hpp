@@ -24,7 +24,8 @@ enum class Track : std::uint8_t {
   base_link,
   base,
   sonar,
-  estop
+  estop,
+  bus ///< the group's classifier bus (bus.hpp)
 };
 
 /// What happened. Spans unless marked as an instant.
@@ -59,6 +60,9 @@ enum class Phase : std::uint8_t {
   estop_kill,      ///< §5.1.4: the interrupt's KI on the base link
   moving,          ///< the base at constant non-zero velocities (translation, rotation)
   estop,           ///< instant: the E-stop tripped
+  // The group's bus (bus.hpp).
+  bus_frame,     ///< a classifier frame on the medium (index: the sender; lost: it vanished)
+  bus_collision, ///< frames sent at once garbled each other (collide access)
 };
 
 /// One event. Fields beyond phase, start and end carry the payload of the phases that have one.
