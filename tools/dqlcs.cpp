@@ -231,12 +231,13 @@ int run_group(const dqlcs::app::RunArgs& a, const dqlcs::dsl::ScenarioModel& m) 
   const std::uint32_t n = m.plan.trials();
   std::uint32_t goals = 0, ran = 0;
   Progress progress(n, 0, a.quiet);
-  const auto runs = dqlcs::app::run_group(m, [&](const dqlcs::app::MemberRun&, const dqlcs::app::MemberTrial& t) {
+  const auto group = dqlcs::app::run_group(m, [&](const dqlcs::app::MemberRun&, const dqlcs::app::MemberTrial& t) {
     goals += t.record.result.outcome == dqlcs::Outcome::goal;
     ++ran;
     progress.update(t.group_trial, goals, to_string(t.record.result.outcome), t.record.result.cycles);
   });
-  const auto files = dqlcs::app::group_output_files(m, runs, a.command);
+  const auto files = dqlcs::app::group_output_files(m, group, a.command);
+  const auto& runs = group.members;
   dqlcs::app::OutputSet set(out);
   set.write(files);
   set.commit();
@@ -539,7 +540,7 @@ std::optional<std::vector<dqlcs::dsl::ScenarioModel>> load_all(const std::vector
     }
     std::vector<std::string> all_sets = sets;
     all_sets.insert(all_sets.end(), variant.begin(), variant.end());
-    auto m = load(file, all_sets);
+    auto m = load(file, all_sets, true); // a group is measured by its [measure] robot
     if (!m) return std::nullopt;
     // Each override is named by the shortest end of its key that no other override of the
     // variant shares ("frozen_ties"; "locate.message" beside "approach.message").
@@ -1187,6 +1188,23 @@ int check(const std::string& path, const std::vector<std::string>& sets, bool pr
                              pose,
                              r.beacon_frequency ? fmt::format(", carries a beacon on {}", *r.beacon_frequency) : "",
                              r.down ? fmt::format(", down in trials {}-{}", r.down->first, r.down->second) : "");
+  }
+  if (!m.robots.empty()) {
+    const auto& sh = m.sharing;
+    std::string when = sh.at_trial_end ? "at each trial's end" : "";
+    if (sh.every_cycles > 0) when += fmt::format("{}every {} cycles", when.empty() ? "" : " and ", sh.every_cycles);
+    std::cout << (sh.on() ? fmt::format("  sharing: each robot broadcasts its {} best classifiers a module {}; "
+                                        "receivers merge by {}\n",
+                                        sh.best, when, dqlcs::merge_rule_name(sh.merge))
+                          : std::string("  sharing: off (each robot learns alone)\n"));
+    if (sh.on())
+      std::cout << fmt::format("  bus: {} bit/s, {} bits of overhead a frame, {} access, loss {}; robot '{}' is "
+                               "measured by sweep and compare\n",
+                               m.bus.bit_rate_bps, m.bus.frame_overhead_bits,
+                               m.bus.access == dqlcs::devices::BusAccess::collide ? "collide" : "priority",
+                               m.bus.loss_probability, m.robots[m.measured].name);
+    else
+      std::cout << fmt::format("  robot '{}' is measured by sweep and compare\n", m.robots[m.measured].name);
   }
   return kOk;
 }

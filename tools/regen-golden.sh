@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates tests/golden/ from the scenarios named in tests/golden/scenarios.txt (folder/name
-# under scenarios/; the golden folder is the name), at seed 7. Do this on purpose only, and say
+# under scenarios/; the golden folder is the name), at seed 7, with --trajectory; and the group
+# scenarios of tests/golden/groups.txt ([[robots]], whose runs have no trajectory yet) without it. Do this on purpose only, and say
 # why in the commit message: a golden file that changes is a result that changed.
 # Usage: tools/regen-golden.sh [path/to/dqlcs]   (default: build/release/tools/dqlcs)
 set -euo pipefail
@@ -11,4 +12,10 @@ for f in $(cat tests/golden/scenarios.txt); do
   rm -rf "tests/golden/$s"
   "$dqlcs" run "scenarios/$f.toml" --seed 7 --trajectory --quiet --out "tests/golden/$s"
   rm -f "tests/golden/$s/.dqlcs" # the output set's manifest: not an output
+done
+for f in $(cat tests/golden/groups.txt); do
+  s=$(basename "$f")
+  rm -rf "tests/golden/$s"
+  "$dqlcs" run "scenarios/$f.toml" --seed 7 --quiet --out "tests/golden/$s"
+  rm -f "tests/golden/$s/.dqlcs"
 done

@@ -33,6 +33,15 @@ bool Bus::idle() const {
   return !busy_ && std::all_of(queues_.begin(), queues_.end(), [](const auto& q) { return q.empty(); });
 }
 
+void Bus::drop_all() {
+  for (auto& q : queues_) {
+    counters_.lost += q.size();
+    q.clear();
+  }
+  on_air_.clear();
+  busy_ = false;
+}
+
 void Bus::schedule_contention(SimTime at) { sched_.schedule_in(at - sched_.now(), *this, contend); }
 
 void Bus::on_event(std::uint32_t kind, std::uint64_t) {

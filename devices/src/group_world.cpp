@@ -129,6 +129,7 @@ std::vector<std::optional<TrialResult>> GroupWorld::run_trial(const std::vector<
   for (auto& rig : rigs)
     if (rig) rig->start();
   if (running > 0) sched.run_until(model_.world.timing.trial_limit);
+  bus.drop_all(); // frames still waiting at trial_limit are cut off
   std::vector<std::optional<TrialResult>> out(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (!rigs[i]) continue;

@@ -80,6 +80,7 @@ public:
     if (d_.count() == 0) labels(m);
     if (d_.count() == 0) expert(m);
     if (d_.count() == 0) robots(m);
+    if (d_.count() == 0) sharing(m);
     if (d_.count() == 0) motion_per_cycle(m);
     return m;
   }
@@ -156,6 +157,40 @@ public:
       m.world.starts = members.front().starts; // a group of one is the robot alone
     else
       m.robots = std::move(members);
+  }
+
+  /// [sharing] and [bus] (§4.2.1) go with a group, and sharing with Q-learning modules.
+  void sharing(ScenarioModel& m) {
+    m.sharing = s_.sharing;
+    m.bus = s_.bus;
+    const bool group = s_.robots.size() >= 2;
+    if (s_.measured) {
+      bool found = false;
+      std::string names;
+      for (std::uint32_t i = 0; i < s_.robots.size(); ++i) {
+        names += (names.empty() ? "'" : ", '") + s_.robots[i].name.value + "'";
+        if (s_.robots[i].name.value == s_.measured->value) {
+          m.measured = group ? i : 0;
+          found = true;
+        }
+      }
+      if (!found)
+        d_.error(s_.measured->loc,
+                 fmt::format("[measure] robot = '{}' is not one of [[robots]]{}", s_.measured->value,
+                             names.empty() ? std::string(" (there are none)") : " (" + names + ")"));
+    }
+    if (s_.bus_loc && !group) d_.error(*s_.bus_loc, "[bus] connects a group: it needs [[robots]] of two or more");
+    if (!s_.sharing_loc) return;
+    if (!group) {
+      d_.error(*s_.sharing_loc, "[sharing] is between robots: it needs [[robots]] of two or more");
+      return;
+    }
+    for (const auto& md : m.arch.modules)
+      if (md.learner == LearnerKind::bba)
+        d_.error(*s_.sharing_loc,
+                 fmt::format("[sharing]: module '{}' learns by the bucket brigade; sharing its classifiers is not "
+                             "supported yet (only Q-learning modules share)",
+                             md.name));
   }
 
   /// A translation that carries the robot, in one execution cycle, more than this fraction of

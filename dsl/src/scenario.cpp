@@ -402,6 +402,31 @@ void read_starts(TableReader& r, Located<std::vector<StartSpec>>& starts) {
       true);
 }
 
+void read_sharing(TableReader& r, devices::SharingDef& d) {
+  r.boolean_into("at_trial_end", d.at_trial_end);
+  std::int64_t v = d.every_cycles;
+  if (r.integer_into("every_cycles", v, 0, 1'000'000)) d.every_cycles = static_cast<std::uint32_t>(v);
+  v = d.best;
+  if (r.integer_into("best", v, 1, 64)) d.best = static_cast<std::uint32_t>(v);
+  if (auto m = r.choice("merge", {"replace_if_better", "average", "adopt_unvisited"}))
+    d.merge = m->value == "average"     ? MergeRule::average
+        : m->value == "adopt_unvisited" ? MergeRule::adopt_unvisited
+                                        : MergeRule::replace_if_better;
+}
+
+void read_bus(TableReader& r, devices::BusDef& b) {
+  r.number_into("bit_rate_bps", b.bit_rate_bps, 300.0, 1e9);
+  std::int64_t v = b.frame_overhead_bits;
+  if (r.integer_into("frame_overhead_bits", v, 0, 10'000)) b.frame_overhead_bits = static_cast<std::uint32_t>(v);
+  if (auto a = r.choice("access", {"priority", "collide"}))
+    b.access = a->value == "collide" ? devices::BusAccess::collide : devices::BusAccess::priority;
+  double d = b.slot.milliseconds();
+  if (r.number_into("slot_ms", d, 0.001, 1e4)) b.slot = ms(d);
+  v = b.max_attempts;
+  if (r.integer_into("max_attempts", v, 1, 1000)) b.max_attempts = static_cast<std::uint32_t>(v);
+  r.number_into("loss_probability", b.loss_probability, 0.0, 1.0);
+}
+
 void read_robots(TableReader& top, ScenarioSpec& s) {
   if (const toml::node* n = top.node("robots")) s.robots_loc = loc_of(*n);
   top.each_table("robots", [&](const toml::table& t, const std::string& p) {
@@ -567,7 +592,7 @@ bool apply_override(toml::table& doc, const Override& o, std::string& error) {
     rest.remove_prefix(dot + 1);
     if (!t->contains(part)) {
       // An array of tables is entered by name: one the scenario lacks has no entry to set.
-      if (part == "sessions" || part == "modules" || part == "starts") {
+      if (part == "sessions" || part == "modules" || part == "starts" || part == "robots") {
         error =
             fmt::format("cannot set {}: the scenario has no [[{}]] to name an entry of{}", o.key, part,
                         part == "sessions" && doc.contains("trials") ? "; it is one session, [trials]: set trials.<key>"
@@ -820,6 +845,17 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
     });
     section(top, "expert", false, [&](TableReader& r) { read_expert(r, s); });
     read_robots(top, s);
+    section(top, "sharing", false, [&](TableReader& r) {
+      s.sharing_loc = r.loc();
+      read_sharing(r, s.sharing);
+    });
+    section(top, "measure", false, [&](TableReader& r) {
+      if (auto v = r.string("robot", true)) s.measured = *v;
+    });
+    section(top, "bus", false, [&](TableReader& r) {
+      s.bus_loc = r.loc();
+      read_bus(r, s.bus);
+    });
   }
   // Read to the end: with key or type errors the spec is still there, so that the compile step
   // can report its errors too (ok() stays false).

@@ -129,3 +129,72 @@ TEST_CASE("dsl: [[robots]] errors are located", "[dsl]") {
     scenario_should_fail(t, where(t, "16"), "out of range");
   }
 }
+
+TEST_CASE("dsl: [sharing], [bus] and [measure] map 1:1 onto the group's definitions", "[dsl]") {
+  const std::string t = kGroup + R"(
+[sharing]
+at_trial_end = true
+every_cycles = 7
+best = 3
+merge = "average"
+
+[bus]
+bit_rate_bps = 1200
+frame_overhead_bits = 16
+access = "collide"
+slot_ms = 2.5
+max_attempts = 4
+loss_probability = 0.25
+
+[measure]
+robot = "b"
+)";
+  const ScenarioModel m = compiled(t);
+  CHECK(m.sharing.at_trial_end);
+  CHECK(m.sharing.every_cycles == 7);
+  CHECK(m.sharing.best == 3);
+  CHECK(m.sharing.merge == MergeRule::average);
+  CHECK(m.bus.bit_rate_bps == 1200.0);
+  CHECK(m.bus.frame_overhead_bits == 16);
+  CHECK(m.bus.access == devices::BusAccess::collide);
+  CHECK(m.bus.slot == SimTime::from_us(2500));
+  CHECK(m.bus.max_attempts == 4);
+  CHECK(m.bus.loss_probability == 0.25);
+  CHECK(m.measured == 1);
+  // Defaults: no sharing, a 9600 bit/s priority bus, the first robot measured.
+  const ScenarioModel d = compiled(kGroup);
+  CHECK_FALSE(d.sharing.on());
+  CHECK(d.bus.bit_rate_bps == 9600.0);
+  CHECK(d.bus.access == devices::BusAccess::priority);
+  CHECK(d.measured == 0);
+}
+
+TEST_CASE("dsl: [sharing], [bus] and [measure] errors are located", "[dsl]") {
+  const std::string alone = kGroup.substr(0, kGroup.find("[[robots]]"));
+  SECTION("sharing without a group") {
+    const std::string t = alone + "[sharing]\nat_trial_end = true\n";
+    scenario_should_fail(t, where(t, "[sharing]"), "[sharing] is between robots: it needs [[robots]] of two or more");
+  }
+  SECTION("a bus without a group") {
+    const std::string t = alone + "[bus]\nbit_rate_bps = 1200\n";
+    scenario_should_fail(t, where(t, "[bus]"), "[bus] connects a group");
+  }
+  SECTION("a merge rule that does not exist") {
+    const std::string t = kGroup + "[sharing]\nmerge = \"vote\"\n";
+    scenario_should_fail(t, where(t, "\"vote\""), "merge");
+  }
+  SECTION("a bit rate too low to carry a frame in a trial") {
+    const std::string t = kGroup + "[bus]\nbit_rate_bps = 10\n";
+    scenario_should_fail(t, where(t, "10\n"), "out of range");
+  }
+  SECTION("a measured robot that is not in the group") {
+    const std::string t = kGroup + "[measure]\nrobot = \"z\"\n";
+    scenario_should_fail(t, where(t, "\"z\""), "[measure] robot = 'z' is not one of [[robots]] ('a', 'b')");
+  }
+  SECTION("sharing a bucket brigade's classifiers") {
+    const std::string t =
+        replace(kGroup, "actions = [\"translation\"]\n", "actions = [\"translation\"]\nlearner = \"bba\"\n") +
+        "[sharing]\nat_trial_end = true\n";
+    scenario_should_fail(t, where(t, "[sharing]"), "learns by the bucket brigade; sharing its classifiers is not");
+  }
+}

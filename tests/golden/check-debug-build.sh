@@ -27,21 +27,26 @@ trap 'rm -rf "$work"' EXIT
 ln -s "$(cd "$src" && pwd)/scenarios" "$work/scenarios"
 dqlcs=$(cd "$build/tools" && pwd)/dqlcs
 status=0
-for f in $(cat "$src/tests/golden/scenarios.txt"); do
-  s=$(basename "$f")
-  (cd "$work" && "$dqlcs" run "scenarios/$f.toml" --seed 7 --trajectory --quiet --out "tests/golden/$s" >/dev/null)
-  out="$work/tests/golden"
-  if ! diff <(ls "$src/tests/golden/$s") <(ls "$out/$s") >/dev/null; then
-    echo "$type build ($cxx) writes other files than tests/golden/$s:"
-    diff <(ls "$src/tests/golden/$s") <(ls "$out/$s") || true
-    status=1
-  fi
-  for f in "$src"/tests/golden/$s/*; do
-    if ! cmp -s "$f" "$out/$s/$(basename "$f")"; then
-      echo "$type build ($cxx) differs from $f"
+# check LIST [--trajectory]: every scenario of LIST run as regen-golden.sh runs it, and compared.
+check() {
+  for f in $(cat "$src/tests/golden/$1"); do
+    s=$(basename "$f")
+    (cd "$work" && "$dqlcs" run "scenarios/$f.toml" --seed 7 ${2:-} --quiet --out "tests/golden/$s" >/dev/null)
+    out="$work/tests/golden"
+    if ! diff <(ls "$src/tests/golden/$s") <(ls "$out/$s") >/dev/null; then
+      echo "$type build ($cxx) writes other files than tests/golden/$s:"
+      diff <(ls "$src/tests/golden/$s") <(ls "$out/$s") || true
       status=1
     fi
+    for g in "$src"/tests/golden/$s/*; do
+      if ! cmp -s "$g" "$out/$s/$(basename "$g")"; then
+        echo "$type build ($cxx) differs from $g"
+        status=1
+      fi
+    done
   done
-done
+}
+check scenarios.txt --trajectory
+check groups.txt # group runs have no trajectory yet
 [ $status -eq 0 ] && echo "$type build ${cxx:+with $cxx }reproduces every golden file"
 exit $status

@@ -1,5 +1,6 @@
 // Golden-output tests: whole output files, byte for byte, against tests/golden/.
 // Regenerate on purpose only, with the reason in the commit message: tools/regen-golden.sh
+#include "app/group.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -17,10 +18,13 @@ void check_golden(std::string name, std::uint64_t seed) {
   name = name.substr(name.find('/') + 1);
   const auto m = test::shipped(scenario, seed);
   app::RunSettings s;
-  s.trajectory = true;
   // As tools/regen-golden.sh runs it, from the source folder: summary.json records the command.
-  s.command = "dqlcs run " + scenario + " --seed 7 --trajectory --quiet --out tests/golden/" + name;
-  const auto files = app::output_files(m, app::run_scenario(m, s), false);
+  // A group's run (tests/golden/groups.txt) has no trajectory yet.
+  s.trajectory = m.robots.empty();
+  s.command = "dqlcs run " + scenario + " --seed 7" + (s.trajectory ? " --trajectory" : "") +
+      " --quiet --out tests/golden/" + name;
+  const auto files = m.robots.empty() ? app::output_files(m, app::run_scenario(m, s), false)
+                                      : app::group_output_files(m, app::run_group(m), s.command);
   // The same set of files: a file the run no longer writes, or a new one, fails as a change does.
   std::set<std::string> produced, expected;
   for (const auto& f : files) produced.insert(f.first);
@@ -74,6 +78,19 @@ TEST_CASE("golden: the QLCS with covering and the genetic algorithm on all 21 se
           "tests/golden/full_sensors_ga",
           "[golden]") {
   check_golden("examples/full_sensors_ga", 7);
+}
+
+TEST_CASE("golden: three robots sharing classifiers at seed 7 match tests/golden/gaff_three_robots", "[golden]") {
+  check_golden("examples/gaff_three_robots", 7);
+}
+
+TEST_CASE("golden: three robots, one down for a span, at seed 7 match tests/golden/gaff_breakdown", "[golden]") {
+  check_golden("examples/gaff_breakdown", 7);
+}
+
+TEST_CASE("golden: every group scenario of tests/golden/groups.txt has a golden test", "[golden]") {
+  CHECK(test::read_file(std::string(DQLCS_SOURCE_DIR) + "/tests/golden/groups.txt") ==
+        "examples/gaff_three_robots\nexamples/gaff_breakdown\n");
 }
 
 TEST_CASE("golden: every scenario of tests/golden/scenarios.txt has a golden test", "[golden]") {

@@ -1,4 +1,5 @@
 #include "app/group.hpp"
+#include "app/sweep.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -37,7 +38,7 @@ TEST_CASE("group: the group runner with one robot gives the robot alone's trials
   dsl::ScenarioModel group = alone;
   group.robots.push_back({"curly", alone.world.starts, std::nullopt, std::nullopt});
   const app::RunResult r = app::run_scenario(alone);
-  const auto runs = app::run_group(group);
+  const auto runs = app::run_group(group).members;
   REQUIRE(runs.size() == 1);
   REQUIRE(runs[0].trials.size() == r.trials.size());
   for (std::size_t i = 0; i < r.trials.size(); ++i) {
@@ -76,31 +77,36 @@ TEST_CASE("group: a scenario with one of [[robots]] writes exactly the robot alo
   }
 }
 
-TEST_CASE("group: three robots run deterministically, a row per robot a group trial", "[tools]") {
+TEST_CASE("group: three robots run deterministically, a row per robot a group trial, sharing counted", "[tools]") {
   const dsl::ScenarioModel m = shipped("scenarios/examples/gaff_three_robots.toml", 3);
   REQUIRE(m.robots.size() == 3);
   const auto files1 = app::group_output_files(m, app::run_group(m), "");
   const auto files2 = app::group_output_files(m, app::run_group(m), "");
   REQUIRE(files1.size() == 6); // trials, three rule tables, summary, learning curve
   CHECK(files1 == files2);
-  CHECK(files1[1].first == "rules-a-approach.csv");
-  CHECK(files1[3].first == "rules-c-approach.csv");
+  CHECK(files1[1].first == "rules-a-monolithic.csv");
+  CHECK(files1[3].first == "rules-c-monolithic.csv");
   const std::string trials = file_of(files1, "trials.csv");
   CHECK(trials.rfind(std::string(app::kGroupTrialsCsvHeader), 0) == 0);
-  CHECK(trials.find("\n1,a,1,main,6-7 units,") != std::string::npos);
-  CHECK(trials.find("\n1,b,1,main,6-7 units,") != std::string::npos);
-  CHECK(trials.find("\n100,c,100,main,6-7 units,") != std::string::npos);
+  CHECK(trials.find("\n1,a,1,main,left sees,") != std::string::npos);
+  CHECK(trials.find("\n1,b,1,main,left sees,") != std::string::npos);
+  CHECK(trials.find("\n100,c,100,main,left sees,") != std::string::npos);
   // The robots differ: each has its own streams and learner.
   const std::string summary = file_of(files1, "summary.json");
+  CHECK(summary.find("\"sharing\": {\"at_trial_end\": true, \"every_cycles\": 0, \"best\": 8") != std::string::npos);
+  // Each robot broadcast 8 classifiers a trial (once it had visited 8), and every frame got through.
+  CHECK(summary.find("\"collisions\": 0, \"lost\": 0") != std::string::npos);
   CHECK(summary.find("\"format\": \"dqlcs-group-summary/1\"") != std::string::npos);
   CHECK(summary.find("\"group_trials\": 100") != std::string::npos);
-  CHECK(app::rules_csv(m, *app::run_group(m)[0].agent, 0) != app::rules_csv(m, *app::run_group(m)[1].agent, 0));
+  const auto again = app::run_group(m);
+  CHECK(app::rules_csv(m, *again.members[0].agent, 0) != app::rules_csv(m, *again.members[1].agent, 0));
 }
 
 TEST_CASE("group: a robot that is down sits its trials out and the others carry on", "[tools]") {
   const dsl::ScenarioModel m = shipped("scenarios/examples/gaff_three_robots.toml", 3,
                                        {{"robots.b.down.from_trial", "20"}, {"robots.b.down.to_trial", "39"}});
-  const auto runs = app::run_group(m);
+  const auto group = app::run_group(m);
+  const auto& runs = group.members;
   CHECK(runs[0].trials.size() == 100);
   REQUIRE(runs[1].trials.size() == 80);
   CHECK(runs[2].trials.size() == 100);
@@ -108,9 +114,29 @@ TEST_CASE("group: a robot that is down sits its trials out and the others carry 
   CHECK(runs[1].trials[18].group_trial == 19);
   CHECK(runs[1].trials[19].group_trial == 40);
   CHECK(runs[1].trials[19].robot_trial == 20);
-  const std::string trials = app::group_trials_csv(m, runs);
+  const std::string trials = app::group_trials_csv(m, group);
   CHECK(trials.find("\n25,b,") == std::string::npos);
   CHECK(trials.find("\n40,b,20,") != std::string::npos);
-  CHECK(app::group_summary_json(m, runs, "").find("\"down\": {\"from_trial\": 20, \"to_trial\": 39}") !=
+  CHECK(app::group_summary_json(m, group, "").find("\"down\": {\"from_trial\": 20, \"to_trial\": 39}") !=
         std::string::npos);
+}
+
+TEST_CASE("group: a sweep measures the group's [measure] robot", "[tools]") {
+  dsl::ScenarioModel m = shipped("scenarios/examples/gaff_three_robots.toml", 1);
+  m.plan.resize(12);
+  app::SweepSettings settings;
+  settings.bootstrap = 0;
+  const auto sweeps = app::sweep({m}, {1, 2}, settings);
+  const auto runs = app::run_group(m).members;
+  REQUIRE(sweeps.size() == 1);
+  // The first seed's example curve is robot a's.
+  std::vector<std::uint32_t> a;
+  for (const auto& t : runs[0].trials) a.push_back(t.record.result.cycles);
+  CHECK(sweeps[0].example_cycles == a);
+  dsl::ScenarioModel mb = m;
+  mb.measured = 1;
+  std::vector<std::uint32_t> b;
+  for (const auto& t : runs[1].trials) b.push_back(t.record.result.cycles);
+  CHECK(app::sweep({mb}, {1}, settings)[0].example_cycles == b);
+  CHECK(a != b);
 }

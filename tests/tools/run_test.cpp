@@ -181,7 +181,7 @@ TEST_CASE("run: every shipped scenario runs its first trials to a sane end", "[t
         files = app::output_files(m, r, false);
       } else { // a group: four group trials of every robot
         const auto runs = app::run_group(m);
-        for (const auto& run : runs)
+        for (const auto& run : runs.members)
           for (const auto& t : run.trials) trials.push_back(t.record);
         files = app::group_output_files(m, runs, "");
       }
@@ -208,7 +208,7 @@ TEST_CASE("run: every shipped scenario runs its first trials to a sane end", "[t
       }
       ++n;
     }
-  CHECK(n == 19); // five thesis scenarios, fourteen examples
+  CHECK(n == 20); // five thesis scenarios, fifteen examples
 }
 
 TEST_CASE("check --print: the effective scenario is TOML that loads again and runs the same trials", "[tools]") {

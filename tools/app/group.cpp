@@ -19,17 +19,22 @@ devices::GroupModel group_model(const dsl::ScenarioModel& m) {
   g.world = m.world;
   for (std::size_t i = 0; i < m.robots.size(); ++i)
     g.members.push_back({m.robots[i].name, m.robots[i].starts, m.member_seed(i), m.robots[i].beacon_frequency});
+  g.sharing = m.sharing;
+  g.bus = m.bus;
   return g;
 }
 
-std::vector<MemberRun> run_group(const dsl::ScenarioModel& m,
-                                 const std::function<void(const MemberRun&, const MemberTrial&)>& on_trial) {
-  std::vector<MemberRun> runs;
+GroupRun run_group(const dsl::ScenarioModel& m,
+                   const std::function<void(const MemberRun&, const MemberTrial&)>& on_trial) {
+  GroupRun group;
+  std::vector<MemberRun>& runs = group.members;
   for (std::size_t i = 0; i < m.robots.size(); ++i) {
     dsl::ScenarioModel own = m;
     own.set_seed(m.member_seed(i));
-    runs.push_back({m.robots[i].name, own.seed, std::make_unique<DqlcsAgent>(make_agent(own)), {}, {}});
+    runs.push_back({m.robots[i].name, own.seed, std::make_unique<DqlcsAgent>(make_agent(own)), {}, {}, {}});
   }
+  std::vector<ClassifierExchange*> exchanges;
+  for (auto& r : runs) exchanges.push_back(r.agent.get());
   devices::GroupWorld world(group_model(m));
   std::vector<std::uint32_t> done(runs.size(), 0);
   std::uint32_t session = 0;
@@ -43,16 +48,19 @@ std::vector<MemberRun> run_group(const dsl::ScenarioModel& m,
     std::vector<Agent*> agents;
     for (std::size_t i = 0; i < runs.size(); ++i)
       agents.push_back(m.robots[i].up_in(g) ? runs[i].agent.get() : nullptr);
-    const auto results = world.run_trial(ctxs, agents);
+    const auto results = world.run_trial(ctxs, agents, exchanges);
+    group.bus += world.last_bus();
     for (std::size_t i = 0; i < runs.size(); ++i) {
       if (!results[i]) continue;
-      MemberTrial t{g, ++done[i], TrialRecord{g, ctx.start_index, s, *results[i]}, world.last_estop(i)};
+      MemberTrial t{g, ++done[i], TrialRecord{g, ctx.start_index, s, *results[i]}, world.last_estop(i),
+                    world.last_sharing(i)};
       runs[i].counters += world.last_counters(i);
+      runs[i].sharing += t.sharing;
       runs[i].trials.push_back(t);
       if (on_trial) on_trial(runs[i], runs[i].trials.back());
     }
   }
-  return runs;
+  return group;
 }
 
 namespace {
@@ -75,18 +83,20 @@ std::vector<TrialRecord> records(const MemberRun& r) {
 
 } // namespace
 
-std::string group_trials_csv(const dsl::ScenarioModel& m, const std::vector<MemberRun>& runs) {
+std::string group_trials_csv(const dsl::ScenarioModel& m, const GroupRun& group) {
   std::string s(kGroupTrialsCsvHeader);
-  for (const auto& [run, t] : in_order(runs)) {
-    const std::string row = trial_row(m, t->record, t->estop); // "trial,session,..."
+  for (const auto& [run, t] : in_order(group.members)) {
+    const std::string row = trial_row(m, t->record, t->estop); // "trial,session,...\n"
     const std::size_t comma = row.find(',');
-    s += fmt::format("{},{},{}{}", row.substr(0, comma), csv_field(run->name), t->robot_trial, row.substr(comma));
+    s += fmt::format("{},{},{}{},{},{},{}\n", row.substr(0, comma), csv_field(run->name), t->robot_trial,
+                     row.substr(comma, row.size() - 1 - comma), t->sharing.offered, t->sharing.received,
+                     t->sharing.merged);
   }
   return s;
 }
 
-std::string group_summary_json(const dsl::ScenarioModel& m, const std::vector<MemberRun>& runs,
-                               const std::string& command) {
+std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& group, const std::string& command) {
+  const std::vector<MemberRun>& runs = group.members;
   std::string robots;
   std::array<std::uint32_t, 4> all{};
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -106,12 +116,25 @@ std::string group_summary_json(const dsl::ScenarioModel& m, const std::vector<Me
     robots += fmt::format(
         "{}\n    {{\"name\": {}, \"seed\": {}, \"down\": {}, \"trials\": {}, "
         "\"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}}}, \"mean_cycles\": {}, "
-        "\"mean_cycles_first_10\": {}, \"mean_cycles_last_10\": {}, \"link\": {}}}",
+        "\"mean_cycles_first_10\": {}, \"mean_cycles_last_10\": {}, \"sharing\": {{\"offered\": {}, \"received\": {}, "
+        "\"merged\": {}, \"kept\": {}, \"unmatched\": {}}}, \"link\": {}}}",
         i == 0 ? "" : ",", json_string(r.name), r.seed,
         down ? fmt::format("{{\"from_trial\": {}, \"to_trial\": {}}}", down->first, down->second) : "null", n, o[0],
         o[1], o[2], o[3], json_number(mean_of(0, n)), json_number(mean_of(0, k10)), json_number(mean_of(n - k10, n)),
+        r.sharing.offered, r.sharing.received, r.sharing.merged, r.sharing.kept, r.sharing.unmatched,
         counters_json(r.counters));
   }
+  const auto& sh = m.sharing;
+  const std::string sharing = sh.on()
+      ? fmt::format("{{\"at_trial_end\": {}, \"every_cycles\": {}, \"best\": {}, \"merge\": \"{}\"}}",
+                    sh.at_trial_end ? "true" : "false", sh.every_cycles, sh.best, merge_rule_name(sh.merge))
+      : std::string("null");
+  const auto& b = group.bus;
+  const std::string bus =
+      fmt::format("{{\"access\": \"{}\", \"bit_rate_bps\": {}, \"frames\": {}, \"bytes\": {}, "
+                  "\"collisions\": {}, \"lost\": {}, \"delivered\": {}}}",
+                  m.bus.access == devices::BusAccess::collide ? "collide" : "priority", json_number(m.bus.bit_rate_bps),
+                  b.frames, b.bytes, b.collisions, b.lost, b.delivered);
   return fmt::format("{{\n"
                      "  \"format\": \"dqlcs-group-summary/1\",\n"
                      "  \"tool\": {},\n"
@@ -124,15 +147,18 @@ std::string group_summary_json(const dsl::ScenarioModel& m, const std::vector<Me
                      "  \"seed\": {},\n"
                      "  \"group_trials\": {},\n"
                      "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}}},\n"
+                     "  \"sharing\": {},\n"
+                     "  \"bus\": {},\n"
                      "  \"robots\": [{}\n  ]\n"
                      "}}\n",
                      json_string(kToolVersion), json_string(m.name), json_string(m.file),
                      json_string(sha256_hex(m.source)), includes_json(m), overrides_json(m.overrides),
                      command.empty() ? std::string("null") : json_string(command), m.seed, m.plan.trials(), all[0],
-                     all[1], all[2], all[3], robots);
+                     all[1], all[2], all[3], sharing, bus, robots);
 }
 
-std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<MemberRun>& runs) {
+std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const GroupRun& group) {
+  const std::vector<MemberRun>& runs = group.members;
   static constexpr std::array<const char*, 6> kColors = {"#1f77b4", "#ff7f0e", "#2ca02c",
                                                          "#d62728", "#9467bd", "#8c564b"};
   std::vector<Series> lines;
@@ -152,15 +178,15 @@ std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const std::vec
                     "group trial", "cycles to the end of the robot's trial", lines, dividers);
 }
 
-std::vector<std::pair<std::string, std::string>>
-group_output_files(const dsl::ScenarioModel& m, const std::vector<MemberRun>& runs, const std::string& command) {
+std::vector<std::pair<std::string, std::string>> group_output_files(const dsl::ScenarioModel& m, const GroupRun& group,
+                                                                    const std::string& command) {
   std::vector<std::pair<std::string, std::string>> files;
-  files.emplace_back("trials.csv", group_trials_csv(m, runs));
-  for (const auto& r : runs)
+  files.emplace_back("trials.csv", group_trials_csv(m, group));
+  for (const auto& r : group.members)
     for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u)
       files.emplace_back("rules-" + r.name + "-" + m.arch.modules[u].name + ".csv", rules_csv(m, *r.agent, u));
-  files.emplace_back("summary.json", group_summary_json(m, runs, command));
-  files.emplace_back("learning-curve.svg", group_learning_curve_svg(m, runs));
+  files.emplace_back("summary.json", group_summary_json(m, group, command));
+  files.emplace_back("learning-curve.svg", group_learning_curve_svg(m, group));
   return files;
 }
 

@@ -25,6 +25,7 @@ struct MemberTrial {
   std::uint32_t robot_trial = 0; ///< 1-based: the trials this robot has run, this one included
   TrialRecord record;            ///< record.trial is the group trial
   std::optional<devices::EstopContact> estop;
+  SharingCounters sharing; ///< what it broadcast and was sent in the group trial
 };
 
 /// One robot's part of a group run.
@@ -34,25 +35,32 @@ struct MemberRun {
   std::unique_ptr<DqlcsAgent> agent;
   std::vector<MemberTrial> trials;
   devices::LinkCounters counters; ///< summed over its trials
+  SharingCounters sharing;        ///< summed over its trials
+};
+
+/// A group run: every robot's part, and what the bus carried.
+struct GroupRun {
+  std::vector<MemberRun> members;
+  devices::BusCounters bus; ///< summed over the group trials
 };
 
 /// Member i's world description: the scenario's robot at the member's starts, seeded by it.
 devices::GroupModel group_model(const dsl::ScenarioModel& m);
 
 /// Runs every group trial of the plan; `on_trial` sees each robot's trial as the group trial ends.
-std::vector<MemberRun> run_group(const dsl::ScenarioModel& m,
-                                 const std::function<void(const MemberRun&, const MemberTrial&)>& on_trial = {});
+GroupRun run_group(const dsl::ScenarioModel& m,
+                   const std::function<void(const MemberRun&, const MemberTrial&)>& on_trial = {});
 
-/// trials.csv of a group: trials.csv's columns with the robot and its own trial count after the trial.
+/// trials.csv of a group: trials.csv's columns with the robot and its own trial count after the
+/// trial, then the classifiers it broadcast, was sent intact and merged in the group trial.
 inline constexpr std::string_view kGroupTrialsCsvHeader =
     "trial,robot,robot_trial,session,start,cycles,outcome,sim_time_s,cost,seed,estop_cause,estop_x_m,estop_y_m,"
-    "estop_heading_deg\n";
-std::string group_trials_csv(const dsl::ScenarioModel& m, const std::vector<MemberRun>& runs);
-std::string group_summary_json(const dsl::ScenarioModel& m, const std::vector<MemberRun>& runs,
-                               const std::string& command);
-std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<MemberRun>& runs);
+    "estop_heading_deg,offered,received,merged\n";
+std::string group_trials_csv(const dsl::ScenarioModel& m, const GroupRun& run);
+std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& run, const std::string& command);
+std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const GroupRun& run);
 /// trials.csv, rules-<robot>-<module>.csv per robot and module, summary.json, learning-curve.svg.
-std::vector<std::pair<std::string, std::string>>
-group_output_files(const dsl::ScenarioModel& m, const std::vector<MemberRun>& runs, const std::string& command);
+std::vector<std::pair<std::string, std::string>> group_output_files(const dsl::ScenarioModel& m, const GroupRun& run,
+                                                                    const std::string& command);
 
 } // namespace dqlcs::app

@@ -1,5 +1,7 @@
 #include "sweep.hpp"
 
+#include "group.hpp"
+
 #include "pool.hpp"
 
 #include "provenance.hpp"
@@ -15,6 +17,7 @@
 #include <cmath>
 #include <exception>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -233,12 +236,38 @@ std::vector<ScenarioSweep> begin_sweep(const std::vector<dsl::ScenarioModel>& mo
   return out;
 }
 
+namespace {
+
+/// A group's run, as a sweep measures it: the trials of its [measure] robot (numbered by group
+/// trial; a trial it was down for is missing), its rule bases, and no probe values (NaN).
+RunDigest group_digest(const ScenarioSweep& s, const dsl::ScenarioModel& m, const ProbeSpec& spec,
+                       const SweepSettings& settings, const std::string& keep_run) {
+  const GroupRun g = run_group(m);
+  const MemberRun& robot = g.members[m.measured];
+  std::vector<TrialRecord> trials;
+  for (const auto& t : robot.trials) trials.push_back(t.record);
+  RunDigest d;
+  d.metrics = run_metrics(m, trials, settings.metrics);
+  d.metrics.insert(d.metrics.end(), spec.names.size(), std::numeric_limits<double>::quiet_NaN());
+  for (const auto& t : trials) d.trials.emplace_back(t.result.cycles, t.result.outcome);
+  for (const auto& mod : s.rules) {
+    const RuleBase& rb = robot.agent->learners()[mod.module].rules();
+    d.rules.push_back(rb.rules());
+    d.best.push_back(best_of_condition(rb));
+  }
+  if (!keep_run.empty()) write_output_set(keep_run, group_output_files(m, g, ""));
+  return d;
+}
+
+} // namespace
+
 RunDigest run_digest(const ScenarioSweep& s, std::uint64_t seed, const SweepSettings& settings,
                      const std::string& keep_run) {
   dsl::ScenarioModel m = s.model;
   m.set_seed(seed);
   const ProbeSpec spec = settings.probe ? settings.probe(m) : ProbeSpec{};
   std::unique_ptr<RunProbe> probe = spec.make ? spec.make() : nullptr;
+  if (!m.robots.empty()) return group_digest(s, m, spec, settings, keep_run);
   RunSettings rs;
   rs.observer = probe.get();
   const RunResult r = run_scenario(m, rs);

@@ -40,8 +40,8 @@ struct BusCounters {
   std::uint64_t frames = 0;     ///< frames sent on the medium, collided ones included
   std::uint64_t bytes = 0;      ///< their bytes, overhead included (bits / 8, rounded up, a frame)
   std::uint64_t collisions = 0; ///< times two or more frames garbled each other
-  std::uint64_t lost = 0;       ///< frames that vanished, or were dropped after max_attempts
-  std::uint64_t delivered = 0;  ///< frames that reached the other stations
+  std::uint64_t lost = 0;      ///< frames that vanished, were dropped after max_attempts or were cut off at trial_limit
+  std::uint64_t delivered = 0; ///< frames that reached the other stations
   BusCounters& operator+=(const BusCounters& o);
 };
 
@@ -64,6 +64,8 @@ public:
   void send(std::size_t from, const SharedClassifier& c);
   /// Nothing on the medium and nothing waiting.
   [[nodiscard]] bool idle() const;
+  /// Gives up every frame on the medium or waiting (counted lost): the group trial's time ran out.
+  void drop_all();
   /// Called whenever the bus falls idle.
   void on_idle(std::function<void()> f) { on_idle_ = std::move(f); }
   void on_event(std::uint32_t kind, std::uint64_t arg) override;

@@ -6,6 +6,7 @@
 #include "dqlcs/core/dqlcs.hpp"
 #include "dqlcs/core/experiment.hpp"
 #include "dqlcs/core/qlcs.hpp"
+#include "dqlcs/devices/group_world.hpp"
 #include "dqlcs/devices/robot_world.hpp"
 
 #include <cstdint>
@@ -192,6 +193,10 @@ struct ScenarioSpec {
 
   std::vector<RobotSpec> robots; ///< [[robots]]: empty for the one robot of [robot]
   SourceLoc robots_loc;
+  std::optional<SourceLoc> sharing_loc, bus_loc; ///< where [sharing] and [bus] stand, when given
+  std::optional<Located<std::string>> measured;  ///< [measure] robot
+  devices::SharingDef sharing;                   ///< [sharing]
+  devices::BusDef bus;                           ///< [bus]
 };
 
 // ------------------------------------------------------------------ model (validated)
@@ -234,6 +239,10 @@ struct ScenarioModel {
   /// [[robots]] of two or more: the group. A group of one is compiled as the one robot (its
   /// starts in world.starts), so that it runs exactly as a scenario without [[robots]].
   std::vector<RobotMember> robots;
+  devices::SharingDef sharing; ///< [sharing]: off without it
+  devices::BusDef bus;         ///< [bus]
+  /// [measure] robot: the member whose trials sweep and compare measure (default: the first).
+  std::uint32_t measured = 0;
   /// The seed of member i's devices and learners: the scenario's for the first, one derived
   /// from it and the member's name for every other (so a group of one is the robot alone).
   [[nodiscard]] std::uint64_t member_seed(std::size_t i) const;
