@@ -1190,6 +1190,7 @@ int check(const std::string& path, const std::vector<std::string>& sets, bool pr
                              r.down ? fmt::format(", down in trials {}-{}", r.down->first, r.down->second) : "");
   }
   if (!m.robots.empty()) {
+    if (!m.shared_arena) std::cout << "  arena: separate (each robot alone in the room; the bus is shared)\n";
     const auto& sh = m.sharing;
     std::string when = sh.at_trial_end ? "at each trial's end" : "";
     if (sh.every_cycles > 0) when += fmt::format("{}every {} cycles", when.empty() ? "" : " and ", sh.every_cycles);

@@ -88,7 +88,10 @@ std::vector<std::optional<TrialResult>> GroupWorld::run_trial(const std::vector<
   if (ctx.size() != n || agents.size() != n) throw std::invalid_argument("group world: one context and agent a member");
   std::vector<RobotBody> bodies;
   for (const auto& m : model_.members) bodies.push_back({m.name, model_.world.robot.radius_m, m.beacon_frequency});
-  Arena arena(model_.world.map, std::move(bodies));
+  // One arena for all, or one a member (shared_arena = false).
+  std::vector<std::unique_ptr<Arena>> arenas;
+  for (std::size_t k = 0; k < (model_.shared_arena ? 1 : n); ++k)
+    arenas.push_back(std::make_unique<Arena>(model_.world.map, bodies));
   Scheduler sched;
   bus_counters_ = BusCounters{};
   std::fill(sharing_.begin(), sharing_.end(), SharingCounters{});
@@ -124,7 +127,7 @@ std::vector<std::optional<TrialResult>> GroupWorld::run_trial(const std::vector<
           if (sharer != nullptr) sharer->trial_ended();
           if (--running == 0 && bus.idle()) sched.stop();
         },
-        &arena, i);
+        arenas[model_.shared_arena ? 0 : i].get(), i);
   }
   for (auto& rig : rigs)
     if (rig) rig->start();

@@ -179,6 +179,10 @@ public:
                  fmt::format("[measure] robot = '{}' is not one of [[robots]]{}", s_.measured->value,
                              names.empty() ? std::string(" (there are none)") : " (" + names + ")"));
     }
+    if (s_.arena) {
+      m.shared_arena = s_.arena->value == "shared";
+      if (!group) d_.error(s_.arena->loc, "[group] arena is the robots': it needs [[robots]] of two or more");
+    }
     if (s_.bus_loc && !group) d_.error(*s_.bus_loc, "[bus] connects a group: it needs [[robots]] of two or more");
     if (!s_.sharing_loc) return;
     if (!group) {

@@ -849,6 +849,9 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
       s.sharing_loc = r.loc();
       read_sharing(r, s.sharing);
     });
+    section(top, "group", false, [&](TableReader& r) {
+      if (auto v = r.choice("arena", {"shared", "separate"})) s.arena = *v;
+    });
     section(top, "measure", false, [&](TableReader& r) {
       if (auto v = r.string("robot", true)) s.measured = *v;
     });

@@ -161,6 +161,8 @@ robot = "b"
   CHECK(m.bus.max_attempts == 4);
   CHECK(m.bus.loss_probability == 0.25);
   CHECK(m.measured == 1);
+  CHECK(m.shared_arena);
+  CHECK_FALSE(compiled(t + "[group]\narena = \"separate\"\n").shared_arena);
   // Defaults: no sharing, a 9600 bit/s priority bus, the first robot measured.
   const ScenarioModel d = compiled(kGroup);
   CHECK_FALSE(d.sharing.on());
@@ -186,6 +188,10 @@ TEST_CASE("dsl: [sharing], [bus] and [measure] errors are located", "[dsl]") {
   SECTION("a bit rate too low to carry a frame in a trial") {
     const std::string t = kGroup + "[bus]\nbit_rate_bps = 10\n";
     scenario_should_fail(t, where(t, "10\n"), "out of range");
+  }
+  SECTION("an arena without a group") {
+    const std::string t = alone + "[group]\narena = \"separate\"\n";
+    scenario_should_fail(t, where(t, "\"separate\""), "[group] arena is the robots'");
   }
   SECTION("a measured robot that is not in the group") {
     const std::string t = kGroup + "[measure]\nrobot = \"z\"\n";

@@ -1,5 +1,7 @@
 #include "app/group.hpp"
+#include "app/compare.hpp"
 #include "app/sweep.hpp"
+#include "app/timing.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -139,4 +141,41 @@ TEST_CASE("group: a sweep measures the group's [measure] robot", "[tools]") {
   for (const auto& t : runs[1].trials) b.push_back(t.record.result.cycles);
   CHECK(app::sweep({mb}, {1}, settings)[0].example_cycles == b);
   CHECK(a != b);
+}
+
+TEST_CASE("group: a comparison of groups is the same whatever the number of threads", "[tools]") {
+  dsl::ScenarioModel with = shipped("scenarios/examples/gaff_three_robots.toml", 1);
+  dsl::ScenarioModel without = shipped("scenarios/examples/gaff_three_robots.toml", 1,
+                                       {{"sharing.at_trial_end", "false"}, {"scenario.name", "alone"}});
+  with.plan.resize(15);
+  without.plan.resize(15);
+  const std::vector<std::uint64_t> seeds{1, 2, 3, 4, 5, 6};
+  app::SweepSettings one, two;
+  one.jobs = 1;
+  two.jobs = 2;
+  one.bootstrap = two.bootstrap = 20;
+  one.metrics.last = two.metrics.last = 5;
+  const auto c1 = app::compare(app::sweep({with, without}, seeds, one), one, "last5", 100);
+  const auto c2 = app::compare(app::sweep({with, without}, seeds, two), two, "last5", 100);
+  CHECK(app::format_comparison(c1, app::Format::csv) == app::format_comparison(c2, app::Format::csv));
+  CHECK(c1.scenarios[0].values != c1.scenarios[1].values); // sharing changed robot a's runs
+}
+
+TEST_CASE("group: in separate arenas without sharing, robot a runs exactly as the robot alone", "[tools]") {
+  const dsl::ScenarioModel alone = shipped("scenarios/thesis/monolithic.toml", 4);
+  dsl::ScenarioModel m = shipped("scenarios/examples/gaff_three_robots.toml", 4,
+                                 {{"group.arena", "separate"}, {"sharing.at_trial_end", "false"}});
+  CHECK_FALSE(m.shared_arena);
+  const app::RunResult r = app::run_scenario(alone);
+  const auto g = app::run_group(m);
+  REQUIRE(g.members[0].trials.size() == r.trials.size());
+  for (std::size_t i = 0; i < r.trials.size(); ++i) {
+    CHECK(g.members[0].trials[i].record.result.cycles == r.trials[i].result.cycles);
+    CHECK(g.members[0].trials[i].record.result.duration == r.trials[i].result.duration);
+  }
+  CHECK(app::rules_csv(alone, *r.agent, 0) == app::rules_csv(m, *g.members[0].agent, 0));
+  // Sharing over the bus, still in separate arenas: robot a's runs change.
+  const auto shared = app::run_group(shipped("scenarios/examples/gaff_three_robots.toml", 4, {{"group.arena", "separate"}}));
+  CHECK(app::rules_csv(m, *shared.members[0].agent, 0) != app::rules_csv(alone, *r.agent, 0));
+  CHECK(shared.bus.delivered > 0);
 }

@@ -21,6 +21,7 @@ devices::GroupModel group_model(const dsl::ScenarioModel& m) {
     g.members.push_back({m.robots[i].name, m.robots[i].starts, m.member_seed(i), m.robots[i].beacon_frequency});
   g.sharing = m.sharing;
   g.bus = m.bus;
+  g.shared_arena = m.shared_arena;
   return g;
 }
 
@@ -147,6 +148,7 @@ std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& grou
                      "  \"seed\": {},\n"
                      "  \"group_trials\": {},\n"
                      "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}}},\n"
+                     "  \"arena\": \"{}\",\n"
                      "  \"sharing\": {},\n"
                      "  \"bus\": {},\n"
                      "  \"robots\": [{}\n  ]\n"
@@ -154,7 +156,7 @@ std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& grou
                      json_string(kToolVersion), json_string(m.name), json_string(m.file),
                      json_string(sha256_hex(m.source)), includes_json(m), overrides_json(m.overrides),
                      command.empty() ? std::string("null") : json_string(command), m.seed, m.plan.trials(), all[0],
-                     all[1], all[2], all[3], sharing, bus, robots);
+                     all[1], all[2], all[3], m.shared_arena ? "shared" : "separate", sharing, bus, robots);
 }
 
 std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const GroupRun& group) {

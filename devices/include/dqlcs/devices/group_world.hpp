@@ -37,6 +37,9 @@ struct GroupModel {
   std::vector<GroupMember> members;
   SharingDef sharing; ///< off: no bus, and every member learns alone
   BusDef bus;
+  /// false: each member in an arena of its own (the map alone; it never sees, bumps or trips on
+  /// another robot), the bus still shared: sharing without the robots' meeting (ours, a control)
+  bool shared_arena = true;
 };
 
 class GroupWorld {

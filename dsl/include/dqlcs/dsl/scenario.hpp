@@ -195,6 +195,7 @@ struct ScenarioSpec {
   SourceLoc robots_loc;
   std::optional<SourceLoc> sharing_loc, bus_loc; ///< where [sharing] and [bus] stand, when given
   std::optional<Located<std::string>> measured;  ///< [measure] robot
+  std::optional<Located<std::string>> arena;     ///< [group] arena: "shared" or "separate"
   devices::SharingDef sharing;                   ///< [sharing]
   devices::BusDef bus;                           ///< [bus]
 };
@@ -241,6 +242,7 @@ struct ScenarioModel {
   std::vector<RobotMember> robots;
   devices::SharingDef sharing; ///< [sharing]: off without it
   devices::BusDef bus;         ///< [bus]
+  bool shared_arena = true;    ///< [group] arena = "shared" (or "separate": each robot alone, the bus shared)
   /// [measure] robot: the member whose trials sweep and compare measure (default: the first).
   std::uint32_t measured = 0;
   /// The seed of member i's devices and learners: the scenario's for the first, one derived
