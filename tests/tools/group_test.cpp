@@ -1,5 +1,5 @@
-#include "app/group.hpp"
 #include "app/compare.hpp"
+#include "app/group.hpp"
 #include "app/sweep.hpp"
 #include "app/timing.hpp"
 #include "test_support.hpp"
@@ -175,7 +175,8 @@ TEST_CASE("group: in separate arenas without sharing, robot a runs exactly as th
   }
   CHECK(app::rules_csv(alone, *r.agent, 0) == app::rules_csv(m, *g.members[0].agent, 0));
   // Sharing over the bus, still in separate arenas: robot a's runs change.
-  const auto shared = app::run_group(shipped("scenarios/examples/gaff_three_robots.toml", 4, {{"group.arena", "separate"}}));
+  const auto shared =
+      app::run_group(shipped("scenarios/examples/gaff_three_robots.toml", 4, {{"group.arena", "separate"}}));
   CHECK(app::rules_csv(m, *shared.members[0].agent, 0) != app::rules_csv(alone, *r.agent, 0));
   CHECK(shared.bus.delivered > 0);
 }
