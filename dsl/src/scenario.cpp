@@ -452,9 +452,10 @@ void read_robots(TableReader& top, ScenarioSpec& s) {
     if (const toml::table* dn = r.table("down")) {
       TableReader dr(*dn, p + ".down", r.diags());
       std::int64_t from = 0, to = 0;
-      const bool ok = dr.integer_into("from_trial", from, 1, std::numeric_limits<std::int32_t>::max(), true) &
-          dr.integer_into("to_trial", to, 1, std::numeric_limits<std::int32_t>::max(), true);
-      if (ok) {
+      // Both read, so that both are reported when both are missing.
+      const bool has_from = dr.integer_into("from_trial", from, 1, std::numeric_limits<std::int32_t>::max(), true);
+      const bool has_to = dr.integer_into("to_trial", to, 1, std::numeric_limits<std::int32_t>::max(), true);
+      if (has_from && has_to) {
         if (to < from)
           r.diags().error(dr.loc(), fmt::format("{}.down: to_trial ({}) is before from_trial ({})", p, to, from));
         else
