@@ -231,11 +231,19 @@ int run_group(const dqlcs::app::RunArgs& a, const dqlcs::dsl::ScenarioModel& m) 
   const std::uint32_t n = m.plan.trials();
   std::uint32_t goals = 0, ran = 0;
   Progress progress(n, 0, a.quiet);
-  const auto group = dqlcs::app::run_group(m, [&](const dqlcs::app::MemberRun&, const dqlcs::app::MemberTrial& t) {
+  dqlcs::app::GroupHooks hooks;
+  const dqlcs::app::MemberTrial* last_trial = nullptr; // the group trial's last robot trial
+  hooks.on_trial = [&](const dqlcs::app::MemberRun&, const dqlcs::app::MemberTrial& t) {
     goals += t.record.result.outcome == dqlcs::Outcome::goal;
     ++ran;
-    progress.update(t.group_trial, goals, to_string(t.record.result.outcome), t.record.result.cycles);
-  });
+    last_trial = &t;
+  };
+  hooks.on_group_trial = [&](std::uint32_t g, dqlcs::SimTime) { // one progress line a group trial
+    progress.update(g, goals, last_trial ? to_string(last_trial->record.result.outcome) : "down",
+                    last_trial ? last_trial->record.result.cycles : 0);
+    last_trial = nullptr;
+  };
+  const auto group = dqlcs::app::run_group(m, hooks);
   const auto files = dqlcs::app::group_output_files(m, group, a.command);
   const auto& runs = group.members;
   dqlcs::app::OutputSet set(out);

@@ -449,6 +449,11 @@ void BucketBrigade::end_trial() {
   std::fill(last_bid_.begin(), last_bid_.end(), 0.0);
 }
 
+void BucketBrigade::receive_strength(std::uint32_t i, double s) {
+  shared_total_ += s - rules_.at(i).strength;
+  rules_[i].strength = s;
+}
+
 BucketBrigade::Ledger BucketBrigade::ledger() const {
   Ledger l;
   l.ticks = ticks_;
@@ -458,6 +463,7 @@ BucketBrigade::Ledger BucketBrigade::ledger() const {
   l.to_detectors = to_detectors_total_;
   l.born = born_total_;
   l.died = died_total_;
+  l.shared = shared_total_;
   std::copy(std::begin(births_), std::end(births_), std::begin(l.births));
   l.deaths = deaths_;
   return l;
@@ -482,6 +488,7 @@ void BucketBrigade::restore(std::vector<BbaClassifier> classifiers, const std::o
   to_detectors_total_ = l.to_detectors;
   born_total_ = l.born;
   died_total_ = l.died;
+  shared_total_ = l.shared;
   std::copy(std::begin(l.births), std::end(l.births), std::begin(births_));
   deaths_ = l.deaths;
 }

@@ -322,18 +322,20 @@ void DqlcsAgent::on_estop() {
 std::vector<SharedClassifier> DqlcsAgent::offer(std::uint32_t m) const {
   std::vector<SharedClassifier> out;
   for (std::uint32_t u = 0; u < learners_.size(); ++u)
-    if (learners_[u].kind() == LearnerKind::qlcs)
-      for (auto& c : best_classifiers(learners_[u].rules(), u, m)) out.push_back(std::move(c));
+    for (auto& c : learners_[u].kind() == LearnerKind::qlcs ? best_classifiers(learners_[u].rules(), u, m)
+                                                            : best_classifiers(learners_[u].bba().economy(), u, m))
+      out.push_back(std::move(c));
   return out;
 }
 
 MergeOutcome DqlcsAgent::take(const SharedClassifier& c, MergeRule rule) {
-  if (c.module >= learners_.size() || learners_[c.module].kind() != LearnerKind::qlcs) return MergeOutcome::unmatched;
-  RuleBase& rules = learners_[c.module].rules();
-  if (rules.action_bits() != c.action_bits) return MergeOutcome::unmatched;
+  if (c.module >= learners_.size()) return MergeOutcome::unmatched;
+  ModuleLearner& l = learners_[c.module];
+  const bool bba = l.kind() == LearnerKind::bba;
+  if (bba != c.bba.has_value() || (!bba && l.rules().action_bits() != c.action_bits)) return MergeOutcome::unmatched;
   const auto& learns = sessions_[session_].learns;
   if (c.module < learns.size() && !learns[c.module]) return MergeOutcome::kept;
-  return merge_classifier(rules, c, rule);
+  return bba ? merge_classifier(l.bba().economy(), c, rule) : merge_classifier(l.rules(), c, rule);
 }
 
 } // namespace dqlcs

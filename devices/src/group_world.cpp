@@ -61,8 +61,8 @@ private:
 
 } // namespace
 
-GroupWorld::GroupWorld(GroupModel model, std::vector<TraceSink*> traces)
-    : model_(std::move(model)), traces_(std::move(traces)), counters_(model_.members.size()),
+GroupWorld::GroupWorld(GroupModel model, std::vector<TraceSink*> traces, TraceSink* bus_trace)
+    : model_(std::move(model)), traces_(std::move(traces)), bus_trace_(bus_trace), counters_(model_.members.size()),
       last_pose_(model_.members.size()), last_estop_(model_.members.size()),
       bus_rng_(model_.members.empty() ? 0 : model_.members.front().seed, "bus"), sharing_(model_.members.size()),
       cycles_(model_.members.size(), 0) {
@@ -95,7 +95,7 @@ std::vector<std::optional<TrialResult>> GroupWorld::run_trial(const std::vector<
   Scheduler sched;
   bus_counters_ = BusCounters{};
   std::fill(sharing_.begin(), sharing_.end(), SharingCounters{});
-  Bus bus(sched, model_.bus, n, bus_rng_, bus_counters_);
+  Bus bus(sched, model_.bus, n, bus_rng_, bus_counters_, Tracer(bus_trace_));
   std::size_t running = 0;
   // The trial ends when the last member has ended its trial and the bus is idle.
   bus.on_idle([&] {
@@ -146,6 +146,7 @@ std::vector<std::optional<TrialResult>> GroupWorld::run_trial(const std::vector<
     out[i] = rigs[i]->result();
   }
   events_ = sched.executed();
+  duration_ = sched.now();
   // The scheduler's events are the group's: counted once, with the first member that ran (so a
   // group of one counts as the robot world does).
   for (std::size_t i = 0; i < n; ++i)

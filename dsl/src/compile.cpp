@@ -185,16 +185,7 @@ public:
     }
     if (s_.bus_loc && !group) d_.error(*s_.bus_loc, "[bus] connects a group: it needs [[robots]] of two or more");
     if (!s_.sharing_loc) return;
-    if (!group) {
-      d_.error(*s_.sharing_loc, "[sharing] is between robots: it needs [[robots]] of two or more");
-      return;
-    }
-    for (const auto& md : m.arch.modules)
-      if (md.learner == LearnerKind::bba)
-        d_.error(*s_.sharing_loc,
-                 fmt::format("[sharing]: module '{}' learns by the bucket brigade; sharing its classifiers is not "
-                             "supported yet (only Q-learning modules share)",
-                             md.name));
+    if (!group) d_.error(*s_.sharing_loc, "[sharing] is between robots: it needs [[robots]] of two or more");
   }
 
   /// A translation that carries the robot, in one execution cycle, more than this fraction of

@@ -187,7 +187,7 @@ namespace {
 /// A learner's side of the exchange on a hand-made list: offers `offers` frames, keeps what it takes.
 struct ListExchange final : ClassifierExchange {
   explicit ListExchange(std::uint32_t module) {
-    for (std::uint32_t k = 0; k < 3; ++k) list.push_back({module, Condition::exact(k, 3), 1, 2, 5.0 + k, 1});
+    for (std::uint32_t k = 0; k < 3; ++k) list.push_back({module, Condition::exact(k, 3), 1, 2, 5.0 + k, 1, {}});
   }
   std::vector<SharedClassifier> offer(std::uint32_t m) const override {
     return {list.begin(), list.begin() + std::min<std::size_t>(m, list.size())};

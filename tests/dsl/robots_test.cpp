@@ -197,10 +197,4 @@ TEST_CASE("dsl: [sharing], [bus] and [measure] errors are located", "[dsl]") {
     const std::string t = kGroup + "[measure]\nrobot = \"z\"\n";
     scenario_should_fail(t, where(t, "\"z\""), "[measure] robot = 'z' is not one of [[robots]] ('a', 'b')");
   }
-  SECTION("sharing a bucket brigade's classifiers") {
-    const std::string t =
-        replace(kGroup, "actions = [\"translation\"]\n", "actions = [\"translation\"]\nlearner = \"bba\"\n") +
-        "[sharing]\nat_trial_end = true\n";
-    scenario_should_fail(t, where(t, "[sharing]"), "learns by the bucket brigade; sharing its classifiers is not");
-  }
 }

@@ -194,11 +194,22 @@ TEST_CASE("bba: with the chaining operator the books balance, its pairs couple, 
   app::install_rules(*back.value, fresh, true);
   CHECK(app::save_rules(m, fresh) == saved);
   CHECK(fresh.learners()[0].bba().economy().ledger() == g);
-  // A ledger from before the chaining column still loads, with no chaining births.
+  // A ledger from before the shared column still loads, with nothing shared.
+  const std::string row = fmt::format(",{},{},{},{},0\n", g.births[1], g.births[2], g.births[3], g.deaths);
+  REQUIRE(g.shared == 0.0);
+  std::string pre_sharing = saved;
+  const std::string head = "cover_detector,cover_effector,genetic,chaining,deaths,shared";
+  pre_sharing.replace(pre_sharing.find(head), head.size(), "cover_detector,cover_effector,genetic,chaining,deaths");
+  REQUIRE(pre_sharing.rfind(row) != std::string::npos);
+  pre_sharing.replace(pre_sharing.rfind(row), row.size(),
+                      fmt::format(",{},{},{},{}\n", g.births[1], g.births[2], g.births[3], g.deaths));
+  const auto before_sharing = app::load_rules(pre_sharing, "pre-sharing.rules", m);
+  for (const auto& err : before_sharing.errors) FAIL(err.to_string());
+  REQUIRE(before_sharing.ok());
+  CHECK(*before_sharing.value->bba.front().ledger == g);
+  // And one from before the chaining column too, with no chaining births.
   std::string old = saved;
-  const std::string head = "cover_detector,cover_effector,genetic,chaining,deaths";
   old.replace(old.find(head), head.size(), "cover_detector,cover_effector,genetic,deaths");
-  const std::string row = fmt::format(",{},{},{},{}\n", g.births[1], g.births[2], g.births[3], g.deaths);
   const auto at = old.rfind(row);
   REQUIRE(at != std::string::npos);
   old.replace(at, row.size(), fmt::format(",{},{},{}\n", g.births[1], g.births[2], g.deaths));

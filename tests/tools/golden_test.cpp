@@ -88,9 +88,13 @@ TEST_CASE("golden: three robots, one down for a span, at seed 7 match tests/gold
   check_golden("examples/gaff_breakdown", 7);
 }
 
+TEST_CASE("golden: three bucket-brigade robots sharing classifiers at seed 7 match tests/golden/gaff_bba", "[golden]") {
+  check_golden("examples/gaff_bba", 7);
+}
+
 TEST_CASE("golden: every group scenario of tests/golden/groups.txt has a golden test", "[golden]") {
   CHECK(test::read_file(std::string(DQLCS_SOURCE_DIR) + "/tests/golden/groups.txt") ==
-        "examples/gaff_three_robots\nexamples/gaff_breakdown\n");
+        "examples/gaff_three_robots\nexamples/gaff_breakdown\nexamples/gaff_bba\n");
 }
 
 TEST_CASE("golden: every scenario of tests/golden/scenarios.txt has a golden test", "[golden]") {

@@ -180,3 +180,28 @@ TEST_CASE("group: in separate arenas without sharing, robot a runs exactly as th
   CHECK(app::rules_csv(m, *shared.members[0].agent, 0) != app::rules_csv(alone, *r.agent, 0));
   CHECK(shared.bus.delivered > 0);
 }
+
+TEST_CASE("group: bucket-brigade robots share their strongest classifiers, and each economy's books balance",
+          "[tools]") {
+  const dsl::ScenarioModel m = shipped("scenarios/examples/gaff_bba.toml", 5);
+  const auto group = app::run_group(m);
+  REQUIRE(group.members.size() == 3);
+  for (const auto& r : group.members) {
+    INFO(r.name);
+    CHECK(r.sharing.offered > 0);
+    CHECK(r.sharing.received == 2 * r.sharing.offered); // two others, nothing lost
+    CHECK(r.sharing.merged > 0);
+    CHECK(r.sharing.unmatched == 0); // every robot lists every rule: each one sent has its match
+    const BucketBrigade& e = r.agent->learners()[0].bba().economy();
+    const auto g = e.ledger();
+    CHECK(g.shared != 0.0);
+    // strength now = start + payoff − taxes − paid for detector messages + born − died + shared
+    const double books = g.start + g.payoff - g.taxes - g.to_detectors + g.born - g.died + g.shared;
+    CHECK(e.total_strength() == Approx(books).epsilon(1e-9));
+  }
+  // The frames are bucket-brigade classifiers': 8 + 4 + (2 + 12) + 8 + 1 + 64 = 99 bits, + 48 overhead.
+  CHECK(group.bus.bytes == group.bus.frames * 19);
+  const std::string summary = app::group_summary_json(m, group, "");
+  CHECK(summary.find("\"learner\": \"bba\", \"economy\"") != std::string::npos);
+  CHECK(summary.find("\"shared\": ") != std::string::npos);
+}

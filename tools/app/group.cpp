@@ -27,6 +27,12 @@ devices::GroupModel group_model(const dsl::ScenarioModel& m) {
 
 GroupRun run_group(const dsl::ScenarioModel& m,
                    const std::function<void(const MemberRun&, const MemberTrial&)>& on_trial) {
+  GroupHooks hooks;
+  hooks.on_trial = on_trial;
+  return run_group(m, hooks);
+}
+
+GroupRun run_group(const dsl::ScenarioModel& m, const GroupHooks& hooks) {
   GroupRun group;
   std::vector<MemberRun>& runs = group.members;
   for (std::size_t i = 0; i < m.robots.size(); ++i) {
@@ -36,7 +42,7 @@ GroupRun run_group(const dsl::ScenarioModel& m,
   }
   std::vector<ClassifierExchange*> exchanges;
   for (auto& r : runs) exchanges.push_back(r.agent.get());
-  devices::GroupWorld world(group_model(m));
+  devices::GroupWorld world(group_model(m), hooks.traces, hooks.bus_trace);
   std::vector<std::uint32_t> done(runs.size(), 0);
   std::uint32_t session = 0;
   for (std::uint32_t g = 1; g <= m.plan.trials(); ++g) {
@@ -58,8 +64,10 @@ GroupRun run_group(const dsl::ScenarioModel& m,
       runs[i].counters += world.last_counters(i);
       runs[i].sharing += t.sharing;
       runs[i].trials.push_back(t);
-      if (on_trial) on_trial(runs[i], runs[i].trials.back());
+      if (hooks.on_trial) hooks.on_trial(runs[i], runs[i].trials.back());
     }
+    if (hooks.on_group_trial) hooks.on_group_trial(g, world.last_duration());
+    if (hooks.stop && hooks.stop()) break;
   }
   return group;
 }
@@ -118,12 +126,12 @@ std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& grou
         "{}\n    {{\"name\": {}, \"seed\": {}, \"down\": {}, \"trials\": {}, "
         "\"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}}}, \"mean_cycles\": {}, "
         "\"mean_cycles_first_10\": {}, \"mean_cycles_last_10\": {}, \"sharing\": {{\"offered\": {}, \"received\": {}, "
-        "\"merged\": {}, \"kept\": {}, \"unmatched\": {}}}, \"link\": {}}}",
+        "\"merged\": {}, \"kept\": {}, \"unmatched\": {}}}, \"modules\": [{}], \"link\": {}}}",
         i == 0 ? "" : ",", json_string(r.name), r.seed,
         down ? fmt::format("{{\"from_trial\": {}, \"to_trial\": {}}}", down->first, down->second) : "null", n, o[0],
         o[1], o[2], o[3], json_number(mean_of(0, n)), json_number(mean_of(0, k10)), json_number(mean_of(n - k10, n)),
         r.sharing.offered, r.sharing.received, r.sharing.merged, r.sharing.kept, r.sharing.unmatched,
-        counters_json(r.counters));
+        modules_json(m, *r.agent), counters_json(r.counters));
   }
   const auto& sh = m.sharing;
   const std::string sharing = sh.on()

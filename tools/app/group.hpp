@@ -47,7 +47,19 @@ struct GroupRun {
 /// Member i's world description: the scenario's robot at the member's starts, seeded by it.
 devices::GroupModel group_model(const dsl::ScenarioModel& m);
 
-/// Runs every group trial of the plan; `on_trial` sees each robot's trial as the group trial ends.
+/// What a caller of run_group sees of the run, and may record.
+struct GroupHooks {
+  std::function<void(const MemberRun&, const MemberTrial&)> on_trial; ///< each robot's trial, as its group trial ends
+  /// After each group trial (and its robots' on_trial): its number and its length on its clock.
+  std::function<void(std::uint32_t group_trial, SimTime duration)> on_group_trial;
+  std::function<bool()> stop;              ///< asked after each group trial: true ends the run there
+  std::vector<devices::TraceSink*> traces; ///< per robot (missing: none)
+  devices::TraceSink* bus_trace = nullptr; ///< the bus's frames
+};
+
+/// Runs every group trial of the plan (until hooks.stop says so).
+GroupRun run_group(const dsl::ScenarioModel& m, const GroupHooks& hooks);
+/// `on_trial` sees each robot's trial as the group trial ends.
 GroupRun run_group(const dsl::ScenarioModel& m,
                    const std::function<void(const MemberRun&, const MemberTrial&)>& on_trial = {});
 

@@ -21,8 +21,11 @@ constexpr std::string_view kVersion = "# dqlcs-rules 1";
 constexpr std::string_view kHeader = "module,classifier,condition,action,q,visits";
 constexpr std::string_view kBbaHeader = "module,learner,classifier,condition,action,tag,strength,wins,born";
 constexpr std::string_view kLedgerHeader = "module,learner,ticks,start,payoff,taxes,to_detectors,born,died,"
-                                           "cover_detector,cover_effector,genetic,chaining,deaths";
-/// The ledger as files from before the chaining operator have it (no chaining births).
+                                           "cover_detector,cover_effector,genetic,chaining,deaths,shared";
+/// The ledger as files from before sharing have it (no shared strength: 0).
+constexpr std::string_view kPreSharingLedgerHeader = "module,learner,ticks,start,payoff,taxes,to_detectors,born,died,"
+                                                     "cover_detector,cover_effector,genetic,chaining,deaths";
+/// The ledger as files from before the chaining operator have it (no chaining births either).
 constexpr std::string_view kOldLedgerHeader =
     "module,learner,ticks,start,payoff,taxes,to_detectors,born,died,cover_detector,cover_effector,genetic,deaths";
 
@@ -79,9 +82,9 @@ std::string save_rules(const dsl::ScenarioModel& m, const DqlcsAgent& agent) {
                            c.external ? "external" : "internal", c.strength, c.wins, c.born);
       }
       const auto g = e.ledger();
-      ledger +=
-          fmt::format("{},bba,{},{},{},{},{},{},{},{},{},{},{},{}\n", name, g.ticks, g.start, g.payoff, g.taxes,
-                      g.to_detectors, g.born, g.died, g.births[0], g.births[1], g.births[2], g.births[3], g.deaths);
+      ledger += fmt::format("{},bba,{},{},{},{},{},{},{},{},{},{},{},{},{}\n", name, g.ticks, g.start, g.payoff,
+                            g.taxes, g.to_detectors, g.born, g.died, g.births[0], g.births[1], g.births[2], g.births[3],
+                            g.deaths, g.shared);
       continue;
     }
     const RuleBase& rb = l.rules();
@@ -182,17 +185,20 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
     if (!real(f, 6, c.strength, true) || !whole(f, 7, c.wins) || !whole(f, 8, c.born)) return;
     list.push_back(std::move(c));
   };
-  const auto read_ledger_row = [&](const Fields& f, BucketBrigade::Ledger& g, bool old) {
+  const auto read_ledger_row = [&](const Fields& f, BucketBrigade::Ledger& g, std::string_view head) {
+    const bool old = head == kOldLedgerHeader;
     const std::size_t deaths = old ? 12 : 13;
     (void)(whole(f, 2, g.ticks) && real(f, 3, g.start, true) && real(f, 4, g.payoff, false) &&
            real(f, 5, g.taxes, true) && real(f, 6, g.to_detectors, true) && real(f, 7, g.born, true) &&
            real(f, 8, g.died, true) && whole(f, 9, g.births[0]) && whole(f, 10, g.births[1]) &&
-           whole(f, 11, g.births[2]) && (old || whole(f, 12, g.births[3])) && whole(f, deaths, g.deaths));
+           whole(f, 11, g.births[2]) && (old || whole(f, 12, g.births[3])) && whole(f, deaths, g.deaths) &&
+           (head != kLedgerHeader || real(f, 14, g.shared, false)));
   };
   std::map<std::uint32_t, std::set<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>>> seen; // care, bits, action
   std::istringstream in{std::string(text)};
   std::string line;
-  bool header = false, old_ledger = false;
+  bool header = false;
+  std::string_view ledger_head = kLedgerHeader; // which of the ledger's headers the file has
   while (std::getline(in, line)) {
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -204,9 +210,13 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
       continue;
     }
     if (line.empty() || line[0] == '#') continue;
-    if (line == kHeader || line == kBbaHeader || line == kLedgerHeader || line == kOldLedgerHeader) {
+    if (line == kHeader || line == kBbaHeader || line == kLedgerHeader || line == kPreSharingLedgerHeader ||
+        line == kOldLedgerHeader) {
       table = line == kHeader ? Table::qlcs : line == kBbaHeader ? Table::bba : Table::ledger;
-      old_ledger = line == kOldLedgerHeader;
+      if (table == Table::ledger)
+        ledger_head = line == kLedgerHeader   ? kLedgerHeader
+            : line == kPreSharingLedgerHeader ? kPreSharingLedgerHeader
+                                              : kOldLedgerHeader;
       header = true;
       continue;
     }
@@ -217,10 +227,7 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
       continue;
     }
     const auto f = csv_fields(line);
-    const std::string_view head = table == Table::qlcs ? kHeader
-        : table == Table::bba                          ? kBbaHeader
-        : old_ledger                                   ? kOldLedgerHeader
-                                                       : kLedgerHeader;
+    const std::string_view head = table == Table::qlcs ? kHeader : table == Table::bba ? kBbaHeader : ledger_head;
     const std::size_t fields = static_cast<std::size_t>(std::count(head.begin(), head.end(), ',')) + 1;
     if (f.size() != fields) {
       error(n, 0, fmt::format("a row has {} fields ({}), not {}", fields, head, f.size()));
@@ -258,7 +265,7 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
         return;
       }
       if (table == Table::ledger) {
-        read_ledger_row(f, ledgers[*u], old_ledger);
+        read_ledger_row(f, ledgers[*u], ledger_head);
         return;
       }
       const std::uint8_t cbits = m.arch.condition_bits(*u);

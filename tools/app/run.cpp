@@ -488,6 +488,35 @@ double mean_cycles_last(const dsl::ScenarioModel& m, const std::vector<TrialReco
   return mean_cycles(t, last + 1 > first + n ? last + 1 - n : first, last);
 }
 
+std::string modules_json(const dsl::ScenarioModel& m, const DqlcsAgent& agent) {
+  std::string modules;
+  for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u) {
+    const ModuleLearner& l = agent.learners()[u];
+    const bool bba = l.kind() == LearnerKind::bba;
+    modules += fmt::format("{}{{\"name\": {}, \"classifiers\": {}, \"condition_bits\": {}, \"action_bits\": {}",
+                           u == 0 ? "" : ", ", json_string(m.arch.modules[u].name),
+                           bba ? l.bba().economy().classifiers().size() : l.rules().size(), m.arch.condition_bits(u),
+                           m.arch.modules[u].output_bits);
+    if (bba) {
+      // The economy's books (§3.6): strength now = start + payoff − taxes − what was paid for
+      // detector messages + births − deaths + what sharing brought in (the bucket brigade's
+      // payments are transfers).
+      const BucketBrigade& e = l.bba().economy();
+      const auto g = e.ledger();
+      modules += fmt::format(
+          ", \"learner\": \"bba\", \"economy\": {{\"ticks\": {}, \"strength_start\": {}, \"strength_end\": {}, "
+          "\"payoff\": {}, \"taxes\": {}, \"paid_for_detector_messages\": {}, \"born\": {}, \"died\": {}, "
+          "\"shared\": {}, \"births\": {{\"cover_detector\": {}, \"cover_effector\": {}, \"genetic\": {}, "
+          "\"chaining\": {}}}, \"deaths\": {}}}",
+          g.ticks, json_number(g.start), json_number(e.total_strength()), json_number(g.payoff), json_number(g.taxes),
+          json_number(g.to_detectors), json_number(g.born), json_number(g.died), json_number(g.shared), g.births[0],
+          g.births[1], g.births[2], g.births[3], g.deaths);
+    }
+    modules += "}";
+  }
+  return modules;
+}
+
 std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool expert) {
   std::uint32_t goal = 0, timeout = 0, estop = 0, link_failure = 0;
   SimTime total{};
@@ -522,30 +551,7 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
                             mean_cycles(r.trials, first + b.first - 1, first + b.last - 1));
     }
   }
-  std::string modules;
-  for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u) {
-    const ModuleLearner& l = r.agent->learners()[u];
-    const bool bba = l.kind() == LearnerKind::bba;
-    modules += fmt::format("{}{{\"name\": {}, \"classifiers\": {}, \"condition_bits\": {}, \"action_bits\": {}",
-                           u == 0 ? "" : ", ", json_string(m.arch.modules[u].name),
-                           bba ? l.bba().economy().classifiers().size() : l.rules().size(), m.arch.condition_bits(u),
-                           m.arch.modules[u].output_bits);
-    if (bba) {
-      // The economy's books (§3.6): strength now = start + payoff − taxes − what was paid for
-      // detector messages + births − deaths (the bucket brigade's payments are transfers).
-      const BucketBrigade& e = l.bba().economy();
-      const auto g = e.ledger();
-      modules += fmt::format(
-          ", \"learner\": \"bba\", \"economy\": {{\"ticks\": {}, \"strength_start\": {}, \"strength_end\": {}, "
-          "\"payoff\": {}, \"taxes\": {}, \"paid_for_detector_messages\": {}, \"born\": {}, \"died\": {}, "
-          "\"births\": {{\"cover_detector\": {}, \"cover_effector\": {}, \"genetic\": {}, \"chaining\": {}}}, "
-          "\"deaths\": {}}}",
-          g.ticks, json_number(g.start), json_number(e.total_strength()), json_number(g.payoff), json_number(g.taxes),
-          json_number(g.to_detectors), json_number(g.born), json_number(g.died), g.births[0], g.births[1], g.births[2],
-          g.births[3], g.deaths);
-    }
-    modules += "}";
-  }
+  const std::string modules = modules_json(m, *r.agent);
   return fmt::format("{{\n"
                      "  \"format\": \"dqlcs-summary/3\",\n"
                      "  \"tool\": {},\n"

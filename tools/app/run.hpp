@@ -127,6 +127,8 @@ std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std:
 /// Cycles a trial, a 10-trial running mean, timeouts, E-stops and link failures marked, sessions divided.
 std::string learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials);
 std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool expert);
+/// summary.json's "modules": each module's classifiers and shape, and a bucket brigade's books.
+std::string modules_json(const dsl::ScenarioModel& m, const DqlcsAgent& agent);
 
 /// The files `dqlcs run` writes, in order: trials.csv, one rules-<module>.csv per module,
 /// summary.json, learning-curve.svg and, when the run recorded them, trajectory.csv, path.csv and

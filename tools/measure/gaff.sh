@@ -14,9 +14,12 @@
 #    arena without sharing vs with sharing, criterion.
 # 4. Does one robot down slow the others? Robots a and c over seeds 1-300, gaff_three_robots vs
 #    gaff_breakdown: criterion and last 20.
-# The bucket brigade in the group is not measured: sharing its classifiers is not supported yet
-# (a [sharing] scenario with a bba module is refused).
-# About 25 minutes on two cores.
+# 5. BBA vs Q in the group (Gaff's system used the bucket brigade; "a later attempt to add
+#    Q-learning ... failed to produce significant improvements"): robot a over seeds 1-1000,
+#    gaff_three_robots (QLCS) vs gaff_bba (the bucket brigade of bba_monolithic), both sharing.
+# 6. The bucket brigade's group over seeds 1-300: without vs with sharing; alone
+#    (bba_monolithic) vs the group with sharing.
+# About 45 minutes on two cores.
 # Usage: tools/measure/gaff.sh [DQLCS] [SEEDS] [SMALL_SEEDS]   (defaults: build/release/tools/dqlcs, 1-1000, 1-300)
 set -eu
 dqlcs=${1:-build/release/tools/dqlcs}
@@ -44,4 +47,14 @@ for robot in a c; do
     "$dqlcs" compare "$g@measure.robot=$robot" "$bd@measure.robot=$robot" --seeds "$small" --metric "$metric" \
       2>/dev/null
   done
+done
+echo "== 5. robot a: the QLCS group vs the bucket brigade's group, both sharing (seeds $seeds)"
+bba=scenarios/examples/gaff_bba.toml
+for metric in criterion last20 goal_rate; do
+  "$dqlcs" compare "$g" "$bba" --seeds "$seeds" --metric "$metric" 2>/dev/null
+done
+echo "== 6. robot a, the bucket brigade: alone, the group without sharing, the group with sharing (seeds $small)"
+for metric in criterion last20; do
+  "$dqlcs" compare scenarios/examples/bba_monolithic.toml "$bba@sharing.at_trial_end=false" "$bba" --seeds "$small" \
+    --metric "$metric" 2>/dev/null
 done

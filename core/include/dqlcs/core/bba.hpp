@@ -27,7 +27,8 @@
 // Every amount of a tick is computed from the strengths at its start, S(t−1), so the order of
 // the payments does not matter, and each classifier's account is kept: over any run, the total
 // change of strength is the payoff minus the taxes minus what was paid for detector messages
-// (the payments between classifiers are transfers).
+// (the payments between classifiers are transfers), plus what sharing brought in (a group's
+// merges, sharing.hpp).
 #include "dqlcs/core/classifier.hpp"
 
 #include <cstdint>
@@ -179,11 +180,19 @@ public:
   [[nodiscard]] double total_paid_to_detectors() const { return to_detectors_total_; }
   [[nodiscard]] double total_born() const { return born_total_; }
   [[nodiscard]] double total_died() const { return died_total_; }
+  /// The strength other robots' classifiers brought in by merges (§4.2.1; negative when a merge
+  /// lowered a strength): the books then read start + payoff − taxes − to_detectors + born − died
+  /// + shared.
+  [[nodiscard]] double total_shared() const { return shared_total_; }
+  /// Between ticks: classifier `i` (0-based) takes strength `s` from a classifier another robot
+  /// sent (sharing.hpp); the change goes to the books as shared.
+  void receive_strength(std::uint32_t i, double s);
   /// Everything of the economy a run carries across trials besides the list (for a checkpoint).
   struct Ledger {
     std::uint64_t ticks = 0;
     double start = 0.0; ///< the list's total strength when the economy began
     double payoff = 0.0, taxes = 0.0, to_detectors = 0.0, born = 0.0, died = 0.0;
+    double shared = 0.0;                    ///< total_shared()
     std::uint64_t births[4] = {0, 0, 0, 0}; ///< by BbaBirth::By
     std::uint64_t deaths = 0;
     bool operator==(const Ledger&) const = default;
@@ -228,6 +237,7 @@ private:
   std::uint64_t ticks_ = 0;
   double start_total_ = 0.0;
   double payoff_total_ = 0.0, taxes_total_ = 0.0, to_detectors_total_ = 0.0, born_total_ = 0.0, died_total_ = 0.0;
+  double shared_total_ = 0.0;
   std::uint64_t births_[4] = {0, 0, 0, 0};
   std::uint64_t deaths_ = 0;
 };

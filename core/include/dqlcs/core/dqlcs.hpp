@@ -106,9 +106,10 @@ public:
   /// trials they and the rule bases are all the agent carries from one trial to the next.
   NamedStreams random_streams();
 
-  /// Gaff's DLCS (§4.2.1, sharing.hpp): up to `m` best classifiers of each Q-learning module.
+  /// Gaff's DLCS (§4.2.1, sharing.hpp): up to `m` best classifiers of each module, the lowest Q
+  /// of a Q-learning module's, the strongest of a bucket brigade's.
   [[nodiscard]] std::vector<SharedClassifier> offer(std::uint32_t m) const override;
-  /// Merges into module c.module when it is a Q-learning module of the same shape that learns in
+  /// Merges into module c.module when it is a module of the same learner and shape that learns in
   /// the session; a module that does not learn now keeps its list (kept).
   MergeOutcome take(const SharedClassifier& c, MergeRule rule) override;
 

@@ -4,15 +4,19 @@
 // receiver merges each one it is handed into its own list by a declared rule. Here the learner's
 // side: what is offered, and the merge on hand-made rule bases alike; the bus that carries them
 // is a device (devices/bus.hpp).
+#include "dqlcs/core/bba.hpp"
 #include "dqlcs/core/classifier.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace dqlcs {
 
 /// How a receiver merges a classifier it is sent into the classifier of the same condition and
 /// action in its own list (ours: Gaff's rule is not given in the thesis).
+/// A bucket-brigade classifier's "better" is a higher strength, and "unvisited" one that has never
+/// won a bid.
 enum class MergeRule : std::uint8_t {
   replace_if_better, ///< take the sender's Q when it is lower (or ours is unvisited)
   average,           ///< Q := the mean of ours and the sender's (the sender's, when ours is unvisited)
@@ -20,7 +24,18 @@ enum class MergeRule : std::uint8_t {
 };
 const char* merge_rule_name(MergeRule r);
 
-/// One classifier on the bus: a QLCS module's classifier, by module index.
+/// A bucket-brigade module's classifier on the bus (§3.5): every condition with its tag, the
+/// action and its tag, and the strength in place of a Q.
+struct SharedBbaClassifier {
+  std::vector<BbaCondition> conditions;
+  Condition action;
+  bool external = true;
+  double strength = 0.0;
+  std::uint64_t wins = 0; ///< the sender's bids won (not sent: for choosing the best)
+};
+
+/// One classifier on the bus, by module index: a QLCS module's (condition, action, q), or with
+/// `bba` set a bucket-brigade module's (then condition, action and q are unused).
 struct SharedClassifier {
   std::uint32_t module = 0;
   Condition condition;
@@ -28,9 +43,12 @@ struct SharedClassifier {
   std::uint8_t action_bits = 0;
   double q = 0.0;           ///< the sender's Q-value (cost to go)
   std::uint64_t visits = 0; ///< the sender's updates of it (not sent: for choosing the best)
+  std::optional<SharedBbaClassifier> bba;
   /// Its size serialised in a frame: 8 bits of module, 2 a condition position ('0', '1', '#'),
-  /// the action bits and a 64-bit Q.
-  [[nodiscard]] std::uint32_t payload_bits() const { return 8U + 2U * condition.length + action_bits + 64U; }
+  /// the action bits and a 64-bit Q. A bucket-brigade classifier: 8 bits of module, 4 of the
+  /// condition count, each condition's 2 tag bits and 2 a position, 2 an action position, 1 bit
+  /// of action tag and a 64-bit strength.
+  [[nodiscard]] std::uint32_t payload_bits() const;
 };
 
 /// What a merge did to the receiver's list.
@@ -58,6 +76,19 @@ std::vector<SharedClassifier> best_classifiers(const RuleBase& rules, std::uint3
 /// The receiver's visits are left as they are: a classifier merged into but never updated here
 /// stays unvisited, so it is not offered on (no echo of a rule back over the bus).
 MergeOutcome merge_classifier(RuleBase& rules, const SharedClassifier& c, MergeRule rule);
+
+/// The `m` strongest classifiers of a bucket brigade's list for module `module` among those that
+/// have won a bid (a strength never tested is its initial value), first on ties.
+std::vector<SharedClassifier> best_classifiers(const BucketBrigade& economy, std::uint32_t module, std::uint32_t m);
+
+/// Merges `c` (c.bba set) into the classifier of the list with the same conditions (tags
+/// included), action and action tag, by `rule`; the change of strength goes to the economy's
+/// books (BucketBrigade::receive_strength). Wins are left as they are, as visits are.
+MergeOutcome merge_classifier(BucketBrigade& economy, const SharedClassifier& c, MergeRule rule);
+
+/// The value `rule` merges to from `ours` and the sender's `theirs`: `fresh` when ours was never
+/// learned (unvisited, never won), `theirs_better` when theirs is the better value.
+double merged_value(MergeRule rule, double ours, double theirs, bool fresh, bool theirs_better);
 
 /// A learner that takes part in the exchange (DqlcsAgent).
 class ClassifierExchange {

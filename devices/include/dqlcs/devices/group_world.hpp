@@ -44,8 +44,8 @@ struct GroupModel {
 
 class GroupWorld {
 public:
-  /// `traces`: one sink per member (nullptr or missing: none).
-  explicit GroupWorld(GroupModel model, std::vector<TraceSink*> traces = {});
+  /// `traces`: one sink per member (nullptr or missing: none); `bus_trace`: the bus's frames.
+  explicit GroupWorld(GroupModel model, std::vector<TraceSink*> traces = {}, TraceSink* bus_trace = nullptr);
   ~GroupWorld();
   GroupWorld(const GroupWorld&) = delete;
   GroupWorld& operator=(const GroupWorld&) = delete;
@@ -67,6 +67,9 @@ public:
   [[nodiscard]] const std::optional<EstopContact>& last_estop(std::size_t i) const { return last_estop_[i]; }
   /// Events the last group trial's scheduler ran.
   [[nodiscard]] std::uint64_t last_events() const { return events_; }
+  /// The last group trial's length on its clock: from 0 to the end of its last event (the last
+  /// member's end or the bus's last frame), or trial_limit.
+  [[nodiscard]] SimTime last_duration() const { return duration_; }
   /// What the bus carried in the last group trial, and what member i shared and took in it (none
   /// when it was down).
   [[nodiscard]] const BusCounters& last_bus() const { return bus_counters_; }
@@ -78,11 +81,13 @@ public:
 private:
   GroupModel model_;
   std::vector<TraceSink*> traces_;
+  TraceSink* bus_trace_ = nullptr;
   std::vector<std::unique_ptr<RobotStreams>> streams_;
   std::vector<LinkCounters> counters_;
   std::vector<Pose> last_pose_;
   std::vector<std::optional<EstopContact>> last_estop_;
   std::uint64_t events_ = 0;
+  SimTime duration_{};
   RngStream bus_rng_;
   BusCounters bus_counters_;
   std::vector<SharingCounters> sharing_;
