@@ -49,7 +49,8 @@ constexpr int kFailure = 1;
 constexpr int kBadInput = 2;
 
 /// Loads a scenario, with `--set KEY=VALUE` overrides; prints every error. A group of robots
-/// ([[robots]], group.hpp) is an error unless `group_ok`: only check and run take one so far.
+/// ([[robots]], group.hpp) is an error unless `group_ok`: only check, run, sweep, compare and
+/// timing take one so far.
 std::optional<dqlcs::dsl::ScenarioModel> load(const std::string& path, const std::vector<std::string>& sets = {},
                                               bool group_ok = false) {
   std::vector<dqlcs::dsl::Override> overrides;
@@ -90,8 +91,8 @@ std::optional<dqlcs::dsl::ScenarioModel> load(const std::string& path, const std
   }
   for (const auto& w : r.value->warnings) std::cerr << w.to_string() << '\n';
   if (!group_ok && !r.value->robots.empty()) {
-    std::cerr << fmt::format("{}: error: a group of {} robots ([[robots]]) runs with dqlcs run; this command takes "
-                             "one robot so far\n",
+    std::cerr << fmt::format("{}: error: a group of {} robots ([[robots]]) runs with dqlcs check, run, sweep, "
+                             "compare and timing; this command takes one robot so far\n",
                              path, r.value->robots.size());
     return std::nullopt;
   }
@@ -463,8 +464,14 @@ int timing(const TimingArgs& a) {
         return kBadInput;
       }
     }
-    auto model = load(a.scenario, a.sets);
+    auto model = load(a.scenario, a.sets, true);
     if (!model) return kBadInput;
+    if (!model->robots.empty()) {
+      std::cerr << fmt::format("dqlcs timing: error: {} is a group of {} robots ([[robots]]); --vary sweeps one "
+                               "robot's cycle so far (time the group without --vary)\n",
+                               a.scenario, model->robots.size());
+      return kBadInput;
+    }
     dqlcs::app::WhatIfSettings ws;
     for (const auto& text : a.sets) ws.sets.push_back(*dqlcs::dsl::parse_override(text)); // load() checked them
     if (!a.seeds.empty()) {
@@ -498,9 +505,19 @@ int timing(const TimingArgs& a) {
     std::cerr << "dqlcs timing: error: --seeds goes with --vary; one timing run takes one --seed\n";
     return kBadInput;
   }
-  auto model = load(a.scenario, a.sets);
+  auto model = load(a.scenario, a.sets, true);
   if (!model) return kBadInput;
   if (a.seed) model->set_seed(*a.seed);
+  if (!model->robots.empty()) { // a group: each robot's cycle, and the bus
+    const dqlcs::app::GroupTimingRun run = dqlcs::app::run_group_timing(*model, a.cycles, !a.trace.empty());
+    std::cout << dqlcs::app::format_group_report(run.report, format);
+    if (!a.trace.empty()) {
+      dqlcs::app::write_file_atomically(a.trace, dqlcs::app::chrome_trace_json(run, *model));
+      if (format == dqlcs::app::Format::text)
+        std::cout << "wrote " << a.trace << " (open it in ui.perfetto.dev or chrome://tracing)\n";
+    }
+    return kOk;
+  }
   const dqlcs::app::TimingRun run = dqlcs::app::run_timing(*model, a.cycles, !a.trace.empty());
   std::cout << dqlcs::app::format_report(run.report, format);
   if (!a.trace.empty()) {
@@ -1373,7 +1390,9 @@ int main(int argc, char** argv) {
 
   TimingArgs ta;
   auto* timing_cmd = app.add_subcommand(
-      "timing", "Time the command computer's execution cycle: per-phase table, critical path, closed-form check");
+      "timing",
+      "Time the command computer's execution cycle: per-phase table, critical path, closed-form check; for "
+      "a group ([[robots]]) each robot's cycle and the bus's frames");
   timing_cmd->add_option("scenario", ta.scenario, "Scenario file (TOML)")->type_name("FILE")->required();
   timing_cmd->add_option("--seed", ta.seed, "Seed of every random stream (default: the scenario's)")->check(kSeedRange);
   timing_cmd

@@ -46,6 +46,28 @@ const WorldMap& Arena::view(std::size_t i, SimTime now) {
   return v;
 }
 
+std::uint32_t Arena::trace_object(const WorldMap& view, std::size_t object) const {
+  const std::size_t beacons = map_.beacons.size(), circles = map_.circles.size();
+  const std::size_t count = beacons + circles + map_.walls.size();
+  const auto robot = [&](const std::string& name) {
+    std::size_t j = 0;
+    while (j < bodies_.size() && bodies_[j].name != name) ++j;
+    return static_cast<std::uint32_t>(count + j);
+  };
+  if (object < view.beacons.size())
+    return object < beacons ? static_cast<std::uint32_t>(object) : robot(view.beacons[object].name);
+  object -= view.beacons.size();
+  if (object < view.circles.size())
+    return object < circles ? static_cast<std::uint32_t>(beacons + object) : robot(view.circles[object].name);
+  return static_cast<std::uint32_t>(beacons + circles + object - view.circles.size());
+}
+
+std::string group_object_name(const WorldMap& map, const std::vector<std::string>& robots, std::size_t object) {
+  const std::size_t count = map.beacons.size() + map.circles.size() + map.walls.size();
+  if (object < count) return object_name(map, object);
+  return object - count < robots.size() ? "robot " + robots[object - count] : std::string();
+}
+
 void Arena::moved(std::size_t i) {
   for (std::size_t j = 0; j < watchers_.size(); ++j)
     if (j != i && watchers_[j] != nullptr) watchers_[j]->on_neighbour_moved();

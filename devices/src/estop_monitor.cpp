@@ -59,7 +59,7 @@ void EstopMonitor::on_event(std::uint32_t kind, std::uint64_t generation) {
                  .x_m = p.position.x(),
                  .y_m = p.position.y(),
                  .heading_rad = p.heading_rad,
-                 .object = static_cast<std::uint32_t>(object)});
+                 .object = arena_ != nullptr ? arena_->trace_object(map, object) : static_cast<std::uint32_t>(object)});
   line_.estop_interrupt();
 }
 

@@ -274,3 +274,110 @@ TEST_CASE("timing: analysed a trial at a time, a run reports exactly what its wh
     CHECK(app::run_timing(*m, std::nullopt).trace.events().empty());
   }
 }
+
+TEST_CASE("timing: a group's robots are each analysed on the group's clock, and the bus's frames are timed",
+          "[tools]") {
+  const auto m = test::shipped("scenarios/examples/gaff_three_robots.toml", 7);
+  const auto run = app::run_group_timing(m, 200);
+  const auto& r = run.report;
+  REQUIRE(r.robots == std::vector<std::string>{"a", "b", "c"});
+  REQUIRE(r.reports.size() == 3);
+  CHECK(r.group_trials < 100); // --cycles stopped it
+  for (std::size_t i = 0; i < 3; ++i) {
+    INFO(r.robots[i]);
+    const auto& t = r.reports[i];
+    CHECK(t.seed == m.member_seed(i));
+    CHECK(t.trials == r.group_trials); // every robot up in every group trial
+    CHECK(t.action_cycles > 0);
+    CHECK(t.analytic_max_difference <= t.modem_char); // the closed form holds for each robot
+    CHECK(t.sim_time_s <= r.sim_time_s);
+    double shares = 0.0;
+    for (const auto& p : t.phases) shares += p.share;
+    CHECK(shares + t.idle.seconds() / (t.cycle_mean_s * static_cast<double>(t.action_cycles)) == Approx(1.0));
+  }
+  CHECK(std::max({r.reports[0].counters.cycles, r.reports[1].counters.cycles, r.reports[2].counters.cycles}) >= 200);
+  // Priority access, no loss: every frame holds the medium its frame time, one at a time.
+  const auto& b = r.bus;
+  CHECK(b.frames == b.counters.frames);
+  CHECK(b.counters.delivered == b.frames);
+  CHECK(b.frames > 0);
+  const SimTime frame = m.bus.frame_time(8 + 2 * 6 + 4 + 64);
+  CHECK(b.frame_min == frame);
+  CHECK(b.frame_max == frame);
+  CHECK(b.busy.ns() == static_cast<std::int64_t>(b.frames) * frame.ns());
+  CHECK(b.utilisation == Approx(b.busy.seconds() / r.sim_time_s));
+  // The tables: a csv row per robot's phase and one for the bus; json that parses.
+  const std::string csv = app::format_group_report(r, app::Format::csv);
+  CHECK(csv.rfind("robot,phase,track,cycles,min_ms,median_ms,max_ms,share,critical\na,request,", 0) == 0);
+  CHECK(csv.find("\nbus,frame,bus,") != std::string::npos);
+  const test::Json doc = test::JsonParser(app::format_group_report(r, app::Format::json)).parse();
+  CHECK(doc.at("format").str() == "dqlcs-group-timing/1");
+  CHECK(doc.at("robots").array().size() == 3);
+  CHECK(doc.at("bus").at("frames").num() == static_cast<double>(b.frames));
+}
+
+TEST_CASE("timing: in separate rooms without sharing, robot a's cycle is the robot alone's", "[tools]") {
+  auto group = test::shipped("scenarios/examples/gaff_three_robots.toml", 7,
+                             {{"group.arena", "separate"}, {"sharing.at_trial_end", "false"}});
+  const auto alone = test::shipped("scenarios/thesis/monolithic.toml", 7);
+  const auto g = app::run_group_timing(group, 150).report.reports[0];
+  const auto a = app::run_timing(alone, std::nullopt).report;
+  // The same trials, cycles and phases; only the clock differs (a group trial lasts as long as its
+  // slowest robot).
+  REQUIRE(g.trials < a.trials);
+  const auto b = app::run_timing(alone, g.counters.cycles).report;
+  CHECK(g.trials == b.trials);
+  CHECK(g.action_cycles == b.action_cycles);
+  CHECK(g.cycle_median == b.cycle_median);
+  CHECK(g.cycle_mean_s == b.cycle_mean_s);
+  REQUIRE(g.phases.size() == b.phases.size());
+  for (std::size_t i = 0; i < g.phases.size(); ++i) {
+    CHECK(g.phases[i].name == b.phases[i].name);
+    CHECK(g.phases[i].median == b.phases[i].median);
+    CHECK(g.phases[i].share == b.phases[i].share);
+  }
+  CHECK(g.sim_time_s >= b.sim_time_s);
+}
+
+TEST_CASE("timing: a group's trace has a process per robot and one for the bus, whose frames name their sender",
+          "[tools]") {
+  const auto m = test::shipped("scenarios/examples/gaff_three_robots.toml", 7);
+  const auto run = app::run_group_timing(m, 200, true);
+  const test::Json doc = test::JsonParser(app::chrome_trace_json(run, m)).parse();
+  std::map<double, std::string> process;
+  std::size_t frames = 0, robot_events = 0, robot_estops = 0;
+  for (const auto& e : doc.at("traceEvents").array())
+    if (e.at("ph").str() == "M" && e.at("name").str() == "process_name")
+      process[e.at("pid").num()] = e.at("args").at("name").str();
+  CHECK(process == std::map<double, std::string>{{1, "robot a"}, {2, "robot b"}, {3, "robot c"}, {4, "bus"}});
+  for (const auto& e : doc.at("traceEvents").array()) {
+    if (e.at("ph").str() == "i" && e.at("name").str() == "E-stop") {
+      // What it came close to: a map object, or another robot by name (robots a and b meet at 185 s).
+      const std::string object = e.at("args").at("object").str();
+      CHECK_FALSE(object.empty());
+      CHECK(object != "robot " + process[e.at("pid").num()].substr(6));
+      robot_estops += object.rfind("robot ", 0) == 0;
+    }
+    if (e.at("ph").str() != "X") continue;
+    if (e.at("pid").num() == 4) {
+      CHECK(e.at("name").str().rfind("frame from robot ", 0) == 0);
+      ++frames;
+    } else {
+      CHECK(e.at("cat").str() != "bus");
+      ++robot_events;
+    }
+  }
+  CHECK(frames == run.report.bus.frames);
+  CHECK(robot_events > 0);
+  CHECK(robot_estops >= 2); // both robots of a meeting trip, each naming the other
+}
+
+TEST_CASE("timing: a robot that is down records nothing in its down trials", "[tools]") {
+  const auto m = test::shipped("scenarios/examples/gaff_three_robots.toml", 7,
+                               {{"robots.b.down.from_trial", "2"}, {"robots.b.down.to_trial", "3"}});
+  const auto r = app::run_group_timing(m, 150).report;
+  REQUIRE(r.group_trials > 3);
+  CHECK(r.reports[0].trials == r.group_trials);
+  CHECK(r.reports[1].trials == r.group_trials - 2);
+  CHECK(r.reports[1].analytic_max_difference <= r.reports[1].modem_char);
+}

@@ -1,5 +1,6 @@
 #include "timing.hpp"
 
+#include "group.hpp"
 #include "pool.hpp"
 
 #include "svg.hpp"
@@ -122,6 +123,80 @@ TimingRun run_timing(const dsl::ScenarioModel& m, std::optional<std::uint64_t> m
   return run;
 }
 
+void BusRecorder::record(const devices::TraceEvent& e) {
+  devices::TraceEvent shifted = e;
+  shifted.start += offset_;
+  shifted.end += offset_;
+  if (keep_) events_.push_back(shifted);
+  // The medium carries one frame, or one collision with its garbled frames, at a time, and they
+  // are recorded as they end: in time order.
+  if (e.phase == devices::Phase::bus_frame) frame_times_.add(e.duration());
+  const std::int64_t from = std::max(shifted.start.ns(), busy_until_ns_);
+  if (shifted.end.ns() > from) busy_ns_ += shifted.end.ns() - from;
+  busy_until_ns_ = std::max(busy_until_ns_, shifted.end.ns());
+}
+
+BusTiming BusRecorder::timing(SimTime sim_time) const {
+  BusTiming t;
+  t.frames = frame_times_.size();
+  if (t.frames > 0) {
+    t.frame_min = frame_times_.min();
+    t.frame_median = frame_times_.median();
+    t.frame_max = frame_times_.max();
+  }
+  t.busy = SimTime::from_ns(busy_ns_);
+  t.utilisation = sim_time.ns() > 0 ? static_cast<double>(busy_ns_) / static_cast<double>(sim_time.ns()) : 0.0;
+  return t;
+}
+
+GroupTimingRun run_group_timing(const dsl::ScenarioModel& m, std::optional<std::uint64_t> max_cycles, bool keep_trace) {
+  const std::size_t n = m.robots.size();
+  std::vector<std::unique_ptr<TimingAnalysis>> analyses;
+  GroupTimingRun run;
+  run.bus_trace = BusRecorder(keep_trace);
+  GroupHooks hooks;
+  for (std::size_t i = 0; i < n; ++i) {
+    analyses.push_back(std::make_unique<TimingAnalysis>(m));
+    run.traces.push_back(std::make_unique<TraceRecorder>(group_names(m), keep_trace, analyses.back().get()));
+    hooks.traces.push_back(run.traces.back().get());
+  }
+  hooks.bus_trace = &run.bus_trace;
+  std::uint64_t most_cycles = 0; // of any robot, so far
+  SimTime elapsed{};
+  std::uint32_t group_trials = 0;
+  hooks.on_trial = [&](const MemberRun& r, const MemberTrial&) {
+    most_cycles = std::max(most_cycles, r.counters.cycles);
+  };
+  hooks.on_group_trial = [&](std::uint32_t g, SimTime duration) {
+    group_trials = g;
+    elapsed += duration;
+    for (auto& t : run.traces) t->begin_trial(elapsed); // the next group trial's times follow this one's
+    run.bus_trace.begin_trial(elapsed);
+  };
+  hooks.stop = [&] { return max_cycles && most_cycles >= *max_cycles; };
+  GroupRun group = run_group(m, hooks);
+  GroupTimingReport& rep = run.report;
+  rep.scenario = m.name;
+  rep.seed = m.seed;
+  rep.group_trials = group_trials;
+  rep.sim_time_s = elapsed.seconds();
+  rep.bus_access = m.bus.access == devices::BusAccess::collide ? "collide" : "priority";
+  rep.bit_rate_bps = m.bus.bit_rate_bps;
+  for (std::size_t i = 0; i < n; ++i) {
+    TimingReport r = analyses[i]->finish();
+    const MemberRun& member = group.members[i];
+    r.seed = member.seed;
+    r.counters = member.counters;
+    r.trials = member.trials.size();
+    for (const auto& t : member.trials) r.trial_records.push_back(t.record);
+    rep.robots.push_back(member.name);
+    rep.reports.push_back(std::move(r));
+  }
+  rep.bus = run.bus_trace.timing(elapsed);
+  rep.bus.counters = group.bus;
+  return run;
+}
+
 TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& trace) {
   TimingAnalysis a(m);
   a.add_trial(trace.events());
@@ -227,8 +302,9 @@ void TimingAnalysis::analyse_cycles(const std::vector<devices::TraceEvent>& ev, 
     std::map<std::string, std::pair<std::int64_t, std::int64_t>> cycle_phase; // duration, critical
     std::map<std::string, std::int64_t> first_start;
     SimTime tof{};
-    std::size_t motor_commands = 0;           // executed by the base this cycle
-    std::set<devices::CommandKind> commanded; // direction commands the host sent (an E-stop discards them)
+    std::size_t motor_commands = 0;           // direction commands executed by the base this cycle
+    std::set<devices::CommandKind> commanded; // commands the host sent (an E-stop discards them)
+    std::set<devices::CommandKind> executed;  // commands that reached the base
     bool retransmitted = false;
     for (const auto* s : in) {
       const std::string name = devices::phase_name(*s, groups_);
@@ -251,7 +327,8 @@ void TimingAnalysis::analyse_cycles(const std::vector<devices::TraceEvent>& ev, 
       if (!first_start.count(name)) first_start[name] = s->start.ns() - c0;
       if (track == Track::sonar) tof += s->duration();
       if (s->phase == Phase::command_to_base && devices::is_direction(s->command)) ++motor_commands;
-      if (s->phase == Phase::frame_char && devices::is_direction(s->command)) commanded.insert(s->command);
+      if (s->phase == Phase::command_to_base) executed.insert(s->command);
+      if (s->phase == Phase::frame_char) commanded.insert(s->command);
       retransmitted = retransmitted || s->retransmission;
       if (acc_.find(name) == acc_.end()) acc_[name].track = devices::track_name(*s, groups_);
     }
@@ -270,7 +347,7 @@ void TimingAnalysis::analyse_cycles(const std::vector<devices::TraceEvent>& ev, 
     degrees_sum_ += degrees;
     // The closed form is the regular cycle: one with retransmissions, or whose commands the E-stop
     // discarded, is left out of the cross-check (and counted).
-    if (motor_commands != commanded.size() || retransmitted) {
+    if (executed != commanded || retransmitted) {
       ++analytic_skipped_;
     } else {
       const SimTime analytic =
@@ -418,14 +495,72 @@ std::string format_report(const TimingReport& r, Format f) {
   return out;
 }
 
-std::string chrome_trace_json(const TraceRecorder& t, const dsl::ScenarioModel& m, const std::string& process_name) {
+std::string format_group_report(const GroupTimingReport& r, Format f) {
+  const BusTiming& b = r.bus;
+  std::string out;
+  if (f == Format::csv) {
+    out = "robot,phase,track,cycles,min_ms,median_ms,max_ms,share,critical\n";
+    for (std::size_t i = 0; i < r.reports.size(); ++i) {
+      const std::string rows = format_report(r.reports[i], Format::csv);
+      std::size_t at = rows.find('\n') + 1; // past the header
+      while (at < rows.size()) {
+        const std::size_t end = rows.find('\n', at);
+        out += csv_field(r.robots[i]) + "," + rows.substr(at, end + 1 - at);
+        at = end + 1;
+      }
+    }
+    out += fmt::format("bus,frame,bus,{},{},{},{},{:.6f},\n", b.frames, ms3(b.frame_min), ms3(b.frame_median),
+                       ms3(b.frame_max), b.utilisation);
+    return out;
+  }
+  const auto& c = b.counters;
+  if (f == Format::json) {
+    std::string robots;
+    for (std::size_t i = 0; i < r.reports.size(); ++i) {
+      std::string one = format_report(r.reports[i], Format::json);
+      one.pop_back(); // its final newline
+      robots +=
+          fmt::format("{}\n    {{\"name\": {}, \"timing\": {}}}", i == 0 ? "" : ",", json_string(r.robots[i]), one);
+    }
+    return fmt::format(
+        "{{\n  \"format\": \"dqlcs-group-timing/1\",\n  \"scenario\": {},\n  \"seed\": {},\n  \"group_trials\": {},\n"
+        "  \"sim_time_s\": {},\n  \"robots\": [{}\n  ],\n"
+        "  \"bus\": {{\"access\": {}, \"bit_rate_bps\": {}, \"frames\": {}, \"frame_ms\": {{\"min\": {}, \"median\": "
+        "{}, \"max\": {}}}, \"busy_s\": {}, \"utilisation\": {}, \"bytes\": {}, \"collisions\": {}, \"lost\": {}, "
+        "\"delivered\": {}}}\n}}\n",
+        json_string(r.scenario), r.seed, r.group_trials, r.sim_time_s, robots, json_string(r.bus_access),
+        json_number(r.bit_rate_bps), b.frames, b.frame_min.milliseconds(), b.frame_median.milliseconds(),
+        b.frame_max.milliseconds(), b.busy.seconds(), b.utilisation, c.bytes, c.collisions, c.lost, c.delivered);
+  }
+  out = fmt::format("Execution cycles of the group {} (seed {}): {} robots, {} group trials, {:.3f} s simulated\n",
+                    r.scenario, r.seed, r.robots.size(), r.group_trials, r.sim_time_s);
+  for (std::size_t i = 0; i < r.reports.size(); ++i)
+    out += fmt::format("\n== robot {} ==\n{}", r.robots[i], format_report(r.reports[i], Format::text));
+  out += fmt::format("\n== bus ==\n{} bit/s, {} access: {} frames ({} delivered, {} collisions, {} lost), {} bytes\n",
+                     r.bit_rate_bps, r.bus_access, b.frames, c.delivered, c.collisions, c.lost, c.bytes);
+  if (b.frames > 0)
+    out += fmt::format("a frame held the medium {} ms (min), {} ms (median), {} ms (max); the medium was busy {:.3f} s "
+                       "of {:.3f} s simulated ({:.3f}%)\n",
+                       ms3(b.frame_min), ms3(b.frame_median), ms3(b.frame_max), b.busy.seconds(), r.sim_time_s,
+                       100.0 * b.utilisation);
+  return out;
+}
+
+namespace {
+
+/// One process of a trace: its name, a thread a track, then its events ("X" spans, then "i"
+/// instants, each in the order they happened). `robots`: the group's (they name a bus frame's
+/// sender and the robot an E-stop came close to), none for a robot alone. The first
+/// process (pid 1) opens the list, the others follow it with a comma.
+void append_process(std::string& out, const std::vector<devices::TraceEvent>& events,
+                    const std::vector<std::string>& groups, const dsl::ScenarioModel& m, int pid,
+                    const std::string& process_name, const std::vector<std::string>& robots) {
   using devices::Phase;
-  const auto& groups = t.group_names();
   // Tracks in order of first appearance; then the device tracks in a fixed order before the rest.
   std::vector<std::string> tracks;
   std::vector<std::size_t> track_of_event;
-  track_of_event.reserve(t.events().size());
-  for (const auto& e : t.events()) {
+  track_of_event.reserve(events.size());
+  for (const auto& e : events) {
     const std::string name = devices::track_name(e, groups);
     auto it = std::find(tracks.begin(), tracks.end(), name);
     if (it == tracks.end()) it = tracks.insert(tracks.end(), name);
@@ -442,25 +577,30 @@ std::string chrome_trace_json(const TraceRecorder& t, const dsl::ScenarioModel& 
   std::vector<std::size_t> tid(tracks.size());
   for (std::size_t k = 0; k < order.size(); ++k) tid[order[k]] = k + 1;
 
-  std::string out =
-      "{\"displayTimeUnit\": \"ms\", \"otherData\": {\"generator\": \"dqlcs timing\"}, \"traceEvents\": [\n";
-  out +=
-      fmt::format("{{\"name\": \"process_name\", \"ph\": \"M\", \"pid\": 1, \"tid\": 0, \"args\": {{\"name\": {}}}}}",
-                  json_string(process_name));
+  out += fmt::format(
+      "{}{{\"name\": \"process_name\", \"ph\": \"M\", \"pid\": {}, \"tid\": 0, \"args\": {{\"name\": {}}}}}",
+      pid == 1 ? "" : ",\n", pid, json_string(process_name));
+  if (pid > 1)
+    out += fmt::format(
+        ",\n{{\"name\": \"process_sort_index\", \"ph\": \"M\", \"pid\": {0}, \"tid\": 0, \"args\": {{\"sort_index\": "
+        "{0}}}}}",
+        pid);
   for (std::size_t k = 0; k < order.size(); ++k) {
     out += fmt::format(
-        ",\n{{\"name\": \"thread_name\", \"ph\": \"M\", \"pid\": 1, \"tid\": {0}, \"args\": {{\"name\": {1}}}}}"
-        ",\n{{\"name\": \"thread_sort_index\", \"ph\": \"M\", \"pid\": 1, \"tid\": {0}, \"args\": {{\"sort_index\": "
-        "{0}}}}}",
-        k + 1, json_string(tracks[order[k]]));
+        ",\n{{\"name\": \"thread_name\", \"ph\": \"M\", \"pid\": {2}, \"tid\": {0}, \"args\": {{\"name\": {1}}}}}"
+        ",\n{{\"name\": \"thread_sort_index\", \"ph\": \"M\", \"pid\": {2}, \"tid\": {0}, \"args\": "
+        "{{\"sort_index\": {0}}}}}",
+        k + 1, json_string(tracks[order[k]]), pid);
   }
   // Spans ("X"), then instants ("i"), each in the order they happened.
   for (int pass = 0; pass < 2; ++pass)
-    for (std::size_t i = 0; i < t.events().size(); ++i) {
-      const auto& e = t.events()[i];
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      const auto& e = events[i];
       const bool instant = devices::is_instant(e.phase);
       if (instant != (pass == 1)) continue;
-      const std::string name = json_string(devices::phase_name(e, groups));
+      const std::string name =
+          json_string(e.phase == Phase::bus_frame && e.index < robots.size() ? "frame from robot " + robots[e.index]
+                                                                             : devices::phase_name(e, groups));
       const std::string cat = json_string(tracks[track_of_event[i]]);
       std::string detail = devices::detail(e);
       std::string decision;
@@ -477,7 +617,7 @@ std::string chrome_trace_json(const TraceRecorder& t, const dsl::ScenarioModel& 
                                json_string(m.action_reading(u, e.action_bits)), e.stall_counter);
       }
       if (e.phase == Phase::estop) { // what the robot came close to, by its scenario name
-        const std::string object = devices::object_name(m.world.map, e.object);
+        const std::string object = devices::group_object_name(m.world.map, robots, e.object);
         detail = fmt::format("{} at ({:.3f}, {:.3f}) m, heading {:.1f}°", object, e.x_m, e.y_m,
                              devices::to_deg(e.heading_rad) + 0.0);
         decision = fmt::format(", \"object\": {}", json_string(object));
@@ -485,16 +625,36 @@ std::string chrome_trace_json(const TraceRecorder& t, const dsl::ScenarioModel& 
       std::string args = fmt::format("\"detail\": {}{}", json_string(detail), decision);
       if (!instant) {
         out += fmt::format(
-            ",\n{{\"name\": {}, \"cat\": {}, \"ph\": \"X\", \"ts\": {}, \"dur\": {}, \"pid\": 1, \"tid\": {}, "
+            ",\n{{\"name\": {}, \"cat\": {}, \"ph\": \"X\", \"ts\": {}, \"dur\": {}, \"pid\": {}, \"tid\": {}, "
             "\"args\": {{{}}}}}",
-            name, cat, micros(e.start.ns()), micros(e.duration().ns()), tid[track_of_event[i]], args);
+            name, cat, micros(e.start.ns()), micros(e.duration().ns()), pid, tid[track_of_event[i]], args);
         continue;
       }
       out += fmt::format(
-          ",\n{{\"name\": {}, \"cat\": {}, \"ph\": \"i\", \"s\": \"t\", \"ts\": {}, \"pid\": 1, \"tid\": {}, "
+          ",\n{{\"name\": {}, \"cat\": {}, \"ph\": \"i\", \"s\": \"t\", \"ts\": {}, \"pid\": {}, \"tid\": {}, "
           "\"args\": {{{}}}}}",
-          name, cat, micros(e.start.ns()), tid[track_of_event[i]], args);
+          name, cat, micros(e.start.ns()), pid, tid[track_of_event[i]], args);
     }
+}
+
+constexpr std::string_view kTraceHead =
+    "{\"displayTimeUnit\": \"ms\", \"otherData\": {\"generator\": \"dqlcs timing\"}, \"traceEvents\": [\n";
+
+} // namespace
+
+std::string chrome_trace_json(const TraceRecorder& t, const dsl::ScenarioModel& m, const std::string& process_name) {
+  std::string out(kTraceHead);
+  append_process(out, t.events(), t.group_names(), m, 1, process_name, {});
+  return out + "\n]}\n";
+}
+
+std::string chrome_trace_json(const GroupTimingRun& run, const dsl::ScenarioModel& m) {
+  std::string out(kTraceHead);
+  const auto& robots = run.report.robots;
+  for (std::size_t i = 0; i < run.traces.size(); ++i)
+    append_process(out, run.traces[i]->events(), run.traces[i]->group_names(), m, static_cast<int>(i + 1),
+                   "robot " + robots[i], robots);
+  append_process(out, run.bus_trace.events(), {}, m, static_cast<int>(run.traces.size() + 1), "bus", robots);
   return out + "\n]}\n";
 }
 

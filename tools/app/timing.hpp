@@ -3,6 +3,7 @@
 // device tracks; the analysis splits it into cycles (host request to host request), sums each
 // phase per cycle, walks each cycle's critical path backwards from its end, and checks the
 // simulated cycle time against a closed form computed from the scenario's timing parameters.
+#include "dqlcs/devices/bus.hpp"
 #include "dqlcs/devices/robot_world.hpp"
 #include "dqlcs/devices/trace.hpp"
 #include "dqlcs/dsl/scenario.hpp"
@@ -13,6 +14,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -153,14 +155,74 @@ TimingRun run_timing(const dsl::ScenarioModel& m, std::optional<std::uint64_t> m
 /// The analysis of a recorded run, as one trial.
 TimingReport analyse(const dsl::ScenarioModel& m, const TraceRecorder& trace);
 
+/// The group's bus over a run (§4.2.1): how long its frames held the medium and how busy it was.
+struct BusTiming {
+  std::uint64_t frames = 0; ///< frame spans on the medium, collided ones included
+  SimTime frame_min{}, frame_median{}, frame_max{};
+  SimTime busy{};                ///< time the medium carried a frame or a collision (overlaps once)
+  double utilisation = 0.0;      ///< busy / the run's simulated time
+  devices::BusCounters counters; ///< summed over the run
+};
+
+/// The bus's frames, shifted by the start of the running group trial as TraceRecorder shifts a
+/// robot's: kept (for the trace), summed into a BusTiming, or both.
+class BusRecorder final : public devices::TraceSink {
+public:
+  explicit BusRecorder(bool keep) : keep_(keep) {}
+  void record(const devices::TraceEvent& e) override;
+  void begin_trial(SimTime offset) { offset_ = offset; }
+  /// The timing so far, over `sim_time` of simulated time.
+  [[nodiscard]] BusTiming timing(SimTime sim_time) const;
+  [[nodiscard]] const std::vector<devices::TraceEvent>& events() const { return events_; }
+
+private:
+  bool keep_;
+  SimTime offset_{};
+  std::vector<devices::TraceEvent> events_;
+  DurationCounts frame_times_;
+  std::int64_t busy_ns_ = 0, busy_until_ns_ = 0;
+};
+
+/// `dqlcs timing` of a group ([[robots]]): each robot's execution cycle analysed apart, all on
+/// the group's clock (a robot's trials are those it ran; one that is down records nothing), and
+/// the bus.
+struct GroupTimingReport {
+  std::string scenario;
+  std::uint64_t seed = 0;
+  std::uint64_t group_trials = 0;
+  double sim_time_s = 0.0;           ///< all simulated time of the run, every group trial's length summed
+  std::vector<std::string> robots;   ///< in [[robots]] order
+  std::vector<TimingReport> reports; ///< per robot (its seed, its trials)
+  std::string bus_access;            ///< "priority" or "collide"
+  double bit_rate_bps = 0.0;
+  BusTiming bus;
+};
+struct GroupTimingRun {
+  GroupTimingReport report;
+  std::vector<std::unique_ptr<TraceRecorder>> traces; ///< per robot
+  BusRecorder bus_trace{false};
+};
+/// Runs the group's trials (stopping after the group trial in which some robot reaches
+/// `max_cycles` action cycles, when given), analysing as run_timing does.
+GroupTimingRun run_group_timing(const dsl::ScenarioModel& m, std::optional<std::uint64_t> max_cycles,
+                                bool keep_trace = false);
+
 enum class Format : std::uint8_t { text, csv, json };
 std::string format_report(const TimingReport& r, Format f);
+/// text: each robot's report under its name, then the bus. csv: format_report's columns after a
+/// robot column, then a row for the bus's frames (robot "bus", phase "frame", cycles: the frames,
+/// share: the utilisation). json: "dqlcs-group-timing/1", each robot's report as format_report's
+/// json, and the bus.
+std::string format_group_report(const GroupTimingReport& r, Format f);
 
 /// The Chrome trace-event JSON of a recording (opens in Perfetto and chrome://tracing): one
 /// track (thread) per device, "X" events for spans, "i" events for instants. A decision shows
 /// the condition and action of the module that moved the robot as bit strings, with what they
 /// read as (`m`'s labels); an E-stop, what the robot came close to.
 std::string chrome_trace_json(const TraceRecorder& t, const dsl::ScenarioModel& m, const std::string& process_name);
+/// A group's: a process per robot ("robot <name>", its device tracks as above), then one for the
+/// bus (a frame names its sender).
+std::string chrome_trace_json(const GroupTimingRun& run, const dsl::ScenarioModel& m);
 
 /// A measure of a what-if sweep: its column in csv and json, its heading in the text table.
 struct WhatIfMeasure {

@@ -64,6 +64,10 @@ public:
   [[nodiscard]] Motion motion_of(std::size_t j, SimTime now) const;
   /// Robot `i` changed course: every other robot's watcher solves again.
   void moved(std::size_t i);
+  /// An object of robot `i`'s view (nearest_object's index in `view(i, ...)`), numbered as the
+  /// trace numbers it: a map object by its index in map(), another robot j as map()'s object
+  /// count + j (group_object_name names both).
+  [[nodiscard]] std::uint32_t trace_object(const WorldMap& view, std::size_t object) const;
 
 private:
   const WorldMap& map_;
@@ -72,5 +76,8 @@ private:
   std::vector<ContactWatcher*> watchers_;
   std::vector<WorldMap> views_; ///< per robot, rebuilt by view()
 };
+
+/// What Arena::trace_object's number names: object_name in `map`, or "robot <name>" of `robots`.
+std::string group_object_name(const WorldMap& map, const std::vector<std::string>& robots, std::size_t object);
 
 } // namespace dqlcs::devices

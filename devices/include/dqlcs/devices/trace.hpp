@@ -83,9 +83,9 @@ struct TraceEvent {
   double x_m = 0.0; ///< time_of_flight, estop: the robot's pose then (ground truth,
   double y_m = 0.0; ///< for paths and figures; the host never sees it)
   double heading_rad = 0.0;
-  std::uint32_t object = 0;        ///< estop: what it came close to (geometry.hpp nearest_object)
-  std::uint32_t module = 0;        ///< decide: the module whose action moves the robot
-  std::uint32_t state = 0;         ///< decide: the decoded state (that module's condition)
+  std::uint32_t object = 0; ///< estop: what it came close to (nearest_object's index; in a group Arena::trace_object's)
+  std::uint32_t module = 0; ///< decide: the module whose action moves the robot
+  std::uint32_t state = 0;  ///< decide: the decoded state (that module's condition)
   std::uint32_t action_bits = 0;   ///< decide: the action
   std::uint32_t stall_counter = 0; ///< decide: the stall counter (§5.3.5)
 
