@@ -1209,10 +1209,13 @@ int check(const std::string& path, const std::vector<std::string>& sets, bool pr
     for (const auto& st : r.starts)
       pose += fmt::format("{}'{}' at ({:.2f}, {:.2f}) m, {:.0f} deg", pose.empty() ? "" : "; ", st.name,
                           st.pose.position.x(), st.pose.position.y(), dqlcs::devices::to_deg(st.pose.heading_rad));
-    std::cout << fmt::format("  robot '{}' of {}: seed {}, starts {}{}{}\n", r.name, m.robots.size(), m.member_seed(i),
-                             pose,
-                             r.beacon_frequency ? fmt::format(", carries a beacon on {}", *r.beacon_frequency) : "",
-                             r.down ? fmt::format(", down in trials {}-{}", r.down->first, r.down->second) : "");
+    std::cout << fmt::format(
+        "  robot '{}' of {}: seed {}, starts {}{}{}\n", r.name, m.robots.size(), m.member_seed(i), pose,
+        r.beacon_frequency ? fmt::format(", carries a beacon on {}", *r.beacon_frequency) : "",
+        r.down            ? fmt::format(", down in trials {}-{}", r.down->first, r.down->second)
+            : r.down_time ? fmt::format(", down from {:g} s to {:g} s of the group's clock",
+                                        r.down_time->first.seconds(), r.down_time->second.seconds())
+                          : "");
   }
   if (!m.robots.empty()) {
     if (!m.shared_arena) std::cout << "  arena: separate (each robot alone in the room; the bus is shared)\n";

@@ -10,6 +10,7 @@ std::string_view to_string(Outcome o) {
   case Outcome::timeout: return "timeout";
   case Outcome::estop: return "estop";
   case Outcome::link_failure: return "link_failure";
+  case Outcome::breakdown: return "breakdown";
   }
   return "?";
 }

@@ -31,8 +31,16 @@ void B12Base::advance_to(SimTime t) {
   pose_ = motion().at(dt);
 }
 
+void B12Base::power_off(SimTime at) {
+  advance_to(at);
+  translation_count_ = 0;
+  rotation_count_ = 0;
+  powered_ = false;
+}
+
 B12Base::Result B12Base::execute(std::string_view c, SimTime at) {
   advance_to(at);
+  if (!powered_) return Result::ok;
   if (c == "T+" || c == "T-") {
     translate_positive_ = c[1] == '+';
     return Result::ok;

@@ -19,6 +19,13 @@ void BaseLink::on_event(std::uint32_t, std::uint64_t) {
 
 void BaseLink::kill_now() { execute("KI"); }
 
+void BaseLink::power_off() {
+  close_motion();
+  base_.power_off(sched_.now());
+  segment_v_ = 0.0;
+  segment_w_ = 0.0;
+}
+
 void BaseLink::execute(std::string_view command) {
   ++counters_.base_commands;
   if (base_.execute(command, sched_.now()) != B12Base::Result::ok) ++counters_.base_errors;

@@ -29,6 +29,15 @@ void Bus::send(std::size_t from, const SharedClassifier& c) {
   if (!busy_) schedule_contention(sched_.now());
 }
 
+void Bus::detach(std::size_t i) {
+  receivers_[i] = nullptr;
+  const bool on_air = std::find(on_air_.begin(), on_air_.end(), i) != on_air_.end();
+  auto& q = queues_[i];
+  const std::size_t keep = on_air && !q.empty() ? 1 : 0;
+  counters_.lost += q.size() - keep;
+  q.erase(q.begin() + static_cast<std::ptrdiff_t>(keep), q.end());
+}
+
 bool Bus::idle() const {
   return !busy_ && std::all_of(queues_.begin(), queues_.end(), [](const auto& q) { return q.empty(); });
 }
@@ -112,7 +121,7 @@ void Bus::finish() {
                      .index = static_cast<std::uint8_t>(s),
                      .lost = true,
                      .module = w.frame.module});
-      if (++w.attempts >= def_.max_attempts) {
+      if (receivers_[s] == nullptr || ++w.attempts >= def_.max_attempts) { // left the bus, or tried too often
         queues_[s].pop_front();
         ++counters_.lost;
         continue;

@@ -12,9 +12,15 @@ void EstopMonitor::on_motion_changed() {
   if (arena_ != nullptr) arena_->moved(self_);
 }
 
+void EstopMonitor::power_off() {
+  powered_ = false;
+  ++generation_;
+  if (arena_ != nullptr) arena_->moved(self_);
+}
+
 void EstopMonitor::solve() {
   ++generation_;
-  if (contact_) return; // latched until the trial ends
+  if (contact_ || !powered_) return; // latched until the trial ends, or dead
   base_.advance_to(sched_.now());
   const Motion mine = base_.motion();
   std::optional<double> t = first_contact(map_, mine, radius_m_, def_.clearance_m);

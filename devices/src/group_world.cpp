@@ -59,6 +59,16 @@ private:
   std::uint64_t& cycles_;
 };
 
+/// The moment a member breaks down (GroupModel members' down_time, on the trial's clock).
+class Breakdown final : public EventHandler {
+public:
+  explicit Breakdown(RobotRig& rig) : rig_(rig) {}
+  void on_event(std::uint32_t, std::uint64_t) override { rig_.break_down(); }
+
+private:
+  RobotRig& rig_;
+};
+
 } // namespace
 
 GroupWorld::GroupWorld(GroupModel model, std::vector<TraceSink*> traces, TraceSink* bus_trace)
@@ -83,7 +93,8 @@ NamedStreams GroupWorld::random_streams() {
 
 std::vector<std::optional<TrialResult>> GroupWorld::run_trial(const std::vector<TrialContext>& ctx,
                                                               const std::vector<Agent*>& agents,
-                                                              const std::vector<ClassifierExchange*>& exchanges) {
+                                                              const std::vector<ClassifierExchange*>& exchanges,
+                                                              const std::vector<std::optional<SimTime>>& breakdowns) {
   const std::size_t n = model_.members.size();
   if (ctx.size() != n || agents.size() != n) throw std::invalid_argument("group world: one context and agent a member");
   std::vector<RobotBody> bodies;
@@ -123,12 +134,21 @@ std::vector<std::optional<TrialResult>> GroupWorld::run_trial(const std::vector<
     Sharer* sharer = sharers[i].get();
     rigs[i] = std::make_unique<RobotRig>(
         sched, model_.world, Tracer(traces_[i]), counters_[i], *streams_[i], *learner, start,
-        [&running, &sched, &bus, sharer] {
-          if (sharer != nullptr) sharer->trial_ended();
+        [&running, &sched, &bus, &rigs, sharer, i] {
+          if (rigs[i]->outcome == Outcome::breakdown)
+            bus.detach(i); // its bus traffic stops
+          else if (sharer != nullptr)
+            sharer->trial_ended();
           if (--running == 0 && bus.idle()) sched.stop();
         },
         arenas[model_.shared_arena ? 0 : i].get(), i);
   }
+  std::vector<std::unique_ptr<Breakdown>> faults;
+  for (std::size_t i = 0; i < n; ++i)
+    if (rigs[i] && i < breakdowns.size() && breakdowns[i]) {
+      faults.push_back(std::make_unique<Breakdown>(*rigs[i]));
+      sched.schedule_at(*breakdowns[i], *faults.back(), 0, 0, Priority::interrupt);
+    }
   for (auto& rig : rigs)
     if (rig) rig->start();
   if (running > 0) sched.run_until(model_.world.timing.trial_limit);

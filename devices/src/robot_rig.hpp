@@ -72,6 +72,16 @@ public:
     ended_();
   }
 
+  /// The robot breaks down now (§4.2.1, a span of the group's clock): its base stops dead where
+  /// it is, an obstacle to the others; its E-stop and host go quiet; its trial ends, cut short.
+  void break_down() {
+    if (finished) return;
+    base_link.power_off();
+    host.power_off();
+    estop.power_off();
+    end_trial(Outcome::breakdown);
+  }
+
   /// The end of the whole trial: the base's last stretch of motion goes to the trace.
   void close() {
     base.advance_to(sched.now());

@@ -132,6 +132,13 @@ public:
         r.down =
             std::pair<std::uint32_t, std::uint32_t>{static_cast<std::uint32_t>(from), static_cast<std::uint32_t>(to)};
       }
+      if (rs.down_time) {
+        if (s_.robots.size() == 1)
+          d_.error(rs.down_time->loc,
+                   fmt::format("robot '{}' is the only robot: down needs others to carry on", rs.name.value));
+        r.down_time = std::pair<SimTime, SimTime>{SimTime::from_seconds(rs.down_time->value.first),
+                                                  SimTime::from_seconds(rs.down_time->value.second)};
+      }
       members.push_back(std::move(r));
     }
     // No two robots may overlap at a start, wherever their jitter puts them.

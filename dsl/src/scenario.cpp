@@ -449,7 +449,22 @@ void read_robots(TableReader& top, ScenarioSpec& s) {
       std::int64_t f = 0;
       if (br.integer_into("frequency", f, 1, 15, true)) robot.beacon = Located<std::int64_t>{f, br.loc()};
     }
-    if (const toml::table* dn = r.table("down")) {
+    const toml::table* dn = r.table("down");
+    if (dn != nullptr && (dn->contains("from_s") || dn->contains("to_s"))) { // a span of the group's clock
+      TableReader dr(*dn, p + ".down", r.diags());
+      double from = 0.0, to = 0.0;
+      const bool has_from = dr.number_into("from_s", from, 0.0, 1e9, false, true);
+      const bool has_to = dr.number_into("to_s", to, 0.0, 1e9, false, true);
+      if (dn->contains("from_trial") || dn->contains("to_trial"))
+        r.diags().error(dr.loc(),
+                        fmt::format("{}.down: a span of trials (from_trial, to_trial) or of simulated time "
+                                    "(from_s, to_s), not both",
+                                    p));
+      else if (has_from && has_to && to <= from)
+        r.diags().error(dr.loc(), fmt::format("{}.down: to_s ({}) is not after from_s ({})", p, to, from));
+      else if (has_from && has_to)
+        robot.down_time = Located<std::pair<double, double>>{{from, to}, dr.loc()};
+    } else if (dn != nullptr) {
       TableReader dr(*dn, p + ".down", r.diags());
       std::int64_t from = 0, to = 0;
       // Both read, so that both are reported when both are missing.

@@ -182,3 +182,24 @@ TEST_CASE("bus: a station off the bus sends nothing and hears nothing; idle is a
   CHECK(counters.frames == 1);
   CHECK(idled == 1);
 }
+
+TEST_CASE("bus: a station that leaves finishes the frame on the medium and gives up the rest", "[devices]") {
+  Scheduler sched;
+  BusDef def;
+  RngStream rng(1, "bus");
+  BusCounters counters;
+  Bus bus(sched, def, 2, rng, counters);
+  Station a(sched), b(sched);
+  bus.attach(0, &a);
+  bus.attach(1, &b);
+  for (int k = 0; k < 3; ++k) bus.send(0, frame(0));
+  sched.step(); // the first frame takes the medium
+  bus.detach(0);
+  sched.run();
+  CHECK(b.got.size() == 1); // the frame already sent got through
+  CHECK(counters.frames == 1);
+  CHECK(counters.lost == 2); // the two waiting were given up
+  CHECK(bus.idle());
+  bus.send(0, frame(0)); // off the bus now
+  CHECK(bus.idle());
+}

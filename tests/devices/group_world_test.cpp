@@ -259,3 +259,50 @@ TEST_CASE("group world: every k cycles a member broadcasts, counting its cycles 
   quiet.run_trial({{1, 0}, {1, 0}}, {&a3, &b3}, {&xa, &xb});
   CHECK(quiet.last_bus().frames == 0);
 }
+
+TEST_CASE("group world: a robot that breaks down mid-trial stops dead where it is, and the others carry on",
+          "[devices]") {
+  WorldModel m = curly_facing_beacon(9.0);
+  m.map.beacons.clear();
+  // a drives at b, which stands 3 m ahead; b breaks down at 2 s, a long before a gets there.
+  GroupWorld g(group_of(m, {at(0, 0, 0), at(3.0, 0, 90)}));
+  FixedAgent a(kForward, 40), b(kForward, 40);
+  const SimTime when = SimTime::from_seconds(2.0);
+  const auto r = g.run_trial({{1, 0}, {1, 0}}, {&a, &b}, {}, {std::nullopt, when});
+  REQUIRE(r[1].has_value());
+  CHECK(r[1]->outcome == Outcome::breakdown);
+  CHECK(r[1]->duration == when); // cut short at that moment
+  CHECK(r[1]->cycles < 40);
+  // b stays where it stopped: a, driving on, trips its E-stop on it.
+  REQUIRE(r[0].has_value());
+  CHECK(r[0]->outcome == Outcome::estop);
+  REQUIRE(g.last_estop(0).has_value());
+  CHECK(g.last_estop(0)->object == "robot b");
+  const double gap = (g.last_pose(1).position - g.last_pose(0).position).norm() - 2 * m.robot.radius_m;
+  CHECK(gap > 0.0);
+  CHECK(gap <= 0.05);
+  // b's trip was cut short: its E-stop no longer watched, so it did not trip as a came close.
+  CHECK_FALSE(g.last_estop(1).has_value());
+  // A breakdown after the trial has ended changes nothing.
+  FixedAgent a2(kForward, 2), b2(kForward, 2);
+  const auto r2 = g.run_trial({{2, 0}, {2, 0}}, {&a2, &b2}, {}, {std::nullopt, SimTime::from_seconds(9000.0)});
+  CHECK(r2[1]->outcome == Outcome::goal);
+}
+
+TEST_CASE("group world: a robot that breaks down leaves the bus: it sends and hears nothing more", "[devices]") {
+  WorldModel m = curly_facing_beacon(9.0);
+  m.map.beacons.clear();
+  GroupModel gm = group_of(m, {at(0, 0, 0), at(0, 3, 0)});
+  gm.sharing.at_trial_end = true;
+  gm.sharing.best = 2;
+  GroupWorld g(gm);
+  FixedAgent a(kForward, 6), b(kForward, 6);
+  ListExchange ea(0), eb(0);
+  const auto r = g.run_trial({{1, 0}, {1, 0}}, {&a, &b}, {&ea, &eb}, {SimTime::from_seconds(1.0), std::nullopt});
+  CHECK(r[0]->outcome == Outcome::breakdown);
+  CHECK(r[1]->outcome == Outcome::goal);
+  CHECK(g.last_sharing(0).offered == 0);  // no broadcast at its cut-short trial's end
+  CHECK(g.last_sharing(0).received == 0); // nor what b sent later
+  CHECK(g.last_sharing(1).offered == 2);
+  CHECK(g.last_bus().frames == 2);
+}

@@ -64,6 +64,20 @@ ScenarioModel compiled(const std::string& text) {
 
 } // namespace
 
+TEST_CASE("dsl: a robot can be down for a span of the group's clock", "[dsl]") {
+  const ScenarioModel m =
+      compiled(replace(kGroup, "down = { from_trial = 10, to_trial = 20 }", "down = { from_s = 600, to_s = 1800.5 }"));
+  const auto& b = m.robots[1];
+  CHECK_FALSE(b.down);
+  REQUIRE(b.down_time);
+  CHECK(b.down_time->first == SimTime::from_ms(600000));
+  CHECK(b.down_time->second == SimTime::from_ms(1800500));
+  CHECK(b.up_at(SimTime::from_ms(599999)));
+  CHECK_FALSE(b.up_at(SimTime::from_ms(600000)));
+  CHECK_FALSE(b.up_at(SimTime::from_ms(1800499)));
+  CHECK(b.up_at(SimTime::from_ms(1800500)));
+}
+
 TEST_CASE("dsl: [[robots]] compiles into members with their own starts, beacon and breakdown", "[dsl]") {
   const ScenarioModel m = compiled(kGroup);
   REQUIRE(m.robots.size() == 2);
@@ -77,6 +91,7 @@ TEST_CASE("dsl: [[robots]] compiles into members with their own starts, beacon a
   CHECK_FALSE(a.beacon_frequency);
   CHECK(b.beacon_frequency == 1);
   CHECK_FALSE(a.down);
+  CHECK_FALSE(a.down_time);
   CHECK(b.up_in(9));
   CHECK_FALSE(b.up_in(10));
   CHECK_FALSE(b.up_in(20));
@@ -94,6 +109,9 @@ TEST_CASE("dsl: a group of one is the robot alone, at its own starts", "[dsl]") 
   CHECK(m.world.starts[0].pose.position.x() == 0.5);
   scenario_should_fail(one + "down = { from_trial = 2, to_trial = 3 }\n",
                        where(one + "down = { from_trial = 2, to_trial = 3 }\n", "down = {", 7),
+                       "only robot: down needs others");
+  scenario_should_fail(one + "down = { from_s = 2, to_s = 3 }\n",
+                       where(one + "down = { from_s = 2, to_s = 3 }\n", "down = {", 7),
                        "only robot: down needs others");
 }
 
@@ -119,6 +137,21 @@ TEST_CASE("dsl: [[robots]] errors are located", "[dsl]") {
   SECTION("down ending before it begins") {
     const std::string t = replace(kGroup, "to_trial = 20", "to_trial = 9");
     scenario_should_fail(t, where(t, "down = {", 7), "to_trial (9) is before from_trial (10)");
+  }
+  SECTION("down for a span of simulated time that ends before it begins") {
+    const std::string t =
+        replace(kGroup, "down = { from_trial = 10, to_trial = 20 }", "down = { from_s = 600, to_s = 600 }");
+    scenario_should_fail(t, where(t, "down = {", 7), "to_s (600) is not after from_s (600)");
+  }
+  SECTION("down for a span of trials and of time at once") {
+    const std::string t = replace(kGroup, "down = { from_trial = 10, to_trial = 20 }",
+                                  "down = { from_trial = 10, from_s = 1, to_s = 2 }");
+    scenario_should_fail(t, where(t, "down = {", 7), "a span of trials (from_trial, to_trial) or of simulated time");
+  }
+  SECTION("down from a negative time") {
+    const std::string t =
+        replace(kGroup, "down = { from_trial = 10, to_trial = 20 }", "down = { from_s = -1, to_s = 2 }");
+    scenario_should_fail(t, where(t, "-1"), "out of range");
   }
   SECTION("an unknown key") {
     const std::string t = replace(kGroup, "beacon = { frequency = 1 }", "beacon = { frequency = 1, colour = 2 }");

@@ -205,3 +205,40 @@ TEST_CASE("group: bucket-brigade robots share their strongest classifiers, and e
   CHECK(summary.find("\"learner\": \"bba\", \"economy\"") != std::string::npos);
   CHECK(summary.find("\"shared\": ") != std::string::npos);
 }
+
+TEST_CASE("group: a robot down for a span of the group's clock breaks down in the trial running then, sits out the "
+          "trials that start in it, and comes back",
+          "[tools]") {
+  const dsl::ScenarioModel m = shipped("scenarios/examples/gaff_three_robots.toml", 7,
+                                       {{"robots.b.down.from_s", "3000"}, {"robots.b.down.to_s", "9000"}});
+  const auto group = app::run_group(m);
+  const auto& a = group.members[0].trials;
+  const auto& b = group.members[1].trials;
+  REQUIRE(a.size() == 100);
+  // The group's clock at each group trial's start.
+  REQUIRE(group.lengths.size() == 100);
+  std::vector<double> start(101, 0.0);
+  for (std::uint32_t g = 1; g < 100; ++g) start[g + 1] = start[g] + group.lengths[g - 1].seconds();
+  std::size_t breakdowns = 0;
+  std::vector<std::uint32_t> ran;
+  for (const auto& t : b) {
+    ran.push_back(t.group_trial);
+    if (t.record.result.outcome != Outcome::breakdown) continue;
+    ++breakdowns;
+    // Cut short at 3000 s: it began before and would have run past it.
+    CHECK(start[t.group_trial] < 3000.0);
+    CHECK(start[t.group_trial] + t.record.result.duration.seconds() == Approx(3000.0).margin(1e-6));
+    CHECK(t.sharing.offered == 0);
+  }
+  CHECK(breakdowns == 1);
+  for (std::uint32_t g = 1; g <= 100; ++g) {
+    const bool in = std::find(ran.begin(), ran.end(), g) != ran.end();
+    // It sits out every group trial that starts in [3000, 9000) s, and only those.
+    CHECK(in == (start[g] < 3000.0 || start[g] >= 9000.0 - 1e-9));
+  }
+  CHECK(b.size() < 100);
+  const std::string summary = app::group_summary_json(m, group, "");
+  CHECK(summary.find("\"down\": {\"from_s\": 3000, \"to_s\": 9000}") != std::string::npos);
+  CHECK(summary.find("\"breakdown\": 1}") != std::string::npos);
+  CHECK(app::group_trials_csv(m, group).find(",breakdown,") != std::string::npos);
+}

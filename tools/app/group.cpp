@@ -44,6 +44,7 @@ GroupRun run_group(const dsl::ScenarioModel& m, const GroupHooks& hooks) {
   for (auto& r : runs) exchanges.push_back(r.agent.get());
   devices::GroupWorld world(group_model(m), hooks.traces, hooks.bus_trace);
   std::vector<std::uint32_t> done(runs.size(), 0);
+  SimTime clock{}; // the group's: every group trial's length summed
   std::uint32_t session = 0;
   for (std::uint32_t g = 1; g <= m.plan.trials(); ++g) {
     const auto [s, k] = m.plan.locate(g);
@@ -53,9 +54,16 @@ GroupRun run_group(const dsl::ScenarioModel& m, const GroupHooks& hooks) {
     const TrialContext ctx{g, m.plan.sessions[s].start_for(k), s};
     std::vector<TrialContext> ctxs(runs.size(), ctx);
     std::vector<Agent*> agents;
-    for (std::size_t i = 0; i < runs.size(); ++i)
-      agents.push_back(m.robots[i].up_in(g) ? runs[i].agent.get() : nullptr);
-    const auto results = world.run_trial(ctxs, agents, exchanges);
+    std::vector<std::optional<SimTime>> breakdowns(runs.size());
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const dsl::RobotMember& robot = m.robots[i];
+      const bool up = robot.up_in(g) && robot.up_at(clock);
+      agents.push_back(up ? runs[i].agent.get() : nullptr);
+      if (up && robot.down_time && robot.down_time->first > clock) breakdowns[i] = robot.down_time->first - clock;
+    }
+    const auto results = world.run_trial(ctxs, agents, exchanges, breakdowns);
+    clock += world.last_duration();
+    group.lengths.push_back(world.last_duration());
     group.bus += world.last_bus();
     for (std::size_t i = 0; i < runs.size(); ++i) {
       if (!results[i]) continue;
@@ -73,6 +81,15 @@ GroupRun run_group(const dsl::ScenarioModel& m, const GroupHooks& hooks) {
 }
 
 namespace {
+
+/// A robot's breakdown in summary.json: its span of group trials or of the group's clock, or null.
+std::string down_json(const dsl::RobotMember& r) {
+  if (r.down) return fmt::format("{{\"from_trial\": {}, \"to_trial\": {}}}", r.down->first, r.down->second);
+  if (r.down_time)
+    return fmt::format("{{\"from_s\": {}, \"to_s\": {}}}", json_number(r.down_time->first.seconds()),
+                       json_number(r.down_time->second.seconds()));
+  return "null";
+}
 
 /// The member trials of every robot in file order: by group trial, then robot.
 std::vector<std::pair<const MemberRun*, const MemberTrial*>> in_order(const std::vector<MemberRun>& runs) {
@@ -107,10 +124,10 @@ std::string group_trials_csv(const dsl::ScenarioModel& m, const GroupRun& group)
 std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& group, const std::string& command) {
   const std::vector<MemberRun>& runs = group.members;
   std::string robots;
-  std::array<std::uint32_t, 4> all{};
+  std::array<std::uint32_t, 5> all{};
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const MemberRun& r = runs[i];
-    std::array<std::uint32_t, 4> o{};
+    std::array<std::uint32_t, 5> o{};
     for (const auto& t : r.trials) ++o[static_cast<std::size_t>(t.record.result.outcome)];
     for (std::size_t k = 0; k < o.size(); ++k) all[k] += o[k];
     const std::vector<TrialRecord> rec = records(r);
@@ -121,17 +138,16 @@ std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& grou
       return last > first ? sum / static_cast<double>(last - first) : 0.0;
     };
     const std::size_t n = rec.size(), k10 = std::min<std::size_t>(10, n);
-    const auto& down = m.robots[i].down;
     robots += fmt::format(
         "{}\n    {{\"name\": {}, \"seed\": {}, \"down\": {}, \"trials\": {}, "
-        "\"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}}}, \"mean_cycles\": {}, "
+        "\"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}, \"breakdown\": {}}}, "
+        "\"mean_cycles\": {}, "
         "\"mean_cycles_first_10\": {}, \"mean_cycles_last_10\": {}, \"sharing\": {{\"offered\": {}, \"received\": {}, "
         "\"merged\": {}, \"kept\": {}, \"unmatched\": {}}}, \"modules\": [{}], \"link\": {}}}",
-        i == 0 ? "" : ",", json_string(r.name), r.seed,
-        down ? fmt::format("{{\"from_trial\": {}, \"to_trial\": {}}}", down->first, down->second) : "null", n, o[0],
-        o[1], o[2], o[3], json_number(mean_of(0, n)), json_number(mean_of(0, k10)), json_number(mean_of(n - k10, n)),
-        r.sharing.offered, r.sharing.received, r.sharing.merged, r.sharing.kept, r.sharing.unmatched,
-        modules_json(m, *r.agent), counters_json(r.counters));
+        i == 0 ? "" : ",", json_string(r.name), r.seed, down_json(m.robots[i]), n, o[0], o[1], o[2], o[3], o[4],
+        json_number(mean_of(0, n)), json_number(mean_of(0, k10)), json_number(mean_of(n - k10, n)), r.sharing.offered,
+        r.sharing.received, r.sharing.merged, r.sharing.kept, r.sharing.unmatched, modules_json(m, *r.agent),
+        counters_json(r.counters));
   }
   const auto& sh = m.sharing;
   const std::string sharing = sh.on()
@@ -144,27 +160,29 @@ std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& grou
                   "\"collisions\": {}, \"lost\": {}, \"delivered\": {}}}",
                   m.bus.access == devices::BusAccess::collide ? "collide" : "priority", json_number(m.bus.bit_rate_bps),
                   b.frames, b.bytes, b.collisions, b.lost, b.delivered);
-  return fmt::format("{{\n"
-                     "  \"format\": \"dqlcs-group-summary/1\",\n"
-                     "  \"tool\": {},\n"
-                     "  \"scenario\": {},\n"
-                     "  \"file\": {},\n"
-                     "  \"sha256\": {},\n"
-                     "  \"includes\": {},\n"
-                     "  \"overrides\": {},\n"
-                     "  \"command\": {},\n"
-                     "  \"seed\": {},\n"
-                     "  \"group_trials\": {},\n"
-                     "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}}},\n"
-                     "  \"arena\": \"{}\",\n"
-                     "  \"sharing\": {},\n"
-                     "  \"bus\": {},\n"
-                     "  \"robots\": [{}\n  ]\n"
-                     "}}\n",
-                     json_string(kToolVersion), json_string(m.name), json_string(m.file),
-                     json_string(sha256_hex(m.source)), includes_json(m), overrides_json(m.overrides),
-                     command.empty() ? std::string("null") : json_string(command), m.seed, m.plan.trials(), all[0],
-                     all[1], all[2], all[3], m.shared_arena ? "shared" : "separate", sharing, bus, robots);
+  return fmt::format(
+      "{{\n"
+      "  \"format\": \"dqlcs-group-summary/1\",\n"
+      "  \"tool\": {},\n"
+      "  \"scenario\": {},\n"
+      "  \"file\": {},\n"
+      "  \"sha256\": {},\n"
+      "  \"includes\": {},\n"
+      "  \"overrides\": {},\n"
+      "  \"command\": {},\n"
+      "  \"seed\": {},\n"
+      "  \"group_trials\": {},\n"
+      "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}, \"breakdown\": "
+      "{}}},\n"
+      "  \"arena\": \"{}\",\n"
+      "  \"sharing\": {},\n"
+      "  \"bus\": {},\n"
+      "  \"robots\": [{}\n  ]\n"
+      "}}\n",
+      json_string(kToolVersion), json_string(m.name), json_string(m.file), json_string(sha256_hex(m.source)),
+      includes_json(m), overrides_json(m.overrides), command.empty() ? std::string("null") : json_string(command),
+      m.seed, m.plan.trials(), all[0], all[1], all[2], all[3], all[4], m.shared_arena ? "shared" : "separate", sharing,
+      bus, robots);
 }
 
 std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const GroupRun& group) {

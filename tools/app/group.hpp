@@ -41,7 +41,8 @@ struct MemberRun {
 /// A group run: every robot's part, and what the bus carried.
 struct GroupRun {
   std::vector<MemberRun> members;
-  devices::BusCounters bus; ///< summed over the group trials
+  devices::BusCounters bus;     ///< summed over the group trials
+  std::vector<SimTime> lengths; ///< each group trial's length: to its last robot's end or the bus's last frame
 };
 
 /// Member i's world description: the scenario's robot at the member's starts, seeded by it.

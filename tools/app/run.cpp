@@ -304,7 +304,7 @@ std::optional<TrialRecord> parse_trial_row(const dsl::ScenarioModel& m, std::str
   const auto& start = m.world.starts[t.start_index];
   if (f[2] != (start.name.empty() ? std::to_string(t.start_index + 1) : start.name)) return std::nullopt;
   bool known = false;
-  for (const Outcome o : {Outcome::goal, Outcome::timeout, Outcome::estop, Outcome::link_failure})
+  for (const Outcome o : {Outcome::goal, Outcome::timeout, Outcome::estop, Outcome::link_failure, Outcome::breakdown})
     if (f[4] == to_string(o)) {
       t.result.outcome = o;
       known = true;

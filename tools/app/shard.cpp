@@ -180,7 +180,7 @@ std::optional<RunFile> parse_run_file(std::string_view text, std::string& error)
     for (std::uint32_t n = r.u32(); n-- > 0;) {
       const std::uint32_t cycles = r.u32();
       const std::uint64_t outcome = r.u64();
-      if (outcome > static_cast<std::uint64_t>(Outcome::link_failure)) r.fail("an unknown trial outcome");
+      if (outcome > static_cast<std::uint64_t>(Outcome::breakdown)) r.fail("an unknown trial outcome");
       f.digest.trials.emplace_back(cycles, static_cast<Outcome>(outcome));
     }
     r.key("modules");

@@ -17,7 +17,9 @@
 namespace dqlcs {
 
 /// How a trial ended: goal sensed, cycle limit, E-stop (§5.1.4), or the radio link gave up.
-enum class Outcome : std::uint8_t { goal, timeout, estop, link_failure };
+/// How a trial ended. breakdown: only a group's robot, declared down from a moment of simulated
+/// time (§4.2.1), whose trial that moment cut short.
+enum class Outcome : std::uint8_t { goal, timeout, estop, link_failure, breakdown };
 std::string_view to_string(Outcome o);
 
 struct TrialResult {

@@ -34,7 +34,10 @@ public:
   [[nodiscard]] SimTime time() const { return time_; }
 
   /// Interprets one command (without its terminator) at time `at`: T+ T- TV hhhh R+ R- RV hhhh KI.
+  /// Without power it does nothing.
   Result execute(std::string_view command, SimTime at);
+  /// The robot breaks down at `at` (§4.2.1): the base stops dead and takes no command after.
+  void power_off(SimTime at);
 
   /// Signed translation velocity, m/s (+ forward).
   [[nodiscard]] double translation_velocity() const;
@@ -57,6 +60,7 @@ private:
   bool rotate_clockwise_ = true;
   std::uint16_t translation_count_ = 0;
   std::uint16_t rotation_count_ = 0;
+  bool powered_ = true;
 };
 
 } // namespace dqlcs::devices

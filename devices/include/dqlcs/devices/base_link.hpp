@@ -43,6 +43,9 @@ public:
   void transmit(std::string command);
   /// The E-stop's KI, whose transmission the interrupt has already timed, reaches the base now.
   void kill_now();
+  /// The robot breaks down now: the base stops dead and takes no command after (its motion so
+  /// far goes to the trace); no command is sent.
+  void power_off();
   /// Ends the open "moving" span at now() (at the end of a trial).
   void close_motion();
   /// How long `chars` characters take on this line.

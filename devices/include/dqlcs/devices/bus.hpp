@@ -60,6 +60,9 @@ public:
       Tracer trace = Tracer());
   /// Station `i` listens with `r` (nullptr: it is not on the bus, and sends nothing).
   void attach(std::size_t i, BusReceiver* r) { receivers_[i] = r; }
+  /// Station `i` leaves the bus (its robot broke down): it hears nothing more, and its frames
+  /// still waiting are given up (counted lost); one already on the medium finishes.
+  void detach(std::size_t i);
   /// Queues a frame from station `from`; it goes when the station wins the idle medium.
   void send(std::size_t from, const SharedClassifier& c);
   /// Nothing on the medium and nothing waiting.

@@ -53,6 +53,9 @@ public:
   void on_motion_changed() override;
   void on_neighbour_moved() override { solve(); }
   void on_event(std::uint32_t kind, std::uint64_t arg) override;
+  /// The robot broke down: it watches no more (its pending contacts are stale), and tells the
+  /// other robots that it has stopped.
+  void power_off();
   /// Where it tripped, once it has.
   [[nodiscard]] const std::optional<EstopContact>& contact() const { return contact_; }
 
@@ -72,6 +75,7 @@ private:
   B12Base& base_;
   std::uint64_t generation_ = 0; ///< of the latest solved contact; older events are stale
   std::optional<EstopContact> contact_;
+  bool powered_ = true;
   EstopInterrupt& line_;
   Tracer trace_;
 };

@@ -54,10 +54,13 @@ public:
   /// that is down: it sits the trial out, and its result is nullopt. With sharing on, member i
   /// offers and takes classifiers through `exchanges[i]` (nullptr or missing: it does not share);
   /// a member that is down is off the bus. The group trial ends when every member has ended its
-  /// trial and the bus has carried every frame sent.
+  /// trial and the bus has carried every frame sent. Member i breaks down at `breakdowns[i]` of
+  /// the trial's clock, if given and its trial is still running then (RobotRig::break_down): it
+  /// stops dead where it is, leaves the bus, and its trial ends with outcome breakdown.
   std::vector<std::optional<TrialResult>> run_trial(const std::vector<TrialContext>& ctx,
                                                     const std::vector<Agent*>& agents,
-                                                    const std::vector<ClassifierExchange*>& exchanges = {});
+                                                    const std::vector<ClassifierExchange*>& exchanges = {},
+                                                    const std::vector<std::optional<SimTime>>& breakdowns = {});
 
   [[nodiscard]] const GroupModel& model() const { return model_; }
   [[nodiscard]] std::size_t size() const { return model_.members.size(); }

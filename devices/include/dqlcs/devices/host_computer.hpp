@@ -44,6 +44,11 @@ public:
   void on_event(std::uint32_t kind, std::uint64_t arg) override;
   /// Ends the timeline's open phase at now().
   void close_timeline() { phase(std::nullopt); }
+  /// The robot broke down: the host answers nothing more.
+  void power_off() {
+    disarm();
+    state_ = State::done;
+  }
 
 private:
   enum Event : std::uint32_t { computed = 0, hold_over = 1, timeout = 2 };

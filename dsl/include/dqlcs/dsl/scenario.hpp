@@ -108,6 +108,7 @@ struct RobotSpec {
   std::vector<bool> start_jitter;              ///< per entry of `starts`: it gave jitter_m or jitter_deg
   std::optional<Located<std::int64_t>> beacon; ///< carries an IR beacon on this frequency
   std::optional<Located<std::pair<std::int64_t, std::int64_t>>> down; ///< from_trial, to_trial (group trials)
+  std::optional<Located<std::pair<double, double>>> down_time;        ///< from_s, to_s (the group's clock)
 };
 
 struct ExpertRuleSpec {
@@ -216,8 +217,16 @@ struct RobotMember {
   std::vector<devices::StartPose> starts;                        ///< as world.starts, its own poses
   std::optional<int> beacon_frequency;                           ///< carries an IR beacon on this channel
   std::optional<std::pair<std::uint32_t, std::uint32_t>> down{}; ///< group trials it sits out (inclusive)
+  /// Or the span [from, to) of the group's clock (every group trial's length summed) it is down
+  /// for: a group trial that starts in it, it sits out; one running at `from`, it breaks down in
+  /// (the trial ends there, outcome breakdown); it is back for the first group trial from `to` on.
+  std::optional<std::pair<SimTime, SimTime>> down_time{};
   [[nodiscard]] bool up_in(std::uint32_t group_trial) const {
     return !down || group_trial < down->first || group_trial > down->second;
+  }
+  /// Whether it is up for a group trial that starts at `clock` on the group's clock (down_time).
+  [[nodiscard]] bool up_at(SimTime clock) const {
+    return !down_time || clock < down_time->first || clock >= down_time->second;
   }
 };
 
