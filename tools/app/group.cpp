@@ -2,7 +2,6 @@
 
 #include "provenance.hpp"
 #include "run.hpp"
-#include "sha256.hpp"
 #include "svg.hpp"
 #include "sweep.hpp"
 #include "text.hpp"
@@ -160,29 +159,20 @@ std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& grou
                   "\"collisions\": {}, \"lost\": {}, \"delivered\": {}}}",
                   m.bus.access == devices::BusAccess::collide ? "collide" : "priority", json_number(m.bus.bit_rate_bps),
                   b.frames, b.bytes, b.collisions, b.lost, b.delivered);
-  return fmt::format(
-      "{{\n"
-      "  \"format\": \"dqlcs-group-summary/1\",\n"
-      "  \"tool\": {},\n"
-      "  \"scenario\": {},\n"
-      "  \"file\": {},\n"
-      "  \"sha256\": {},\n"
-      "  \"includes\": {},\n"
-      "  \"overrides\": {},\n"
-      "  \"command\": {},\n"
-      "  \"seed\": {},\n"
-      "  \"group_trials\": {},\n"
-      "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}, \"breakdown\": "
-      "{}}},\n"
-      "  \"arena\": \"{}\",\n"
-      "  \"sharing\": {},\n"
-      "  \"bus\": {},\n"
-      "  \"robots\": [{}\n  ]\n"
-      "}}\n",
-      json_string(kToolVersion), json_string(m.name), json_string(m.file), json_string(sha256_hex(m.source)),
-      includes_json(m), overrides_json(m.overrides), command.empty() ? std::string("null") : json_string(command),
-      m.seed, m.plan.trials(), all[0], all[1], all[2], all[3], all[4], m.shared_arena ? "shared" : "separate", sharing,
-      bus, robots);
+  return summary_head_json("dqlcs-group-summary/1", m) +
+      fmt::format(
+             "  \"command\": {},\n"
+             "  \"seed\": {},\n"
+             "  \"group_trials\": {},\n"
+             "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}, \"breakdown\": "
+             "{}}},\n"
+             "  \"arena\": \"{}\",\n"
+             "  \"sharing\": {},\n"
+             "  \"bus\": {},\n"
+             "  \"robots\": [{}\n  ]\n"
+             "}}\n",
+             command.empty() ? std::string("null") : json_string(command), m.seed, m.plan.trials(), all[0], all[1],
+             all[2], all[3], all[4], m.shared_arena ? "shared" : "separate", sharing, bus, robots);
 }
 
 std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const GroupRun& group) {

@@ -1,6 +1,7 @@
 #include "provenance.hpp"
 
 #include "sha256.hpp"
+#include "sweep.hpp"
 #include "text.hpp"
 
 #include <fmt/format.h>
@@ -16,6 +17,19 @@ std::vector<std::pair<std::string, std::string>> include_hashes(const dsl::Scena
     out.emplace_back(fs::path(inc.path).lexically_relative(fs::path(inc.from).parent_path()).generic_string(),
                      sha256_hex(inc.text));
   return out;
+}
+
+std::string summary_head_json(std::string_view format, const dsl::ScenarioModel& m) {
+  return fmt::format("{{\n"
+                     "  \"format\": \"{}\",\n"
+                     "  \"tool\": {},\n"
+                     "  \"scenario\": {},\n"
+                     "  \"file\": {},\n"
+                     "  \"sha256\": {},\n"
+                     "  \"includes\": {},\n"
+                     "  \"overrides\": {},\n",
+                     format, json_string(kToolVersion), json_string(m.name), json_string(m.file),
+                     json_string(sha256_hex(m.source)), includes_json(m), overrides_json(m.overrides));
 }
 
 std::string includes_json(const dsl::ScenarioModel& m) {

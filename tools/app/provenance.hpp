@@ -5,6 +5,7 @@
 #include "dqlcs/dsl/scenario.hpp"
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -19,6 +20,10 @@ std::string includes_json(const dsl::ScenarioModel& m);
 
 /// The JSON array of the model's overrides as "KEY=VALUE" strings.
 std::string overrides_json(const std::vector<dsl::Override>& overrides);
+
+/// A summary.json's opening lines, in this order: "{", "format", "tool", "scenario", "file",
+/// "sha256", "includes", "overrides", each line ending in a comma.
+std::string summary_head_json(std::string_view format, const dsl::ScenarioModel& m);
 
 /// A command line as one string a shell would read back: the program named "dqlcs", each
 /// argument quoted when it holds anything beyond [A-Za-z0-9_./=,:+-].

@@ -552,40 +552,31 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
     }
   }
   const std::string modules = modules_json(m, *r.agent);
-  return fmt::format("{{\n"
-                     "  \"format\": \"dqlcs-summary/3\",\n"
-                     "  \"tool\": {},\n"
-                     "  \"scenario\": {},\n"
-                     "  \"file\": {},\n"
-                     "  \"sha256\": {},\n"
-                     "  \"includes\": {},\n"
-                     "  \"overrides\": {},\n"
-                     "  \"load_rules\": {},\n"
-                     "  \"command\": {},\n"
-                     "  \"seed\": {},\n"
-                     "  \"policy\": {},\n"
-                     "  \"trials\": {},\n"
-                     "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}}},\n"
-                     "  \"mean_cycles\": {},\n"
-                     "  \"mean_cycles_first_10\": {},\n"
-                     "  \"mean_cycles_last_10\": {},\n"
-                     "  \"sessions\": [{}],\n"
-                     "  \"starts\": [{}],\n"
-                     "  \"total_cost\": {},\n"
-                     "  \"sim_time_s\": {},\n"
-                     "  \"link\": {},\n"
-                     "  \"modules\": [{}]\n"
-                     "}}\n",
-                     json_string(kToolVersion), json_string(m.name), json_string(m.file),
-                     json_string(sha256_hex(m.source)), includes_json(m), overrides_json(m.overrides),
-                     r.load_rules_file.empty()
-                         ? std::string("null")
-                         : fmt::format("{{\"file\": {}, \"sha256\": {}}}", json_string(r.load_rules_file),
-                                       json_string(r.load_rules_sha256)),
-                     r.command.empty() ? std::string("null") : json_string(r.command), m.seed,
-                     expert ? "\"expert\"" : "\"qlcs\"", n, goal, timeout, estop, link_failure,
-                     mean_cycles(r.trials, 1, n), mean_cycles(r.trials, 1, k), mean_cycles(r.trials, n - k + 1, n),
-                     sessions, starts, json_number(cost), exact_seconds(total), counters_json(r.counters), modules);
+  return summary_head_json("dqlcs-summary/3", m) +
+      fmt::format("  \"load_rules\": {},\n"
+                  "  \"command\": {},\n"
+                  "  \"seed\": {},\n"
+                  "  \"policy\": {},\n"
+                  "  \"trials\": {},\n"
+                  "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}}},\n"
+                  "  \"mean_cycles\": {},\n"
+                  "  \"mean_cycles_first_10\": {},\n"
+                  "  \"mean_cycles_last_10\": {},\n"
+                  "  \"sessions\": [{}],\n"
+                  "  \"starts\": [{}],\n"
+                  "  \"total_cost\": {},\n"
+                  "  \"sim_time_s\": {},\n"
+                  "  \"link\": {},\n"
+                  "  \"modules\": [{}]\n"
+                  "}}\n",
+                  r.load_rules_file.empty()
+                      ? std::string("null")
+                      : fmt::format("{{\"file\": {}, \"sha256\": {}}}", json_string(r.load_rules_file),
+                                    json_string(r.load_rules_sha256)),
+                  r.command.empty() ? std::string("null") : json_string(r.command), m.seed,
+                  expert ? "\"expert\"" : "\"qlcs\"", n, goal, timeout, estop, link_failure,
+                  mean_cycles(r.trials, 1, n), mean_cycles(r.trials, 1, k), mean_cycles(r.trials, n - k + 1, n),
+                  sessions, starts, json_number(cost), exact_seconds(total), counters_json(r.counters), modules);
 }
 
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,
