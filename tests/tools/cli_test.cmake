@@ -235,3 +235,10 @@ endif()
 expect_run(0 ARGS calibrate --seeds 1-2 --alpha 0.5 --gamma 0.9,0.95 --out "${WORK}/cal"
            STDOUT "best fit: alpha 0.5 gamma 0.9[5]?, residual")
 expect_run(2 ARGS calibrate --alpha 0.5,2 STDERR "--alpha takes numbers from 0 to 1")
+
+# A group: timing analyses each robot and the bus; --vary and the single-robot commands say what they take.
+expect_run(0 ARGS timing scenarios/examples/gaff_three_robots.toml --cycles 20 STDOUT "== robot c ==.*== bus ==")
+expect_run(2 ARGS timing scenarios/examples/gaff_three_robots.toml --vary timing.modem_baud=1200,2400
+           STDERR "is a group of 3 robots .*--vary sweeps one robot's cycle")
+expect_run(2 ARGS run scenarios/examples/gaff_three_robots.toml --trajectory --out "${WORK}/gt"
+           STDERR "--trajectory is not yet for a group of robots")
