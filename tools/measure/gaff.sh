@@ -19,7 +19,12 @@
 #    gaff_three_robots (QLCS) vs gaff_bba (the bucket brigade of bba_monolithic), both sharing.
 # 6. The bucket brigade's group over seeds 1-300: without vs with sharing; alone
 #    (bba_monolithic) vs the group with sharing.
-# About 45 minutes on two cores.
+# 6b. The bucket brigade's merge: replace_if_better takes the strongest of the robots' strengths,
+#    so merges bring strength in (summary.json's economy "shared"); average is the control.
+# 7. A breakdown in simulated time: robots a and c over seeds 1-300, every robot up vs robot b
+#    down from 6000 s to 9000 s of the group's clock (about group trials 31-61 at seed 7; it
+#    breaks down in the group trial running at 6000 s).
+# About an hour on two cores.
 # Usage: tools/measure/gaff.sh [DQLCS] [SEEDS] [SMALL_SEEDS]   (defaults: build/release/tools/dqlcs, 1-1000, 1-300)
 set -eu
 dqlcs=${1:-build/release/tools/dqlcs}
@@ -57,4 +62,16 @@ echo "== 6. robot a, the bucket brigade: alone, the group without sharing, the g
 for metric in criterion last20; do
   "$dqlcs" compare scenarios/examples/bba_monolithic.toml "$bba@sharing.at_trial_end=false" "$bba" --seeds "$small" \
     --metric "$metric" 2>/dev/null
+done
+echo "== 6b. robot a, the bucket brigade's group: merge by replace_if_better (the file) vs average (seeds $small)"
+for metric in criterion last20; do
+  "$dqlcs" compare "$bba" "$bba@sharing.merge=average" --seeds "$small" --metric "$metric" 2>/dev/null
+done
+for robot in a c; do
+  echo "== 7. robot $robot: every robot up vs robot b down from 6000 s to 9000 s of the group's clock (seeds $small)"
+  for metric in criterion last20; do
+    "$dqlcs" compare "$g@measure.robot=$robot" \
+      "$g@measure.robot=$robot@robots.b.down.from_s=6000@robots.b.down.to_s=9000" --seeds "$small" --metric "$metric" \
+      2>/dev/null
+  done
 done
