@@ -1229,8 +1229,7 @@ int check(const std::string& path, const std::vector<std::string>& sets, bool pr
     if (sh.on())
       std::cout << fmt::format("  bus: {} bit/s, {} bits of overhead a frame, {} access, loss {}; robot '{}' is "
                                "measured by sweep and compare\n",
-                               m.bus.bit_rate_bps, m.bus.frame_overhead_bits,
-                               m.bus.access == dqlcs::devices::BusAccess::collide ? "collide" : "priority",
+                               m.bus.bit_rate_bps, m.bus.frame_overhead_bits, dqlcs::devices::access_name(m.bus.access),
                                m.bus.loss_probability, m.robots[m.measured].name);
     else
       std::cout << fmt::format("  robot '{}' is measured by sweep and compare\n", m.robots[m.measured].name);

@@ -5,6 +5,8 @@
 
 namespace dqlcs::devices {
 
+const char* access_name(BusAccess a) { return a == BusAccess::collide ? "collide" : "priority"; }
+
 SimTime BusDef::frame_time(std::uint32_t payload_bits) const {
   const double bits = static_cast<double>(payload_bits) + frame_overhead_bits;
   return SimTime::from_ns(static_cast<std::int64_t>(std::ceil(bits * 1e9 / bit_rate_bps)));

@@ -1,6 +1,7 @@
 // Golden-output tests: whole output files, byte for byte, against tests/golden/.
 // Regenerate on purpose only, with the reason in the commit message: tools/regen-golden.sh
 #include "app/group.hpp"
+#include "mini_json.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -103,4 +104,54 @@ TEST_CASE("golden: every scenario of tests/golden/scenarios.txt has a golden tes
         "thesis/approach_goal\nthesis/locate_goal\nthesis/monolithic\nthesis/holistic\nthesis/seek_goal_modular\n"
         "examples/bba_approach_goal\nexamples/bba_locate_goal\nexamples/bba_monolithic\nexamples/bba_chaining\n"
         "examples/full_sensors_ga\n");
+}
+
+namespace {
+
+/// A bucket brigade's books in a golden summary.json's economy: the strength at the end is the
+/// start, plus payoff, minus taxes and what was paid for detector messages, plus births, minus
+/// deaths, plus what sharing brought in.
+void check_books(const test::Json& economy) {
+  const double books = economy.at("strength_start").num() + economy.at("payoff").num() - economy.at("taxes").num() -
+      economy.at("paid_for_detector_messages").num() + economy.at("born").num() - economy.at("died").num() +
+      economy.at("shared").num();
+  CHECK(economy.at("strength_end").num() == Approx(books).epsilon(1e-9));
+}
+
+test::Json golden_summary(const std::string& name) {
+  return test::JsonParser(test::read_file(std::string(DQLCS_SOURCE_DIR) + "/tests/golden/" + name + "/summary.json"))
+      .parse();
+}
+
+} // namespace
+
+TEST_CASE("golden: a robot alone's bucket brigade shares nothing, and its books balance", "[golden]") {
+  for (const char* name : {"bba_approach_goal", "bba_locate_goal", "bba_monolithic", "bba_chaining"}) {
+    INFO(name);
+    const test::Json doc = golden_summary(name); // held: a range-for would not keep the temporary alive
+    for (const auto& module : doc.at("modules").array()) {
+      const auto& economy = module.at("economy");
+      CHECK(economy.at("shared").num() == 0.0);
+      check_books(economy);
+    }
+  }
+}
+
+TEST_CASE("golden: each robot of the bucket brigade's group took strength by sharing, and its books balance",
+          "[golden]") {
+  const test::Json doc = golden_summary("gaff_bba");
+  const auto& robots = doc.at("robots").array();
+  REQUIRE(robots.size() == 3);
+  for (const auto& robot : robots) {
+    INFO(robot.at("name").str());
+    CHECK(robot.at("trials").num() == 100);
+    CHECK(robot.at("sharing").at("merged").num() > 0);
+    CHECK(robot.at("sharing").at("unmatched").num() == 0);
+    const auto& economy = robot.at("modules").array().at(0).at("economy");
+    CHECK(economy.at("shared").num() > 0.0); // replace_if_better only raises strengths
+    check_books(economy);
+  }
+  // The learning curve draws a line for each robot, named in its legend.
+  const std::string svg = test::read_file(std::string(DQLCS_SOURCE_DIR) + "/tests/golden/gaff_bba/learning-curve.svg");
+  for (const char* r : {">a<", ">b<", ">c<"}) CHECK(svg.find(r) != std::string::npos);
 }

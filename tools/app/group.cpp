@@ -154,11 +154,10 @@ std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& grou
                     sh.at_trial_end ? "true" : "false", sh.every_cycles, sh.best, merge_rule_name(sh.merge))
       : std::string("null");
   const auto& b = group.bus;
-  const std::string bus =
-      fmt::format("{{\"access\": \"{}\", \"bit_rate_bps\": {}, \"frames\": {}, \"bytes\": {}, "
-                  "\"collisions\": {}, \"lost\": {}, \"delivered\": {}}}",
-                  m.bus.access == devices::BusAccess::collide ? "collide" : "priority", json_number(m.bus.bit_rate_bps),
-                  b.frames, b.bytes, b.collisions, b.lost, b.delivered);
+  const std::string bus = fmt::format("{{\"access\": \"{}\", \"bit_rate_bps\": {}, \"frames\": {}, \"bytes\": {}, "
+                                      "\"collisions\": {}, \"lost\": {}, \"delivered\": {}}}",
+                                      devices::access_name(m.bus.access), json_number(m.bus.bit_rate_bps), b.frames,
+                                      b.bytes, b.collisions, b.lost, b.delivered);
   return summary_head_json("dqlcs-group-summary/1", m) +
       fmt::format(
              "  \"command\": {},\n"

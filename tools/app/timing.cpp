@@ -117,6 +117,7 @@ TimingRun run_timing(const dsl::ScenarioModel& m, std::optional<std::uint64_t> m
       },
       [&] { return max_cycles && total.cycles >= *max_cycles; });
   run.report = analysis.finish();
+  run.trace.end_analysis();
   run.report.counters = total;
   run.report.trials = records.size();
   run.report.trial_records = std::move(records);
@@ -180,10 +181,11 @@ GroupTimingRun run_group_timing(const dsl::ScenarioModel& m, std::optional<std::
   rep.seed = m.seed;
   rep.group_trials = group_trials;
   rep.sim_time_s = elapsed.seconds();
-  rep.bus_access = m.bus.access == devices::BusAccess::collide ? "collide" : "priority";
+  rep.bus_access = devices::access_name(m.bus.access);
   rep.bit_rate_bps = m.bus.bit_rate_bps;
   for (std::size_t i = 0; i < n; ++i) {
     TimingReport r = analyses[i]->finish();
+    run.traces[i]->end_analysis();
     const MemberRun& member = group.members[i];
     r.seed = member.seed;
     r.counters = member.counters;

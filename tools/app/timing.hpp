@@ -130,6 +130,8 @@ public:
   /// The running trial has ended (its events go to the analysis); the next one begins at
   /// `offset` on the run's clock (the times recorded from now on are shifted by it).
   void begin_trial(SimTime offset);
+  /// The analysis is finished (and may be gone): nothing more is handed to it.
+  void end_analysis() { analysis_ = nullptr; }
 
   [[nodiscard]] const std::vector<devices::TraceEvent>& events() const { return events_; }
   [[nodiscard]] const std::vector<std::string>& group_names() const { return group_names_; }

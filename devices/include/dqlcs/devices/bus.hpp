@@ -24,6 +24,9 @@ enum class BusAccess : std::uint8_t {
   collide,  ///< none: stations that start at once garble each other's frames and back off
 };
 
+/// "priority" or "collide", as a scenario writes it.
+const char* access_name(BusAccess a);
+
 struct BusDef {
   double bit_rate_bps = 9600.0;           ///< the medium's rate (ours: a 1990s packet radio)
   std::uint32_t frame_overhead_bits = 48; ///< per frame: addresses, length, CRC (ours)
