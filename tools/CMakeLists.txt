@@ -1,11 +1,4 @@
-# The application layer: what `dqlcs` does, as a library the tests link too.
-add_library(dqlcs_app app/run.cpp app/path.cpp app/svg.cpp app/timing.cpp app/sweep.cpp app/rules_io.cpp app/text.cpp
-  app/metrics.cpp app/sha256.cpp app/provenance.cpp app/compare.cpp app/report.cpp
-  app/group.cpp app/checkpoint.cpp app/aliasing.cpp app/calibrate.cpp app/output_dir.cpp app/shard.cpp)
-find_package(Threads REQUIRED)
-add_library(dqlcs::app ALIAS dqlcs_app)
-target_include_directories(dqlcs_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dqlcs_app PUBLIC dqlcs::dsl PRIVATE fmt::fmt Threads::Threads dqlcs_warnings dqlcs_determinism)
+add_subdirectory(app)
 
 add_executable(dqlcs dqlcs.cpp)
 target_link_libraries(dqlcs PRIVATE dqlcs::app CLI11::CLI11 fmt::fmt dqlcs_warnings dqlcs_determinism)

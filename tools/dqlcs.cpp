@@ -1,19 +1,21 @@
 // The dqlcs command: run and check TOML scenarios of the thesis's robot-learning experiments.
 // Exit status: 0 ok, 2 bad usage or bad scenario, 1 anything else.
-#include "app/aliasing.hpp"
-#include "app/calibrate.hpp"
-#include "app/compare.hpp"
-#include "app/group.hpp"
-#include "app/pool.hpp"
-#include "app/provenance.hpp"
-#include "app/report.hpp"
-#include "app/rules_io.hpp"
-#include "app/run.hpp"
-#include "app/sha256.hpp"
-#include "app/shard.hpp"
-#include "app/sweep.hpp"
-#include "app/text.hpp"
-#include "app/timing.hpp"
+#include "dqlcs/app/measure/aliasing.hpp"
+#include "dqlcs/app/measure/calibrate.hpp"
+#include "dqlcs/app/measure/compare.hpp"
+#include "dqlcs/app/running/group.hpp"
+#include "dqlcs/app/measure/threads.hpp"
+#include "dqlcs/app/output/provenance.hpp"
+#include "dqlcs/app/measure/report.hpp"
+#include "dqlcs/app/running/rule_file.hpp"
+#include "dqlcs/app/running/run.hpp"
+#include "dqlcs/app/output/sha256.hpp"
+#include "dqlcs/app/measure/shard.hpp"
+#include "dqlcs/app/measure/sweep.hpp"
+#include "dqlcs/app/output/text.hpp"
+#include "dqlcs/app/measure/what_if.hpp"
+#include "dqlcs/app/timing/chrome_trace.hpp"
+#include "dqlcs/app/timing/cycle_timing.hpp"
 
 #include "dqlcs/dsl/scenario.hpp"
 #include "dqlcs/dsl/suggest.hpp"
@@ -437,9 +439,7 @@ bool split_vary(const std::string& text, std::string& key, std::vector<std::stri
   return !values.empty();
 }
 
-dqlcs::app::Format parse_format(const std::string& f) {
-  return f == "csv" ? dqlcs::app::Format::csv : f == "json" ? dqlcs::app::Format::json : dqlcs::app::Format::text;
-}
+using dqlcs::app::parse_format;
 
 int timing(const TimingArgs& a) {
   const dqlcs::app::Format format = parse_format(a.format);

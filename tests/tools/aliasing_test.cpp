@@ -1,5 +1,5 @@
 // The combiner's aliasing probe: what its conditions stood for in the final session.
-#include "app/aliasing.hpp"
+#include "dqlcs/app/measure/aliasing.hpp"
 
 #include "test_support.hpp"
 

@@ -1,7 +1,7 @@
 // Holland's bucket brigade on the robot (learner = "bba", #9): the economy adds up on every thesis
 // scenario, its rows chain, no classifier pays without winning, and rule bases keep their kind.
 #include "../scratch_dir.hpp"
-#include "app/rules_io.hpp"
+#include "dqlcs/app/running/rule_file.hpp"
 #include "test_support.hpp"
 
 #include "dqlcs/core/stats.hpp"

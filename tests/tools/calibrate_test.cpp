@@ -1,6 +1,6 @@
 // dqlcs calibrate: the residual of a grid point is the RMS of (median simulated Q − printed Q)
 // over the thesis's visited rules, and the best point is the lowest.
-#include "app/calibrate.hpp"
+#include "dqlcs/app/measure/calibrate.hpp"
 
 #include "test_support.hpp"
 

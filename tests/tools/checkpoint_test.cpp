@@ -1,7 +1,7 @@
 // Checkpoints: a run resumed from its state after trial k writes the files an uninterrupted run
 // writes, byte for byte; a damaged checkpoint is refused.
-#include "app/checkpoint.hpp"
-#include "app/run.hpp"
+#include "dqlcs/app/running/checkpoint.hpp"
+#include "dqlcs/app/running/run.hpp"
 
 #include "../scratch_dir.hpp"
 #include "test_support.hpp"

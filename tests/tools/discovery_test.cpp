@@ -1,6 +1,6 @@
 // Rule discovery for the QLCS on the robot (§3.7, ours): a bounded list, '#' covering and the
 // genetic step, on scenarios/examples/full_sensors_ga.toml (21 condition bits).
-#include "app/rules_io.hpp"
+#include "dqlcs/app/running/rule_file.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,10 +1,10 @@
 // The distributed learners at scenario level: modular shaping's frozen thinkers, saved rule
 // bases, the thesis's comparison of the three architectures, and the sweep.
 #include "../scratch_dir.hpp"
-#include "app/rules_io.hpp"
+#include "dqlcs/app/running/rule_file.hpp"
 
-#include "app/sweep.hpp"
-#include "app/timing.hpp"
+#include "dqlcs/app/measure/sweep.hpp"
+#include "dqlcs/app/timing/cycle_timing.hpp"
 #include "dqlcs/core/stats.hpp"
 #include "test_support.hpp"
 #include <fmt/format.h>

@@ -1,6 +1,6 @@
 // Golden-output tests: whole output files, byte for byte, against tests/golden/.
 // Regenerate on purpose only, with the reason in the commit message: tools/regen-golden.sh
-#include "app/group.hpp"
+#include "dqlcs/app/running/group.hpp"
 #include "mini_json.hpp"
 #include "test_support.hpp"
 

@@ -1,7 +1,7 @@
-#include "app/compare.hpp"
-#include "app/group.hpp"
-#include "app/sweep.hpp"
-#include "app/timing.hpp"
+#include "dqlcs/app/measure/compare.hpp"
+#include "dqlcs/app/running/group.hpp"
+#include "dqlcs/app/measure/sweep.hpp"
+#include "dqlcs/app/timing/cycle_timing.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,6 +1,6 @@
-#include "app/path.hpp"
-#include "app/run.hpp"
-#include "app/text.hpp"
+#include "dqlcs/app/figures/robot_path.hpp"
+#include "dqlcs/app/running/run.hpp"
+#include "dqlcs/app/output/text.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>

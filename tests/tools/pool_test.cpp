@@ -1,5 +1,5 @@
 // Worker threads: never more than tasks.
-#include "app/pool.hpp"
+#include "dqlcs/app/measure/threads.hpp"
 
 #include <catch2/catch.hpp>
 

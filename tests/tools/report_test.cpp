@@ -1,5 +1,5 @@
-#include "app/report.hpp"
-#include "app/text.hpp"
+#include "dqlcs/app/measure/report.hpp"
+#include "dqlcs/app/output/text.hpp"
 #include "mini_json.hpp"
 #include "test_support.hpp"
 

@@ -1,5 +1,5 @@
 #include "../scratch_dir.hpp"
-#include "app/group.hpp"
+#include "dqlcs/app/running/group.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,7 +1,7 @@
 // Sweep shards: the deal of runs to shards covers every run once and balances expected cost; a
 // run's file and a shard's manifest come back exactly; shards' digests added up equal a sweep.
-#include "app/shard.hpp"
-#include "app/sweep.hpp"
+#include "dqlcs/app/measure/shard.hpp"
+#include "dqlcs/app/measure/sweep.hpp"
 
 #include "test_support.hpp"
 

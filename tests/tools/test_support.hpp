@@ -1,7 +1,7 @@
 #pragma once
 // Shared by the tools tests: load a shipped scenario under its repository-relative name (so
 // outputs that name the file are the same on every machine) and read files.
-#include "app/run.hpp"
+#include "dqlcs/app/running/run.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,6 +1,6 @@
 // The thesis's results for its two single-module experiments, as distributions over 300 seeds.
 // (The chapter 6 verdicts over 1000 seeds are `dqlcs report`'s; see README.)
-#include "app/sweep.hpp"
+#include "dqlcs/app/measure/sweep.hpp"
 #include "test_support.hpp"
 
 #include "dqlcs/core/stats.hpp"

@@ -1,4 +1,6 @@
-#include "app/timing.hpp"
+#include "dqlcs/app/measure/what_if.hpp"
+#include "dqlcs/app/timing/chrome_trace.hpp"
+#include "dqlcs/app/timing/cycle_timing.hpp"
 #include "mini_json.hpp"
 #include "test_support.hpp"
 

@@ -2,7 +2,7 @@
 // each step pops the earliest and schedules one more at now + a random increment. Compared with a
 // bare std::priority_queue of (time, sequence) pairs, which has no handlers and no cancellation.
 // Run: build/release/tools/dqlcs_bench  (medians: --benchmark_repetitions=9 --benchmark_report_aggregates_only)
-#include "app/run.hpp"
+#include "dqlcs/app/running/run.hpp"
 
 #include "dqlcs/core/rng.hpp"
 #include "dqlcs/core/scheduler.hpp"

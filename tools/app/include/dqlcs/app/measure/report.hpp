@@ -1,0 +1,59 @@
+#pragma once
+// `dqlcs report`: chapter 6 over many seeds (DESIGN §6). Runs the thesis suite, and writes one
+// self-contained HTML page (every figure inline, nothing fetched), the figures as SVG files,
+// verdicts.json with one computed verdict per claim of chapter 6, and data/ with every number
+// the page shows. No verdict is typed in: each is a rule applied to the runs, stated beside it.
+#include "dqlcs/app/measure/sweep.hpp"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace dqlcs::app {
+
+struct ReportSettings {
+  std::string scenarios_dir = "scenarios/thesis"; ///< approach_goal.toml ... seek_goal_modular.toml, thesis-tables.csv
+  std::vector<std::uint64_t> seeds;
+  std::string seeds_text;
+  unsigned jobs = 1;
+  std::uint32_t bootstrap = 1000;
+  std::vector<dsl::Override> overrides; ///< applied to every scenario
+};
+
+/// One claim of chapter 6 and what the runs say of it.
+struct Verdict {
+  std::string id;            ///< e.g. "locate.best_rule.001"
+  std::string group;         ///< Monolithic, Holistic, Approach, Locate, Architectures
+  std::string source;        ///< § and figure or table
+  std::string thesis;        ///< the thesis's words
+  std::string measured;      ///< the value with its spread, in words
+  std::string measured_json; ///< the same as a JSON object
+  std::string statistic;     ///< the statistic used
+  std::string rule;          ///< when the claim is taken to hold
+  bool holds = false;
+};
+
+/// The thesis's printed rule tables (Tables 6.3 and 6.4), as transcribed in thesis-tables.csv.
+struct ThesisRule {
+  std::string table, figure;
+  std::uint32_t classifier = 0;
+  std::string condition, action, interpretation;
+  double q = 0.0;
+};
+
+struct Report {
+  std::vector<ScenarioSweep> sweeps; ///< approach, locate, monolithic, holistic, modular
+  std::vector<ThesisRule> thesis_rules;
+  std::vector<Verdict> verdicts;
+  /// name -> contents, relative to the output directory: index.html, verdicts.json, figures/*.svg, data/...
+  std::vector<std::pair<std::string, std::string>> files;
+};
+
+/// Loads the suite (errors into `errors`, as file:line:col), runs it, judges the claims and
+/// renders the files. Returns nothing when a scenario or the tables file is bad.
+std::optional<Report> run_report(const ReportSettings& settings, std::vector<std::string>& errors);
+
+/// The transcribed tables; errors name file and line.
+std::vector<ThesisRule> read_thesis_rules(const std::string& path, std::vector<std::string>& errors);
+
+} // namespace dqlcs::app

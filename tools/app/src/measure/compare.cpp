@@ -1,0 +1,208 @@
+#include "dqlcs/app/measure/compare.hpp"
+
+#include "dqlcs/app/measure/aliasing.hpp"
+
+#include "dqlcs/app/figures/charts.hpp"
+#include "dqlcs/app/output/text.hpp"
+#include "dqlcs/app/timing/cycle_timing.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+
+namespace dqlcs::app {
+namespace {
+
+const char* const kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+
+std::string meaning_of(const std::string& metric, const MetricSettings& s) {
+  if (last_n_of(metric) != 0)
+    return fmt::format("mean cycles of the final session's last {} trials", last_n_of(metric));
+  if (metric == "auc") return "mean cycles over all the final session's trials (the area under its curve)";
+  if (metric == "criterion")
+    return fmt::format("trials from the run's first, training included, until the final session's running mean of {} "
+                       "trials first falls to {} cycles (never: ranked last)",
+                       s.window, s.criterion);
+  if (metric == "criterion_cycles") return "cycles until the criterion, training included (never: ranked last)";
+  if (metric == "relapse") return "1 when the final session ends above twice the criterion after reaching it";
+  if (metric == "goal_rate") return "share of the final session's trials that reach the goal";
+  if (metric == "estop_rate") return "share of the final session's trials that end on the E-stop";
+  if (metric == "total_trials") return "trials in all sessions, training included";
+  if (metric == "total_cycles") return "cycles in all sessions, training included";
+  if (metric == "total_sim_s") return "simulated robot seconds in all sessions, training included";
+  if (const std::string m = aliasing_meaning(metric); !m.empty()) return m;
+  return "the seeds.csv column " + metric;
+}
+
+std::string num(double v) {
+  if (std::isinf(v)) return v > 0 ? "never" : "-never";
+  return fmt::format("{:.2f}", v);
+}
+
+/// A difference a − b: infinite where one side never reached what the other did.
+std::string difference(double v) {
+  if (std::isinf(v)) return v > 0 ? "a never" : "b never";
+  return fmt::format("{:.2f}", v);
+}
+
+} // namespace
+
+namespace {
+/// The values a metric has: relapse is NaN where the criterion was never reached, and such seeds
+/// take no part in a median or a test.
+std::vector<double> applicable(const std::vector<double>& values) {
+  std::vector<double> out;
+  for (const double x : values)
+    if (!std::isnan(x)) out.push_back(x);
+  return out;
+}
+} // namespace
+
+std::uint32_t last_n_of(const std::string& metric) {
+  if (metric.size() <= 4 || metric.rfind("last", 0) != 0) return 0;
+  std::uint32_t n = 0;
+  const auto [end, ec] = std::from_chars(metric.data() + 4, metric.data() + metric.size(), n);
+  return ec == std::errc{} && end == metric.data() + metric.size() ? n : 0;
+}
+
+Comparison compare(const std::vector<ScenarioSweep>& sweeps, const SweepSettings& settings, const std::string& metric,
+                   std::uint32_t resamples) {
+  Comparison c;
+  c.metric = metric;
+  c.meaning = meaning_of(metric, settings.metrics);
+  c.seeds_text = settings.seeds_text;
+  for (const auto& s : sweeps) {
+    ComparedScenario cs;
+    cs.name = s.model.name;
+    cs.column = metric_column(s.model, settings.metrics, metric);
+    if (cs.column < 0) { // a probe's column, by its seeds.csv name
+      const auto& names = s.columns.names;
+      const auto it = std::find(names.begin(), names.end(), metric);
+      if (it != names.end()) cs.column = static_cast<int>(it - names.begin());
+    }
+    if (cs.column < 0) throw std::invalid_argument(fmt::format("scenario '{}' has no metric '{}'", cs.name, metric));
+    c.higher_is_better = s.columns.higher_is_better[static_cast<std::size_t>(cs.column)];
+    cs.values = column_values(s, cs.column);
+    c.seeds = cs.values.size();
+    c.scenarios.push_back(std::move(cs));
+  }
+  for (std::size_t i = 0; i < c.scenarios.size(); ++i)
+    for (std::size_t j = i + 1; j < c.scenarios.size(); ++j) {
+      PairComparison p;
+      p.a = i;
+      p.b = j;
+      const std::vector<double> fa = applicable(c.scenarios[i].values), fb = applicable(c.scenarios[j].values);
+      p.test = mann_whitney(fa, fb);
+      const double ma = summarize(fa).median, mb = summarize(fb).median;
+      p.median_difference = std::isinf(ma) || std::isinf(mb) ? (ma == mb      ? 0.0
+                                                                    : ma > mb ? HUGE_VAL
+                                                                              : -HUGE_VAL)
+                                                             : ma - mb;
+      RngStream rng(0, "bootstrap.compare." + c.scenarios[i].name + "." + c.scenarios[j].name);
+      p.difference_ci = bootstrap_median_difference_ci(fa, fb, resamples, rng);
+      if (p.test.p < 0.05 && p.test.a12 != 0.5) {
+        const bool a_higher = p.test.a12 > 0.5;
+        p.better = c.scenarios[a_higher == c.higher_is_better ? i : j].name;
+      }
+      c.pairs.push_back(std::move(p));
+    }
+  return c;
+}
+
+std::string format_comparison(const Comparison& c, Format f) {
+  std::string out;
+  if (f == Format::csv) {
+    out = "metric,a,b,n_a,n_b,median_a,median_b,median_difference,difference_ci_lo,difference_ci_hi,u,p,exact,z,a12,"
+          "magnitude,better\n";
+    for (const auto& p : c.pairs) {
+      const auto& a = c.scenarios[p.a];
+      const auto& b = c.scenarios[p.b];
+      out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_field(c.metric), csv_field(a.name),
+                         csv_field(b.name), applicable(a.values).size(), applicable(b.values).size(),
+                         csv_number(summarize(applicable(a.values)).median),
+                         csv_number(summarize(applicable(b.values)).median), csv_number(p.median_difference),
+                         csv_number(p.difference_ci.lo), csv_number(p.difference_ci.hi), p.test.u, p.test.p,
+                         p.test.exact ? 1 : 0, p.test.z, p.test.a12, a12_magnitude(p.test.a12), csv_field(p.better));
+    }
+    return out;
+  }
+  if (f == Format::json) {
+    out = fmt::format("{{\"format\": \"dqlcs-compare/1\", \"metric\": {}, \"meaning\": {}, \"higher_is_better\": {}, "
+                      "\"seeds\": {}, \"seed_count\": {},\n \"scenarios\": [",
+                      json_string(c.metric), json_string(c.meaning), c.higher_is_better, json_string(c.seeds_text),
+                      c.seeds);
+    for (std::size_t i = 0; i < c.scenarios.size(); ++i) {
+      const Summary s = summarize(applicable(c.scenarios[i].values));
+      out += fmt::format("{}\n  {{\"name\": {}, \"median\": {}, \"q1\": {}, \"q3\": {}}}", i == 0 ? "" : ",",
+                         json_string(c.scenarios[i].name), json_number(s.median), json_number(s.q1), json_number(s.q3));
+    }
+    out += "],\n \"pairs\": [";
+    for (std::size_t k = 0; k < c.pairs.size(); ++k) {
+      const auto& p = c.pairs[k];
+      out +=
+          fmt::format("{}\n  {{\"a\": {}, \"b\": {}, \"u\": {}, \"p\": {}, \"exact\": {}, \"z\": {}, \"a12\": {}, "
+                      "\"magnitude\": \"{}\", \"median_difference\": {}, \"difference_ci\": [{}, {}], \"better\": {}}}",
+                      k == 0 ? "" : ",", json_string(c.scenarios[p.a].name), json_string(c.scenarios[p.b].name),
+                      p.test.u, p.test.p, p.test.exact, p.test.z, p.test.a12, a12_magnitude(p.test.a12),
+                      json_number(p.median_difference), json_number(p.difference_ci.lo),
+                      json_number(p.difference_ci.hi), p.better.empty() ? "null" : json_string(p.better));
+    }
+    return out + "]}\n";
+  }
+  out = fmt::format("Metric {}: {}; {} is better. Over {} seeds ({}).\n\n", c.metric, c.meaning,
+                    c.higher_is_better ? "higher" : "lower", c.seeds, c.seeds_text);
+  // Name columns as wide as the longest name (a variant's name is long).
+  std::size_t name_w = 24, pair_w = 44;
+  for (const auto& s : c.scenarios) name_w = std::max(name_w, s.name.size());
+  for (const auto& p : c.pairs)
+    pair_w = std::max(pair_w, c.scenarios[p.a].name.size() + 4 + c.scenarios[p.b].name.size());
+  out += fmt::format("{:<{}} {:>26}\n", "scenario", name_w, "median [q1-q3]");
+  for (const auto& s : c.scenarios) {
+    const Summary m = summarize(applicable(s.values));
+    out += fmt::format("{:<{}} {:>26}{}\n", s.name, name_w,
+                       m.n == 0 ? std::string("none") : fmt::format("{} [{}-{}]", num(m.median), num(m.q1), num(m.q3)),
+                       m.n < s.values.size() ? fmt::format("  ({} seeds of {} have it)", m.n, s.values.size()) : "");
+  }
+  out += fmt::format("\n{:<{}} {:>10} {:>9} {:>6} {:<10} {:>26}  {}\n", "pair (a vs b)", pair_w, "U", "p", "A12",
+                     "effect", "median a-b [95% CI]", "verdict (p < 0.05)");
+  for (const auto& p : c.pairs) {
+    const auto& a = c.scenarios[p.a].name;
+    const auto& b = c.scenarios[p.b].name;
+    out += fmt::format("{:<{}} {:>10.1f} {:>9} {:>6.3f} {:<10} {:>26}  {}\n", a + " vs " + b, pair_w, p.test.u,
+                       p_value_text(p.test.p), p.test.a12, a12_magnitude(p.test.a12),
+                       fmt::format("{} [{}, {}]", difference(p.median_difference), difference(p.difference_ci.lo),
+                                   difference(p.difference_ci.hi)),
+                       p.better.empty() ? "no significant difference" : p.better + " better");
+  }
+  out +=
+      "\nU counts seed pairs (x from a, y from b) with x > y, ties ½; A12 = U / (n_a n_b), so A12 < 0.5 means a's "
+      "values "
+      "tend to be lower. p: two-sided Mann-Whitney, exact without ties for samples under 50, else normal with tie and "
+      "continuity corrections. The interval is a percentile bootstrap.\n";
+  return out;
+}
+
+std::string comparison_svg(const std::vector<ScenarioSweep>& sweeps, const Comparison& c) {
+  std::vector<Series> series;
+  for (std::size_t i = 0; i < sweeps.size(); ++i) {
+    const auto& s = sweeps[i];
+    const auto& plan = s.model.plan;
+    const auto fin = static_cast<std::uint32_t>(plan.sessions.size() - 1);
+    const auto [first, last] = plan.span(fin);
+    Series line;
+    line.name = first > 1 ? fmt::format("{} ({} training trials)", s.model.name, first - 1) : s.model.name;
+    line.color = kPalette[i % std::size(kPalette)];
+    for (std::uint32_t t = first; t <= last; ++t) {
+      const auto& h = s.curve[t - 1].cycles;
+      line.points.emplace_back(t - first + 1, h.quantile(0.5));
+      line.band.emplace_back(h.quantile(0.25), h.quantile(0.75));
+    }
+    series.push_back(std::move(line));
+  }
+  return line_chart(fmt::format("Median cycles per trial over {} seeds, IQR shaded ({})", c.seeds, c.metric),
+                    "trial of the final session", "cycles (fewer is better)", series);
+}
+
+} // namespace dqlcs::app

@@ -1,0 +1,210 @@
+#include "dqlcs/app/running/group.hpp"
+
+#include "dqlcs/app/output/provenance.hpp"
+#include "dqlcs/app/running/run.hpp"
+#include "dqlcs/app/figures/charts.hpp"
+#include "dqlcs/app/version.hpp"
+#include "dqlcs/app/output/text.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+
+namespace dqlcs::app {
+
+devices::GroupModel group_model(const dsl::ScenarioModel& m) {
+  devices::GroupModel g;
+  g.world = m.world;
+  for (std::size_t i = 0; i < m.robots.size(); ++i)
+    g.members.push_back({m.robots[i].name, m.robots[i].starts, m.member_seed(i), m.robots[i].beacon_frequency});
+  g.sharing = m.sharing;
+  g.bus = m.bus;
+  g.shared_arena = m.shared_arena;
+  return g;
+}
+
+GroupRun run_group(const dsl::ScenarioModel& m,
+                   const std::function<void(const MemberRun&, const MemberTrial&)>& on_trial) {
+  GroupHooks hooks;
+  hooks.on_trial = on_trial;
+  return run_group(m, hooks);
+}
+
+GroupRun run_group(const dsl::ScenarioModel& m, const GroupHooks& hooks) {
+  GroupRun group;
+  std::vector<MemberRun>& runs = group.members;
+  for (std::size_t i = 0; i < m.robots.size(); ++i) {
+    dsl::ScenarioModel own = m;
+    own.set_seed(m.member_seed(i));
+    runs.push_back({m.robots[i].name, own.seed, std::make_unique<DqlcsAgent>(make_agent(own)), {}, {}, {}});
+  }
+  std::vector<ClassifierExchange*> exchanges;
+  for (auto& r : runs) exchanges.push_back(r.agent.get());
+  devices::GroupWorld world(group_model(m), hooks.traces, hooks.bus_trace);
+  std::vector<std::uint32_t> done(runs.size(), 0);
+  SimTime clock{}; // the group's: every group trial's length summed
+  std::uint32_t session = 0;
+  for (std::uint32_t g = 1; g <= m.plan.trials(); ++g) {
+    const auto [s, k] = m.plan.locate(g);
+    if (g == 1 || s != session)
+      for (auto& r : runs) r.agent->begin_session(s);
+    session = s;
+    const TrialContext ctx{g, m.plan.sessions[s].start_for(k), s};
+    std::vector<TrialContext> ctxs(runs.size(), ctx);
+    std::vector<Agent*> agents;
+    std::vector<std::optional<SimTime>> breakdowns(runs.size());
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const dsl::RobotMember& robot = m.robots[i];
+      const bool up = robot.up_in(g) && robot.up_at(clock);
+      agents.push_back(up ? runs[i].agent.get() : nullptr);
+      if (up && robot.down_time && robot.down_time->first > clock) breakdowns[i] = robot.down_time->first - clock;
+    }
+    const auto results = world.run_trial(ctxs, agents, exchanges, breakdowns);
+    clock += world.last_duration();
+    group.lengths.push_back(world.last_duration());
+    group.bus += world.last_bus();
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      if (!results[i]) continue;
+      MemberTrial t{g, ++done[i], TrialRecord{g, ctx.start_index, s, *results[i]}, world.last_estop(i),
+                    world.last_sharing(i)};
+      runs[i].counters += world.last_counters(i);
+      runs[i].sharing += t.sharing;
+      runs[i].trials.push_back(t);
+      if (hooks.on_trial) hooks.on_trial(runs[i], runs[i].trials.back());
+    }
+    if (hooks.on_group_trial) hooks.on_group_trial(g, world.last_duration());
+    if (hooks.stop && hooks.stop()) break;
+  }
+  return group;
+}
+
+namespace {
+
+/// A robot's breakdown in summary.json: its span of group trials or of the group's clock, or null.
+std::string down_json(const dsl::RobotMember& r) {
+  if (r.down) return fmt::format("{{\"from_trial\": {}, \"to_trial\": {}}}", r.down->first, r.down->second);
+  if (r.down_time)
+    return fmt::format("{{\"from_s\": {}, \"to_s\": {}}}", json_number(r.down_time->first.seconds()),
+                       json_number(r.down_time->second.seconds()));
+  return "null";
+}
+
+/// The member trials of every robot in file order: by group trial, then robot.
+std::vector<std::pair<const MemberRun*, const MemberTrial*>> in_order(const std::vector<MemberRun>& runs) {
+  std::vector<std::pair<const MemberRun*, const MemberTrial*>> all;
+  for (const auto& r : runs)
+    for (const auto& t : r.trials) all.emplace_back(&r, &t);
+  std::stable_sort(all.begin(), all.end(),
+                   [](const auto& a, const auto& b) { return a.second->group_trial < b.second->group_trial; });
+  return all;
+}
+
+std::vector<TrialRecord> records(const MemberRun& r) {
+  std::vector<TrialRecord> v;
+  for (const auto& t : r.trials) v.push_back(t.record);
+  return v;
+}
+
+} // namespace
+
+std::string group_trials_csv(const dsl::ScenarioModel& m, const GroupRun& group) {
+  std::string s(kGroupTrialsCsvHeader);
+  for (const auto& [run, t] : in_order(group.members)) {
+    const std::string row = trial_row(m, t->record, t->estop); // "trial,session,...\n"
+    const std::size_t comma = row.find(',');
+    s += fmt::format("{},{},{}{},{},{},{}\n", row.substr(0, comma), csv_field(run->name), t->robot_trial,
+                     row.substr(comma, row.size() - 1 - comma), t->sharing.offered, t->sharing.received,
+                     t->sharing.merged);
+  }
+  return s;
+}
+
+std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& group, const std::string& command) {
+  const std::vector<MemberRun>& runs = group.members;
+  std::string robots;
+  std::array<std::uint32_t, 5> all{};
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const MemberRun& r = runs[i];
+    std::array<std::uint32_t, 5> o{};
+    for (const auto& t : r.trials) ++o[static_cast<std::size_t>(t.record.result.outcome)];
+    for (std::size_t k = 0; k < o.size(); ++k) all[k] += o[k];
+    const std::vector<TrialRecord> rec = records(r);
+    // Mean cycles over the robot's own first and last ten trials (by its trial count).
+    const auto mean_of = [&](std::size_t first, std::size_t last) {
+      double sum = 0.0;
+      for (std::size_t k = first; k < last; ++k) sum += rec[k].result.cycles;
+      return last > first ? sum / static_cast<double>(last - first) : 0.0;
+    };
+    const std::size_t n = rec.size(), k10 = std::min<std::size_t>(10, n);
+    robots += fmt::format(
+        "{}\n    {{\"name\": {}, \"seed\": {}, \"down\": {}, \"trials\": {}, "
+        "\"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}, \"breakdown\": {}}}, "
+        "\"mean_cycles\": {}, "
+        "\"mean_cycles_first_10\": {}, \"mean_cycles_last_10\": {}, \"sharing\": {{\"offered\": {}, \"received\": {}, "
+        "\"merged\": {}, \"kept\": {}, \"unmatched\": {}}}, \"modules\": [{}], \"link\": {}}}",
+        i == 0 ? "" : ",", json_string(r.name), r.seed, down_json(m.robots[i]), n, o[0], o[1], o[2], o[3], o[4],
+        json_number(mean_of(0, n)), json_number(mean_of(0, k10)), json_number(mean_of(n - k10, n)), r.sharing.offered,
+        r.sharing.received, r.sharing.merged, r.sharing.kept, r.sharing.unmatched, modules_json(m, *r.agent),
+        counters_json(r.counters));
+  }
+  const auto& sh = m.sharing;
+  const std::string sharing = sh.on()
+      ? fmt::format("{{\"at_trial_end\": {}, \"every_cycles\": {}, \"best\": {}, \"merge\": \"{}\"}}",
+                    sh.at_trial_end ? "true" : "false", sh.every_cycles, sh.best, merge_rule_name(sh.merge))
+      : std::string("null");
+  const auto& b = group.bus;
+  const std::string bus = fmt::format("{{\"access\": \"{}\", \"bit_rate_bps\": {}, \"frames\": {}, \"bytes\": {}, "
+                                      "\"collisions\": {}, \"lost\": {}, \"delivered\": {}}}",
+                                      devices::access_name(m.bus.access), json_number(m.bus.bit_rate_bps), b.frames,
+                                      b.bytes, b.collisions, b.lost, b.delivered);
+  return summary_head_json("dqlcs-group-summary/1", m) +
+      fmt::format(
+             "  \"command\": {},\n"
+             "  \"seed\": {},\n"
+             "  \"group_trials\": {},\n"
+             "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}, \"breakdown\": "
+             "{}}},\n"
+             "  \"arena\": \"{}\",\n"
+             "  \"sharing\": {},\n"
+             "  \"bus\": {},\n"
+             "  \"robots\": [{}\n  ]\n"
+             "}}\n",
+             command.empty() ? std::string("null") : json_string(command), m.seed, m.plan.trials(), all[0], all[1],
+             all[2], all[3], all[4], m.shared_arena ? "shared" : "separate", sharing, bus, robots);
+}
+
+std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const GroupRun& group) {
+  const std::vector<MemberRun>& runs = group.members;
+  static constexpr std::array<const char*, 6> kColors = {"#1f77b4", "#ff7f0e", "#2ca02c",
+                                                         "#d62728", "#9467bd", "#8c564b"};
+  std::vector<Series> lines;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    Series s{runs[i].name, {}, kColors[i % kColors.size()], true, false};
+    // No points for the group trials the robot was down: its line joins across them, under a divider.
+    for (const auto& t : runs[i].trials) s.points.emplace_back(t.group_trial, t.record.result.cycles);
+    lines.push_back(std::move(s));
+  }
+  std::vector<std::pair<double, std::string>> dividers;
+  if (m.plan.sessions.size() > 1)
+    for (std::uint32_t s = 0; s < m.plan.sessions.size(); ++s)
+      dividers.emplace_back(m.plan.span(s).first - 0.5, m.plan.sessions[s].name);
+  for (std::size_t i = 0; i < m.robots.size(); ++i)
+    if (const auto& d = m.robots[i].down) dividers.emplace_back(d->first - 0.5, m.robots[i].name + " down");
+  return line_chart(fmt::format("{} (seed {}): learning curves of {} robots", m.name, m.seed, runs.size()),
+                    "group trial", "cycles to the end of the robot's trial", lines, dividers);
+}
+
+std::vector<std::pair<std::string, std::string>> group_output_files(const dsl::ScenarioModel& m, const GroupRun& group,
+                                                                    const std::string& command) {
+  std::vector<std::pair<std::string, std::string>> files;
+  files.emplace_back("trials.csv", group_trials_csv(m, group));
+  for (const auto& r : group.members)
+    for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u)
+      files.emplace_back("rules-" + r.name + "-" + m.arch.modules[u].name + ".csv", rules_csv(m, *r.agent, u));
+  files.emplace_back("summary.json", group_summary_json(m, group, command));
+  files.emplace_back("learning-curve.svg", group_learning_curve_svg(m, group));
+  return files;
+}
+
+} // namespace dqlcs::app

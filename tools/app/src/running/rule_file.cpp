@@ -1,0 +1,509 @@
+#include "dqlcs/app/running/rule_file.hpp"
+
+#include "dqlcs/dsl/text_file.hpp"
+#include "dqlcs/app/output/sha256.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+namespace dqlcs::app {
+namespace {
+
+constexpr std::string_view kVersion = "# dqlcs-rules 1";
+constexpr std::string_view kHeader = "module,classifier,condition,action,q,visits";
+constexpr std::string_view kBbaHeader = "module,learner,classifier,condition,action,tag,strength,wins,born";
+constexpr std::string_view kLedgerHeader = "module,learner,ticks,start,payoff,taxes,to_detectors,born,died,"
+                                           "cover_detector,cover_effector,genetic,chaining,deaths,shared";
+/// The ledger as files from before sharing have it (no shared strength: 0).
+constexpr std::string_view kPreSharingLedgerHeader = "module,learner,ticks,start,payoff,taxes,to_detectors,born,died,"
+                                                     "cover_detector,cover_effector,genetic,chaining,deaths";
+/// The ledger as files from before the chaining operator have it (no chaining births either).
+constexpr std::string_view kOldLedgerHeader =
+    "module,learner,ticks,start,payoff,taxes,to_detectors,born,died,cover_detector,cover_effector,genetic,deaths";
+
+/// Splits a CSV line honouring double quotes; records where each field starts (0-based column).
+std::vector<std::pair<std::string, std::size_t>> csv_fields(const std::string& line) {
+  std::vector<std::pair<std::string, std::size_t>> out;
+  std::string cur;
+  std::size_t start = 0;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.emplace_back(cur, start);
+      cur.clear();
+      start = i + 1;
+    } else {
+      cur += c;
+    }
+  }
+  out.emplace_back(cur, start);
+  return out;
+}
+
+} // namespace
+
+std::string bba_conditions(const BbaClassifier& c) {
+  std::string s;
+  for (const auto& cond : c.conditions) s += (s.empty() ? "" : " ") + cond.tagged();
+  return s;
+}
+
+std::string save_rules(const dsl::ScenarioModel& m, const DqlcsAgent& agent) {
+  std::string out = fmt::format("{}\n# scenario: {}\n{}\n", kVersion, m.name, kHeader);
+  std::string bba, ledger;
+  for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u) {
+    const ModuleLearner& l = agent.learners()[u];
+    const std::string& name = m.arch.modules[u].name;
+    if (l.kind() == LearnerKind::bba) {
+      const BucketBrigade& e = l.bba().economy();
+      for (std::size_t i = 0; i < e.classifiers().size(); ++i) {
+        const BbaClassifier& c = e.classifiers()[i];
+        bba += fmt::format("{},bba,{},{},{},{},{},{},{}\n", name, i + 1, bba_conditions(c), c.action.to_string(),
+                           c.external ? "external" : "internal", c.strength, c.wins, c.born);
+      }
+      const auto g = e.ledger();
+      ledger += fmt::format("{},bba,{},{},{},{},{},{},{},{},{},{},{},{},{}\n", name, g.ticks, g.start, g.payoff,
+                            g.taxes, g.to_detectors, g.born, g.died, g.births[0], g.births[1], g.births[2], g.births[3],
+                            g.deaths, g.shared);
+      continue;
+    }
+    const RuleBase& rb = l.rules();
+    for (std::size_t i = 0; i < rb.size(); ++i)
+      out += fmt::format("{},{},{},{},{},{}\n", name, i + 1, rb[i].condition.to_string(),
+                         bit_string(rb[i].action, rb.action_bits()), rb[i].q, rb[i].visits);
+  }
+  // Bucket-brigade modules (learner = "bba") in tables of their own: the classifiers, then each
+  // module's ledger (what a checkpoint needs to go on exactly).
+  if (!bba.empty()) out += fmt::format("{}\n{}{}\n{}", kBbaHeader, bba, kLedgerHeader, ledger);
+  return out;
+}
+
+void install_rules(const SavedRules& saved, DqlcsAgent& agent, bool ledgers) {
+  for (const auto& [u, rb] : saved.modules) agent.learners()[u].rules() = rb;
+  for (const auto& b : saved.bba)
+    agent.learners()[b.module].bba().economy().restore(b.classifiers, ledgers ? b.ledger : std::nullopt);
+}
+
+dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& file, const dsl::ScenarioModel& m) {
+  dsl::Result<SavedRules> r;
+  auto error = [&](std::uint32_t line, std::size_t col, std::string msg) {
+    r.errors.push_back(
+        dsl::Diagnostic{file, dsl::SourceLoc{line, static_cast<std::uint32_t>(col + 1), nullptr}, std::move(msg)});
+  };
+  // After a module's first bad row its other rows are skipped, and counted once: a rule base
+  // for another scenario gives one error a module, not one a classifier.
+  std::map<std::string, std::uint32_t> failed;                            // module name -> the line of its first error
+  std::map<std::string, std::pair<std::uint32_t, std::uint32_t>> skipped; // -> first skipped line, rows
+  std::map<std::uint32_t, std::vector<Classifier>> rules;
+  std::map<std::uint32_t, std::vector<BbaClassifier>> bba_rules;
+  std::map<std::uint32_t, BucketBrigade::Ledger> ledgers;
+  enum class Table : std::uint8_t { none, qlcs, bba, ledger } table = Table::none;
+  using Fields = std::vector<std::pair<std::string, std::size_t>>;
+  std::uint32_t n = 0;
+  const auto real = [&](const Fields& f, std::size_t i, double& out, bool non_negative) {
+    char* end = nullptr;
+    out = std::strtod(f[i].first.c_str(), &end);
+    if (f[i].first.empty() || end != f[i].first.c_str() + f[i].first.size() || !std::isfinite(out) ||
+        (non_negative && out < 0.0)) {
+      error(n, f[i].second, fmt::format("\"{}\" is not a finite number{}", f[i].first, non_negative ? " >= 0" : ""));
+      return false;
+    }
+    return true;
+  };
+  const auto whole = [&](const Fields& f, std::size_t i, std::uint64_t& out) {
+    const auto& v = f[i].first;
+    const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
+    if (v.empty() || ec != std::errc{} || end != v.data() + v.size()) {
+      error(n, f[i].second, fmt::format("\"{}\" is not a whole number", v));
+      return false;
+    }
+    return true;
+  };
+  // A bucket-brigade classifier: its conditions (space-separated) and action over 0, 1, # of the
+  // module's message length, its tag, strength, wins and birth tick.
+  const auto read_bba_row = [&](const Fields& f, std::uint32_t u, std::vector<BbaClassifier>& list) {
+    const std::uint8_t bits = std::max(m.arch.condition_bits(u), m.arch.modules[u].output_bits);
+    std::uint64_t number = 0;
+    if (!whole(f, 2, number)) return;
+    if (number != list.size() + 1) {
+      error(n, f[2].second,
+            fmt::format("classifier number must be {} (classifiers of '{}' are numbered in order)", list.size() + 1,
+                        f[0].first));
+      return;
+    }
+    BbaClassifier c;
+    std::istringstream conds(f[3].first);
+    for (std::string one; conds >> one;) {
+      const auto cond = BbaCondition::parse(one);
+      if (!cond || cond->length != bits) {
+        error(n, f[3].second,
+              fmt::format("module '{}' has {}-bit messages: each condition is {} symbols of 0, 1, #, after d: "
+                          "when it reads the detectors' message only, i: an internal one only (several "
+                          "separated by spaces); \"{}\" does not fit",
+                          f[0].first, bits, bits, one));
+        return;
+      }
+      c.conditions.push_back(*cond);
+    }
+    if (c.conditions.empty()) {
+      error(n, f[3].second, "a classifier has at least one condition");
+      return;
+    }
+    const auto act = Condition::parse(f[4].first);
+    if (!act || act->length != bits) {
+      error(n, f[4].second,
+            fmt::format("module '{}' has {}-bit messages: an action is {} symbols of 0, 1, #; \"{}\" does not fit",
+                        f[0].first, bits, bits, f[4].first));
+      return;
+    }
+    c.action = *act;
+    if (f[5].first != "external" && f[5].first != "internal") {
+      error(n, f[5].second, fmt::format("tag must be \"external\" or \"internal\", not \"{}\"", f[5].first));
+      return;
+    }
+    c.external = f[5].first == "external";
+    if (!real(f, 6, c.strength, true) || !whole(f, 7, c.wins) || !whole(f, 8, c.born)) return;
+    list.push_back(std::move(c));
+  };
+  const auto read_ledger_row = [&](const Fields& f, BucketBrigade::Ledger& g, std::string_view head) {
+    const bool old = head == kOldLedgerHeader;
+    const std::size_t deaths = old ? 12 : 13;
+    (void)(whole(f, 2, g.ticks) && real(f, 3, g.start, true) && real(f, 4, g.payoff, false) &&
+           real(f, 5, g.taxes, true) && real(f, 6, g.to_detectors, true) && real(f, 7, g.born, true) &&
+           real(f, 8, g.died, true) && whole(f, 9, g.births[0]) && whole(f, 10, g.births[1]) &&
+           whole(f, 11, g.births[2]) && (old || whole(f, 12, g.births[3])) && whole(f, deaths, g.deaths) &&
+           (head != kLedgerHeader || real(f, 14, g.shared, false)));
+  };
+  std::map<std::uint32_t, std::set<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>>> seen; // care, bits, action
+  std::istringstream in{std::string(text)};
+  std::string line;
+  bool header = false;
+  std::string_view ledger_head = kLedgerHeader; // which of the ledger's headers the file has
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (n == 1) {
+      if (line != kVersion) {
+        error(1, 0, fmt::format("not a dqlcs rule file: the first line must be \"{}\"", kVersion));
+        return r;
+      }
+      continue;
+    }
+    if (line.empty() || line[0] == '#') continue;
+    if (line == kHeader || line == kBbaHeader || line == kLedgerHeader || line == kPreSharingLedgerHeader ||
+        line == kOldLedgerHeader) {
+      table = line == kHeader ? Table::qlcs : line == kBbaHeader ? Table::bba : Table::ledger;
+      if (table == Table::ledger)
+        ledger_head = line == kLedgerHeader   ? kLedgerHeader
+            : line == kPreSharingLedgerHeader ? kPreSharingLedgerHeader
+                                              : kOldLedgerHeader;
+      header = true;
+      continue;
+    }
+    if (!header) {
+      error(n, 0, fmt::format("the header must be \"{}\"", kHeader));
+      header = true;
+      table = Table::qlcs;
+      continue;
+    }
+    const auto f = csv_fields(line);
+    const std::string_view head = table == Table::qlcs ? kHeader : table == Table::bba ? kBbaHeader : ledger_head;
+    const std::size_t fields = static_cast<std::size_t>(std::count(head.begin(), head.end(), ',')) + 1;
+    if (f.size() != fields) {
+      error(n, 0, fmt::format("a row has {} fields ({}), not {}", fields, head, f.size()));
+      continue;
+    }
+    if (failed.count(f[0].first) != 0) {
+      auto& [first, count] = skipped[f[0].first];
+      if (count++ == 0) first = n;
+      continue;
+    }
+    // One row into its module's list; any error in it marks the module failed.
+    const std::size_t errors_before = r.errors.size();
+    [&] {
+      const auto u = m.module_index(f[0].first);
+      if (!u) {
+        error(n, f[0].second, fmt::format("no module of scenario '{}' is named '{}'", m.name, f[0].first));
+        return;
+      }
+      // The learner kind: the table says it (the bucket brigade's also in its learner column).
+      const LearnerKind row_kind = table == Table::qlcs ? LearnerKind::qlcs : LearnerKind::bba;
+      if (table != Table::qlcs && f[1].first != "bba") {
+        error(n, f[1].second, fmt::format("learner must be \"bba\" in this table, not \"{}\"", f[1].first));
+        return;
+      }
+      if (m.arch.modules[*u].learner != row_kind) {
+        error(n, f[0].second,
+              fmt::format("module '{}' has learner = \"{}\" in scenario '{}', but this is a {} row: a rule base "
+                          "of one learner kind cannot be loaded into the other",
+                          f[0].first, learner_kind_name(m.arch.modules[*u].learner), m.name,
+                          learner_kind_name(row_kind)));
+        return;
+      }
+      if (table == Table::bba) {
+        read_bba_row(f, *u, bba_rules[*u]);
+        return;
+      }
+      if (table == Table::ledger) {
+        read_ledger_row(f, ledgers[*u], ledger_head);
+        return;
+      }
+      const std::uint8_t cbits = m.arch.condition_bits(*u);
+      const std::uint8_t abits = m.arch.modules[*u].output_bits;
+      auto& list = rules[*u];
+      std::uint64_t number = 0;
+      const auto& num = f[1].first;
+      if (std::from_chars(num.data(), num.data() + num.size(), number).ec != std::errc{} || number != list.size() + 1) {
+        error(n, f[1].second,
+              fmt::format("classifier number must be {} (classifiers of '{}' are numbered in order)", list.size() + 1,
+                          f[0].first));
+        return;
+      }
+      const auto cond = Condition::parse(f[2].first);
+      if (!cond || cond->length != cbits) {
+        error(n, f[2].second,
+              fmt::format("module '{}' has {}-bit conditions over 0, 1, #; \"{}\" does not fit", f[0].first, cbits,
+                          f[2].first));
+        return;
+      }
+      const auto act = Condition::parse(f[3].first);
+      if (!act || act->length != abits || act->specificity() != abits) {
+        error(n, f[3].second,
+              fmt::format("module '{}' has {}-bit actions of 0 and 1; \"{}\" does not fit", f[0].first, abits,
+                          f[3].first));
+        return;
+      }
+      char* end = nullptr;
+      const double q = std::strtod(f[4].first.c_str(), &end);
+      if (f[4].first.empty() || end != f[4].first.c_str() + f[4].first.size() || !std::isfinite(q) || q < 0.0) {
+        error(n, f[4].second, fmt::format("q must be a number >= 0, not \"{}\"", f[4].first));
+        return;
+      }
+      std::uint64_t visits = 0;
+      const auto& vis = f[5].first;
+      const auto [vend, vec] = std::from_chars(vis.data(), vis.data() + vis.size(), visits);
+      if (vis.empty() || vec != std::errc{} || vend != vis.data() + vis.size()) {
+        error(n, f[5].second, fmt::format("visits must be a whole number, not \"{}\"", vis));
+        return;
+      }
+      if (m.arch.modules[*u].enumerated() && cond->specificity() != cbits) {
+        error(n, f[2].second,
+              fmt::format("module '{}' keeps every rule (rules = \"all\"), one per exact condition and action; "
+                          "\"{}\" is not exact",
+                          f[0].first, f[2].first));
+        return;
+      }
+      if (!seen[*u].emplace(cond->care, cond->bits, act->bits).second) {
+        error(n, f[2].second,
+              fmt::format("module '{}' already has a classifier \"{}\" -> \"{}\"; each condition and action "
+                          "appear once",
+                          f[0].first, f[2].first, f[3].first));
+        return;
+      }
+      list.push_back(Classifier{*cond, act->bits, q, visits});
+    }();
+    if (r.errors.size() > errors_before) failed.emplace(f[0].first, n);
+  }
+  for (const auto& [name, where] : skipped)
+    error(where.first, 0,
+          fmt::format("{} more row{} of module '{}' not read after its first error (line {})", where.second,
+                      where.second == 1 ? "" : "s", name, failed.at(name)));
+  if (!header && r.errors.empty()) error(std::max<std::uint32_t>(n, 1), 0, "the file has no header line and no rules");
+  if (!r.errors.empty()) return r;
+  SavedRules saved;
+  for (auto& [u, list] : rules) {
+    const std::uint8_t cbits = m.arch.condition_bits(u);
+    const std::uint8_t abits = m.arch.modules[u].output_bits;
+    if (m.arch.modules[u].enumerated() && list.size() != (std::size_t{1} << (cbits + abits))) {
+      error(n, 0,
+            fmt::format("module '{}' keeps all {} rules, the file has {}", m.arch.modules[u].name,
+                        std::size_t{1} << (cbits + abits), list.size()));
+      continue;
+    }
+    saved.modules.emplace_back(u, RuleBase::from_rules(cbits, abits, std::move(list)));
+  }
+  for (auto& [u, list] : bba_rules) {
+    const auto it = ledgers.find(u);
+    saved.bba.push_back({u, std::move(list), it == ledgers.end() ? std::nullopt : std::optional(it->second)});
+  }
+  if (r.errors.empty()) r.value = std::move(saved);
+  return r;
+}
+
+dsl::Result<SavedRules> load_rules_file(const std::string& path, const dsl::ScenarioModel& m) {
+  std::string error;
+  const auto text = dsl::read_text_file(path, dsl::kMaxRulesBytes, error);
+  if (!text) return dsl::Result<SavedRules>{std::nullopt, {dsl::Diagnostic::of_file(path, "the rule file " + error)}};
+  auto r = load_rules(*text, path, m);
+  if (r.value) r.value->sha256 = sha256_hex(*text);
+  return r;
+}
+
+namespace {
+
+/// Why a row of a rule table cannot be printed: its field count, or a field that is not what its
+/// column holds; empty when it is fine.
+std::string bad_row(const std::vector<std::pair<std::string, std::size_t>>& v,
+                    const std::vector<std::pair<std::string, std::size_t>>& head,
+                    const std::map<std::string, std::size_t>& col) {
+  if (v.size() != head.size()) return fmt::format("a row has {} fields, the header {}", v.size(), head.size());
+  const auto& condition = v[col.at("condition")].first;
+  const auto& action = v[col.at("action")].first;
+  const bool bba = col.count("strength") != 0; // a bucket brigade's: several conditions, '#' in actions
+  if (condition.empty() || condition.find_first_not_of(bba ? "01# " : "01#") != std::string::npos)
+    return fmt::format("condition \"{}\" is not a string of 0, 1 and #", condition);
+  if (action.empty() || action.find_first_not_of(bba ? "01#" : "01") != std::string::npos)
+    return fmt::format("action \"{}\" is not a string of 0 and 1", action);
+  const char* value_column = col.count("q") ? "q" : "strength";
+  const auto& q = v[col.at(value_column)].first;
+  char* end = nullptr;
+  const double value = std::strtod(q.c_str(), &end);
+  if (q.empty() || end != q.c_str() + q.size() || !std::isfinite(value))
+    return fmt::format("{} \"{}\" is not a finite number", value_column, q);
+  const auto& number = v[col.at("classifier")].first;
+  if (number.empty() || number.find_first_not_of("0123456789") != std::string::npos)
+    return fmt::format("classifier \"{}\" is not a whole number", number);
+  return {};
+}
+
+} // namespace
+
+std::string print_rule_tables(const std::string& path, std::vector<std::string>& errors, const RuleFilter& filter) {
+  for (const char c : filter.condition)
+    if (c != '0' && c != '1' && c != '#') {
+      errors.push_back(fmt::format("error: --condition '{}' may hold only 0, 1 and #", filter.condition));
+      return {};
+    }
+  namespace fs = std::filesystem;
+  std::vector<fs::path> files;
+  if (fs::is_directory(path)) {
+    for (const auto& e : fs::directory_iterator(path)) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("rules-", 0) == 0 && e.path().extension() == ".csv") files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());
+    if (files.empty()) errors.push_back(path + ": error: no rules-<module>.csv here (is it a dqlcs run directory?)");
+  } else {
+    files.emplace_back(path);
+  }
+  std::string out;
+  for (const auto& f : files) {
+    std::string error;
+    const auto text = dsl::read_text_file(f.string(), dsl::kMaxRulesBytes, error);
+    if (!text) {
+      errors.push_back(f.string() + ": error: the rule table " + error);
+      continue;
+    }
+    std::istringstream in(*text);
+    std::string line;
+    std::getline(in, line);
+    std::uint32_t line_number = 1; // of `line`
+    const bool saved = line == kVersion;
+    if (saved)
+      while (std::getline(in, line) && (++line_number, line.empty() || line[0] == '#')) {
+      }
+    auto head = csv_fields(line);
+    std::map<std::string, std::size_t> col;
+    // The columns of `head`; false when it is not a rule table's (a Q-learner's or a bucket brigade's).
+    const auto columns = [&] {
+      col.clear();
+      for (std::size_t i = 0; i < head.size(); ++i) col[head[i].first] = i;
+      for (const char* need : {"classifier", "condition", "action", col.count("strength") ? "strength" : "q"})
+        if (!col.count(need)) {
+          errors.push_back(fmt::format("{}: error: not a rule table (no '{}' column)", f.string(), need));
+          return false;
+        }
+      return true;
+    };
+    if (!columns()) return out;
+    const std::string stem = f.stem().string();
+    const std::string module = saved ? std::string() : stem.rfind("rules-", 0) == 0 ? stem.substr(6) : stem;
+    std::string current;
+    auto title = [&](const std::string& name) {
+      const bool bba = col.count("strength") != 0;
+      out += fmt::format("\nRule table of module '{}' ({}{})\n", name, f.filename().string(),
+                         bba ? ", Holland's bucket brigade" : "");
+      out += fmt::format("{:>6}  {:<14} {:>12} {:>7}  {}\n", "#", "binary", bba ? "strength" : "Q-value",
+                         bba ? "wins" : "visits", "interpretation");
+    };
+    if (!saved) title(module);
+    while (std::getline(in, line)) {
+      ++line_number;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line.empty()) continue;
+      if (saved && line.rfind("module,learner,ticks,", 0) == 0) break; // the ledgers: not rules
+      if (saved && line.rfind("module,learner,", 0) == 0) {            // the bucket brigades' table
+        head = csv_fields(line);
+        if (!columns()) return out;
+        current.clear();
+        continue;
+      }
+      const auto v = csv_fields(line);
+      auto get = [&](const char* k) {
+        return col.count(k) && col.at(k) < v.size() ? v[col.at(k)].first : std::string();
+      };
+      if (const std::string bad = bad_row(v, head, col); !bad.empty()) {
+        errors.push_back(
+            fmt::format("{}:{}:1: error: {} (the table is printed up to here)", f.string(), line_number, bad));
+        break;
+      }
+      if (saved && get("module") != current) {
+        current = get("module");
+        title(current);
+      }
+      const bool best = get("best") == "1";
+      if (filter.best && !col.count("best")) {
+        errors.push_back(f.string() +
+                         ": error: --best needs a rule table with a 'best' column (a run's rules-<module>.csv)");
+        return out;
+      }
+      if (filter.best && !best) continue;
+      const std::string visits = get(col.count("wins") ? "wins" : "visits");
+      if (filter.visited && (visits.empty() || visits == "0")) continue;
+      if (!filter.condition.empty()) {
+        const std::string cond = get("condition");
+        if (cond.size() != filter.condition.size()) {
+          errors.push_back(
+              fmt::format("{}: error: --condition '{}' has {} characters; this module's conditions have {}", f.string(),
+                          filter.condition, filter.condition.size(), cond.size()));
+          return out;
+        }
+        bool match = true;
+        for (std::size_t i = 0; i < cond.size(); ++i)
+          match = match && (filter.condition[i] == '#' || filter.condition[i] == cond[i]);
+        if (!match) continue;
+      }
+      double q = std::strtod(get(col.count("q") ? "q" : "strength").c_str(), nullptr);
+      std::string interp = get("interpretation");
+      if (!get("feeds").empty()) interp += "  -> feeds " + get("feeds");
+      out += fmt::format("{:>6}{} {:<14} {:>12.2f} {:>7}  {}\n", get("classifier"), best ? " *" : "  ",
+                         get("condition") + " " + get("action"), q, visits, interp);
+    }
+  }
+  if (!out.empty())
+    out += "\n* the best rule of its condition: the lowest Q (a Q-learner), the highest strength (a bucket "
+           "brigade)\n";
+  return out;
+}
+
+} // namespace dqlcs::app
