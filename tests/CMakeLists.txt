@@ -136,3 +136,8 @@ add_test(NAME readme.gnuplot_line_plots_cycles
 add_test(NAME run.progress_one_line_at_80_columns
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/progress-on-a-terminal.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/progress)
+
+# The structure of tools/ (#26): each folder of the application layer includes only the floors
+# below it, no circle of includes, main a table of commands, no file over 800 lines.
+add_test(NAME structure.tools_floors_and_sizes
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check-structure.py ${PROJECT_SOURCE_DIR})

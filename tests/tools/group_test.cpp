@@ -1,6 +1,6 @@
 #include "dqlcs/app/measure/compare.hpp"
-#include "dqlcs/app/running/group.hpp"
 #include "dqlcs/app/measure/sweep.hpp"
+#include "dqlcs/app/running/group.hpp"
 #include "dqlcs/app/timing/cycle_timing.hpp"
 #include "test_support.hpp"
 

@@ -1,6 +1,6 @@
 #include "dqlcs/app/figures/robot_path.hpp"
-#include "dqlcs/app/running/run.hpp"
 #include "dqlcs/app/output/text.hpp"
+#include "dqlcs/app/running/run.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>

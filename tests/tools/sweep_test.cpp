@@ -1,7 +1,7 @@
 #include "dqlcs/app/measure/compare.hpp"
 #include "dqlcs/app/measure/metrics.hpp"
-#include "dqlcs/app/output/sha256.hpp"
 #include "dqlcs/app/measure/sweep.hpp"
+#include "dqlcs/app/output/sha256.hpp"
 #include "dqlcs/app/output/text.hpp"
 #include "dqlcs/app/timing/cycle_timing.hpp"
 #include "mini_json.hpp"

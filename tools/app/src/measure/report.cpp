@@ -1,7 +1,7 @@
 #include "dqlcs/app/measure/report.hpp"
 
-#include "dqlcs/app/measure/compare.hpp"
 #include "dqlcs/app/figures/charts.hpp"
+#include "dqlcs/app/measure/compare.hpp"
 #include "dqlcs/app/output/text.hpp"
 #include "dqlcs/app/timing/cycle_timing.hpp"
 

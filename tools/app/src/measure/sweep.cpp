@@ -5,9 +5,9 @@
 #include "dqlcs/app/measure/threads.hpp"
 
 #include "dqlcs/app/output/provenance.hpp"
-#include "dqlcs/app/running/run.hpp"
 #include "dqlcs/app/output/sha256.hpp"
 #include "dqlcs/app/output/text.hpp"
+#include "dqlcs/app/running/run.hpp"
 #include "dqlcs/app/timing/cycle_timing.hpp"
 
 #include <fmt/format.h>
@@ -25,7 +25,6 @@
 #include <thread>
 
 namespace dqlcs::app {
-
 
 namespace {} // namespace
 

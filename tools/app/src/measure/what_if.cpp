@@ -211,5 +211,4 @@ std::string what_if_svg(const std::string& scenario, const std::string& key, con
                   {}, log_x)});
 }
 
-
 } // namespace dqlcs::app

@@ -1,8 +1,8 @@
 #include "dqlcs/app/output/provenance.hpp"
 
 #include "dqlcs/app/output/sha256.hpp"
-#include "dqlcs/app/version.hpp"
 #include "dqlcs/app/output/text.hpp"
+#include "dqlcs/app/version.hpp"
 
 #include <fmt/format.h>
 

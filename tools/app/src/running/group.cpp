@@ -1,10 +1,10 @@
 #include "dqlcs/app/running/group.hpp"
 
-#include "dqlcs/app/output/provenance.hpp"
-#include "dqlcs/app/running/run.hpp"
 #include "dqlcs/app/figures/charts.hpp"
-#include "dqlcs/app/version.hpp"
+#include "dqlcs/app/output/provenance.hpp"
 #include "dqlcs/app/output/text.hpp"
+#include "dqlcs/app/running/run.hpp"
+#include "dqlcs/app/version.hpp"
 
 #include <fmt/format.h>
 

@@ -1,7 +1,7 @@
 #include "dqlcs/app/running/rule_file.hpp"
 
-#include "dqlcs/dsl/text_file.hpp"
 #include "dqlcs/app/output/sha256.hpp"
+#include "dqlcs/dsl/text_file.hpp"
 
 #include <fmt/format.h>
 

@@ -1,11 +1,11 @@
 #include "dqlcs/app/running/run.hpp"
 
-#include "dqlcs/app/output/provenance.hpp"
-#include "dqlcs/app/running/rule_file.hpp"
-#include "dqlcs/app/output/sha256.hpp"
 #include "dqlcs/app/figures/charts.hpp"
-#include "dqlcs/app/version.hpp"
+#include "dqlcs/app/output/provenance.hpp"
+#include "dqlcs/app/output/sha256.hpp"
 #include "dqlcs/app/output/text.hpp"
+#include "dqlcs/app/running/rule_file.hpp"
+#include "dqlcs/app/version.hpp"
 
 #include "dqlcs/core/stats.hpp"
 

@@ -7,8 +7,8 @@
 // output is the same whatever the number of threads.
 #include "dqlcs/app/measure/metrics.hpp"
 #include "dqlcs/app/output/format.hpp"
-#include "dqlcs/app/version.hpp"
 #include "dqlcs/app/running/run.hpp"
+#include "dqlcs/app/version.hpp"
 
 #include "dqlcs/core/stats.hpp"
 #include "dqlcs/dsl/scenario.hpp"
@@ -145,6 +145,5 @@ inline constexpr std::uint64_t kMaxSeed = 9'223'372'036'854'775'807; ///< as `ru
 inline constexpr std::uint64_t kMaxSeeds = 1'000'000;                ///< seeds in one --seeds list
 /// "1-30", "1,2,5", "3": the seeds; empty, with `error` saying why, on bad text.
 std::vector<std::uint64_t> parse_seeds(const std::string& text, std::string& error);
-
 
 } // namespace dqlcs::app

@@ -15,9 +15,9 @@
 //     chaining,deaths
 // (a ledger without the chaining column, as files from before the chaining operator have it, is
 // read with none). A row of one learner kind for a module of the other is an error.
+#include "dqlcs/app/running/run.hpp"
 #include "dqlcs/core/dqlcs.hpp"
 #include "dqlcs/dsl/scenario.hpp"
-#include "dqlcs/app/running/run.hpp"
 
 #include <string>
 #include <vector>

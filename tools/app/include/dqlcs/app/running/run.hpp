@@ -1,13 +1,13 @@
 #pragma once
 // What `dqlcs run` does, as a library: build the learners and the timed world from a compiled
 // scenario, run the sessions' trials, and write the output files. Tests call it in-process.
+#include "dqlcs/app/figures/robot_path.hpp"
+#include "dqlcs/app/output/output_dir.hpp"
 #include "dqlcs/app/running/checkpoint.hpp"
 #include "dqlcs/core/dqlcs.hpp"
 #include "dqlcs/core/experiment.hpp"
 #include "dqlcs/devices/robot_world.hpp"
 #include "dqlcs/dsl/scenario.hpp"
-#include "dqlcs/app/output/output_dir.hpp"
-#include "dqlcs/app/figures/robot_path.hpp"
 
 #include <functional>
 #include <memory>

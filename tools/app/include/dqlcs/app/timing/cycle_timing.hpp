@@ -3,12 +3,12 @@
 // device tracks; the analysis splits it into cycles (host request to host request), sums each
 // phase per cycle, walks each cycle's critical path backwards from its end, and checks the
 // simulated cycle time against a closed form computed from the scenario's timing parameters.
+#include "dqlcs/app/output/format.hpp"
+#include "dqlcs/app/running/run.hpp"
 #include "dqlcs/devices/bus.hpp"
 #include "dqlcs/devices/robot_world.hpp"
 #include "dqlcs/devices/trace.hpp"
 #include "dqlcs/dsl/scenario.hpp"
-#include "dqlcs/app/output/format.hpp"
-#include "dqlcs/app/running/run.hpp"
 
 #include "dqlcs/core/stats.hpp"
 

@@ -1,0 +1,121 @@
+// `dqlcs check`: a scenario validated and summarised, or printed as the effective TOML; nothing is run.
+#include "cli/command.hpp"
+#include "cli/scenarios.hpp"
+#include "dqlcs/devices/geometry.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dqlcs::cli {
+namespace {
+
+struct CheckArgs {
+  std::string scenario;
+  std::vector<std::string> sets;
+  bool print = false;
+};
+
+int check(const CheckArgs& a) {
+  const std::string& path = a.scenario;
+  auto model = load(path, a.sets, true);
+  if (!model) return kBadInput;
+  const auto& m = *model;
+  if (a.print) { // the effective scenario alone, so that it can be saved and checked or run again
+    std::cout << m.effective;
+    return kOk;
+  }
+  std::cout << fmt::format("{}: ok: scenario '{}', {} trials in {} session(s) from {} start pose(s)\n", path, m.name,
+                           m.plan.trials(), m.plan.sessions.size(), m.world.starts.size());
+  for (const auto& inc : m.includes)
+    std::cout << fmt::format("  includes {} (from {}:{})\n", inc.path, inc.from, inc.at.line);
+  for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u) {
+    const auto& md = m.arch.modules[u];
+    const std::uint64_t classifiers = std::uint64_t{1} << (m.arch.condition_bits(u) + md.output_bits);
+    const dqlcs::RuleDiscovery& d = md.discovery();
+    std::string discovery;
+    if (md.cover && d.cover_hash > 0.0) discovery += fmt::format(" ('#' at {:g})", d.cover_hash);
+    if (d.capacity != 0) discovery += fmt::format(", at most {} classifiers", d.capacity);
+    if (d.ga_period != 0)
+      discovery += fmt::format(", a genetic step every {} {}", d.ga_period,
+                               md.learner == dqlcs::LearnerKind::bba ? "ticks" : "selections of a trial");
+    if (md.learner == dqlcs::LearnerKind::bba && md.bba.economy.chaining > 0.0)
+      discovery += fmt::format(", the chaining operator at {:g}{}", md.bba.economy.chaining,
+                               md.bba.economy.chaining_couples ? "" : " (uncoupled: the control)");
+    std::cout << fmt::format(
+        "  module '{}': {}-bit condition, {}-bit action, {}{}{}{}\n", md.name, m.arch.condition_bits(u), md.output_bits,
+        md.cover ? "covering" : fmt::format("{} classifiers", classifiers), discovery,
+        md.actions ? ", has robot actions" : "",
+        md.learner == dqlcs::LearnerKind::bba ? fmt::format(", learns by the bucket brigade ({}-bit messages)",
+                                                            std::max(m.arch.condition_bits(u), md.output_bits))
+                                              : "");
+  }
+  for (std::uint32_t s = 0; s < m.plan.sessions.size(); ++s) {
+    const auto& sd = m.plan.sessions[s];
+    std::string learners;
+    for (std::uint32_t u = 0; u < sd.learns.size(); ++u)
+      if (sd.learns[u]) learners += (learners.empty() ? "" : ", ") + m.arch.modules[u].name;
+    std::cout << fmt::format("  session '{}': {} trials, driven by {}, learning: {}, credit {}\n", sd.name, sd.trials,
+                             sd.driver ? m.arch.modules[*sd.driver].name : std::string("the peers"),
+                             learners.empty() ? "none" : learners,
+                             sd.credit == dqlcs::Credit::routed ? "routed" : "holistic");
+  }
+  for (std::size_t i = 0; i < m.robots.size(); ++i) {
+    const auto& r = m.robots[i];
+    std::string pose;
+    for (const auto& st : r.starts)
+      pose += fmt::format("{}'{}' at ({:.2f}, {:.2f}) m, {:.0f} deg", pose.empty() ? "" : "; ", st.name,
+                          st.pose.position.x(), st.pose.position.y(), dqlcs::devices::to_deg(st.pose.heading_rad));
+    std::cout << fmt::format(
+        "  robot '{}' of {}: seed {}, starts {}{}{}\n", r.name, m.robots.size(), m.member_seed(i), pose,
+        r.beacon_frequency ? fmt::format(", carries a beacon on {}", *r.beacon_frequency) : "",
+        r.down            ? fmt::format(", down in trials {}-{}", r.down->first, r.down->second)
+            : r.down_time ? fmt::format(", down from {:g} s to {:g} s of the group's clock",
+                                        r.down_time->first.seconds(), r.down_time->second.seconds())
+                          : "");
+  }
+  if (!m.robots.empty()) {
+    if (!m.shared_arena) std::cout << "  arena: separate (each robot alone in the room; the bus is shared)\n";
+    const auto& sh = m.sharing;
+    std::string when = sh.at_trial_end ? "at each trial's end" : "";
+    if (sh.every_cycles > 0) when += fmt::format("{}every {} cycles", when.empty() ? "" : " and ", sh.every_cycles);
+    std::cout << (sh.on() ? fmt::format("  sharing: each robot broadcasts its {} best classifiers a module {}; "
+                                        "receivers merge by {}\n",
+                                        sh.best, when, dqlcs::merge_rule_name(sh.merge))
+                          : std::string("  sharing: off (each robot learns alone)\n"));
+    if (sh.on())
+      std::cout << fmt::format("  bus: {} bit/s, {} bits of overhead a frame, {} access, loss {}; robot '{}' is "
+                               "measured by sweep and compare\n",
+                               m.bus.bit_rate_bps, m.bus.frame_overhead_bits, dqlcs::devices::access_name(m.bus.access),
+                               m.bus.loss_probability, m.robots[m.measured].name);
+    else
+      std::cout << fmt::format("  robot '{}' is measured by sweep and compare\n", m.robots[m.measured].name);
+  }
+  return kOk;
+}
+
+} // namespace
+
+Command add_check(CLI::App& parent, const Invocation& /*invocation*/) {
+  auto a = std::make_shared<CheckArgs>();
+
+  auto* cmd = parent.add_subcommand("check", "Validate a scenario: report every error as file:line:col, run nothing");
+  cmd->add_option("scenario", a->scenario, "Scenario file (TOML)")->type_name("FILE")->required();
+  cmd->add_option("--set", a->sets, "Check with a key overridden, KEY=VALUE (repeatable), as run takes it")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+
+  cmd->add_flag("--print", a->print,
+                "Print the effective scenario as TOML (includes merged, overrides applied) instead of a summary; "
+                "check accepts it again");
+  return {cmd, [a] { return check(*a); }};
+}
+
+} // namespace dqlcs::cli
