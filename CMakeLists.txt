@@ -49,6 +49,7 @@ add_subdirectory(core)
 add_subdirectory(devices)
 add_subdirectory(dsl)
 add_subdirectory(tools)
+include(cmake/install.cmake)
 
 if(DQLCS_BUILD_TESTS)
   enable_testing()

@@ -17,5 +17,7 @@ add_library(dqlcs_devices
   src/group_world.cpp
 )
 add_library(dqlcs::devices ALIAS dqlcs_devices)
-target_include_directories(dqlcs_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dqlcs_devices PUBLIC dqlcs::core Eigen3::Eigen PRIVATE fmt::fmt dqlcs_warnings dqlcs_determinism)
+set_target_properties(dqlcs_devices PROPERTIES EXPORT_NAME devices)
+target_include_directories(dqlcs_devices PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(dqlcs_devices PUBLIC dqlcs::core Eigen3::Eigen PRIVATE fmt::fmt $<BUILD_INTERFACE:dqlcs_warnings> $<BUILD_INTERFACE:dqlcs_determinism>)

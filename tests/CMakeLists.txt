@@ -141,3 +141,11 @@ add_test(NAME run.progress_one_line_at_80_columns
 # below it, no circle of includes, main a table of commands, no file over 800 lines.
 add_test(NAME structure.tools_floors_and_sizes
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check-structure.py ${PROJECT_SOURCE_DIR})
+
+# The installed package (#26): cmake --install into a scratch prefix, docs/examples/cpp/ built
+# against it with find_package(dqlcs), and its numbers the ones dqlcs run prints. It links the
+# libraries as built, so the sanitize preset leaves it out (label installs).
+add_test(NAME package.installed_example_builds_and_agrees
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/installed-package.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/installed-package ${CMAKE_CXX_COMPILER})
+set_tests_properties(package.installed_example_builds_and_agrees PROPERTIES LABELS installs TIMEOUT 600)
