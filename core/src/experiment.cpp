@@ -43,29 +43,33 @@ std::pair<std::uint32_t, std::uint32_t> ExperimentPlan::span(std::uint32_t sessi
   return {first, first + sessions[session].trials - 1};
 }
 
+std::vector<StartBlock> stretch_start_blocks(std::vector<StartBlock> blocks, std::uint32_t from, std::uint32_t to) {
+  std::vector<StartBlock> kept;
+  for (StartBlock b : blocks) {
+    if (b.first > to) continue;
+    if (b.last == from || b.last > to) b.last = to;
+    kept.push_back(b);
+  }
+  return kept;
+}
+
 void ExperimentPlan::resize(std::uint32_t n) {
   std::uint32_t before = 0;
   std::vector<Session> kept;
   for (auto s : sessions) {
     if (before >= n) break;
     const std::uint32_t room = n - before;
-    if (s.trials > room) s.trials = room;
-    std::vector<StartBlock> blocks;
-    for (auto b : s.starts) {
-      if (b.first > s.trials) continue;
-      b.last = std::min(b.last, s.trials);
-      blocks.push_back(b);
+    if (s.trials > room) {
+      s.starts = stretch_start_blocks(std::move(s.starts), s.trials, room);
+      s.trials = room;
     }
-    s.starts = blocks;
     before += s.trials;
     kept.push_back(s);
   }
   if (before < n && !kept.empty()) {
     Session& last = kept.back();
+    last.starts = stretch_start_blocks(std::move(last.starts), last.trials, last.trials + n - before);
     last.trials += n - before;
-    auto it = std::max_element(last.starts.begin(), last.starts.end(),
-                               [](const auto& a, const auto& b) { return a.last < b.last; });
-    if (it != last.starts.end()) it->last = last.trials;
   }
   sessions = kept;
 }

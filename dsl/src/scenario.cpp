@@ -10,6 +10,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace dqlcs::dsl {
@@ -577,23 +578,28 @@ std::string other_names(std::string_view want, const std::vector<std::string>& n
   return " (there are " + list + ")" + did_you_mean(want, names);
 }
 
-/// Moves the start blocks of a session whose trial count goes from `from` to `to`: blocks past
-/// the new end are dropped, those reaching past it are cut, and the one ending at `from` ends at `to`.
+/// Moves the start blocks of a session whose trial count goes from `from` to `to`, by the
+/// plan's one rule (stretch_start_blocks): the blocks as the file writes them, `trials =
+/// [first, last]`, each put through it alone. A block the rule drops leaves the file; one whose
+/// range is not yet two trial numbers in 1..2^32-1 is left for the compile step to report.
 void stretch_starts(toml::table& session, std::int64_t from, std::int64_t to) {
   toml::array* starts = session["starts"].as_array();
-  if (starts == nullptr) return;
+  constexpr std::int64_t kMax = std::numeric_limits<std::uint32_t>::max();
+  if (starts == nullptr || from < 1 || from > kMax || to < 1 || to > kMax) return;
   for (std::size_t k = starts->size(); k-- > 0;) {
     toml::table* st = (*starts)[k].as_table();
     toml::array* range = st != nullptr ? (*st)["trials"].as_array() : nullptr;
     if (range == nullptr || range->size() != 2) continue;
     const auto first = (*range)[0].value<std::int64_t>();
     const auto last = (*range)[1].value<std::int64_t>();
-    if (!first || !last) continue;
-    if (*first > to) {
+    if (!first || !last || *first < 1 || *first > kMax || *last < 1 || *last > kMax) continue;
+    const auto moved = stretch_start_blocks(
+        {StartBlock{static_cast<std::uint32_t>(*first), static_cast<std::uint32_t>(*last), 0}},
+        static_cast<std::uint32_t>(from), static_cast<std::uint32_t>(to));
+    if (moved.empty())
       starts->erase(starts->begin() + static_cast<std::ptrdiff_t>(k));
-      continue;
-    }
-    if (*last == from || *last > to) range->replace(range->begin() + 1, to);
+    else if (moved.front().last != *last)
+      range->replace(range->begin() + 1, static_cast<std::int64_t>(moved.front().last));
   }
 }
 

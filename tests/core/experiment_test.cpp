@@ -65,6 +65,23 @@ TEST_CASE("experiment: resize cuts sessions at n or extends the last session's l
   CHECK(longer.sessions[1].start_for(7) == 2);
 }
 
+TEST_CASE("experiment: start blocks follow a trial count by one rule - dropped, cut, or carried to the end", "[core]") {
+  // Two blocks end at the old last trial (the later one wins there); both carry on.
+  const std::vector<StartBlock> blocks = {{1, 4, 0}, {5, 10, 1}, {8, 10, 2}};
+  const auto longer = stretch_start_blocks(blocks, 10, 16);
+  REQUIRE(longer.size() == 3);
+  CHECK(longer[0].last == 4);
+  CHECK(longer[1].last == 16);
+  CHECK(longer[2].last == 16);
+  Session s{.name = "s", .trials = 16, .starts = longer};
+  CHECK(s.start_for(16) == s.start_for(10)); // the added trials start as the old last one did
+  const auto shorter = stretch_start_blocks(blocks, 10, 6);
+  REQUIRE(shorter.size() == 2); // 8-10 begins after trial 6: gone
+  CHECK(shorter[1].first == 5);
+  CHECK(shorter[1].last == 6);
+  CHECK(stretch_start_blocks(blocks, 10, 10).back().last == 10); // the same count changes nothing
+}
+
 TEST_CASE("experiment: the runner begins each session, passes each trial's start, and can stop early", "[core]") {
   const ExperimentPlan p = two_sessions();
   CountingWorld world;

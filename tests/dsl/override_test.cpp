@@ -67,6 +67,27 @@ TEST_CASE("dsl overrides: array entries are reached by name - modules, sessions 
   CHECK(m.world.starts[3].jitter_rad == Approx(5.0 * 3.141592653589793 / 180.0));
 }
 
+TEST_CASE("dsl overrides: --set on a trial count and run --trials move the start blocks alike", "[dsl]") {
+  const std::string locate = std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/locate_goal.toml";
+  const std::string text = thesis_scenario("locate_goal"); // three blocks: 1-30, 31-50, 51-70
+  for (const std::uint32_t n : {1U, 30U, 31U, 45U, 70U, 71U, 200U}) {
+    const auto set = load_scenario(text, locate, {{"trials.count", std::to_string(n)}});
+    auto resized = load_scenario(text, locate);
+    REQUIRE(set.ok());
+    REQUIRE(resized.ok());
+    resized.value->plan.resize(n);
+    const auto& a = set.value->plan.sessions.at(0).starts;
+    const auto& b = resized.value->plan.sessions.at(0).starts;
+    INFO("trials " << n);
+    REQUIRE(a.size() == b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      CHECK(a[k].first == b[k].first);
+      CHECK(a[k].last == b[k].last);
+      CHECK(a[k].start_index == b[k].start_index);
+    }
+  }
+}
+
 TEST_CASE("dsl overrides: a name that is not in the list is an error that lists the names there", "[dsl]") {
   auto r = load_scenario(modular(), kModular, {{"modules.locat.epsilon", "0.05"}});
   REQUIRE_FALSE(r.ok());

@@ -1,5 +1,5 @@
 // The thesis's results for its two single-module experiments, as distributions over 300 seeds.
-// (The chapter 6 verdicts over 1000 seeds are `dqlcs report`'s; see README.)
+// (The chapter 6 verdicts over 1000 seeds are `dqlcs report`'s; see docs/results.md.)
 #include "dqlcs/app/measure/sweep.hpp"
 #include "test_support.hpp"
 

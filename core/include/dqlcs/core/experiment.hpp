@@ -43,6 +43,12 @@ struct StartBlock {
   std::uint32_t start_index = 0;
 };
 
+/// The one rule for a session's start blocks when its trial count goes from `from` to `to`
+/// (`run --trials`, `--set sessions.<s>.trials`): blocks that begin after `to` go, blocks that
+/// reach past it end there, and every block that ended at `from` ends at `to`, so that the
+/// trials added start as the old last trial did.
+std::vector<StartBlock> stretch_start_blocks(std::vector<StartBlock> blocks, std::uint32_t from, std::uint32_t to);
+
 /// How a session's reinforcement reaches its learning modules.
 enum class Credit : std::uint8_t {
   holistic, ///< every module gets the whole system's cost (§4.2.3.4)
@@ -85,7 +91,8 @@ struct ExperimentPlan {
   [[nodiscard]] std::pair<std::uint32_t, std::uint32_t> locate(std::uint32_t trial) const;
   /// Global trial numbers of a session's first and last trials.
   [[nodiscard]] std::pair<std::uint32_t, std::uint32_t> span(std::uint32_t session) const;
-  /// Cuts the plan at `n` trials, or extends the last session's last start block to reach `n`.
+  /// Cuts the plan at `n` trials, or extends the last session to reach `n`; its start blocks
+  /// follow stretch_start_blocks.
   void resize(std::uint32_t n);
 };
 
