@@ -593,9 +593,9 @@ void stretch_starts(toml::table& session, std::int64_t from, std::int64_t to) {
     const auto first = (*range)[0].value<std::int64_t>();
     const auto last = (*range)[1].value<std::int64_t>();
     if (!first || !last || *first < 1 || *first > kMax || *last < 1 || *last > kMax) continue;
-    const auto moved = stretch_start_blocks(
-        {StartBlock{static_cast<std::uint32_t>(*first), static_cast<std::uint32_t>(*last), 0}},
-        static_cast<std::uint32_t>(from), static_cast<std::uint32_t>(to));
+    const auto moved =
+        stretch_start_blocks({StartBlock{static_cast<std::uint32_t>(*first), static_cast<std::uint32_t>(*last), 0}},
+                             static_cast<std::uint32_t>(from), static_cast<std::uint32_t>(to));
     if (moved.empty())
       starts->erase(starts->begin() + static_cast<std::ptrdiff_t>(k));
     else if (moved.front().last != *last)

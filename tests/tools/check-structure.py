@@ -23,6 +23,8 @@ def floor_of(path):
         return len(FLOORS)
     if parts[:2] != ["tools", "app"]:
         return None
+    if parts[-2:] == ["dqlcs", "dqlcs.hpp"]:  # the library's one public header: above every floor
+        return len(FLOORS)
     for room in parts:
         if room in FLOORS:
             return FLOORS.index(room)
