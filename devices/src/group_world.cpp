@@ -72,31 +72,30 @@ private:
 } // namespace
 
 GroupWorld::GroupWorld(GroupModel model, std::vector<TraceSink*> traces, TraceSink* bus_trace)
-    : model_(std::move(model)), traces_(std::move(traces)), bus_trace_(bus_trace), counters_(model_.members.size()),
-      last_pose_(model_.members.size()), last_estop_(model_.members.size()),
-      bus_rng_(model_.members.empty() ? 0 : model_.members.front().seed, "bus"), sharing_(model_.members.size()),
-      cycles_(model_.members.size(), 0) {
-  traces_.resize(model_.members.size(), nullptr);
-  for (const auto& m : model_.members)
-    streams_.push_back(std::make_unique<RobotStreams>(m.seed, model_.world.robot.groups));
+    : model_(std::move(model)), bus_trace_(bus_trace),
+      bus_rng_(model_.members.empty() ? 0 : model_.members.front().seed, "bus") {
+  for (std::size_t i = 0; i < model_.members.size(); ++i) {
+    MemberState s;
+    s.trace = i < traces.size() ? traces[i] : nullptr;
+    s.streams = std::make_unique<RobotStreams>(model_.members[i].seed, model_.world.robot.groups);
+    members_.push_back(std::move(s));
+  }
 }
 
 GroupWorld::~GroupWorld() = default;
 
 NamedStreams GroupWorld::random_streams() {
   NamedStreams out;
-  for (std::size_t i = 0; i < streams_.size(); ++i)
-    for (auto& s : streams_[i]->named(model_.world.robot.groups, model_.members[i].name + ".")) out.push_back(s);
+  for (std::size_t i = 0; i < members_.size(); ++i)
+    for (auto& s : members_[i].streams->named(model_.world.robot.groups, model_.members[i].name + "."))
+      out.push_back(s);
   out.push_back({"bus", &bus_rng_});
   return out;
 }
 
-std::vector<std::optional<TrialResult>> GroupWorld::run_trial(const std::vector<TrialContext>& ctx,
-                                                              const std::vector<Agent*>& agents,
-                                                              const std::vector<ClassifierExchange*>& exchanges,
-                                                              const std::vector<std::optional<SimTime>>& breakdowns) {
+std::vector<std::optional<TrialResult>> GroupWorld::run_trial(const std::vector<MemberTurn>& turns) {
   const std::size_t n = model_.members.size();
-  if (ctx.size() != n || agents.size() != n) throw std::invalid_argument("group world: one context and agent a member");
+  if (turns.size() != n) throw std::invalid_argument("group world: one turn a member");
   std::vector<RobotBody> bodies;
   for (const auto& m : model_.members) bodies.push_back({m.name, model_.world.robot.radius_m, m.beacon_frequency});
   // One arena for all, or one a member (shared_arena = false).
@@ -105,7 +104,7 @@ std::vector<std::optional<TrialResult>> GroupWorld::run_trial(const std::vector<
     arenas.push_back(std::make_unique<Arena>(model_.world.map, bodies));
   Scheduler sched;
   bus_counters_ = BusCounters{};
-  std::fill(sharing_.begin(), sharing_.end(), SharingCounters{});
+  for (auto& s : members_) s.sharing = SharingCounters{};
   Bus bus(sched, model_.bus, n, bus_rng_, bus_counters_, Tracer(bus_trace_));
   std::size_t running = 0;
   // The trial ends when the last member has ended its trial and the bus is idle.
@@ -116,24 +115,27 @@ std::vector<std::optional<TrialResult>> GroupWorld::run_trial(const std::vector<
   std::vector<std::unique_ptr<RobotRig>> rigs(n);
   // Members are put in the arena in order, each drawing its start from its own stream.
   for (std::size_t i = 0; i < n; ++i) {
-    if (agents[i] == nullptr) continue;
+    const MemberTurn& turn = turns[i];
+    if (turn.agent == nullptr) continue;
     const GroupMember& m = model_.members[i];
-    if (ctx[i].start_index >= m.starts.size())
+    MemberState& state = members_[i];
+    if (turn.ctx.start_index >= m.starts.size())
       throw std::out_of_range(
-          fmt::format("group world: robot {} has no start pose {}", m.name, ctx[i].start_index + 1));
-    const Pose start = streams_[i]->draw_start(m.starts[ctx[i].start_index]);
-    counters_[i] = LinkCounters{};
-    Agent* learner = agents[i];
-    if (model_.sharing.on() && i < exchanges.size() && exchanges[i] != nullptr) {
-      sharers[i] = std::make_unique<Sharer>(*agents[i], *exchanges[i], model_.sharing, bus, i, sharing_[i], cycles_[i]);
+          fmt::format("group world: robot {} has no start pose {}", m.name, turn.ctx.start_index + 1));
+    const Pose start = state.streams->draw_start(m.starts[turn.ctx.start_index]);
+    state.counters = LinkCounters{};
+    Agent* learner = turn.agent;
+    if (model_.sharing.on() && turn.exchange != nullptr) {
+      sharers[i] =
+          std::make_unique<Sharer>(*turn.agent, *turn.exchange, model_.sharing, bus, i, state.sharing, state.cycles);
       bus.attach(i, sharers[i].get());
       learner = sharers[i].get();
     }
-    learner->begin_trial(ctx[i]);
+    learner->begin_trial(turn.ctx);
     ++running;
     Sharer* sharer = sharers[i].get();
     rigs[i] = std::make_unique<RobotRig>(
-        sched, model_.world, Tracer(traces_[i]), counters_[i], *streams_[i], *learner, start,
+        sched, model_.world, Tracer(state.trace), state.counters, *state.streams, *learner, start,
         [&running, &sched, &bus, &rigs, sharer, i] {
           if (rigs[i]->outcome == Outcome::breakdown)
             bus.detach(i); // its bus traffic stops
@@ -145,9 +147,9 @@ std::vector<std::optional<TrialResult>> GroupWorld::run_trial(const std::vector<
   }
   std::vector<std::unique_ptr<Breakdown>> faults;
   for (std::size_t i = 0; i < n; ++i)
-    if (rigs[i] && i < breakdowns.size() && breakdowns[i]) {
+    if (rigs[i] && turns[i].breakdown) {
       faults.push_back(std::make_unique<Breakdown>(*rigs[i]));
-      sched.schedule_at(*breakdowns[i], *faults.back(), 0, 0, Priority::interrupt);
+      sched.schedule_at(*turns[i].breakdown, *faults.back(), 0, 0, Priority::interrupt);
     }
   for (auto& rig : rigs)
     if (rig) rig->start();
@@ -158,11 +160,11 @@ std::vector<std::optional<TrialResult>> GroupWorld::run_trial(const std::vector<
     if (!rigs[i]) continue;
     if (!rigs[i]->finished)
       throw std::runtime_error(fmt::format("group world: robot {}'s trial {} did not end within {} s of simulated time",
-                                           model_.members[i].name, ctx[i].trial,
+                                           model_.members[i].name, turns[i].ctx.trial,
                                            model_.world.timing.trial_limit.seconds()));
     rigs[i]->close();
-    last_pose_[i] = rigs[i]->pose;
-    last_estop_[i] = rigs[i]->contact;
+    members_[i].last_pose = rigs[i]->pose;
+    members_[i].last_estop = rigs[i]->contact;
     out[i] = rigs[i]->result();
   }
   events_ = sched.executed();
@@ -171,7 +173,7 @@ std::vector<std::optional<TrialResult>> GroupWorld::run_trial(const std::vector<
   // group of one counts as the robot world does).
   for (std::size_t i = 0; i < n; ++i)
     if (rigs[i]) {
-      counters_[i].events = events_;
+      members_[i].counters.events = events_;
       break;
     }
   return out;

@@ -54,7 +54,7 @@ TEST_CASE("group world: a group of one runs exactly as the robot world does", "[
   for (std::uint32_t t = 1; t <= 3; ++t) {
     FixedAgent a1(kForward, 6), a2(kForward, 6);
     const TrialResult r1 = world.run_trial({t, 0}, a1);
-    const auto r2 = group.run_trial({{t, 0}}, {&a2});
+    const auto r2 = group.run_trial({{{t, 0}, &a2}});
     REQUIRE(r2[0].has_value());
     CHECK(r1.outcome == r2[0]->outcome);
     CHECK(r1.cycles == r2[0]->cycles);
@@ -99,13 +99,13 @@ TEST_CASE("group world: a robot's sonar sees another robot as a disc, and not on
   // b stands 2 m ahead of a, facing away.
   GroupWorld g(group_of(m, {at(0, 0, 0), at(2.0, 0, 0)}));
   FixedAgent a(kForward, 0), b(kForward, 0);
-  g.run_trial({{1, 0}, {1, 0}}, {&a, &b});
+  g.run_trial({{{1, 0}, &a}, {{1, 0}, &b}});
   REQUIRE(a.percepts.size() == 1);
   // Middle sonar at x = 0.16: b's footprint (radius 0.165) begins 1.675 m away: 5 units of 0.3048 m.
   CHECK(a.percepts[0].groups[1].range == 5);
   CHECK(b.percepts[0].groups[1].range == 7); // b looks at nothing: out of range
   FixedAgent alone(kForward, 0);
-  g.run_trial({{2, 0}, {2, 0}}, {&alone, nullptr});
+  g.run_trial({{{2, 0}, &alone}, {{2, 0}, nullptr}});
   CHECK(alone.percepts[0].groups[1].range == 7);
 }
 
@@ -115,12 +115,12 @@ TEST_CASE("group world: a carried beacon is seen by the others' IR detectors on 
   GroupModel g = group_of(m, {at(0, 0, 0), at(2.0, 0, 0)});
   FixedAgent a(kForward, 0), b(kForward, 0);
   GroupWorld plain(g);
-  plain.run_trial({{1, 0}, {1, 0}}, {&a, &b});
+  plain.run_trial({{{1, 0}, &a}, {{1, 0}, &b}});
   CHECK_FALSE(a.percepts[0].groups[1].goal2);
   g.members[1].beacon_frequency = 2;
   GroupWorld carrying(g);
   FixedAgent a2(kForward, 0), b2(kForward, 0);
-  carrying.run_trial({{1, 0}, {1, 0}}, {&a2, &b2});
+  carrying.run_trial({{{1, 0}, &a2}, {{1, 0}, &b2}});
   CHECK(a2.percepts[0].groups[1].goal2);
   CHECK_FALSE(a2.percepts[0].groups[1].goal1);
   CHECK(a2.percepts[0].groups[1].range == 5); // its housing is the robot's footprint
@@ -132,7 +132,7 @@ TEST_CASE("group world: driving into another robot trips the E-stop as a wall do
   // a drives at b, which stands 1.2 m ahead; both then stay.
   GroupWorld g(group_of(m, {at(0, 0, 0), at(1.2, 0, 90)}));
   FixedAgent a(kForward, 40), b(dqlcs::test::kStill, 40);
-  const auto r = g.run_trial({{1, 0}, {1, 0}}, {&a, &b});
+  const auto r = g.run_trial({{{1, 0}, &a}, {{1, 0}, &b}});
   REQUIRE(r[0].has_value());
   REQUIRE(r[1].has_value());
   CHECK(r[0]->outcome == Outcome::estop);
@@ -152,7 +152,7 @@ TEST_CASE("group world: the members run concurrently and the group trial waits f
   m.map.beacons.clear();
   GroupWorld g(group_of(m, {at(0, 0, 0), at(0, 3, 0)}));
   FixedAgent a(kForward, 2), b(kForward, 6);
-  const auto r = g.run_trial({{1, 0}, {1, 0}}, {&a, &b});
+  const auto r = g.run_trial({{{1, 0}, &a}, {{1, 0}, &b}});
   CHECK(r[0]->outcome == Outcome::goal);
   CHECK(r[1]->outcome == Outcome::goal);
   CHECK(r[0]->cycles == 2);
@@ -164,7 +164,7 @@ TEST_CASE("group world: the members run concurrently and the group trial waits f
   CHECK(alone.run_trial({1, 0}, solo).duration == r[0]->duration);
   // A member that is down sits the trial out.
   FixedAgent only(kForward, 1);
-  const auto r2 = g.run_trial({{2, 0}, {2, 0}}, {nullptr, &only});
+  const auto r2 = g.run_trial({{{2, 0}, nullptr}, {{2, 0}, &only}});
   CHECK_FALSE(r2[0].has_value());
   CHECK(r2[1]->cycles == 1);
 }
@@ -212,7 +212,7 @@ TEST_CASE("group world: at trial end each member broadcasts its best over the bu
   GroupWorld g(gm);
   FixedAgent a(kForward, 2), b(kForward, 3), c(kForward, 3);
   ListExchange xa(10), xb(11), xc(12);
-  const auto r = g.run_trial({{1, 0}, {1, 0}, {1, 0}}, {&a, &b, &c}, {&xa, &xb, &xc});
+  const auto r = g.run_trial({{{1, 0}, &a, &xa}, {{1, 0}, &b, &xb}, {{1, 0}, &c, &xc}});
   CHECK(g.last_bus().frames == 6);
   CHECK(g.last_bus().delivered == 6);
   CHECK(g.last_bus().bytes == 6 * 16);
@@ -231,7 +231,7 @@ TEST_CASE("group world: at trial end each member broadcasts its best over the bu
   // A member that is down is off the bus: b's frames reach c alone.
   FixedAgent b2(kForward, 3), c2(kForward, 3);
   ListExchange yb(11), yc(12);
-  g.run_trial({{2, 0}, {2, 0}, {2, 0}}, {nullptr, &b2, &c2}, {&xa, &yb, &yc});
+  g.run_trial({{{2, 0}, nullptr, &xa}, {{2, 0}, &b2, &yb}, {{2, 0}, &c2, &yc}});
   CHECK(yc.taken == std::vector<std::uint32_t>{11, 11});
   CHECK(g.last_sharing(0).received == 0);
   CHECK(g.last_bus().frames == 4);
@@ -245,18 +245,18 @@ TEST_CASE("group world: every k cycles a member broadcasts, counting its cycles 
   GroupWorld g(gm);
   ListExchange xa(1), xb(2);
   FixedAgent a(kForward, 6), b(kForward, 1);
-  g.run_trial({{1, 0}, {1, 0}}, {&a, &b}, {&xa, &xb});
+  g.run_trial({{{1, 0}, &a, &xa}, {{1, 0}, &b, &xb}});
   CHECK(g.last_sharing(0).offered == 1); // after cycle 4
   CHECK(g.last_sharing(1).offered == 0);
   FixedAgent a2(kForward, 2), b2(kForward, 1);
-  g.run_trial({{2, 0}, {2, 0}}, {&a2, &b2}, {&xa, &xb});
+  g.run_trial({{{2, 0}, &a2, &xa}, {{2, 0}, &b2, &xb}});
   CHECK(g.last_sharing(0).offered == 1); // after its 8th cycle, the 2nd of this trial
   CHECK(xb.taken.size() == 2);
   // Sharing off: no bus at all.
   GroupModel off = group_of(m, {at(0, 0, 0), at(0, 3, 0)});
   GroupWorld quiet(off);
   FixedAgent a3(kForward, 6), b3(kForward, 1);
-  quiet.run_trial({{1, 0}, {1, 0}}, {&a3, &b3}, {&xa, &xb});
+  quiet.run_trial({{{1, 0}, &a3, &xa}, {{1, 0}, &b3, &xb}});
   CHECK(quiet.last_bus().frames == 0);
 }
 
@@ -268,7 +268,7 @@ TEST_CASE("group world: a robot that breaks down mid-trial stops dead where it i
   GroupWorld g(group_of(m, {at(0, 0, 0), at(3.0, 0, 90)}));
   FixedAgent a(kForward, 40), b(kForward, 40);
   const SimTime when = SimTime::from_seconds(2.0);
-  const auto r = g.run_trial({{1, 0}, {1, 0}}, {&a, &b}, {}, {std::nullopt, when});
+  const auto r = g.run_trial({{{1, 0}, &a}, {{1, 0}, &b, nullptr, when}});
   REQUIRE(r[1].has_value());
   CHECK(r[1]->outcome == Outcome::breakdown);
   CHECK(r[1]->duration == when); // cut short at that moment
@@ -285,7 +285,7 @@ TEST_CASE("group world: a robot that breaks down mid-trial stops dead where it i
   CHECK_FALSE(g.last_estop(1).has_value());
   // A breakdown after the trial has ended changes nothing.
   FixedAgent a2(kForward, 2), b2(kForward, 2);
-  const auto r2 = g.run_trial({{2, 0}, {2, 0}}, {&a2, &b2}, {}, {std::nullopt, SimTime::from_seconds(9000.0)});
+  const auto r2 = g.run_trial({{{2, 0}, &a2}, {{2, 0}, &b2, nullptr, SimTime::from_seconds(9000.0)}});
   CHECK(r2[1]->outcome == Outcome::goal);
 }
 
@@ -298,7 +298,7 @@ TEST_CASE("group world: a robot that breaks down leaves the bus: it sends and he
   GroupWorld g(gm);
   FixedAgent a(kForward, 6), b(kForward, 6);
   ListExchange ea(0), eb(0);
-  const auto r = g.run_trial({{1, 0}, {1, 0}}, {&a, &b}, {&ea, &eb}, {SimTime::from_seconds(1.0), std::nullopt});
+  const auto r = g.run_trial({{{1, 0}, &a, &ea, SimTime::from_seconds(1.0)}, {{1, 0}, &b, &eb}});
   CHECK(r[0]->outcome == Outcome::breakdown);
   CHECK(r[1]->outcome == Outcome::goal);
   CHECK(g.last_sharing(0).offered == 0);  // no broadcast at its cut-short trial's end

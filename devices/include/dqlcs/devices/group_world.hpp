@@ -42,6 +42,16 @@ struct GroupModel {
   bool shared_arena = true;
 };
 
+/// One member's part in a group trial: its trial, who drives it, how it shares and when it
+/// breaks down.
+struct MemberTurn {
+  TrialContext ctx{};
+  Agent* agent = nullptr; ///< nullptr: the member is down and sits the trial out
+  ClassifierExchange* exchange =
+      nullptr; ///< with sharing on, how it offers and takes classifiers; nullptr: it does not share
+  std::optional<SimTime> breakdown{}; ///< on the trial's clock, when it breaks down (RobotRig::break_down)
+};
+
 class GroupWorld {
 public:
   /// `traces`: one sink per member (nullptr or missing: none); `bus_trace`: the bus's frames.
@@ -50,24 +60,19 @@ public:
   GroupWorld(const GroupWorld&) = delete;
   GroupWorld& operator=(const GroupWorld&) = delete;
 
-  /// One group trial. Member i runs with `agents[i]` in trial `ctx[i]`; a null agent is a member
-  /// that is down: it sits the trial out, and its result is nullopt. With sharing on, member i
-  /// offers and takes classifiers through `exchanges[i]` (nullptr or missing: it does not share);
-  /// a member that is down is off the bus. The group trial ends when every member has ended its
-  /// trial and the bus has carried every frame sent. Member i breaks down at `breakdowns[i]` of
-  /// the trial's clock, if given and its trial is still running then (RobotRig::break_down): it
-  /// stops dead where it is, leaves the bus, and its trial ends with outcome breakdown.
-  std::vector<std::optional<TrialResult>> run_trial(const std::vector<TrialContext>& ctx,
-                                                    const std::vector<Agent*>& agents,
-                                                    const std::vector<ClassifierExchange*>& exchanges = {},
-                                                    const std::vector<std::optional<SimTime>>& breakdowns = {});
+  /// One group trial, a turn a member in member order. A member without an agent is down: it
+  /// sits the trial out, off the bus, and its result is nullopt. The group trial ends when every
+  /// member has ended its trial and the bus has carried every frame sent. A member breaks down at
+  /// its turn's `breakdown`, if its trial is still running then: it stops dead where it is,
+  /// leaves the bus, and its trial ends with outcome breakdown.
+  std::vector<std::optional<TrialResult>> run_trial(const std::vector<MemberTurn>& turns);
 
   [[nodiscard]] const GroupModel& model() const { return model_; }
   [[nodiscard]] std::size_t size() const { return model_.members.size(); }
   /// Member i's counters, final pose and E-stop contact in the last group trial it ran.
-  [[nodiscard]] const LinkCounters& last_counters(std::size_t i) const { return counters_[i]; }
-  [[nodiscard]] const Pose& last_pose(std::size_t i) const { return last_pose_[i]; }
-  [[nodiscard]] const std::optional<EstopContact>& last_estop(std::size_t i) const { return last_estop_[i]; }
+  [[nodiscard]] const LinkCounters& last_counters(std::size_t i) const { return members_[i].counters; }
+  [[nodiscard]] const Pose& last_pose(std::size_t i) const { return members_[i].last_pose; }
+  [[nodiscard]] const std::optional<EstopContact>& last_estop(std::size_t i) const { return members_[i].last_estop; }
   /// Events the last group trial's scheduler ran.
   [[nodiscard]] std::uint64_t last_events() const { return events_; }
   /// The last group trial's length on its clock: from 0 to the end of its last event (the last
@@ -76,25 +81,29 @@ public:
   /// What the bus carried in the last group trial, and what member i shared and took in it (none
   /// when it was down).
   [[nodiscard]] const BusCounters& last_bus() const { return bus_counters_; }
-  [[nodiscard]] const SharingCounters& last_sharing(std::size_t i) const { return sharing_[i]; }
+  [[nodiscard]] const SharingCounters& last_sharing(std::size_t i) const { return members_[i].sharing; }
   /// Every member's device streams, each name prefixed by the member's name and a dot, then the
   /// bus's ("bus", seeded from the first member's seed).
   NamedStreams random_streams();
 
 private:
+  /// What the world keeps of one member from one group trial to the next.
+  struct MemberState {
+    TraceSink* trace = nullptr;
+    std::unique_ptr<RobotStreams> streams;
+    LinkCounters counters{}; ///< in the last group trial it ran
+    Pose last_pose{};        ///< where that trial ended
+    std::optional<EstopContact> last_estop{};
+    SharingCounters sharing{}; ///< what it offered and took in the last group trial
+    std::uint64_t cycles = 0;  ///< cycles run, across trials (sharing every_cycles)
+  };
   GroupModel model_;
-  std::vector<TraceSink*> traces_;
+  std::vector<MemberState> members_; ///< in model_.members order
   TraceSink* bus_trace_ = nullptr;
-  std::vector<std::unique_ptr<RobotStreams>> streams_;
-  std::vector<LinkCounters> counters_;
-  std::vector<Pose> last_pose_;
-  std::vector<std::optional<EstopContact>> last_estop_;
   std::uint64_t events_ = 0;
   SimTime duration_{};
   RngStream bus_rng_;
   BusCounters bus_counters_;
-  std::vector<SharingCounters> sharing_;
-  std::vector<std::uint64_t> cycles_; ///< per member: cycles run, across trials (for every_cycles)
 };
 
 } // namespace dqlcs::devices

@@ -39,10 +39,7 @@ GroupRun run_group(const dsl::ScenarioModel& m, const GroupHooks& hooks) {
     own.set_seed(m.member_seed(i));
     runs.push_back({m.robots[i].name, own.seed, std::make_unique<DqlcsAgent>(make_agent(own)), {}, {}, {}});
   }
-  std::vector<ClassifierExchange*> exchanges;
-  for (auto& r : runs) exchanges.push_back(r.agent.get());
   devices::GroupWorld world(group_model(m), hooks.traces, hooks.bus_trace);
-  std::vector<std::uint32_t> done(runs.size(), 0);
   SimTime clock{}; // the group's: every group trial's length summed
   std::uint32_t session = 0;
   for (std::uint32_t g = 1; g <= m.plan.trials(); ++g) {
@@ -51,23 +48,24 @@ GroupRun run_group(const dsl::ScenarioModel& m, const GroupHooks& hooks) {
       for (auto& r : runs) r.agent->begin_session(s);
     session = s;
     const TrialContext ctx{g, m.plan.sessions[s].start_for(k), s};
-    std::vector<TrialContext> ctxs(runs.size(), ctx);
-    std::vector<Agent*> agents;
-    std::vector<std::optional<SimTime>> breakdowns(runs.size());
+    std::vector<devices::MemberTurn> turns;
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const dsl::RobotMember& robot = m.robots[i];
-      const bool up = robot.up_in(g) && robot.up_at(clock);
-      agents.push_back(up ? runs[i].agent.get() : nullptr);
-      if (up && robot.down_time && robot.down_time->first > clock) breakdowns[i] = robot.down_time->first - clock;
+      devices::MemberTurn turn{ctx, nullptr, runs[i].agent.get(), std::nullopt};
+      if (robot.up_in(g) && robot.up_at(clock)) {
+        turn.agent = runs[i].agent.get();
+        if (robot.down_time && robot.down_time->first > clock) turn.breakdown = robot.down_time->first - clock;
+      }
+      turns.push_back(turn);
     }
-    const auto results = world.run_trial(ctxs, agents, exchanges, breakdowns);
+    const auto results = world.run_trial(turns);
     clock += world.last_duration();
     group.lengths.push_back(world.last_duration());
     group.bus += world.last_bus();
     for (std::size_t i = 0; i < runs.size(); ++i) {
       if (!results[i]) continue;
-      MemberTrial t{g, ++done[i], TrialRecord{g, ctx.start_index, s, *results[i]}, world.last_estop(i),
-                    world.last_sharing(i)};
+      MemberTrial t{g, static_cast<std::uint32_t>(runs[i].trials.size() + 1),
+                    TrialRecord{g, ctx.start_index, s, *results[i]}, world.last_estop(i), world.last_sharing(i)};
       runs[i].counters += world.last_counters(i);
       runs[i].sharing += t.sharing;
       runs[i].trials.push_back(t);
