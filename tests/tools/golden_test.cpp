@@ -22,10 +22,10 @@ void check_golden(std::string name, std::uint64_t seed) {
   // As tools/regen-golden.sh runs it, from the source folder: summary.json records the command.
   // A group's run (tests/golden/groups.txt) has no trajectory yet.
   s.trajectory = m.robots.empty();
-  s.command = "dqlcs run " + scenario + " --seed 7" + (s.trajectory ? " --trajectory" : "") +
-      " --quiet --out tests/golden/" + name;
-  const auto files = m.robots.empty() ? app::output_files(m, app::run_scenario(m, s), false)
-                                      : app::group_output_files(m, app::run_group(m), s.command);
+  const app::Provenance how{"dqlcs run " + scenario + " --seed 7" + (s.trajectory ? " --trajectory" : "") +
+                            " --quiet --out tests/golden/" + name};
+  const auto files = m.robots.empty() ? app::output_files(m, app::run_scenario(m, s), false, how)
+                                      : app::group_output_files(m, app::run_group(m), how);
   // The same set of files: a file the run no longer writes, or a new one, fails as a change does.
   std::set<std::string> produced, expected;
   for (const auto& f : files) produced.insert(f.first);

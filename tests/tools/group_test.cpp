@@ -82,8 +82,8 @@ TEST_CASE("group: a scenario with one of [[robots]] writes exactly the robot alo
 TEST_CASE("group: three robots run deterministically, a row per robot a group trial, sharing counted", "[tools]") {
   const dsl::ScenarioModel m = shipped("scenarios/examples/gaff_three_robots.toml", 3);
   REQUIRE(m.robots.size() == 3);
-  const auto files1 = app::group_output_files(m, app::run_group(m), "");
-  const auto files2 = app::group_output_files(m, app::run_group(m), "");
+  const auto files1 = app::group_output_files(m, app::run_group(m));
+  const auto files2 = app::group_output_files(m, app::run_group(m));
   REQUIRE(files1.size() == 6); // trials, three rule tables, summary, learning curve
   CHECK(files1 == files2);
   CHECK(files1[1].first == "rules-a-monolithic.csv");
@@ -119,7 +119,7 @@ TEST_CASE("group: a robot that is down sits its trials out and the others carry 
   const std::string trials = app::group_trials_csv(m, group);
   CHECK(trials.find("\n25,b,") == std::string::npos);
   CHECK(trials.find("\n40,b,20,") != std::string::npos);
-  CHECK(app::group_summary_json(m, group, "").find("\"down\": {\"from_trial\": 20, \"to_trial\": 39}") !=
+  CHECK(app::group_summary_json(m, group).find("\"down\": {\"from_trial\": 20, \"to_trial\": 39}") !=
         std::string::npos);
 }
 
@@ -201,7 +201,7 @@ TEST_CASE("group: bucket-brigade robots share their strongest classifiers, and e
   }
   // The frames are bucket-brigade classifiers': 8 + 4 + (2 + 12) + 8 + 1 + 64 = 99 bits, + 48 overhead.
   CHECK(group.bus.bytes == group.bus.frames * 19);
-  const std::string summary = app::group_summary_json(m, group, "");
+  const std::string summary = app::group_summary_json(m, group);
   CHECK(summary.find("\"learner\": \"bba\", \"economy\"") != std::string::npos);
   CHECK(summary.find("\"shared\": ") != std::string::npos);
 }
@@ -237,7 +237,7 @@ TEST_CASE("group: a robot down for a span of the group's clock breaks down in th
     CHECK(in == (start[g] < 3000.0 || start[g] >= 9000.0 - 1e-9));
   }
   CHECK(b.size() < 100);
-  const std::string summary = app::group_summary_json(m, group, "");
+  const std::string summary = app::group_summary_json(m, group);
   CHECK(summary.find("\"down\": {\"from_s\": 3000, \"to_s\": 9000}") != std::string::npos);
   CHECK(summary.find("\"breakdown\": 1}") != std::string::npos);
   CHECK(app::group_trials_csv(m, group).find(",breakdown,") != std::string::npos);

@@ -183,7 +183,7 @@ TEST_CASE("run: every shipped scenario runs its first trials to a sane end", "[t
         const auto runs = app::run_group(m);
         for (const auto& run : runs.members)
           for (const auto& t : run.trials) trials.push_back(t.record);
-        files = app::group_output_files(m, runs, "");
+        files = app::group_output_files(m, runs);
       }
       REQUIRE(trials.size() == 4 * std::max<std::size_t>(1, m.robots.size()));
       for (const auto& t : trials) {

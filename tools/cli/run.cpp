@@ -115,7 +115,7 @@ int run_group(const dqlcs::app::RunArgs& a, const dqlcs::dsl::ScenarioModel& m) 
     last_trial = nullptr;
   };
   const auto group = dqlcs::app::run_group(m, hooks);
-  const auto files = dqlcs::app::group_output_files(m, group, a.command);
+  const auto files = dqlcs::app::group_output_files(m, group, {a.command});
   const auto& runs = group.members;
   dqlcs::app::OutputSet set(out);
   set.write(files);
@@ -185,18 +185,19 @@ int run(dqlcs::app::RunArgs a) {
 
   std::optional<dqlcs::app::SavedRules> start_rules;
   dqlcs::app::RunSettings settings;
+  dqlcs::app::Provenance how; // beside the run, for summary.json
   if (!a.load_rules.empty() && resumed) {
-    settings.load_rules_sha256 = resumed->load_rules_sha256; // the rule bases are the checkpoint's now
+    how.load_rules_sha256 = resumed->load_rules_sha256; // the rule bases are the checkpoint's now
   } else if (!a.load_rules.empty()) {
     auto loaded = dqlcs::app::load_rules_file(a.load_rules, *model);
     for (const auto& e : loaded.errors) std::cerr << e.to_string() << '\n';
     if (!loaded.ok()) return kBadInput;
     start_rules = std::move(loaded.value);
-    settings.load_rules_sha256 = start_rules->sha256;
+    how.load_rules_sha256 = start_rules->sha256;
   }
   settings.start_from = start_rules ? &*start_rules : nullptr;
-  settings.load_rules_file = a.load_rules;
-  settings.command = a.command;
+  how.load_rules_file = a.load_rules;
+  how.command = a.command;
   settings.expert = a.expert;
   settings.trajectory = a.trajectory;
   settings.path = a.path || !a.path_trials.empty();
@@ -241,7 +242,7 @@ int run(dqlcs::app::RunArgs a) {
     c.args = a;
     c.scenario_sha256 = dqlcs::app::sha256_hex(model->source);
     c.includes = dqlcs::app::include_hashes(*model);
-    c.load_rules_sha256 = settings.load_rules_sha256;
+    c.load_rules_sha256 = how.load_rules_sha256;
     settings.checkpoint_every = a.checkpoint_every;
     settings.on_checkpoint = [c, &checkpoint](const dqlcs::app::RunState& s) mutable {
       c.state = s;
@@ -250,7 +251,7 @@ int run(dqlcs::app::RunArgs a) {
   }
   dqlcs::app::RunResult r = dqlcs::app::run_scenario(*model, settings);
 
-  auto files = dqlcs::app::output_files(*model, r, a.expert);
+  auto files = dqlcs::app::output_files(*model, r, a.expert, how);
   // --save-rules into --out belongs to the set; elsewhere it is a file of its own.
   const fs::path rules_path = fs::path(a.save_rules).lexically_normal();
   const bool rules_in_set = !a.save_rules.empty() && rules_path.parent_path() == fs::path(out).lexically_normal();

@@ -253,7 +253,7 @@ RunDigest group_digest(const ScenarioSweep& s, const dsl::ScenarioModel& m, cons
     d.rules.push_back(rb.rules());
     d.best.push_back(best_of_condition(rb));
   }
-  if (!keep_run.empty()) write_output_set(keep_run, group_output_files(m, g, ""));
+  if (!keep_run.empty()) write_output_set(keep_run, group_output_files(m, g));
   return d;
 }
 

@@ -118,7 +118,7 @@ std::string group_trials_csv(const dsl::ScenarioModel& m, const GroupRun& group)
   return s;
 }
 
-std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& group, const std::string& command) {
+std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& group, const Provenance& how) {
   const std::vector<MemberRun>& runs = group.members;
   std::string robots;
   std::array<std::uint32_t, 5> all{};
@@ -168,8 +168,8 @@ std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& grou
              "  \"bus\": {},\n"
              "  \"robots\": [{}\n  ]\n"
              "}}\n",
-             command.empty() ? std::string("null") : json_string(command), m.seed, m.plan.trials(), all[0], all[1],
-             all[2], all[3], all[4], m.shared_arena ? "shared" : "separate", sharing, bus, robots);
+             how.command.empty() ? std::string("null") : json_string(how.command), m.seed, m.plan.trials(), all[0],
+             all[1], all[2], all[3], all[4], m.shared_arena ? "shared" : "separate", sharing, bus, robots);
 }
 
 std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const GroupRun& group) {
@@ -194,13 +194,13 @@ std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const GroupRun
 }
 
 std::vector<std::pair<std::string, std::string>> group_output_files(const dsl::ScenarioModel& m, const GroupRun& group,
-                                                                    const std::string& command) {
+                                                                    const Provenance& how) {
   std::vector<std::pair<std::string, std::string>> files;
   files.emplace_back("trials.csv", group_trials_csv(m, group));
   for (const auto& r : group.members)
     for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u)
       files.emplace_back("rules-" + r.name + "-" + m.arch.modules[u].name + ".csv", rules_csv(m, *r.agent, u));
-  files.emplace_back("summary.json", group_summary_json(m, group, command));
+  files.emplace_back("summary.json", group_summary_json(m, group, how));
   files.emplace_back("learning-curve.svg", group_learning_curve_svg(m, group));
   return files;
 }

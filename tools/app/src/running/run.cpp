@@ -257,9 +257,6 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
       },
       {}, settings.resume != nullptr ? settings.resume->done : 0);
   r.agent->set_observer(nullptr);
-  r.command = settings.command;
-  r.load_rules_file = settings.load_rules_file;
-  r.load_rules_sha256 = settings.load_rules_sha256;
   if (settings.path) r.path_trials = settings.path_trials;
   if (in_memory) {
     r.trials_csv = files.trials.text();
@@ -517,7 +514,7 @@ std::string modules_json(const dsl::ScenarioModel& m, const DqlcsAgent& agent) {
   return modules;
 }
 
-std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool expert) {
+std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool expert, const Provenance& how) {
   std::uint32_t goal = 0, timeout = 0, estop = 0, link_failure = 0;
   SimTime total{};
   double cost = 0.0;
@@ -569,18 +566,18 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
                   "  \"link\": {},\n"
                   "  \"modules\": [{}]\n"
                   "}}\n",
-                  r.load_rules_file.empty()
+                  how.load_rules_file.empty()
                       ? std::string("null")
-                      : fmt::format("{{\"file\": {}, \"sha256\": {}}}", json_string(r.load_rules_file),
-                                    json_string(r.load_rules_sha256)),
-                  r.command.empty() ? std::string("null") : json_string(r.command), m.seed,
+                      : fmt::format("{{\"file\": {}, \"sha256\": {}}}", json_string(how.load_rules_file),
+                                    json_string(how.load_rules_sha256)),
+                  how.command.empty() ? std::string("null") : json_string(how.command), m.seed,
                   expert ? "\"expert\"" : "\"qlcs\"", n, goal, timeout, estop, link_failure,
                   mean_cycles(r.trials, 1, n), mean_cycles(r.trials, 1, k), mean_cycles(r.trials, n - k + 1, n),
                   sessions, starts, json_number(cost), exact_seconds(total), counters_json(r.counters), modules);
 }
 
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,
-                                                              bool expert) {
+                                                              bool expert, const Provenance& how) {
   const auto streamed = [&](std::string_view name) {
     return std::any_of(r.streamed.begin(), r.streamed.end(), [&](const auto& f) { return f.first == name; });
   };
@@ -588,7 +585,7 @@ std::vector<std::pair<std::string, std::string>> output_files(const dsl::Scenari
   if (!streamed("trials.csv")) files.emplace_back("trials.csv", r.trials_csv);
   for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u)
     files.emplace_back("rules-" + m.arch.modules[u].name + ".csv", rules_csv(m, *r.agent, u));
-  files.emplace_back("summary.json", summary_json(m, r, expert));
+  files.emplace_back("summary.json", summary_json(m, r, expert, how));
   files.emplace_back("learning-curve.svg", learning_curve_svg(m, r.trials));
   if (r.trajectory && !streamed("trajectory.csv")) files.emplace_back("trajectory.csv", r.trajectory_csv);
   if (r.trajectory && has_bba(m) && !streamed("economy.csv")) files.emplace_back("economy.csv", r.economy_csv);

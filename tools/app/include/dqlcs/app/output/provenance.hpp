@@ -11,6 +11,14 @@
 
 namespace dqlcs::app {
 
+/// How a run was asked for, kept beside what it did (never inside the run): summary.json records
+/// it. Empty fields are recorded as null.
+struct Provenance {
+  std::string command = {};           ///< the command line, as command_line() quotes it
+  std::string load_rules_file = {};   ///< the rule file the run started from (--load-rules), as given
+  std::string load_rules_sha256 = {}; ///< the SHA-256 of that file's bytes
+};
+
 /// Each included file, relative to the folder of the file that includes it, as the include
 /// names it ("../shared/curly.toml"), and the SHA-256 of its bytes as read.
 std::vector<std::pair<std::string, std::string>> include_hashes(const dsl::ScenarioModel& m);

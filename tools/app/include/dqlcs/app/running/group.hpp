@@ -4,6 +4,7 @@
 // group trial sits it out; the others carry on. Its outputs: trials.csv with a row per robot a
 // group trial, rules-<robot>-<module>.csv, summary.json with a block per robot, and a learning
 // curve with a line per robot.
+#include "dqlcs/app/output/provenance.hpp"
 #include "dqlcs/core/dqlcs.hpp"
 #include "dqlcs/core/experiment.hpp"
 #include "dqlcs/devices/group_world.hpp"
@@ -70,10 +71,10 @@ inline constexpr std::string_view kGroupTrialsCsvHeader =
     "trial,robot,robot_trial,session,start,cycles,outcome,sim_time_s,cost,seed,estop_cause,estop_x_m,estop_y_m,"
     "estop_heading_deg,offered,received,merged\n";
 std::string group_trials_csv(const dsl::ScenarioModel& m, const GroupRun& run);
-std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& run, const std::string& command);
+std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& run, const Provenance& how = {});
 std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const GroupRun& run);
 /// trials.csv, rules-<robot>-<module>.csv per robot and module, summary.json, learning-curve.svg.
 std::vector<std::pair<std::string, std::string>> group_output_files(const dsl::ScenarioModel& m, const GroupRun& run,
-                                                                    const std::string& command);
+                                                                    const Provenance& how = {});
 
 } // namespace dqlcs::app

@@ -3,6 +3,7 @@
 // scenario, run the sessions' trials, and write the output files. Tests call it in-process.
 #include "dqlcs/app/figures/robot_path.hpp"
 #include "dqlcs/app/output/output_dir.hpp"
+#include "dqlcs/app/output/provenance.hpp"
 #include "dqlcs/app/running/checkpoint.hpp"
 #include "dqlcs/core/dqlcs.hpp"
 #include "dqlcs/core/experiment.hpp"
@@ -60,9 +61,6 @@ struct RunResult {
   std::vector<std::uint32_t> path_trials; ///< the trials path.svg draws (RunSettings::path_trials)
   /// With stream_dir: the files the run wrote as it went, each as (its name in the set, where it is).
   std::vector<std::pair<std::string, std::string>> streamed;
-  std::string command;         ///< RunSettings::command
-  std::string load_rules_file; ///< RunSettings::load_rules_file, and its bytes' SHA-256
-  std::string load_rules_sha256;
 };
 
 /// A rule base read from a file, for the modules it names (dqlcs-rules format, see rules_io.hpp).
@@ -85,9 +83,6 @@ struct RunSettings {
   std::vector<std::uint32_t> path_trials = {1, 17};
   const SavedRules* start_from = nullptr; ///< replaces the named modules' rule bases before the first trial
   UpdateObserver* observer = nullptr;     ///< also sees every learner update (not with `trajectory`)
-  std::string command;                    ///< the command line, recorded in summary.json (empty: none)
-  std::string load_rules_file;            ///< the file `start_from` was read from, as given
-  std::string load_rules_sha256;          ///< the SHA-256 of its bytes, for summary.json
   /// Called after every trial (progress output).
   std::function<void(const TrialRecord&)> on_trial;
   /// Where trials.csv, trajectory.csv and path.csv are written as the run goes, so that memory
@@ -126,7 +121,8 @@ std::vector<bool> best_of_condition(const RuleBase& rb);
 std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std::uint32_t u);
 /// Cycles a trial, a 10-trial running mean, timeouts, E-stops and link failures marked, sessions divided.
 std::string learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials);
-std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool expert);
+/// `how`: the command line and rule file the run came from (Provenance).
+std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool expert, const Provenance& how = {});
 /// summary.json's "modules": each module's classifiers and shape, and a bucket brigade's books.
 std::string modules_json(const dsl::ScenarioModel& m, const DqlcsAgent& agent);
 
@@ -135,7 +131,7 @@ std::string modules_json(const dsl::ScenarioModel& m, const DqlcsAgent& agent);
 /// path.svg (trials 1 and 17, as Fig. 6.6, or as many of them as ran); those the run streamed
 /// (RunResult::streamed) left out.
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,
-                                                              bool expert);
+                                                              bool expert, const Provenance& how = {});
 
 /// Mean cycles of the last `n` trials of session `s`.
 double mean_cycles_last(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& t, std::uint32_t s,
