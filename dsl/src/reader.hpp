@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -16,7 +18,21 @@
 
 namespace dqlcs::dsl {
 
-inline SourceLoc loc_of(const toml::source_region& r) { return {r.begin.line, r.begin.column, r.path}; }
+/// The source a `--set KEY=VALUE` override gives what it puts in the document: no file, and the
+/// override's 1-based index in the place of a path (as "\x01--set 3"), so that loc_of turns it
+/// back into SourceLoc::override_index. No file can be named so: a path holds no \x01.
+inline constexpr std::string_view kOverrideSource = "\x01--set ";
+inline toml::source_region override_source(std::uint32_t index) {
+  return {{1, 1}, {1, 1}, std::make_shared<const std::string>(fmt::format("{}{}", kOverrideSource, index))};
+}
+inline SourceLoc loc_of(const toml::source_region& r) {
+  if (r.path && r.path->starts_with(kOverrideSource)) {
+    SourceLoc loc;
+    std::from_chars(r.path->data() + kOverrideSource.size(), r.path->data() + r.path->size(), loc.override_index);
+    return loc;
+  }
+  return {r.begin.line, r.begin.column, r.path};
+}
 inline SourceLoc loc_of(const toml::node& n) { return loc_of(n.source()); }
 
 /// "a.toml:1:11, included from b.toml:2:11": where `file` was included, and so on up the chain.

@@ -606,7 +606,10 @@ void stretch_starts(toml::table& session, std::int64_t from, std::int64_t to) {
 /// Sets `o` in `doc`, creating tables on the way; an array of tables ([[modules]], [[sessions]],
 /// a session's starts) is entered by an entry's name: modules.locate.epsilon, sessions.seek.trials.
 /// False (with a message) when a path part is not a table or names no entry.
-bool apply_override(toml::table& doc, const Override& o, std::string& error) {
+bool apply_override(toml::table& doc, const Override& o, std::uint32_t index, std::string& error) {
+  // What the override puts in the document carries it as its source (override_source): a key it
+  // adds, and the value it sets, so that any error about them names the override.
+  const toml::source_region from = override_source(index);
   toml::table* t = &doc;
   std::string_view rest = o.key;
   for (auto dot = rest.find('.'); dot != std::string_view::npos; dot = rest.find('.')) {
@@ -622,7 +625,7 @@ bool apply_override(toml::table& doc, const Override& o, std::string& error) {
                                                                            : "");
         return false;
       }
-      t->insert(part, toml::table{});
+      t->insert(toml::key(part, from), toml::table{});
     }
     if (toml::array* arr = t->get(part)->as_array()) {
       const auto next = rest.find('.');
@@ -647,8 +650,17 @@ bool apply_override(toml::table& doc, const Override& o, std::string& error) {
       return false;
     }
   }
-  const std::string key(rest);
+  const toml::key key(rest, from);
   const std::string& v = o.value;
+  // A value of the override's source: a literal of its type parsed from there, then given the
+  // value exactly (value<T>'s assignment keeps the source; no number goes through text).
+  const auto set = [&](auto value, std::string_view literal) {
+    using T = decltype(value);
+    toml::table parsed = toml::parse(fmt::format("v = {}", literal), std::string_view(*from.path));
+    toml::value<T>& n = *parsed.get_as<T>("v");
+    n = value;
+    t->insert_or_assign(key, std::move(n));
+  };
   std::int64_t i = 0;
   const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), i);
   char* dend = nullptr;
@@ -658,21 +670,21 @@ bool apply_override(toml::table& doc, const Override& o, std::string& error) {
     // along, as `run --trials` does: the block that ended at the old count ends at the new one.
     const std::optional<std::int64_t> old = (*t)[key].value<std::int64_t>();
     if (old && i >= 1 && (key == "trials" || key == "count") && t->contains("starts")) stretch_starts(*t, *old, i);
-    t->insert_or_assign(key, i);
+    set(i, "0");
   } else if (!v.empty() && dend == v.c_str() + v.size() && std::isfinite(dbl))
-    t->insert_or_assign(key, dbl);
+    set(dbl, "0.0");
   else if (v == "true" || v == "false")
-    t->insert_or_assign(key, v == "true");
+    set(v == "true", "false");
   else if (v.size() >= 2 && v.front() == '[' && v.back() == ']') { // an array, in TOML syntax
     try {
-      toml::table parsed = toml::parse("value = " + v, std::string_view("--set"));
+      toml::table parsed = toml::parse("value = " + v, std::string_view(*from.path));
       t->insert_or_assign(key, std::move(*parsed.get_as<toml::array>("value")));
     } catch (const toml::parse_error&) {
       error = fmt::format("cannot set {}: '{}' is not a TOML array (write [\"a\", \"b\"] or [1, 2])", o.key, v);
       return false;
     }
   } else
-    t->insert_or_assign(key, v);
+    set(v, "''");
   return true;
 }
 
@@ -789,9 +801,12 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
   std::vector<std::string> chain{file};
   expand_includes(doc, file, chain, includes, result.errors);
   if (!result.errors.empty()) return result;
-  for (const auto& o : overrides) {
+  for (std::uint32_t k = 0; k < overrides.size(); ++k) {
     std::string error;
-    if (!apply_override(doc, o, error)) result.errors.push_back(Diagnostic::of_file(file, error));
+    if (!apply_override(doc, overrides[k], k + 1, error)) {
+      result.errors.push_back(Diagnostic::of_file(file, error));
+      result.errors.back().loc.override_index = k + 1;
+    }
   }
   if (!result.errors.empty()) return result;
   ScenarioSpec s;

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <fstream>
+#include <map>
 #include <sstream>
 
 using namespace dqlcs::dsl;
@@ -86,6 +87,32 @@ TEST_CASE("dsl overrides: --set on a trial count and run --trials move the start
       CHECK(a[k].start_index == b[k].start_index);
     }
   }
+}
+
+TEST_CASE("dsl overrides: an error about what an override set names the override, as data", "[dsl]") {
+  const auto r = load_scenario(approach(), kApproach,
+                               {{"learner.epsilon", "0.05"},
+                                {"learner.epsilonx", "7"},
+                                {"timing.hold_s", "-1"},
+                                {"timing.hold_s", "-2"},
+                                {"learner.alpha", "[1, 2]"}});
+  REQUIRE_FALSE(r.ok());
+  std::map<std::string, std::uint32_t> from; // the first words of each message -> its override
+  for (const auto& e : r.errors) {
+    CHECK(e.loc.line == 0); // no place in the file
+    from[e.message.substr(0, e.message.find(' ', e.message.find(' ') + 1))] = e.loc.override_index;
+  }
+  CHECK(from["unknown key"] == 2);
+  CHECK(from["timing.hold_s ="] == 4); // the last that sets a key is the one that stands
+  CHECK(from["learner.alpha must"] == 5);
+  CHECK(r.errors.size() == 3);
+  const auto cannot = load_scenario(approach(), kApproach, {{"learner.epsilon", "0.1"}, {"modules.x.y", "1"}});
+  REQUIRE(cannot.errors.size() == 1);
+  CHECK(cannot.errors[0].loc.override_index == 2);
+  const auto file = load_scenario(approach() + "\n[nosuch]\n", kApproach, {{"learner.epsilon", "0.1"}});
+  REQUIRE_FALSE(file.ok());
+  CHECK(file.errors[0].loc.override_index == 0); // an error of the file's own is the file's
+  CHECK(file.errors[0].loc.line > 0);
 }
 
 TEST_CASE("dsl overrides: a name that is not in the list is an error that lists the names there", "[dsl]") {

@@ -26,19 +26,9 @@ std::optional<dqlcs::dsl::ScenarioModel> load(const std::string& path, const std
   constexpr std::size_t kShown = 25; // every error of the file, up to this many
   for (std::size_t i = 0; i < std::min(kShown, r.errors.size()); ++i) {
     auto& e = r.errors[i];
-    // An error without a place in the file came from an override: name the argument it came from
-    // (the last that sets the key: it is the one that stands).
-    if (e.loc.line == 0)
-      for (std::size_t k = overrides.size(); k-- > 0;) {
-        const std::string& key = overrides[k].key;
-        const std::string first = key.substr(0, key.find('.'));
-        const std::string last = key.substr(key.rfind('.') + 1);
-        if (e.message.find(key) != std::string::npos || e.message.find("'" + first + "'") != std::string::npos ||
-            e.message.find("'" + last + "'") != std::string::npos) {
-          e.message += fmt::format(" (from --set #{} '{}')", k + 1, sets[k]);
-          break;
-        }
-      }
+    // An error about what an override put in the scenario names the argument it came from.
+    if (const std::uint32_t k = e.loc.override_index; k > 0 && k <= sets.size())
+      e.message += fmt::format(" (from --set #{} '{}')", k, sets[k - 1]);
     std::cerr << e.to_string() << '\n';
   }
   if (!r.ok()) {

@@ -23,6 +23,9 @@ struct SourceLoc {
   std::uint32_t line = 0; ///< 1-based; 0 when unknown
   std::uint32_t column = 0;
   std::shared_ptr<const std::string> file = {}; ///< the file it stands in, when known (an included file)
+  /// 1-based: the override (`--set KEY=VALUE`, in the order given) that put it there; 0: a file.
+  /// An override's errors have no line; this says which argument they came from.
+  std::uint32_t override_index = 0;
 };
 
 struct Diagnostic {
