@@ -57,7 +57,7 @@ std::vector<std::uint32_t> Architecture::closure(std::uint32_t root) const {
   return order;
 }
 
-DqlcsAgent::DqlcsAgent(Architecture arch, std::vector<Session> sessions, std::vector<ModuleLearner> learners,
+DqlcsAgent::DqlcsAgent(Architecture arch, std::vector<SessionLearning> sessions, std::vector<ModuleLearner> learners,
                        RngStream mediator, UpdateObserver* observer)
     : arch_(std::move(arch)), sessions_(std::move(sessions)), learners_(std::move(learners)), mediator_(mediator),
       observer_(observer), pending_(arch_.modules.size()), output_(arch_.modules.size(), 0),
@@ -67,7 +67,7 @@ DqlcsAgent::DqlcsAgent(Architecture arch, std::vector<Session> sessions, std::ve
 }
 
 bool DqlcsAgent::drives(std::uint32_t module) const {
-  const Session& s = sessions_[session_];
+  const SessionLearning& s = sessions_[session_];
   if (s.driver) return *s.driver == module;
   return std::find(arch_.peer->members.begin(), arch_.peer->members.end(), module) != arch_.peer->members.end();
 }
@@ -81,7 +81,7 @@ NamedStreams DqlcsAgent::random_streams() {
 
 void DqlcsAgent::begin_session(std::uint32_t session) {
   session_ = session;
-  const Session& s = sessions_[session];
+  const SessionLearning& s = sessions_[session];
   order_.clear();
   if (s.driver) {
     order_ = arch_.closure(*s.driver);
@@ -143,7 +143,7 @@ DqlcsAgent::Pending DqlcsAgent::pending_for(std::uint32_t module, std::uint32_t 
 }
 
 double DqlcsAgent::cost_for(std::uint32_t module, const Percept& p, double total) const {
-  const Session& s = sessions_[session_];
+  const SessionLearning& s = sessions_[session_];
   if (s.credit == Credit::holistic || drives(module)) return total;
   return s.costs.cost_for(p, module);
 }
@@ -227,7 +227,7 @@ void DqlcsAgent::credit(std::uint32_t module, double cost, std::optional<std::ui
 }
 
 Decision DqlcsAgent::on_percept(const Percept& p) {
-  const Session& s = sessions_[session_];
+  const SessionLearning& s = sessions_[session_];
   const bool at_goal = s.goal.reached(p);
   const bool acted = cycles_ > 0;
   const double total = s.costs.cost(p);

@@ -662,22 +662,23 @@ private:
   }
 
   void session(const SessionSpec& ss, const std::string& name, ScenarioModel& m) {
-    Session def;
+    Session def;         // the plan: its trials and their starts
+    SessionLearning how; // what the learners do in it
     def.name = name;
-    def.max_cycles = ss.max_cycles;
-    def.frozen_greedy = ss.frozen.value == "greedy";
-    const std::string ties = ss.frozen_ties ? ss.frozen_ties->value : def.frozen_greedy ? "first" : "random";
-    def.frozen_ties = ties == "first" ? TieBreak::first
+    how.max_cycles = ss.max_cycles;
+    how.frozen_greedy = ss.frozen.value == "greedy";
+    const std::string ties = ss.frozen_ties ? ss.frozen_ties->value : how.frozen_greedy ? "first" : "random";
+    how.frozen_ties = ties == "first" ? TieBreak::first
         : ties == "fixed_random"      ? TieBreak::fixed_random
         : ties == "unused"            ? TieBreak::unused_string
                                       : TieBreak::random;
-    def.credit = ss.credit.value == "routed" ? Credit::routed : Credit::holistic;
+    how.credit = ss.credit.value == "routed" ? Credit::routed : Credit::holistic;
     const auto& mods = m.arch.modules;
     if (ss.drive) {
       if (m.arch.peer && ss.drive->value == "peer") {
-        def.driver.reset();
+        how.driver.reset();
       } else if (auto mi = m.module_index(ss.drive->value)) {
-        def.driver = *mi;
+        how.driver = *mi;
         if (!mods[*mi].actions)
           d_.error(ss.drive->loc,
                    fmt::format("module '{}' cannot drive the robot: it has no actions = [...]", ss.drive->value));
@@ -685,24 +686,24 @@ private:
         no_module(*ss.drive, "drive");
       }
     } else if (!m.arch.peer) {
-      def.driver = root(m);
-      if (!def.driver)
+      how.driver = root(m);
+      if (!how.driver)
         d_.error(ss.loc, "several modules are read by no other: say which drives the robot with drive = \"<module>\"");
-      else if (!mods[*def.driver].actions)
+      else if (!mods[*how.driver].actions)
         d_.error(ss.loc,
-                 fmt::format("module '{}' drives the robot but has no actions = [...]", mods[*def.driver].name));
+                 fmt::format("module '{}' drives the robot but has no actions = [...]", mods[*how.driver].name));
     }
     // Active modules: the driver and everything it reads (the peers and theirs).
     std::vector<bool> active(mods.size(), false);
-    if (def.driver) {
-      for (const auto u : m.arch.closure(*def.driver)) active[u] = true;
+    if (how.driver) {
+      for (const auto u : m.arch.closure(*how.driver)) active[u] = true;
     } else if (m.arch.peer) {
       for (const auto p : m.arch.peer->members)
         for (const auto u : m.arch.closure(p)) active[u] = true;
     }
-    def.learns = active;
+    how.learns = active;
     if (ss.learn) {
-      def.learns.assign(mods.size(), false);
+      how.learns.assign(mods.size(), false);
       for (const auto& n : ss.learn->value) {
         const auto mi = m.module_index(n.value);
         if (!mi)
@@ -713,58 +714,58 @@ private:
                                "read it)",
                                n.value));
         else
-          def.learns[*mi] = true;
+          how.learns[*mi] = true;
       }
     }
     // Delegation: the modules the driver reads that can move the robot.
     if (ss.delegate && ss.delegate->value > 0.0) {
-      def.delegate = ss.delegate->value;
-      if (!def.driver) {
+      how.delegate = ss.delegate->value;
+      if (!how.driver) {
         d_.error(ss.delegate->loc, "delegate needs a driving module, not drive = \"peer\"");
       } else if (ss.delegates) {
         for (const auto& n : ss.delegates->value) {
           const auto mi = m.module_index(n.value);
           if (!mi)
             no_module(n, "delegates");
-          else if (*mi == *def.driver || !active[*mi])
+          else if (*mi == *how.driver || !active[*mi])
             d_.error(n.loc, fmt::format("delegates: module '{}' is not one the driving module reads", n.value));
           else if (!mods[*mi].actions)
             d_.error(n.loc,
                      fmt::format("delegates: module '{}' has no actions = [...] to move the robot with", n.value));
           else
-            def.delegates.push_back(*mi);
+            how.delegates.push_back(*mi);
         }
       } else {
-        for (const auto u : m.arch.closure(*def.driver))
-          if (u != *def.driver && mods[u].actions) def.delegates.push_back(u);
-        if (def.delegates.empty())
+        for (const auto u : m.arch.closure(*how.driver))
+          if (u != *how.driver && mods[u].actions) how.delegates.push_back(u);
+        if (how.delegates.empty())
           d_.error(ss.delegate->loc, "delegate: no module the driving module reads has actions = [...] to delegate to");
       }
     } else if (ss.delegates) {
       d_.error(ss.delegates->loc, "delegates goes with delegate = <probability above 0>");
     }
     // An own string for each never-updated condition needs the conditions known at the freeze.
-    if (def.frozen_ties == TieBreak::unused_string)
+    if (how.frozen_ties == TieBreak::unused_string)
       for (std::size_t u = 0; u < mods.size(); ++u)
-        if (active[u] && !def.learns[u] && mods[u].cover)
+        if (active[u] && !how.learns[u] && mods[u].cover)
           d_.error(ss.frozen_ties->loc,
                    fmt::format("frozen_ties = \"unused\" needs every frozen module to keep all its rules, but "
                                "module '{}' has rules = \"cover\"",
                                mods[u].name));
     const std::optional<CostsSpec>& cs = ss.costs ? ss.costs : s_.costs;
     if (cs)
-      def.costs = costs(*cs, m);
+      how.costs = costs(*cs, m);
     else
       d_.error(ss.loc, fmt::format("session '{}' has no costs: give [costs] or the session's costs = {{...}}", name));
     const auto& gs = ss.goal ? ss.goal : s_.goal;
     if (gs)
-      def.goal = goal(*gs);
+      how.goal = goal(*gs);
     else
       d_.error(ss.loc,
                fmt::format("session '{}' has no goal: give [goal] or the session's goal = {{ all = [...] }}", name));
-    if (def.credit == Credit::routed) {
+    if (how.credit == Credit::routed) {
       bool any = false;
-      for (const auto& t : def.costs.terms) any = any || !t.modules.empty();
+      for (const auto& t : how.costs.terms) any = any || !t.modules.empty();
       if (!any)
         d_.error(ss.credit.loc, "credit = \"routed\" needs cost terms that name their modules (modules = [...])");
     }
@@ -797,6 +798,7 @@ private:
         break;
       }
     m.plan.sessions.push_back(std::move(def));
+    m.learning.push_back(std::move(how));
   }
 
   void sessions(ScenarioModel& m) {
@@ -823,16 +825,16 @@ private:
     const SimTime echoes = devices::longest_echoes(m.world.robot.groups);
     for (std::size_t i = 0; i < m.plan.sessions.size(); ++i) {
       const Session& session = m.plan.sessions[i];
-      const double worst =
-          devices::worst_case_trial_seconds(t, m.world.robot.groups.size(), echoes, session.max_cycles);
+      const std::uint32_t max_cycles = m.learning[i].max_cycles;
+      const double worst = devices::worst_case_trial_seconds(t, m.world.robot.groups.size(), echoes, max_cycles);
       if (worst <= t.trial_limit.seconds()) continue;
       d_.error(s_.has_trials ? s_.implicit.loc : s_.sessions[i].loc,
                fmt::format("session '{}': a trial of up to {} cycles can last {:.4g} s of simulated time (every cycle "
                            "at its longest{}, the hold stretched by a stall counter rising every cycle), more than "
                            "[timing] trial_limit_s = {:g}: lower max_cycles, hold_s or stall_factor, or raise "
                            "trial_limit_s (at most 1e6)",
-                           session.name, session.max_cycles, worst,
-                           t.faults.enabled() ? ", retransmissions included" : "", t.trial_limit.seconds()));
+                           session.name, max_cycles, worst, t.faults.enabled() ? ", retransmissions included" : "",
+                           t.trial_limit.seconds()));
     }
   }
 
@@ -880,8 +882,8 @@ private:
   void expert(ScenarioModel& m) {
     if (s_.expert.empty()) return;
     if (!s_.single_learner) {
-      if (m.plan.sessions.empty()) return; // no trials: an error reported where they are read
-      const Session& last = m.plan.sessions.back();
+      if (m.learning.empty()) return; // no trials: an error reported where they are read
+      const SessionLearning& last = m.learning.back();
       if (!last.driver) {
         d_.error(s_.expert.front().condition.loc,
                  "[expert] with [[modules]] describes the final session's driver, "

@@ -55,9 +55,8 @@ std::vector<ModuleLearner> learners_for(const Architecture& a) {
   return out;
 }
 
-Session session(std::optional<std::uint32_t> driver, std::vector<bool> learns, std::uint32_t max_cycles = 50) {
-  Session s;
-  s.name = "s";
+SessionLearning session(std::optional<std::uint32_t> driver, std::vector<bool> learns, std::uint32_t max_cycles = 50) {
+  SessionLearning s;
   s.driver = driver;
   s.learns = std::move(learns);
   s.costs.terms = {{"range", {1, SensorKind::range}, PenaltyTerm::Kind::per_unit, 10.0, 0, {0}},
@@ -178,7 +177,7 @@ TEST_CASE("dqlcs: holistic credit gives every module the whole cost - routed cre
   Architecture a = dol();
   for (const Credit credit : {Credit::holistic, Credit::routed}) {
     Log log;
-    Session s = session(2, {true, true, true});
+    SessionLearning s = session(2, {true, true, true});
     s.credit = credit;
     DqlcsAgent agent(a, {s}, learners_for(a), RngStream(1, "mediator"), &log);
     agent.begin_trial({1, 0, 0});
@@ -242,7 +241,7 @@ TEST_CASE("dqlcs: peers each nominate and only the chosen nominator is reinforce
                module("p3", {sensor(1, SensorKind::range)}, 1, c, 0.1)};
   a.peer = PeerGroup{{0, 1, 2}, 0.1};
   Log log;
-  Session s = session(std::nullopt, {true, true, true});
+  SessionLearning s = session(std::nullopt, {true, true, true});
   s.costs.terms.resize(1);
   s.goal.clauses.resize(1);
   DqlcsAgent agent(a, {s}, learners_for(a), RngStream(1, "mediator"), &log);
@@ -266,7 +265,7 @@ TEST_CASE("dqlcs: a session's frozen_ties decides what a frozen thinker tells th
         rb[i].q = rb[i].action == 0 ? 0.0 : 1.0;
         rb[i].visits = 1;
       }
-    Session s = session(2, {false, false, true});
+    SessionLearning s = session(2, {false, false, true});
     s.frozen_ties = ties;
     Log log;
     DqlcsAgent agent(a, {s}, std::move(learners), RngStream(1, "mediator"), &log);
@@ -308,7 +307,7 @@ TEST_CASE("dqlcs: with delegation a thinker sometimes moves the robot, and only 
   c.translation = two_translations();
   a.modules[0].actions = c; // approach can move the robot with its own translation
   const auto run = [&](double delegate) {
-    Session s = session(2, {true, true, true});
+    SessionLearning s = session(2, {true, true, true});
     s.delegate = delegate;
     s.delegates = delegate > 0 ? std::vector<std::uint32_t>{0} : std::vector<std::uint32_t>{};
     Log log;

@@ -129,7 +129,7 @@ TEST_CASE("dsl include: a table named after an entry patches that entry of an in
   const auto& m = *r.value;
   REQUIRE(m.plan.sessions.size() == 3); // patched, not replaced: every session is still there
   CHECK(m.plan.sessions[2].name == "seek");
-  CHECK(m.plan.sessions[2].frozen_ties == dqlcs::TieBreak::unused_string);
+  CHECK(m.learning[2].frozen_ties == dqlcs::TieBreak::unused_string);
   CHECK(m.plan.sessions[2].trials ==
         load_scenario_file((s.dir / "top/modular.toml").string()).value->plan.sessions[2].trials);
   REQUIRE(m.arch.modules.size() == 3);

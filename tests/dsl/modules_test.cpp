@@ -74,10 +74,10 @@ TEST_CASE("dsl modules: a DOL system compiles - the combiner reads the thinkers 
   const ScenarioModel& m = *r.value;
   REQUIRE(m.arch.modules.size() == 3);
   CHECK(m.arch.condition_bits(2) == 2);
-  CHECK(m.plan.sessions[0].driver == 2U);
-  CHECK(m.plan.sessions[0].learns == std::vector<bool>{true, true, true});
+  CHECK(m.learning[0].driver == 2U);
+  CHECK(m.learning[0].learns == std::vector<bool>{true, true, true});
   CHECK(m.consumers(0) == std::vector<std::uint32_t>{2});
-  CHECK(m.plan.sessions[0].costs.terms[0].modules == std::vector<std::uint32_t>{0});
+  CHECK(m.learning[0].costs.terms[0].modules == std::vector<std::uint32_t>{0});
   CHECK(m.interpretation(2, 0b10, 0b01) == "If near says 1 and look says 0, cw, back");
 }
 
@@ -168,9 +168,9 @@ starts = [ { trials = [1, 3], position_m = [0.0, 0.0] } ]
   CHECK(m.plan.trials() == 5);
   CHECK(m.plan.span(1) == std::pair<std::uint32_t, std::uint32_t>{3, 5});
   CHECK(m.plan.locate(4) == std::pair<std::uint32_t, std::uint32_t>{1, 2});
-  CHECK(m.plan.sessions[1].learns == std::vector<bool>{false, false, true});
-  CHECK(m.plan.sessions[1].goal.clauses[0].sensor.kind == SensorKind::goal2);
-  CHECK(m.plan.sessions[0].goal.clauses[0].sensor.kind == SensorKind::range);
+  CHECK(m.learning[1].learns == std::vector<bool>{false, false, true});
+  CHECK(m.learning[1].goal.clauses[0].sensor.kind == SensorKind::goal2);
+  CHECK(m.learning[0].goal.clauses[0].sensor.kind == SensorKind::range);
 }
 
 TEST_CASE("dsl modules: frozen_ties says how frozen modules break ties; its default follows frozen", "[dsl]") {
@@ -179,7 +179,7 @@ TEST_CASE("dsl modules: frozen_ties says how frozen modules break ties; its defa
     const auto r = load_scenario(t, "s.toml");
     for (const auto& e : r.errors) FAIL(e.to_string());
     REQUIRE(r.ok());
-    return r.value->plan.sessions[0].frozen_ties;
+    return r.value->learning[0].frozen_ties;
   };
   CHECK(ties_of("") == TieBreak::first); // frozen = "greedy": the thesis's reading
   CHECK(ties_of("frozen = \"epsilon\"\n") == TieBreak::random);
@@ -232,8 +232,8 @@ TEST_CASE("dsl modules: delegate needs modules the driver reads that can move th
   const auto r = load_scenario(ok, "s.toml");
   for (const auto& e : r.errors) FAIL(e.to_string());
   REQUIRE(r.ok());
-  CHECK(r.value->plan.sessions[0].delegate == 0.25);
-  CHECK(r.value->plan.sessions[0].delegates == std::vector<std::uint32_t>{0});
+  CHECK(r.value->learning[0].delegate == 0.25);
+  CHECK(r.value->learning[0].delegates == std::vector<std::uint32_t>{0});
 }
 
 TEST_CASE("dsl modules: [expert] describes the driver over its raw sensor bits, with * in action labels", "[dsl]") {

@@ -63,8 +63,8 @@ TEST_CASE("dsl overrides: array entries are reached by name - modules, sessions 
   CHECK(m.arch.modules[*m.module_index("approach")].params.epsilon == 0.1);
   CHECK(m.plan.sessions[2].trials == 160);
   CHECK(m.plan.sessions[2].starts.back().last == 160); // the start block follows the trial count
-  CHECK_FALSE(m.plan.sessions[2].frozen_greedy);
-  CHECK(m.plan.sessions[1].frozen_greedy);
+  CHECK_FALSE(m.learning[2].frozen_greedy);
+  CHECK(m.learning[1].frozen_greedy);
   CHECK(m.world.starts[3].jitter_rad == Approx(5.0 * 3.141592653589793 / 180.0));
 }
 

@@ -61,7 +61,7 @@ TEST_CASE("dsl: the base scenario compiles with documented defaults", "[dsl]") {
   CHECK(m.arch.modules[0].name == "qlcs");
   CHECK(m.arch.condition_bits(0) == 3);
   CHECK(m.arch.modules[0].output_bits == 1);
-  CHECK(m.plan.sessions[0].max_cycles == 50);
+  CHECK(m.learning[0].max_cycles == 50);
   CHECK(m.arch.modules[0].params.epsilon == 0.1);
   CHECK(m.world.timing.modem.baud == 2400);
   CHECK(m.world.robot.groups[0].sonar.range_bits == 3);

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The structure of tools/, as issue #26 left it: every file of the application layer includes
 only its own folder and the folders below it, no header includes itself round a circle, the
-command line's main stays a table of commands, and no file in tools/ grows past 800 lines.
+command line's main stays a table of commands, and no file in tools/ grows past 800 lines; and
+core's experiment runner includes no learner.
 
 Usage: check-structure.py SOURCE_DIR. Exit 0 when all holds; else each breach on a line, exit 1.
 """
@@ -12,6 +13,15 @@ import sys
 # The floors of tools/app, lowest first; tools/cli stands on all of them.
 FLOORS = ["output", "figures", "running", "timing", "measure"]
 MAX_LINES = 800
+# Files that must not include these: the experiment runner knows no learner (#26).
+FORBIDDEN = {
+    os.path.join("core", "include", "dqlcs", "core", "experiment.hpp"): [
+        "dqlcs/core/qlcs.hpp", "dqlcs/core/bba.hpp", "dqlcs/core/learner.hpp", "dqlcs/core/dqlcs.hpp",
+        "dqlcs/core/task.hpp"],
+    os.path.join("core", "src", "experiment.cpp"): [
+        "dqlcs/core/qlcs.hpp", "dqlcs/core/bba.hpp", "dqlcs/core/learner.hpp", "dqlcs/core/dqlcs.hpp",
+        "dqlcs/core/task.hpp"],
+}
 MAX_MAIN_LINES = 200  # tools/dqlcs.cpp: main and its table of commands (about 150 lines)
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 
@@ -66,6 +76,10 @@ def main(src):
                 if theirs is not None and theirs > mine:
                     problems.append(f"{path}: includes {inc}, a floor above its own "
                                     f"({FLOORS[theirs]} above {FLOORS[mine] if mine >= 0 else 'the version'})")
+    for path, banned in FORBIDDEN.items():
+        for inc in INCLUDE.findall(open(path, encoding="utf-8").read()):
+            if inc in banned:
+                problems.append(f"{path}: includes {inc}; the experiment runner knows no learner")
     main_lines = open(os.path.join("tools", "dqlcs.cpp"), encoding="utf-8").read().count("\n")
     if main_lines > MAX_MAIN_LINES:
         problems.append(f"tools/dqlcs.cpp: {main_lines} lines; main is a table of commands (at most {MAX_MAIN_LINES})")

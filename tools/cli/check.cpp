@@ -59,13 +59,14 @@ int check(const CheckArgs& a) {
   }
   for (std::uint32_t s = 0; s < m.plan.sessions.size(); ++s) {
     const auto& sd = m.plan.sessions[s];
+    const auto& how = m.learning[s];
     std::string learners;
-    for (std::uint32_t u = 0; u < sd.learns.size(); ++u)
-      if (sd.learns[u]) learners += (learners.empty() ? "" : ", ") + m.arch.modules[u].name;
+    for (std::uint32_t u = 0; u < how.learns.size(); ++u)
+      if (how.learns[u]) learners += (learners.empty() ? "" : ", ") + m.arch.modules[u].name;
     std::cout << fmt::format("  session '{}': {} trials, driven by {}, learning: {}, credit {}\n", sd.name, sd.trials,
-                             sd.driver ? m.arch.modules[*sd.driver].name : std::string("the peers"),
+                             how.driver ? m.arch.modules[*how.driver].name : std::string("the peers"),
                              learners.empty() ? "none" : learners,
-                             sd.credit == dqlcs::Credit::routed ? "routed" : "holistic");
+                             how.credit == dqlcs::Credit::routed ? "routed" : "holistic");
   }
   for (std::size_t i = 0; i < m.robots.size(); ++i) {
     const auto& r = m.robots[i];

@@ -84,11 +84,43 @@ struct Architecture {
   [[nodiscard]] std::vector<std::uint32_t> closure(std::uint32_t root) const;
 };
 
+/// How a session's reinforcement reaches its learning modules.
+enum class Credit : std::uint8_t {
+  holistic, ///< every module gets the whole system's cost (§4.2.3.4)
+  routed,   ///< reward vector (ours, §7): each term goes to the modules it names; the driver gets the sum
+};
+
+/// What the learners do in one session of the plan (§4.2.3.4, §6.2): which module drives the
+/// robot, which learn, how the frozen ones choose, how the cost is credited, the task's costs
+/// and goal, and the cycle limit. The agent holds one a session, in the plan's order.
+struct SessionLearning {
+  std::optional<std::uint32_t> driver{}; ///< the module whose actions move the robot; nullopt: the peer group
+  std::vector<bool> learns{};            ///< per module
+  bool frozen_greedy = true;             ///< modules that do not learn select their lowest-Q rule (ε = 0)
+  /// How modules that do not learn break ties among their lowest-Q rules (first: the thesis).
+  TieBreak frozen_ties = TieBreak::first;
+  /// Seeds TieBreak::fixed_random's draws, per module (stream_seed(freeze_seed, module name));
+  /// set from the scenario seed and the session's name by whoever builds the agent.
+  std::uint64_t freeze_seed = 0;
+  Credit credit = Credit::holistic;
+  /// Delegation (ours, a shaping method between holistic and modular, §7): each cycle, with this
+  /// probability (drawn from the mediator's stream; no draw at 0), one of `delegates` — modules
+  /// the driver reads that have robot actions — moves the robot with its own action instead of
+  /// the driver. Then each of `delegates` is credited only for the cycles its action moved the
+  /// robot, and the driver only for the cycles it drove: no module is charged for a move it did
+  /// not choose.
+  double delegate = 0.0;
+  std::vector<std::uint32_t> delegates{};
+  CostModel costs{};
+  GoalTest goal{};
+  std::uint32_t max_cycles = 50; ///< at most this many actions a trial (§6.1)
+};
+
 class DqlcsAgent final : public Agent, public ClassifierExchange {
 public:
   /// `learners[i]` is module i's learner; `mediator` draws the Peer mediator's choices.
-  DqlcsAgent(Architecture arch, std::vector<Session> sessions, std::vector<ModuleLearner> learners, RngStream mediator,
-             UpdateObserver* observer = nullptr);
+  DqlcsAgent(Architecture arch, std::vector<SessionLearning> sessions, std::vector<ModuleLearner> learners,
+             RngStream mediator, UpdateObserver* observer = nullptr);
 
   void begin_session(std::uint32_t session) override;
   void begin_trial(const TrialContext& ctx) override;
@@ -98,7 +130,7 @@ public:
   [[nodiscard]] double trial_cost() const override { return trial_cost_; }
 
   [[nodiscard]] const Architecture& architecture() const { return arch_; }
-  [[nodiscard]] const std::vector<Session>& sessions() const { return sessions_; }
+  [[nodiscard]] const std::vector<SessionLearning>& sessions() const { return sessions_; }
   [[nodiscard]] const std::vector<ModuleLearner>& learners() const { return learners_; }
   std::vector<ModuleLearner>& learners() { return learners_; }
   void set_observer(UpdateObserver* o) { observer_ = o; }
@@ -135,7 +167,7 @@ private:
   void observe(std::uint32_t module, std::uint32_t cycle, EconomyRecord::Event e, const BbaEntry& a, bool won);
 
   Architecture arch_;
-  std::vector<Session> sessions_;
+  std::vector<SessionLearning> sessions_;
   std::vector<ModuleLearner> learners_;
   RngStream mediator_;
   UpdateObserver* observer_;

@@ -1,10 +1,9 @@
 #pragma once
-// The trial/experiment runner (§6): trials in sequence against an abstract world, Q-values carried
-// over from trial to trial (the agent keeps them), start poses chosen by trial ranges.
+// The trial/experiment runner (§6): trials in sequence against an abstract world, the rule bases
+// carried over from trial to trial (the agent keeps them), start poses chosen by trial ranges.
+// It knows no learner: what the learners do in a session is the agent's (dqlcs.hpp).
 #include "dqlcs/core/agent.hpp"
-#include "dqlcs/core/qlcs.hpp"
 #include "dqlcs/core/sim_time.hpp"
-#include "dqlcs/core/task.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -49,38 +48,13 @@ struct StartBlock {
 /// trials added start as the old last trial did.
 std::vector<StartBlock> stretch_start_blocks(std::vector<StartBlock> blocks, std::uint32_t from, std::uint32_t to);
 
-/// How a session's reinforcement reaches its learning modules.
-enum class Credit : std::uint8_t {
-  holistic, ///< every module gets the whole system's cost (§4.2.3.4)
-  routed,   ///< reward vector (ours, §7): each term goes to the modules it names; the driver gets the sum
-};
-
-/// One shaping session (§4.2.3.4, §6.2): its trials and their start poses, and what the learners
-/// do in them. Its trials run after the previous session's, with the Q-values carried over.
+/// One shaping session of the plan (§4.2.3.4, §6.2): its trials and their start poses. Its
+/// trials run after the previous session's, with the rule bases carried over; what the learners
+/// do in it is the agent's (SessionLearning, dqlcs.hpp).
 struct Session {
   std::string name{};
   std::uint32_t trials = 1;
-  std::vector<StartBlock> starts{};      ///< must cover 1..trials; the last matching block wins
-  std::optional<std::uint32_t> driver{}; ///< the module whose actions move the robot; nullopt: the peer group
-  std::vector<bool> learns{};            ///< per module
-  bool frozen_greedy = true;             ///< modules that do not learn select their lowest-Q rule (ε = 0)
-  /// How modules that do not learn break ties among their lowest-Q rules (first: the thesis).
-  TieBreak frozen_ties = TieBreak::first;
-  /// Seeds TieBreak::fixed_random's draws, per module (stream_seed(freeze_seed, module name));
-  /// set from the scenario seed and the session's name by whoever builds the agent.
-  std::uint64_t freeze_seed = 0;
-  Credit credit = Credit::holistic;
-  /// Delegation (ours, a shaping method between holistic and modular, §7): each cycle, with this
-  /// probability (drawn from the mediator's stream; no draw at 0), one of `delegates` — modules
-  /// the driver reads that have robot actions — moves the robot with its own action instead of
-  /// the driver. Then each of `delegates` is credited only for the cycles its action moved the
-  /// robot, and the driver only for the cycles it drove: no module is charged for a move it did
-  /// not choose.
-  double delegate = 0.0;
-  std::vector<std::uint32_t> delegates{};
-  CostModel costs{};
-  GoalTest goal{};
-  std::uint32_t max_cycles = 50; ///< at most this many actions a trial (§6.1)
+  std::vector<StartBlock> starts{}; ///< must cover 1..trials; the last matching block wins
   [[nodiscard]] std::uint32_t start_for(std::uint32_t trial_in_session) const;
 };
 

@@ -245,8 +245,11 @@ struct ScenarioModel {
   std::uint64_t seed = 1;
   devices::WorldModel world;
   Architecture arch;
-  std::vector<ModuleInfo> info;    ///< per module
-  ExperimentPlan plan;             ///< the sessions: trials, start poses, driver, learners, credit, costs, goal
+  std::vector<ModuleInfo> info; ///< per module
+  ExperimentPlan plan;          ///< the sessions: their trials and start poses
+  /// Per session of the plan, in its order: what the learners do in it (driver, who learns,
+  /// credit, costs, goal, cycle limit). A plan cut short by --trials keeps the first of these.
+  std::vector<SessionLearning> learning;
   std::vector<ExpertRule> expert;  ///< [expert]: first match wins; over expert_module's raw sensor bits
   std::uint32_t expert_module = 0; ///< the single learner, or the final session's driver
   /// [[robots]] of two or more: the group. A group of one is compiled as the one robot (its

@@ -113,7 +113,8 @@ bool same_sweep(const ShardManifest& a, const ShardManifest& b) {
 
 double expected_cost(const dsl::ScenarioModel& m) {
   double cycles = 0.0;
-  for (const auto& s : m.plan.sessions) cycles += static_cast<double>(s.trials) * s.max_cycles;
+  for (std::size_t i = 0; i < m.plan.sessions.size(); ++i)
+    cycles += static_cast<double>(m.plan.sessions[i].trials) * m.learning[i].max_cycles;
   return cycles * static_cast<double>(m.arch.modules.size() + 1);
 }
 

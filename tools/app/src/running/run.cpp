@@ -174,8 +174,9 @@ DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert) {
     }
     learners.emplace_back(Qlcs(md.name, std::move(rules), md.params, rng));
   }
-  std::vector<Session> sessions = m.plan.sessions;
-  for (auto& s : sessions) s.freeze_seed = stream_seed(m.seed, "freeze." + s.name);
+  std::vector<SessionLearning> sessions = m.learning;
+  for (std::size_t i = 0; i < sessions.size() && i < m.plan.sessions.size(); ++i)
+    sessions[i].freeze_seed = stream_seed(m.seed, "freeze." + m.plan.sessions[i].name);
   return DqlcsAgent(std::move(arch), std::move(sessions), std::move(learners), RngStream(m.seed, "mediator"));
 }
 
