@@ -104,49 +104,207 @@ void install_rules(const SavedRules& saved, DqlcsAgent& agent, bool ledgers) {
     agent.learners()[b.module].bba().economy().restore(b.classifiers, ledgers ? b.ledger : std::nullopt);
 }
 
-dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& file, const dsl::ScenarioModel& m) {
-  dsl::Result<SavedRules> r;
-  auto error = [&](std::uint32_t line, std::size_t col, std::string msg) {
-    r.errors.push_back(
-        dsl::Diagnostic{file, dsl::SourceLoc{line, static_cast<std::uint32_t>(col + 1), nullptr}, std::move(msg)});
-  };
-  // After a module's first bad row its other rows are skipped, and counted once: a rule base
-  // for another scenario gives one error a module, not one a classifier.
-  std::map<std::string, std::uint32_t> failed;                            // module name -> the line of its first error
-  std::map<std::string, std::pair<std::uint32_t, std::uint32_t>> skipped; // -> first skipped line, rows
-  std::map<std::uint32_t, std::vector<Classifier>> rules;
-  std::map<std::uint32_t, std::vector<BbaClassifier>> bba_rules;
-  std::map<std::uint32_t, BucketBrigade::Ledger> ledgers;
-  enum class Table : std::uint8_t { none, qlcs, bba, ledger } table = Table::none;
+namespace {
+
+/// Reads a dqlcs-rules file into the rule bases of `m`'s modules, a line at a time: the version
+/// line, then tables, each a header line and its rows (a Q-learning module's classifiers, a
+/// bucket brigade's, a bucket brigade's ledger). Every error is located (line, column). After a
+/// module's first bad row its other rows are skipped, and counted once: a rule base for another
+/// scenario gives one error a module, not one a classifier.
+class RuleFileReader {
+public:
+  RuleFileReader(const std::string& file, const dsl::ScenarioModel& m) : file_(file), m_(m) {}
+
+  dsl::Result<SavedRules> read(std::string_view text) {
+    std::istringstream in{std::string(text)};
+    std::string line;
+    while (std::getline(in, line)) {
+      ++n_;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (n_ == 1) {
+        if (line != kVersion) {
+          error(1, 0, fmt::format("not a dqlcs rule file: the first line must be \"{}\"", kVersion));
+          return std::move(r_);
+        }
+        continue;
+      }
+      if (line.empty() || line[0] == '#' || header_line(line)) continue;
+      row(csv_fields(line));
+    }
+    for (const auto& [name, where] : skipped_)
+      error(where.first, 0,
+            fmt::format("{} more row{} of module '{}' not read after its first error (line {})", where.second,
+                        where.second == 1 ? "" : "s", name, failed_.at(name)));
+    if (!header_ && r_.errors.empty())
+      error(std::max<std::uint32_t>(n_, 1), 0, "the file has no header line and no rules");
+    if (r_.errors.empty()) assemble();
+    return std::move(r_);
+  }
+
+private:
   using Fields = std::vector<std::pair<std::string, std::size_t>>;
-  std::uint32_t n = 0;
-  const auto real = [&](const Fields& f, std::size_t i, double& out, bool non_negative) {
+  enum class Table : std::uint8_t { none, qlcs, bba, ledger };
+
+  void error(std::uint32_t line, std::size_t col, std::string msg) {
+    r_.errors.push_back(
+        dsl::Diagnostic{file_, dsl::SourceLoc{line, static_cast<std::uint32_t>(col + 1), nullptr}, std::move(msg)});
+  }
+  bool real(const Fields& f, std::size_t i, double& out, bool non_negative) {
     char* end = nullptr;
     out = std::strtod(f[i].first.c_str(), &end);
     if (f[i].first.empty() || end != f[i].first.c_str() + f[i].first.size() || !std::isfinite(out) ||
         (non_negative && out < 0.0)) {
-      error(n, f[i].second, fmt::format("\"{}\" is not a finite number{}", f[i].first, non_negative ? " >= 0" : ""));
+      error(n_, f[i].second, fmt::format("\"{}\" is not a finite number{}", f[i].first, non_negative ? " >= 0" : ""));
       return false;
     }
     return true;
-  };
-  const auto whole = [&](const Fields& f, std::size_t i, std::uint64_t& out) {
+  }
+  bool whole(const Fields& f, std::size_t i, std::uint64_t& out) {
     const auto& v = f[i].first;
     const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
     if (v.empty() || ec != std::errc{} || end != v.data() + v.size()) {
-      error(n, f[i].second, fmt::format("\"{}\" is not a whole number", v));
+      error(n_, f[i].second, fmt::format("\"{}\" is not a whole number", v));
       return false;
     }
     return true;
-  };
-  // A bucket-brigade classifier: its conditions (space-separated) and action over 0, 1, # of the
-  // module's message length, its tag, strength, wins and birth tick.
-  const auto read_bba_row = [&](const Fields& f, std::uint32_t u, std::vector<BbaClassifier>& list) {
-    const std::uint8_t bits = std::max(m.arch.condition_bits(u), m.arch.modules[u].output_bits);
+  }
+
+  /// A table's header: the rows after it are of that table. False when `line` is none.
+  bool header_line(const std::string& line) {
+    if (line != kHeader && line != kBbaHeader && line != kLedgerHeader && line != kPreSharingLedgerHeader &&
+        line != kOldLedgerHeader)
+      return false;
+    table_ = line == kHeader ? Table::qlcs : line == kBbaHeader ? Table::bba : Table::ledger;
+    if (table_ == Table::ledger)
+      ledger_head_ = line == kLedgerHeader  ? kLedgerHeader
+          : line == kPreSharingLedgerHeader ? kPreSharingLedgerHeader
+                                            : kOldLedgerHeader;
+    header_ = true;
+    return true;
+  }
+
+  /// One row into its module's list; any error in it marks the module failed.
+  void row(const Fields& f) {
+    if (!header_) {
+      error(n_, 0, fmt::format("the header must be \"{}\"", kHeader));
+      header_ = true;
+      table_ = Table::qlcs;
+      return;
+    }
+    const std::string_view head = table_ == Table::qlcs ? kHeader : table_ == Table::bba ? kBbaHeader : ledger_head_;
+    const std::size_t fields = static_cast<std::size_t>(std::count(head.begin(), head.end(), ',')) + 1;
+    if (f.size() != fields) {
+      error(n_, 0, fmt::format("a row has {} fields ({}), not {}", fields, head, f.size()));
+      return;
+    }
+    if (failed_.count(f[0].first) != 0) {
+      auto& [first, count] = skipped_[f[0].first];
+      if (count++ == 0) first = n_;
+      return;
+    }
+    const std::size_t errors_before = r_.errors.size();
+    if (const auto u = module_of(f)) {
+      if (table_ == Table::bba)
+        bba_row(f, *u);
+      else if (table_ == Table::ledger)
+        ledger_row(f, *u);
+      else
+        q_row(f, *u);
+    }
+    if (r_.errors.size() > errors_before) failed_.emplace(f[0].first, n_);
+  }
+
+  /// The row's module: one of the scenario's, of the table's learner kind (the bucket brigade's
+  /// tables also say it in their learner column).
+  std::optional<std::uint32_t> module_of(const Fields& f) {
+    const auto u = m_.module_index(f[0].first);
+    if (!u) {
+      error(n_, f[0].second, fmt::format("no module of scenario '{}' is named '{}'", m_.name, f[0].first));
+      return std::nullopt;
+    }
+    const LearnerKind row_kind = table_ == Table::qlcs ? LearnerKind::qlcs : LearnerKind::bba;
+    if (table_ != Table::qlcs && f[1].first != "bba") {
+      error(n_, f[1].second, fmt::format("learner must be \"bba\" in this table, not \"{}\"", f[1].first));
+      return std::nullopt;
+    }
+    if (m_.arch.modules[*u].learner != row_kind) {
+      error(n_, f[0].second,
+            fmt::format("module '{}' has learner = \"{}\" in scenario '{}', but this is a {} row: a rule base "
+                        "of one learner kind cannot be loaded into the other",
+                        f[0].first, learner_kind_name(m_.arch.modules[*u].learner), m_.name,
+                        learner_kind_name(row_kind)));
+      return std::nullopt;
+    }
+    return u;
+  }
+
+  /// A Q-learning classifier: classifier number, condition over 0, 1, # of the module's
+  /// condition bits, an exact action, Q and visits.
+  void q_row(const Fields& f, std::uint32_t u) {
+    const std::uint8_t cbits = m_.arch.condition_bits(u);
+    const std::uint8_t abits = m_.arch.modules[u].output_bits;
+    auto& list = rules_[u];
+    std::uint64_t number = 0;
+    const auto& num = f[1].first;
+    if (std::from_chars(num.data(), num.data() + num.size(), number).ec != std::errc{} || number != list.size() + 1) {
+      error(n_, f[1].second,
+            fmt::format("classifier number must be {} (classifiers of '{}' are numbered in order)", list.size() + 1,
+                        f[0].first));
+      return;
+    }
+    const auto cond = Condition::parse(f[2].first);
+    if (!cond || cond->length != cbits) {
+      error(n_, f[2].second,
+            fmt::format("module '{}' has {}-bit conditions over 0, 1, #; \"{}\" does not fit", f[0].first, cbits,
+                        f[2].first));
+      return;
+    }
+    const auto act = Condition::parse(f[3].first);
+    if (!act || act->length != abits || act->specificity() != abits) {
+      error(
+          n_, f[3].second,
+          fmt::format("module '{}' has {}-bit actions of 0 and 1; \"{}\" does not fit", f[0].first, abits, f[3].first));
+      return;
+    }
+    char* end = nullptr;
+    const double q = std::strtod(f[4].first.c_str(), &end);
+    if (f[4].first.empty() || end != f[4].first.c_str() + f[4].first.size() || !std::isfinite(q) || q < 0.0) {
+      error(n_, f[4].second, fmt::format("q must be a number >= 0, not \"{}\"", f[4].first));
+      return;
+    }
+    std::uint64_t visits = 0;
+    const auto& vis = f[5].first;
+    const auto [vend, vec] = std::from_chars(vis.data(), vis.data() + vis.size(), visits);
+    if (vis.empty() || vec != std::errc{} || vend != vis.data() + vis.size()) {
+      error(n_, f[5].second, fmt::format("visits must be a whole number, not \"{}\"", vis));
+      return;
+    }
+    if (m_.arch.modules[u].enumerated() && cond->specificity() != cbits) {
+      error(n_, f[2].second,
+            fmt::format("module '{}' keeps every rule (rules = \"all\"), one per exact condition and action; "
+                        "\"{}\" is not exact",
+                        f[0].first, f[2].first));
+      return;
+    }
+    if (!seen_[u].emplace(cond->care, cond->bits, act->bits).second) {
+      error(n_, f[2].second,
+            fmt::format("module '{}' already has a classifier \"{}\" -> \"{}\"; each condition and action "
+                        "appear once",
+                        f[0].first, f[2].first, f[3].first));
+      return;
+    }
+    list.push_back(Classifier{*cond, act->bits, q, visits});
+  }
+
+  /// A bucket-brigade classifier: its conditions (space-separated) and action over 0, 1, # of the
+  /// module's message length, its tag, strength, wins and birth tick.
+  void bba_row(const Fields& f, std::uint32_t u) {
+    auto& list = bba_rules_[u];
+    const std::uint8_t bits = std::max(m_.arch.condition_bits(u), m_.arch.modules[u].output_bits);
     std::uint64_t number = 0;
     if (!whole(f, 2, number)) return;
     if (number != list.size() + 1) {
-      error(n, f[2].second,
+      error(n_, f[2].second,
             fmt::format("classifier number must be {} (classifiers of '{}' are numbered in order)", list.size() + 1,
                         f[0].first));
       return;
@@ -156,7 +314,7 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
     for (std::string one; conds >> one;) {
       const auto cond = BbaCondition::parse(one);
       if (!cond || cond->length != bits) {
-        error(n, f[3].second,
+        error(n_, f[3].second,
               fmt::format("module '{}' has {}-bit messages: each condition is {} symbols of 0, 1, #, after d: "
                           "when it reads the detectors' message only, i: an internal one only (several "
                           "separated by spaces); \"{}\" does not fit",
@@ -166,188 +324,79 @@ dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& fil
       c.conditions.push_back(*cond);
     }
     if (c.conditions.empty()) {
-      error(n, f[3].second, "a classifier has at least one condition");
+      error(n_, f[3].second, "a classifier has at least one condition");
       return;
     }
     const auto act = Condition::parse(f[4].first);
     if (!act || act->length != bits) {
-      error(n, f[4].second,
+      error(n_, f[4].second,
             fmt::format("module '{}' has {}-bit messages: an action is {} symbols of 0, 1, #; \"{}\" does not fit",
                         f[0].first, bits, bits, f[4].first));
       return;
     }
     c.action = *act;
     if (f[5].first != "external" && f[5].first != "internal") {
-      error(n, f[5].second, fmt::format("tag must be \"external\" or \"internal\", not \"{}\"", f[5].first));
+      error(n_, f[5].second, fmt::format("tag must be \"external\" or \"internal\", not \"{}\"", f[5].first));
       return;
     }
     c.external = f[5].first == "external";
     if (!real(f, 6, c.strength, true) || !whole(f, 7, c.wins) || !whole(f, 8, c.born)) return;
     list.push_back(std::move(c));
-  };
-  const auto read_ledger_row = [&](const Fields& f, BucketBrigade::Ledger& g, std::string_view head) {
-    const bool old = head == kOldLedgerHeader;
+  }
+
+  /// A bucket brigade's books, in whichever of the ledger's three layouts the file has.
+  void ledger_row(const Fields& f, std::uint32_t u) {
+    BucketBrigade::Ledger& g = ledgers_[u];
+    const bool old = ledger_head_ == kOldLedgerHeader;
     const std::size_t deaths = old ? 12 : 13;
     (void)(whole(f, 2, g.ticks) && real(f, 3, g.start, true) && real(f, 4, g.payoff, false) &&
            real(f, 5, g.taxes, true) && real(f, 6, g.to_detectors, true) && real(f, 7, g.born, true) &&
            real(f, 8, g.died, true) && whole(f, 9, g.births[0]) && whole(f, 10, g.births[1]) &&
            whole(f, 11, g.births[2]) && (old || whole(f, 12, g.births[3])) && whole(f, deaths, g.deaths) &&
-           (head != kLedgerHeader || real(f, 14, g.shared, false)));
-  };
-  std::map<std::uint32_t, std::set<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>>> seen; // care, bits, action
-  std::istringstream in{std::string(text)};
-  std::string line;
-  bool header = false;
-  std::string_view ledger_head = kLedgerHeader; // which of the ledger's headers the file has
-  while (std::getline(in, line)) {
-    ++n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (n == 1) {
-      if (line != kVersion) {
-        error(1, 0, fmt::format("not a dqlcs rule file: the first line must be \"{}\"", kVersion));
-        return r;
-      }
-      continue;
-    }
-    if (line.empty() || line[0] == '#') continue;
-    if (line == kHeader || line == kBbaHeader || line == kLedgerHeader || line == kPreSharingLedgerHeader ||
-        line == kOldLedgerHeader) {
-      table = line == kHeader ? Table::qlcs : line == kBbaHeader ? Table::bba : Table::ledger;
-      if (table == Table::ledger)
-        ledger_head = line == kLedgerHeader   ? kLedgerHeader
-            : line == kPreSharingLedgerHeader ? kPreSharingLedgerHeader
-                                              : kOldLedgerHeader;
-      header = true;
-      continue;
-    }
-    if (!header) {
-      error(n, 0, fmt::format("the header must be \"{}\"", kHeader));
-      header = true;
-      table = Table::qlcs;
-      continue;
-    }
-    const auto f = csv_fields(line);
-    const std::string_view head = table == Table::qlcs ? kHeader : table == Table::bba ? kBbaHeader : ledger_head;
-    const std::size_t fields = static_cast<std::size_t>(std::count(head.begin(), head.end(), ',')) + 1;
-    if (f.size() != fields) {
-      error(n, 0, fmt::format("a row has {} fields ({}), not {}", fields, head, f.size()));
-      continue;
-    }
-    if (failed.count(f[0].first) != 0) {
-      auto& [first, count] = skipped[f[0].first];
-      if (count++ == 0) first = n;
-      continue;
-    }
-    // One row into its module's list; any error in it marks the module failed.
-    const std::size_t errors_before = r.errors.size();
-    [&] {
-      const auto u = m.module_index(f[0].first);
-      if (!u) {
-        error(n, f[0].second, fmt::format("no module of scenario '{}' is named '{}'", m.name, f[0].first));
-        return;
-      }
-      // The learner kind: the table says it (the bucket brigade's also in its learner column).
-      const LearnerKind row_kind = table == Table::qlcs ? LearnerKind::qlcs : LearnerKind::bba;
-      if (table != Table::qlcs && f[1].first != "bba") {
-        error(n, f[1].second, fmt::format("learner must be \"bba\" in this table, not \"{}\"", f[1].first));
-        return;
-      }
-      if (m.arch.modules[*u].learner != row_kind) {
-        error(n, f[0].second,
-              fmt::format("module '{}' has learner = \"{}\" in scenario '{}', but this is a {} row: a rule base "
-                          "of one learner kind cannot be loaded into the other",
-                          f[0].first, learner_kind_name(m.arch.modules[*u].learner), m.name,
-                          learner_kind_name(row_kind)));
-        return;
-      }
-      if (table == Table::bba) {
-        read_bba_row(f, *u, bba_rules[*u]);
-        return;
-      }
-      if (table == Table::ledger) {
-        read_ledger_row(f, ledgers[*u], ledger_head);
-        return;
-      }
-      const std::uint8_t cbits = m.arch.condition_bits(*u);
-      const std::uint8_t abits = m.arch.modules[*u].output_bits;
-      auto& list = rules[*u];
-      std::uint64_t number = 0;
-      const auto& num = f[1].first;
-      if (std::from_chars(num.data(), num.data() + num.size(), number).ec != std::errc{} || number != list.size() + 1) {
-        error(n, f[1].second,
-              fmt::format("classifier number must be {} (classifiers of '{}' are numbered in order)", list.size() + 1,
-                          f[0].first));
-        return;
-      }
-      const auto cond = Condition::parse(f[2].first);
-      if (!cond || cond->length != cbits) {
-        error(n, f[2].second,
-              fmt::format("module '{}' has {}-bit conditions over 0, 1, #; \"{}\" does not fit", f[0].first, cbits,
-                          f[2].first));
-        return;
-      }
-      const auto act = Condition::parse(f[3].first);
-      if (!act || act->length != abits || act->specificity() != abits) {
-        error(n, f[3].second,
-              fmt::format("module '{}' has {}-bit actions of 0 and 1; \"{}\" does not fit", f[0].first, abits,
-                          f[3].first));
-        return;
-      }
-      char* end = nullptr;
-      const double q = std::strtod(f[4].first.c_str(), &end);
-      if (f[4].first.empty() || end != f[4].first.c_str() + f[4].first.size() || !std::isfinite(q) || q < 0.0) {
-        error(n, f[4].second, fmt::format("q must be a number >= 0, not \"{}\"", f[4].first));
-        return;
-      }
-      std::uint64_t visits = 0;
-      const auto& vis = f[5].first;
-      const auto [vend, vec] = std::from_chars(vis.data(), vis.data() + vis.size(), visits);
-      if (vis.empty() || vec != std::errc{} || vend != vis.data() + vis.size()) {
-        error(n, f[5].second, fmt::format("visits must be a whole number, not \"{}\"", vis));
-        return;
-      }
-      if (m.arch.modules[*u].enumerated() && cond->specificity() != cbits) {
-        error(n, f[2].second,
-              fmt::format("module '{}' keeps every rule (rules = \"all\"), one per exact condition and action; "
-                          "\"{}\" is not exact",
-                          f[0].first, f[2].first));
-        return;
-      }
-      if (!seen[*u].emplace(cond->care, cond->bits, act->bits).second) {
-        error(n, f[2].second,
-              fmt::format("module '{}' already has a classifier \"{}\" -> \"{}\"; each condition and action "
-                          "appear once",
-                          f[0].first, f[2].first, f[3].first));
-        return;
-      }
-      list.push_back(Classifier{*cond, act->bits, q, visits});
-    }();
-    if (r.errors.size() > errors_before) failed.emplace(f[0].first, n);
+           (ledger_head_ != kLedgerHeader || real(f, 14, g.shared, false)));
   }
-  for (const auto& [name, where] : skipped)
-    error(where.first, 0,
-          fmt::format("{} more row{} of module '{}' not read after its first error (line {})", where.second,
-                      where.second == 1 ? "" : "s", name, failed.at(name)));
-  if (!header && r.errors.empty()) error(std::max<std::uint32_t>(n, 1), 0, "the file has no header line and no rules");
-  if (!r.errors.empty()) return r;
-  SavedRules saved;
-  for (auto& [u, list] : rules) {
-    const std::uint8_t cbits = m.arch.condition_bits(u);
-    const std::uint8_t abits = m.arch.modules[u].output_bits;
-    if (m.arch.modules[u].enumerated() && list.size() != (std::size_t{1} << (cbits + abits))) {
-      error(n, 0,
-            fmt::format("module '{}' keeps all {} rules, the file has {}", m.arch.modules[u].name,
-                        std::size_t{1} << (cbits + abits), list.size()));
-      continue;
+
+  /// The lists read, as rule bases (a module of rules = "all" must have them all).
+  void assemble() {
+    SavedRules saved;
+    for (auto& [u, list] : rules_) {
+      const std::uint8_t cbits = m_.arch.condition_bits(u);
+      const std::uint8_t abits = m_.arch.modules[u].output_bits;
+      if (m_.arch.modules[u].enumerated() && list.size() != (std::size_t{1} << (cbits + abits))) {
+        error(n_, 0,
+              fmt::format("module '{}' keeps all {} rules, the file has {}", m_.arch.modules[u].name,
+                          std::size_t{1} << (cbits + abits), list.size()));
+        continue;
+      }
+      saved.modules.emplace_back(u, RuleBase::from_rules(cbits, abits, std::move(list)));
     }
-    saved.modules.emplace_back(u, RuleBase::from_rules(cbits, abits, std::move(list)));
+    for (auto& [u, list] : bba_rules_) {
+      const auto it = ledgers_.find(u);
+      saved.bba.push_back({u, std::move(list), it == ledgers_.end() ? std::nullopt : std::optional(it->second)});
+    }
+    if (r_.errors.empty()) r_.value = std::move(saved);
   }
-  for (auto& [u, list] : bba_rules) {
-    const auto it = ledgers.find(u);
-    saved.bba.push_back({u, std::move(list), it == ledgers.end() ? std::nullopt : std::optional(it->second)});
-  }
-  if (r.errors.empty()) r.value = std::move(saved);
-  return r;
+
+  const std::string& file_;
+  const dsl::ScenarioModel& m_;
+  dsl::Result<SavedRules> r_;
+  std::uint32_t n_ = 0; ///< the line being read, 1-based
+  Table table_ = Table::none;
+  bool header_ = false;
+  std::string_view ledger_head_ = kLedgerHeader;                           ///< which ledger header the file has
+  std::map<std::string, std::uint32_t> failed_;                            ///< module name -> line of its first error
+  std::map<std::string, std::pair<std::uint32_t, std::uint32_t>> skipped_; ///< -> first skipped line, rows
+  std::map<std::uint32_t, std::vector<Classifier>> rules_;
+  std::map<std::uint32_t, std::vector<BbaClassifier>> bba_rules_;
+  std::map<std::uint32_t, BucketBrigade::Ledger> ledgers_;
+  std::map<std::uint32_t, std::set<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>>>
+      seen_; ///< care, bits, action
+};
+
+} // namespace
+
+dsl::Result<SavedRules> load_rules(std::string_view text, const std::string& file, const dsl::ScenarioModel& m) {
+  return RuleFileReader(file, m).read(text);
 }
 
 dsl::Result<SavedRules> load_rules_file(const std::string& path, const dsl::ScenarioModel& m) {
