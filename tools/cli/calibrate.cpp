@@ -97,9 +97,7 @@ Command add_calibrate(CLI::App& parent, const Invocation& /*invocation*/) {
   cmd->add_option("--scenarios", a->scenarios,
                   "Folder with approach_goal.toml, locate_goal.toml and thesis-tables.csv (default scenarios/thesis)")
       ->type_name("DIR");
-  cmd->add_option("--set", a->sets, "Override a key in both scenarios, KEY=VALUE (repeatable)")
-      ->type_name("KEY=VALUE")
-      ->allow_extra_args(false);
+  add_set_option(*cmd, a->sets, "Override a key in both scenarios, KEY=VALUE (repeatable)");
   cmd->add_option("--out", a->out, "Write DIR/calibration.csv (every point) and DIR/residual.svg (heat map)")
       ->type_name("DIR");
   cmd->add_option("--jobs", a->jobs, "Threads (default: all cores); no result depends on it");

@@ -109,9 +109,7 @@ Command add_check(CLI::App& parent, const Invocation& /*invocation*/) {
 
   auto* cmd = parent.add_subcommand("check", "Validate a scenario: report every error as file:line:col, run nothing");
   cmd->add_option("scenario", a->scenario, "Scenario file (TOML)")->type_name("FILE")->required();
-  cmd->add_option("--set", a->sets, "Check with a key overridden, KEY=VALUE (repeatable), as run takes it")
-      ->type_name("KEY=VALUE")
-      ->allow_extra_args(false);
+  add_set_option(*cmd, a->sets, "Check with a key overridden, KEY=VALUE (repeatable), as run takes it");
 
   cmd->add_flag("--print", a->print,
                 "Print the effective scenario as TOML (includes merged, overrides applied) instead of a summary; "

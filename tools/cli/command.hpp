@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace dqlcs::cli {
 
@@ -37,6 +38,11 @@ Command add_merge(CLI::App& parent, const Invocation& invocation);
 Command add_compare(CLI::App& parent, const Invocation& invocation);
 Command add_report(CLI::App& parent, const Invocation& invocation);
 Command add_calibrate(CLI::App& parent, const Invocation& invocation);
+
+/// `--set KEY=VALUE` (repeatable): a scenario key overridden, as every command that loads one takes it.
+CLI::Option* add_set_option(CLI::App& cmd, std::vector<std::string>& sets, const std::string& help);
+/// `--format text|csv|json`: what stdout gets.
+CLI::Option* add_format_option(CLI::App& cmd, std::string& format, const std::string& help);
 
 /// Seeds as the scenario file allows them: 0 to 2^63 - 1 (not a negative number read modulo 2^64).
 CLI::Validator seed_range();

@@ -81,16 +81,13 @@ Command add_compare(CLI::App& parent, const Invocation& /*invocation*/) {
   cmd->add_option("--trials", a->trials,
                   "Trials of each run (default: the scenario's; fewer cut the plan, more extend its last start block)")
       ->check(CLI::Range(1U, 10'000'000U));
-  cmd->add_option("--set", a->sets, "Override a scenario key in every scenario, KEY=VALUE (repeatable)")
-      ->type_name("KEY=VALUE")
-      ->allow_extra_args(false);
+  add_set_option(*cmd, a->sets, "Override a scenario key in every scenario, KEY=VALUE (repeatable)");
   cmd->add_option("--criterion", a->criterion, "Cycles of the criterion metrics (default 15)")
       ->check(CLI::Range(0.0, 1e9));
   cmd->add_option("--bootstrap", a->bootstrap, "Resamples of the median difference's interval (default 2000)")
       ->check(CLI::Range(1U, 100'000U));
   cmd->add_option("--jobs", a->jobs, "Threads (default: all cores); no result depends on it");
-  cmd->add_option("--format", a->format, "What stdout gets (default text)")
-      ->check(CLI::IsMember({"text", "csv", "json"}));
+  add_format_option(*cmd, a->format, "What stdout gets (default text)");
   cmd->add_option("--plot", a->plot, "Write an SVG of the median learning curves with IQR bands")->type_name("FILE");
   return {cmd, [a] { return compare(*a); }};
 }

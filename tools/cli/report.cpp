@@ -74,9 +74,7 @@ Command add_report(CLI::App& parent, const Invocation& /*invocation*/) {
   cmd->add_option("--scenarios", a->scenarios,
                   "Folder with the five thesis scenarios and thesis-tables.csv (default scenarios/thesis)")
       ->type_name("DIR");
-  cmd->add_option("--set", a->sets, "Override a key in every scenario, KEY=VALUE (repeatable)")
-      ->type_name("KEY=VALUE")
-      ->allow_extra_args(false);
+  add_set_option(*cmd, a->sets, "Override a key in every scenario, KEY=VALUE (repeatable)");
   cmd->add_option("--bootstrap", a->bootstrap, "Resamples of the curves' bootstrap intervals (default 1000)")
       ->check(CLI::Range(1U, 100'000U));
   cmd->add_option("--jobs", a->jobs, "Threads (default: all cores); no output depends on it");

@@ -305,9 +305,7 @@ Command add_run(CLI::App& parent, const Invocation& invocation) {
   cmd->add_flag("-q,--quiet", a->quiet, "No progress on stderr, only the summary");
   cmd->add_option("--save-rules", a->save_rules, "Save every module's rule base at the end (dqlcs-rules format)")
       ->type_name("FILE");
-  cmd->add_option("--set", a->sets, "Override a scenario key, KEY=VALUE (repeatable), e.g. timing.hold_s=0.5")
-      ->type_name("KEY=VALUE")
-      ->allow_extra_args(false);
+  add_set_option(*cmd, a->sets, "Override a scenario key, KEY=VALUE (repeatable), e.g. timing.hold_s=0.5");
   cmd->add_option("--load-rules", a->load_rules,
                   "Warm start from a saved rule base: its modules replace the scenario's fresh ones; trial numbers "
                   "and random streams start afresh, so this is not a resume")

@@ -421,11 +421,9 @@ Command add_sweep(CLI::App& parent, const Invocation& /*invocation*/) {
   cmd->add_option("--trials", a->trials,
                   "Trials of each run (default: the scenario's; fewer cut the plan, more extend its last start block)")
       ->check(CLI::Range(1U, 10'000'000U));
-  cmd->add_option("--set", a->sets,
-                  "Override a scenario key in every scenario, KEY=VALUE (repeatable), e.g. "
-                  "modules.locate.epsilon=0.05")
-      ->type_name("KEY=VALUE")
-      ->allow_extra_args(false);
+  add_set_option(*cmd, a->sets,
+                 "Override a scenario key in every scenario, KEY=VALUE (repeatable), e.g. "
+                 "modules.locate.epsilon=0.05");
   cmd->add_option("--jobs", a->jobs, "Threads (default: all cores); no output depends on it");
   cmd->add_option(
          "--out", a->out,
@@ -440,8 +438,7 @@ Command add_sweep(CLI::App& parent, const Invocation& /*invocation*/) {
       ->check(CLI::Range(0.0, 1e9));
   cmd->add_option("--bootstrap", a->bootstrap, "Resamples of each bootstrap interval (default 1000)")
       ->check(CLI::Range(1U, 100'000U));
-  cmd->add_option("--format", a->format, "What stdout gets: a table (text), or every metric's summary (csv, json)")
-      ->check(CLI::IsMember({"text", "csv", "json"}));
+  add_format_option(*cmd, a->format, "What stdout gets: a table (text), or every metric's summary (csv, json)");
   cmd->add_option("--shard", a->shard,
                   "Run only the I-th of N slices of the (scenario, seed) runs, balanced by expected cost, each run "
                   "into a file of its own under --out DIR (a folder a shard); dqlcs merge adds them up")
@@ -461,8 +458,7 @@ Command add_merge(CLI::App& parent, const Invocation& /*invocation*/) {
   cmd->add_option("--out", a->out, "Write DIR/<scenario>/curve.csv, seeds.csv, sweep.json, rules-<module>.csv")
       ->type_name("DIR")
       ->required();
-  cmd->add_option("--format", a->format, "What stdout gets: a table (text), or every metric's summary (csv, json)")
-      ->check(CLI::IsMember({"text", "csv", "json"}));
+  add_format_option(*cmd, a->format, "What stdout gets: a table (text), or every metric's summary (csv, json)");
   return {cmd, [a] { return merge(*a); }};
 }
 

@@ -160,7 +160,7 @@ Command add_timing(CLI::App& parent, const Invocation& /*invocation*/) {
                   "Write the run's events as Chrome trace-event JSON (Perfetto); they are held in memory, so bound "
                   "the run with --cycles")
       ->type_name("FILE");
-  cmd->add_option("--format", a->format, "Table format (default text)")->check(CLI::IsMember({"text", "csv", "json"}));
+  add_format_option(*cmd, a->format, "Table format (default text)");
   cmd->add_option("--vary", a->vary,
                   "What-if sweep: KEY=V1,V2,... over any numeric scenario key, e.g. timing.modem_baud=1200,2400,9600")
       ->type_name("KEY=V1,V2,...");
@@ -168,9 +168,7 @@ Command add_timing(CLI::App& parent, const Invocation& /*invocation*/) {
                   "With --vary: run each value over these seeds (e.g. 1-30) and show the median [IQR]")
       ->type_name("SEEDS");
   cmd->add_option("--jobs", a->jobs, "With --vary: threads (default: all cores); no result depends on it");
-  cmd->add_option("--set", a->sets, "Override a scenario key, KEY=VALUE (repeatable)")
-      ->type_name("KEY=VALUE")
-      ->allow_extra_args(false);
+  add_set_option(*cmd, a->sets, "Override a scenario key, KEY=VALUE (repeatable)");
   cmd->add_option("--plot", a->plot, "SVG of the sweep (default: out/<scenario>/whatif-<key>.svg)")->type_name("FILE");
   return {cmd, [a] { return timing(*a); }};
 }

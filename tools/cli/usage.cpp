@@ -31,6 +31,14 @@ std::string PlainFormatter::make_option_opts(const CLI::Option* opt) const {
   return " " + shown;
 }
 
+CLI::Option* add_set_option(CLI::App& cmd, std::vector<std::string>& sets, const std::string& help) {
+  return cmd.add_option("--set", sets, help)->type_name("KEY=VALUE")->allow_extra_args(false);
+}
+
+CLI::Option* add_format_option(CLI::App& cmd, std::string& format, const std::string& help) {
+  return cmd.add_option("--format", format, help)->check(CLI::IsMember({"text", "csv", "json"}));
+}
+
 CLI::Validator seed_range() {
   return CLI::Validator(
              [](std::string& text) -> std::string {
