@@ -64,90 +64,128 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
   BbaTick t;
   ++ticks_;
   // Step 1: the board, the detector message after the internal ones.
-  std::vector<BbaMessage> board = internal_;
-  board.push_back({detected & mask_, 0});
-  // Step 2: who is eligible, and which message each condition matched (the first that does).
-  std::vector<std::vector<std::size_t>> matched; // per eligible: a message index per condition
-  for (std::uint32_t i = 0; i < rules_.size(); ++i) {
-    std::vector<std::size_t> m;
-    for (const auto& cond : rules_[i].conditions) {
-      std::size_t k = 0;
-      while (k < board.size() && !cond.reads_message(board[k].bits, k + 1 == board.size())) ++k;
-      if (k == board.size()) break;
-      m.push_back(k);
-    }
-    if (m.size() != rules_[i].conditions.size()) continue;
-    t.eligible.push_back(i);
-    matched.push_back(std::move(m));
-  }
+  Board b{internal_, {}};
+  b.messages.push_back({detected & mask_, 0});
+  match(b, t);
   // Covering (§3.7.1): a message no classifier matches gets one that does (cover detector); a
   // board that only internal actions would answer gets one with an external action for the
   // detectors' message (cover effector).
   if (params_.cover && (t.eligible.empty() || std::none_of(t.eligible.begin(), t.eligible.end(), [&](std::uint32_t i) {
                           return rules_[i].external;
-                        }))) {
-    const bool detector = t.eligible.empty();
-    const std::uint32_t message = board.back().bits;
-    std::string condition;
-    for (int b = bits_ - 1; b >= 0; --b) {
-      const char bit = (message >> b) & 1U ? '1' : '0';
-      condition += detector && params_.discovery.cover_hash > 0.0 && draw() < params_.discovery.cover_hash ? '#' : bit;
-    }
-    std::string action;
-    for (int b = bits_ - 1; b >= 0; --b) action += draw() < 0.5 ? '0' : '1';
-    BbaClassifier c;
-    c.conditions.emplace_back(*Condition::parse(condition), params_.list_reads());
-    c.action = *Condition::parse(action);
-    c.external = true;
-    c.strength = params_.initial_strength;
-    const BbaBirth birth =
-        place(std::move(c), detector ? BbaBirth::By::cover_detector : BbaBirth::By::cover_effector, t.eligible);
-    const auto gone = std::find(t.eligible.begin(), t.eligible.end(), birth.classifier);
-    if (gone != t.eligible.end()) { // every classifier was eligible: the weakest of them made room
-      matched.erase(matched.begin() + (gone - t.eligible.begin()));
-      t.eligible.erase(gone);
-    }
-    for (auto& msg : board)
-      if (birth.died && msg.supplier == birth.classifier + 1) msg.supplier = 0; // its supplier is gone
-    const auto at = std::lower_bound(t.eligible.begin(), t.eligible.end(), birth.classifier);
-    matched.insert(matched.begin() + (at - t.eligible.begin()), std::vector<std::size_t>{board.size() - 1});
-    t.eligible.insert(at, birth.classifier);
-    t.births.push_back(birth);
+                        })))
+    cover(b, t, draw);
+  bid(b, t);
+  const std::vector<std::size_t> won = auction(t, draw);
+  std::vector<BbaMessage> next_internal;
+  std::vector<std::uint32_t> external;
+  post(b, won, t, next_internal, external);
+  std::fill(last_bid_.begin(), last_bid_.end(), 0.0);
+  if (!params_.learning) {
+    for (const std::size_t e : won) last_bid_[t.eligible[e]] = t.bids[e];
+    internal_ = std::move(next_internal);
+    last_external_ = std::move(external);
+    active_.clear();
+    before_.clear();
+    return t;
   }
-  // The suppliers each eligible classifier would pay: those of its matched messages, each once.
-  const auto suppliers_of = [&](std::size_t e) {
-    std::vector<std::uint32_t> s;
-    const auto add = [&](std::uint32_t supplier) {
-      if (std::find(s.begin(), s.end(), supplier) == s.end()) s.push_back(supplier);
-    };
-    for (const std::size_t msg : matched[e]) {
-      if (msg + 1 == board.size() && params_.environment_suppliers && !last_external_.empty())
-        for (const std::uint32_t i : last_external_) add(i + 1); // the detectors' message: who changed the world
-      else
-        add(board[msg].supplier);
+  const std::vector<BbaEntry> acct = credit(b, won, t);
+  for (const std::size_t e : won) last_bid_[t.eligible[e]] = t.bids[e];
+  internal_ = std::move(next_internal);
+  last_external_ = std::move(external);
+  // The chaining operator looks at the last tick's winners, then this tick's become the last.
+  if (params_.chaining > 0.0) {
+    for (auto& birth : chain(acct, t.winners, draw)) t.births.push_back(std::move(birth));
+    remember_winners(b, won, t);
+  }
+  // Step 7: the genetic algorithm, on its schedule.
+  if (params_.discovery.ga_period > 0 && ticks_ % params_.discovery.ga_period == 0)
+    for (auto& birth : genetic_step(draw)) t.births.push_back(std::move(birth));
+  return t;
+}
+
+void BucketBrigade::match(Board& b, BbaTick& t) const {
+  for (std::uint32_t i = 0; i < rules_.size(); ++i) {
+    std::vector<std::size_t> m;
+    for (const auto& cond : rules_[i].conditions) {
+      std::size_t k = 0;
+      while (k < b.messages.size() && !cond.reads_message(b.messages[k].bits, b.is_detectors(k))) ++k;
+      if (k == b.messages.size()) break;
+      m.push_back(k);
     }
-    return s;
+    if (m.size() != rules_[i].conditions.size()) continue;
+    t.eligible.push_back(i);
+    b.matched.push_back(std::move(m));
+  }
+}
+
+void BucketBrigade::cover(Board& b, BbaTick& t, const std::function<double()>& draw) {
+  const bool detector = t.eligible.empty();
+  const std::uint32_t message = b.messages.back().bits;
+  std::string condition;
+  for (int bit = bits_ - 1; bit >= 0; --bit) {
+    const char c = (message >> bit) & 1U ? '1' : '0';
+    condition += detector && params_.discovery.cover_hash > 0.0 && draw() < params_.discovery.cover_hash ? '#' : c;
+  }
+  std::string action;
+  for (int bit = bits_ - 1; bit >= 0; --bit) action += draw() < 0.5 ? '0' : '1';
+  BbaClassifier c;
+  c.conditions.emplace_back(*Condition::parse(condition), params_.list_reads());
+  c.action = *Condition::parse(action);
+  c.external = true;
+  c.strength = params_.initial_strength;
+  const BbaBirth birth =
+      place(std::move(c), detector ? BbaBirth::By::cover_detector : BbaBirth::By::cover_effector, t.eligible);
+  const auto gone = std::find(t.eligible.begin(), t.eligible.end(), birth.classifier);
+  if (gone != t.eligible.end()) { // every classifier was eligible: the weakest of them made room
+    b.matched.erase(b.matched.begin() + (gone - t.eligible.begin()));
+    t.eligible.erase(gone);
+  }
+  for (auto& msg : b.messages)
+    if (birth.died && msg.supplier == birth.classifier + 1) msg.supplier = 0; // its supplier is gone
+  const auto at = std::lower_bound(t.eligible.begin(), t.eligible.end(), birth.classifier);
+  b.matched.insert(b.matched.begin() + (at - t.eligible.begin()), std::vector<std::size_t>{b.messages.size() - 1});
+  t.eligible.insert(at, birth.classifier);
+  t.births.push_back(birth);
+}
+
+std::vector<std::uint32_t> BucketBrigade::suppliers_of(const Board& b, std::size_t e) const {
+  std::vector<std::uint32_t> s;
+  const auto add = [&](std::uint32_t supplier) {
+    if (std::find(s.begin(), s.end(), supplier) == s.end()) s.push_back(supplier);
   };
-  // Step 3: bids, eq. 3.3, support U from the winning bids of the last tick that posted the
-  // internal messages matched (the detectors' message brings none, even from the environment's
-  // suppliers: a chain through the world would otherwise raise every bid by the last one); a bid
-  // never exceeds the bidder's strength.
+  for (const std::size_t msg : b.matched[e]) {
+    if (b.is_detectors(msg) && params_.environment_suppliers && !last_external_.empty())
+      for (const std::uint32_t i : last_external_) add(i + 1); // the detectors' message: who changed the world
+    else
+      add(b.messages[msg].supplier);
+  }
+  return s;
+}
+
+// Bids, eq. 3.3, support U from the winning bids of the last tick that posted the internal
+// messages matched (the detectors' message brings none, even from the environment's suppliers:
+// a chain through the world would otherwise raise every bid by the last one); a bid never
+// exceeds the bidder's strength.
+void BucketBrigade::bid(const Board& b, BbaTick& t) const {
   for (std::size_t e = 0; e < t.eligible.size(); ++e) {
     const BbaClassifier& c = rules_[t.eligible[e]];
     double support = 0.0;
     std::vector<std::uint32_t> counted;
-    for (const std::size_t msg : matched[e]) {
-      const std::uint32_t s = board[msg].supplier;
+    for (const std::size_t msg : b.matched[e]) {
+      const std::uint32_t s = b.messages[msg].supplier;
       if (s == 0 || std::find(counted.begin(), counted.end(), s) != counted.end()) continue;
       counted.push_back(s);
       support += last_bid_[s - 1];
     }
     t.bids.push_back(std::min(c.strength, params_.bid * specificity(c) * c.strength * (1.0 + support)));
   }
-  // The roulette wheel, eq. 3.5, without replacement: one draw a winner (uniform among those
-  // left when every bid left is 0). The output interface effects one external message a tick
-  // (§3.3), and the robot acts every tick: the first slot goes to an external classifier when
-  // any is eligible, drawn among those alone, and the q − 1 others to internal messages.
+}
+
+// The roulette wheel, eq. 3.5, without replacement: one draw a winner (uniform among those left
+// when every bid left is 0). The output interface effects one external message a tick (§3.3),
+// and the robot acts every tick: the first slot goes to an external classifier when any is
+// eligible, drawn among those alone, and the q − 1 others to internal messages.
+std::vector<std::size_t> BucketBrigade::auction(const BbaTick& t, const std::function<double()>& draw) const {
   std::vector<std::size_t> won; // indexes into eligible
   std::vector<double> bids_left;
   for (const bool external : {true, false}) {
@@ -169,13 +207,16 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
       left.erase(left.begin() + static_cast<std::ptrdiff_t>(pick));
     }
   }
-  // Steps 4–5: the winners post, '#' in the action passing the first condition's message through.
-  std::vector<BbaMessage> next_internal;
-  std::vector<std::uint32_t> external;
+  return won;
+}
+
+// The winners post, '#' in the action passing the first condition's message through.
+void BucketBrigade::post(const Board& b, const std::vector<std::size_t>& won, BbaTick& t,
+                         std::vector<BbaMessage>& internal, std::vector<std::uint32_t>& external) const {
   for (const std::size_t e : won) {
     const std::uint32_t i = t.eligible[e];
     const BbaClassifier& c = rules_[i];
-    const std::uint32_t through = board[matched[e].front()].bits & ~c.action.care & mask_;
+    const std::uint32_t through = b.messages[b.matched[e].front()].bits & ~c.action.care & mask_;
     const BbaMessage msg{(c.action.bits & c.action.care) | through, i + 1};
     t.winners.push_back(i);
     t.posted.push_back(msg);
@@ -183,19 +224,13 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
       t.effector.push_back(msg.bits);
       external.push_back(i);
     } else {
-      next_internal.push_back(msg);
+      internal.push_back(msg);
     }
   }
-  std::fill(last_bid_.begin(), last_bid_.end(), 0.0);
-  if (!params_.learning) {
-    for (const std::size_t e : won) last_bid_[t.eligible[e]] = t.bids[e];
-    internal_ = std::move(next_internal);
-    last_external_ = std::move(external);
-    active_.clear();
-    before_.clear();
-    return t;
-  }
-  // Step 6: credit, every amount from the strengths at the tick's start.
+}
+
+// Credit, every amount from the strengths at the tick's start.
+std::vector<BbaEntry> BucketBrigade::credit(const Board& b, const std::vector<std::size_t>& won, BbaTick& t) {
   std::vector<BbaEntry> acct(rules_.size());
   for (std::uint32_t i = 0; i < rules_.size(); ++i) {
     acct[i].classifier = i;
@@ -210,7 +245,7 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
     ++c.wins;
     acct[i].bid_paid = t.bids[e];
     acct[i].taxes += std::min(1.0, params_.producer_tax * static_cast<double>(c.wins)) * c.strength;
-    const auto suppliers = suppliers_of(e);
+    const auto suppliers = suppliers_of(b, e);
     const double share = t.bids[e] / static_cast<double>(suppliers.size());
     for (const std::uint32_t s : suppliers) {
       if (s == 0)
@@ -227,28 +262,21 @@ BbaTick BucketBrigade::tick(std::uint32_t detected, const std::function<double()
     taxes_total_ += a.taxes;
     if (a.after != a.before || a.bid_paid != 0.0 || a.received != 0.0) t.accounts.push_back(a);
   }
-  for (const std::size_t e : won) last_bid_[t.eligible[e]] = t.bids[e];
-  internal_ = std::move(next_internal);
-  last_external_ = std::move(external);
-  // The chaining operator looks at the last tick's winners, then this tick's become the last.
-  if (params_.chaining > 0.0) {
-    for (auto& b : chain(acct, t.winners, draw)) t.births.push_back(std::move(b));
-    before_.clear();
-    for (const Activation& a : active_) before_.push_back(a.classifier);
-    active_.clear();
-    for (const std::size_t e : won) {
-      Activation a{t.eligible[e], t.bids[e], 0.0, {}};
-      for (const std::size_t msg : matched[e]) {
-        const std::uint32_t s = board[msg].supplier;
-        if (msg + 1 != board.size() && s != 0) a.suppliers.push_back(s - 1);
-      }
-      active_.push_back(std::move(a));
+  return acct;
+}
+
+void BucketBrigade::remember_winners(const Board& b, const std::vector<std::size_t>& won, const BbaTick& t) {
+  before_.clear();
+  for (const Activation& a : active_) before_.push_back(a.classifier);
+  active_.clear();
+  for (const std::size_t e : won) {
+    Activation a{t.eligible[e], t.bids[e], 0.0, {}};
+    for (const std::size_t msg : b.matched[e]) {
+      const std::uint32_t s = b.messages[msg].supplier;
+      if (!b.is_detectors(msg) && s != 0) a.suppliers.push_back(s - 1);
     }
+    active_.push_back(std::move(a));
   }
-  // Step 7: the genetic algorithm, on its schedule.
-  if (params_.discovery.ga_period > 0 && ticks_ % params_.discovery.ga_period == 0)
-    for (auto& b : genetic_step(draw)) t.births.push_back(std::move(b));
-  return t;
 }
 
 BbaBirth BucketBrigade::place(BbaClassifier c, BbaBirth::By by, const std::vector<std::uint32_t>& keep) {

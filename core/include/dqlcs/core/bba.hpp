@@ -215,6 +215,31 @@ private:
     double payoff = 0.0;                  ///< the environment's payoff for its post
     std::vector<std::uint32_t> suppliers; ///< who posted the internal messages it read (0-based): it is coupled to them
   };
+  /// What a tick works on: the board (the internal messages, then the detectors' last), and for
+  /// each eligible classifier, in BbaTick::eligible's order, the message each condition matched.
+  struct Board {
+    std::vector<BbaMessage> messages;
+    std::vector<std::vector<std::size_t>> matched;
+    [[nodiscard]] bool is_detectors(std::size_t msg) const { return msg + 1 == messages.size(); }
+  };
+  // The steps of tick(), in order (§3.4).
+  /// Step 2: who is eligible, and which message each condition matched (the first that does).
+  void match(Board& b, BbaTick& t) const;
+  /// Covering (§3.7.1), when the board needs a classifier the list lacks.
+  void cover(Board& b, BbaTick& t, const std::function<double()>& draw);
+  /// Step 3: each eligible classifier's bid.
+  void bid(const Board& b, BbaTick& t) const;
+  /// The roulette wheel: the winners, as indexes into t.eligible.
+  std::vector<std::size_t> auction(const BbaTick& t, const std::function<double()>& draw) const;
+  /// Steps 4-5: the winners post; the next tick's internal messages and external posters.
+  void post(const Board& b, const std::vector<std::size_t>& won, BbaTick& t, std::vector<BbaMessage>& internal,
+            std::vector<std::uint32_t>& external) const;
+  /// The suppliers eligible classifier `e` pays: those of its matched messages, each once.
+  [[nodiscard]] std::vector<std::uint32_t> suppliers_of(const Board& b, std::size_t e) const;
+  /// Step 6: bids paid to suppliers, taxes, the strengths after; every classifier's account.
+  std::vector<BbaEntry> credit(const Board& b, const std::vector<std::size_t>& won, BbaTick& t);
+  /// For the chaining operator: this tick's winners and the internal messages' suppliers they read.
+  void remember_winners(const Board& b, const std::vector<std::size_t>& won, const BbaTick& t);
   /// The chaining operator's step (§3.7.3) on the tick's accounts; its births.
   std::vector<BbaBirth> chain(const std::vector<BbaEntry>& accounts, const std::vector<std::uint32_t>& winners,
                               const std::function<double()>& draw);
