@@ -661,6 +661,7 @@ private:
     return g;
   }
 
+  /// One [[sessions]] entry (or [trials]): the plan's session, and what the learners do in it.
   void session(const SessionSpec& ss, const std::string& name, ScenarioModel& m) {
     Session def;         // the plan: its trials and their starts
     SessionLearning how; // what the learners do in it
@@ -673,12 +674,52 @@ private:
         : ties == "unused"            ? TieBreak::unused_string
                                       : TieBreak::random;
     how.credit = ss.credit.value == "routed" ? Credit::routed : Credit::holistic;
+    how.driver = driving_module(ss, m);
+    const std::vector<bool> active = active_modules(how.driver, m);
+    how.learns = learners(ss, active, m);
+    delegation(ss, active, how, m);
     const auto& mods = m.arch.modules;
+    // An own string for each never-updated condition needs the conditions known at the freeze.
+    if (how.frozen_ties == TieBreak::unused_string)
+      for (std::size_t u = 0; u < mods.size(); ++u)
+        if (active[u] && !how.learns[u] && mods[u].cover)
+          d_.error(ss.frozen_ties->loc,
+                   fmt::format("frozen_ties = \"unused\" needs every frozen module to keep all its rules, but "
+                               "module '{}' has rules = \"cover\"",
+                               mods[u].name));
+    const std::optional<CostsSpec>& cs = ss.costs ? ss.costs : s_.costs;
+    if (cs)
+      how.costs = costs(*cs, m);
+    else
+      d_.error(ss.loc, fmt::format("session '{}' has no costs: give [costs] or the session's costs = {{...}}", name));
+    const auto& gs = ss.goal ? ss.goal : s_.goal;
+    if (gs)
+      how.goal = goal(*gs);
+    else
+      d_.error(ss.loc,
+               fmt::format("session '{}' has no goal: give [goal] or the session's goal = {{ all = [...] }}", name));
+    if (how.credit == Credit::routed) {
+      bool any = false;
+      for (const auto& t : how.costs.terms) any = any || !t.modules.empty();
+      if (!any)
+        d_.error(ss.credit.loc, "credit = \"routed\" needs cost terms that name their modules (modules = [...])");
+    }
+    def.trials = static_cast<std::uint32_t>(ss.trials.value);
+    def.starts = start_blocks(ss, def.trials, m);
+    m.plan.sessions.push_back(std::move(def));
+    m.learning.push_back(std::move(how));
+  }
+
+  /// The module whose actions move the robot: `drive`, or the one module no other reads;
+  /// nullopt for the peers (drive = "peer").
+  std::optional<std::uint32_t> driving_module(const SessionSpec& ss, const ScenarioModel& m) {
+    const auto& mods = m.arch.modules;
+    std::optional<std::uint32_t> driver;
     if (ss.drive) {
       if (m.arch.peer && ss.drive->value == "peer") {
-        how.driver.reset();
+        driver.reset();
       } else if (auto mi = m.module_index(ss.drive->value)) {
-        how.driver = *mi;
+        driver = *mi;
         if (!mods[*mi].actions)
           d_.error(ss.drive->loc,
                    fmt::format("module '{}' cannot drive the robot: it has no actions = [...]", ss.drive->value));
@@ -686,24 +727,34 @@ private:
         no_module(*ss.drive, "drive");
       }
     } else if (!m.arch.peer) {
-      how.driver = root(m);
-      if (!how.driver)
+      driver = root(m);
+      if (!driver)
         d_.error(ss.loc, "several modules are read by no other: say which drives the robot with drive = \"<module>\"");
-      else if (!mods[*how.driver].actions)
-        d_.error(ss.loc,
-                 fmt::format("module '{}' drives the robot but has no actions = [...]", mods[*how.driver].name));
+      else if (!mods[*driver].actions)
+        d_.error(ss.loc, fmt::format("module '{}' drives the robot but has no actions = [...]", mods[*driver].name));
     }
-    // Active modules: the driver and everything it reads (the peers and theirs).
+    return driver;
+  }
+
+  /// The modules that take part in a session: the driver and everything it reads (the peers and theirs).
+  [[nodiscard]] std::vector<bool> active_modules(std::optional<std::uint32_t> driver, const ScenarioModel& m) const {
+    const auto& mods = m.arch.modules;
     std::vector<bool> active(mods.size(), false);
-    if (how.driver) {
-      for (const auto u : m.arch.closure(*how.driver)) active[u] = true;
+    if (driver) {
+      for (const auto u : m.arch.closure(*driver)) active[u] = true;
     } else if (m.arch.peer) {
       for (const auto p : m.arch.peer->members)
         for (const auto u : m.arch.closure(p)) active[u] = true;
     }
-    how.learns = active;
+    return active;
+  }
+
+  /// Which modules learn: every active one, or those `learn` names (each must be active).
+  std::vector<bool> learners(const SessionSpec& ss, const std::vector<bool>& active, const ScenarioModel& m) {
+    const auto& mods = m.arch.modules;
+    std::vector<bool> learns = active;
     if (ss.learn) {
-      how.learns.assign(mods.size(), false);
+      learns.assign(mods.size(), false);
       for (const auto& n : ss.learn->value) {
         const auto mi = m.module_index(n.value);
         if (!mi)
@@ -714,10 +765,16 @@ private:
                                "read it)",
                                n.value));
         else
-          how.learns[*mi] = true;
+          learns[*mi] = true;
       }
     }
-    // Delegation: the modules the driver reads that can move the robot.
+    return learns;
+  }
+
+  /// Delegation: with `delegate` above 0, the modules the driver reads that can move the robot.
+  void delegation(const SessionSpec& ss, const std::vector<bool>& active, SessionLearning& how,
+                  const ScenarioModel& m) {
+    const auto& mods = m.arch.modules;
     if (ss.delegate && ss.delegate->value > 0.0) {
       how.delegate = ss.delegate->value;
       if (!how.driver) {
@@ -744,33 +801,12 @@ private:
     } else if (ss.delegates) {
       d_.error(ss.delegates->loc, "delegates goes with delegate = <probability above 0>");
     }
-    // An own string for each never-updated condition needs the conditions known at the freeze.
-    if (how.frozen_ties == TieBreak::unused_string)
-      for (std::size_t u = 0; u < mods.size(); ++u)
-        if (active[u] && !how.learns[u] && mods[u].cover)
-          d_.error(ss.frozen_ties->loc,
-                   fmt::format("frozen_ties = \"unused\" needs every frozen module to keep all its rules, but "
-                               "module '{}' has rules = \"cover\"",
-                               mods[u].name));
-    const std::optional<CostsSpec>& cs = ss.costs ? ss.costs : s_.costs;
-    if (cs)
-      how.costs = costs(*cs, m);
-    else
-      d_.error(ss.loc, fmt::format("session '{}' has no costs: give [costs] or the session's costs = {{...}}", name));
-    const auto& gs = ss.goal ? ss.goal : s_.goal;
-    if (gs)
-      how.goal = goal(*gs);
-    else
-      d_.error(ss.loc,
-               fmt::format("session '{}' has no goal: give [goal] or the session's goal = {{ all = [...] }}", name));
-    if (how.credit == Credit::routed) {
-      bool any = false;
-      for (const auto& t : how.costs.terms) any = any || !t.modules.empty();
-      if (!any)
-        d_.error(ss.credit.loc, "credit = \"routed\" needs cost terms that name their modules (modules = [...])");
-    }
-    const auto n = static_cast<std::uint32_t>(ss.trials.value);
-    def.trials = n;
+  }
+
+  /// The session's start blocks: each `starts` entry's trials, which must cover 1..n once each;
+  /// its pose goes to the world's list of start poses.
+  std::vector<StartBlock> start_blocks(const SessionSpec& ss, std::uint32_t n, ScenarioModel& m) {
+    std::vector<StartBlock> blocks;
     std::vector<int> owner(n + 1, -1);
     for (std::size_t i = 0; i < ss.starts.value.size(); ++i) {
       const auto& st = ss.starts.value[i];
@@ -788,8 +824,8 @@ private:
         }
         owner[t] = static_cast<int>(i);
       }
-      def.starts.push_back(StartBlock{static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last),
-                                      static_cast<std::uint32_t>(m.world.starts.size())});
+      blocks.push_back(StartBlock{static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last),
+                                  static_cast<std::uint32_t>(m.world.starts.size())});
       m.world.starts.push_back(st.pose);
     }
     for (std::uint32_t t = 1; t <= n; ++t)
@@ -797,8 +833,7 @@ private:
         d_.error(ss.starts.loc, fmt::format("trial {} has no start pose: starts must cover trials 1..{}", t, n));
         break;
       }
-    m.plan.sessions.push_back(std::move(def));
-    m.learning.push_back(std::move(how));
+    return blocks;
   }
 
   void sessions(ScenarioModel& m) {

@@ -7,7 +7,7 @@
 //
 // A shard's folder holds `shard.dqlcs`, which says what sweep it is a slice of, and
 // runs/<scenario>/seed-<N>.run, one a run, each written atomically (a temporary name, then a
-// rename) in the records format (records.hpp) with a header naming the tool, the scenario's
+// rename) in the records format (output/records.hpp) with a header naming the tool, the scenario's
 // hash, the overrides and the seed, so that a run of another sweep is never merged.
 #include "dqlcs/app/measure/sweep.hpp"
 

@@ -63,7 +63,7 @@ struct RunResult {
   std::vector<std::pair<std::string, std::string>> streamed;
 };
 
-/// A rule base read from a file, for the modules it names (dqlcs-rules format, see rules_io.hpp).
+/// A rule base read from a file, for the modules it names (dqlcs-rules format, see rule_file.hpp).
 struct SavedRules {
   std::vector<std::pair<std::uint32_t, RuleBase>> modules; ///< Q-learning modules
   struct Bba {
