@@ -1,6 +1,7 @@
 #include "dqlcs/app/running/group.hpp"
 
 #include "dqlcs/app/figures/charts.hpp"
+#include "dqlcs/app/figures/learning_curve.hpp"
 #include "dqlcs/app/output/provenance.hpp"
 #include "dqlcs/app/output/text.hpp"
 #include "dqlcs/app/running/run.hpp"
@@ -173,24 +174,13 @@ std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& grou
 }
 
 std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const GroupRun& group) {
-  const std::vector<MemberRun>& runs = group.members;
-  static constexpr std::array<const char*, 6> kColors = {"#1f77b4", "#ff7f0e", "#2ca02c",
-                                                         "#d62728", "#9467bd", "#8c564b"};
-  std::vector<Series> lines;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    Series s{runs[i].name, {}, kColors[i % kColors.size()], true, false};
-    // No points for the group trials the robot was down: its line joins across them, under a divider.
-    for (const auto& t : runs[i].trials) s.points.emplace_back(t.group_trial, t.record.result.cycles);
-    lines.push_back(std::move(s));
+  std::vector<RobotCurve> robots;
+  for (const auto& r : group.members) {
+    RobotCurve c{r.name, {}};
+    for (const auto& t : r.trials) c.points.emplace_back(t.group_trial, t.record.result.cycles);
+    robots.push_back(std::move(c));
   }
-  std::vector<std::pair<double, std::string>> dividers;
-  if (m.plan.sessions.size() > 1)
-    for (std::uint32_t s = 0; s < m.plan.sessions.size(); ++s)
-      dividers.emplace_back(m.plan.span(s).first - 0.5, m.plan.sessions[s].name);
-  for (std::size_t i = 0; i < m.robots.size(); ++i)
-    if (const auto& d = m.robots[i].down) dividers.emplace_back(d->first - 0.5, m.robots[i].name + " down");
-  return line_chart(fmt::format("{} (seed {}): learning curves of {} robots", m.name, m.seed, runs.size()),
-                    "group trial", "cycles to the end of the robot's trial", lines, dividers);
+  return learning_curves_svg(m, robots);
 }
 
 std::vector<std::pair<std::string, std::string>> group_output_files(const dsl::ScenarioModel& m, const GroupRun& group,

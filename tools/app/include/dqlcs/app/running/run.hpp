@@ -1,6 +1,7 @@
 #pragma once
 // What `dqlcs run` does, as a library: build the learners and the timed world from a compiled
 // scenario, run the sessions' trials, and write the output files. Tests call it in-process.
+#include "dqlcs/app/figures/learning_curve.hpp"
 #include "dqlcs/app/figures/robot_path.hpp"
 #include "dqlcs/app/output/output_dir.hpp"
 #include "dqlcs/app/output/provenance.hpp"
@@ -119,8 +120,6 @@ std::vector<bool> best_of_condition(const RuleBase& rb);
 /// Module `u`'s rule table, in classifier order (Tables 6.3, 6.4); a module read by others also
 /// says which of their classifiers each of its output strings feeds.
 std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std::uint32_t u);
-/// Cycles a trial, a 10-trial running mean, timeouts, E-stops and link failures marked, sessions divided.
-std::string learning_curve_svg(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials);
 /// `how`: the command line and rule file the run came from (Provenance).
 std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool expert, const Provenance& how = {});
 /// summary.json's "modules": each module's classifiers and shape, and a bucket brigade's books.
