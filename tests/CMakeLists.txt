@@ -1,4 +1,8 @@
 find_package(Catch2 2 REQUIRED)
+
+# The tests' Python is Debian's (tools/setup.sh installs python3): the python3 first on PATH may be
+# another interpreter, and a user's fresh Debian has only this one.
+set(DQLCS_PYTHON /usr/bin/python3 CACHE FILEPATH "The Python the tests run (Debian's)")
 include(Catch)
 
 add_executable(dqlcs_tests
@@ -60,7 +64,7 @@ catch_discover_tests(dqlcs_tests)
 # Shipped scenarios mutated key by key: each variant is refused with a located error or runs to a
 # sane end. About 1.5 min, so labelled slow (the sanitize preset leaves it out).
 add_test(NAME cli.mutated_scenarios_refused_or_sane
-  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/mutate-scenarios.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
+  COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/mutate-scenarios.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/mutate scenarios/thesis/approach_goal.toml scenarios/thesis/seek_goal_modular.toml
           scenarios/examples/walls_two_beacons.toml scenarios/examples/peer.toml
           scenarios/examples/gaff_three_robots.toml)
@@ -72,7 +76,7 @@ add_test(NAME fuzz.regressions_stay_fixed
 
 # Every bad input of the hardening issue: exit 2, located, nothing written, earlier outputs kept.
 add_test(NAME cli.bad_inputs_refused
-  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/bad-inputs.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
+  COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/bad-inputs.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/bad-inputs)
 
 add_test(NAME cli.exit_codes_and_messages
@@ -104,7 +108,7 @@ add_test(NAME format.clang_format_clean COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/form
 # The outputs as a script reads them (Python's csv module, Debian's python3 from tools/setup.sh):
 # bit strings keep their leading zeros, numbers are numbers.
 add_test(NAME outputs.read_by_python_csv
-  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/read-outputs.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
+  COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/read-outputs.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/read-outputs)
 
 # Long runs resume exactly: a run killed with SIGKILL after a checkpoint, resumed, writes the
@@ -125,7 +129,7 @@ set_tests_properties(sweep.slurm_cluster_recipe PROPERTIES TIMEOUT 600 SKIP_RETU
 # The reference's examples, each put in place of its section in the reference's whole scenario,
 # pass `dqlcs check` (Python 3.11's tomllib, from tools/setup.sh's python3).
 add_test(NAME docs.reference_examples_check
-  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check-reference-snippets.py $<TARGET_FILE:dqlcs>
+  COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check-reference-snippets.py $<TARGET_FILE:dqlcs>
           ${PROJECT_SOURCE_DIR}/docs/scenario-reference.md ${CMAKE_CURRENT_BINARY_DIR}/reference-examples)
 
 # The README's gnuplot line, run after a run as a reader would (Debian's gnuplot-nox, from tools/setup.sh).
@@ -134,13 +138,13 @@ add_test(NAME readme.gnuplot_line_plots_cycles
 
 # run's progress on an 80-column terminal (a pseudo-terminal): a 20,000-trial run leaves one line.
 add_test(NAME run.progress_one_line_at_80_columns
-  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/progress-on-a-terminal.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
+  COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/progress-on-a-terminal.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/progress)
 
 # The structure of tools/ (#26): each folder of the application layer includes only the floors
 # below it, no circle of includes, main a table of commands, no file over 800 lines.
 add_test(NAME structure.tools_floors_and_sizes
-  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check-structure.py ${PROJECT_SOURCE_DIR})
+  COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check-structure.py ${PROJECT_SOURCE_DIR})
 
 # The installed package (#26): cmake --install into a scratch prefix, docs/examples/cpp/ built
 # against it with find_package(dqlcs), and its numbers the ones dqlcs run prints. It links the
