@@ -2,8 +2,8 @@
 # Installs the Debian packages dqlcs builds with, only those missing (idempotent).
 # Usage: tools/setup.sh        (as root on Debian 12; uses sudo when not root)
 set -euo pipefail
-pkgs=(g++ cmake ninja-build git libeigen3-dev catch2 libfmt-dev libtomlplusplus-dev libcli11-dev libbenchmark-dev libsystemc-dev
-      clang libclang-rt-14-dev clang-format python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-pandas chromium time gnuplot-nox slurm-wlm munge parallel) # clang: the tree must build with it too; libclang-rt-14-dev: libFuzzer for tests/fuzz; clang-format: the style test; python3: the tests that read the outputs and the reference as a script would; python3-dev, pybind11-dev, python3-numpy, python3-pytest: the Python package (python/) and its tests; python3-pandas: the tests of its frame=True (the package needs numpy alone); chromium: the test that opens the report page as a reader would; time: tools/bench; gnuplot-nox: the test that runs the README's plotting line; slurm-wlm, munge, parallel: the cluster recipes' tests (tools/cluster/)
+pkgs=(g++ cmake ninja-build git libeigen3-dev catch2 libfmt-dev libtomlplusplus-dev libcli11-dev libssl-dev libbenchmark-dev libsystemc-dev
+      clang libclang-rt-14-dev clang-format python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-pandas chromium time gnuplot-nox slurm-wlm munge parallel) # libssl-dev: SHA-256 by libcrypto; clang: the tree must build with it too; libclang-rt-14-dev: libFuzzer for tests/fuzz; clang-format: the style test; python3: the tests that read the outputs and the reference as a script would; python3-dev, pybind11-dev, python3-numpy, python3-pytest: the Python package (python/) and its tests; python3-pandas: the tests of its frame=True (the package needs numpy alone); chromium: the test that opens the report page as a reader would; time: tools/bench; gnuplot-nox: the test that runs the README's plotting line; slurm-wlm, munge, parallel: the cluster recipes' tests (tools/cluster/)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

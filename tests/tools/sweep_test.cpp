@@ -114,6 +114,19 @@ TEST_CASE("sha256: the FIPS 180-4 test vectors", "[tools]") {
         "41edece42d63e8d9bf515a9ba6932e1c20cbc9f5a5d134645adb5db1b9737ea3"); // several blocks
 }
 
+TEST_CASE("sha256: a copy goes on from where it was taken, apart from the original", "[tools]") {
+  app::Sha256 h;
+  h.update("ab");
+  app::Sha256 copy = h;
+  h.update("c");
+  copy.update("d");
+  CHECK(h.hex() == app::sha256_hex("abc"));
+  CHECK(copy.hex() == app::sha256_hex("abd"));
+  copy = h;
+  CHECK(copy.update("x").hex() == app::sha256_hex("abcx"));
+  CHECK(h.hex() == app::sha256_hex("abc"));
+}
+
 TEST_CASE("sha256: a digest fed in pieces is the digest of the whole, at any point", "[tools]") {
   const std::string text(1000, 'a');
   for (const std::size_t piece : {1, 7, 55, 56, 63, 64, 65, 999}) {

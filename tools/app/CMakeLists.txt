@@ -48,4 +48,4 @@ target_include_directories(dqlcs_app PUBLIC
   $<BUILD_INTERFACE:${DQLCS_GENERATED_INCLUDE}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # fmt is public: header-inline writers (output/records.hpp) format with it.
-target_link_libraries(dqlcs_app PUBLIC dqlcs::dsl fmt::fmt Threads::Threads PRIVATE $<BUILD_INTERFACE:dqlcs_warnings> $<BUILD_INTERFACE:dqlcs_determinism>)
+target_link_libraries(dqlcs_app PUBLIC dqlcs::dsl fmt::fmt Threads::Threads PRIVATE OpenSSL::Crypto $<BUILD_INTERFACE:dqlcs_warnings> $<BUILD_INTERFACE:dqlcs_determinism>)

@@ -1,26 +1,34 @@
 #pragma once
-// SHA-256 (FIPS 180-4), for recording which scenario bytes a sweep ran: a result names its input.
-#include <array>
-#include <cstdint>
+// SHA-256, for recording which scenario bytes a sweep ran: a result names its input. The hash is
+// OpenSSL's (libcrypto's EVP interface; Debian: libssl-dev), not ours: a cryptographic hash is
+// not a thing to write by hand.
+#include <memory>
 #include <string>
 #include <string_view>
+
+struct evp_md_ctx_st; // OpenSSL's EVP_MD_CTX (openssl/types.h), kept out of this header
 
 namespace dqlcs::app {
 
 /// A digest fed piece by piece (a file as it is written); hex() may be asked at any point.
 class Sha256 {
 public:
+  Sha256();
+  Sha256(const Sha256& other);
+  Sha256& operator=(const Sha256& other);
+  Sha256(Sha256&&) noexcept = default;
+  Sha256& operator=(Sha256&&) noexcept = default;
+  ~Sha256() = default;
+
   Sha256& update(std::string_view bytes);
   /// The digest of every byte so far, as 64 lowercase hex digits (the state is not changed).
   [[nodiscard]] std::string hex() const;
 
 private:
-  void block(const std::uint8_t* p);
-  std::array<std::uint32_t, 8> h_ = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                     0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-  std::array<std::uint8_t, 64> pending_{}; ///< the bytes of the block being filled
-  std::size_t fill_ = 0;
-  std::uint64_t bytes_ = 0;
+  struct Free {
+    void operator()(evp_md_ctx_st* ctx) const noexcept;
+  };
+  std::unique_ptr<evp_md_ctx_st, Free> ctx_; ///< null only when moved from
 };
 
 /// The digest of `bytes` as 64 lowercase hex digits.
