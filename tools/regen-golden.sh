@@ -19,5 +19,6 @@ for f in $(cat tests/golden/groups.txt); do
   "$dqlcs" run "scenarios/$f.toml" --seed 7 --quiet --out "tests/golden/$s"
   rm -f "tests/golden/$s/.dqlcs"
 done
-# docs/results.md's generated blocks at three seeds (tools/regen-results.py's fixture).
-/usr/bin/python3 tools/regen-results.py --dqlcs "$dqlcs" tests/golden/results-small.md
+# docs/results.md, every block at three seeds (tools/regen-results.py's fixture, with its figures).
+rm -f tests/golden/figures/results-small-*.svg
+/usr/bin/python3 tools/regen-results.py --dqlcs "$dqlcs" --at-seeds 1-3 --output tests/golden/results-small.md docs/results.md

@@ -6,16 +6,26 @@ they name. A block is
     ...
     <!-- end generated -->
 
-and its lines between the markers are replaced by the summary.md that `dqlcs report` writes for
-that experiment (or, with no experiment file, for chapter 6) at those seeds. Everything outside
-the blocks is left as it is. Only `dqlcs report [EXPERIMENT.toml] --seeds S` may be named
-(nothing else runs). Relative paths are from
-the project's root (the folder above this script).
+and its lines between the markers are replaced by the `summary.md` that the command writes into
+its `--out` folder, followed by a link to the command's figure, which is copied beside the
+document (`figures/<document>-<block>.svg`; <block> is made from the command's words). The
+commands a block may name, each with `--seeds S` (the document states the seeds of every number)
+and without `--out` (this script gives it):
 
-Usage: tools/regen-results.py [--check | --markers] [--dqlcs PATH] [FILE]
-  FILE       default docs/results.md
-  --check    write nothing; exit 1 and name each block whose text differs
-  --markers  run nothing: check that every block is closed and names a command it may run
+    dqlcs report [EXPERIMENT.toml] --seeds S [--bootstrap N]      figure: curves or architectures
+    dqlcs calibrate --seeds S [--alpha ...] [--gamma ...]         figure: residual.svg
+    dqlcs benchmark PROBLEM --seeds S [OPTIONS]                   figure: benchmark.svg
+
+Nothing else runs. Everything outside the blocks is left as it is. Relative paths are from the
+project's root (the folder above this script).
+
+Usage: tools/regen-results.py [--check | --markers] [--at-seeds S] [--output OUT] [--dqlcs PATH] [FILE]
+  FILE          default docs/results.md
+  --at-seeds S  run every block at seeds S instead of its own, and say so in its marker (the
+                tests' small copy: --at-seeds 1-3 --output tests/golden/results-small.md)
+  --output OUT  write the document (and its figures) to OUT, not FILE
+  --check       write nothing; exit 1 and name each block (text or figure) that differs from OUT's
+  --markers     run nothing: check that every block is closed and names a command it may run
 """
 import argparse
 import os
@@ -27,30 +37,68 @@ import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BLOCK = re.compile(r"^<!-- generated: (.*?) -->\n(.*?)^<!-- end generated -->\n", re.M | re.S)
+# The commands a block may run: each one's figures, the first of them that the command wrote.
+FIGURES = {
+    "report": ["figures/curves.svg", "figures/fig-architectures.svg"],
+    "calibrate": ["residual.svg"],
+    "benchmark": ["benchmark.svg"],
+}
+QUIET = {"report", "calibrate"}  # the commands with progress to silence
 
 
 def command_of(text, where):
-    """The experiment file (None: chapter 6) and the seeds a block's marker names."""
+    """The words after `dqlcs` of a block's marker, checked."""
     words = shlex.split(text)
-    if words[:2] == ["dqlcs", "report"] and len(words) == 4 and words[2] == "--seeds":
-        return None, words[3]
-    if len(words) not in (3, 5) or words[:2] != ["dqlcs", "report"] or words[2].startswith("-") or (
-            len(words) == 5 and words[3] != "--seeds"):
-        sys.exit(f"{where}: error: a generated block must name `dqlcs report [EXPERIMENT.toml] --seeds S`, not "
-                 f"`{text}`")
-    return words[2], words[4] if len(words) == 5 else None
+    if len(words) < 2 or words[0] != "dqlcs" or words[1] not in FIGURES:
+        sys.exit(f"{where}: error: a generated block must name `dqlcs report|calibrate|benchmark ...`, not `{text}`")
+    if "--seeds" not in words or words.index("--seeds") + 1 >= len(words):
+        sys.exit(f"{where}: error: `{text}` names no `--seeds S`: the document states the seeds of every number")
+    if any(w == "--out" or w.startswith("--out=") for w in words):
+        sys.exit(f"{where}: error: `{text}` names --out: this script gives it")
+    if words[1] == "report" and len(words) > 2 and not words[2].startswith("-"):
+        if not os.path.isfile(os.path.join(ROOT, words[2])):
+            sys.exit(f"{where}: error: no experiment file {words[2]}")
+    return words[1:]
 
 
-def generate(dqlcs, experiment, seeds, where):
-    with tempfile.TemporaryDirectory() as out:
-        args = [dqlcs, "report"] + ([experiment] if experiment else []) + ["--out", os.path.join(out, "r"), "--quiet"]
-        if seeds:
-            args += ["--seeds", seeds]
+def at_seeds(words, seeds):
+    out = list(words)
+    out[out.index("--seeds") + 1] = seeds
+    return out
+
+
+def slug(words):
+    """The block's figure name: its command's words, without the seeds, paths to their stem."""
+    parts, skip = [], False
+    for w in words:
+        if skip:
+            skip = False
+            continue
+        if w in ("--seeds", "--published", "--jobs"):
+            skip = True
+            continue
+        w = os.path.splitext(os.path.basename(w))[0] if "/" in w or w.endswith(".toml") else w.lstrip("-")
+        parts.append(w)
+    if parts == ["report"]:
+        parts.append("chapter6")  # `dqlcs report` with no experiment file judges chapter 6
+    return re.sub(r"[^A-Za-z0-9_.]+", "-", "-".join(parts)).strip("-")
+
+
+def generate(dqlcs, words, where):
+    """The block's text and its figure's bytes."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "r")
+        args = [dqlcs] + words + ["--out", out] + (["--quiet"] if words[0] in QUIET else [])
         run = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
         if run.returncode != 0:
             sys.exit(f"{where}: error: `{' '.join(args)}` failed ({run.returncode}):\n{run.stderr}")
-        with open(os.path.join(out, "r", "summary.md"), encoding="utf-8") as f:
-            return f.read()
+        with open(os.path.join(out, "summary.md"), encoding="utf-8") as f:
+            text = f.read()
+        for figure in FIGURES[words[0]]:
+            if os.path.isfile(os.path.join(out, figure)):
+                with open(os.path.join(out, figure), "rb") as f:
+                    return text, f.read()
+        sys.exit(f"{where}: error: `{' '.join(args)}` wrote none of {', '.join(FIGURES[words[0]])}")
 
 
 def main():
@@ -59,40 +107,67 @@ def main():
     ap.add_argument("--dqlcs", default=os.path.join(ROOT, "build", "release", "tools", "dqlcs"))
     ap.add_argument("--check", action="store_true")
     ap.add_argument("--markers", action="store_true")
+    ap.add_argument("--at-seeds")
+    ap.add_argument("--output")
     a = ap.parse_args()
+    if a.at_seeds is not None and not re.fullmatch(r"[0-9][0-9,\-]*", a.at_seeds):
+        sys.exit(f"regen-results: error: --at-seeds {a.at_seeds}: seeds as `1-3` or `1,4,9`")
     if not a.markers and not os.access(a.dqlcs, os.X_OK):
         sys.exit(f"regen-results: error: no dqlcs at {a.dqlcs}: build it (cmake --build --preset release) or give --dqlcs")
+    output = a.output or a.file
+    stem = os.path.splitext(os.path.basename(output))[0]
+    figures_dir = os.path.join(os.path.dirname(os.path.abspath(output)), "figures")
     text = open(a.file, encoding="utf-8").read()
+    old = open(output, encoding="utf-8").read() if os.path.isfile(output) else ""
+    old_blocks = {m.group(1): m.group(2) for m in BLOCK.finditer(old)}
     blocks = list(BLOCK.finditer(text))
-    if text.count("<!-- generated:") != len(blocks):
+    if len(re.findall(r"^<!-- generated:", text, re.M)) != len(blocks):
         sys.exit(f"{a.file}: error: a '<!-- generated: ... -->' marker without its '<!-- end generated -->'")
-    out, at, stale = [], 0, []
+    out, at, stale, figures, names = [], 0, [], {}, set()
     for m in blocks:
         where = f"{a.file}:{text.count(chr(10), 0, m.start()) + 1}"
-        experiment, seeds = command_of(m.group(1), where)
-        if experiment and not os.path.isfile(os.path.join(ROOT, experiment)):
-            sys.exit(f"{where}: error: no experiment file {experiment}")
+        words = command_of(m.group(1), where)
+        if a.at_seeds is not None:
+            words = at_seeds(words, a.at_seeds)
+        name = f"{stem}-{slug(words)}.svg"
+        if name in names:
+            sys.exit(f"{where}: error: two blocks would draw figures/{name}: name different commands")
+        names.add(name)
         if a.markers:
             continue
-        body = generate(a.dqlcs, experiment, seeds, where)
-        if body != m.group(2):
-            stale.append(f"{where}: {m.group(1)}")
-        out += [text[at:m.start()], f"<!-- generated: {m.group(1)} -->\n", body, "<!-- end generated -->\n"]
+        marker = "dqlcs " + shlex.join(words)
+        body, figure = generate(a.dqlcs, words, where)
+        body += f"\n![{marker}](figures/{name})\n"
+        path = os.path.join(figures_dir, name)
+        on_disk = open(path, "rb").read() if os.path.isfile(path) else None
+        if body != old_blocks.get(marker) or figure != on_disk:
+            stale.append(f"{where}: {marker}" + ("" if figure == on_disk else f" (figures/{name})"))
+        figures[path] = figure
+        out += [text[at:m.start()], f"<!-- generated: {marker} -->\n", body, "<!-- end generated -->\n"]
         at = m.end()
     out.append(text[at:])
     if a.markers:
         print(f"{a.file}: {len(blocks)} generated blocks, each closed and naming a command it may run")
         return
-    if a.check:
-        if stale:
-            sys.exit("stale generated blocks (run /usr/bin/python3 tools/regen-results.py):\n  " + "\n  ".join(stale))
-        print(f"{a.file}: {len(blocks)} generated blocks, each as its command writes it")
-        return
     new = "".join(out)
-    if new != text:
-        with open(a.file, "w", encoding="utf-8") as f:
+    if a.check:
+        if new != old and not stale:
+            stale.append(f"{output}: the text outside the blocks differs from {a.file}'s")
+        if stale:
+            sys.exit(f"stale generated blocks of {output} (run /usr/bin/python3 tools/regen-results.py):\n  " +
+                     "\n  ".join(stale))
+        print(f"{output}: {len(blocks)} generated blocks and their figures, each as its command writes it")
+        return
+    os.makedirs(figures_dir, exist_ok=True)
+    for path, figure in figures.items():
+        if not os.path.isfile(path) or open(path, "rb").read() != figure:
+            with open(path, "wb") as f:
+                f.write(figure)
+    if new != old:
+        with open(output, "w", encoding="utf-8") as f:
             f.write(new)
-    print(f"{a.file}: {len(blocks)} generated blocks, {len(stale)} rewritten")
+    outside = "" if not old or BLOCK.sub("", new) == BLOCK.sub("", old) else f"; the text outside them from {a.file}"
+    print(f"{output}: {len(blocks)} generated blocks, {len(stale)} rewritten{outside}")
 
 
 if __name__ == "__main__":

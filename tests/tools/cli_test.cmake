@@ -292,7 +292,13 @@ set(bench_args benchmark multiplexer --bits 6 --seeds 1-4 --problems 4000 --ever
 expect_run(0 ARGS ${bench_args} --out "${WORK}/bm1"
            STDOUT "6-multiplexer, N = 400.*100% of the last 50 exploit problems first at problem.*Published: performance 1 at 5000 problems \\(Wilson")
 expect_run(0 ARGS ${bench_args} --jobs 1 --out "${WORK}/bm2")
-expect_same_files("${WORK}/bm1" "${WORK}/bm2" "dqlcs benchmark" curve.csv runs.csv benchmark.svg benchmark.txt)
+expect_same_files("${WORK}/bm1" "${WORK}/bm2" "dqlcs benchmark" curve.csv runs.csv benchmark.svg benchmark.txt summary.md)
+# summary.md, for a document: the text as a paragraph, then the curve at every doubling and at its end.
+file(READ "${WORK}/bm1/summary.md" md)
+if(NOT md MATCHES "^XCS on the 6-multiplexer[^\n]*Published: performance 1 at 5000 problems[^\n]*\n\n\\| problems \\| share right"
+   OR NOT md MATCHES "\n\\| 200 \\| [^\n]*\n\\| 400 \\| [^\n]*\n\\| 800 \\| [^\n]*\n\\| 1600 \\| [^\n]*\n\\| 3200 \\| [^\n]*\n\\| 4000 \\| ")
+  message(FATAL_ERROR "benchmark's summary.md is not the text and the doubling table:\n${md}")
+endif()
 file(READ "${WORK}/bm1/benchmark.svg" svg)
 if(NOT svg MATCHES "data-series=\"performance\"" OR NOT svg MATCHES "published: Wilson")
   message(FATAL_ERROR "benchmark.svg draws neither our curve nor the published point")
@@ -302,7 +308,8 @@ set(woods_args benchmark woods2 --seeds 1-3 --problems 2000 --every 200)
 expect_run(0 ARGS ${woods_args} --out "${WORK}/wd1"
            STDOUT "XCS in Woods2, N = 800, 2000 problems of at most 100 steps.*steps to food over the last 50 exploit problems \\(the optimum: 1.69\\)")
 expect_run(0 ARGS ${woods_args} --jobs 1 --out "${WORK}/wd2")
-expect_same_files("${WORK}/wd1" "${WORK}/wd2" "dqlcs benchmark woods2" curve.csv runs.csv benchmark.svg benchmark.txt)
+expect_same_files("${WORK}/wd1" "${WORK}/wd2" "dqlcs benchmark woods2" curve.csv runs.csv benchmark.svg benchmark.txt
+                  summary.md)
 file(READ "${WORK}/wd1/benchmark.svg" svg)
 if(NOT svg MATCHES "data-series=\"optimum\"" OR NOT svg MATCHES "XCS in Woods2: steps to food")
   message(FATAL_ERROR "benchmark.svg of woods2 draws no optimum line or no steps-to-food chart")
@@ -335,7 +342,7 @@ string(REPLACE "scenario = \"scenarios/" "scenario = \"${SRC}/scenarios/" exampl
 file(WRITE "${WORK}/my_experiment.toml" "${example}\n")
 expect_run(0 ARGS check "${WORK}/my_experiment.toml"
            STDOUT "ok: experiment 'learning_rate', 2 arm\\(s\\), seeds 1-300 \\(300\\), 3 claim\\(s\\), tuning seeds 1001-1100")
-foreach(x chapter6 thinker_messages three_learners)
+foreach(x chapter6 thinker_messages three_learners hierarchy rule_discovery bba_vs_q chaining gaff first_day)
   expect_run(0 ARGS check scenarios/experiments/${x}.toml STDOUT "ok: experiment '${x}'")
 endforeach()
 file(WRITE "${WORK}/bad-experiment.toml" "[experiment]\nname = \"bad\"\n[[arm]]\nlabel = \"a\"\nscenario = \"${SRC}/scenarios/thesis/approach_goal.toml\"\n[[claim]]\nid = \"c\"\nmetric = \"last20\"\narm = \"b\"\ntest = \"at_most\"\nvalue = 7\n")
@@ -347,13 +354,13 @@ endif()
 expect_run(0 ARGS report scenarios/experiments/three_learners.toml --seeds 1099-1101 --out "${WORK}/x3" --quiet
            STDOUT "claims of three_learners hold over 3 seeds \\(1099-1101\\). 2 of them are tuning seeds") # no ";": it would split the argument
 file(READ "${WORK}/x3/index.html" page)
-if(NOT page MATCHES "2 of the report's 3 seeds are also tuning seeds" OR NOT EXISTS "${WORK}/x3/data/xcs/trials.csv")
-  message(FATAL_ERROR "the experiment report does not say its seeds are tuning seeds, or lacks data/xcs/trials.csv")
+if(NOT page MATCHES "2 of the report's 3 seeds are also tuning seeds" OR NOT EXISTS "${WORK}/x3/data/monolithic_xcs/trials.csv")
+  message(FATAL_ERROR "the experiment report does not say its seeds are tuning seeds, or lacks data/monolithic_xcs/trials.csv")
 endif()
 expect_run(0 ARGS report scenarios/experiments/three_learners.toml --seeds 1099-1101 --out "${WORK}/x3-one" --quiet
            --jobs 1)
 expect_same_files("${WORK}/x3" "${WORK}/x3-one" "dqlcs report EXPERIMENT.toml" index.html verdicts.json summary.md
-                  figures/curves.svg data/comparisons.csv data/xcs/trials.csv data/qlcs/seeds.csv)
+                  figures/curves.svg data/comparisons.csv data/monolithic_xcs/trials.csv data/locate_qlcs/seeds.csv)
 # Chapter 6 as an experiment file writes the very files `dqlcs report` writes.
 expect_run(0 ARGS report --seeds 1-2 --out "${WORK}/c6-default" --quiet STDOUT "claims of chapter 6 hold over 2 seeds")
 expect_run(0 ARGS report scenarios/experiments/chapter6.toml --seeds 1-2 --out "${WORK}/c6-file" --quiet
@@ -365,6 +372,12 @@ expect_run(2 ARGS report scenarios/experiments/three_learners.toml --set learner
 
 expect_run(0 ARGS calibrate --seeds 1-2 --alpha 0.5 --gamma 0.9,0.95 --out "${WORK}/cal"
            STDOUT "best fit: alpha 0.5 gamma 0.9[5]?, residual")
+file(READ "${WORK}/cal/summary.md" md)
+if(NOT md MATCHES "\n- best fit: alpha 0.5 gamma 0.9[5]?, residual[^\n]*\n- within 10% of it: [12] of 2 points"
+   OR NOT md MATCHES "\n\\| alpha \\| gamma \\| residual \\|[^\n]*\n\\|---\\|[^\n]*\n\\| 0.5 \\| 0.9[5]? \\|[^\n]*\n\\| 0.5 \\| 0.9[5]? \\|"
+   OR NOT md MATCHES "The ten best of the 2 points.")
+  message(FATAL_ERROR "calibrate's summary.md is not the fit and the table of points:\n${md}")
+endif()
 expect_run(2 ARGS calibrate --alpha 0.5,2 STDERR "--alpha takes numbers from 0 to 1")
 
 # A group: timing analyses each robot and the bus; --vary and the single-robot commands say what they take.

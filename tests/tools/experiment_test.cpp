@@ -6,6 +6,8 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 using namespace dqlcs;
@@ -42,6 +44,9 @@ set = ["learner.alpha=0.05", "trials.count=12"]
 } // namespace
 
 TEST_CASE("experiment: every shipped experiment file compiles against its scenarios", "[tools]") {
+  std::ifstream doc(std::string(DQLCS_SOURCE_DIR) + "/docs/results.md");
+  const std::string results((std::istreambuf_iterator<char>(doc)), std::istreambuf_iterator<char>());
+  REQUIRE(!results.empty());
   std::size_t n = 0;
   for (const auto& e : std::filesystem::directory_iterator(std::string(DQLCS_SOURCE_DIR) + "/scenarios/experiments")) {
     if (e.path().extension() != ".toml") continue;
@@ -52,9 +57,13 @@ TEST_CASE("experiment: every shipped experiment file compiles against its scenar
     for (const auto& err : x.errors) FAIL(err.to_string());
     CHECK(x.ok());
     CHECK((!x.value->spec.claims.empty() || x.value->spec.judge.value == "chapter6"));
+    // Each is a section of docs/results.md, which names it.
+    CHECK(results.find("scenarios/experiments/" + e.path().filename().string()) != std::string::npos);
     ++n;
   }
-  CHECK(n == 3); // chapter6, thinker_messages, three_learners
+  CHECK(
+      n ==
+      9); // chapter6, thinker_messages, hierarchy, rule_discovery, bba_vs_q, three_learners, chaining, gaff, first_day
 }
 
 TEST_CASE("experiment: arms are named by their labels, and one last-N serves every metric", "[tools]") {

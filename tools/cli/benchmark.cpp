@@ -120,8 +120,10 @@ int benchmark(const BenchmarkArgs& a) {
         {"curve.csv", app::benchmark_csv(c)},
         {"runs.csv", runs},
         {"benchmark.svg", app::benchmark_svg(c, published, seeds.size())},
-        {"benchmark.txt", text}});
-    std::cout << fmt::format("wrote {0}/curve.csv {0}/runs.csv {0}/benchmark.svg {0}/benchmark.txt\n", a.out);
+        {"benchmark.txt", text},
+        {"summary.md", app::benchmark_markdown(c, text)}});
+    std::cout << fmt::format("wrote {0}/curve.csv {0}/runs.csv {0}/benchmark.svg {0}/benchmark.txt {0}/summary.md\n",
+                             a.out);
   }
   return kOk;
 }
@@ -158,7 +160,8 @@ Command add_benchmark(CLI::App& parent, const Invocation& /*invocation*/) {
   cmd->add_option("--published", a->published, "Published results to draw beside ours (docs/data/xcs-published.csv)")
       ->type_name("FILE");
   cmd->add_option("--jobs", a->jobs, "Threads (default: all cores); no result depends on it");
-  cmd->add_option("--out", a->out, "Write DIR/curve.csv, runs.csv, benchmark.svg and benchmark.txt")->type_name("DIR");
+  cmd->add_option("--out", a->out, "Write DIR/curve.csv, runs.csv, benchmark.svg, benchmark.txt and summary.md")
+      ->type_name("DIR");
   return {cmd, [a] { return benchmark(*a); }};
 }
 

@@ -77,9 +77,10 @@ int calibrate(const CalibrateArgs& a) {
   const auto c = dqlcs::app::calibrate(*approach, *locate, thesis, *alphas, *gammas, seeds, *st);
   std::cout << dqlcs::app::calibration_text(c);
   if (!a.out.empty()) {
-    out_dir->replace(
-        {{"calibration.csv", dqlcs::app::calibration_csv(c)}, {"residual.svg", dqlcs::app::calibration_svg(c)}});
-    std::cout << fmt::format("wrote {}/calibration.csv and {}/residual.svg\n", a.out, a.out);
+    out_dir->replace({{"calibration.csv", dqlcs::app::calibration_csv(c)},
+                      {"residual.svg", dqlcs::app::calibration_svg(c)},
+                      {"summary.md", dqlcs::app::calibration_markdown(c)}});
+    std::cout << fmt::format("wrote {0}/calibration.csv, {0}/residual.svg and {0}/summary.md\n", a.out);
   }
   return kOk;
 }
@@ -101,7 +102,9 @@ Command add_calibrate(CLI::App& parent, const Invocation& /*invocation*/) {
                   "Folder with approach_goal.toml, locate_goal.toml and thesis-tables.csv (default scenarios/thesis)")
       ->type_name("DIR");
   add_set_option(*cmd, a->sets, "Override a key in both scenarios, KEY=VALUE (repeatable)");
-  cmd->add_option("--out", a->out, "Write DIR/calibration.csv (every point) and DIR/residual.svg (heat map)")
+  cmd->add_option("--out", a->out,
+                  "Write DIR/calibration.csv (every point), DIR/residual.svg (heat map) and DIR/summary.md (the fit, "
+                  "for a document)")
       ->type_name("DIR");
   cmd->add_option("--jobs", a->jobs, "Threads (default: all cores); no result depends on it");
   cmd->add_flag("-q,--quiet", a->quiet, "No progress on stderr");

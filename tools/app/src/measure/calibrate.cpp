@@ -107,16 +107,51 @@ std::string calibration_csv(const Calibration& c) {
   return out;
 }
 
-std::string calibration_text(const Calibration& c) {
-  const CalibrationPoint& b = c.best();
-  std::string out = fmt::format(
-      "Fit of alpha and gamma to the printed Q-values of Tables 6.3 ({} visited rules) and 6.4 ({}), over {} seeds "
-      "a point; residual: root mean square of (median simulated Q - printed Q).\n\n",
-      c.rules_63, c.rules_64, c.seeds);
+namespace {
+
+/// The points, best residual first (ties in grid order).
+std::vector<const CalibrationPoint*> by_residual(const Calibration& c) {
   std::vector<const CalibrationPoint*> sorted;
   for (const auto& p : c.points) sorted.push_back(&p);
   std::stable_sort(sorted.begin(), sorted.end(),
                    [](const auto* x, const auto* y) { return x->residual < y->residual; });
+  return sorted;
+}
+
+/// The three lines after the table: the best fit, how sharp it is (the range of the points
+/// whose residual is within 10% of the best one's), and the settling times at the fit.
+std::string fit_lines(const Calibration& c, const char* bullet) {
+  const CalibrationPoint& b = c.best();
+  double a0 = b.alpha, a1 = b.alpha, g0 = b.gamma, g1 = b.gamma;
+  std::size_t near = 0;
+  for (const auto& p : c.points)
+    if (p.residual <= 1.1 * b.residual) {
+      ++near;
+      a0 = std::min(a0, p.alpha), a1 = std::max(a1, p.alpha), g0 = std::min(g0, p.gamma), g1 = std::max(g1, p.gamma);
+    }
+  std::string out = fmt::format("{}best fit: alpha {} gamma {}, residual {:.2f} (Table 6.3 {:.2f}, Table 6.4 {:.2f})\n",
+                                bullet, b.alpha, b.gamma, b.residual, b.residual_63, b.residual_64);
+  out += fmt::format("{}within 10% of it: {} of {} points, alpha {}-{}, gamma {}-{}\n", bullet, near, c.points.size(),
+                     a0, a1, g0, g1);
+  out += fmt::format("{}settling at the fit (locate, mean of each block's last 5 trials, median over seeds; Fig. 6.8: "
+                     "5, 5, 10):",
+                     bullet);
+  for (std::size_t i = 0; i < c.blocks.size(); ++i)
+    out += fmt::format("{} {} {:.1f}", i == 0 ? "" : ",", c.blocks[i], b.settled[i]);
+  return out + "\n";
+}
+
+std::string fit_heading(const Calibration& c) {
+  return fmt::format("Fit of alpha and gamma to the printed Q-values of Tables 6.3 ({} visited rules) and 6.4 ({}), "
+                     "over {} seeds a point; residual: root mean square of (median simulated Q - printed Q).",
+                     c.rules_63, c.rules_64, c.seeds);
+}
+
+} // namespace
+
+std::string calibration_text(const Calibration& c) {
+  const auto sorted = by_residual(c);
+  std::string out = fit_heading(c) + "\n\n";
   out += fmt::format("{:>6} {:>6} {:>10} {:>10} {:>10}", "alpha", "gamma", "residual", "Table 6.3", "Table 6.4");
   for (const auto& bl : c.blocks) out += fmt::format("  {:>{}}", "settled, " + bl, 9 + bl.size());
   out += '\n';
@@ -128,22 +163,25 @@ std::string calibration_text(const Calibration& c) {
       out += fmt::format("  {:>{}.1f}", p.settled[k], 9 + c.blocks[k].size());
     out += '\n';
   }
-  // How sharp: the range of the points whose residual is within 10% of the best one's.
-  double a0 = b.alpha, a1 = b.alpha, g0 = b.gamma, g1 = b.gamma;
-  std::size_t near = 0;
-  for (const auto& p : c.points)
-    if (p.residual <= 1.1 * b.residual) {
-      ++near;
-      a0 = std::min(a0, p.alpha), a1 = std::max(a1, p.alpha), g0 = std::min(g0, p.gamma), g1 = std::max(g1, p.gamma);
-    }
-  out += fmt::format("\nbest fit: alpha {} gamma {}, residual {:.2f} (Table 6.3 {:.2f}, Table 6.4 {:.2f})\n", b.alpha,
-                     b.gamma, b.residual, b.residual_63, b.residual_64);
-  out += fmt::format("within 10% of it: {} of {} points, alpha {}-{}, gamma {}-{}\n", near, c.points.size(), a0, a1, g0,
-                     g1);
-  out += "settling at the fit (locate, mean of each block's last 5 trials, median over seeds; Fig. 6.8: 5, 5, 10):";
-  for (std::size_t i = 0; i < c.blocks.size(); ++i)
-    out += fmt::format("{} {} {:.1f}", i == 0 ? "" : ",", c.blocks[i], b.settled[i]);
-  return out + "\n";
+  return out + "\n" + fit_lines(c, "");
+}
+
+std::string calibration_markdown(const Calibration& c) {
+  const auto sorted = by_residual(c);
+  std::string out =
+      fit_heading(c) + "\n\n" + fit_lines(c, "- ") + "\n| alpha | gamma | residual | Table 6.3 | Table 6.4 |";
+  for (const auto& bl : c.blocks) out += " settled, " + bl + " |";
+  out += "\n|---|---|---|---|---|";
+  for (std::size_t k = 0; k < c.blocks.size(); ++k) out += "---|";
+  out += '\n';
+  for (std::size_t i = 0; i < std::min<std::size_t>(10, sorted.size()); ++i) {
+    const auto& p = *sorted[i];
+    out += fmt::format("| {} | {} | {:.2f} | {:.2f} | {:.2f} |", p.alpha, p.gamma, p.residual, p.residual_63,
+                       p.residual_64);
+    for (const double s : p.settled) out += fmt::format(" {:.1f} |", s);
+    out += '\n';
+  }
+  return out + fmt::format("\nThe ten best of the {} points.\n", c.points.size());
 }
 
 std::string calibration_svg(const Calibration& c) {

@@ -95,6 +95,28 @@ std::string benchmark_csv(const BenchmarkCurve& c) {
   return out;
 }
 
+std::string benchmark_markdown(const BenchmarkCurve& c, const std::string& text) {
+  std::string out = text;
+  while (!out.empty() && out.back() == '\n') out.pop_back();
+  for (auto& ch : out)
+    if (ch == '\n') ch = ' '; // one paragraph
+  const bool woods = c.optimum > 0.0;
+  out += fmt::format("\n\n| problems | {} | macroclassifiers |\n|---|---|---|\n",
+                     woods ? "steps to food, last 50 exploit problems" : "share right, last 50 exploit problems");
+  const char* number = woods ? "{:.2f}" : "{:.3f}";
+  double next = c.problems.empty() ? 0.0 : c.problems.front(); // the rows: every doubling of the first sample
+  for (std::size_t k = 0; k < c.problems.size(); ++k) {
+    if (c.problems[k] < next && k + 1 != c.problems.size()) continue;
+    while (next <= c.problems[k]) next *= 2.0;
+    const auto& p = c.performance[k];
+    const auto& m = c.macroclassifiers[k];
+    out += fmt::format("| {:.0f} | {} [{}-{}] | {:.0f} [{:.0f}-{:.0f}] |\n", c.problems[k],
+                       fmt::format(fmt::runtime(number), p.median), fmt::format(fmt::runtime(number), p.q1),
+                       fmt::format(fmt::runtime(number), p.q3), m.median, m.q1, m.q3);
+  }
+  return out + "\nMedian [IQR] over seeds (type 7).\n";
+}
+
 std::string benchmark_svg(const BenchmarkCurve& c, const std::vector<PublishedPoint>& published, std::size_t seeds) {
   Series ours{fmt::format("ours, {} seeds", seeds), {}, "#1f77b4"}; // the median, its IQR as the band
   ours.id = "performance";

@@ -42,6 +42,9 @@ Calibration calibrate(const dsl::ScenarioModel& approach, const dsl::ScenarioMod
 /// times, as text; every point as csv (alpha,gamma,residual,residual_6.3,residual_6.4,settled_<block>...).
 std::string calibration_text(const Calibration& c);
 std::string calibration_csv(const Calibration& c);
+/// summary.md, for a document (tools/regen-results.py): the fit, how sharp it is and the
+/// settling times at it, then the ten best points, as Markdown.
+std::string calibration_markdown(const Calibration& c);
 /// The residual over the grid as a heat map, the best point marked.
 std::string calibration_svg(const Calibration& c);
 

@@ -46,6 +46,10 @@ BenchmarkCurve benchmark_over_seeds(std::string benchmark, const std::vector<std
 
 /// curve.csv: problem, the performance's median, q1, q3, the macroclassifiers' median, q1, q3.
 std::string benchmark_csv(const BenchmarkCurve& c);
+/// summary.md, for a document (tools/regen-results.py): `text` (benchmark.txt) as a paragraph,
+/// then the curve's median [IQR] and macroclassifiers at every doubling of the first sample's
+/// problems and at the last sample, as a Markdown table.
+std::string benchmark_markdown(const BenchmarkCurve& c, const std::string& text);
 /// The median performance with its IQR band and the published points of its benchmark, over
 /// the macroclassifiers' median curve (a second chart).
 std::string benchmark_svg(const BenchmarkCurve& c, const std::vector<PublishedPoint>& published, std::size_t seeds);
