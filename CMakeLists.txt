@@ -24,6 +24,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED) # every JSON file written and read (Debian: nlohmann-json3-dev)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto) # SHA-256 (libcrypto's EVP interface; Debian: libssl-dev)
 
 option(DQLCS_WERROR "Treat warnings in dqlcs's own code as errors" ON)

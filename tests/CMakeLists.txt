@@ -43,6 +43,7 @@ add_executable(dqlcs_tests
   tools/path_test.cpp
   tools/dol_test.cpp
   tools/sweep_test.cpp
+  tools/json_test.cpp
   tools/shard_test.cpp
   tools/report_test.cpp
   tools/checkpoint_test.cpp
@@ -89,6 +90,10 @@ add_test(NAME report.experiment_verdicts_recompute
   COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/experiment-recompute.py $<TARGET_FILE:dqlcs>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/experiment-recompute)
 
+# Every JSON file and stream dqlcs writes, for every shipped scenario, parses strictly (#33).
+add_test(NAME json.every_output_parses_strictly
+  COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/json-strict.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/json-strict)
 # docs/results.md's generated blocks: tests/golden/results-small.md at three seeds, byte for byte.
 add_test(NAME docs.results_blocks_regenerate
   COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/results-regenerate.py $<TARGET_FILE:dqlcs>

@@ -100,7 +100,7 @@ TEST_CASE("report: one verdict per claim of chapter 6, each with its words, valu
     CHECK(ids.count(id) == 1);
   const test::Json doc = test::JsonParser(file(r, "verdicts.json")).parse();
   CHECK(doc.at("verdicts").array().size() == r.verdicts.size());
-  for (const auto& v : doc.at("verdicts").array()) CHECK(std::holds_alternative<bool>(v.at("holds").v));
+  for (const auto& v : doc.at("verdicts").array()) CHECK(v.at("holds").is_bool());
 }
 
 TEST_CASE("report: verdicts recompute from the data files the report writes", "[tools]") {

@@ -210,7 +210,7 @@ TEST_CASE("sweep: a criterion never reached is an empty CSV field and JSON null,
   const test::Json doc = test::JsonParser(files[2].second).parse();
   const auto& c = doc.at("metrics").at("run.criterion_trials");
   CHECK(c.at("never").num() == 2);
-  CHECK(std::holds_alternative<std::nullptr_t>(c.at("median").v));
+  CHECK(c.at("median").is_null());
   CHECK(app::format_sweep(s, st, app::Format::text).find("never [never-never]") != std::string::npos);
 }
 

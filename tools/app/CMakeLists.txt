@@ -8,6 +8,7 @@
 #   measure  - many seeds: sweeps, shards, metrics, comparisons, the chapter-6 report, calibration
 add_library(dqlcs_app
   src/output/text.cpp
+  src/output/json.cpp
   src/output/sha256.cpp
   src/output/output_dir.cpp
   src/output/provenance.cpp
@@ -47,5 +48,6 @@ target_include_directories(dqlcs_app PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${DQLCS_GENERATED_INCLUDE}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# fmt is public: header-inline writers (output/records.hpp) format with it.
-target_link_libraries(dqlcs_app PUBLIC dqlcs::dsl fmt::fmt Threads::Threads PRIVATE OpenSSL::Crypto $<BUILD_INTERFACE:dqlcs_warnings> $<BUILD_INTERFACE:dqlcs_determinism>)
+# fmt is public: header-inline writers (output/records.hpp) format with it; nlohmann_json is public:
+# the JSON writers' interfaces pass its values (output/json.hpp).
+target_link_libraries(dqlcs_app PUBLIC dqlcs::dsl fmt::fmt nlohmann_json::nlohmann_json Threads::Threads PRIVATE OpenSSL::Crypto $<BUILD_INTERFACE:dqlcs_warnings> $<BUILD_INTERFACE:dqlcs_determinism>)

@@ -3,6 +3,7 @@
 #include "dqlcs/app/measure/aliasing.hpp"
 
 #include "dqlcs/app/figures/charts.hpp"
+#include "dqlcs/app/output/json.hpp"
 #include "dqlcs/app/output/text.hpp"
 #include "dqlcs/app/timing/cycle_timing.hpp"
 
@@ -151,27 +152,28 @@ std::string format_comparison(const Comparison& c, Format f) {
     return out;
   }
   if (f == Format::json) {
-    out = fmt::format("{{\"format\": \"dqlcs-compare/1\", \"metric\": {}, \"meaning\": {}, \"higher_is_better\": {}, "
-                      "\"seeds\": {}, \"seed_count\": {},\n \"scenarios\": [",
-                      json_string(c.metric), json_string(c.meaning), c.higher_is_better, json_string(c.seeds_text),
-                      c.seeds);
-    for (std::size_t i = 0; i < c.scenarios.size(); ++i) {
-      const Summary s = summarize(applicable(c.scenarios[i].values));
-      out += fmt::format("{}\n  {{\"name\": {}, \"median\": {}, \"q1\": {}, \"q3\": {}}}", i == 0 ? "" : ",",
-                         json_string(c.scenarios[i].name), json_number(s.median), json_number(s.q1), json_number(s.q3));
+    Json j = {{"format", "dqlcs-compare/1"}, {"metric", c.metric},
+              {"meaning", c.meaning},        {"higher_is_better", c.higher_is_better},
+              {"seeds", c.seeds_text},       {"seed_count", c.seeds},
+              {"scenarios", Json::array()},  {"pairs", Json::array()}};
+    for (const auto& sc : c.scenarios) {
+      const Summary s = summarize(applicable(sc.values));
+      j["scenarios"].push_back(
+          {{"name", sc.name}, {"median", json_number(s.median)}, {"q1", json_number(s.q1)}, {"q3", json_number(s.q3)}});
     }
-    out += "],\n \"pairs\": [";
-    for (std::size_t k = 0; k < c.pairs.size(); ++k) {
-      const auto& p = c.pairs[k];
-      out +=
-          fmt::format("{}\n  {{\"a\": {}, \"b\": {}, \"u\": {}, \"p\": {}, \"exact\": {}, \"z\": {}, \"a12\": {}, "
-                      "\"magnitude\": \"{}\", \"median_difference\": {}, \"difference_ci\": [{}, {}], \"better\": {}}}",
-                      k == 0 ? "" : ",", json_string(c.scenarios[p.a].name), json_string(c.scenarios[p.b].name),
-                      p.test.u, p.test.p, p.test.exact, p.test.z, p.test.a12, a12_magnitude(p.test.a12),
-                      json_number(p.median_difference), json_number(p.difference_ci.lo),
-                      json_number(p.difference_ci.hi), p.better.empty() ? "null" : json_string(p.better));
-    }
-    return out + "]}\n";
+    for (const auto& p : c.pairs)
+      j["pairs"].push_back({{"a", c.scenarios[p.a].name},
+                            {"b", c.scenarios[p.b].name},
+                            {"u", json_number(p.test.u)},
+                            {"p", json_number(p.test.p)},
+                            {"exact", p.test.exact},
+                            {"z", json_number(p.test.z)},
+                            {"a12", json_number(p.test.a12)},
+                            {"magnitude", a12_magnitude(p.test.a12)},
+                            {"median_difference", json_number(p.median_difference)},
+                            {"difference_ci", {json_number(p.difference_ci.lo), json_number(p.difference_ci.hi)}},
+                            {"better", p.better.empty() ? Json(nullptr) : Json(p.better)}});
+    return json_text(j, 1, {"scenarios", "pairs"}); // a scenario, a pair a line
   }
   out = fmt::format("Metric {}: {}; {} is better. Over {} seeds ({}).\n\n", c.metric, c.meaning,
                     c.higher_is_better ? "higher" : "lower", c.seeds, c.seeds_text);

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <set>
 
 namespace dqlcs::app {
@@ -188,11 +189,7 @@ Verdict judge_claim(const dsl::ClaimSpec& c, const Experiment& x, const std::vec
     const bool lower = c.test.value == dsl::ClaimTest::lower;
     v.measured = fmt::format("{}: {} {}, {} {} ({})", c.metric.value, a.model.name, summary_text(sa, 2), b.model.name,
                              summary_text(sb, 2), cmp.meaning);
-    v.measured_json = fmt::format(
-        "{{\"metric\": {}, \"{}\": {}, \"{}\": {}, \"u\": {}, \"p\": {}, \"a12\": {}, \"median_difference_ci\": [{}, "
-        "{}]}}",
-        json_string(c.metric.value), "a", summary_json(sa), "b", summary_json(sb), p.test.u, p.test.p, p.test.a12,
-        json_number(p.difference_ci.lo), json_number(p.difference_ci.hi));
+    v.measured_json = pair_json(c.metric.value, "a", sa, "b", sb, p.test, p.difference_ci);
     v.statistic = mann_whitney_text(p.test, a.model.name, b.model.name);
     v.rule = fmt::format("holds when {}'s values tend {} than {}'s (A12 {} 0.5) with p < {:g}", a.model.name,
                          lower ? "lower" : "higher", b.model.name, lower ? "<" : ">", c.p_level);
@@ -205,7 +202,7 @@ Verdict judge_claim(const dsl::ClaimSpec& c, const Experiment& x, const std::vec
   const double value = *c.value;
   v.measured =
       fmt::format("{}: {} {} over {} seeds ({})", c.metric.value, a.model.name, summary_text(s, 2), s.n, cmp.meaning);
-  std::string extra;
+  std::optional<Interval> median_ci;
   switch (c.test.value) {
   case dsl::ClaimTest::at_least:
   case dsl::ClaimTest::at_most: {
@@ -227,13 +224,13 @@ Verdict judge_claim(const dsl::ClaimSpec& c, const Experiment& x, const std::vec
                                 resamples, metric_text(ci.lo), metric_text(ci.hi));
       v.rule = fmt::format("holds when {:g} lies inside the interval", value);
       v.holds = ci.lo <= value && value <= ci.hi;
-      extra = fmt::format(", \"median_ci\": [{}, {}]", json_number(ci.lo), json_number(ci.hi));
+      median_ci = ci;
     }
     break;
   default: break;
   }
-  v.measured_json = fmt::format("{{\"metric\": {}, \"a\": {}, \"value\": {}{}}}", json_string(c.metric.value),
-                                summary_json(s), json_number(value), extra);
+  v.measured_json = {{"metric", c.metric.value}, {"a", summary_json(s)}, {"value", json_number(value)}};
+  if (median_ci) v.measured_json["median_ci"] = {json_number(median_ci->lo), json_number(median_ci->hi)};
   return v;
 }
 
@@ -262,12 +259,12 @@ ExperimentReport run_experiment(const Experiment& x, const ExperimentSettings& s
   files.emplace_back(
       "verdicts.json",
       verdicts_json(rep.verdicts,
-                    fmt::format("\"experiment\": {},\n  \"file\": {},\n  \"seeds\": {},\n  \"seed_count\": {},\n  "
-                                "\"tuning_seeds\": {},\n  \"seeds_also_tuning\": {},\n  ",
-                                json_string(x.spec.name.value), json_string(x.spec.file), json_string(x.seeds_text),
-                                x.seeds.size(),
-                                x.tuning_seeds.empty() ? "null" : json_string(x.spec.tuning_seeds.value),
-                                rep.tuning_overlap.size())));
+                    {{"experiment", x.spec.name.value},
+                     {"file", x.spec.file},
+                     {"seeds", x.seeds_text},
+                     {"seed_count", x.seeds.size()},
+                     {"tuning_seeds", x.tuning_seeds.empty() ? Json(nullptr) : Json(x.spec.tuning_seeds.value)},
+                     {"seeds_also_tuning", rep.tuning_overlap.size()}}));
   files.emplace_back("data/verdicts.csv", verdicts_csv(rep.verdicts));
   files.emplace_back("data/comparisons.csv", comparisons_csv(rep.comparisons));
   for (const auto& s : rep.sweeps)

@@ -167,12 +167,13 @@ std::string first_session_name(const ScenarioSweep& s) { return s.model.plan.ses
 struct ShareList {
   std::string separator;
   double at_least = 0.95;
-  std::string text = {}, json = {};
+  std::string text = {};
+  Json json = Json::object();
   bool all = true;
   void add(const std::string& label, double share) {
     all = all && share >= at_least;
     text += fmt::format("{}{}: {}", text.empty() ? "" : separator, label, pct(share));
-    json += fmt::format("{}{}: {}", json.empty() ? "" : ", ", json_string(label), json_number(share));
+    json[label] = json_number(share);
   }
 };
 
@@ -196,7 +197,7 @@ struct Judge {
          "however, the system appears to be settling",
          fmt::format("mean cycles of trials 1-10: {}; of trials {}-{} (the ten before the last 15): {}",
                      summary_text(a), n - 24, n - 15, summary_text(b)),
-         fmt::format("{{\"trials_1_10\": {}, \"before_last_15\": {}}}", summary_json(a), summary_json(b)),
+         Json{{"trials_1_10", summary_json(a)}, {"before_last_15", summary_json(b)}},
          mann_whitney_text(t, "trials 1-10", "the ten trials before the last 15"),
          "holds unless trials 1-10 take significantly more cycles (p < 0.05) than the ten trials before the last 15",
          !improved});
@@ -210,8 +211,7 @@ struct Judge {
          "that several actions were never tried",
          fmt::format("actions never tried in a visited condition, per seed: {}; seeds with at least one: {}",
                      summary_text(summarize(untried)), pct(share)),
-         fmt::format("{{\"per_seed\": {}, \"share_of_seeds\": {}}}", summary_json(summarize(untried)),
-                     json_number(share)),
+         Json{{"per_seed", summary_json(summarize(untried))}, {"share_of_seeds", json_number(share)}},
          "count over the final rule base of each seed",
          "holds when more than half the seeds leave an action untried in a visited condition", share > 0.5});
   }
@@ -234,8 +234,7 @@ struct Judge {
          "Even in those trials where the robot did reach the goal, more than 25 time steps were always necessary",
          fmt::format("goal trials among trials 1-20, pooled over seeds: {:.0f}; of them taking more than 25 cycles: {}",
                      goals, std::isnan(share) ? "-" : pct(share)),
-         fmt::format("{{\"goal_trials\": {}, \"over_25\": {}, \"share\": {}}}", json_number(goals), json_number(slow),
-                     json_number(share)),
+         Json{{"goal_trials", json_number(goals)}, {"over_25", json_number(slow)}, {"share", json_number(share)}},
          "pooled share", "'always': holds when at least 95% of those goal trials take more than 25 cycles",
          !std::isnan(share) && share >= 0.95});
     const auto early = applicable(column(s, "probe.trials1-20.mean"));
@@ -247,8 +246,7 @@ struct Judge {
          "there was some marginal improvement shown by this system",
          fmt::format("mean cycles of trials 1-20: {}; of the last 20: {}; the median falls by {}", summary_text(a),
                      summary_text(b), pct(gain)),
-         fmt::format("{{\"first_20\": {}, \"last_20\": {}, \"relative_gain\": {}}}", summary_json(a), summary_json(b),
-                     json_number(gain)),
+         Json{{"first_20", summary_json(a)}, {"last_20", summary_json(b)}, {"relative_gain", json_number(gain)}},
          mann_whitney_text(t, "trials 1-20", "the last 20 trials"),
          "'marginal': holds when the last 20 take significantly fewer cycles (p < 0.05) and the median falls by less "
          "than 25%",
@@ -260,8 +258,8 @@ struct Judge {
          "Throughout the remainder of the experiment, the robot was able to find the goal more often",
          fmt::format("goal rate of trials 1-20: {}; of trials 21-80: {}", summary_text(summarize(rate_early), 2),
                      summary_text(summarize(rate_late), 2)),
-         fmt::format("{{\"trials_1_20\": {}, \"trials_21_80\": {}}}", summary_json(summarize(rate_early)),
-                     summary_json(summarize(rate_late))),
+         Json{{"trials_1_20", summary_json(summarize(rate_early))},
+              {"trials_21_80", summary_json(summarize(rate_late))}},
          mann_whitney_text(rt, "trials 21-80", "trials 1-20"),
          "holds when the later trials' goal rate is significantly higher (p < 0.05)", rt.p < 0.05 && rt.a12 > 0.5});
   }
@@ -276,8 +274,7 @@ struct Judge {
          "Trial #17",
          fmt::format("cycles of trial 1: {}; of trial 17: {}", summary_text(summarize(t1)),
                      summary_text(summarize(t17))),
-         fmt::format("{{\"trial_1\": {}, \"trial_17\": {}}}", summary_json(summarize(t1)),
-                     summary_json(summarize(t17))),
+         Json{{"trial_1", summary_json(summarize(t1))}, {"trial_17", summary_json(summarize(t17))}},
          mann_whitney_text(t, "trial 17", "trial 1"), "holds when trial 17 takes significantly fewer cycles (p < 0.05)",
          t.p < 0.05 && t.a12 < 0.5});
     const auto rev = column(s, "probe.trial1.reversals");
@@ -288,7 +285,7 @@ struct Judge {
          "The robot was actually backing up during several of the time steps of Trial 1",
          fmt::format("'reverse slow' chosen in trial 1: {} times per seed; seeds that reverse at least once: {}",
                      summary_text(summarize(rev)), pct(share)),
-         fmt::format("{{\"per_seed\": {}, \"share_of_seeds\": {}}}", summary_json(summarize(rev)), json_number(share)),
+         Json{{"per_seed", summary_json(summarize(rev))}, {"share_of_seeds", json_number(share)}},
          "count of the learner's choices in trial 1", "holds when more than half the seeds reverse in trial 1",
          share > 0.5});
     {
@@ -301,7 +298,7 @@ struct Judge {
            "the robot was physically unable to be 0 units away from the goal (condition 000). Therefore, we may "
            "disregard classifiers 1-4. Classifiers 5-8 are the rules for the goal state ... no action was ever taken "
            "from this state",
-           "seeds in which each of rules 1-8 was never chosen: " + never.text, "{" + never.json + "}",
+           "seeds in which each of rules 1-8 was never chosen: " + never.text, never.json,
            "visits in each seed's final rule base",
            "holds when each of rules 1-8 is never chosen in at least 95% of seeds", never.all});
     }
@@ -313,10 +310,12 @@ struct Judge {
     const ModuleOverSeeds& mod = s.rules.front();
     const auto bits = s.model.arch.modules[mod.module].output_bits;
     const double n = static_cast<double>(s.seeds.size());
-    std::string text, json;
+    std::string text;
+    Json json = Json::object();
     bool all_modal = true;
     std::size_t inside = 0, ranges = 0;
-    std::string q_text, q_json;
+    std::string q_text;
+    Json q_json = Json::array();
     for (const ThesisRule& r : thesis) {
       if (r.table != "6.3") continue;
       const auto range = static_cast<std::uint32_t>(std::stoul(r.condition, nullptr, 2));
@@ -332,21 +331,22 @@ struct Judge {
       const bool modal = modal_best(mod, r.condition) == *idx;
       all_modal = all_modal && modal;
       text += fmt::format("{}range {}: {}", text.empty() ? "" : "; ", range, pct(static_cast<double>(c.best) / n));
-      json +=
-          fmt::format("{}\"{}\": {}", json.empty() ? "" : ", ", range, json_number(static_cast<double>(c.best) / n));
+      json[std::to_string(range)] = json_number(static_cast<double>(c.best) / n);
       const bool in = c.q1.value() <= r.q && r.q <= c.q3.value();
       inside += in;
       ++ranges;
       q_text += fmt::format("{}range {}: thesis {:.2f}, ours {:.1f} [{:.1f}-{:.1f}]", q_text.empty() ? "" : "; ", range,
                             r.q, c.q_median.value(), c.q1.value(), c.q3.value());
-      q_json +=
-          fmt::format("{}{{\"range\": {}, \"thesis\": {}, \"median\": {}, \"q1\": {}, \"q3\": {}, \"inside_iqr\": {}}}",
-                      q_json.empty() ? "" : ", ", range, json_number(r.q), json_number(c.q_median.value()),
-                      json_number(c.q1.value()), json_number(c.q3.value()), in);
+      q_json.push_back({{"range", range},
+                        {"thesis", json_number(r.q)},
+                        {"median", json_number(c.q_median.value())},
+                        {"q1", json_number(c.q1.value())},
+                        {"q3", json_number(c.q3.value())},
+                        {"inside_iqr", in}});
     }
     add({"approach.forward_fast_best_at_ranges_2_to_7", "Approach", "§6.3.1, Table 6.3",
          "for each input state the system learned that the best action was the \"move forward fast\" action",
-         "seeds in which the thesis's best rule (forward fast) is the best of its range: " + text, "{" + json + "}",
+         "seeds in which the thesis's best rule (forward fast) is the best of its range: " + text, json,
          "share of seeds, from each seed's final rule base (best = lowest Q of the condition, first on ties)",
          "holds when, at every range 2-7, the thesis's best rule is the most frequent best rule over seeds",
          all_modal && ranges == 6});
@@ -355,7 +355,7 @@ struct Judge {
          fmt::format(
              "best-rule Q, median [IQR] over seeds (P2 estimates): {}; thesis value inside our IQR at {} of {} ranges",
              q_text, inside, ranges),
-         "[" + q_json + "]", "the thesis's printed value against the quartiles over seeds",
+         q_json, "the thesis's printed value against the quartiles over seeds",
          "holds when the thesis's value lies within the IQR over seeds at every range",
          ranges == 6 && inside == ranges});
   }
@@ -387,9 +387,7 @@ struct Judge {
       add({"locate.settles." + id, "Locate", "§6.2.2.2, Fig. 6.8", b.words,
            fmt::format("mean cycles of the last 5 trials of the '{}' block: {} (thesis: {:.0f})", b.block,
                        summary_text(v), b.thesis),
-           fmt::format("{{\"n\": {}, \"median\": {}, \"q1\": {}, \"q3\": {}, \"median_ci\": [{}, {}]}}", v.n,
-                       json_number(v.median), json_number(v.q1), json_number(v.q3), json_number(ci.lo),
-                       json_number(ci.hi)),
+           with_median_ci(summary_json(v), ci),
            fmt::format("median over seeds; its 95% bootstrap interval [{:.2f}, {:.2f}] (2000 resamples)", ci.lo, ci.hi),
            fmt::format("'about': holds when the median is within 30% of the thesis's value ({:.1f}-{:.1f}), the "
                        "tolerance declared for chapter 6's 'about': the thesis reads each value off one run's plot, "
@@ -408,19 +406,19 @@ struct Judge {
       const auto idx = classifier_of(mod, best->condition, best->action, bits);
       if (!idx) continue;
       const std::size_t modal = modal_best(mod, cond);
-      std::string shares, json;
+      std::string shares;
+      Json json = Json::object();
       for (std::size_t i = 0; i < mod.layout.size(); ++i)
         if (mod.layout[i].condition.to_string() == cond) {
           const std::string label = s.model.arch.modules[mod.module].actions->label(mod.layout[i].action);
           shares += fmt::format("{}{} {}", shares.empty() ? "" : ", ", label,
                                 pct(static_cast<double>(mod.classifiers[i].best) / n));
-          json += fmt::format("{}{}: {}", json.empty() ? "" : ", ", json_string(label),
-                              json_number(static_cast<double>(mod.classifiers[i].best) / n));
+          json[label] = json_number(static_cast<double>(mod.classifiers[i].best) / n);
         }
       add({fmt::format("locate.best_rule.{}", cond), "Locate", "§6.3.2, Table 6.4",
            fmt::format("best rule for {}: \"{}\" (rule {}, Q {:.2f}, the lowest of its condition in Table 6.4)", cond,
                        best->interpretation, best->classifier, best->q),
-           "seeds in which each action is the best of the condition: " + shares, "{" + json + "}",
+           "seeds in which each action is the best of the condition: " + shares, json,
            "share of seeds, from each seed's final rule base",
            "holds when the thesis's best rule is the most frequent best rule", modal == *idx});
     }
@@ -435,7 +433,7 @@ struct Judge {
          "The inputs of 101 and 111 ... fall into this category ... because an input of 010 signified that the goal "
          "had been "
          "reached, none of the rules with this condition (rules 9-12) were ever used",
-         "seeds in which no rule of the condition was ever used: " + unused.text, "{" + unused.json + "}",
+         "seeds in which no rule of the condition was ever used: " + unused.text, unused.json,
          "visits of the condition's rules in each seed's final rule base",
          "holds when, for each of the three conditions, at least 95% of seeds never use it", unused.all});
     {
@@ -447,7 +445,7 @@ struct Judge {
            "for the input condition 011 ... the rule with the lowest Q-value (rule 13) has a Q-value of zero, "
            "indicating that it was never tested by the system",
            fmt::format("seeds in which 011's best rule (its lowest Q) was never chosen: {}", pct(share)),
-           fmt::format("{{\"share_of_seeds\": {}}}", json_number(share)), "each seed's final rule base",
+           Json{{"share_of_seeds", json_number(share)}}, "each seed's final rule base",
            "holds when 011's best rule was never chosen in more than half the seeds", share > 0.5});
     }
     // The plateaus' level in each seed (the mean Q of classifiers 5-8 and 17-20), judged by its level and its
@@ -480,11 +478,7 @@ struct Judge {
       add({id, "Architectures", source, words,
            fmt::format("{}: {} {}, {} {} ({})", c.metric, A.name, summary_text(summarize(A.values), 2), B.name,
                        summary_text(summarize(B.values), 2), c.meaning),
-           fmt::format("{{\"metric\": {}, {}: {}, {}: {}, \"u\": {}, \"p\": {}, \"a12\": {}, \"median_difference_ci\": "
-                       "[{}, {}]}}",
-                       json_string(c.metric), json_string(A.name), summary_json(summarize(A.values)),
-                       json_string(B.name), summary_json(summarize(B.values)), p->test.u, p->test.p, p->test.a12,
-                       json_number(p->difference_ci.lo), json_number(p->difference_ci.hi)),
+           pair_json(c.metric, A.name, summarize(A.values), B.name, summarize(B.values), p->test, p->difference_ci),
            mann_whitney_text(p->test, A.name.c_str(), B.name.c_str()),
            fmt::format("holds when {} is significantly better (p < 0.05)", winner), p->better == winner});
     };
@@ -669,9 +663,8 @@ std::optional<Report> chapter6_report(std::vector<dsl::ScenarioModel> models, co
   auto& files = rep.files;
   std::size_t holding = 0;
   for (const Verdict& v : rep.verdicts) holding += v.holds;
-  const std::string verdicts = verdicts_json(rep.verdicts,
-                                             fmt::format("\"seeds\": {},\n  \"seed_count\": {},\n  ",
-                                                         json_string(settings.seeds_text), settings.seeds.size()));
+  const std::string verdicts =
+      verdicts_json(rep.verdicts, {{"seeds", settings.seeds_text}, {"seed_count", settings.seeds.size()}});
   const std::string verdicts_table = verdicts_csv(rep.verdicts);
   files.emplace_back("verdicts.json", verdicts);
   files.emplace_back("data/verdicts.csv", verdicts_table);

@@ -4,6 +4,7 @@
 
 #include "dqlcs/app/measure/threads.hpp"
 
+#include "dqlcs/app/output/json.hpp"
 #include "dqlcs/app/output/provenance.hpp"
 #include "dqlcs/app/output/sha256.hpp"
 #include "dqlcs/app/output/text.hpp"
@@ -106,11 +107,14 @@ ColumnSummary column_summary(const std::vector<double>& values) {
   return c;
 }
 
-std::string column_json(const std::string& name, const std::vector<double>& values) {
+Json column_json(const std::vector<double>& values) {
   const ColumnSummary c = column_summary(values);
-  return fmt::format("{}: {{\"n\": {}, \"never\": {}, \"median\": {}, \"q1\": {}, \"q3\": {}, \"mean\": {}}}",
-                     json_string(name), c.n, c.never, json_number(c.s.median), json_number(c.s.q1), json_number(c.s.q3),
-                     c.n > c.never ? json_number(c.s.mean) : "null");
+  return {{"n", c.n},
+          {"never", c.never},
+          {"median", json_number(c.s.median)},
+          {"q1", json_number(c.s.q1)},
+          {"q3", json_number(c.s.q3)},
+          {"mean", c.n > c.never ? json_number(c.s.mean) : Json(nullptr)}};
 }
 
 } // namespace
@@ -398,54 +402,41 @@ std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s
   std::ostringstream seeds;
   if (with_seeds) write_seeds_csv(seeds, s);
   // sweep.json: the aggregates and how they were made.
-  std::string overrides;
-  for (const auto& o : settings.overrides)
-    overrides += fmt::format("{}{}", overrides.empty() ? "" : ", ", json_string(o.key + "=" + o.value));
-  std::string includes;
-  for (const auto& [path, hash] : s.include_sha256)
-    includes += fmt::format("{}{{\"file\": {}, \"sha256\": {}}}", includes.empty() ? "" : ", ", json_string(path),
-                            json_string(hash));
-  std::string metrics;
-  for (std::size_t c = 0; c < s.columns.names.size(); ++c)
-    metrics += fmt::format("{}    {}", c == 0 ? "" : ",\n",
-                           column_json(s.columns.names[c], column_values(s, static_cast<int>(c))));
-  std::string sessions;
+  Json j = {{"format", "dqlcs-sweep/2"},
+            {"tool", kToolVersion},
+            {"scenario", m.name},
+            {"file", m.file},
+            {"sha256", s.sha256},
+            {"includes", Json::array()},
+            {"overrides", overrides_json(settings.overrides)},
+            {"seeds", compact_seeds(s.seeds)},
+            {"seed_count", s.seeds.size()},
+            {"trials", m.plan.trials()},
+            {"sessions", Json::array()},
+            {"settings",
+             {{"last", settings.metrics.last},
+              {"criterion", json_number(settings.metrics.criterion)},
+              {"window", settings.metrics.window},
+              {"settle", settings.metrics.settle},
+              {"bootstrap_resamples", settings.bootstrap}}},
+            {"better", "fewer cycles, except goal_rate (higher)"},
+            {"metrics", Json::object()},
+            {"curve_columns", {"trial", "median", "q1", "q3", "mean", "goal_rate"}},
+            {"curve", Json::array()}};
+  for (const auto& [path, hash] : s.include_sha256) j["includes"].push_back({{"file", path}, {"sha256", hash}});
   for (std::uint32_t k = 0; k < m.plan.sessions.size(); ++k) {
     const auto [first, last] = m.plan.span(k);
-    sessions += fmt::format("{}{{\"name\": {}, \"first\": {}, \"last\": {}}}", k == 0 ? "" : ", ",
-                            json_string(m.plan.sessions[k].name), first, last);
+    j["sessions"].push_back({{"name", m.plan.sessions[k].name}, {"first", first}, {"last", last}});
   }
-  std::string curve_json;
+  for (std::size_t c = 0; c < s.columns.names.size(); ++c)
+    j["metrics"][s.columns.names[c]] = column_json(column_values(s, static_cast<int>(c)));
   for (std::size_t t = 0; t < s.curve.size(); ++t) {
     const CurvePoint& p = s.curve[t];
-    curve_json +=
-        fmt::format("{}[{}, {}, {}, {}, {}, {}]", t == 0 ? "" : ", ", t + 1, p.cycles.quantile(0.5),
-                    p.cycles.quantile(0.25), p.cycles.quantile(0.75), p.cycles.mean(), static_cast<double>(p.goal) / n);
+    j["curve"].push_back({t + 1, json_number(p.cycles.quantile(0.5)), json_number(p.cycles.quantile(0.25)),
+                          json_number(p.cycles.quantile(0.75)), json_number(p.cycles.mean()),
+                          json_number(static_cast<double>(p.goal) / n)});
   }
-  std::string sweep_json =
-      fmt::format("{{\n"
-                  "  \"format\": \"dqlcs-sweep/2\",\n"
-                  "  \"tool\": {},\n"
-                  "  \"scenario\": {},\n"
-                  "  \"file\": {},\n"
-                  "  \"sha256\": {},\n"
-                  "  \"includes\": [{}],\n"
-                  "  \"overrides\": [{}],\n"
-                  "  \"seeds\": {},\n"
-                  "  \"seed_count\": {},\n"
-                  "  \"trials\": {},\n"
-                  "  \"sessions\": [{}],\n"
-                  "  \"settings\": {{\"last\": {}, \"criterion\": {}, \"window\": {}, \"settle\": {}, "
-                  "\"bootstrap_resamples\": {}}},\n"
-                  "  \"better\": \"fewer cycles, except goal_rate (higher)\",\n"
-                  "  \"metrics\": {{\n{}\n  }},\n"
-                  "  \"curve_columns\": [\"trial\", \"median\", \"q1\", \"q3\", \"mean\", \"goal_rate\"],\n"
-                  "  \"curve\": [{}]\n"
-                  "}}\n",
-                  json_string(kToolVersion), json_string(m.name), json_string(m.file), json_string(s.sha256), includes,
-                  overrides, json_string(compact_seeds(s.seeds)), s.seeds.size(), m.plan.trials(), sessions,
-                  settings.metrics.last, json_number(settings.metrics.criterion), settings.metrics.window,
-                  settings.metrics.settle, settings.bootstrap, metrics, curve_json);
+  const std::string sweep_json = json_text(j, 1, {"metrics"}); // a metric a line
   // trials.csv: the long-form table (whole only when asked for, like seeds.csv).
   std::ostringstream trials;
   if (with_seeds && settings.long_trials) {
@@ -512,13 +503,9 @@ std::string format_sweep(const std::vector<ScenarioSweep>& rows, const SweepSett
     return out;
   }
   if (f == Format::json) {
-    out = "[\n";
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      std::string file = files_of(rows[i], settings, false)[2].second;
-      while (!file.empty() && file.back() == '\n') file.pop_back();
-      out += file + (i + 1 < rows.size() ? ",\n" : "\n");
-    }
-    return out + "]\n";
+    Json all = Json::array(); // each scenario's sweep.json
+    for (const auto& r : rows) all.push_back(Json::parse(files_of(r, settings, false)[2].second));
+    return json_text(all, 3);
   }
   const std::size_t n_seeds = rows.empty() ? 0 : rows.front().seeds.size();
   out = fmt::format("{} scenario(s) over {} seeds ({}). Each cell: median [q1-q3] over seeds.\n"

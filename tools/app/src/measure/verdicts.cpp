@@ -14,9 +14,25 @@ std::string summary_text(const Summary& s, int decimals) {
   return fmt::format("{} [{}-{}]", f(s.median), f(s.q1), f(s.q3));
 }
 
-std::string summary_json(const Summary& s) {
-  return fmt::format("{{\"n\": {}, \"median\": {}, \"q1\": {}, \"q3\": {}}}", s.n, json_number(s.median),
-                     json_number(s.q1), json_number(s.q3));
+Json summary_json(const Summary& s) {
+  return {{"n", s.n}, {"median", json_number(s.median)}, {"q1", json_number(s.q1)}, {"q3", json_number(s.q3)}};
+}
+
+Json with_median_ci(Json summary, const Interval& ci) {
+  summary["median_ci"] = {json_number(ci.lo), json_number(ci.hi)};
+  return summary;
+}
+
+Json pair_json(const std::string& metric, const std::string& a_key, const Summary& a, const std::string& b_key,
+               const Summary& b, const MannWhitney& t, const Interval& difference_ci) {
+  Json j = {{"metric", metric}};
+  j[a_key] = summary_json(a);
+  j[b_key] = summary_json(b);
+  j["u"] = json_number(t.u);
+  j["p"] = json_number(t.p);
+  j["a12"] = json_number(t.a12);
+  j["median_difference_ci"] = {json_number(difference_ci.lo), json_number(difference_ci.hi)};
+  return j;
 }
 
 std::string mann_whitney_text(const MannWhitney& t, std::string_view a, std::string_view b) {
@@ -24,18 +40,22 @@ std::string mann_whitney_text(const MannWhitney& t, std::string_view a, std::str
                      t.u, p_value_text(t.p), t.a12, a12_magnitude(t.a12));
 }
 
-std::string verdicts_json(const std::vector<Verdict>& verdicts, const std::string& fields) {
-  std::string out = fmt::format("{{\n  \"format\": \"dqlcs-verdicts/1\",\n  \"tool\": {},\n  {}\"verdicts\": [",
-                                json_string(kToolVersion), fields);
-  for (std::size_t i = 0; i < verdicts.size(); ++i) {
-    const Verdict& v = verdicts[i];
-    out += fmt::format("{}\n    {{\"id\": {}, \"group\": {}, \"source\": {}, \"thesis\": {}, \"measured\": {}, "
-                       "\"value\": {}, \"statistic\": {}, \"rule\": {}, \"holds\": {}}}",
-                       i == 0 ? "" : ",", json_string(v.id), json_string(v.group), json_string(v.source),
-                       json_string(v.thesis), json_string(v.measured), v.measured_json, json_string(v.statistic),
-                       json_string(v.rule), v.holds);
-  }
-  return out + "\n  ]\n}\n";
+std::string verdicts_json(const std::vector<Verdict>& verdicts, const Json& fields) {
+  Json j = {{"format", "dqlcs-verdicts/1"}, {"tool", kToolVersion}};
+  for (const auto& [key, value] : fields.items()) j[key] = value;
+  Json all = Json::array();
+  for (const Verdict& v : verdicts)
+    all.push_back({{"id", v.id},
+                   {"group", v.group},
+                   {"source", v.source},
+                   {"thesis", v.thesis},
+                   {"measured", v.measured},
+                   {"value", v.measured_json},
+                   {"statistic", v.statistic},
+                   {"rule", v.rule},
+                   {"holds", v.holds}});
+  j["verdicts"] = std::move(all);
+  return json_text(j, 1, {"verdicts"}); // one verdict a line
 }
 
 std::string verdicts_csv(const std::vector<Verdict>& verdicts) {

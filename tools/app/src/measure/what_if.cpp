@@ -2,6 +2,7 @@
 
 #include "dqlcs/app/figures/charts.hpp"
 #include "dqlcs/app/measure/threads.hpp"
+#include "dqlcs/app/output/json.hpp"
 #include "dqlcs/app/output/text.hpp"
 
 #include <fmt/format.h>
@@ -132,19 +133,20 @@ std::string format_what_if(const std::string& key, const std::vector<WhatIfRow>&
     return out;
   }
   if (f == Format::json) {
-    out = fmt::format("{{\"format\": \"dqlcs-whatif/2\", \"key\": {}, \"rows\": [\n", json_string(key));
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      out += fmt::format("  {{\"value\": {}, \"seeds\": {}", json_string(rows[i].value), rows[i].seeds);
+    Json j = {{"format", "dqlcs-whatif/2"}, {"key", key}, {"rows", Json::array()}};
+    for (const auto& r : rows) {
+      Json row = {{"value", r.value}, {"seeds", r.seeds}};
       for (std::size_t q = 0; q < kWhatIfMeasures.size(); ++q) {
-        const auto& m = rows[i].measures[q];
-        out += fmt::format(
-            ", \"{}\": {}", kWhatIfMeasures[q].column,
-            m ? fmt::format("{{\"median\": {}, \"q1\": {}, \"q3\": {}, \"n\": {}}}", m->median, m->q1, m->q3, m->n)
-              : std::string("null"));
+        const auto& m = r.measures[q];
+        row[kWhatIfMeasures[q].column] = m ? Json{{"median", json_number(m->median)},
+                                                  {"q1", json_number(m->q1)},
+                                                  {"q3", json_number(m->q3)},
+                                                  {"n", m->n}}
+                                           : Json(nullptr);
       }
-      out += fmt::format("}}{}\n", i + 1 < rows.size() ? "," : "");
+      j["rows"].push_back(std::move(row));
     }
-    return out + "]}\n";
+    return json_text(j, 1, {"rows"}); // a row a line
   }
   // Text: a column per measure, each as wide as its widest cell.
   std::vector<std::vector<std::string>> cells;

@@ -19,30 +19,28 @@ std::vector<std::pair<std::string, std::string>> include_hashes(const dsl::Scena
   return out;
 }
 
-std::string summary_head_json(std::string_view format, const dsl::ScenarioModel& m) {
-  return fmt::format("{{\n"
-                     "  \"format\": \"{}\",\n"
-                     "  \"tool\": {},\n"
-                     "  \"scenario\": {},\n"
-                     "  \"file\": {},\n"
-                     "  \"sha256\": {},\n"
-                     "  \"includes\": {},\n"
-                     "  \"overrides\": {},\n",
-                     format, json_string(kToolVersion), json_string(m.name), json_string(m.file),
-                     json_string(sha256_hex(m.source)), includes_json(m), overrides_json(m.overrides));
+Json summary_head_json(std::string_view format, const dsl::ScenarioModel& m) {
+  Json j = Json::object();
+  j["format"] = format;
+  j["tool"] = kToolVersion;
+  j["scenario"] = m.name;
+  j["file"] = m.file;
+  j["sha256"] = sha256_hex(m.source);
+  j["includes"] = includes_json(m);
+  j["overrides"] = overrides_json(m.overrides);
+  return j;
 }
 
-std::string includes_json(const dsl::ScenarioModel& m) {
-  std::string s;
-  for (const auto& [path, hash] : include_hashes(m))
-    s += fmt::format("{}{{\"file\": {}, \"sha256\": {}}}", s.empty() ? "" : ", ", json_string(path), json_string(hash));
-  return "[" + s + "]";
+Json includes_json(const dsl::ScenarioModel& m) {
+  Json a = Json::array();
+  for (const auto& [path, hash] : include_hashes(m)) a.push_back({{"file", path}, {"sha256", hash}});
+  return a;
 }
 
-std::string overrides_json(const std::vector<dsl::Override>& overrides) {
-  std::string s;
-  for (const auto& o : overrides) s += fmt::format("{}{}", s.empty() ? "" : ", ", json_string(o.key + "=" + o.value));
-  return "[" + s + "]";
+Json overrides_json(const std::vector<dsl::Override>& overrides) {
+  Json a = Json::array();
+  for (const auto& o : overrides) a.push_back(o.key + "=" + o.value);
+  return a;
 }
 
 std::string command_line(int argc, const char* const* argv) {

@@ -81,12 +81,17 @@ GroupRun run_group(const dsl::ScenarioModel& m, const GroupHooks& hooks) {
 namespace {
 
 /// A robot's breakdown in summary.json: its span of group trials or of the group's clock, or null.
-std::string down_json(const dsl::RobotMember& r) {
-  if (r.down) return fmt::format("{{\"from_trial\": {}, \"to_trial\": {}}}", r.down->first, r.down->second);
+Json down_json(const dsl::RobotMember& r) {
+  if (r.down) return {{"from_trial", r.down->first}, {"to_trial", r.down->second}};
   if (r.down_time)
-    return fmt::format("{{\"from_s\": {}, \"to_s\": {}}}", json_number(r.down_time->first.seconds()),
-                       json_number(r.down_time->second.seconds()));
-  return "null";
+    return {{"from_s", json_number(r.down_time->first.seconds())},
+            {"to_s", json_number(r.down_time->second.seconds())}};
+  return nullptr;
+}
+
+/// A group's or a robot's outcomes, in Outcome's order.
+Json outcomes_json(const std::array<std::uint32_t, 5>& o) {
+  return {{"goal", o[0]}, {"timeout", o[1]}, {"estop", o[2]}, {"link_failure", o[3]}, {"breakdown", o[4]}};
 }
 
 /// The member trials of every robot in file order: by group trial, then robot.
@@ -121,7 +126,7 @@ std::string group_trials_csv(const dsl::ScenarioModel& m, const GroupRun& group)
 
 std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& group, const Provenance& how) {
   const std::vector<MemberRun>& runs = group.members;
-  std::string robots;
+  Json robots = Json::array();
   std::array<std::uint32_t, 5> all{};
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const MemberRun& r = runs[i];
@@ -136,41 +141,45 @@ std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& grou
       return last > first ? sum / static_cast<double>(last - first) : 0.0;
     };
     const std::size_t n = rec.size(), k10 = std::min<std::size_t>(10, n);
-    robots += fmt::format(
-        "{}\n    {{\"name\": {}, \"seed\": {}, \"down\": {}, \"trials\": {}, "
-        "\"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}, \"breakdown\": {}}}, "
-        "\"mean_cycles\": {}, "
-        "\"mean_cycles_first_10\": {}, \"mean_cycles_last_10\": {}, \"sharing\": {{\"offered\": {}, \"received\": {}, "
-        "\"merged\": {}, \"kept\": {}, \"unmatched\": {}}}, \"modules\": [{}], \"link\": {}}}",
-        i == 0 ? "" : ",", json_string(r.name), r.seed, down_json(m.robots[i]), n, o[0], o[1], o[2], o[3], o[4],
-        json_number(mean_of(0, n)), json_number(mean_of(0, k10)), json_number(mean_of(n - k10, n)), r.sharing.offered,
-        r.sharing.received, r.sharing.merged, r.sharing.kept, r.sharing.unmatched, modules_json(m, *r.agent),
-        counters_json(r.counters));
+    robots.push_back({{"name", r.name},
+                      {"seed", r.seed},
+                      {"down", down_json(m.robots[i])},
+                      {"trials", n},
+                      {"outcomes", outcomes_json(o)},
+                      {"mean_cycles", json_number(mean_of(0, n))},
+                      {"mean_cycles_first_10", json_number(mean_of(0, k10))},
+                      {"mean_cycles_last_10", json_number(mean_of(n - k10, n))},
+                      {"sharing",
+                       {{"offered", r.sharing.offered},
+                        {"received", r.sharing.received},
+                        {"merged", r.sharing.merged},
+                        {"kept", r.sharing.kept},
+                        {"unmatched", r.sharing.unmatched}}},
+                      {"modules", modules_json(m, *r.agent)},
+                      {"link", counters_json(r.counters)}});
   }
   const auto& sh = m.sharing;
-  const std::string sharing = sh.on()
-      ? fmt::format("{{\"at_trial_end\": {}, \"every_cycles\": {}, \"best\": {}, \"merge\": \"{}\"}}",
-                    sh.at_trial_end ? "true" : "false", sh.every_cycles, sh.best, merge_rule_name(sh.merge))
-      : std::string("null");
   const auto& b = group.bus;
-  const std::string bus = fmt::format("{{\"access\": \"{}\", \"bit_rate_bps\": {}, \"frames\": {}, \"bytes\": {}, "
-                                      "\"collisions\": {}, \"lost\": {}, \"delivered\": {}}}",
-                                      devices::access_name(m.bus.access), json_number(m.bus.bit_rate_bps), b.frames,
-                                      b.bytes, b.collisions, b.lost, b.delivered);
-  return summary_head_json("dqlcs-group-summary/1", m) +
-      fmt::format(
-             "  \"command\": {},\n"
-             "  \"seed\": {},\n"
-             "  \"group_trials\": {},\n"
-             "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}, \"breakdown\": "
-             "{}}},\n"
-             "  \"arena\": \"{}\",\n"
-             "  \"sharing\": {},\n"
-             "  \"bus\": {},\n"
-             "  \"robots\": [{}\n  ]\n"
-             "}}\n",
-             how.command.empty() ? std::string("null") : json_string(how.command), m.seed, m.plan.trials(), all[0],
-             all[1], all[2], all[3], all[4], m.shared_arena ? "shared" : "separate", sharing, bus, robots);
+  Json j = summary_head_json("dqlcs-group-summary/1", m);
+  j["command"] = how.command.empty() ? Json(nullptr) : Json(how.command);
+  j["seed"] = m.seed;
+  j["group_trials"] = m.plan.trials();
+  j["outcomes"] = outcomes_json(all);
+  j["arena"] = m.shared_arena ? "shared" : "separate";
+  j["sharing"] = sh.on() ? Json{{"at_trial_end", sh.at_trial_end},
+                                {"every_cycles", sh.every_cycles},
+                                {"best", sh.best},
+                                {"merge", merge_rule_name(sh.merge)}}
+                         : Json(nullptr);
+  j["bus"] = {{"access", devices::access_name(m.bus.access)},
+              {"bit_rate_bps", json_number(m.bus.bit_rate_bps)},
+              {"frames", b.frames},
+              {"bytes", b.bytes},
+              {"collisions", b.collisions},
+              {"lost", b.lost},
+              {"delivered", b.delivered}};
+  j["robots"] = std::move(robots);
+  return json_text(j, 1, {"robots"}); // one robot a line
 }
 
 std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const GroupRun& group) {

@@ -506,13 +506,18 @@ std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std:
   return s;
 }
 
-std::string counters_json(const devices::LinkCounters& c) {
-  return fmt::format("{{\"chars_sent_up\": {}, \"chars_sent_down\": {}, \"chars_delivered\": {}, \"chars_lost\": {}, "
-                     "\"chars_corrupted\": {}, \"chars_retransmitted\": {}, \"cycles_abandoned\": {}, "
-                     "\"packets_mismatched\": {}, \"base_commands\": {}, \"base_errors\": {}, \"sonar_pings\": {}}}",
-                     c.modem_chars_up, c.modem_chars_down, c.chars_delivered, c.chars_lost, c.chars_corrupted,
-                     c.chars_retransmitted, c.cycles_abandoned, c.packets_mismatched, c.base_commands, c.base_errors,
-                     c.sonar_pings);
+Json counters_json(const devices::LinkCounters& c) {
+  return {{"chars_sent_up", c.modem_chars_up},
+          {"chars_sent_down", c.modem_chars_down},
+          {"chars_delivered", c.chars_delivered},
+          {"chars_lost", c.chars_lost},
+          {"chars_corrupted", c.chars_corrupted},
+          {"chars_retransmitted", c.chars_retransmitted},
+          {"cycles_abandoned", c.cycles_abandoned},
+          {"packets_mismatched", c.packets_mismatched},
+          {"base_commands", c.base_commands},
+          {"base_errors", c.base_errors},
+          {"sonar_pings", c.sonar_pings}};
 }
 
 double mean_cycles_last(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& t, std::uint32_t s,
@@ -521,37 +526,48 @@ double mean_cycles_last(const dsl::ScenarioModel& m, const std::vector<TrialReco
   return mean_cycles(t, last + 1 > first + n ? last + 1 - n : first, last);
 }
 
-std::string modules_json(const dsl::ScenarioModel& m, const DqlcsAgent& agent) {
-  std::string modules;
+Json modules_json(const dsl::ScenarioModel& m, const DqlcsAgent& agent) {
+  Json modules = Json::array();
   for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u) {
     const ModuleLearner& l = agent.learners()[u];
     const bool bba = l.kind() == LearnerKind::bba;
     const std::size_t classifiers = bba ? l.bba().economy().classifiers().size()
         : l.kind() == LearnerKind::xcs  ? l.xcs().xcs().population().size()
                                         : l.rules().size();
-    modules += fmt::format("{}{{\"name\": {}, \"classifiers\": {}, \"condition_bits\": {}, \"action_bits\": {}",
-                           u == 0 ? "" : ", ", json_string(m.arch.modules[u].name), classifiers,
-                           m.arch.condition_bits(u), m.arch.modules[u].output_bits);
-    if (l.kind() == LearnerKind::xcs) // macroclassifiers in "classifiers"; microclassifiers and explore steps here
-      modules += fmt::format(", \"learner\": \"xcs\", \"population\": {{\"macroclassifiers\": {}, "
-                             "\"microclassifiers\": {}, \"explore_steps\": {}}}",
-                             classifiers, l.xcs().xcs().size(), l.xcs().xcs().time());
+    Json module = {{"name", m.arch.modules[u].name},
+                   {"classifiers", classifiers},
+                   {"condition_bits", m.arch.condition_bits(u)},
+                   {"action_bits", m.arch.modules[u].output_bits}};
+    if (l.kind() == LearnerKind::xcs) { // macroclassifiers in "classifiers"; microclassifiers and explore steps here
+      module["learner"] = "xcs";
+      module["population"] = {{"macroclassifiers", classifiers},
+                              {"microclassifiers", l.xcs().xcs().size()},
+                              {"explore_steps", l.xcs().xcs().time()}};
+    }
     if (bba) {
       // The economy's books (§3.6): strength now = start + payoff − taxes − what was paid for
       // detector messages + births − deaths + what sharing brought in (the bucket brigade's
       // payments are transfers).
       const BucketBrigade& e = l.bba().economy();
       const auto g = e.ledger();
-      modules += fmt::format(
-          ", \"learner\": \"bba\", \"economy\": {{\"ticks\": {}, \"strength_start\": {}, \"strength_end\": {}, "
-          "\"payoff\": {}, \"taxes\": {}, \"paid_for_detector_messages\": {}, \"born\": {}, \"died\": {}, "
-          "\"shared\": {}, \"births\": {{\"cover_detector\": {}, \"cover_effector\": {}, \"genetic\": {}, "
-          "\"chaining\": {}}}, \"deaths\": {}}}",
-          g.ticks, json_number(g.start), json_number(e.total_strength()), json_number(g.payoff), json_number(g.taxes),
-          json_number(g.to_detectors), json_number(g.born), json_number(g.died), json_number(g.shared), g.births[0],
-          g.births[1], g.births[2], g.births[3], g.deaths);
+      module["learner"] = "bba";
+      module["economy"] = {{"ticks", g.ticks},
+                           {"strength_start", json_number(g.start)},
+                           {"strength_end", json_number(e.total_strength())},
+                           {"payoff", json_number(g.payoff)},
+                           {"taxes", json_number(g.taxes)},
+                           {"paid_for_detector_messages", json_number(g.to_detectors)},
+                           {"born", json_number(g.born)},
+                           {"died", json_number(g.died)},
+                           {"shared", json_number(g.shared)},
+                           {"births",
+                            {{"cover_detector", g.births[0]},
+                             {"cover_effector", g.births[1]},
+                             {"genetic", g.births[2]},
+                             {"chaining", g.births[3]}}},
+                           {"deaths", g.deaths}};
     }
-    modules += "}";
+    modules.push_back(std::move(module));
   }
   return modules;
 }
@@ -570,52 +586,47 @@ std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool e
   }
   const auto n = static_cast<std::uint32_t>(r.trials.size());
   const std::uint32_t k = std::min<std::uint32_t>(10, n);
-  std::string sessions;
-  std::string starts;
+  Json sessions = Json::array();
+  Json starts = Json::array();
   for (std::uint32_t s = 0; s < m.plan.sessions.size(); ++s) {
     const auto [first, last] = m.plan.span(s);
     if (first > n) break;
     const std::uint32_t end = std::min(last, n);
     const std::uint32_t k10 = std::min<std::uint32_t>(10, end - first + 1);
-    sessions +=
-        fmt::format("{}{{\"name\": {}, \"first\": {}, \"last\": {}, \"mean_cycles\": {}, \"mean_cycles_first_10\": {}, "
-                    "\"mean_cycles_last_10\": {}, \"mean_cycles_last_20\": {}}}",
-                    sessions.empty() ? "" : ", ", json_string(m.plan.sessions[s].name), first, end,
-                    mean_cycles(r.trials, first, end), mean_cycles(r.trials, first, first + k10 - 1),
-                    mean_cycles(r.trials, end + 1 - k10, end), mean_cycles_last(m, r.trials, s, 20));
+    sessions.push_back({{"name", m.plan.sessions[s].name},
+                        {"first", first},
+                        {"last", end},
+                        {"mean_cycles", json_number(mean_cycles(r.trials, first, end))},
+                        {"mean_cycles_first_10", json_number(mean_cycles(r.trials, first, first + k10 - 1))},
+                        {"mean_cycles_last_10", json_number(mean_cycles(r.trials, end + 1 - k10, end))},
+                        {"mean_cycles_last_20", json_number(mean_cycles_last(m, r.trials, s, 20))}});
     for (const auto& b : m.plan.sessions[s].starts) {
       const auto& sp = m.world.starts[b.start_index];
-      starts += fmt::format("{}{{\"name\": {}, \"first\": {}, \"last\": {}, \"mean_cycles\": {}}}",
-                            starts.empty() ? "" : ", ", json_string(sp.name), first + b.first - 1, first + b.last - 1,
-                            mean_cycles(r.trials, first + b.first - 1, first + b.last - 1));
+      starts.push_back({{"name", sp.name},
+                        {"first", first + b.first - 1},
+                        {"last", first + b.last - 1},
+                        {"mean_cycles", json_number(mean_cycles(r.trials, first + b.first - 1, first + b.last - 1))}});
     }
   }
-  const std::string modules = modules_json(m, *r.agent);
-  return summary_head_json("dqlcs-summary/3", m) +
-      fmt::format("  \"load_rules\": {},\n"
-                  "  \"command\": {},\n"
-                  "  \"seed\": {},\n"
-                  "  \"policy\": {},\n"
-                  "  \"trials\": {},\n"
-                  "  \"outcomes\": {{\"goal\": {}, \"timeout\": {}, \"estop\": {}, \"link_failure\": {}}},\n"
-                  "  \"mean_cycles\": {},\n"
-                  "  \"mean_cycles_first_10\": {},\n"
-                  "  \"mean_cycles_last_10\": {},\n"
-                  "  \"sessions\": [{}],\n"
-                  "  \"starts\": [{}],\n"
-                  "  \"total_cost\": {},\n"
-                  "  \"sim_time_s\": {},\n"
-                  "  \"link\": {},\n"
-                  "  \"modules\": [{}]\n"
-                  "}}\n",
-                  how.load_rules_file.empty()
-                      ? std::string("null")
-                      : fmt::format("{{\"file\": {}, \"sha256\": {}}}", json_string(how.load_rules_file),
-                                    json_string(how.load_rules_sha256)),
-                  how.command.empty() ? std::string("null") : json_string(how.command), m.seed,
-                  expert ? "\"expert\"" : "\"qlcs\"", n, goal, timeout, estop, link_failure,
-                  mean_cycles(r.trials, 1, n), mean_cycles(r.trials, 1, k), mean_cycles(r.trials, n - k + 1, n),
-                  sessions, starts, json_number(cost), exact_seconds(total), counters_json(r.counters), modules);
+  Json j = summary_head_json("dqlcs-summary/3", m);
+  j["load_rules"] = how.load_rules_file.empty()
+      ? Json(nullptr)
+      : Json{{"file", how.load_rules_file}, {"sha256", how.load_rules_sha256}};
+  j["command"] = how.command.empty() ? Json(nullptr) : Json(how.command);
+  j["seed"] = m.seed;
+  j["policy"] = expert ? "expert" : "qlcs";
+  j["trials"] = n;
+  j["outcomes"] = {{"goal", goal}, {"timeout", timeout}, {"estop", estop}, {"link_failure", link_failure}};
+  j["mean_cycles"] = json_number(mean_cycles(r.trials, 1, n));
+  j["mean_cycles_first_10"] = json_number(mean_cycles(r.trials, 1, k));
+  j["mean_cycles_last_10"] = json_number(mean_cycles(r.trials, n - k + 1, n));
+  j["sessions"] = std::move(sessions);
+  j["starts"] = std::move(starts);
+  j["total_cost"] = json_number(cost);
+  j["sim_time_s"] = json_seconds(total);
+  j["link"] = counters_json(r.counters);
+  j["modules"] = modules_json(m, *r.agent);
+  return json_text(j);
 }
 
 std::vector<std::pair<std::string, std::string>> output_files(const dsl::ScenarioModel& m, const RunResult& r,

@@ -3,6 +3,7 @@
 #include "dqlcs/app/running/group.hpp"
 
 #include "dqlcs/app/figures/charts.hpp"
+#include "dqlcs/app/output/json.hpp"
 #include "dqlcs/app/output/text.hpp"
 
 #include <fmt/format.h>
@@ -412,6 +413,54 @@ std::string ms3(SimTime t) { return fmt::format("{:.3f}", t.milliseconds()); }
 
 } // namespace
 
+namespace {
+
+/// dqlcs-timing/1: the report as a JSON object (a group's timing nests one a robot).
+Json timing_json(const TimingReport& r) {
+  const auto ms = [](SimTime t) { return json_number(t.milliseconds()); };
+  Json phases = Json::array();
+  for (const auto& p : r.phases)
+    phases.push_back({{"phase", p.name},
+                      {"track", p.track},
+                      {"cycles", p.cycles},
+                      {"min_ms", ms(p.min)},
+                      {"median_ms", ms(p.median)},
+                      {"max_ms", ms(p.max)},
+                      {"share", json_number(p.share)},
+                      {"critical", critical_word(p)}});
+  return {{"format", "dqlcs-timing/1"},
+          {"scenario", r.scenario},
+          {"seed", r.seed},
+          {"trials", r.trials},
+          {"action_cycles", r.action_cycles},
+          {"phases", std::move(phases)},
+          {"idle_ms", ms(r.idle)},
+          {"cycle_ms",
+           {{"min", ms(r.cycle_min)},
+            {"median", ms(r.cycle_median)},
+            {"max", ms(r.cycle_max)},
+            {"mean", json_number(r.cycle_mean_s * 1e3)}}},
+          {"analytic_cycle_ms",
+           {{"mean", json_number(r.analytic_mean_s * 1e3)},
+            {"simulated_mean", json_number(r.analytic_simulated_mean_s * 1e3)},
+            {"max_difference", ms(r.analytic_max_difference)},
+            {"cycles_left_out", r.analytic_skipped}}},
+          {"modem_char_ms", ms(r.modem_char)},
+          {"sim_time_s", json_number(r.sim_time_s)},
+          {"cycles_per_second", json_number(r.cycles_per_second)},
+          {"metres_per_cycle", json_number(r.metres_per_cycle)},
+          {"degrees_per_cycle", json_number(r.degrees_per_cycle)},
+          {"fractions",
+           {{"moving", json_number(r.moving)},
+            {"link", json_number(r.link)},
+            {"sensing", json_number(r.sensing)},
+            {"compute", json_number(r.compute)},
+            {"hold", json_number(r.holding)}}},
+          {"link", counters_json(r.counters)}};
+}
+
+} // namespace
+
 std::string format_report(const TimingReport& r, Format f) {
   std::string out;
   if (f == Format::csv) {
@@ -423,34 +472,7 @@ std::string format_report(const TimingReport& r, Format f) {
                        ms3(r.cycle_max));
     return out;
   }
-  if (f == Format::json) {
-    out = fmt::format("{{\n  \"format\": \"dqlcs-timing/1\",\n  \"scenario\": {},\n  \"seed\": {},\n  \"trials\": {},\n"
-                      "  \"action_cycles\": {},\n  \"phases\": [\n",
-                      json_string(r.scenario), r.seed, r.trials, r.action_cycles);
-    for (std::size_t i = 0; i < r.phases.size(); ++i) {
-      const auto& p = r.phases[i];
-      out += fmt::format(
-          "    {{\"phase\": {}, \"track\": {}, \"cycles\": {}, \"min_ms\": {}, \"median_ms\": {}, \"max_ms\": {}, "
-          "\"share\": {}, \"critical\": {}}}{}\n",
-          json_string(p.name), json_string(p.track), p.cycles, p.min.milliseconds(), p.median.milliseconds(),
-          p.max.milliseconds(), p.share, json_string(critical_word(p)), i + 1 < r.phases.size() ? "," : "");
-    }
-    out += fmt::format(
-        "  ],\n  \"idle_ms\": {},\n  \"cycle_ms\": {{\"min\": {}, \"median\": {}, \"max\": {}, \"mean\": {}}},\n"
-        "  \"analytic_cycle_ms\": {{\"mean\": {}, \"simulated_mean\": {}, \"max_difference\": {}, \"cycles_left_out\": "
-        "{}}},\n"
-        "  \"modem_char_ms\": {},\n"
-        "  \"sim_time_s\": {},\n  \"cycles_per_second\": {},\n"
-        "  \"metres_per_cycle\": {},\n  \"degrees_per_cycle\": {},\n"
-        "  \"fractions\": {{\"moving\": {}, \"link\": {}, \"sensing\": {}, \"compute\": {}, \"hold\": {}}},\n"
-        "  \"link\": {}\n}}\n",
-        r.idle.milliseconds(), r.cycle_min.milliseconds(), r.cycle_median.milliseconds(), r.cycle_max.milliseconds(),
-        r.cycle_mean_s * 1e3, r.analytic_mean_s * 1e3, r.analytic_simulated_mean_s * 1e3,
-        r.analytic_max_difference.milliseconds(), r.analytic_skipped, r.modem_char.milliseconds(), r.sim_time_s,
-        r.cycles_per_second, r.metres_per_cycle, r.degrees_per_cycle, r.moving, r.link, r.sensing, r.compute, r.holding,
-        counters_json(r.counters));
-    return out;
-  }
+  if (f == Format::json) return json_text(timing_json(r), 1, {"phases"}); // a phase a line
   out = fmt::format("Execution cycle of {} (seed {}): {} action cycles in {} trials, {:.3f} s simulated\n\n",
                     r.scenario, r.seed, r.action_cycles, r.trials, r.sim_time_s);
   out += fmt::format("{:<38} {:<17} {:>6} {:>10} {:>10} {:>10} {:>7}  {}\n", "phase", "track", "cycles", "min ms",
@@ -509,22 +531,30 @@ std::string format_group_report(const GroupTimingReport& r, Format f) {
   }
   const auto& c = b.counters;
   if (f == Format::json) {
-    std::string robots;
-    for (std::size_t i = 0; i < r.reports.size(); ++i) {
-      std::string one = format_report(r.reports[i], Format::json);
-      one.pop_back(); // its final newline
-      robots +=
-          fmt::format("{}\n    {{\"name\": {}, \"timing\": {}}}", i == 0 ? "" : ",", json_string(r.robots[i]), one);
-    }
-    return fmt::format(
-        "{{\n  \"format\": \"dqlcs-group-timing/1\",\n  \"scenario\": {},\n  \"seed\": {},\n  \"group_trials\": {},\n"
-        "  \"sim_time_s\": {},\n  \"robots\": [{}\n  ],\n"
-        "  \"bus\": {{\"access\": {}, \"bit_rate_bps\": {}, \"frames\": {}, \"frame_ms\": {{\"min\": {}, \"median\": "
-        "{}, \"max\": {}}}, \"busy_s\": {}, \"utilisation\": {}, \"bytes\": {}, \"collisions\": {}, \"lost\": {}, "
-        "\"delivered\": {}}}\n}}\n",
-        json_string(r.scenario), r.seed, r.group_trials, r.sim_time_s, robots, json_string(r.bus_access),
-        json_number(r.bit_rate_bps), b.frames, b.frame_min.milliseconds(), b.frame_median.milliseconds(),
-        b.frame_max.milliseconds(), b.busy.seconds(), b.utilisation, c.bytes, c.collisions, c.lost, c.delivered);
+    Json robots = Json::array();
+    for (std::size_t i = 0; i < r.reports.size(); ++i)
+      robots.push_back({{"name", r.robots[i]}, {"timing", timing_json(r.reports[i])}});
+    Json j = {{"format", "dqlcs-group-timing/1"},
+              {"scenario", r.scenario},
+              {"seed", r.seed},
+              {"group_trials", r.group_trials},
+              {"sim_time_s", json_number(r.sim_time_s)},
+              {"robots", std::move(robots)},
+              {"bus",
+               {{"access", r.bus_access},
+                {"bit_rate_bps", json_number(r.bit_rate_bps)},
+                {"frames", b.frames},
+                {"frame_ms",
+                 {{"min", json_number(b.frame_min.milliseconds())},
+                  {"median", json_number(b.frame_median.milliseconds())},
+                  {"max", json_number(b.frame_max.milliseconds())}}},
+                {"busy_s", json_number(b.busy.seconds())},
+                {"utilisation", json_number(b.utilisation)},
+                {"bytes", c.bytes},
+                {"collisions", c.collisions},
+                {"lost", c.lost},
+                {"delivered", c.delivered}}}};
+    return json_text(j, 1, {"robots"}); // a robot a line
   }
   out = fmt::format("Execution cycles of the group {} (seed {}): {} robots, {} group trials, {:.3f} s simulated\n",
                     r.scenario, r.seed, r.robots.size(), r.group_trials, r.sim_time_s);

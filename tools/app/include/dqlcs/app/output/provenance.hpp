@@ -2,6 +2,7 @@
 // How a run or a sweep was made, for the files it writes: the tool, the scenario's bytes (and
 // its includes') by SHA-256, the overrides, a rule base it started from, the command line.
 // Paths are recorded as given, or as the including file names them: never via the working directory.
+#include "dqlcs/app/output/json.hpp"
 #include "dqlcs/dsl/scenario.hpp"
 
 #include <string>
@@ -24,14 +25,14 @@ struct Provenance {
 std::vector<std::pair<std::string, std::string>> include_hashes(const dsl::ScenarioModel& m);
 
 /// The JSON array [{"file": ..., "sha256": ...}, ...] of include_hashes.
-std::string includes_json(const dsl::ScenarioModel& m);
+Json includes_json(const dsl::ScenarioModel& m);
 
 /// The JSON array of the model's overrides as "KEY=VALUE" strings.
-std::string overrides_json(const std::vector<dsl::Override>& overrides);
+Json overrides_json(const std::vector<dsl::Override>& overrides);
 
-/// A summary.json's opening lines, in this order: "{", "format", "tool", "scenario", "file",
-/// "sha256", "includes", "overrides", each line ending in a comma.
-std::string summary_head_json(std::string_view format, const dsl::ScenarioModel& m);
+/// A summary.json's first members, in this order: "format", "tool", "scenario", "file", "sha256",
+/// "includes", "overrides"; the caller adds the rest.
+Json summary_head_json(std::string_view format, const dsl::ScenarioModel& m);
 
 /// A command line as one string a shell would read back: the program named "dqlcs", each
 /// argument quoted when it holds anything beyond [A-Za-z0-9_./=,:+-].

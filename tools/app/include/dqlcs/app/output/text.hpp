@@ -1,5 +1,6 @@
 #pragma once
-// Text helpers shared by the output writers: CSV and JSON quoting, exact seconds.
+// Text helpers shared by the output writers: CSV quoting, XML escaping, numbers, exact seconds
+// (JSON: output/json.hpp).
 #include "dqlcs/core/sim_time.hpp"
 
 #include <string>
@@ -14,12 +15,8 @@ std::string csv_field(std::string_view s);
 std::vector<std::string> csv_split(std::string_view line);
 /// Text for XML and HTML: & < > " escaped.
 std::string xml_escape(std::string_view s);
-/// A JSON string literal.
-std::string json_string(std::string_view s);
 /// A number for CSV: shortest round-trip form; empty when not finite (not applicable, never reached).
 std::string csv_number(double v);
-/// A number for JSON: shortest round-trip form; null when not finite.
-std::string json_number(double v);
 /// A p-value for people: 4 decimals, or scientific below 1e-4; "< 1e-300" where it underflows to 0.
 std::string p_value_text(double p);
 /// Seconds with all nine decimals of the nanosecond clock: exact, locale-free.

@@ -3,6 +3,7 @@
 // scenario, run the sessions' trials, and write the output files. Tests call it in-process.
 #include "dqlcs/app/figures/learning_curve.hpp"
 #include "dqlcs/app/figures/robot_path.hpp"
+#include "dqlcs/app/output/json.hpp"
 #include "dqlcs/app/output/output_dir.hpp"
 #include "dqlcs/app/output/provenance.hpp"
 #include "dqlcs/app/running/checkpoint.hpp"
@@ -117,7 +118,7 @@ struct RunSettings {
 RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings = {});
 
 /// The counters as a JSON object (summary.json, dqlcs timing --format json).
-std::string counters_json(const devices::LinkCounters& c);
+Json counters_json(const devices::LinkCounters& c);
 
 /// The output files' contents.
 /// trials.csv: trial,session,start,cycles,outcome,sim_time_s,cost,seed, and for a trial an E-stop
@@ -138,7 +139,7 @@ std::string rules_csv(const dsl::ScenarioModel& m, const DqlcsAgent& agent, std:
 /// `how`: the command line and rule file the run came from (Provenance).
 std::string summary_json(const dsl::ScenarioModel& m, const RunResult& r, bool expert, const Provenance& how = {});
 /// summary.json's "modules": each module's classifiers and shape, and a bucket brigade's books.
-std::string modules_json(const dsl::ScenarioModel& m, const DqlcsAgent& agent);
+Json modules_json(const dsl::ScenarioModel& m, const DqlcsAgent& agent);
 
 /// The files `dqlcs run` writes, in order: trials.csv, one rules-<module>.csv per module,
 /// summary.json, learning-curve.svg and, when the run recorded them, trajectory.csv, path.csv and
