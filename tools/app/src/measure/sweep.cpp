@@ -380,28 +380,10 @@ std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, 
 }
 
 namespace {
-std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s, const SweepSettings& settings,
-                                                          bool with_seeds) {
+/// sweep.json: the aggregates and how they were made (also each element of sweep --format json).
+Json sweep_value(const ScenarioSweep& s, const SweepSettings& settings) {
   const dsl::ScenarioModel& m = s.model;
   const double n = static_cast<double>(s.seeds.size());
-  // curve.csv: one row per trial index.
-  std::string curve =
-      "trial,session,start,n,median,q1,q3,mean,median_ci_lo,median_ci_hi,goal_rate,timeout_rate,estop_rate,"
-      "link_failure_rate\n";
-  for (std::uint32_t t = 1; t <= s.curve.size(); ++t) {
-    const CurvePoint& p = s.curve[t - 1];
-    const auto [session, within] = m.plan.locate(t);
-    const auto& pose = m.world.starts[m.plan.sessions[session].start_for(within)];
-    curve += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t, csv_field(m.plan.sessions[session].name),
-                         csv_field(pose.name), p.cycles.n(), p.cycles.quantile(0.5), p.cycles.quantile(0.25),
-                         p.cycles.quantile(0.75), p.cycles.mean(), p.median_ci.lo, p.median_ci.hi,
-                         static_cast<double>(p.goal) / n, static_cast<double>(p.timeout) / n,
-                         static_cast<double>(p.estop) / n, static_cast<double>(p.link_failure) / n);
-  }
-  // seeds.csv: one row per seed, every metric.
-  std::ostringstream seeds;
-  if (with_seeds) write_seeds_csv(seeds, s);
-  // sweep.json: the aggregates and how they were made.
   Json j = {{"format", "dqlcs-sweep/2"},
             {"tool", kToolVersion},
             {"scenario", m.name},
@@ -436,7 +418,31 @@ std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s
                           json_number(p.cycles.quantile(0.75)), json_number(p.cycles.mean()),
                           json_number(static_cast<double>(p.goal) / n)});
   }
-  const std::string sweep_json = json_text(j, 1, {"metrics"}); // a metric a line
+  return j;
+}
+
+std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s, const SweepSettings& settings,
+                                                          bool with_seeds) {
+  const dsl::ScenarioModel& m = s.model;
+  const double n = static_cast<double>(s.seeds.size());
+  // curve.csv: one row per trial index.
+  std::string curve =
+      "trial,session,start,n,median,q1,q3,mean,median_ci_lo,median_ci_hi,goal_rate,timeout_rate,estop_rate,"
+      "link_failure_rate\n";
+  for (std::uint32_t t = 1; t <= s.curve.size(); ++t) {
+    const CurvePoint& p = s.curve[t - 1];
+    const auto [session, within] = m.plan.locate(t);
+    const auto& pose = m.world.starts[m.plan.sessions[session].start_for(within)];
+    curve += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t, csv_field(m.plan.sessions[session].name),
+                         csv_field(pose.name), p.cycles.n(), p.cycles.quantile(0.5), p.cycles.quantile(0.25),
+                         p.cycles.quantile(0.75), p.cycles.mean(), p.median_ci.lo, p.median_ci.hi,
+                         static_cast<double>(p.goal) / n, static_cast<double>(p.timeout) / n,
+                         static_cast<double>(p.estop) / n, static_cast<double>(p.link_failure) / n);
+  }
+  // seeds.csv: one row per seed, every metric.
+  std::ostringstream seeds;
+  if (with_seeds) write_seeds_csv(seeds, s);
+  const std::string sweep_json = json_text(sweep_value(s, settings), 1, {"metrics"}); // a metric a line
   // trials.csv: the long-form table (whole only when asked for, like seeds.csv).
   std::ostringstream trials;
   if (with_seeds && settings.long_trials) {
@@ -504,7 +510,7 @@ std::string format_sweep(const std::vector<ScenarioSweep>& rows, const SweepSett
   }
   if (f == Format::json) {
     Json all = Json::array(); // each scenario's sweep.json
-    for (const auto& r : rows) all.push_back(Json::parse(files_of(r, settings, false)[2].second));
+    for (const auto& r : rows) all.push_back(sweep_value(r, settings));
     return json_text(all, 3);
   }
   const std::size_t n_seeds = rows.empty() ? 0 : rows.front().seeds.size();
