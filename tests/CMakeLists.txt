@@ -85,6 +85,12 @@ add_test(NAME cli.bad_inputs_refused
   COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/bad-inputs.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/bad-inputs)
 
+# Output folders as a user names them (#31): every spelling works or is refused before the work,
+# and no file of a user's in them is touched.
+add_test(NAME cli.output_folders_keep_users_files
+  COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/output-folders.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/output-folders)
+
 # A user's experiment file: every verdict recomputed from the long-form trials.csv with NumPy.
 add_test(NAME report.experiment_verdicts_recompute
   COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/experiment-recompute.py $<TARGET_FILE:dqlcs>

@@ -46,6 +46,10 @@ CLI::Option* add_set_option(CLI::App& cmd, std::vector<std::string>& sets, const
 /// `--format text|csv|json`: what stdout gets.
 CLI::Option* add_format_option(CLI::App& cmd, std::string& format, const std::string& help);
 
+/// A file option's value (--save-rules, --plot, --trace) that can be written: checked as the
+/// command line is read, before any work (app::output_file_problem).
+CLI::Validator writable_file();
+
 /// Seeds as the scenario file allows them: 0 to 2^63 - 1 (not a negative number read modulo 2^64).
 CLI::Validator seed_range();
 

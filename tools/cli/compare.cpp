@@ -62,7 +62,7 @@ int compare(const CompareArgs& a) {
   const auto format = dqlcs::app::parse_format(a.format);
   std::cout << dqlcs::app::format_comparison(c, format);
   if (!a.plot.empty()) {
-    dqlcs::app::write_file_atomically(a.plot, dqlcs::app::comparison_svg(sweeps, c));
+    dqlcs::app::write_output_file(a.plot, dqlcs::app::comparison_svg(sweeps, c));
     if (format == dqlcs::app::Format::text) std::cout << "wrote " << a.plot << '\n';
   }
   return kOk;
@@ -91,7 +91,9 @@ Command add_compare(CLI::App& parent, const Invocation& /*invocation*/) {
       ->check(CLI::Range(1U, 100'000U));
   cmd->add_option("--jobs", a->jobs, "Threads (default: all cores); no result depends on it");
   add_format_option(*cmd, a->format, "What stdout gets (default text)");
-  cmd->add_option("--plot", a->plot, "Write an SVG of the median learning curves with IQR bands")->type_name("FILE");
+  cmd->add_option("--plot", a->plot, "Write an SVG of the median learning curves with IQR bands")
+      ->check(writable_file())
+      ->type_name("FILE");
   cmd->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
   return {cmd, [a] { return compare(*a); }};
 }

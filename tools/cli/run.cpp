@@ -232,7 +232,7 @@ int run(dqlcs::app::RunArgs a) {
   // The new set is written beside --out as the run goes; a checkpointed run writes its growing
   // files into --out itself, beside the checkpoint (checkpoint-trials.csv ...), so that they
   // outlive a killed run, and they join the set at the end.
-  dqlcs::app::OutputSet set(out);
+  dqlcs::app::OutputSet set(out_dir->path());
   const std::string checkpoint = (fs::path(out) / dqlcs::app::kCheckpointFile).string();
   settings.stream_dir = a.checkpoint_every > 0 ? out : set.staging();
   settings.stream_prefix = a.checkpoint_every > 0 ? "checkpoint-" : "";
@@ -253,17 +253,19 @@ int run(dqlcs::app::RunArgs a) {
   dqlcs::app::RunResult r = dqlcs::app::run_scenario(*model, settings);
 
   auto files = dqlcs::app::output_files(*model, r, a.expert, how);
-  // --save-rules into --out belongs to the set; elsewhere it is a file of its own.
-  const fs::path rules_path = fs::path(a.save_rules).lexically_normal();
-  const bool rules_in_set = !a.save_rules.empty() && rules_path.parent_path() == fs::path(out).lexically_normal();
-  if (rules_in_set) files.emplace_back(rules_path.filename().string(), dqlcs::app::save_rules(*model, *r.agent));
+  // --save-rules into --out (or a folder in it) belongs to the set; elsewhere it is a file of its own.
+  const fs::path rules_in_out = a.save_rules.empty()
+      ? fs::path()
+      : fs::path(dqlcs::app::real_path(a.save_rules)).lexically_relative(out_dir->path());
+  const bool rules_in_set = !rules_in_out.empty() && *rules_in_out.begin() != "..";
+  if (rules_in_set) files.emplace_back(rules_in_out.generic_string(), dqlcs::app::save_rules(*model, *r.agent));
   for (const auto& [name, file] : r.streamed)
     if (fs::path(file).parent_path() != fs::path(set.staging())) set.adopt(file, name);
   set.write(files);
   set.commit(); // the old set, and any checkpoint in it, go
   if (rules_in_set) files.pop_back();
   if (!a.save_rules.empty() && !rules_in_set)
-    dqlcs::app::write_file_atomically(a.save_rules, dqlcs::app::save_rules(*model, *r.agent));
+    dqlcs::app::write_output_file(a.save_rules, dqlcs::app::save_rules(*model, *r.agent));
 
   goals = 0;
   for (const auto& t : r.trials) goals += t.result.outcome == dqlcs::Outcome::goal;
@@ -305,6 +307,7 @@ Command add_run(CLI::App& parent, const Invocation& invocation) {
   cmd->add_flag("--expert", a->expert, "Run the scenario's scripted [expert] policy instead of learning");
   cmd->add_flag("-q,--quiet", a->quiet, "No progress on stderr, only the summary");
   cmd->add_option("--save-rules", a->save_rules, "Save every module's rule base at the end (dqlcs-rules format)")
+      ->check(writable_file())
       ->type_name("FILE");
   add_set_option(*cmd, a->sets, "Override a scenario key, KEY=VALUE (repeatable), e.g. timing.hold_s=0.5");
   cmd->add_option("--load-rules", a->load_rules,

@@ -177,12 +177,13 @@ int sweep_shard(const SweepArgs& a, SweepInputs& in) {
   for (const auto& m : in.models)
     manifest.hashes.push_back({m.name, dqlcs::app::sha256_hex(m.source), dqlcs::app::include_hashes(m)});
   std::string error;
-  const auto dir = dqlcs::app::OutputDir::open(a.out, error); // locked: one process a shard
+  const auto dir =
+      dqlcs::app::OutputDir::open(a.out, error, dqlcs::app::OutputDir::Use::shard); // locked: one process a shard
   if (!dir) {
     std::cerr << "dqlcs sweep: error: " << error << '\n';
     return kBadInput;
   }
-  const std::string manifest_file = (fs::path(a.out) / dqlcs::app::kShardManifestFile).string();
+  const std::string manifest_file = (fs::path(dir->path()) / dqlcs::app::kShardManifestFile).string();
   if (fs::exists(manifest_file)) {
     const auto text = dqlcs::dsl::read_text_file(manifest_file, dqlcs::dsl::kMaxRulesBytes, error);
     const auto old = text ? dqlcs::app::parse_shard_manifest(*text, error) : std::nullopt;
@@ -209,7 +210,7 @@ int sweep_shard(const SweepArgs& a, SweepInputs& in) {
   // A shard killed mid-write (SIGKILL) leaves a run's temporary file, never a partial run: the
   // lock says no other process writes here, so they go.
   for (const auto& m : in.models) {
-    const fs::path runs = fs::path(a.out) / "runs" / m.name;
+    const fs::path runs = fs::path(dir->path()) / "runs" / m.name;
     std::error_code ec;
     if (fs::is_directory(runs, ec))
       for (const auto& e : fs::directory_iterator(runs))
@@ -218,7 +219,7 @@ int sweep_shard(const SweepArgs& a, SweepInputs& in) {
   auto rows = dqlcs::app::begin_sweep(in.models, in.seeds, in.settings);
   const auto mine = dqlcs::app::shard_runs(in.models, in.seeds.size(), manifest.index, manifest.count);
   const auto file_of = [&](std::size_t k) {
-    return dqlcs::app::run_file_path(a.out, in.models[k / in.seeds.size()].name, in.seeds[k % in.seeds.size()]);
+    return dqlcs::app::run_file_path(dir->path(), in.models[k / in.seeds.size()].name, in.seeds[k % in.seeds.size()]);
   };
   std::vector<std::size_t> todo;
   for (const std::size_t k : mine) {

@@ -86,6 +86,16 @@ int timing(const TimingArgs& a) {
                                a.scenario, model->robots.size());
       return kBadInput;
     }
+    std::string plot = a.plot;
+    if (plot.empty()) {
+      std::string safe = key;
+      std::replace(safe.begin(), safe.end(), '.', '-');
+      plot = fmt::format("out/{}/whatif-{}.svg", model->name, safe);
+      if (const auto why = dqlcs::app::output_file_problem(plot)) { // before the sweep, as --plot's own check
+        std::cerr << fmt::format("dqlcs timing: error: the plot's default {}: {}; give --plot FILE\n", plot, *why);
+        return kBadInput;
+      }
+    }
     dqlcs::app::WhatIfSettings ws;
     for (const auto& text : a.sets) ws.sets.push_back(*dqlcs::dsl::parse_override(text)); // load() checked them
     if (!a.seeds.empty()) {
@@ -105,13 +115,7 @@ int timing(const TimingArgs& a) {
     for (const auto& e : errors) std::cerr << e.to_string() << '\n';
     if (!errors.empty()) return kBadInput;
     std::cout << dqlcs::app::format_what_if(key, rows, format);
-    std::string plot = a.plot;
-    if (plot.empty()) {
-      std::string safe = key;
-      std::replace(safe.begin(), safe.end(), '.', '-');
-      plot = fmt::format("out/{}/whatif-{}.svg", model->name, safe);
-    }
-    dqlcs::app::write_file_atomically(plot, dqlcs::app::what_if_svg(model->name, key, rows));
+    dqlcs::app::write_output_file(plot, dqlcs::app::what_if_svg(model->name, key, rows));
     if (format == dqlcs::app::Format::text) std::cout << "wrote " << plot << '\n';
     return kOk;
   }
@@ -126,7 +130,7 @@ int timing(const TimingArgs& a) {
     const dqlcs::app::GroupTimingRun run = dqlcs::app::run_group_timing(*model, a.cycles, !a.trace.empty());
     std::cout << dqlcs::app::format_group_report(run.report, format);
     if (!a.trace.empty()) {
-      dqlcs::app::write_file_atomically(a.trace, dqlcs::app::chrome_trace_json(run, *model));
+      dqlcs::app::write_output_file(a.trace, dqlcs::app::chrome_trace_json(run, *model));
       if (format == dqlcs::app::Format::text)
         std::cout << "wrote " << a.trace << " (open it in ui.perfetto.dev or chrome://tracing)\n";
     }
@@ -135,8 +139,7 @@ int timing(const TimingArgs& a) {
   const dqlcs::app::TimingRun run = dqlcs::app::run_timing(*model, a.cycles, !a.trace.empty());
   std::cout << dqlcs::app::format_report(run.report, format);
   if (!a.trace.empty()) {
-    dqlcs::app::write_file_atomically(a.trace,
-                                      dqlcs::app::chrome_trace_json(run.trace, *model, "dqlcs " + model->name));
+    dqlcs::app::write_output_file(a.trace, dqlcs::app::chrome_trace_json(run.trace, *model, "dqlcs " + model->name));
     if (format == dqlcs::app::Format::text)
       std::cout << "wrote " << a.trace << " (open it in ui.perfetto.dev or chrome://tracing)\n";
   }
@@ -159,6 +162,7 @@ Command add_timing(CLI::App& parent, const Invocation& /*invocation*/) {
   cmd->add_option("--trace", a->trace,
                   "Write the run's events as Chrome trace-event JSON (Perfetto); they are held in memory, so bound "
                   "the run with --cycles")
+      ->check(writable_file())
       ->type_name("FILE");
   add_format_option(*cmd, a->format, "Table format (default text)");
   cmd->add_option("--vary", a->vary,
@@ -169,7 +173,9 @@ Command add_timing(CLI::App& parent, const Invocation& /*invocation*/) {
       ->type_name("SEEDS");
   cmd->add_option("--jobs", a->jobs, "With --vary: threads (default: all cores); no result depends on it");
   add_set_option(*cmd, a->sets, "Override a scenario key, KEY=VALUE (repeatable)");
-  cmd->add_option("--plot", a->plot, "SVG of the sweep (default: out/<scenario>/whatif-<key>.svg)")->type_name("FILE");
+  cmd->add_option("--plot", a->plot, "SVG of the sweep (default: out/<scenario>/whatif-<key>.svg)")
+      ->check(writable_file())
+      ->type_name("FILE");
   return {cmd, [a] { return timing(*a); }};
 }
 

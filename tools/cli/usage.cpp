@@ -2,6 +2,7 @@
 // option's check, and what an unknown argument is told.
 #include "cli/command.hpp"
 
+#include "dqlcs/app/output/output_dir.hpp"
 #include "dqlcs/dsl/suggest.hpp"
 
 #include <fmt/format.h>
@@ -37,6 +38,16 @@ CLI::Option* add_set_option(CLI::App& cmd, std::vector<std::string>& sets, const
 
 CLI::Option* add_format_option(CLI::App& cmd, std::string& format, const std::string& help) {
   return cmd.add_option("--format", format, help)->check(CLI::IsMember({"text", "csv", "json"}));
+}
+
+CLI::Validator writable_file() {
+  return CLI::Validator(
+             [](std::string& text) -> std::string {
+               const auto why = dqlcs::app::output_file_problem(text);
+               return why ? fmt::format("{}: {}", text, *why) : std::string{};
+             },
+             "FILE")
+      .name("FILE");
 }
 
 CLI::Validator seed_range() {

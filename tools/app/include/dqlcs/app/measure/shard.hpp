@@ -10,6 +10,7 @@
 // rename) in the records format (output/records.hpp) with a header naming the tool, the scenario's
 // hash, the overrides and the seed, so that a run of another sweep is never merged.
 #include "dqlcs/app/measure/sweep.hpp"
+#include "dqlcs/app/output/output_dir.hpp"
 
 #include "dqlcs/dsl/scenario.hpp"
 
@@ -21,9 +22,6 @@
 #include <vector>
 
 namespace dqlcs::app {
-
-/// A shard's manifest, in its folder.
-inline constexpr const char* kShardManifestFile = "shard.dqlcs";
 
 /// The sweep a shard is a slice of: its arguments, as the command line gave them, and the hashes
 /// of the scenario files they named.

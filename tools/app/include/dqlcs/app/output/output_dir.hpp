@@ -6,6 +6,7 @@
 #include "dqlcs/app/output/sha256.hpp"
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <ostream>
@@ -22,9 +23,16 @@ struct OutputFile {
 };
 
 /// What every set holds besides its files: the tool's version and the set's file names, one a
-/// line. A folder that has it (or is empty, or is missing) may be replaced by dqlcs; any other
-/// non-empty folder holds someone else's files and is refused.
+/// line. A folder may be replaced by dqlcs when it is missing, empty, or holds this manifest and
+/// no file it does not list (besides a checkpoint's files); any other folder is refused, so that
+/// no file of a user's is ever deleted.
 inline constexpr const char* kManifestFile = ".dqlcs";
+/// A checkpointed run's state, inside its --out folder (it and the run's `checkpoint-*` files
+/// are dqlcs's own, though not yet of the set).
+inline constexpr const char* kCheckpointFile = "checkpoint.dqlcs";
+/// A sweep shard's manifest, in its folder: such a folder holds finished runs, and is never
+/// replaced by a set.
+inline constexpr const char* kShardManifestFile = "shard.dqlcs";
 
 /// A new set of files for the folder `dir`, being written. It is staged in
 /// `.<name>.dqlcs-new-<pid>` beside `dir`; commit() puts it in `dir`'s place with one rename (an
@@ -93,6 +101,23 @@ private:
   Sha256 sha_;
 };
 
+/// `path` absolute, with every symbolic link of the part that exists resolved and the rest as it
+/// is (std::filesystem::weakly_canonical, without its failure on a missing path).
+std::filesystem::path real_path(const std::filesystem::path& p, std::error_code& ec);
+std::string real_path(const std::string& path);
+
+/// The folder `text` names, as dqlcs writes a set there: absolute, with `.`, `..` and a trailing
+/// slash resolved, and symbolic links followed (a set goes where a link points; the link stays).
+/// Nullopt with `error` when no set can stand there: an empty name or one with a control
+/// character, a link to nothing, the root, the current folder or one that holds it (the shell
+/// would be left in a folder that is gone), a name longer than 255 bytes.
+std::optional<std::string> resolve_out_folder(const std::string& text, std::string& error);
+
+/// Why a file option (--save-rules, --plot, --trace) cannot be written at `path`, nullopt when it
+/// can: checked before the work starts, so that the work is not lost to a name. A file there is
+/// replaced; missing folders on the way are created when it is written.
+std::optional<std::string> output_file_problem(const std::string& path);
+
 /// An OutputSet of exactly `files`, committed.
 void write_output_set(const std::string& dir, const std::vector<OutputFile>& files);
 void write_output_set(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files);
@@ -100,13 +125,23 @@ void write_output_set(const std::string& dir, const std::vector<std::pair<std::s
 /// One file, written to a temporary name beside it and renamed (its folder created if missing).
 void write_file_atomically(const std::string& path, const std::string& contents);
 
+/// A file a user named (--save-rules, --plot, --trace), written as write_file_atomically does; in
+/// a set's folder, or a folder made for it, it joins that set's manifest, so that the next set
+/// written there replaces it rather than refusing the folder. Not for files written beside one
+/// another by threads (a shard's runs): the manifest is rewritten.
+void write_output_file(const std::string& path, const std::string& contents);
+
 /// --out, checked and locked for the life of the object (an advisory lock on the folder).
 class OutputDir {
 public:
+  /// What the folder is for: a set replaced as a whole, or a sweep shard's runs, added to.
+  enum class Use { set, shard };
   /// Creates `dir` when missing (and removes it again, if still empty, when released, with the
-  /// parents it made: a failed run leaves no empty folder behind). Nullopt with `error` when it is not a folder, cannot
-  /// be written, holds files dqlcs did not write, or another dqlcs process holds its lock.
-  static std::optional<OutputDir> open(const std::string& dir, std::string& error);
+  /// parents it made: a failed run leaves no empty folder behind). Nullopt with `error` when no
+  /// set can stand there (resolve_out_folder), it is not a folder, cannot be written, holds a file
+  /// that is not of a set dqlcs wrote there, holds a shard's runs (unless for the shard), or
+  /// another dqlcs process holds its lock. path() is the folder resolved.
+  static std::optional<OutputDir> open(const std::string& dir, std::string& error, Use use = Use::set);
   OutputDir(OutputDir&& o) noexcept
       : dir_(std::move(o.dir_)), fd_(std::exchange(o.fd_, -1)), created_(std::exchange(o.created_, {})) {}
   OutputDir& operator=(OutputDir&& o) noexcept;

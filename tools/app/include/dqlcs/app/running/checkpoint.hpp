@@ -13,6 +13,7 @@
 // it comes back exact. The last line, "end <sha256>", hashes everything before it: a truncated or
 // edited checkpoint is refused, not half-read.
 #include "dqlcs/app/figures/robot_path.hpp"
+#include "dqlcs/app/output/output_dir.hpp"
 
 #include "dqlcs/core/experiment.hpp"
 #include "dqlcs/core/rng.hpp"
@@ -27,9 +28,6 @@
 #include <vector>
 
 namespace dqlcs::app {
-
-/// The checkpoint's name inside a run's --out directory.
-inline constexpr std::string_view kCheckpointFile = "checkpoint.dqlcs";
 
 /// The arguments of `dqlcs run`, as given on its command line.
 struct RunArgs {
