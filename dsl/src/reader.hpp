@@ -181,9 +181,27 @@ public:
       if (required) missing(key);
       return std::nullopt;
     }
-    if (auto s = n->as_string()) return Located<std::string>{s->get(), loc_of(*n)};
+    if (auto s = n->as_string()) {
+      if (!printable(key, s->get(), loc_of(*n))) return std::nullopt;
+      return Located<std::string>{s->get(), loc_of(*n)};
+    }
     d_.error(loc_of(*n), fmt::format("{} must be a string, not {}", name(key), type_name(*n)));
     return std::nullopt;
+  }
+
+  /// A string holds no control character (U+0000 to U+001F, U+007F): a name or path with one
+  /// prints as nothing, or breaks a CSV row or a page. A description may hold tabs and newlines.
+  bool printable(std::string_view key, const std::string& text, const SourceLoc& at) {
+    const bool prose = key == "description";
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      const auto c = static_cast<unsigned char>(text[i]);
+      if ((c >= 0x20 && c != 0x7f) || (prose && (c == '\t' || c == '\n' || c == '\r'))) continue;
+      d_.error(
+          at,
+          fmt::format("{} holds a control character (U+{:04X}) at byte {}; a name or path may not", name(key), c, i));
+      return false;
+    }
+    return true;
   }
 
   /// A string that must be one of `choices`: an error naming them (and the nearest) otherwise.
@@ -279,9 +297,9 @@ public:
     if (a == nullptr) return std::nullopt;
     Located<std::vector<Located<std::string>>> out{{}, loc_of(*a)};
     for (const auto& e : *a) {
-      if (auto s = e.as_string())
-        out.value.push_back({s->get(), loc_of(e)});
-      else
+      if (auto s = e.as_string()) {
+        if (printable(key, s->get(), loc_of(e))) out.value.push_back({s->get(), loc_of(e)});
+      } else
         d_.error(loc_of(e), fmt::format("{} must hold strings, not {}", name(key), type_name(e)));
     }
     return out;

@@ -194,9 +194,10 @@ void read_labels(TableReader& r, ModuleSpec& m) {
   if (auto v = r.string("condition")) m.condition_template = v->value;
   if (auto t = r.table("conditions")) {
     for (auto&& [k, v] : *t) {
-      if (auto str = v.as_string())
-        m.condition_labels.push_back({{std::string(k.str()), loc_of(k.source())}, str->get()});
-      else
+      if (auto str = v.as_string()) {
+        if (r.printable(k.str(), str->get(), loc_of(v)))
+          m.condition_labels.push_back({{std::string(k.str()), loc_of(k.source())}, str->get()});
+      } else
         r.diags().error(loc_of(v), fmt::format("{}.conditions.{} must be a string", r.path(), k.str()));
     }
   }
@@ -760,6 +761,11 @@ bool apply_override(toml::table& doc, const Override& o, std::uint32_t index, st
 }
 
 constexpr std::size_t kMaxIncludeDepth = 8;
+/// Files (each time it is read: a file included twice counts twice) and bytes that one
+/// scenario's includes may load in all: a few small files that include one another many times
+/// over could otherwise ask for millions of reads within the depth bound.
+constexpr std::size_t kMaxIncludedFiles = 256;
+constexpr std::uintmax_t kMaxIncludedBytes = kMaxScenarioBytes;
 
 /// Moves every key of `over` into `base`: tables merge key by key, anything else (a value, an
 /// array, an array of tables) replaces what `base` had. A table where `base` has an array of
@@ -801,7 +807,7 @@ void merge_into(toml::table& base, toml::table& over, Diags& d) {
 /// relative to the including file's folder, is read (with its own includes) and merged in order;
 /// then `doc`'s own keys are merged on top, so a scenario can change what it includes.
 void expand_includes(toml::table& doc, const std::string& file, std::vector<std::string>& chain,
-                     std::vector<IncludedFile>& includes, std::vector<Diagnostic>& out) {
+                     std::vector<IncludedFile>& includes, std::vector<Diagnostic>& out, bool& past_bound) {
   namespace fs = std::filesystem;
   toml::node* inc = doc.get("include");
   if (inc == nullptr) return;
@@ -821,14 +827,28 @@ void expand_includes(toml::table& doc, const std::string& file, std::vector<std:
   }
   toml::table merged;
   for (const auto& [relative, at] : targets) {
+    if (past_bound) return; // said once, where the walk went past a bound
     const std::string path = (fs::path(file).parent_path() / relative).lexically_normal().string();
     if (std::find(chain.begin(), chain.end(), path) != chain.end()) {
       d.error(at, fmt::format("'{}' includes itself (through {})", path, fmt::join(chain, " -> ")));
-      continue;
+      past_bound = true; // said once: in a file included many times over it would be said each time
+      return;
     }
     if (chain.size() > kMaxIncludeDepth) {
       d.error(at, fmt::format("includes nest deeper than {} files", kMaxIncludeDepth));
-      continue;
+      past_bound = true;
+      return;
+    }
+    std::uintmax_t loaded = 0;
+    for (const auto& f : includes) loaded += f.text.size();
+    if (includes.size() >= kMaxIncludedFiles || loaded > kMaxIncludedBytes) {
+      past_bound = true;
+      d.error(at,
+              fmt::format("the includes load more than {} files or {} MiB in all (a file included many times "
+                          "over is read each time): {} files, {} bytes so far, through {} -> {}",
+                          kMaxIncludedFiles, kMaxIncludedBytes / kMiB, includes.size(), loaded,
+                          fmt::join(chain, " -> "), path));
+      return;
     }
     std::string error;
     const auto text = read_text_file(path, kMaxScenarioBytes, error);
@@ -847,8 +867,9 @@ void expand_includes(toml::table& doc, const std::string& file, std::vector<std:
       continue;
     }
     chain.push_back(path);
-    expand_includes(sub, path, chain, includes, out);
+    expand_includes(sub, path, chain, includes, out, past_bound);
     chain.pop_back();
+    if (past_bound) return;
     merge_into(merged, sub, d);
   }
   doc.erase("include");
@@ -872,7 +893,8 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
   }
   std::vector<IncludedFile> includes;
   std::vector<std::string> chain{file};
-  expand_includes(doc, file, chain, includes, result.errors);
+  bool past_bound = false;
+  expand_includes(doc, file, chain, includes, result.errors, past_bound);
   if (!result.errors.empty()) return result;
   for (std::uint32_t k = 0; k < overrides.size(); ++k) {
     std::string error;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -19,6 +20,11 @@ std::string size_text(std::uintmax_t bytes) {
 
 std::optional<std::string> read_text_file(const std::string& path, std::uintmax_t limit, std::string& error) {
   namespace fs = std::filesystem;
+  if (std::any_of(path.begin(), path.end(),
+                  [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == '\x7f'; })) {
+    error = "has a control character (a tab, a newline, ...) in its name, which no one means in a path";
+    return std::nullopt;
+  }
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (ec || !fs::exists(st)) {

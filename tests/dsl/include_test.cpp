@@ -119,6 +119,27 @@ std::string modular_variant(const Scratch& s, const std::string& patch) {
 
 } // namespace
 
+TEST_CASE("dsl include: files that include one another many times over are refused past 256 loads, once, with "
+          "the chain",
+          "[dsl]") {
+  const Scratch s;
+  // Six small files, each including the next four times: 4^6 = 4096 loads within the depth bound.
+  for (int k = 0; k < 6; ++k) {
+    const std::string next = fmt::format("\"l{}.toml\"", k + 1);
+    s.write(fmt::format("shared/l{}.toml", k), fmt::format("include = [{0}, {0}, {0}, {0}]\n", next));
+  }
+  s.write("shared/l6.toml", "[robot]\n");
+  const auto r = load_scenario_file(
+      s.approach("include = \"../shared/curly.toml\"", "include = [\"../shared/curly.toml\", \"../shared/l0.toml\"]"));
+  REQUIRE_FALSE(r.ok());
+  REQUIRE(r.errors.size() == 1);
+  const auto& e = r.errors.front();
+  CHECK(e.message.find("the includes load more than 256 files") != std::string::npos);
+  CHECK(e.message.find("l0.toml -> ") != std::string::npos); // the chain that led there
+  CHECK(e.file.find("l") != std::string::npos);
+  CHECK(e.loc.line == 1);
+}
+
 TEST_CASE("dsl include: a table named after an entry patches that entry of an included array of tables", "[dsl]") {
   const Scratch s;
   const auto r = load_scenario_file(modular_variant(s,

@@ -89,6 +89,15 @@ TEST_CASE("dsl: a value of the wrong type is an error at the value", "[dsl]") {
   scenario_should_fail(t, where(t, "\"lots\""), "learner.epsilon must be a number, not a string");
 }
 
+TEST_CASE("dsl: a name with a control character is an error at the value; a description may hold newlines", "[dsl]") {
+  for (const char* bad : {"\"a\\u0000b\"", "\"a\\tb\"", "\"a\\u007fb\""}) {
+    const std::string t = replace(kBase, "name = \"t\"", std::string("name = ") + bad);
+    scenario_should_fail(t, where(t, bad), "holds a control character");
+  }
+  const std::string prose = replace(kBase, "[scenario]", "[scenario]\ndescription = \"two\\nlines\\tand a tab\"");
+  CHECK(load_scenario(prose, "t.toml").ok());
+}
+
 TEST_CASE("dsl: an out-of-range value is an error at the value", "[dsl]") {
   const std::string t = replace(kBase, "epsilon = 0.1", "epsilon = 1.5");
   scenario_should_fail(t, where(t, "1.5"), "out of range");

@@ -59,6 +59,8 @@ COMMAND_CASES = [
     ("a scenario that is a device", ["run", "/dev/zero"], r"is not a regular file"),
     ("a scenario that is a FIFO", ["run", "FIFO"], r"is not a regular file"),
     ("rules that are a device", ["run", approach, "--load-rules", "/dev/zero"], r"is not a regular file"),
+    ("includes that load a file 4096 times over", ["run", "LATTICE"], r"the includes load more than 256 files"),
+    ("a scenario name with a control character", ["run", "CONTROL"], r"control character"),
 ]
 
 
@@ -77,6 +79,19 @@ def main():
     os.makedirs(work)
     fifo = os.path.join(work, "fifo")
     os.mkfifo(fifo)
+    # Six small files, each including the next four times (#31): 4^6 loads within the depth bound.
+    for k in range(6):
+        with open(os.path.join(work, f"l{k}.toml"), "w", encoding="utf-8") as f:
+            f.write("include = [" + ", ".join([f'"l{k + 1}.toml"'] * 4) + "]\n")
+    with open(os.path.join(work, "l6.toml"), "w", encoding="utf-8") as f:
+        f.write("[robot]\n")
+    lattice = os.path.join(work, "lattice.toml")
+    with open(lattice, "w", encoding="utf-8") as f:
+        f.write(f'include = ["{approach}", "l0.toml"]\n')
+    control = os.path.join(work, "a\tb.toml")
+    with open(control, "w", encoding="utf-8") as f:
+        f.write(f'include = "{approach}"\n')
+    stand_in = {"FIFO": fifo, "LATTICE": lattice, "CONTROL": control}
     previous = os.path.join(work, "previous")
     r = subprocess.run([dqlcs, "run", approach, "--trials", "3", "--quiet", "--out", previous], capture_output=True)
     if r.returncode != 0:
@@ -108,7 +123,7 @@ def main():
             f.write(f'include = "{approach}"\n\n{lines}\n')
         expect(what, ["run", "bad.toml"], message, where)
     for what, args, message in COMMAND_CASES:
-        expect(what, [fifo if a == "FIFO" else a for a in args], message, None)
+        expect(what, [stand_in.get(a, a) for a in args], message, None)
     # Two runs into one --out: the second fails at once, the first finishes with its whole set.
     busy = os.path.join(work, "busy")
     first = subprocess.Popen([dqlcs, "run", approach, "--trials", "150000", "--quiet", "--out", busy],
