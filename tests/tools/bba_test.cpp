@@ -238,6 +238,16 @@ TEST_CASE("bba: a saved rule base loads back into the bucket brigade, and not in
   DqlcsAgent fresh = app::make_agent(m);
   app::install_rules(*back.value, fresh, true);
   CHECK(app::save_rules(m, fresh) == saved); // every strength, win and the ledger, exactly
+  // A strength of 1e308 (an edited file) is refused at its field: it would turn the run into inf.
+  std::string edited = saved;
+  const std::size_t row = edited.find("\napproach,bba,1,") + 1;
+  std::size_t field = row;
+  for (int k = 0; k < 6; ++k) field = edited.find(',', field) + 1;
+  edited.replace(field, edited.find(',', field) - field, "1e308");
+  const auto huge = app::load_rules(edited, "r.rules", m);
+  REQUIRE_FALSE(huge.ok());
+  CHECK(huge.errors.front().message.find("\"1e308\" is not a finite number >= 0 within +-1e30") != std::string::npos);
+  CHECK(huge.errors.front().loc.column == field - row + 1);
   // Into the same scenario learning by Q: an error at the row's module, naming both kinds.
   const auto q = test::shipped("scenarios/thesis/approach_goal.toml", 2);
   const auto wrong = app::load_rules(saved, "r.rules", q);

@@ -96,8 +96,9 @@ TEST_CASE("rules: a bad rule file is an error at its line and column", "[tools]"
                     "no module of scenario 'seek_goal_modular' is named 'approch'");
   rules_should_fail(head + "approach,1,0000,00,0,0\n", 3, 12, "3-bit conditions");
   rules_should_fail(head + "approach,1,000,0#,0,0\n", 3, 16, "2-bit actions of 0 and 1");
-  rules_should_fail(head + "approach,1,000,00,-1,0\n", 3, 19, "q must be a number >= 0");
-  rules_should_fail(head + "approach,1,000,00,abc,0\n", 3, 19, "q must be a number >= 0");
+  rules_should_fail(head + "approach,1,000,00,-1,0\n", 3, 19, "q must be a number from 0 to 1e30");
+  rules_should_fail(head + "approach,1,000,00,abc,0\n", 3, 19, "q must be a number from 0 to 1e30");
+  rules_should_fail(head + "approach,1,000,00,1e308,0\n", 3, 19, "q must be a number from 0 to 1e30"); // #31
   rules_should_fail(head + "approach,2,000,00,0,0\n", 3, 10, "classifier number must be 1");
   rules_should_fail(head + "approach,1,000,00,0\n", 3, 1, "a row has 6 fields");
   rules_should_fail(head + "approach,1,000,00,0,0\n", 3, 1, "keeps all 32 rules, the file has 1");
@@ -130,6 +131,11 @@ TEST_CASE("rules: dqlcs rules stops at a bad row of any table, at its line, what
                                 "visits\nm,1,000,00,nan,0\n");
   REQUIRE(errors.size() == 1);
   CHECK(errors[0].find("q.rules:4:1: error: q \"nan\" is not a finite number") != std::string::npos);
+  std::tie(out, errors) = print("big.rules",
+                                "# dqlcs-rules 1\n# scenario: x\nmodule,classifier,condition,action,q,"
+                                "visits\nm,1,000,00,1e308,0\n");
+  REQUIRE(errors.size() == 1);
+  CHECK(errors[0].find("big.rules:4:1: error: q \"1e308\" is not a finite number within +-1e30") != std::string::npos);
   std::tie(out, errors) = print("c.csv", "classifier,condition,action,q\n1,0x1,00,1\n");
   REQUIRE(errors.size() == 1);
   CHECK(errors[0].find(":2:1: error: condition \"0x1\" is not a string of 0, 1 and #") != std::string::npos);

@@ -194,7 +194,7 @@ std::optional<RunFile> parse_run_file(std::string_view text, std::string& error)
       std::vector<bool> best;
       for (std::uint32_t k = r.u32(); k-- > 0;) {
         Classifier c;
-        c.q = r.f64();
+        c.q = r.saved_value();
         c.visits = r.u64();
         rules.push_back(c);
         best.push_back(r.flag());

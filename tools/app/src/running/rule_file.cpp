@@ -1,5 +1,6 @@
 #include "dqlcs/app/running/rule_file.hpp"
 
+#include "dqlcs/app/output/records.hpp"
 #include "dqlcs/app/output/sha256.hpp"
 #include "dqlcs/dsl/text_file.hpp"
 
@@ -172,8 +173,10 @@ private:
     char* end = nullptr;
     out = std::strtod(f[i].first.c_str(), &end);
     if (f[i].first.empty() || end != f[i].first.c_str() + f[i].first.size() || !std::isfinite(out) ||
-        (non_negative && out < 0.0)) {
-      error(n_, f[i].second, fmt::format("\"{}\" is not a finite number{}", f[i].first, non_negative ? " >= 0" : ""));
+        (non_negative && out < 0.0) || std::fabs(out) > records::kMaxSavedValue) {
+      error(n_, f[i].second,
+            fmt::format("\"{}\" is not a finite number{} within +-1e30 (a saved value no run reaches)", f[i].first,
+                        non_negative ? " >= 0" : ""));
       return false;
     }
     return true;
@@ -321,8 +324,9 @@ private:
     if (!act) return;
     char* end = nullptr;
     const double q = std::strtod(f[4].first.c_str(), &end);
-    if (f[4].first.empty() || end != f[4].first.c_str() + f[4].first.size() || !std::isfinite(q) || q < 0.0) {
-      error(n_, f[4].second, fmt::format("q must be a number >= 0, not \"{}\"", f[4].first));
+    if (f[4].first.empty() || end != f[4].first.c_str() + f[4].first.size() || !std::isfinite(q) || q < 0.0 ||
+        q > records::kMaxSavedValue) {
+      error(n_, f[4].second, fmt::format("q must be a number from 0 to 1e30, not \"{}\"", f[4].first));
       return;
     }
     std::uint64_t visits = 0;
@@ -534,8 +538,8 @@ std::string bad_row(const std::vector<std::pair<std::string, std::size_t>>& v,
   const auto& q = v[col.at(value_column)].first;
   char* end = nullptr;
   const double value = std::strtod(q.c_str(), &end);
-  if (q.empty() || end != q.c_str() + q.size() || !std::isfinite(value))
-    return fmt::format("{} \"{}\" is not a finite number", value_column, q);
+  if (q.empty() || end != q.c_str() + q.size() || !std::isfinite(value) || std::fabs(value) > records::kMaxSavedValue)
+    return fmt::format("{} \"{}\" is not a finite number within +-1e30", value_column, q);
   const auto& number = v[col.at("classifier")].first;
   if (number.empty() || number.find_first_not_of("0123456789") != std::string::npos)
     return fmt::format("classifier \"{}\" is not a whole number", number);

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <bit>
+#include <cmath>
 #include <charconv>
 #include <cstdint>
 #include <optional>
@@ -57,6 +58,13 @@ struct Damaged : std::runtime_error {
 };
 
 /// Reads what Writer wrote, failing with the line it stopped at.
+/// The largest magnitude of a learner's number read back from a file dqlcs wrote (a rule base's
+/// Q, strength, prediction, error or fitness; a checkpoint's; a shard run's). A run from any
+/// scenario `check` accepts stays far below it (costs and payoffs of at most 1e12 a cycle, over at
+/// most a few million cycles), and it is far from overflow: sums and products of such numbers over
+/// any run stay finite, so an edited file cannot turn a run into inf and nan.
+inline constexpr double kMaxSavedValue = 1e30;
+
 class Reader {
 public:
   explicit Reader(std::string_view text) : t_(text) {}
@@ -76,6 +84,12 @@ public:
     const std::uint64_t v = u64();
     if (v > 1) fail("a flag that is neither 0 nor 1");
     return v == 1;
+  }
+  /// A number of a saved learner (a Q, a strength): finite and within ±kMaxSavedValue.
+  double saved_value() {
+    const double v = f64();
+    if (!std::isfinite(v) || std::fabs(v) > kMaxSavedValue) fail("a saved value that is not finite or past +-1e30");
+    return v;
   }
   double f64() {
     expect(' ');
