@@ -141,6 +141,21 @@ endif()
 expect_run(0 ARGS rules "${WORK}/save" STDOUT "Rule table of module 'approach'.*If goal is 2 units away")
 expect_run(0 ARGS rules "${WORK}/save/approach.rules" STDOUT "Rule table of module 'approach'")
 expect_run(2 ARGS rules "${WORK}" STDERR "no rules-<module>.csv here")
+# Every rule table dqlcs writes reads back (#31): a bucket brigade's tagged conditions (d:, i:),
+# in its run folder and its saved file, a group's, XCS's, and a sweep's medians.
+expect_run(0 ARGS run scenarios/examples/bba_chaining.toml --trials 20 --quiet --out "${WORK}/bbc"
+           --save-rules "${WORK}/bbc.rules")
+expect_run(0 ARGS rules "${WORK}/bbc" STDOUT "bucket brigade.* d:000000 000000 ")
+expect_run(0 ARGS rules "${WORK}/bbc.rules" STDOUT "bucket brigade.* d:000000 000000 ")
+expect_run(0 ARGS rules "${WORK}/bbc" --condition 000000 STDOUT " d:000000 000000 ")
+expect_run(0 ARGS run scenarios/examples/gaff_bba.toml --trials 3 --quiet --out "${WORK}/gaff")
+expect_run(0 ARGS rules "${WORK}/gaff" STDOUT "module 'a-monolithic'.*module 'c-monolithic'")
+expect_run(0 ARGS run scenarios/examples/xcs_approach_goal.toml --trials 3 --quiet --out "${WORK}/xcs"
+           --save-rules "${WORK}/xcs.rules")
+expect_run(0 ARGS rules "${WORK}/xcs" STDOUT "XCS")
+expect_run(0 ARGS rules "${WORK}/xcs.rules" STDOUT "XCS")
+expect_run(0 ARGS sweep scenarios/thesis/approach_goal.toml --seeds 1-2 --trials 3 --quiet --out "${WORK}/swept")
+expect_run(0 ARGS rules "${WORK}/swept/approach_goal" STDOUT "a sweep's.*Q median +best")
 # Filters: the best rule of each condition, visited ones, conditions matching a pattern.
 execute_process(COMMAND "${DQLCS}" rules "${WORK}/save" --best --condition "01#" WORKING_DIRECTORY "${SRC}"
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out)

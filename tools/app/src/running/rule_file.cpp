@@ -518,7 +518,24 @@ namespace {
 
 /// The column a rule table's value is in: a Q-learner's q, a bucket brigade's strength, XCS's prediction.
 const char* value_column_of(const std::map<std::string, std::size_t>& col) {
-  return col.count("strength") ? "strength" : col.count("prediction") ? "prediction" : "q";
+  return col.count("strength")  ? "strength"
+      : col.count("prediction") ? "prediction"
+      : col.count("q_median")   ? "q_median" // a sweep's: the median over its seeds
+                                : "q";
+}
+
+/// The bits of each condition of a rule table's `condition` field: one string of 0, 1 and #, or
+/// (a bucket brigade's) several separated by spaces, each after its tag `d:` or `i:` when it has
+/// one. Empty when the field is none of these.
+std::vector<std::string> condition_bits(const std::string& field) {
+  std::vector<std::string> bits;
+  std::istringstream words(field);
+  for (std::string w; words >> w;) {
+    if (w.size() > 2 && (w.rfind("d:", 0) == 0 || w.rfind("i:", 0) == 0)) w.erase(0, 2);
+    if (w.find_first_not_of("01#") != std::string::npos) return {};
+    bits.push_back(w);
+  }
+  return bits;
 }
 
 /// Why a row of a rule table cannot be printed: its field count, or a field that is not what its
@@ -530,8 +547,10 @@ std::string bad_row(const std::vector<std::pair<std::string, std::size_t>>& v,
   const auto& condition = v[col.at("condition")].first;
   const auto& action = v[col.at("action")].first;
   const bool bba = col.count("strength") != 0; // a bucket brigade's: several conditions, '#' in actions
-  if (condition.empty() || condition.find_first_not_of(bba ? "01# " : "01#") != std::string::npos)
-    return fmt::format("condition \"{}\" is not a string of 0, 1 and #", condition);
+  if (bba ? condition_bits(condition).empty()
+          : condition.empty() || condition.find_first_not_of("01#") != std::string::npos)
+    return fmt::format("condition \"{}\" is not a string of 0, 1 and #{}", condition,
+                       bba ? " (several separated by spaces, each after d: or i: when it has a tag)" : "");
   if (action.empty() || action.find_first_not_of(bba ? "01#" : "01") != std::string::npos)
     return fmt::format("action \"{}\" is not a string of 0 and 1", action);
   const char* value_column = value_column_of(col);
@@ -601,16 +620,25 @@ std::string print_rule_tables(const std::string& path, std::vector<std::string>&
     std::string current;
     auto title = [&](const std::string& name) {
       const bool bba = col.count("strength") != 0, xcs = col.count("prediction") != 0;
+      const bool sweep = col.count("best_rate") != 0;
       out += fmt::format("\nRule table of module '{}' ({}{})\n", name, f.filename().string(),
-                         bba       ? ", Holland's bucket brigade"
-                             : xcs ? ", XCS"
-                                   : "");
+                         bba         ? ", Holland's bucket brigade"
+                             : xcs   ? ", XCS"
+                             : sweep ? ", a sweep's: the median Q over its seeds, and the share of seeds in which "
+                                       "the rule was its condition's best"
+                                     : "");
       if (xcs)
         out += fmt::format("{:>6}  {:<14} {:>12} {:>10} {:>8} {:>4} {:>7}  {}\n", "#", "binary", "prediction", "error",
                            "fitness", "n", "exp", "interpretation");
       else
-        out += fmt::format("{:>6}  {:<14} {:>12} {:>7}  {}\n", "#", "binary", bba ? "strength" : "Q-value",
-                           bba ? "wins" : "visits", "interpretation");
+        out += fmt::format("{:>6}  {:<14} {:>12} {:>7}  {}\n", "#", "binary",
+                           bba         ? "strength"
+                               : sweep ? "Q median"
+                                       : "Q-value",
+                           bba         ? "wins"
+                               : sweep ? "best"
+                                       : "visits",
+                           "interpretation");
     };
     if (!saved) title(module);
     bool books = false; // in a table of ledgers or clocks, not rules
@@ -650,20 +678,26 @@ std::string print_rule_tables(const std::string& path, std::vector<std::string>&
         return out;
       }
       if (filter.best && !best) continue;
-      const std::string visits = get(col.count("wins") ? "wins" : col.count("experience") ? "experience" : "visits");
+      const std::string visits = get(col.count("wins")             ? "wins"
+                                         : col.count("experience") ? "experience"
+                                         : col.count("best_rate")  ? "best_rate"
+                                                                   : "visits");
       if (filter.visited && (visits.empty() || visits == "0")) continue;
       if (!filter.condition.empty()) {
-        const std::string cond = get("condition");
-        if (cond.size() != filter.condition.size()) {
+        // A bucket brigade's classifier matches when any of its conditions does, its tag aside.
+        const auto conds = condition_bits(get("condition"));
+        if (conds.front().size() != filter.condition.size()) {
           errors.push_back(
               fmt::format("{}: error: --condition '{}' has {} characters; this module's conditions have {}", f.string(),
-                          filter.condition, filter.condition.size(), cond.size()));
+                          filter.condition, filter.condition.size(), conds.front().size()));
           return out;
         }
-        bool match = true;
-        for (std::size_t i = 0; i < cond.size(); ++i)
-          match = match && (filter.condition[i] == '#' || filter.condition[i] == cond[i]);
-        if (!match) continue;
+        const auto matches = [&](const std::string& cond) {
+          for (std::size_t i = 0; i < cond.size(); ++i)
+            if (filter.condition[i] != '#' && filter.condition[i] != cond[i]) return false;
+          return cond.size() == filter.condition.size();
+        };
+        if (std::none_of(conds.begin(), conds.end(), matches)) continue;
       }
       double q = std::strtod(get(value_column_of(col)).c_str(), nullptr);
       std::string interp = get("interpretation");
