@@ -141,9 +141,22 @@ public:
       }
       members.push_back(std::move(r));
     }
-    // No two robots may overlap at a start, wherever their jitter puts them.
+    // A group whose every robot is down for every trial measures nothing and runs nothing.
+    const auto down_throughout = [&](const RobotMember& r) {
+      const SimTime longest = SimTime::from_ns(m.world.timing.trial_limit.ns() * std::int64_t{m.plan.trials()});
+      return (r.down && r.down->first <= 1 && r.down->second >= m.plan.trials()) ||
+          (r.down_time && r.down_time->first.ns() == 0 && r.down_time->second >= longest);
+    };
+    if (members.size() >= 2 && std::all_of(members.begin(), members.end(), down_throughout))
+      d_.error(s_.robots.back().loc,
+               fmt::format("every robot of the group is down for every one of its {} trials: nothing would run; "
+                           "keep one up for some of them",
+                           m.plan.trials()));
+    // No two robots may overlap at a start, wherever their jitter puts them: in a shared arena,
+    // for in separate ones they never meet.
     const double reach = 2.0 * m.world.robot.radius_m + m.world.robot.estop.clearance_m;
-    for (std::size_t k = 0; k < m.world.starts.size(); ++k)
+    const bool separate = s_.arena && s_.arena->value == "separate";
+    for (std::size_t k = 0; !separate && k < m.world.starts.size(); ++k)
       for (std::size_t i = 0; i < members.size(); ++i)
         for (std::size_t j = 0; j < i; ++j) {
           const auto& a = members[i].starts[k];

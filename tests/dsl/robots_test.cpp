@@ -130,6 +130,19 @@ TEST_CASE("dsl: [[robots]] errors are located", "[dsl]") {
     scenario_should_fail(t, where(t, "{ name = \"west\", position_m = [0.0, 0.6]"),
                          "robots 'b' and 'a' can start within each other's E-stop clearance at start 'west'");
   }
+  SECTION("robots that would clash only in a shared arena, in separate ones") {
+    const std::string t =
+        replace(kGroup, "position_m = [0.0, 2.0]", "position_m = [0.0, 0.6]") + "\n[group]\narena = \"separate\"\n";
+    const auto r = load_scenario(t, "s.toml");
+    for (const auto& e : r.errors) FAIL(e.to_string());
+    CHECK(r.ok());
+  }
+  SECTION("every robot down for every trial") {
+    std::string t = replace(kGroup, "from_trial = 10, to_trial = 20", "from_trial = 1, to_trial = 30");
+    t = replace(t, "name = \"a\"\n", "name = \"a\"\ndown = { from_trial = 1, to_trial = 30 }\n");
+    scenario_should_fail(t, where(t, "[[robots]]\nname = \"b\""),
+                         "every robot of the group is down for every one of its 30 trials");
+  }
   SECTION("down beyond the trials") {
     const std::string t = replace(kGroup, "to_trial = 20", "to_trial = 31");
     scenario_should_fail(t, where(t, "down = {", 7), "down up to trial 31, but the scenario has 30 trials");

@@ -141,6 +141,16 @@ endif()
 expect_run(0 ARGS rules "${WORK}/save" STDOUT "Rule table of module 'approach'.*If goal is 2 units away")
 expect_run(0 ARGS rules "${WORK}/save/approach.rules" STDOUT "Rule table of module 'approach'")
 expect_run(2 ARGS rules "${WORK}" STDERR "no rules-<module>.csv here")
+# A robot down for every trial has no mean (null), not 0; a group all of whose robots are down
+# throughout is refused (#31).
+file(WRITE "${WORK}/b_down.toml" "include = \"${SRC}/scenarios/examples/gaff_breakdown.toml\"\n[robots.b]\ndown = { from_trial = 1, to_trial = 100 }\n")
+expect_run(0 ARGS run "${WORK}/b_down.toml" --quiet --out "${WORK}/b_down" STDOUT "b: no trials .down throughout., so no mean")
+file(READ "${WORK}/b_down/summary.json" b_down)
+if(NOT b_down MATCHES "\"name\": \"b\"[^\n]*\"trials\": 0, \"outcomes\": {[^}]*}, \"mean_cycles\": null, \"mean_cycles_first_10\": null")
+  message(FATAL_ERROR "a robot with no trials does not report a null mean:\n${b_down}")
+endif()
+file(WRITE "${WORK}/all_down.toml" "include = \"${WORK}/b_down.toml\"\n[robots.a]\ndown = { from_trial = 1, to_trial = 100 }\n[robots.c]\ndown = { from_trial = 1, to_trial = 100 }\n")
+expect_run(2 ARGS check "${WORK}/all_down.toml" STDERR "every robot of the group is down for every one of its 100 trials")
 # Every rule table dqlcs writes reads back (#31): a bucket brigade's tagged conditions (d:, i:),
 # in its run folder and its saved file, a group's, XCS's, and a sweep's medians.
 expect_run(0 ARGS run scenarios/examples/bba_chaining.toml --trials 20 --quiet --out "${WORK}/bbc"

@@ -129,8 +129,11 @@ int run_group(const dqlcs::app::RunArgs& a, const dqlcs::dsl::ScenarioModel& m) 
     const std::size_t k = std::min<std::size_t>(10, r.trials.size());
     double last = 0.0;
     for (std::size_t i = r.trials.size() - k; i < r.trials.size(); ++i) last += r.trials[i].record.result.cycles;
-    std::cout << fmt::format("  {}: {} trials, {} goal; mean cycles last {} {:.2f}\n", r.name, r.trials.size(), g, k,
-                             k == 0 ? 0.0 : last / static_cast<double>(k));
+    if (k == 0)
+      std::cout << fmt::format("  {}: no trials (down throughout), so no mean\n", r.name);
+    else
+      std::cout << fmt::format("  {}: {} trials, {} goal; mean cycles last {} {:.2f}\n", r.name, r.trials.size(), g, k,
+                               last / static_cast<double>(k));
   }
   std::cout << "wrote";
   for (const auto& f : files) std::cout << ' ' << (fs::path(out) / f.first).string();

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 
 namespace dqlcs::app {
 
@@ -138,7 +139,8 @@ std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& grou
     const auto mean_of = [&](std::size_t first, std::size_t last) {
       double sum = 0.0;
       for (std::size_t k = first; k < last; ++k) sum += rec[k].result.cycles;
-      return last > first ? sum / static_cast<double>(last - first) : 0.0;
+      // No trials, no mean (null in the JSON), not 0.
+      return last > first ? sum / static_cast<double>(last - first) : std::numeric_limits<double>::quiet_NaN();
     };
     const std::size_t n = rec.size(), k10 = std::min<std::size_t>(10, n);
     robots.push_back({{"name", r.name},

@@ -9,8 +9,8 @@
 #include <fmt/format.h>
 
 #include <bit>
-#include <cmath>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
