@@ -143,6 +143,43 @@ TEST_CASE("group: a sweep measures the group's [measure] robot", "[tools]") {
   CHECK(a != b);
 }
 
+TEST_CASE("group: a sweep and a comparison measure a robot that was down, its down trials left out and said so",
+          "[tools]") {
+  dsl::ScenarioModel m = shipped("scenarios/examples/gaff_three_robots.toml", 1,
+                                 {{"robots.b.down.from_trial", "5"}, {"robots.b.down.to_trial", "8"}});
+  m.plan.resize(12);
+  m.measured = 1; // robot b
+  app::SweepSettings settings;
+  settings.bootstrap = 0;
+  const auto sweeps = app::sweep({m}, {1, 2}, settings);
+  REQUIRE(sweeps.size() == 1);
+  const auto& s = sweeps[0];
+  CHECK(s.left_out == 8); // trials 5-8 in each of two seeds
+  // The curve: no seed at trials 5-8, both elsewhere.
+  CHECK(s.curve[3].cycles.n() == 2);
+  CHECK(s.curve[4].cycles.n() == 0);
+  CHECK(s.curve[7].cycles.n() == 0);
+  CHECK(s.curve[8].cycles.n() == 2);
+  // The metrics count the 8 trials b ran, from its own cycles.
+  const auto runs = app::run_group(m).members;
+  REQUIRE(runs[1].trials.size() == 8);
+  double cycles = 0.0;
+  for (const auto& t : runs[1].trials) cycles += t.record.result.cycles;
+  const int trials = app::metric_column(m, settings.metrics, "total_trials");
+  const int total = app::metric_column(m, settings.metrics, "total_cycles");
+  CHECK(app::column_values(s, trials)[0] == 8.0);
+  CHECK(app::column_values(s, total)[0] == cycles);
+  CHECK(app::left_out_note(s).find("robot 'b', the one measured, was down for 8 of its 24 trials over 2 seeds") !=
+        std::string::npos);
+  const auto files = app::sweep_files(s, settings);
+  const auto curve = std::find_if(files.begin(), files.end(), [](const auto& f) { return f.first == "curve.csv"; });
+  REQUIRE(curve != files.end());
+  CHECK(curve->second.find("\n5,main,left sees,0,,,,,,,,,,\n") != std::string::npos);
+  const auto c = app::compare({s, s}, settings, "total_trials", 0);
+  REQUIRE(c.notes.size() == 2);
+  CHECK(app::format_comparison(c, app::Format::text).find("left out of its metrics") != std::string::npos);
+}
+
 TEST_CASE("group: a comparison of groups is the same whatever the number of threads", "[tools]") {
   dsl::ScenarioModel with = shipped("scenarios/examples/gaff_three_robots.toml", 1);
   dsl::ScenarioModel without = shipped("scenarios/examples/gaff_three_robots.toml", 1,

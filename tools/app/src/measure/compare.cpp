@@ -71,6 +71,7 @@ Comparison compare(const std::vector<ScenarioSweep>& sweeps, const SweepSettings
   c.meaning = meaning_of(metric, settings.metrics);
   c.seeds_text = settings.seeds_text;
   for (const auto& s : sweeps) {
+    if (std::string note = left_out_note(s); !note.empty()) c.notes.push_back(std::move(note));
     ComparedScenario cs;
     cs.name = s.model.name;
     cs.column = metric_column(s.model, settings.metrics, metric);
@@ -207,6 +208,7 @@ std::string format_comparison(const Comparison& c, Format f) {
       "values "
       "tend to be lower. p: two-sided Mann-Whitney, exact without ties for samples under 50, else normal with tie and "
       "continuity corrections. The interval is a percentile bootstrap.\n";
+  for (const auto& n : c.notes) out += n + '\n';
   return out;
 }
 
@@ -222,6 +224,7 @@ std::string comparison_svg(const std::vector<ScenarioSweep>& sweeps, const Compa
     line.color = kPalette[i % std::size(kPalette)];
     for (std::uint32_t t = first; t <= last; ++t) {
       const auto& h = s.curve[t - 1].cycles;
+      if (h.n() == 0) continue; // its robot down in every seed at this trial
       line.points.emplace_back(t - first + 1, h.quantile(0.5));
       line.band.emplace_back(h.quantile(0.25), h.quantile(0.75));
     }

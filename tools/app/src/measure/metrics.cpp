@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 
 namespace dqlcs::app {
 namespace {
@@ -100,13 +101,38 @@ MetricColumns metric_columns(const dsl::ScenarioModel& m, const MetricSettings& 
 
 std::vector<double> run_metrics(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials,
                                 const MetricSettings& s) {
+  const std::uint32_t planned = m.plan.trials();
+  const bool whole = trials.size() == planned;
+  if (!whole) // a group's robot that was down: its trials, in order, by their plan numbers
+    for (std::size_t i = 0; i < trials.size(); ++i)
+      if (trials[i].trial == 0 || trials[i].trial > planned || (i > 0 && trials[i].trial <= trials[i - 1].trial))
+        throw std::logic_error("run_metrics: trials out of the plan's order");
+  // The trials of [first, last] (plan numbers) as a table and its own [first, last]: the run's
+  // own table when none is left out; else the present ones, one after another, so that a
+  // robot's trials while it was down are left out of every metric, not counted as zero.
+  std::vector<TrialRecord> present;
+  const auto span =
+      [&](std::uint32_t first,
+          std::uint32_t last) -> std::tuple<const std::vector<TrialRecord>*, std::uint32_t, std::uint32_t> {
+    if (whole) return {&trials, first, last};
+    present.clear();
+    for (const auto& t : trials)
+      if (t.trial >= first && t.trial <= last) present.push_back(t);
+    for (std::uint32_t k = 0; k < present.size(); ++k) present[k].trial = k + 1;
+    return {&present, 1, static_cast<std::uint32_t>(present.size())};
+  };
   std::vector<double> v;
-  const auto session_values = [&](std::uint32_t first, std::uint32_t last, double trials_before, double cycles_before) {
-    const Totals x = totals(trials, first, last);
-    const CriterionResult c = criterion(trials, first, last, s);
-    v.push_back(mean_cycles(trials, first, last)); // auc: whole-curve mean
-    v.push_back(c.trials + trials_before);
-    v.push_back(c.cycles + cycles_before);
+  const auto session_values = [&](std::uint32_t from, std::uint32_t to) {
+    const auto [t, first, last] = span(from, to);
+    if (last < first) { // every trial of it left out: no value
+      v.insert(v.end(), 9, kNotApplicable);
+      return;
+    }
+    const Totals x = totals(*t, first, last);
+    const CriterionResult c = criterion(*t, first, last, s);
+    v.push_back(mean_cycles(*t, first, last)); // auc: whole-curve mean
+    v.push_back(c.trials);
+    v.push_back(c.cycles);
     v.push_back(c.relapse);
     v.push_back(x.goals / x.trials);
     v.push_back(x.estops / x.trials);
@@ -114,28 +140,44 @@ std::vector<double> run_metrics(const dsl::ScenarioModel& m, const std::vector<T
     v.push_back(x.cycles);
     v.push_back(static_cast<double>(x.ns) / 1e9);
   };
-  const auto n = static_cast<std::uint32_t>(trials.size());
-  if (n != m.plan.trials()) throw std::logic_error("run_metrics: the run stopped before its plan's end");
+  const auto mean_of = [&](std::uint32_t from, std::uint32_t to) {
+    const auto [t, first, last] = span(from, to);
+    return last < first ? kNotApplicable : mean_cycles(*t, first, last);
+  };
   for (std::uint32_t k = 0; k < m.plan.sessions.size(); ++k) {
     const auto [first, last] = m.plan.span(k);
-    v.push_back(mean_cycles(trials, last + 1 > first + s.last ? last + 1 - s.last : first, last));
-    session_values(first, last, 0.0, 0.0);
+    if (whole) {
+      v.push_back(mean_cycles(trials, last + 1 > first + s.last ? last + 1 - s.last : first, last));
+    } else { // the last N of its present trials
+      const auto [t, f, l] = span(first, last);
+      v.push_back(l < f ? kNotApplicable : mean_cycles(*t, l + 1 > f + s.last ? l + 1 - s.last : f, l));
+    }
+    session_values(first, last);
     for (const auto& b : m.plan.sessions[k].starts) {
       const std::uint32_t bl = first + b.last - 1;
       const std::uint32_t bf = std::max(first + b.first - 1, bl + 1 > s.settle ? bl + 1 - s.settle : 1U);
-      v.push_back(mean_cycles(trials, bf, bl));
+      v.push_back(mean_of(bf, bl));
     }
   }
   // The whole run: the final session's criterion counted from the run's first trial.
   const auto final_session = static_cast<std::uint32_t>(m.plan.sessions.size() - 1);
   const auto [ffirst, flast] = m.plan.span(final_session);
-  const Totals before = ffirst > 1 ? totals(trials, 1, ffirst - 1) : Totals{};
+  Totals before;
+  if (ffirst > 1) {
+    const auto [t, first, last] = span(1, ffirst - 1);
+    if (last >= first) before = totals(*t, first, last);
+  }
   const std::size_t mark = v.size();
-  session_values(1, n, 0.0, 0.0);
-  const CriterionResult c = criterion(trials, ffirst, flast, s);
-  v[mark + 1] = c.trials + before.trials;
-  v[mark + 2] = c.cycles + before.cycles;
-  v[mark + 3] = c.relapse;
+  session_values(1, planned);
+  const auto [t, first, last] = span(ffirst, flast);
+  if (last >= first) {
+    const CriterionResult c = criterion(*t, first, last, s);
+    v[mark + 1] = c.trials + before.trials;
+    v[mark + 2] = c.cycles + before.cycles;
+    v[mark + 3] = c.relapse;
+  } else {
+    v[mark + 1] = v[mark + 2] = v[mark + 3] = kNotApplicable;
+  }
   return v;
 }
 

@@ -514,6 +514,7 @@ std::string curve_figure(const ScenarioSweep& s, const std::string& figure) {
   band.id = "median";
   for (std::size_t t = 0; t < s.curve.size(); ++t) {
     const auto& h = s.curve[t].cycles;
+    if (h.n() == 0) continue; // its robot down in every seed at this trial
     band.points.emplace_back(static_cast<double>(t + 1), h.quantile(0.5));
     band.band.emplace_back(h.quantile(0.25), h.quantile(0.75));
   }
@@ -521,7 +522,8 @@ std::string curve_figure(const ScenarioSweep& s, const std::string& figure) {
   example.width = 0.8;
   example.id = fmt::format("seed-{}", s.seeds.front());
   for (std::size_t t = 0; t < s.example_cycles.size(); ++t)
-    example.points.emplace_back(static_cast<double>(t + 1), s.example_cycles[t]);
+    if (s.example_cycles[t] != kTrialLeftOut)
+      example.points.emplace_back(static_cast<double>(t + 1), s.example_cycles[t]);
   std::vector<std::pair<double, std::string>> dividers;
   for (std::uint32_t k = 0; k < m.plan.sessions.size(); ++k) {
     const std::uint32_t first = m.plan.span(k).first;

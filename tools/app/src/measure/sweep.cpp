@@ -47,6 +47,10 @@ void add_run(ScenarioSweep& s, std::size_t seed_index, RunDigest&& d) {
   for (std::size_t t = 0; t < d.trials.size(); ++t) {
     CurvePoint& p = s.curve[t];
     const auto [cycles, outcome] = d.trials[t];
+    if (cycles == kTrialLeftOut) { // its robot was down: the point is over the other seeds
+      ++s.left_out;
+      continue;
+    }
     p.cycles.add(cycles);
     p.goal += outcome == Outcome::goal;
     p.timeout += outcome == Outcome::timeout;
@@ -284,9 +288,10 @@ RunDigest group_digest(const ScenarioSweep& s, const dsl::ScenarioModel& m, cons
   std::vector<TrialRecord> trials;
   for (const auto& t : robot.trials) trials.push_back(t.record);
   RunDigest d;
-  d.metrics = run_metrics(m, trials, settings.metrics);
+  d.metrics = run_metrics(m, trials, settings.metrics); // the trials it was down for left out
   d.metrics.insert(d.metrics.end(), spec.names.size(), std::numeric_limits<double>::quiet_NaN());
-  for (const auto& t : trials) d.trials.emplace_back(t.result.cycles, t.result.outcome);
+  d.trials.assign(m.plan.trials(), {kTrialLeftOut, Outcome::breakdown});
+  for (const auto& t : trials) d.trials[t.trial - 1] = {t.result.cycles, t.result.outcome};
   if (settings.long_trials)
     for (const auto& t : robot.trials) d.trial_rows += trial_row(m, t.record, t.estop);
   for (const auto& mod : s.rules) {
@@ -383,7 +388,6 @@ namespace {
 /// sweep.json: the aggregates and how they were made (also each element of sweep --format json).
 Json sweep_value(const ScenarioSweep& s, const SweepSettings& settings) {
   const dsl::ScenarioModel& m = s.model;
-  const double n = static_cast<double>(s.seeds.size());
   Json j = {{"format", "dqlcs-sweep/2"},
             {"tool", kToolVersion},
             {"scenario", m.name},
@@ -412,11 +416,15 @@ Json sweep_value(const ScenarioSweep& s, const SweepSettings& settings) {
   }
   for (std::size_t c = 0; c < s.columns.names.size(); ++c)
     j["metrics"][s.columns.names[c]] = column_json(column_values(s, static_cast<int>(c)));
+  if (s.left_out > 0) j["trials_left_out"] = {{"robot", m.robots[m.measured].name}, {"trials", s.left_out}};
   for (std::size_t t = 0; t < s.curve.size(); ++t) {
     const CurvePoint& p = s.curve[t];
-    j["curve"].push_back({t + 1, json_number(p.cycles.quantile(0.5)), json_number(p.cycles.quantile(0.25)),
-                          json_number(p.cycles.quantile(0.75)), json_number(p.cycles.mean()),
-                          json_number(static_cast<double>(p.goal) / n)});
+    const double none = std::numeric_limits<double>::quiet_NaN(); // no seed measured it: null
+    const bool any = p.cycles.n() > 0;
+    j["curve"].push_back({t + 1, json_number(any ? p.cycles.quantile(0.5) : none),
+                          json_number(any ? p.cycles.quantile(0.25) : none),
+                          json_number(any ? p.cycles.quantile(0.75) : none), json_number(any ? p.cycles.mean() : none),
+                          json_number(static_cast<double>(p.goal) / static_cast<double>(p.cycles.n()))});
   }
   return j;
 }
@@ -424,7 +432,7 @@ Json sweep_value(const ScenarioSweep& s, const SweepSettings& settings) {
 std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s, const SweepSettings& settings,
                                                           bool with_seeds) {
   const dsl::ScenarioModel& m = s.model;
-  const double n = static_cast<double>(s.seeds.size());
+  const double runs = static_cast<double>(s.seeds.size());
   // curve.csv: one row per trial index.
   std::string curve =
       "trial,session,start,n,median,q1,q3,mean,median_ci_lo,median_ci_hi,goal_rate,timeout_rate,estop_rate,"
@@ -433,6 +441,11 @@ std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s
     const CurvePoint& p = s.curve[t - 1];
     const auto [session, within] = m.plan.locate(t);
     const auto& pose = m.world.starts[m.plan.sessions[session].start_for(within)];
+    const double n = static_cast<double>(p.cycles.n()); // fewer than the seeds where a group's robot was down
+    if (p.cycles.n() == 0) { // down at this trial in every seed: nothing measured, the cells empty
+      curve += fmt::format("{},{},{},0,,,,,,,,,,\n", t, csv_field(m.plan.sessions[session].name), csv_field(pose.name));
+      continue;
+    }
     curve += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t, csv_field(m.plan.sessions[session].name),
                          csv_field(pose.name), p.cycles.n(), p.cycles.quantile(0.5), p.cycles.quantile(0.25),
                          p.cycles.quantile(0.75), p.cycles.mean(), p.median_ci.lo, p.median_ci.hi,
@@ -461,9 +474,9 @@ std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s
       const auto& c = mod.classifiers[i];
       const Classifier& rule = mod.layout[i];
       csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", i + 1, rule.condition.to_string(),
-                         bit_string(rule.action, md.output_bits), static_cast<double>(c.best) / n,
-                         static_cast<double>(c.never_tried) / n, c.q_median.value(), c.q1.value(), c.q3.value(),
-                         c.q_sum / n, c.visits_median.value(),
+                         bit_string(rule.action, md.output_bits), static_cast<double>(c.best) / runs,
+                         static_cast<double>(c.never_tried) / runs, c.q_median.value(), c.q1.value(), c.q3.value(),
+                         c.q_sum / runs, c.visits_median.value(),
                          csv_field(m.interpretation(mod.module, rule.condition.bits, rule.action)));
     }
     files.emplace_back("rules-" + md.name + ".csv", csv);
@@ -536,7 +549,19 @@ std::string format_sweep(const std::vector<ScenarioSweep>& rows, const SweepSett
       "(training included) until the running mean of {1} trials in the final session first falls to {2} cycles; "
       "'never' ranks last. goal rate: of the final session's trials. total cycles: every session's.\n",
       ms.last, ms.window, ms.criterion);
+  for (const auto& r : rows)
+    if (const std::string note = left_out_note(r); !note.empty()) out += note + '\n';
   return out;
+}
+
+std::string left_out_note(const ScenarioSweep& s) {
+  if (s.left_out == 0) return {};
+  const auto& m = s.model;
+  return fmt::format("{}: robot '{}', the one measured, was down for {} of its {} trials over {} seeds; they are left "
+                     "out of its metrics (each counts the trials it ran) and of the curve (a point counts the seeds "
+                     "it ran in: curve.csv's n).",
+                     m.name, m.robots[m.measured].name, s.left_out,
+                     static_cast<std::uint64_t>(m.plan.trials()) * s.seeds.size(), s.seeds.size());
 }
 
 } // namespace dqlcs::app

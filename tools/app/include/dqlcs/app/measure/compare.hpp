@@ -35,6 +35,7 @@ struct Comparison {
   std::vector<PairComparison> pairs; ///< every (i < j)
   std::size_t seeds = 0;
   std::string seeds_text;
+  std::vector<std::string> notes; ///< what the text says besides the table (a group robot's trials left out)
 };
 
 /// The metric name `metric` in each sweep (see metric_column); throws std::invalid_argument

@@ -28,7 +28,9 @@ struct MetricColumns {
 };
 MetricColumns metric_columns(const dsl::ScenarioModel& m, const MetricSettings& s);
 
-/// One run's values, in metric_columns() order.
+/// One run's values, in metric_columns() order. `trials` are the plan's every trial, or (a group's
+/// robot that was down) fewer, in order, each numbered by its plan trial: a trial left out is in
+/// no metric, and a span with none present has no value (NaN).
 std::vector<double> run_metrics(const dsl::ScenarioModel& m, const std::vector<TrialRecord>& trials,
                                 const MetricSettings& s);
 

@@ -127,15 +127,21 @@ struct ScenarioSweep {
   std::vector<std::uint64_t> seeds;
   SeedTable per_seed;            ///< row j: seeds[j]'s metrics, in columns order
   std::vector<CurvePoint> curve; ///< [trial − 1]
+  std::uint64_t left_out = 0;    ///< trials of the measured robot, over all seeds, that it was down for
   std::vector<ModuleOverSeeds> rules;
   std::vector<std::uint32_t> example_cycles; ///< cycles of each trial of the first seed's run
   RowSpool long_trials;                      ///< kLongTrialsCsvHeader's rows, seed by seed
 };
 
 /// What a finished run leaves behind: enough to aggregate, nothing of its learners or world.
+/// The cycles of a trial a group's measured robot was down for (RunDigest::trials): left out.
+inline constexpr std::uint32_t kTrialLeftOut = UINT32_MAX;
+
 struct RunDigest {
-  std::vector<double> metrics;                           ///< in the scenario's MetricColumns order
-  std::vector<std::pair<std::uint32_t, Outcome>> trials; ///< cycles and outcome of each trial
+  std::vector<double> metrics; ///< in the scenario's MetricColumns order
+  /// Cycles and outcome of each trial of the plan; kTrialLeftOut for one the measured robot of a
+  /// group was down for.
+  std::vector<std::pair<std::uint32_t, Outcome>> trials;
   std::string trial_rows; ///< with long_trials: its trials.csv rows, no header (a group: the measured robot's)
   std::vector<std::vector<Classifier>> rules; ///< per ModuleOverSeeds, the final rule base
   std::vector<std::vector<bool>> best;        ///< per ModuleOverSeeds, best_of_condition
@@ -170,6 +176,10 @@ std::vector<double> column_values(const ScenarioSweep& s, int column);
 
 /// The table printed on stdout (text), or every scenario's metric summaries (csv, json).
 std::string format_sweep(const std::vector<ScenarioSweep>& rows, const SweepSettings& settings, Format f);
+
+/// One sentence when the measured robot of a group was down for some trials, saying how many are
+/// left out of its metrics and curve; "" otherwise.
+std::string left_out_note(const ScenarioSweep& s);
 
 inline constexpr std::uint64_t kMaxSeed = 9'223'372'036'854'775'807; ///< as `run --seed` takes (2^63 - 1)
 inline constexpr std::uint64_t kMaxSeeds = 1'000'000;                ///< seeds in one --seeds list
