@@ -44,6 +44,7 @@ add_executable(dqlcs_tests
   tools/dol_test.cpp
   tools/sweep_test.cpp
   tools/json_test.cpp
+  tools/text_test.cpp
   tools/shard_test.cpp
   tools/report_test.cpp
   tools/checkpoint_test.cpp
@@ -90,6 +91,11 @@ add_test(NAME cli.bad_inputs_refused
 add_test(NAME cli.output_folders_keep_users_files
   COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/output-folders.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/output-folders)
+
+# Names full of markup, and a path that is not UTF-8, stay text in every SVG and page (#31).
+add_test(NAME cli.hostile_names_stay_text
+  COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/hostile-names.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/hostile-names)
 
 # A user's experiment file: every verdict recomputed from the long-form trials.csv with NumPy.
 add_test(NAME report.experiment_verdicts_recompute

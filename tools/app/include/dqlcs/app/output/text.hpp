@@ -13,7 +13,10 @@ namespace dqlcs::app {
 std::string csv_field(std::string_view s);
 /// The fields of one CSV line (RFC 4180 quoting; a quoted field may hold commas and "" quotes).
 std::vector<std::string> csv_split(std::string_view line);
-/// Text for XML and HTML: & < > " escaped.
+/// Text for XML and HTML, in an element or a "-quoted attribute (every one dqlcs writes): & < > "
+/// escaped, and what no XML 1.0
+/// document may hold (a control character but tab, newline and carriage return; a byte that is
+/// not UTF-8) replaced by U+FFFD, so that any name gives a well-formed file.
 std::string xml_escape(std::string_view s);
 /// A number for CSV: shortest round-trip form; empty when not finite (not applicable, never reached).
 std::string csv_number(double v);
