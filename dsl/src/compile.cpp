@@ -633,8 +633,11 @@ private:
                                learner_kind_name(mods[g.members.front()].learner)));
         g.members.push_back(*mi);
       }
-      if (g.members.size() < 2)
-        d_.error(s_.peer_members.loc, "architecture.members must name at least two peer modules");
+      if (g.members.size() < 2) // at the list, or where the kind is when there is none
+        d_.error(s_.peer_members.loc.line > 0 ? s_.peer_members.loc : s_.architecture.loc,
+                 s_.peer_members.loc.line > 0
+                     ? "architecture.members must name at least two peer modules"
+                     : "kind = \"peer\" needs architecture.members, the peer modules (at least two)");
       m.arch.peer = g;
     } else if (!s_.peer_members.value.empty()) {
       d_.error(s_.peer_members.loc, "architecture.members goes with kind = \"peer\"");

@@ -675,6 +675,52 @@ void stretch_starts(toml::table& session, std::int64_t from, std::int64_t to) {
   }
 }
 
+/// A --set key's parts, as TOML reads a dotted key: bare parts split at dots, a part in "double" (with
+/// \" and \\ escapes) or 'single' quotes taken whole, dots and spaces in it; nullopt with `error`
+/// for an empty part or an unclosed quote.
+std::optional<std::vector<std::string>> key_parts(std::string_view key, std::string& error) {
+  std::vector<std::string> parts;
+  for (std::size_t i = 0;;) {
+    std::string part;
+    if (i < key.size() && (key[i] == '"' || key[i] == '\'')) {
+      const char quote = key[i++];
+      bool closed = false;
+      while (i < key.size() && !closed) {
+        const char c = key[i++];
+        if (c == quote)
+          closed = true;
+        else if (quote == '"' && c == '\\' && i < key.size())
+          part += key[i++];
+        else
+          part += c;
+      }
+      if (!closed) {
+        error = fmt::format("cannot set {}: a quoted part of the key is not closed", key);
+        return std::nullopt;
+      }
+    } else {
+      const std::size_t dot = key.find('.', i);
+      part = std::string(key.substr(i, dot == std::string_view::npos ? std::string_view::npos : dot - i));
+      i = dot == std::string_view::npos ? key.size() : dot;
+      if (part.empty()) {
+        error = fmt::format("cannot set {}: the key has an empty part (two dots, or one at an end)", key);
+        return std::nullopt;
+      }
+    }
+    parts.push_back(std::move(part));
+    if (i >= key.size()) return parts;
+    if (key[i] != '.') {
+      error = fmt::format("cannot set {}: a quoted part must be followed by a dot or the end", key);
+      return std::nullopt;
+    }
+    ++i;
+    if (i >= key.size()) {
+      error = fmt::format("cannot set {}: the key ends with a dot", key);
+      return std::nullopt;
+    }
+  }
+}
+
 /// Sets `o` in `doc`, creating tables on the way; an array of tables ([[modules]], [[sessions]],
 /// a session's starts) is entered by an entry's name: modules.locate.epsilon, sessions.seek.trials.
 /// False (with a message) when a path part is not a table or names no entry.
@@ -682,11 +728,12 @@ bool apply_override(toml::table& doc, const Override& o, std::uint32_t index, st
   // What the override puts in the document carries it as its source (override_source): a key it
   // adds, and the value it sets, so that any error about them names the override.
   const toml::source_region from = override_source(index);
+  const auto parts = key_parts(o.key, error);
+  if (!parts) return false;
   toml::table* t = &doc;
-  std::string_view rest = o.key;
-  for (auto dot = rest.find('.'); dot != std::string_view::npos; dot = rest.find('.')) {
-    const std::string part(rest.substr(0, dot));
-    rest.remove_prefix(dot + 1);
+  std::size_t at = 0; // parts[at] is the next part to enter
+  for (; at + 1 < parts->size(); ++at) {
+    const std::string& part = (*parts)[at];
     if (!t->contains(part)) {
       // An array of tables is entered by name: one the scenario lacks has no entry to set.
       if (part == "sessions" || part == "modules" || part == "starts" || part == "robots") {
@@ -700,13 +747,12 @@ bool apply_override(toml::table& doc, const Override& o, std::uint32_t index, st
       t->insert(toml::key(part, from), toml::table{});
     }
     if (toml::array* arr = t->get(part)->as_array()) {
-      const auto next = rest.find('.');
-      if (next == std::string_view::npos) {
-        error = fmt::format("cannot set {}: '{}' is a list; name an entry, e.g. {}.<name>.{}", o.key, part, part, rest);
+      if (at + 2 >= parts->size()) {
+        error = fmt::format("cannot set {}: '{}' is a list; name an entry, e.g. {}.<name>.{}", o.key, part, part,
+                            parts->back());
         return false;
       }
-      const std::string want(rest.substr(0, next));
-      rest.remove_prefix(next + 1);
+      const std::string& want = (*parts)[++at];
       std::vector<std::string> names;
       t = named_entry(*arr, want, names);
       if (t == nullptr) {
@@ -722,7 +768,7 @@ bool apply_override(toml::table& doc, const Override& o, std::uint32_t index, st
       return false;
     }
   }
-  const toml::key key(rest, from);
+  const toml::key key(parts->back(), from);
   const std::string& v = o.value;
   // A value of the override's source: a literal of its type parsed from there, then given the
   // value exactly (value<T>'s assignment keeps the source; no number goes through text).
@@ -753,6 +799,15 @@ bool apply_override(toml::table& doc, const Override& o, std::uint32_t index, st
       t->insert_or_assign(key, std::move(*parsed.get_as<toml::array>("value")));
     } catch (const toml::parse_error&) {
       error = fmt::format("cannot set {}: '{}' is not a TOML array (write [\"a\", \"b\"] or [1, 2])", o.key, v);
+      return false;
+    }
+  } else if (v.size() >= 2 && v.front() == '{' && v.back() == '}') { // an inline table, in TOML syntax
+    try {
+      toml::table parsed = toml::parse("value = " + v, std::string_view(*from.path));
+      t->insert_or_assign(key, std::move(*parsed.get_as<toml::table>("value")));
+    } catch (const toml::parse_error&) {
+      error =
+          fmt::format("cannot set {}: '{}' is not a TOML inline table (write {{ key = 1, other = \"a\" }})", o.key, v);
       return false;
     }
   } else

@@ -144,6 +144,9 @@ TEST_CASE("dsl modules: a cost term routed to an unknown module is an error at t
 TEST_CASE("dsl modules: a peer group needs at least two members that drive", "[dsl]") {
   const std::string t = kHead + kModules + "\n[architecture]\nkind = \"peer\"\nmembers = [\"top\"]\n" + kSession;
   scenario_should_fail(t, where(t, "[\"top\"]"), "at least two peer modules");
+  // With no members at all, the error stands where the kind is (#31: every error is located).
+  const std::string none = kHead + kModules + "\n[architecture]\nkind = \"peer\"\n" + kSession;
+  scenario_should_fail(none, where(none, "\"peer\""), "kind = \"peer\" needs architecture.members");
 }
 
 TEST_CASE("dsl modules: each session's trials must be covered by its starts", "[dsl]") {

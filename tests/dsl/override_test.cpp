@@ -68,6 +68,37 @@ TEST_CASE("dsl overrides: array entries are reached by name - modules, sessions 
   CHECK(m.world.starts[3].jitter_rad == Approx(5.0 * 3.141592653589793 / 180.0));
 }
 
+TEST_CASE("dsl overrides: an inline table is a value, and a quoted part of a key may hold dots and spaces", "[dsl]") {
+  const std::string walls = std::string(DQLCS_SOURCE_DIR) + "/scenarios/examples/walls_two_beacons.toml";
+  const std::string gaff = std::string(DQLCS_SOURCE_DIR) + "/scenarios/examples/gaff_breakdown.toml";
+  auto r = load_scenario_file(gaff, {{"robots.b.down", "{ from_trial = 2, to_trial = 5 }"}});
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  REQUIRE(r.value->robots[1].down);
+  CHECK(r.value->robots[1].down->first == 2);
+  CHECK(r.value->robots[1].down->second == 5);
+  r = load_scenario_file(walls, {{"costs.terms.\"left not seeing\".cost", "3.5"}});
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  r = load_scenario_file(walls, {{"costs.terms.'left not seeing'.cost", "3.5"}});
+  CHECK(r.ok());
+  // What the parts cannot be, said at the override.
+  for (const auto& [key, words] :
+       std::map<std::string, std::string>{{"learner..alpha", "an empty part"},
+                                          {"learner.\"alpha", "a quoted part of the key is not closed"},
+                                          {"learner.\"alpha\"x", "must be followed by a dot or the end"},
+                                          {"learner.", "ends with a dot"}}) {
+    INFO(key);
+    r = load_scenario(approach(), kApproach, {{key, "1"}});
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.errors[0].message.find(words) != std::string::npos);
+    CHECK(r.errors[0].loc.override_index == 1);
+  }
+  r = load_scenario_file(gaff, {{"robots.b.down", "{ from_trial = }"}});
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.errors[0].message.find("is not a TOML inline table") != std::string::npos);
+}
+
 TEST_CASE("dsl overrides: --set on a trial count and run --trials move the start blocks alike", "[dsl]") {
   const std::string locate = std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/locate_goal.toml";
   const std::string text = thesis_scenario("locate_goal"); // three blocks: 1-30, 31-50, 51-70

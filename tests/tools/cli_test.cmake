@@ -215,9 +215,9 @@ if(at EQUAL -1)
   message(FATAL_ERROR "summary.json should record the --load-rules file and its hash:\n${summary}")
 endif()
 expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --set timing.hold_s=slow --out "${WORK}/set-bad"
-           STDERR "timing.hold_s must be a number, not a string \\(from --set #1 'timing.hold_s=slow'\\)")
+           STDERR "--set #1 'timing.hold_s=slow': error: timing.hold_s must be a number, not a string")
 expect_run(2 ARGS check scenarios/thesis/approach_goal.toml --set timing.hold_s=0.5 --set nosuch.key=3
-           STDERR "unknown key 'nosuch' in \\[top level\\] \\(from --set #2 'nosuch.key=3'\\)")
+           STDERR "--set #2 'nosuch.key=3': error: unknown key 'nosuch' in \\[top level\\]")
 expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --set hold --out "${WORK}/set-bad" STDERR "--set takes KEY=VALUE")
 expect_run(0 ARGS run scenarios/thesis/seek_goal_modular.toml --trials 41 --out "${WORK}/sessions" STDERR "trial 41/41")
 file(STRINGS "${WORK}/sessions/trials.csv" session_rows REGEX "^41,locate,")

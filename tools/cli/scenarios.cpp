@@ -26,9 +26,12 @@ std::optional<dqlcs::dsl::ScenarioModel> load(const std::string& path, const std
   constexpr std::size_t kShown = 25; // every error of the file, up to this many
   for (std::size_t i = 0; i < std::min(kShown, r.errors.size()); ++i) {
     auto& e = r.errors[i];
-    // An error about what an override put in the scenario names the argument it came from.
-    if (const std::uint32_t k = e.loc.override_index; k > 0 && k <= sets.size())
-      e.message += fmt::format(" (from --set #{} '{}')", k, sets[k - 1]);
+    // An error about what an override put in the scenario is the argument's, not the file's.
+    if (const std::uint32_t k = e.loc.override_index; k > 0 && k <= sets.size()) {
+      e.file = fmt::format("--set #{} '{}'", k, sets[k - 1]);
+      e.loc.line = 0;
+      e.included_from.clear();
+    }
     std::cerr << e.to_string() << '\n';
   }
   if (!r.ok()) {
