@@ -18,6 +18,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -163,6 +164,9 @@ std::vector<std::pair<std::string, std::vector<TrialRow>>> run(const Scenario& s
       fmt::format("dqlcs.run('{}', seed={}{})", m.file, m.seed, trials > 0 ? fmt::format(", trials={}", trials) : "")};
   std::vector<std::pair<std::string, std::vector<TrialRow>>> rows;
   std::vector<std::pair<std::string, std::string>> files;
+  // The folder is checked (and the set begun) before the run: a bad `out` fails at once.
+  std::optional<app::OutputSet> set;
+  if (!out.empty()) set.emplace(out);
   py::gil_scoped_release free;
   if (m.robots.empty()) {
     const app::RunResult r = app::run_scenario(m);
@@ -177,10 +181,9 @@ std::vector<std::pair<std::string, std::vector<TrialRow>>> run(const Scenario& s
     }
     if (!out.empty()) files = app::group_output_files(m, g, how);
   }
-  if (!out.empty()) {
-    app::OutputSet set(out);
-    set.write(files);
-    set.commit();
+  if (set) {
+    set->write(files);
+    set->commit();
   }
   return rows;
 }

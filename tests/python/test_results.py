@@ -24,6 +24,16 @@ def test_run_returns_trials_csv_and_writes_nothing_unless_asked(root, approach, 
         os.path.join(root, "tests", "golden", "approach_goal", "trials.csv")).read()
 
 
+def test_run_into_a_folder_of_ones_own_files_refuses_at_once_and_keeps_them(approach, tmp_path):
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "paper.tex").write_text("mine\n")
+    with pytest.raises(RuntimeError, match="did not write.*paper.tex"):
+        dqlcs.run(approach, seed=7, trials=150000, out=mine)  # refused before 150000 trials are run
+    assert sorted(p.name for p in mine.iterdir()) == ["paper.tex"]
+    assert (mine / "paper.tex").read_text() == "mine\n"
+
+
 def test_run_of_a_group_gives_each_robot_its_trials(root):
     g = dqlcs.run(os.path.join(root, "scenarios", "examples", "gaff_three_robots.toml"), seed=7, trials=4)
     assert sorted(g) == ["a", "b", "c"] and all(len(v) == 4 for v in g.values())
