@@ -108,6 +108,7 @@ public:
               pose.jitter_m = st.pose.jitter_m;
               pose.jitter_rad = st.pose.jitter_rad;
             }
+            check_start(pose, st.loc, fmt::format("robot '{}': start", rs.name.value));
           }
         if (!found) {
           std::string names;
@@ -300,6 +301,43 @@ private:
     std::sort(names.begin(), names.end());
     if (auto it = std::adjacent_find(names.begin(), names.end()); it != names.end())
       d_.error(s_.name.loc, fmt::format("two beacons are named '{}'", *it));
+    // A beacon's housing cut by a wall: its light would come from inside the wall.
+    for (std::size_t i = 0; i < s_.map.beacons.size(); ++i) {
+      const auto& b = s_.map.beacons[i];
+      for (const auto& w : s_.map.walls) {
+        const double d = devices::distance_to_segment(b.position, w.from, w.to);
+        if (d < b.radius_m)
+          d_.error(i < s_.beacon_locs.size() ? s_.beacon_locs[i] : s_.name.loc,
+                   fmt::format("beacon '{}' at ({:.2f}, {:.2f}) m is inside wall '{}': its housing (radius {:.2f} m) "
+                               "reaches {:.2f} m past the wall's line",
+                               b.name, b.position.x(), b.position.y(), w.name, b.radius_m, b.radius_m - d));
+      }
+    }
+  }
+
+  /// A start the robot cannot begin a trial from, an error at `at`: its footprint inside a wall,
+  /// an obstacle or a beacon's housing, or (wherever its jitter puts it) within the E-stop's
+  /// clearance of one, so that every trial from it would end at cycle 0.
+  void check_start(const devices::StartPose& st, const SourceLoc& at, const std::string& who) {
+    const double radius = s_.robot.radius_m, reach = s_.robot.estop.clearance_m;
+    const double gap = devices::clearance(s_.map, st.pose.position, radius); // negative: overlap
+    const double spread = std::sqrt(2.0) * st.jitter_m;                      // the farthest jitter reaches
+    if (!std::isfinite(gap) || gap - spread >= reach) return;
+    const std::string object = devices::object_name(s_.map, devices::nearest_object(s_.map, st.pose.position, radius));
+    const std::string name = st.name.empty() ? who : fmt::format("{} '{}'", who, st.name);
+    if (gap < 0.0)
+      d_.error(at,
+               fmt::format("{} at ({:.2f}, {:.2f}) m puts the robot inside {}: its footprint (radius {:.2f} m) "
+                           "overlaps it by {:.2f} m, so every trial from it would end at once; move it",
+                           name, st.pose.position.x(), st.pose.position.y(), object, radius, -gap));
+    else
+      d_.error(at,
+               fmt::format("{} at ({:.2f}, {:.2f}) m is within the E-stop's clearance ({:.2f} m) of {}: the "
+                           "robot's edge is {:.2f} m from it{}, so the E-stop would end every trial from it at "
+                           "cycle 0; move it",
+                           name, st.pose.position.x(), st.pose.position.y(), reach, object, gap,
+                           spread > 0.0 ? fmt::format(", {:.2f} m at the farthest of its jitter", gap - spread)
+                                        : std::string()));
   }
 
   void check_groups() {
@@ -894,6 +932,7 @@ private:
       }
       blocks.push_back(StartBlock{static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last),
                                   static_cast<std::uint32_t>(m.world.starts.size())});
+      check_start(st.pose, st.loc, "start");
       m.world.starts.push_back(st.pose);
     }
     for (std::uint32_t t = 1; t <= n; ++t)

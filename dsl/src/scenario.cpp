@@ -76,7 +76,9 @@ void read_world(TableReader& r, ScenarioSpec& s) {
     TableReader b(t, p, r.diags());
     devices::Beacon beacon;
     if (auto v = b.string("name", true)) beacon.name = v->value;
-    if (auto v = b.vec2("position_m", true)) beacon.position = v->value;
+    const auto position = b.vec2("position_m", true);
+    if (position) beacon.position = position->value;
+    s.beacon_locs.push_back(position ? position->loc : loc_of(t));
     std::int64_t f = beacon.frequency;
     if (b.integer_into("frequency", f, 1, 15)) beacon.frequency = static_cast<int>(f);
     b.number_into("radius_m", beacon.radius_m, 0.0, 100.0, true);

@@ -98,6 +98,33 @@ TEST_CASE("dsl: a name with a control character is an error at the value; a desc
   CHECK(load_scenario(prose, "t.toml").ok());
 }
 
+TEST_CASE("dsl: a start inside an obstacle, or within the E-stop's clearance of a wall, is an error at the start",
+          "[dsl]") {
+  // Curly's footprint is 0.23 m in radius and its E-stop fires at 0.05 m.
+  const std::string start = "{ trials = [1, 3], position_m = [0.0, 0.0] }";
+  std::string t = replace(kBase, "[world]\n",
+                          "[world]\ncircles = [ { name = \"post\", center_m = [0.1, 0.0], radius_m = 0.1 } ]\n");
+  scenario_should_fail(t, where(t, start), "start at (0.00, 0.00) m puts the robot inside obstacle post");
+  t = replace(kBase, "[world]\n",
+              "[world]\nwalls = [ { name = \"north\", from_m = [-2.0, 0.26], to_m = [2.0, 0.26] } ]\n");
+  scenario_should_fail(t, where(t, start), "is within the E-stop's clearance (0.05 m) of wall north");
+  // Clear of it, but not wherever its jitter puts it.
+  const std::string jittered = "{ trials = [1, 3], position_m = [0.0, -0.1], jitter_m = 0.1 }";
+  t = replace(replace(kBase, start, jittered), "[world]\n",
+              "[world]\nwalls = [ { name = \"north\", from_m = [-2.0, 0.26], to_m = [2.0, 0.26] } ]\n");
+  scenario_should_fail(t, where(t, jittered), "at the farthest of its jitter");
+  // A wall far enough away is no error.
+  t = replace(kBase, "[world]\n",
+              "[world]\nwalls = [ { name = \"north\", from_m = [-2.0, 0.5], to_m = [2.0, 0.5] } ]\n");
+  CHECK(load_scenario(t, "s.toml").ok());
+}
+
+TEST_CASE("dsl: a beacon inside a wall is an error at its position", "[dsl]") {
+  const std::string t = replace(
+      kBase, "[world]\n", "[world]\nwalls = [ { name = \"east\", from_m = [1.05, -2.0], to_m = [1.05, 2.0] } ]\n");
+  scenario_should_fail(t, where(t, "[1.0, 0.0]"), "beacon 'goal' at (1.00, 0.00) m is inside wall 'east'");
+}
+
 TEST_CASE("dsl: an out-of-range value is an error at the value", "[dsl]") {
   const std::string t = replace(kBase, "epsilon = 0.1", "epsilon = 1.5");
   scenario_should_fail(t, where(t, "1.5"), "out of range");

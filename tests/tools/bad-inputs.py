@@ -45,6 +45,8 @@ FILE_CASES = [
     ("a name that escapes --out", '[scenario]\nname = "../../escaped"', r"names output files", "bad.toml:4:"),
     ("an empty name", '[scenario]\nname = ""', r"names output files", "bad.toml:4:"),
     ("a module name with a slash", '[learner]\nname = "a/b"', r"module name 'a/b' names output files", "bad.toml:4:"),
+    ("a start inside an obstacle (#30)", '[world]\ncircles = [ { name = "post", center_m = [-2.3, 0.0], radius_m = 0.2 } ]',
+     r"start '6-7 units' at \(-2.39, 0.00\) m puts the robot inside obstacle post", "approach_goal.toml:95:"),
     ("a module name of 100 characters", '[learner]\nname = "' + "x" * 100 + '"', r"names output files", "bad.toml:4:"),
 ]
 

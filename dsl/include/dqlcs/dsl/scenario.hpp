@@ -172,6 +172,7 @@ struct ScenarioSpec {
   std::uint64_t seed = 1;
 
   devices::WorldMap map;
+  std::vector<SourceLoc> beacon_locs; ///< where each beacon's position_m is written, in map.beacons order
   devices::RobotDef robot;
   std::vector<SourceLoc> group_locs;
   SourceLoc groups_loc;
