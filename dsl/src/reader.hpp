@@ -321,6 +321,9 @@ public:
     return std::nullopt;
   }
 
+  /// What an unknown key's error adds: what the table may hold instead.
+  void on_unknown_say(std::string note) { unknown_note_ = std::move(note); }
+
   void finish() {
     if (finished_) return;
     finished_ = true;
@@ -328,6 +331,7 @@ public:
       if (used_.count(std::string(k.str())) != 0 || retired_.count(std::string(k.str())) != 0) continue;
       std::string message = fmt::format("unknown key '{}' in [{}]", k.str(), path_.empty() ? "top level" : path_);
       message += did_you_mean(k.str(), std::vector<std::string>(used_.begin(), used_.end()));
+      if (!unknown_note_.empty()) message += "; " + unknown_note_;
       d_.error(loc_of(k.source()), message);
     }
   }
@@ -354,6 +358,7 @@ private:
   std::set<std::string> used_;    ///< keys asked for: what the table may hold
   std::set<std::string> retired_; ///< keys of earlier versions, reported by retired()
   bool finished_ = false;
+  std::string unknown_note_; ///< said after "unknown key": what the table may hold
 };
 
 } // namespace dqlcs::dsl

@@ -504,8 +504,15 @@ void read_bus(TableReader& r, devices::BusDef& b) {
 
 void read_robots(TableReader& top, ScenarioSpec& s) {
   if (const toml::node* n = top.node("robots")) s.robots_loc = loc_of(*n);
-  top.each_table("robots", [&](const toml::table& t, const std::string& p) {
+  top.each_table("robots", [&](const toml::table& t, const std::string& numbered) {
+    // A robot is named by its name, as --set addresses it (robots.b), when it has one.
+    const auto own = t["name"].value<std::string>();
+    const bool plain = own && !own->empty() && own->find_first_of(". \"'") == std::string::npos &&
+        std::none_of(own->begin(), own->end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; });
+    const std::string p = own && plain ? "robots." + *own : numbered;
     TableReader r(t, p, top.diags());
+    r.on_unknown_say("a robot of [[robots]] sets its name, starts, beacon and down; the rest it takes from [robot] "
+                     "and the scenario");
     RobotSpec robot;
     robot.loc = r.loc();
     if (auto v = r.string("name", true)) robot.name = *v;

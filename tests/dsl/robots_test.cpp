@@ -143,6 +143,16 @@ TEST_CASE("dsl: [[robots]] errors are located", "[dsl]") {
     scenario_should_fail(t, where(t, "[[robots]]\nname = \"b\""),
                          "every robot of the group is down for every one of its 30 trials");
   }
+  SECTION("an unknown key under a robot, named by the robot's name, with what a robot may set") {
+    const std::string t = replace(kGroup, "name = \"b\"\n", "name = \"b\"\nlearner = \"bba\"\n");
+    scenario_should_fail(t, where(t, "learner = \"bba\""),
+                         "unknown key 'learner' in [robots.b]; a robot of [[robots]] sets its name, starts, beacon and "
+                         "down");
+  }
+  SECTION("a value of the wrong type, at robots.<name>") {
+    const std::string t = replace(kGroup, "down = { from_trial = 10, to_trial = 20 }", "down = 3");
+    scenario_should_fail(t, where(t, "down = 3", 7), "robots.b.down must be a table, not an integer");
+  }
   SECTION("down beyond the trials") {
     const std::string t = replace(kGroup, "to_trial = 20", "to_trial = 31");
     scenario_should_fail(t, where(t, "down = {", 7), "down up to trial 31, but the scenario has 30 trials");
