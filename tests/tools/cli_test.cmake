@@ -151,6 +151,16 @@ if(NOT b_down MATCHES "\"name\": \"b\"[^\n]*\"trials\": 0, \"outcomes\": {[^}]*}
 endif()
 file(WRITE "${WORK}/all_down.toml" "include = \"${WORK}/b_down.toml\"\n[robots.a]\ndown = { from_trial = 1, to_trial = 100 }\n[robots.c]\ndown = { from_trial = 1, to_trial = 100 }\n")
 expect_run(2 ARGS check "${WORK}/all_down.toml" STDERR "every robot of the group is down for every one of its 100 trials")
+# The reference and check agree on the goal detectors' joint field of view (#30): the degrees
+# the reference gives for Curly's three groups are those check's turn warning uses.
+file(READ "${SRC}/docs/scenario-reference.md" reference)
+string(REGEX MATCH "([0-9]+)° for Curly's three" joint "${reference}")
+set(joint_deg "${CMAKE_MATCH_1}")
+file(READ "${SRC}/scenarios/thesis/monolithic.toml" mono)
+string(REPLACE "velocity = \"0028\"" "velocity = \"0400\"" mono "${mono}")
+string(REPLACE "\"../shared/" "\"${SRC}/scenarios/shared/" mono "${mono}")
+file(WRITE "${WORK}/fast_turn.toml" "${mono}")
+expect_run(0 ARGS check "${WORK}/fast_turn.toml" STDERR "more than the ${joint_deg}° the goal detectors see together")
 # Every rule table dqlcs writes reads back (#31): a bucket brigade's tagged conditions (d:, i:),
 # in its run folder and its saved file, a group's, XCS's, and a sweep's medians.
 expect_run(0 ARGS run scenarios/examples/bba_chaining.toml --trials 20 --quiet --out "${WORK}/bbc"
