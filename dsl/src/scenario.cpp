@@ -638,12 +638,14 @@ std::optional<Override> parse_override(std::string_view text) {
 
 namespace {
 
-/// The element of an array of tables whose `name` is `want`; null (with the names there) when none is.
+/// The element of an array of tables whose `name` (an action's `label`) is `want`; null (with the
+/// names there) when none is.
 toml::table* named_entry(toml::array& arr, std::string_view want, std::vector<std::string>& names) {
   for (auto& node : arr) {
     toml::table* e = node.as_table();
     if (e == nullptr) continue;
-    const auto name = (*e)["name"].value<std::string>();
+    auto name = (*e)["name"].value<std::string>();
+    if (!name) name = (*e)["label"].value<std::string>();
     if (!name) continue;
     if (*name == want) return e;
     names.push_back(*name);
@@ -808,6 +810,17 @@ bool apply_override(toml::table& doc, const Override& o, std::uint32_t index, st
       t->insert_or_assign(key, std::move(*parsed.get_as<toml::array>("value")));
     } catch (const toml::parse_error&) {
       error = fmt::format("cannot set {}: '{}' is not a TOML array (write [\"a\", \"b\"] or [1, 2])", o.key, v);
+      return false;
+    }
+  } else if (v.size() >= 2 && ((v.front() == '"' && v.back() == '"') || (v.front() == '\'' && v.back() == '\''))) {
+    // A TOML string, quoted as the file quotes it: a value that would read as a number ("0030").
+    try {
+      toml::table parsed = toml::parse("value = " + v, std::string_view(*from.path));
+      const auto* text = parsed.get_as<std::string>("value");
+      if (text == nullptr) throw toml::parse_error("not a string", toml::source_region{});
+      set(text->get(), "''");
+    } catch (const toml::parse_error&) {
+      error = fmt::format("cannot set {}: {} is not a TOML string", o.key, v);
       return false;
     }
   } else if (v.size() >= 2 && v.front() == '{' && v.back() == '}') { // an inline table, in TOML syntax

@@ -82,6 +82,11 @@ TEST_CASE("dsl overrides: an inline table is a value, and a quoted part of a key
   REQUIRE(r.ok());
   r = load_scenario_file(walls, {{"costs.terms.'left not seeing'.cost", "3.5"}});
   CHECK(r.ok());
+  // An action is entered by its label.
+  const std::string mono = std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/monolithic.toml";
+  r = load_scenario_file(mono, {{"actions.rotation.\"turn CW fast\".velocity", "\"0030\""}});
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  CHECK(r.ok());
   // What the parts cannot be, said at the override.
   for (const auto& [key, words] :
        std::map<std::string, std::string>{{"learner..alpha", "an empty part"},
