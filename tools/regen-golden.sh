@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates tests/golden/ from the scenarios named in tests/golden/scenarios.txt (folder/name
 # under scenarios/; the golden folder is the name), at seed 7, with --trajectory; and the group
-# scenarios of tests/golden/groups.txt ([[robots]], whose runs have no trajectory yet) without it. Do this on purpose only, and say
+# scenarios of tests/golden/groups.txt ([[robots]]) without it, as they were first recorded. Do this on purpose only, and say
 # why in the commit message: a golden file that changes is a result that changed.
 # Usage: tools/regen-golden.sh [path/to/dqlcs]   (default: build/release/tools/dqlcs)
 set -euo pipefail

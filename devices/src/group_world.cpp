@@ -98,8 +98,10 @@ GroupWorld::GroupWorld(GroupModel model, std::vector<TraceSink*> traces, TraceSi
       bus_rng_(model_.members.empty() ? 0 : model_.members.front().seed, "bus") {
   for (std::size_t i = 0; i < model_.members.size(); ++i) {
     MemberState s;
+    s.world = model_.world;
+    if (model_.members[i].robot) s.world.robot = *model_.members[i].robot;
     s.trace = i < traces.size() ? traces[i] : nullptr;
-    s.streams = std::make_unique<RobotStreams>(model_.members[i].seed, model_.world.robot.groups);
+    s.streams = std::make_unique<RobotStreams>(model_.members[i].seed, s.world.robot.groups);
     members_.push_back(std::move(s));
   }
 }
@@ -109,7 +111,7 @@ GroupWorld::~GroupWorld() = default;
 NamedStreams GroupWorld::random_streams() {
   NamedStreams out;
   for (std::size_t i = 0; i < members_.size(); ++i)
-    for (auto& s : members_[i].streams->named(model_.world.robot.groups, model_.members[i].name + "."))
+    for (auto& s : members_[i].streams->named(members_[i].world.robot.groups, model_.members[i].name + "."))
       out.push_back(s);
   out.push_back({"bus", &bus_rng_});
   return out;
@@ -129,7 +131,8 @@ void GroupWorld::begin_trial(const std::vector<MemberTurn>& turns) {
   if (trial_) throw std::logic_error("group world: a group trial is under way");
   if (turns.size() != n) throw std::invalid_argument("group world: one turn a member");
   std::vector<RobotBody> bodies;
-  for (const auto& m : model_.members) bodies.push_back({m.name, model_.world.robot.radius_m, m.beacon_frequency});
+  for (std::size_t i = 0; i < n; ++i)
+    bodies.push_back({model_.members[i].name, members_[i].world.robot.radius_m, model_.members[i].beacon_frequency});
   bus_counters_ = BusCounters{};
   for (auto& s : members_) s.sharing = SharingCounters{};
   auto t = std::make_unique<Trial>(model_, bus_counters_, bus_rng_, bus_trace_, turns);
@@ -163,7 +166,7 @@ void GroupWorld::begin_trial(const std::vector<MemberTurn>& turns) {
     ++g.running;
     Sharer* sharer = g.sharers[i].get();
     g.rigs[i] = std::make_unique<RobotRig>(
-        g.sched, model_.world, Tracer(state.trace), state.counters, *state.streams, *learner, start,
+        g.sched, state.world, Tracer(state.trace), state.counters, *state.streams, *learner, start,
         [&g, sharer, i] {
           if (g.rigs[i]->outcome == Outcome::breakdown)
             g.bus.detach(i); // its bus traffic stops

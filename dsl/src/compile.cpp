@@ -34,9 +34,30 @@ std::vector<std::string> module_names(const ScenarioModel& m) {
   return names;
 }
 
+/// "learner and robot": the tables robot `rs` gives of its own.
+std::string own_key_list(const RobotSpec& rs) {
+  std::string s;
+  for (std::size_t i = 0; i < rs.own_keys.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == rs.own_keys.size() ? " and " : ", ") + rs.own_keys[i].value;
+  return s;
+}
+
+/// Appends to `to` each diagnostic of `from` that `to` does not hold at the same place (or, without
+/// one, in the same words): a robot's own scenario repeats what the scenario's compile found.
+void add_unsaid(std::vector<Diagnostic>& to, std::vector<Diagnostic> from) {
+  const std::size_t had = to.size();
+  for (auto& e : from) {
+    const auto said = [&](const Diagnostic& p) {
+      return p.file == e.file && p.warning == e.warning &&
+          (e.loc.line == 0 ? p.message == e.message : p.loc.line == e.loc.line && p.loc.column == e.loc.column);
+    };
+    if (std::none_of(to.begin(), to.begin() + static_cast<std::ptrdiff_t>(had), said)) to.push_back(std::move(e));
+  }
+}
+
 class Compiler {
 public:
-  Compiler(const ScenarioSpec& s, std::vector<Diagnostic>& out) : s_(s), d_(s.file, out, &s.includes) {}
+  Compiler(const ScenarioSpec& s, std::vector<Diagnostic>& out) : s_(s), out_(out), d_(s.file, out, &s.includes) {}
 
   /// A name that becomes part of a file name (out/<scenario>/, rules-<module>.csv) must stay one.
   void check_file_name(const Located<std::string>& name, std::string_view what) {
@@ -82,7 +103,22 @@ public:
     if (d_.count() == 0) robots(m);
     if (d_.count() == 0) sharing(m);
     if (d_.count() == 0) motion_per_cycle(m);
+    add_unsaid(m.warnings, std::move(own_warnings_));
     return m;
+  }
+
+  /// A robot's own scenario (RobotSpec::own), compiled alone: its errors but those said already
+  /// join the scenario's, its warnings the scenario's once it has them.
+  std::shared_ptr<const ScenarioModel> own_model(const RobotSpec& rs) {
+    auto r = compile_scenario(*rs.own);
+    // An error outside the robot's own tables (a session driving a module it has not) names it.
+    for (auto& e : r.errors)
+      if (e.message.find("robots." + rs.name.value) == std::string::npos)
+        e.message += fmt::format(" (for robot '{}', which has its own {})", rs.name.value, own_key_list(rs));
+    add_unsaid(out_, std::move(r.errors));
+    if (!r.value) return nullptr;
+    own_warnings_.insert(own_warnings_.end(), r.value->warnings.begin(), r.value->warnings.end());
+    return std::make_shared<const ScenarioModel>(std::move(*r.value));
   }
 
   /// [[robots]] (§4.2.1): names, each robot's starts over the scenario's, beacons, breakdowns,
@@ -97,6 +133,9 @@ public:
         if (s_.robots[j].name.value == rs.name.value)
           d_.error(rs.name.loc, fmt::format("two robots are named '{}'", rs.name.value));
       RobotMember r{rs.name.value, m.world.starts, std::nullopt, std::nullopt};
+      if (rs.seed) r.seed = static_cast<std::uint64_t>(rs.seed->value);
+      if (rs.own) r.own = own_model(rs);
+      const devices::RobotDef& body = r.own ? r.own->world.robot : s_.robot;
       for (std::size_t k = 0; k < rs.starts.size(); ++k) {
         const StartSpec& st = rs.starts[k];
         bool found = false;
@@ -108,7 +147,7 @@ public:
               pose.jitter_m = st.pose.jitter_m;
               pose.jitter_rad = st.pose.jitter_rad;
             }
-            check_start(pose, st.loc, fmt::format("robot '{}': start", rs.name.value));
+            check_start(pose, st.loc, fmt::format("robot '{}': start", rs.name.value), body);
           }
         if (!found) {
           std::string names;
@@ -155,13 +194,17 @@ public:
                            m.plan.trials()));
     // No two robots may overlap at a start, wherever their jitter puts them: in a shared arena,
     // for in separate ones they never meet.
-    const double reach = 2.0 * m.world.robot.radius_m + m.world.robot.estop.clearance_m;
+    const auto body = [&](const RobotMember& r) -> const devices::RobotDef& {
+      return r.own ? r.own->world.robot : m.world.robot;
+    };
     const bool separate = s_.arena && s_.arena->value == "separate";
     for (std::size_t k = 0; !separate && k < m.world.starts.size(); ++k)
       for (std::size_t i = 0; i < members.size(); ++i)
         for (std::size_t j = 0; j < i; ++j) {
           const auto& a = members[i].starts[k];
           const auto& b = members[j].starts[k];
+          const devices::RobotDef &ra = body(members[i]), &rb = body(members[j]);
+          const double reach = ra.radius_m + rb.radius_m + std::max(ra.estop.clearance_m, rb.estop.clearance_m);
           const double spread = std::sqrt(2.0) * (a.jitter_m + b.jitter_m);
           const double apart = (a.pose.position - b.pose.position).norm();
           // At the robot's own entry for this start, if it has one.
@@ -174,10 +217,65 @@ public:
                                  "{:.3f} m apart, ±{:.3f} m of jitter, {:.3f} m needed",
                                  members[i].name, members[j].name, a.name, apart, spread, reach));
         }
-    if (members.size() == 1)
-      m.world.starts = members.front().starts; // a group of one is the robot alone
-    else
+    if (members.size() == 1) { // a group of one is the robot alone
+      m.world.starts = members.front().starts;
+      if (const auto& own = members.front().own) {
+        m.world.robot = own->world.robot;
+        m.arch = own->arch;
+        m.info = own->info;
+        m.learning = own->learning;
+        m.expert = own->expert;
+        m.expert_module = own->expert_module;
+      }
+      if (s_.robots.front().seed)
+        d_.error(s_.robots.front().seed->loc,
+                 fmt::format("robot '{}' is the only robot: its seed is the scenario's ([scenario] seed)",
+                             s_.robots.front().name.value));
+    } else {
       m.robots = std::move(members);
+    }
+  }
+
+  /// With sharing on, robots whose modules of one name differ (in learner kind, inputs or action
+  /// width) would hand each other classifiers that cannot merge: refused, unless [sharing] declares
+  /// unlike_modules = "ignore" (each then merges only what fits its own and counts the rest unmatched).
+  void unlike_modules(const ScenarioModel& m) {
+    if (s_.unlike_modules && s_.unlike_modules->value == "ignore") return;
+    const auto where = [&](std::size_t i) {
+      const RobotSpec& rs = s_.robots[i];
+      for (const auto& k : rs.own_keys)
+        if (k.value == "learner" || k.value == "modules" || k.value == "robot") return k.loc;
+      return rs.loc;
+    };
+    for (std::size_t i = 1; i < m.robots.size(); ++i) {
+      const ScenarioModel& b = m.member(i);
+      for (std::size_t j = 0; j < i; ++j) {
+        const ScenarioModel& a = m.member(j);
+        if (&a == &b) continue;
+        for (std::size_t u = 0; u < b.arch.modules.size(); ++u)
+          for (std::size_t v = 0; v < a.arch.modules.size(); ++v) {
+            const ModuleDef &mb = b.arch.modules[u], &ma = a.arch.modules[v];
+            if (ma.name != mb.name) continue;
+            std::string differ;
+            if (ma.learner != mb.learner)
+              differ = fmt::format("learner \"{}\" and \"{}\"", learner_kind_name(ma.learner),
+                                   learner_kind_name(mb.learner));
+            else if (a.info[v].input_names != b.info[u].input_names)
+              differ = fmt::format("inputs [{}] and [{}]", fmt::join(a.info[v].input_names, ", "),
+                                   fmt::join(b.info[u].input_names, ", "));
+            else if (ma.output_bits != mb.output_bits)
+              differ = fmt::format("{} and {} action bits", ma.output_bits, mb.output_bits);
+            if (differ.empty()) continue;
+            d_.error(where(i),
+                     fmt::format("robots '{}' and '{}' share classifiers ([sharing]), but their modules '{}' differ "
+                                 "({}): one's classifiers cannot merge into the other's; declare [sharing] "
+                                 "unlike_modules = \"ignore\" to let each merge only what fits its own, or give "
+                                 "them modules of other names",
+                                 m.robots[j].name, m.robots[i].name, mb.name, differ));
+            return;
+          }
+      }
+    }
   }
 
   /// [sharing] and [bus] (§4.2.1) go with a group, and sharing with Q-learning modules.
@@ -207,12 +305,18 @@ public:
     if (s_.bus_loc && !group) d_.error(*s_.bus_loc, "[bus] connects a group: it needs [[robots]] of two or more");
     if (!s_.sharing_loc) return;
     if (!group) d_.error(*s_.sharing_loc, "[sharing] is between robots: it needs [[robots]] of two or more");
-    for (const auto& ms : s_.modules)
-      if (ms.learner.value == "xcs")
-        d_.error(*s_.sharing_loc,
-                 fmt::format("[sharing] carries Q-learning and bucket-brigade classifiers; module '{}' has learner "
-                             "= \"xcs\" (macroclassifiers are not shared yet)",
-                             ms.name.value.empty() ? std::string("qlcs") : ms.name.value));
+    for (std::size_t i = 0; i < std::max<std::size_t>(1, m.robots.size()); ++i) {
+      const ScenarioModel& own = m.member(i);
+      for (const auto& md : own.arch.modules)
+        if (md.learner == LearnerKind::xcs) {
+          d_.error(*s_.sharing_loc,
+                   fmt::format("[sharing] carries Q-learning and bucket-brigade classifiers; module '{}'{} has "
+                               "learner = \"xcs\" (macroclassifiers are not shared yet)",
+                               md.name, &own == &m ? std::string() : " of robot '" + m.robots[i].name + "'"));
+          return;
+        }
+    }
+    if (group) unlike_modules(m);
   }
 
   /// A translation that carries the robot, in one execution cycle, more than this fraction of
@@ -319,7 +423,11 @@ private:
   /// an obstacle or a beacon's housing, or (wherever its jitter puts it) within the E-stop's
   /// clearance of one, so that every trial from it would end at cycle 0.
   void check_start(const devices::StartPose& st, const SourceLoc& at, const std::string& who) {
-    const double radius = s_.robot.radius_m, reach = s_.robot.estop.clearance_m;
+    check_start(st, at, who, s_.robot);
+  }
+  void check_start(const devices::StartPose& st, const SourceLoc& at, const std::string& who,
+                   const devices::RobotDef& robot) {
+    const double radius = robot.radius_m, reach = robot.estop.clearance_m;
     const double gap = devices::clearance(s_.map, st.pose.position, radius); // negative: overlap
     const double spread = std::sqrt(2.0) * st.jitter_m;                      // the farthest jitter reaches
     if (!std::isfinite(gap) || gap - spread >= reach) return;
@@ -1082,7 +1190,9 @@ private:
   }
 
   const ScenarioSpec& s_;
+  std::vector<Diagnostic>& out_;
   Diags d_;
+  std::vector<Diagnostic> own_warnings_; ///< the robots' own scenarios' (own_model)
   std::uint8_t range_bits_ = 3;
   ActionCodec tables_; ///< both declared tables, whichever modules use them
 };
@@ -1108,6 +1218,7 @@ Result<ScenarioModel> compile_scenario(const ScenarioSpec& spec) {
 }
 
 std::uint64_t ScenarioModel::member_seed(std::size_t i) const {
+  if (i < robots.size() && robots[i].seed) return *robots[i].seed;
   return i == 0 ? seed : stream_seed(seed, "robot." + robots[i].name);
 }
 

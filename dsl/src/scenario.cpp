@@ -511,11 +511,20 @@ void read_robots(TableReader& top, ScenarioSpec& s) {
         std::none_of(own->begin(), own->end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; });
     const std::string p = own && plain ? "robots." + *own : numbered;
     TableReader r(t, p, top.diags());
-    r.on_unknown_say("a robot of [[robots]] sets its name, starts, beacon and down; the rest it takes from [robot] "
-                     "and the scenario");
+    r.on_unknown_say(fmt::format("a robot of [[robots]] sets its name, starts, beacon, down and seed, and may give "
+                                 "its own {}; the rest it takes from the scenario",
+                                 fmt::join(kRobotOwnKeys, ", ")));
     RobotSpec robot;
     robot.loc = r.loc();
     if (auto v = r.string("name", true)) robot.name = *v;
+    if (auto v = r.integer("seed")) {
+      if (v->value < 0)
+        r.diags().error(v->loc, fmt::format("{} = {} is out of range: a seed is >= 0", r.name("seed"), v->value));
+      else
+        robot.seed = *v;
+    }
+    for (const char* key : kRobotOwnKeys) // read with the robot's scenario (parse_scenario)
+      if (const toml::node* n = r.node(key)) robot.own_keys.push_back({key, loc_of(*n)});
     r.each_table("starts", [&](const toml::table& st_table, const std::string& sp) {
       TableReader st(st_table, sp, r.diags());
       StartSpec spec;
@@ -623,7 +632,7 @@ void read_expert(TableReader& r, ScenarioSpec& s) {
 template <class F>
 void section(TableReader& top, std::string_view key, bool required, F&& f) {
   if (const toml::table* t = top.table(key, required)) {
-    TableReader r(*t, std::string(key), top.diags());
+    TableReader r(*t, top.name(key), top.diags());
     f(r);
   }
 }
@@ -954,33 +963,190 @@ void expand_includes(toml::table& doc, const std::string& file, std::vector<std:
   doc = std::move(merged);
 }
 
+/// The scenario's document: `text` parsed, its includes merged, `overrides` applied; nullopt
+/// (with the errors) when one of those fails.
+std::optional<toml::table> build_document(std::string_view text, const std::string& file,
+                                          const std::vector<Override>& overrides, std::vector<IncludedFile>& includes,
+                                          std::vector<Diagnostic>& errors) {
+  auto parsed = parse_toml(text, file, errors);
+  if (!parsed) return std::nullopt;
+  toml::table& doc = *parsed;
+  if (const toml::node* x = doc.get("experiment"); x != nullptr && !doc.contains("scenario")) {
+    errors.push_back(Diagnostic{file, loc_of(*x),
+                                "this is an experiment file ([experiment]), not a scenario: `dqlcs report " + file +
+                                    "` runs it, `dqlcs check` validates it (docs/experiments.md)"});
+    return std::nullopt;
+  }
+  std::vector<std::string> chain{file};
+  bool past_bound = false;
+  expand_includes(doc, file, chain, includes, errors, past_bound);
+  if (!errors.empty()) return std::nullopt;
+  for (std::uint32_t k = 0; k < overrides.size(); ++k) {
+    std::string error;
+    if (!apply_override(doc, overrides[k], k + 1, error)) {
+      errors.push_back(Diagnostic::of_file(file, error));
+      errors.back().loc.override_index = k + 1;
+    }
+  }
+  if (!errors.empty()) return std::nullopt;
+  return parsed;
+}
+
+/// Every section of a scenario's document into `s`; `prefix` names its top level in messages
+/// ("robots.b" for a robot's own scenario).
+void read_document(const toml::table& doc, ScenarioSpec& s, Diags& d, const std::string& prefix) {
+  TableReader top(doc, prefix, d);
+  section(top, "scenario", true, [&](TableReader& r) {
+    if (auto v = r.string("name", true)) s.name = *v;
+    if (auto v = r.string("description")) s.description = v->value;
+    std::int64_t seed = 1;
+    if (r.integer_into("seed", seed, 0, std::numeric_limits<std::int64_t>::max()))
+      s.seed = static_cast<std::uint64_t>(seed);
+  });
+  section(top, "world", true, [&](TableReader& r) { read_world(r, s); });
+  section(top, "robot", true, [&](TableReader& r) { read_robot(r, s); });
+  section(top, "timing", false, [&](TableReader& r) { read_timing(r, s.timing); });
+  section(top, "actions", true, [&](TableReader& r) {
+    s.rotation = read_action_table(r, "rotation");
+    s.translation = read_action_table(r, "translation");
+  });
+  if (top.has("learner") && top.has("modules"))
+    d.error(loc_of(*top.node("modules")), "a scenario has either one [learner] or [[modules]], not both");
+  section(top, "learner", false, [&](TableReader& r) {
+    s.single_learner = true;
+    s.modules_loc = r.loc();
+    s.modules.emplace_back();
+    read_module(r, s.modules.back(), false);
+  });
+  if (const toml::node* n = top.node("modules")) s.modules_loc = loc_of(*n);
+  top.each_table("modules", [&](const toml::table& t, const std::string& p) {
+    TableReader r(t, p, d);
+    s.modules.emplace_back();
+    read_module(r, s.modules.back(), true);
+  });
+  if (!top.has("learner") && !top.has("modules"))
+    d.error(top.loc(), "missing [learner] (or [[modules]]): what learns?");
+  section(top, "architecture", false, [&](TableReader& r) { read_architecture(r, s); });
+  section(top, "costs", false, [&](TableReader& r) { s.costs = read_costs(r); });
+  section(top, "goal", false, [&](TableReader& r) { s.goal = read_goal(r); });
+  if (top.has("trials") && top.has("sessions"))
+    d.error(loc_of(*top.node("sessions")), "a scenario has either [trials] (one session) or [[sessions]], not both");
+  section(top, "trials", false, [&](TableReader& r) {
+    s.has_trials = true;
+    s.trials_loc = r.loc();
+    s.implicit.loc = r.loc();
+    read_trial_count(r, "count", s.implicit.trials);
+    read_max_cycles(r, s.implicit.max_cycles);
+    read_starts(r, s.implicit.starts);
+  });
+  if (const toml::node* n = top.node("sessions")) s.sessions_loc = loc_of(*n);
+  top.each_table("sessions", [&](const toml::table& t, const std::string& p) {
+    TableReader r(t, p, d);
+    s.sessions.emplace_back();
+    read_session(r, s.sessions.back());
+  });
+  if (!top.has("trials") && !top.has("sessions"))
+    d.error(top.loc(), "missing [trials] (or [[sessions]]): how many trials?");
+  section(top, "labels", false, [&](TableReader& r) {
+    if (!s.single_learner) {
+      d.error(r.loc(), "[labels] goes with [learner]; a module of [[modules]] has its own labels table");
+      return;
+    }
+    read_labels(r, s.modules.front());
+  });
+  section(top, "expert", false, [&](TableReader& r) { read_expert(r, s); });
+  read_robots(top, s);
+  section(top, "sharing", false, [&](TableReader& r) {
+    s.sharing_loc = r.loc();
+    read_sharing(r, s.sharing);
+    s.unlike_modules = r.choice("unlike_modules", {"refuse", "ignore"});
+  });
+  section(top, "group", false, [&](TableReader& r) {
+    if (auto v = r.choice("arena", {"shared", "separate"})) s.arena = *v;
+  });
+  section(top, "measure", false, [&](TableReader& r) {
+    if (auto v = r.string("robot", true)) s.measured = *v;
+  });
+  section(top, "bus", false, [&](TableReader& r) {
+    s.bus_loc = r.loc();
+    read_bus(r, s.bus);
+  });
+}
+
+/// When a module's table `over` names another learner kind than `base`'s, the parameters of the
+/// kind it had are not its: only the kind-neutral keys (name, inputs, actions, rules, labels, ...)
+/// carry over.
+void drop_other_kind(toml::table& base, const toml::table& over) {
+  const auto kind = [](const toml::table& t) { return t["learner"].value_or(std::string("qlcs")); };
+  if (!over.contains("learner") || kind(base) == kind(over)) return;
+  const auto drop = [&](const auto& keys) {
+    for (const char* k : keys) base.erase(k);
+  };
+  drop(kQlcsKeys);
+  drop(kBbaKeys);
+  drop(kDiscoveryKeys);
+  drop(kXcsKeys);
+  base.erase("learning");
+}
+
+/// Robot `index` of [[robots]] as a scenario of its own: `doc` (a fresh copy of the scenario's
+/// document) without the group's tables, with the robot's own tables merged over the scenario's.
+/// A robot's [learner] replaces the scenario's [[modules]] and [architecture] (and [labels], when it
+/// reads inputs of its own); its [[modules]], the scenario's [learner] and [labels].
+void own_document(toml::table& doc, std::size_t index, Diags& d) {
+  toml::table own;
+  if (toml::array* robots = doc.get_as<toml::array>("robots")) {
+    std::size_t k = 0;
+    for (auto& e : *robots)
+      if (toml::table* t = e.as_table(); t != nullptr && k++ == index)
+        for (const char* key : kRobotOwnKeys)
+          if (toml::node* n = t->get(key)) own.insert(key, std::move(*n));
+  }
+  for (const char* key : {"robots", "sharing", "bus", "measure", "group"}) doc.erase(key);
+  const toml::table* learner = own.get_as<toml::table>("learner");
+  if (learner != nullptr) {
+    doc.erase("modules");
+    doc.erase("architecture");
+    if (toml::table* base = doc.get_as<toml::table>("learner")) drop_other_kind(*base, *learner);
+    if (learner->contains("inputs")) doc.erase("labels"); // the scenario's read the scenario's inputs
+  }
+  if (own.contains("modules")) {
+    doc.erase("learner");
+    doc.erase("labels");
+    toml::array* base = doc.get_as<toml::array>("modules");
+    if (const toml::table* patches = own.get_as<toml::table>("modules"); base != nullptr && patches != nullptr)
+      for (auto&& [name, patch] : *patches) {
+        std::vector<std::string> names;
+        toml::table* entry = named_entry(*base, name.str(), names);
+        if (entry != nullptr && patch.is_table()) drop_other_kind(*entry, *patch.as_table());
+      }
+  }
+  merge_into(doc, own, d);
+}
+
+/// Appends to `to` each of `from` not said there already (at the same place, or without one, in
+/// the same words): a robot's own scenario repeats what the scenario's reading found.
+void add_new_errors(std::vector<Diagnostic>& to, std::vector<Diagnostic>& from) {
+  const std::size_t had = to.size();
+  for (auto& e : from) {
+    const auto said = [&](const Diagnostic& p) {
+      return p.file == e.file &&
+          (e.loc.line == 0 ? p.message == e.message && p.loc.override_index == e.loc.override_index
+                           : p.loc.line == e.loc.line && p.loc.column == e.loc.column);
+    };
+    if (std::none_of(to.begin(), to.begin() + static_cast<std::ptrdiff_t>(had), said)) to.push_back(std::move(e));
+  }
+}
+
 } // namespace
 
 Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& file,
                                     const std::vector<Override>& overrides) {
   Result<ScenarioSpec> result;
-  auto parsed = parse_toml(text, file, result.errors);
-  if (!parsed) return result;
-  toml::table& doc = *parsed;
-  if (const toml::node* x = doc.get("experiment"); x != nullptr && !doc.contains("scenario")) {
-    result.errors.push_back(Diagnostic{file, loc_of(*x),
-                                       "this is an experiment file ([experiment]), not a scenario: `dqlcs report " +
-                                           file + "` runs it, `dqlcs check` validates it (docs/experiments.md)"});
-    return result;
-  }
   std::vector<IncludedFile> includes;
-  std::vector<std::string> chain{file};
-  bool past_bound = false;
-  expand_includes(doc, file, chain, includes, result.errors, past_bound);
-  if (!result.errors.empty()) return result;
-  for (std::uint32_t k = 0; k < overrides.size(); ++k) {
-    std::string error;
-    if (!apply_override(doc, overrides[k], k + 1, error)) {
-      result.errors.push_back(Diagnostic::of_file(file, error));
-      result.errors.back().loc.override_index = k + 1;
-    }
-  }
-  if (!result.errors.empty()) return result;
+  auto parsed = build_document(text, file, overrides, includes, result.errors);
+  if (!parsed) return result;
+  const toml::table& doc = *parsed;
   ScenarioSpec s;
   s.file = file;
   s.source = std::string(text);
@@ -992,82 +1158,30 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
   }
   s.includes = includes;
   Diags d(file, result.errors, &s.includes);
-  {
-    TableReader top(doc, "", d);
-    section(top, "scenario", true, [&](TableReader& r) {
-      if (auto v = r.string("name", true)) s.name = *v;
-      if (auto v = r.string("description")) s.description = v->value;
-      std::int64_t seed = 1;
-      if (r.integer_into("seed", seed, 0, std::numeric_limits<std::int64_t>::max()))
-        s.seed = static_cast<std::uint64_t>(seed);
-    });
-    section(top, "world", true, [&](TableReader& r) { read_world(r, s); });
-    section(top, "robot", true, [&](TableReader& r) { read_robot(r, s); });
-    section(top, "timing", false, [&](TableReader& r) { read_timing(r, s.timing); });
-    section(top, "actions", true, [&](TableReader& r) {
-      s.rotation = read_action_table(r, "rotation");
-      s.translation = read_action_table(r, "translation");
-    });
-    if (top.has("learner") && top.has("modules"))
-      d.error(loc_of(*top.node("modules")), "a scenario has either one [learner] or [[modules]], not both");
-    section(top, "learner", false, [&](TableReader& r) {
-      s.single_learner = true;
-      s.modules_loc = r.loc();
-      s.modules.emplace_back();
-      read_module(r, s.modules.back(), false);
-    });
-    if (const toml::node* n = top.node("modules")) s.modules_loc = loc_of(*n);
-    top.each_table("modules", [&](const toml::table& t, const std::string& p) {
-      TableReader r(t, p, d);
-      s.modules.emplace_back();
-      read_module(r, s.modules.back(), true);
-    });
-    if (!top.has("learner") && !top.has("modules"))
-      d.error(top.loc(), "missing [learner] (or [[modules]]): what learns?");
-    section(top, "architecture", false, [&](TableReader& r) { read_architecture(r, s); });
-    section(top, "costs", false, [&](TableReader& r) { s.costs = read_costs(r); });
-    section(top, "goal", false, [&](TableReader& r) { s.goal = read_goal(r); });
-    if (top.has("trials") && top.has("sessions"))
-      d.error(loc_of(*top.node("sessions")), "a scenario has either [trials] (one session) or [[sessions]], not both");
-    section(top, "trials", false, [&](TableReader& r) {
-      s.has_trials = true;
-      s.trials_loc = r.loc();
-      s.implicit.loc = r.loc();
-      read_trial_count(r, "count", s.implicit.trials);
-      read_max_cycles(r, s.implicit.max_cycles);
-      read_starts(r, s.implicit.starts);
-    });
-    if (const toml::node* n = top.node("sessions")) s.sessions_loc = loc_of(*n);
-    top.each_table("sessions", [&](const toml::table& t, const std::string& p) {
-      TableReader r(t, p, d);
-      s.sessions.emplace_back();
-      read_session(r, s.sessions.back());
-    });
-    if (!top.has("trials") && !top.has("sessions"))
-      d.error(top.loc(), "missing [trials] (or [[sessions]]): how many trials?");
-    section(top, "labels", false, [&](TableReader& r) {
-      if (!s.single_learner) {
-        d.error(r.loc(), "[labels] goes with [learner]; a module of [[modules]] has its own labels table");
-        return;
-      }
-      read_labels(r, s.modules.front());
-    });
-    section(top, "expert", false, [&](TableReader& r) { read_expert(r, s); });
-    read_robots(top, s);
-    section(top, "sharing", false, [&](TableReader& r) {
-      s.sharing_loc = r.loc();
-      read_sharing(r, s.sharing);
-    });
-    section(top, "group", false, [&](TableReader& r) {
-      if (auto v = r.choice("arena", {"shared", "separate"})) s.arena = *v;
-    });
-    section(top, "measure", false, [&](TableReader& r) {
-      if (auto v = r.string("robot", true)) s.measured = *v;
-    });
-    section(top, "bus", false, [&](TableReader& r) {
-      s.bus_loc = r.loc();
-      read_bus(r, s.bus);
-    });
+  read_document(doc, s, d, "");
+  // A robot with tables of its own: the scenario as it sees it, read from a fresh document (a
+  // copy of a toml++ node loses its source), with the errors the scenario's reading did not say.
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    if (s.robots[i].own_keys.empty()) continue;
+    std::vector<Diagnostic> own_errors;
+    std::vector<IncludedFile> again;
+    auto own_doc = build_document(text, file, overrides, again, own_errors);
+    if (!own_doc) { // it built once; an included file changed meanwhile
+      add_new_errors(result.errors, own_errors);
+      continue;
+    }
+    auto own = std::make_shared<ScenarioSpec>();
+    own->file = file;
+    own->source = s.source;
+    own->overrides = overrides;
+    own->effective = s.effective;
+    own->includes = s.includes;
+    Diags od(file, own_errors, &s.includes);
+    own_document(*own_doc, i, od);
+    const std::string& name = s.robots[i].name.value;
+    read_document(*own_doc, *own, od, name.empty() ? fmt::format("robots[{}]", i + 1) : "robots." + name);
+    add_new_errors(result.errors, own_errors);
+    s.robots[i].own = std::move(own);
   }
   // Read to the end: with key or type errors the spec is still there, so that the compile step
   // can report its errors too (ok() stays false).

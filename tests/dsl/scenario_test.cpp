@@ -250,7 +250,7 @@ TEST_CASE("dsl: every shipped scenario compiles", "[dsl]") {
       CHECK(r.ok());
       ++n;
     }
-  CHECK(n == 22); // a scenario added or removed changes this on purpose
+  CHECK(n == 23); // a scenario added or removed changes this on purpose
 }
 
 TEST_CASE("dsl: locate goal's inputs are left - middle - right Goal 2 - as in the thesis", "[dsl]") {

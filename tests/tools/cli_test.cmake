@@ -419,5 +419,31 @@ expect_run(2 ARGS calibrate --alpha 0.5,2 STDERR "--alpha takes numbers from 0 t
 expect_run(0 ARGS timing scenarios/examples/gaff_three_robots.toml --cycles 20 STDOUT "== robot c ==.*== bus ==")
 expect_run(2 ARGS timing scenarios/examples/gaff_three_robots.toml --vary timing.modem_baud=1200,2400
            STDERR "is a group of 3 robots .*--vary sweeps one robot's cycle")
-expect_run(2 ARGS run scenarios/examples/gaff_three_robots.toml --trajectory --out "${WORK}/gt"
-           STDERR "--trajectory is not yet for a group of robots")
+expect_run(2 ARGS run scenarios/examples/gaff_three_robots.toml --save-rules "${WORK}/gt.rules" --out "${WORK}/gt"
+           STDERR "--save-rules is not yet for a group of robots")
+# A group's --path and --trajectory: a robot column after the trial, each robot's rows and lines.
+expect_run(0 ARGS run scenarios/examples/mixed_learners.toml --trials 6 --path --path-trials 1,last --trajectory
+           --quiet --out "${WORK}/ml")
+file(READ "${WORK}/ml/path.csv" ml_path)
+file(READ "${WORK}/ml/trajectory.csv" ml_trajectory)
+file(READ "${WORK}/ml/economy.csv" ml_economy)
+file(READ "${WORK}/ml/path.svg" ml_svg)
+if(NOT ml_path MATCHES "^trial,robot,cycle,time_s,x_m,y_m,heading_deg,condition,action,outcome,estop_cause\n"
+   OR NOT ml_path MATCHES "\n1,q,1," OR NOT ml_path MATCHES "\n6,holland,[0-9]+,[^\n]*,(goal|timeout|estop),")
+  message(FATAL_ERROR "a group's path.csv should have a robot column and both robots' decisions and ends")
+endif()
+if(NOT ml_trajectory MATCHES "^trial,robot,cycle,module," OR NOT ml_trajectory MATCHES "\n1,q,1,seeker,"
+   OR ml_trajectory MATCHES "\n[0-9]+,holland,")
+  message(FATAL_ERROR "trajectory.csv should hold robot q's Q-learning updates (the bucket brigade's go to economy.csv)")
+endif()
+if(NOT ml_economy MATCHES "^trial,robot,cycle,module,event," OR NOT ml_economy MATCHES "\n1,holland,1,seeker,tick,"
+   OR ml_economy MATCHES "\n[0-9]+,q,")
+  message(FATAL_ERROR "economy.csv should hold robot holland's bucket brigade, and only its")
+endif()
+foreach(line "data-trial=\"1\" data-robot=\"q\"" "data-trial=\"1\" data-robot=\"holland\""
+        "data-trial=\"6\" data-robot=\"holland\"" "trial 6, robot holland: ")
+  string(FIND "${ml_svg}" "${line}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "path.svg should draw ${line}")
+  endif()
+endforeach()

@@ -164,7 +164,8 @@ TEST_CASE("golden: each robot of the bucket brigade's group took strength by sha
     CHECK(economy.at("shared").num() > 0.0); // replace_if_better only raises strengths
     check_books(economy);
   }
-  // The learning curve draws a line for each robot, named in its legend.
+  // The learning curve draws each robot's cycles and running mean, named in its legend.
   const std::string svg = test::read_file(std::string(DQLCS_SOURCE_DIR) + "/tests/golden/gaff_bba/learning-curve.svg");
-  for (const char* r : {">a<", ">b<", ">c<"}) CHECK(svg.find(r) != std::string::npos);
+  for (const char* r : {">a: cycles a trial<", ">b: mean of last 10<", ">c: mean of last 10<"})
+    CHECK(svg.find(r) != std::string::npos);
 }

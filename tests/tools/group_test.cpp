@@ -279,3 +279,67 @@ TEST_CASE("group: a robot down for a span of the group's clock breaks down in th
   CHECK(summary.find("\"breakdown\": 1}") != std::string::npos);
   CHECK(app::group_trials_csv(m, group).find(",breakdown,") != std::string::npos);
 }
+
+TEST_CASE("group: a QLCS robot and a bucket-brigade robot run in one room, each with its own learner's outputs",
+          "[tools]") {
+  dsl::ScenarioModel m = shipped("scenarios/examples/mixed_learners.toml", 3);
+  m.plan.resize(12);
+  REQUIRE(m.robots.size() == 2);
+  const auto group = app::run_group(m);
+  const auto files = app::group_output_files(m, group);
+  CHECK(files == app::group_output_files(m, app::run_group(m))); // deterministic
+  CHECK(group.members[0].agent->learners()[0].kind() == LearnerKind::qlcs);
+  CHECK(group.members[1].agent->learners()[0].kind() == LearnerKind::bba);
+  const std::string summary = file_of(files, "summary.json");
+  // Robot holland's modules are a bucket brigade's, with its books; robot q's are not.
+  const std::size_t holland = summary.find("{\"name\": \"holland\"");
+  REQUIRE(holland != std::string::npos);
+  CHECK(summary.find("\"learner\": \"bba\"", holland) != std::string::npos);
+  CHECK(summary.substr(0, holland).find("\"learner\": \"bba\"") == std::string::npos);
+  CHECK(file_of(files, "rules-q-seeker.csv").find("classifier,condition,action,q") != std::string::npos);
+  CHECK(file_of(files, "rules-holland-seeker.csv").find("strength") != std::string::npos);
+  // The curve: each robot's cycles and its running mean, in its colour, the cycle cap drawn.
+  const std::string curve = file_of(files, "learning-curve.svg");
+  for (const char* text : {"q: cycles a trial", "holland: cycles a trial", "q: mean of last 10",
+                           "holland: mean of last 10", "cycle cap (80)"})
+    CHECK(curve.find(text) != std::string::npos);
+}
+
+TEST_CASE("group: robots with modules of their own share through the bus's numbering, by module name", "[tools]") {
+  // Robot a has the scenario's monolithic module; b and c the same three modules of their own:
+  // b and c merge each other's classifiers, and neither merges a's, nor a theirs.
+  const std::string modules =
+      "modules = [\n"
+      "  { name = \"approach\", inputs = [\"middle.range\"], actions = [\"translation\"] },\n"
+      "  { name = \"locate\", inputs = [\"left.goal2\", \"middle.goal2\", \"right.goal2\"], actions = [\"rotation\"] "
+      "},\n"
+      "  { name = \"combiner\", inputs = [\"approach\", \"locate\"], actions = [\"rotation\", \"translation\"] },\n"
+      "]\n";
+  const std::string path = std::string(DQLCS_SOURCE_DIR) + "/scenarios/examples/gaff_three_robots.toml";
+  std::string text = dqlcs::test::read_file(path);
+  for (const char* robot : {"name = \"b\"\n", "name = \"c\"\n"}) {
+    const std::size_t at = text.find(robot);
+    REQUIRE(at != std::string::npos);
+    text.insert(at + std::string(robot).size(), modules);
+  }
+  auto loaded = dsl::load_scenario(text, path, {{"trials.count", "30"}});
+  for (const auto& e : loaded.errors) FAIL(e.to_string());
+  REQUIRE(loaded.ok());
+  const dsl::ScenarioModel& m = *loaded.value;
+  REQUIRE(m.member(1).arch.modules.size() == 3);
+  const auto group = app::run_group(m);
+  const auto& a = group.members[0].sharing;
+  const auto& b = group.members[1].sharing;
+  const auto& c = group.members[2].sharing;
+  CHECK(a.merged + a.kept == 0); // nothing of b's or c's fits a's module
+  CHECK(a.unmatched == a.received);
+  CHECK(b.merged + c.merged > 0); // b and c merge each other's
+  CHECK(b.unmatched > 0);         // a's monolithic classifiers
+  // The bus's numbering: b's and c's modules after a's, under their names.
+  app::BusModules bus(m);
+  CHECK(bus.exchange(0, *group.members[0].agent) == group.members[0].agent.get());
+  CHECK(bus.exchange(1, *group.members[1].agent) != group.members[1].agent.get());
+  const auto offered = bus.exchange(1, *group.members[1].agent)->offer(4);
+  REQUIRE_FALSE(offered.empty());
+  for (const auto& cl : offered) CHECK(cl.module >= 1); // bus numbers 1-3: a's module is 0
+}

@@ -208,7 +208,7 @@ TEST_CASE("run: every shipped scenario runs its first trials to a sane end", "[t
       }
       ++n;
     }
-  CHECK(n == 22); // five thesis scenarios, seventeen examples
+  CHECK(n == 23); // five thesis scenarios, seventeen examples
 }
 
 TEST_CASE("check --print: the effective scenario is TOML that loads again and runs the same trials", "[tools]") {
@@ -229,7 +229,7 @@ TEST_CASE("check --print: the effective scenario is TOML that loads again and ru
   }
 }
 
-TEST_CASE("learning curve: a long run is drawn in bins, each bin with an E-stop marked once, the legend as drawn",
+TEST_CASE("learning curve: a long run is drawn in bins, with the share of each bin's E-stops in a panel of its own",
           "[tools]") {
   auto m = test::shipped("scenarios/thesis/approach_goal.toml", 2);
   m.plan.resize(3000);
@@ -238,19 +238,24 @@ TEST_CASE("learning curve: a long run is drawn in bins, each bin with an E-stop 
   const std::size_t bin = 15; // 3000 trials in bins of ceil(3000 / 200)
   CHECK(svg.find("mean cycles of 15 trials (band: their IQR)") != std::string::npos);
   CHECK(svg.find("mean of last 150") != std::string::npos); // a twentieth of the run
-  std::size_t bins_with_estop = 0;
+  CHECK(svg.find("how its trials ended") != std::string::npos);
+  CHECK(svg.find("share of the 15 trials a point") != std::string::npos);
+  CHECK(svg.find("<circle") == std::string::npos); // no dot at each of 200 bins to bury the line
+  std::vector<double> shares;
   for (std::size_t b = 0; b < run.trials.size(); b += bin) {
-    bool any = false;
+    double estops = 0;
     for (std::size_t i = b; i < std::min(b + bin, run.trials.size()); ++i)
-      any = any || run.trials[i].result.outcome == Outcome::estop;
-    bins_with_estop += any;
+      estops += run.trials[i].result.outcome == Outcome::estop ? 1 : 0;
+    shares.push_back(estops / static_cast<double>(std::min(bin, run.trials.size() - b)));
   }
-  REQUIRE(bins_with_estop > 0);
-  std::size_t black_dots = 0;
-  for (std::size_t at = svg.find("fill=\"#000000\""); at != std::string::npos;
-       at = svg.find("fill=\"#000000\"", at + 1))
-    ++black_dots;
-  CHECK(black_dots == bins_with_estop + 1); // and the legend's dot
-  CHECK(svg.find("a bin with an E-stop") != std::string::npos);
+  REQUIRE(std::any_of(shares.begin(), shares.end(), [](double v) { return v > 0; }));
+  const std::string key = "data-series=\"estop-share\" data-y=\"";
+  const std::size_t at = svg.find(key);
+  REQUIRE(at != std::string::npos);
+  std::istringstream drawn(svg.substr(at + key.size(), svg.find('"', at + key.size()) - at - key.size()));
+  std::vector<double> read;
+  for (double v = 0; drawn >> v;) read.push_back(v);
+  REQUIRE(read.size() == shares.size());
+  for (std::size_t k = 0; k < shares.size(); ++k) CHECK(read[k] == Approx(shares[k]));
   CHECK(svg.size() < 60'000); // 200 points a series, not 3000
 }

@@ -64,6 +64,43 @@ int check_experiment(const CheckArgs& a) {
   return kOk;
 }
 
+/// One line a learning module of `m`: its condition and action widths, its classifiers and how it learns.
+void print_modules(const dsl::ScenarioModel& m, std::string_view indent) {
+  for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u) {
+    const auto& md = m.arch.modules[u];
+    const std::uint64_t classifiers = std::uint64_t{1} << (m.arch.condition_bits(u) + md.output_bits);
+    const dqlcs::RuleDiscovery& d = md.discovery();
+    std::string discovery;
+    if (md.learner == dqlcs::LearnerKind::xcs) {
+      const dqlcs::XcsParams& x = md.xcs.xcs;
+      std::cout << indent
+                << fmt::format("module '{}': {}-bit condition, {}-bit action, learns by XCS (population at most {} "
+                               "microclassifiers, covering with '#' at {:g}, a GA when a set's mean last-GA time is "
+                               "over {}; reward = {:g} - cost, {:+g} at the goal){}\n",
+                               md.name, m.arch.condition_bits(u), md.output_bits, x.population, x.p_hash, x.theta_ga,
+                               md.xcs.reward_offset, md.xcs.goal_reward, md.actions ? ", has robot actions" : "");
+      continue;
+    }
+    if (md.cover && d.cover_hash > 0.0) discovery += fmt::format(" ('#' at {:g})", d.cover_hash);
+    if (d.capacity != 0) discovery += fmt::format(", at most {} classifiers", d.capacity);
+    if (d.ga_period != 0)
+      discovery += fmt::format(", a genetic step every {} {}", d.ga_period,
+                               md.learner == dqlcs::LearnerKind::bba ? "ticks" : "selections of a trial");
+    if (md.learner == dqlcs::LearnerKind::bba && md.bba.economy.chaining > 0.0)
+      discovery += fmt::format(", the chaining operator at {:g}{}", md.bba.economy.chaining,
+                               md.bba.economy.chaining_couples ? "" : " (uncoupled: the control)");
+    std::cout << indent
+              << fmt::format("module '{}': {}-bit condition, {}-bit action, {}{}{}{}\n", md.name,
+                             m.arch.condition_bits(u), md.output_bits,
+                             md.cover ? "covering" : fmt::format("{} classifiers", classifiers), discovery,
+                             md.actions ? ", has robot actions" : "",
+                             md.learner == dqlcs::LearnerKind::bba
+                                 ? fmt::format(", learns by the bucket brigade ({}-bit messages)",
+                                               std::max(m.arch.condition_bits(u), md.output_bits))
+                                 : "");
+  }
+}
+
 int check(const CheckArgs& a) {
   const std::string& path = a.scenario;
   {
@@ -82,36 +119,7 @@ int check(const CheckArgs& a) {
                            m.plan.trials(), m.plan.sessions.size(), m.world.starts.size());
   for (const auto& inc : m.includes)
     std::cout << fmt::format("  includes {} (from {}:{})\n", inc.path, inc.from, inc.at.line);
-  for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u) {
-    const auto& md = m.arch.modules[u];
-    const std::uint64_t classifiers = std::uint64_t{1} << (m.arch.condition_bits(u) + md.output_bits);
-    const dqlcs::RuleDiscovery& d = md.discovery();
-    std::string discovery;
-    if (md.learner == dqlcs::LearnerKind::xcs) {
-      const dqlcs::XcsParams& x = md.xcs.xcs;
-      std::cout << fmt::format("  module '{}': {}-bit condition, {}-bit action, learns by XCS (population at most {} "
-                               "microclassifiers, covering with '#' at {:g}, a GA when a set's mean last-GA time is "
-                               "over {}; reward = {:g} - cost, {:+g} at the goal){}\n",
-                               md.name, m.arch.condition_bits(u), md.output_bits, x.population, x.p_hash, x.theta_ga,
-                               md.xcs.reward_offset, md.xcs.goal_reward, md.actions ? ", has robot actions" : "");
-      continue;
-    }
-    if (md.cover && d.cover_hash > 0.0) discovery += fmt::format(" ('#' at {:g})", d.cover_hash);
-    if (d.capacity != 0) discovery += fmt::format(", at most {} classifiers", d.capacity);
-    if (d.ga_period != 0)
-      discovery += fmt::format(", a genetic step every {} {}", d.ga_period,
-                               md.learner == dqlcs::LearnerKind::bba ? "ticks" : "selections of a trial");
-    if (md.learner == dqlcs::LearnerKind::bba && md.bba.economy.chaining > 0.0)
-      discovery += fmt::format(", the chaining operator at {:g}{}", md.bba.economy.chaining,
-                               md.bba.economy.chaining_couples ? "" : " (uncoupled: the control)");
-    std::cout << fmt::format(
-        "  module '{}': {}-bit condition, {}-bit action, {}{}{}{}\n", md.name, m.arch.condition_bits(u), md.output_bits,
-        md.cover ? "covering" : fmt::format("{} classifiers", classifiers), discovery,
-        md.actions ? ", has robot actions" : "",
-        md.learner == dqlcs::LearnerKind::bba ? fmt::format(", learns by the bucket brigade ({}-bit messages)",
-                                                            std::max(m.arch.condition_bits(u), md.output_bits))
-                                              : "");
-  }
+  print_modules(m, "  ");
   for (std::uint32_t s = 0; s < m.plan.sessions.size(); ++s) {
     const auto& sd = m.plan.sessions[s];
     const auto& how = m.learning[s];
@@ -136,6 +144,11 @@ int check(const CheckArgs& a) {
             : r.down_time ? fmt::format(", down from {:g} s to {:g} s of the group's clock",
                                         r.down_time->first.seconds(), r.down_time->second.seconds())
                           : "");
+    if (r.own) {
+      std::cout << fmt::format("    with a robot and learners of its own ({} sensor groups, radius {:.2f} m):\n",
+                               r.own->world.robot.groups.size(), r.own->world.robot.radius_m);
+      print_modules(*r.own, "    ");
+    }
   }
   if (!m.robots.empty()) {
     if (!m.shared_arena) std::cout << "  arena: separate (each robot alone in the room; the bus is shared)\n";

@@ -3,6 +3,7 @@
 #include "cli/command.hpp"
 #include "cli/progress.hpp"
 #include "cli/scenarios.hpp"
+#include "dqlcs/app/figures/robot_path.hpp"
 #include "dqlcs/app/output/output_dir.hpp"
 #include "dqlcs/app/output/provenance.hpp"
 #include "dqlcs/app/output/sha256.hpp"
@@ -74,13 +75,47 @@ bool same_scenario(const dqlcs::app::Checkpoint& c, const dqlcs::dsl::ScenarioMo
   return changed.empty();
 }
 
+/// --path-trials "1,17,last" of a run of n trials into `trials` (0: the last); false, said, when
+/// one is not a trial of the run.
+bool path_trials(const std::string& list, std::uint32_t n, std::vector<std::uint32_t>& trials) {
+  trials.clear();
+  for (const auto& item : dqlcs::app::csv_split(list)) {
+    std::uint32_t t = 0;
+    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), t);
+    if (item == "last") {
+      t = 0;
+    } else if (ec != std::errc{} || end != item.data() + item.size() || t == 0 || t > n) {
+      std::cerr << fmt::format("error: --path-trials: '{}' is not a trial of this run (1-{}, or 'last')\n", item, n);
+      return false;
+    }
+    trials.push_back(t);
+  }
+  return true;
+}
+
+/// A group robot's learner updates as trajectory.csv's and economy.csv's rows, its name after the trial.
+class RobotTrajectory final : public dqlcs::UpdateObserver {
+public:
+  RobotTrajectory(std::string robot, std::string& rows, std::string& economy)
+      : robot_(std::move(robot)), rows_(rows), economy_(economy) {}
+  void on_update(const dqlcs::UpdateRecord& r) override {
+    rows_ += dqlcs::app::with_robot(dqlcs::app::trajectory_row(r), robot_);
+  }
+  void on_economy(const dqlcs::EconomyRecord& r) override {
+    economy_ += dqlcs::app::with_robot(dqlcs::app::economy_row(r), robot_);
+  }
+
+private:
+  std::string robot_;
+  std::string& rows_;
+  std::string& economy_;
+};
+
 /// `dqlcs run` on a scenario with [[robots]] of two or more (group.hpp).
 int run_group(const dqlcs::app::RunArgs& a, const dqlcs::dsl::ScenarioModel& m) {
   namespace fs = std::filesystem;
   std::vector<std::string> unsupported;
   if (a.expert) unsupported.emplace_back("--expert");
-  if (a.trajectory) unsupported.emplace_back("--trajectory");
-  if (a.path || !a.path_trials.empty()) unsupported.emplace_back("--path");
   if (!a.save_rules.empty()) unsupported.emplace_back("--save-rules");
   if (!a.load_rules.empty()) unsupported.emplace_back("--load-rules");
   if (a.checkpoint_every > 0) unsupported.emplace_back("--checkpoint-every");
@@ -115,8 +150,51 @@ int run_group(const dqlcs::app::RunArgs& a, const dqlcs::dsl::ScenarioModel& m) 
                                  last_trial ? last_trial->record.result.cycles : 0));
     last_trial = nullptr;
   };
+  // --path: each robot's trace through its own path recorder; --trajectory: its updates.
+  std::vector<std::uint32_t> drawn = {1, 17};
+  if (!a.path_trials.empty() && !path_trials(a.path_trials, n, drawn)) return kBadInput;
+  const bool paths = a.path || !a.path_trials.empty();
+  std::vector<std::unique_ptr<dqlcs::app::PathRecorder>> recorders;
+  std::vector<dqlcs::app::PathPoint> points;
+  std::string trajectory(dqlcs::app::with_robot_column(dqlcs::app::kTrajectoryCsvHeader));
+  std::string economy(dqlcs::app::with_robot_column(dqlcs::app::kEconomyCsvHeader));
+  std::vector<std::unique_ptr<RobotTrajectory>> observers;
+  bool bba = false;
+  for (std::size_t i = 0; i < m.robots.size(); ++i) {
+    bba = bba || dqlcs::app::has_bba(m.member(i));
+    if (paths) {
+      recorders.push_back(std::make_unique<dqlcs::app::PathRecorder>(m.member(i)));
+      hooks.traces.push_back(recorders.back().get());
+    }
+    if (a.trajectory) {
+      observers.push_back(std::make_unique<RobotTrajectory>(m.robots[i].name, trajectory, economy));
+      hooks.observers.push_back(observers.back().get());
+    }
+  }
+  if (paths) {
+    const auto count = hooks.on_trial;
+    hooks.on_trial = [&, count](const dqlcs::app::MemberRun& r, const dqlcs::app::MemberTrial& t) {
+      count(r, t);
+      std::size_t i = 0;
+      while (m.robots[i].name != r.name) ++i;
+      for (auto& p : recorders[i]->end_trial(t.record, t.final_pose, t.estop)) {
+        p.robot = r.name;
+        points.push_back(std::move(p));
+      }
+    };
+  }
   const auto group = dqlcs::app::run_group(m, hooks);
-  const auto files = dqlcs::app::group_output_files(m, group, {a.command});
+  auto files = dqlcs::app::group_output_files(m, group, {a.command});
+  if (a.trajectory) {
+    files.emplace_back("trajectory.csv", trajectory);
+    if (bba) files.emplace_back("economy.csv", economy);
+  }
+  if (paths) {
+    std::string csv = dqlcs::app::with_robot_column(dqlcs::app::kPathCsvHeader);
+    for (const auto& p : points) csv += dqlcs::app::with_robot(dqlcs::app::path_row(p), p.robot);
+    files.emplace_back("path.csv", csv);
+    files.emplace_back("path.svg", dqlcs::app::paths_figure(m, points, drawn, n));
+  }
   const auto& runs = group.members;
   dqlcs::app::OutputSet set(out);
   set.write(files);
@@ -205,20 +283,7 @@ int run(dqlcs::app::RunArgs a) {
   settings.expert = a.expert;
   settings.trajectory = a.trajectory;
   settings.path = a.path || !a.path_trials.empty();
-  if (!a.path_trials.empty()) {
-    settings.path_trials.clear();
-    for (const auto& item : dqlcs::app::csv_split(a.path_trials)) {
-      std::uint32_t t = 0;
-      const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), t);
-      if (item == "last") {
-        t = 0;
-      } else if (ec != std::errc{} || end != item.data() + item.size() || t == 0 || t > n) {
-        std::cerr << fmt::format("error: --path-trials: '{}' is not a trial of this run (1-{}, or 'last')\n", item, n);
-        return kBadInput;
-      }
-      settings.path_trials.push_back(t);
-    }
-  }
+  if (!a.path_trials.empty() && !path_trials(a.path_trials, n, settings.path_trials)) return kBadInput;
   if (resumed) settings.resume = &resumed->state;
   std::uint32_t goals = 0; // for the progress line; a resumed run's earlier goals are counted at the end
   Progress progress(n, settings.resume != nullptr ? settings.resume->done : 0, a.quiet);

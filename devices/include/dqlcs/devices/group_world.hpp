@@ -21,6 +21,7 @@ struct GroupMember {
   std::vector<StartPose> starts;       ///< as WorldModel::starts: indexed by the trial's start index
   std::uint64_t seed = 1;              ///< seeds its devices' streams
   std::optional<int> beacon_frequency; ///< carries an IR beacon on this channel
+  std::optional<RobotDef> robot{};     ///< its own body, sensors and base; nullopt: the world's robot
 };
 
 /// When the members broadcast classifiers over the bus, and how a receiver merges them (§4.2.1).
@@ -111,6 +112,7 @@ private:
   struct Trial;
   /// What the world keeps of one member from one group trial to the next.
   struct MemberState {
+    WorldModel world; ///< the group's world with this member's robot
     TraceSink* trace = nullptr;
     std::unique_ptr<RobotStreams> streams;
     LinkCounters counters{}; ///< in the last group trial it ran

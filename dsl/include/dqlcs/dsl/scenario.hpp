@@ -103,7 +103,10 @@ struct StartSpec {
   devices::StartPose pose;
 };
 
-/// One of [[robots]] (§4.2.1): a copy of [robot] with its own start poses, beacon and breakdown.
+struct ScenarioSpec;
+
+/// One of [[robots]] (§4.2.1): a copy of [robot] with its own start poses, beacon and breakdown,
+/// and, where it says so, its own learner, sensors, speeds, costs, goal and seed.
 struct RobotSpec {
   SourceLoc loc;
   Located<std::string> name;
@@ -112,7 +115,18 @@ struct RobotSpec {
   std::optional<Located<std::int64_t>> beacon; ///< carries an IR beacon on this frequency
   std::optional<Located<std::pair<std::int64_t, std::int64_t>>> down; ///< from_trial, to_trial (group trials)
   std::optional<Located<std::pair<double, double>>> down_time;        ///< from_s, to_s (the group's clock)
+  std::optional<Located<std::int64_t>> seed;                          ///< a fixed seed for its devices and learners
+  /// The tables it gives of its own (`learner`, `modules`, `robot`, `actions`, ...), where each stands.
+  std::vector<Located<std::string>> own_keys;
+  /// With own_keys: the scenario as this robot sees it (the scenario's tables with its own merged
+  /// in, kRobotOwnKeys), read as a scenario of one robot; null when it takes everything from the scenario.
+  std::shared_ptr<const ScenarioSpec> own;
 };
+
+/// The tables a robot of [[robots]] may give of its own, each merged over the scenario's as an
+/// include is (a table key by key; an array, and [[modules]], replaced; a module patched by name).
+inline constexpr const char* kRobotOwnKeys[] = {"robot",        "actions", "learner", "modules",
+                                                "architecture", "labels",  "costs",   "goal"};
 
 struct ExpertRuleSpec {
   Located<std::string> condition; ///< over {0,1,#}
@@ -204,7 +218,10 @@ struct ScenarioSpec {
   std::optional<Located<std::string>> measured;  ///< [measure] robot
   std::optional<Located<std::string>> arena;     ///< [group] arena: "shared" or "separate"
   devices::SharingDef sharing;                   ///< [sharing]
-  devices::BusDef bus;                           ///< [bus]
+  /// [sharing] unlike_modules = "ignore": robots whose modules of one name differ in learner kind or
+  /// in width may share (each takes only what fits); otherwise such a group is refused.
+  std::optional<Located<std::string>> unlike_modules;
+  devices::BusDef bus; ///< [bus]
 };
 
 // ------------------------------------------------------------------ model (validated)
@@ -216,8 +233,10 @@ struct ModuleInfo {
   std::map<std::uint32_t, std::string> condition_labels;
 };
 
-/// A robot of a group (§4.2.1), compiled: every member is a copy of the scenario's robot and
-/// runs a copy of its learners.
+struct ScenarioModel;
+
+/// A robot of a group (§4.2.1), compiled: a copy of the scenario's robot running a copy of its
+/// learners, or, with `own`, a robot with learners, sensors or speeds of its own.
 struct RobotMember {
   std::string name;
   std::vector<devices::StartPose> starts;                        ///< as world.starts, its own poses
@@ -234,6 +253,10 @@ struct RobotMember {
   [[nodiscard]] bool up_at(SimTime clock) const {
     return !down_time || clock < down_time->first || clock >= down_time->second;
   }
+  std::optional<std::uint64_t> seed{}; ///< [[robots]] seed: fixed, whatever the scenario's seed
+  /// The scenario as this robot alone (its robot, learners, sessions' learning, rule readings),
+  /// when it has tables of its own; null: the scenario's. Its plan, map and timing are the scenario's.
+  std::shared_ptr<const ScenarioModel> own{};
 };
 
 struct ScenarioModel {
@@ -266,6 +289,11 @@ struct ScenarioModel {
   /// The seed of member i's devices and learners: the scenario's for the first, one derived
   /// from it and the member's name for every other (so a group of one is the robot alone).
   [[nodiscard]] std::uint64_t member_seed(std::size_t i) const;
+  /// Member i as a robot alone: its own model, or this one (for a robot without tables of its own,
+  /// and for a scenario without a group).
+  [[nodiscard]] const ScenarioModel& member(std::size_t i) const {
+    return i < robots.size() && robots[i].own ? *robots[i].own : *this;
+  }
 
   /// "If <condition reading>, <action reading>" for module `m` (Tables 6.3, 6.4).
   [[nodiscard]] std::string interpretation(std::uint32_t m, std::uint32_t state, std::uint32_t action) const;

@@ -29,7 +29,7 @@ std::string tick_label(double v, double step) {
 
 std::string line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
                        const std::vector<Series>& series, const std::vector<std::pair<double, std::string>>& dividers,
-                       bool log_x) {
+                       bool log_x, const std::vector<std::pair<double, std::string>>& levels) {
   // On a log axis every x is placed by its logarithm (x > 0), and ticks stand at 1, 2 and 5 × 10^k.
   const auto fx = [log_x](double x) { return log_x ? std::log10(x) : x; };
   // The legend sits right of the plot; a long series name widens the picture rather than being cut.
@@ -59,10 +59,15 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
         extend(x, s.band[i].second);
       }
     }
+  for (const auto& [y, label] : levels) {
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+  }
   y0 = std::min(y0, 0.0);
   if (x1 == x0) x1 = x0 + 1;
   if (y1 == y0) y1 = y0 + 1;
   const double xs = nice_step(x1 - x0, 8), ys = nice_step(y1 - y0, 6);
+  const double highest = y1;
   // x ticks, as (position on the axis, label).
   std::vector<std::pair<double, std::string>> x_ticks;
   if (log_x) {
@@ -80,6 +85,7 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
     for (double x = x0; x <= x1 + xs / 2; x += xs) x_ticks.emplace_back(x, tick_label(x, xs));
   }
   y1 = std::ceil(y1 / ys) * ys;
+  if (y1 - highest < 0.03 * (y1 - y0)) y1 += ys; // a value at the top tick would lie on the frame
   const double pw = w - left - right, ph = h - top - bottom;
   auto pxl = [&](double x) { return left + (x - x0) / (x1 - x0) * pw; }; // from an axis position
   auto px = [&](double x) { return pxl(fx(x)); };                        // from a data value
@@ -118,6 +124,11 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
         "<text x=\"{3:.1f}\" y=\"{4:.1f}\" fill=\"#555\">{5}</text>\n",
         px(x), top, top + ph, start, top + 12 + 14 * static_cast<double>(row), xml_escape(label));
   }
+  for (const auto& [y, label] : levels)
+    svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"#888\" "
+                       "stroke-dasharray=\"6 3\"/><text x=\"{3:.1f}\" y=\"{4:.1f}\" text-anchor=\"end\" "
+                       "fill=\"#555\">{5}</text>\n",
+                       left, py(y), left + pw, left + pw - 4, py(y) - 4, xml_escape(label));
   for (const Series& s : series) {
     if (s.band.size() != s.points.size() || s.points.size() < 2) continue;
     svg += "<polygon fill=\"" + s.color + "\" fill-opacity=\"0.18\" stroke=\"none\" points=\"";
@@ -127,8 +138,8 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
       svg += fmt::format("{:.1f},{:.1f} ", px(s.points[k].first), py(s.band[k].first));
     svg += "\"/>\n";
   }
-  for (std::size_t i = 0; i < series.size(); ++i) {
-    const Series& s = series[i];
+  std::size_t entry = 0; // the legend's rows so far
+  for (const Series& s : series) {
     if (!s.id.empty()) {
       svg += fmt::format("<g data-series=\"{}\" data-y=\"", xml_escape(s.id));
       for (std::size_t k = 0; k < s.points.size(); ++k)
@@ -136,8 +147,9 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
       svg += "\">\n";
     }
     if (s.line && s.points.size() > 1) {
-      svg += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"{}\"{} points=\"", s.color, s.width,
-                         s.dashed ? " stroke-dasharray=\"5 3\"" : "");
+      svg += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"{}\"{}{} points=\"", s.color, s.width,
+                         s.dashed ? " stroke-dasharray=\"5 3\"" : "",
+                         s.opacity < 1.0 ? fmt::format(" stroke-opacity=\"{}\"", s.opacity) : "");
       for (const auto& [x, y] : s.points) svg += fmt::format("{:.1f},{:.1f} ", px(x), py(y));
       svg += "\"/>\n";
     }
@@ -146,15 +158,17 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
         svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"2.6\" fill=\"{}\"/>\n", px(x), py(y), s.color);
     if (!s.id.empty()) svg += "</g>\n";
     // The legend's swatch is what the plot draws: a line, a band behind it, or a dot.
-    const double ly = top + 14 + 20.0 * static_cast<double>(i);
+    if (s.name.empty()) continue;
+    const double ly = top + 14 + 20.0 * static_cast<double>(entry++);
     if (!s.band.empty())
       svg +=
           fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"20\" height=\"10\" fill=\"{}\" fill-opacity=\"0.18\"/>",
                       left + pw + 12, ly - 5, s.color);
     if (s.line)
       svg += fmt::format(
-          "<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"{3}\" stroke-width=\"2\"/>",
-          left + pw + 12, ly, left + pw + 32, s.color);
+          "<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"{3}\" stroke-width=\"2\"{4}/>",
+          left + pw + 12, ly, left + pw + 32, s.color,
+          s.opacity < 1.0 ? fmt::format(" stroke-opacity=\"{}\"", s.opacity) : "");
     if (s.markers)
       svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3.2\" fill=\"{}\"/>", left + pw + 22, ly, s.color);
     svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n", left + pw + 38, ly + 4, xml_escape(s.name));

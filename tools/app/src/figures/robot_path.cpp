@@ -76,7 +76,13 @@ std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& 
     grow(w.from.x(), w.from.y());
     grow(w.to.x(), w.to.y());
   }
-  for (const auto& s : m.world.starts) grow(s.pose.position.x(), s.pose.position.y(), m.world.robot.radius_m);
+  // Every robot's starts: the scenario's, or a group's robots' own.
+  std::vector<std::pair<std::string, const devices::StartPose*>> starts;
+  if (m.robots.empty())
+    for (const auto& st : m.world.starts) starts.emplace_back("", &st);
+  for (const auto& r : m.robots)
+    for (const auto& st : r.starts) starts.emplace_back(r.name, &st);
+  for (const auto& [who, st] : starts) grow(st->pose.position.x(), st->pose.position.y(), m.world.robot.radius_m);
   std::vector<const PathPoint*> drawn;
   for (const auto& p : points)
     if (std::find(trials.begin(), trials.end(), p.trial) != trials.end()) {
@@ -92,7 +98,15 @@ std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& 
   const double s = std::min(scale, height_px / (y1 - y0)); // pixels per metre, equal on both axes
   auto X = [&](double x) { return 20.0 + (x - x0) * s; };
   auto Y = [&](double y) { return plot_top + (y1 - y) * s; };
-  const double total_h = plot_top + (y1 - y0) * s + 34.0 + 18.0 * static_cast<double>(trials.size());
+  std::size_t line_count = trials.size(); // the legend's rows: a trial, or each robot's in it
+  if (!m.robots.empty()) {
+    std::vector<std::pair<std::uint32_t, std::string>> seen;
+    for (const auto* p : drawn)
+      if (std::find(seen.begin(), seen.end(), std::make_pair(p->trial, p->robot)) == seen.end())
+        seen.emplace_back(p->trial, p->robot);
+    line_count = std::max(line_count, seen.size());
+  }
+  const double total_h = plot_top + (y1 - y0) * s + 34.0 + 18.0 * static_cast<double>(line_count);
 
   std::string out = fmt::format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0f}\" height=\"{:.0f}\" "
                                 "viewBox=\"0 0 {:.0f} {:.0f}\" font-family=\"sans-serif\" font-size=\"12\">\n",
@@ -123,7 +137,8 @@ std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& 
         X(b.position.x()), Y(b.position.y()), std::max(3.0, b.radius_m * s),
         Y(b.position.y()) - std::max(3.0, b.radius_m * s) - 5, xml_escape(b.name),
         b.frequency == 1 ? "goal #1" : "goal #2");
-  for (const auto& st : m.world.starts) {
+  for (const auto& [who, start] : starts) {
+    const devices::StartPose& st = *start;
     const double hx = st.pose.position.x() + 0.35 * std::cos(st.pose.heading_rad);
     const double hy = st.pose.position.y() + 0.35 * std::sin(st.pose.heading_rad);
     out += fmt::format(
@@ -131,17 +146,37 @@ std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& 
         "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#888\"><title>start "
         "{}</title></line>\n",
         X(st.pose.position.x()), Y(st.pose.position.y()), m.world.robot.radius_m * s, X(st.pose.position.x()),
-        Y(st.pose.position.y()), X(hx), Y(hy), xml_escape(st.name));
+        Y(st.pose.position.y()), X(hx), Y(hy), xml_escape(who.empty() ? st.name : who + ": " + st.name));
+  }
+  // The lines: a trial of the robot alone, or each robot of a group in a trial, in robot order.
+  struct Line {
+    std::uint32_t trial;
+    std::string robot;
+    std::size_t k; ///< the trial's place in `trials`
+  };
+  std::vector<Line> lines;
+  for (std::size_t k = 0; k < trials.size(); ++k) {
+    std::vector<std::string> robots;
+    for (const auto* p : drawn)
+      if (p->trial == trials[k] && std::find(robots.begin(), robots.end(), p->robot) == robots.end())
+        robots.push_back(p->robot);
+    if (robots.empty()) robots.emplace_back();
+    for (const auto& r : robots) lines.push_back({trials[k], r, k});
   }
   const std::vector<std::string> colors = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b"};
   double legend_y = plot_top + (y1 - y0) * s + 22.0;
-  for (std::size_t k = 0; k < trials.size(); ++k) {
-    const std::string& color = colors[k % colors.size()];
+  for (const Line& line : lines) {
+    // A robot alone: a colour a trial. A group: a colour a robot, later trials dashed.
+    std::size_t robot = 0;
+    while (robot < m.robots.size() && m.robots[robot].name != line.robot) ++robot;
+    const std::string& color = colors[(m.robots.empty() ? line.k : robot) % colors.size()];
+    const std::string dash =
+        !m.robots.empty() && line.k > 0 ? fmt::format(" stroke-dasharray=\"{} 3\"", 8 - 2 * (line.k % 3)) : "";
     std::string poly;
     const PathPoint* end = nullptr;
     std::size_t decisions = 0;
     for (const auto* p : drawn) {
-      if (p->trial != trials[k]) continue;
+      if (p->trial != line.trial || p->robot != line.robot) continue;
       poly += fmt::format("{}{:.1f},{:.1f}", poly.empty() ? "" : " ", X(p->x_m), Y(p->y_m));
       if (p->outcome.empty()) {
         ++decisions;
@@ -153,8 +188,10 @@ std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& 
       }
     }
     if (!poly.empty())
-      out += fmt::format("<polyline data-trial=\"{}\" points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"/>\n",
-                         trials[k], poly, color);
+      out += fmt::format(
+          "<polyline data-trial=\"{}\"{} points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"{}/>\n",
+          line.trial, line.robot.empty() ? std::string() : fmt::format(" data-robot=\"{}\"", xml_escape(line.robot)),
+          poly, color, dash);
     std::string note = "not in this run";
     if (end != nullptr) {
       note = fmt::format("{} decisions, {}", decisions, end->outcome);
@@ -166,15 +203,34 @@ std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& 
                            cx - 6, cy - 6, cx + 6, cy + 6, cx - 6, cy + 6, cx + 6, cy - 6);
       }
     }
-    out += fmt::format("<line x1=\"20\" y1=\"{0:.1f}\" x2=\"44\" y2=\"{0:.1f}\" stroke=\"{1}\" stroke-width=\"2\"/>"
+    out += fmt::format("<line x1=\"20\" y1=\"{0:.1f}\" x2=\"44\" y2=\"{0:.1f}\" stroke=\"{1}\" stroke-width=\"2\"{4}/>"
                        "<text x=\"50\" y=\"{0:.1f}\" dominant-baseline=\"middle\">trial {2}: {3}</text>\n",
-                       legend_y, color, trials[k], xml_escape(note));
+                       legend_y, color,
+                       line.robot.empty() ? std::to_string(line.trial)
+                                          : fmt::format("{}, robot {}", line.trial, xml_escape(line.robot)),
+                       xml_escape(note), dash);
     legend_y += 18.0;
   }
   out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\" fill=\"#666\">grid: 1 m; dots: the robot "
                      "when its sensors were read</text>\n",
                      width_px + 20, plot_top + (y1 - y0) * s + 22.0);
   return out + "</svg>\n";
+}
+
+std::string paths_figure(const dsl::ScenarioModel& m, const std::vector<PathPoint>& points,
+                         const std::vector<std::uint32_t>& path_trials, std::uint32_t trials_run) {
+  std::vector<std::uint32_t> shown;
+  for (const std::uint32_t t : path_trials) {
+    const auto trial = t == 0 ? trials_run : t;
+    if (trial >= 1 && trial <= trials_run && std::find(shown.begin(), shown.end(), trial) == shown.end())
+      shown.push_back(trial);
+  }
+  std::string which;
+  for (std::size_t i = 0; i < shown.size(); ++i)
+    which += (i == 0 ? "" : i + 1 == shown.size() ? " and " : ", ") + std::to_string(shown[i]);
+  return path_svg(m, points, shown,
+                  fmt::format("{}: paths of {}trial{} {} (Fig. 6.6)", m.name, m.robots.empty() ? "" : "group ",
+                              shown.size() == 1 ? "" : "s", which));
 }
 
 } // namespace dqlcs::app

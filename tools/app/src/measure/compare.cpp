@@ -214,8 +214,14 @@ std::string format_comparison(const Comparison& c, Format f) {
 
 std::string comparison_svg(const std::vector<ScenarioSweep>& sweeps, const Comparison& c) {
   std::vector<Series> series;
+  std::vector<std::pair<double, std::string>> caps; // each final session's cap, once
   for (std::size_t i = 0; i < sweeps.size(); ++i) {
     const auto& s = sweeps[i];
+    if (!s.model.learning.empty()) {
+      const double cap = s.model.learning.back().max_cycles;
+      if (std::none_of(caps.begin(), caps.end(), [&](const auto& level) { return level.first == cap; }))
+        caps.emplace_back(cap, fmt::format("cycle cap ({:g})", cap));
+    }
     const auto& plan = s.model.plan;
     const auto fin = static_cast<std::uint32_t>(plan.sessions.size() - 1);
     const auto [first, last] = plan.span(fin);
@@ -231,7 +237,7 @@ std::string comparison_svg(const std::vector<ScenarioSweep>& sweeps, const Compa
     series.push_back(std::move(line));
   }
   return line_chart(fmt::format("Median cycles per trial over {} seeds, IQR shaded ({})", c.seeds, c.metric),
-                    "trial of the final session", "cycles (fewer is better)", series);
+                    "trial of the final session", "cycles (fewer is better)", series, {}, false, caps);
 }
 
 } // namespace dqlcs::app

@@ -1,6 +1,7 @@
 #include "dqlcs/app/measure/report.hpp"
 
 #include "dqlcs/app/figures/charts.hpp"
+#include "dqlcs/app/figures/learning_curve.hpp"
 #include "dqlcs/app/measure/compare.hpp"
 #include "dqlcs/app/measure/verdicts.hpp"
 #include "dqlcs/app/output/text.hpp"
@@ -538,7 +539,8 @@ std::string curve_figure(const ScenarioSweep& s, const std::string& figure) {
     }
   }
   return line_chart(fmt::format("{} ({}): cycles per trial over {} seeds", figure, m.name, s.seeds.size()), "trial",
-                    "cycles to the end of the trial (fewer is better)", {band, example}, dividers);
+                    "cycles to the end of the trial (fewer is better)", {band, example}, dividers, false,
+                    cycle_caps(m));
 }
 
 std::string q_figure(const ScenarioSweep& s, const std::vector<ThesisRule>& thesis, const std::string& table,

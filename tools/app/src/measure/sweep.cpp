@@ -261,14 +261,14 @@ std::vector<ScenarioSweep> begin_sweep(const std::vector<dsl::ScenarioModel>& mo
     s.seeds = seeds;
     s.per_seed = SeedTable(s.columns.names.size());
     s.curve.resize(s.model.plan.trials());
-    for (std::uint32_t u = 0; u < s.model.arch.modules.size(); ++u) {
+    const Architecture& arch = s.model.member(s.model.measured).arch; // a group's: its measured robot's
+    for (std::uint32_t u = 0; u < arch.modules.size(); ++u) {
       // A covering or evolving rule base differs in layout from seed to seed; a bucket brigade's
       // strengths are not Q-values (its rule tables are in each kept run's rules-<module>.csv).
-      if (!s.model.arch.modules[u].enumerated() || s.model.arch.modules[u].learner == LearnerKind::bba) continue;
+      if (!arch.modules[u].enumerated() || arch.modules[u].learner == LearnerKind::bba) continue;
       ModuleOverSeeds mod;
       mod.module = u;
-      const RuleBase rb =
-          RuleBase::enumerate_all(s.model.arch.condition_bits(u), s.model.arch.modules[u].output_bits, 0.0);
+      const RuleBase rb = RuleBase::enumerate_all(arch.condition_bits(u), arch.modules[u].output_bits, 0.0);
       mod.layout = rb.rules();
       mod.classifiers.resize(rb.size());
       s.rules.push_back(std::move(mod));
@@ -466,8 +466,9 @@ std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s
       {"curve.csv", curve}, {"seeds.csv", seeds.str()}, {"sweep.json", sweep_json}};
   if (settings.long_trials) files.emplace_back("trials.csv", trials.str());
   // rules-<module>.csv: each classifier over seeds (Tables 6.3 and 6.4 as frequencies).
+  const dsl::ScenarioModel& learner = m.member(m.measured); // a group's: its measured robot's
   for (const auto& mod : s.rules) {
-    const ModuleDef& md = m.arch.modules[mod.module];
+    const ModuleDef& md = learner.arch.modules[mod.module];
     std::string csv = "classifier,condition,action,best_rate,never_tried_rate,q_median,q_q1,q_q3,q_mean,visits_median,"
                       "interpretation\n";
     for (std::size_t i = 0; i < mod.classifiers.size(); ++i) {
@@ -477,7 +478,7 @@ std::vector<std::pair<std::string, std::string>> files_of(const ScenarioSweep& s
                          bit_string(rule.action, md.output_bits), static_cast<double>(c.best) / runs,
                          static_cast<double>(c.never_tried) / runs, c.q_median.value(), c.q1.value(), c.q3.value(),
                          c.q_sum / runs, c.visits_median.value(),
-                         csv_field(m.interpretation(mod.module, rule.condition.bits, rule.action)));
+                         csv_field(learner.interpretation(mod.module, rule.condition.bits, rule.action)));
     }
     files.emplace_back("rules-" + md.name + ".csv", csv);
   }

@@ -115,16 +115,27 @@ GroupEnvironment::GroupEnvironment(dsl::ScenarioModel m, std::vector<std::string
 
 void GroupEnvironment::build() {
   world_ = std::make_unique<devices::GroupWorld>(group_model(m_));
+  bus_modules_ = std::make_unique<BusModules>(m_);
   learners_.clear();
   builtin_.clear();
   for (std::size_t i = 0; i < m_.robots.size(); ++i) {
     const bool outside =
         played_.empty() || std::find(played_.begin(), played_.end(), m_.robots[i].name) != played_.end();
+    const dsl::ScenarioModel& member = m_.member(i);
     if (outside) {
-      learners_.push_back(std::make_unique<ExternalLearner>(m_.arch, module_, m_.learning));
+      // One Env's spaces for every played robot: a robot of its own plays a module of the same shape.
+      const std::uint32_t u = &member == &m_ ? module_ : played_module(member, "");
+      if (member.arch.condition_bits(u) != m_.arch.condition_bits(module_) ||
+          member.arch.modules[u].output_bits != m_.arch.modules[module_].output_bits)
+        throw std::invalid_argument(fmt::format(
+            "{}: robot '{}' has a learner of its own whose module '{}' reads {} bits and writes {}, not {} and {} "
+            "as the scenario's: an outside learner plays robots of one shape",
+            m_.file, m_.robots[i].name, member.arch.modules[u].name, member.arch.condition_bits(u),
+            member.arch.modules[u].output_bits, m_.arch.condition_bits(module_), m_.arch.modules[module_].output_bits));
+      learners_.push_back(std::make_unique<ExternalLearner>(member.arch, u, member.learning));
       builtin_.push_back(nullptr);
     } else {
-      dsl::ScenarioModel own = m_;
+      dsl::ScenarioModel own = member;
       own.set_seed(m_.member_seed(i));
       learners_.push_back(nullptr);
       builtin_.push_back(std::make_unique<DqlcsAgent>(make_agent(own)));
@@ -148,13 +159,8 @@ void GroupEnvironment::reset(std::optional<std::uint64_t> seed) {
   for (std::size_t i = 0; i < m_.robots.size(); ++i) {
     Agent* agent = learners_[i] ? static_cast<Agent*>(learners_[i].get()) : builtin_[i].get();
     if (trial_ == 1 || s != session_) agent->begin_session(s, m_.plan.sessions[s]);
-    const dsl::RobotMember& robot = m_.robots[i];
-    devices::MemberTurn turn{{trial_, start, s}, nullptr, builtin_[i].get(), std::nullopt};
-    if (robot.up_in(trial_) && robot.up_at(clock_)) {
-      turn.agent = agent;
-      if (robot.down_time && robot.down_time->first > clock_) turn.breakdown = robot.down_time->first - clock_;
-    }
-    turns.push_back(turn);
+    turns.push_back(member_turn(m_.robots[i], {trial_, start, s}, clock_, agent,
+                                builtin_[i] ? bus_modules_->exchange(i, *builtin_[i]) : nullptr));
   }
   session_ = s;
   results_.assign(m_.robots.size(), std::nullopt);

@@ -18,12 +18,71 @@ namespace dqlcs::app {
 devices::GroupModel group_model(const dsl::ScenarioModel& m) {
   devices::GroupModel g;
   g.world = m.world;
-  for (std::size_t i = 0; i < m.robots.size(); ++i)
-    g.members.push_back({m.robots[i].name, m.robots[i].starts, m.member_seed(i), m.robots[i].beacon_frequency});
+  for (std::size_t i = 0; i < m.robots.size(); ++i) {
+    const auto& r = m.robots[i];
+    g.members.push_back({r.name, r.starts, m.member_seed(i), r.beacon_frequency,
+                         r.own ? std::optional<devices::RobotDef>(r.own->world.robot) : std::nullopt});
+  }
   g.sharing = m.sharing;
   g.bus = m.bus;
   g.shared_arena = m.shared_arena;
   return g;
+}
+
+devices::MemberTurn member_turn(const dsl::RobotMember& robot, const TrialContext& ctx, SimTime clock, Agent* agent,
+                                ClassifierExchange* exchange) {
+  devices::MemberTurn turn{ctx, nullptr, exchange, std::nullopt};
+  if (robot.up_in(ctx.trial) && robot.up_at(clock)) {
+    turn.agent = agent;
+    if (robot.down_time && robot.down_time->first > clock) turn.breakdown = robot.down_time->first - clock;
+  }
+  return turn;
+}
+
+class BusModules::Renumbered final : public ClassifierExchange {
+public:
+  Renumbered(DqlcsAgent& agent, const std::vector<std::uint32_t>& to_bus) : agent_(agent), to_bus_(to_bus) {}
+  [[nodiscard]] std::vector<SharedClassifier> offer(std::uint32_t m) const override {
+    std::vector<SharedClassifier> v = agent_.offer(m);
+    for (auto& c : v) c.module = to_bus_[c.module];
+    return v;
+  }
+  MergeOutcome take(const SharedClassifier& c, MergeRule rule) override {
+    const auto it = std::find(to_bus_.begin(), to_bus_.end(), c.module);
+    if (it == to_bus_.end()) return MergeOutcome::unmatched;
+    SharedClassifier own = c;
+    own.module = static_cast<std::uint32_t>(it - to_bus_.begin());
+    return agent_.take(own, rule);
+  }
+
+private:
+  DqlcsAgent& agent_;
+  const std::vector<std::uint32_t>& to_bus_;
+};
+
+BusModules::BusModules(const dsl::ScenarioModel& m) {
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < m.robots.size(); ++i) {
+    std::vector<std::uint32_t> map;
+    for (const auto& md : m.member(i).arch.modules) {
+      auto it = std::find(names.begin(), names.end(), md.name);
+      if (it == names.end()) it = names.insert(names.end(), md.name);
+      map.push_back(static_cast<std::uint32_t>(it - names.begin()));
+    }
+    to_bus_.push_back(std::move(map));
+  }
+  renumbered_.resize(to_bus_.size());
+}
+
+BusModules::~BusModules() = default;
+
+ClassifierExchange* BusModules::exchange(std::size_t i, DqlcsAgent& agent) {
+  const auto& map = to_bus_.at(i);
+  bool same = true;
+  for (std::uint32_t u = 0; u < map.size(); ++u) same = same && map[u] == u;
+  if (same) return &agent;
+  if (!renumbered_[i]) renumbered_[i] = std::make_unique<Renumbered>(agent, map);
+  return renumbered_[i].get();
 }
 
 GroupRun run_group(const dsl::ScenarioModel& m,
@@ -37,10 +96,13 @@ GroupRun run_group(const dsl::ScenarioModel& m, const GroupHooks& hooks) {
   GroupRun group;
   std::vector<MemberRun>& runs = group.members;
   for (std::size_t i = 0; i < m.robots.size(); ++i) {
-    dsl::ScenarioModel own = m;
+    dsl::ScenarioModel own = m.member(i);
     own.set_seed(m.member_seed(i));
     runs.push_back({m.robots[i].name, own.seed, std::make_unique<DqlcsAgent>(make_agent(own)), {}, {}, {}});
+    if (i < hooks.observers.size() && hooks.observers[i] != nullptr)
+      runs.back().agent->set_observer(hooks.observers[i]);
   }
+  BusModules bus_modules(m);
   devices::GroupWorld world(group_model(m), hooks.traces, hooks.bus_trace);
   SimTime clock{}; // the group's: every group trial's length summed
   std::uint32_t session = 0;
@@ -51,23 +113,21 @@ GroupRun run_group(const dsl::ScenarioModel& m, const GroupHooks& hooks) {
     session = s;
     const TrialContext ctx{g, m.plan.sessions[s].start_for(k), s};
     std::vector<devices::MemberTurn> turns;
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      const dsl::RobotMember& robot = m.robots[i];
-      devices::MemberTurn turn{ctx, nullptr, runs[i].agent.get(), std::nullopt};
-      if (robot.up_in(g) && robot.up_at(clock)) {
-        turn.agent = runs[i].agent.get();
-        if (robot.down_time && robot.down_time->first > clock) turn.breakdown = robot.down_time->first - clock;
-      }
-      turns.push_back(turn);
-    }
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      turns.push_back(
+          member_turn(m.robots[i], ctx, clock, runs[i].agent.get(), bus_modules.exchange(i, *runs[i].agent)));
     const auto results = world.run_trial(turns);
     clock += world.last_duration();
     group.lengths.push_back(world.last_duration());
     group.bus += world.last_bus();
     for (std::size_t i = 0; i < runs.size(); ++i) {
       if (!results[i]) continue;
-      MemberTrial t{g, static_cast<std::uint32_t>(runs[i].trials.size() + 1),
-                    TrialRecord{g, ctx.start_index, s, *results[i]}, world.last_estop(i), world.last_sharing(i)};
+      MemberTrial t{g,
+                    static_cast<std::uint32_t>(runs[i].trials.size() + 1),
+                    TrialRecord{g, ctx.start_index, s, *results[i]},
+                    world.last_estop(i),
+                    world.last_sharing(i),
+                    world.last_pose(i)};
       runs[i].counters += world.last_counters(i);
       runs[i].sharing += t.sharing;
       runs[i].trials.push_back(t);
@@ -113,6 +173,16 @@ std::vector<TrialRecord> records(const MemberRun& r) {
 
 } // namespace
 
+std::string with_robot_column(std::string_view header) {
+  const std::size_t comma = header.find(',');
+  return std::string(header.substr(0, comma)) + ",robot" + std::string(header.substr(comma));
+}
+
+std::string with_robot(std::string_view row, std::string_view robot) {
+  const std::size_t comma = row.find(',');
+  return std::string(row.substr(0, comma)) + "," + csv_field(std::string(robot)) + std::string(row.substr(comma));
+}
+
 std::string group_trials_csv(const dsl::ScenarioModel& m, const GroupRun& group) {
   std::string s(kGroupTrialsCsvHeader);
   for (const auto& [run, t] : in_order(group.members)) {
@@ -157,7 +227,7 @@ std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& grou
                         {"merged", r.sharing.merged},
                         {"kept", r.sharing.kept},
                         {"unmatched", r.sharing.unmatched}}},
-                      {"modules", modules_json(m, *r.agent)},
+                      {"modules", modules_json(m.member(i), *r.agent)},
                       {"link", counters_json(r.counters)}});
   }
   const auto& sh = m.sharing;
@@ -186,11 +256,7 @@ std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& grou
 
 std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const GroupRun& group) {
   std::vector<RobotCurve> robots;
-  for (const auto& r : group.members) {
-    RobotCurve c{r.name, {}};
-    for (const auto& t : r.trials) c.points.emplace_back(t.group_trial, t.record.result.cycles);
-    robots.push_back(std::move(c));
-  }
+  for (const auto& r : group.members) robots.push_back({r.name, records(r)});
   return learning_curves_svg(m, robots);
 }
 
@@ -198,9 +264,12 @@ std::vector<std::pair<std::string, std::string>> group_output_files(const dsl::S
                                                                     const Provenance& how) {
   std::vector<std::pair<std::string, std::string>> files;
   files.emplace_back("trials.csv", group_trials_csv(m, group));
-  for (const auto& r : group.members)
-    for (std::uint32_t u = 0; u < m.arch.modules.size(); ++u)
-      files.emplace_back("rules-" + r.name + "-" + m.arch.modules[u].name + ".csv", rules_csv(m, *r.agent, u));
+  for (std::size_t i = 0; i < group.members.size(); ++i) {
+    const dsl::ScenarioModel& own = m.member(i);
+    for (std::uint32_t u = 0; u < own.arch.modules.size(); ++u)
+      files.emplace_back("rules-" + group.members[i].name + "-" + own.arch.modules[u].name + ".csv",
+                         rules_csv(own, *group.members[i].agent, u));
+  }
   files.emplace_back("summary.json", group_summary_json(m, group, how));
   files.emplace_back("learning-curve.svg", group_learning_curve_svg(m, group));
   return files;

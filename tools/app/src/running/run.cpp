@@ -644,19 +644,8 @@ std::vector<std::pair<std::string, std::string>> output_files(const dsl::Scenari
   if (r.trajectory && has_bba(m) && !streamed("economy.csv")) files.emplace_back("economy.csv", r.economy_csv);
   if (r.path) {
     if (!streamed("path.csv")) files.emplace_back("path.csv", path_csv(r.path_points));
-    std::vector<std::uint32_t> shown;
-    for (const std::uint32_t t : r.path_trials) {
-      const auto trial = t == 0 ? static_cast<std::uint32_t>(r.trials.size()) : t;
-      if (trial >= 1 && trial <= r.trials.size() && std::find(shown.begin(), shown.end(), trial) == shown.end())
-        shown.push_back(trial);
-    }
-    std::string which;
-    for (std::size_t i = 0; i < shown.size(); ++i)
-      which += (i == 0 ? "" : i + 1 == shown.size() ? " and " : ", ") + std::to_string(shown[i]);
-    files.emplace_back(
-        "path.svg",
-        path_svg(m, r.path_points, shown,
-                 fmt::format("{}: paths of trial{} {} (Fig. 6.6)", m.name, shown.size() == 1 ? "" : "s", which)));
+    files.emplace_back("path.svg",
+                       paths_figure(m, r.path_points, r.path_trials, static_cast<std::uint32_t>(r.trials.size())));
   }
   return files;
 }

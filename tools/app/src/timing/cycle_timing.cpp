@@ -150,8 +150,8 @@ GroupTimingRun run_group_timing(const dsl::ScenarioModel& m, std::optional<std::
   run.bus_trace = BusRecorder(keep_trace);
   GroupHooks hooks;
   for (std::size_t i = 0; i < n; ++i) {
-    analyses.push_back(std::make_unique<TimingAnalysis>(m));
-    run.traces.push_back(std::make_unique<TraceRecorder>(group_names(m), keep_trace, analyses.back().get()));
+    analyses.push_back(std::make_unique<TimingAnalysis>(m.member(i)));
+    run.traces.push_back(std::make_unique<TraceRecorder>(group_names(m.member(i)), keep_trace, analyses.back().get()));
     hooks.traces.push_back(run.traces.back().get());
   }
   hooks.bus_trace = &run.bus_trace;

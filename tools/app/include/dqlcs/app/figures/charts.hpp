@@ -20,14 +20,18 @@ struct Series {
   /// (or a test) can read the numbers a figure shows.
   std::string id = {};
   bool dashed = false;
+  double opacity = 1.0; ///< the line's
 };
 
-/// A line chart with axes, "nice" ticks, axis labels and a legend; `dividers` are labelled
-/// vertical lines at the given x (e.g. where a session begins). With `log_x` the x axis is
-/// logarithmic (every x must then be > 0).
+/// A line chart with axes, "nice" ticks, axis labels and a legend (a series without a name has
+/// no entry); `dividers` are labelled vertical lines at the given x (e.g. where a session begins),
+/// `levels` labelled horizontal ones at the given y (e.g. the cycle cap). The y axis always
+/// reaches past the highest value, so that nothing drawn lies on the frame. With `log_x` the x
+/// axis is logarithmic (every x must then be > 0).
 std::string line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
                        const std::vector<Series>& series,
-                       const std::vector<std::pair<double, std::string>>& dividers = {}, bool log_x = false);
+                       const std::vector<std::pair<double, std::string>>& dividers = {}, bool log_x = false,
+                       const std::vector<std::pair<double, std::string>>& levels = {});
 
 /// Several charts of line_chart's size in one SVG document, one above the other.
 std::string stack_charts(const std::vector<std::string>& charts);

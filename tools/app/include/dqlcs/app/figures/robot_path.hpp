@@ -25,6 +25,7 @@ struct PathPoint {
   std::string action;      ///< the action chosen, as a bit string; empty on the end row
   std::string outcome;     ///< end row only: goal, timeout, estop, link_failure
   std::string estop_cause; ///< end row of an E-stop trial: what the robot came close to
+  std::string robot = {};  ///< a group's robot (its path.csv has a robot column); empty for a robot alone
 };
 
 /// Collects a run's path from the trace: the pose at each cycle's first ping, the decision that
@@ -52,8 +53,14 @@ std::string path_row(const PathPoint& p);
 std::string path_csv(const std::vector<PathPoint>& points);
 
 /// The room (walls, obstacles, beacons, start poses) with the paths of `trials` drawn over it,
-/// a dot at each decision and a cross where an E-stop ended one (Fig. 6.6).
+/// a dot at each decision and a cross where an E-stop ended one (Fig. 6.6). A group's (points
+/// with a robot): a line each robot a trial, a colour a robot, the second trial on dashed.
 std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& points,
                      const std::vector<std::uint32_t>& trials, const std::string& title);
+
+/// path.svg of a run of `trials_run` trials: the paths of `path_trials` (0: the last), each once,
+/// titled with their numbers.
+std::string paths_figure(const dsl::ScenarioModel& m, const std::vector<PathPoint>& points,
+                         const std::vector<std::uint32_t>& path_trials, std::uint32_t trials_run);
 
 } // namespace dqlcs::app

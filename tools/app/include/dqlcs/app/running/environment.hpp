@@ -4,6 +4,7 @@
 // module's condition in the decoded sensor message the host hands its learning program, an
 // action is one of the module's action strings, and the timed world runs between them exactly
 // as it runs for the built-in learners (RobotWorld's stepped path, ExternalLearner).
+#include "dqlcs/app/running/group.hpp"
 #include "dqlcs/core/external.hpp"
 #include "dqlcs/devices/group_world.hpp"
 #include "dqlcs/devices/robot_world.hpp"
@@ -130,6 +131,7 @@ private:
   std::unique_ptr<devices::GroupWorld> world_;
   std::vector<std::unique_ptr<ExternalLearner>> learners_; ///< per robot; nullptr: built-in
   std::vector<std::unique_ptr<DqlcsAgent>> builtin_;       ///< per robot; nullptr: played
+  std::unique_ptr<BusModules> bus_modules_;                ///< how the built-in learners share
   std::vector<std::optional<TrialResult>> results_;
   std::uint32_t trial_ = 0;
   std::uint32_t session_ = 0;

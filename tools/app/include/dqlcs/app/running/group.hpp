@@ -26,7 +26,8 @@ struct MemberTrial {
   std::uint32_t robot_trial = 0; ///< 1-based: the trials this robot has run, this one included
   TrialRecord record;            ///< record.trial is the group trial
   std::optional<devices::EstopContact> estop;
-  SharingCounters sharing; ///< what it broadcast and was sent in the group trial
+  SharingCounters sharing;    ///< what it broadcast and was sent in the group trial
+  devices::Pose final_pose{}; ///< where its trial ended (for pictures, never for a learner)
 };
 
 /// One robot's part of a group run.
@@ -46,8 +47,33 @@ struct GroupRun {
   std::vector<SimTime> lengths; ///< each group trial's length: to its last robot's end or the bus's last frame
 };
 
-/// Member i's world description: the scenario's robot at the member's starts, seeded by it.
+/// Member i's world description: the scenario's robot (or its own) at the member's starts, seeded by it.
 devices::GroupModel group_model(const dsl::ScenarioModel& m);
+
+/// Robot `robot`'s turn in a group trial that starts at `clock` on the group's clock: `agent`
+/// drives it unless it is down then; `exchange` shares for it (nullptr: it does not share).
+devices::MemberTurn member_turn(const dsl::RobotMember& robot, const TrialContext& ctx, SimTime clock, Agent* agent,
+                                ClassifierExchange* exchange);
+
+/// How the bus numbers modules (§4.2.1): every module name of the group once, in robot order and
+/// then each robot's module order. A robot whose modules are numbered otherwise (one with modules
+/// of its own) shares through a renumbering: it offers its classifiers under the bus's numbers,
+/// and a classifier of a module it has not is unmatched. Where every robot has the scenario's
+/// modules, the bus's numbers are theirs and each robot shares as itself.
+class BusModules {
+public:
+  explicit BusModules(const dsl::ScenarioModel& m);
+  BusModules(const BusModules&) = delete;
+  BusModules& operator=(const BusModules&) = delete;
+  ~BusModules();
+  /// Member i's side of the exchange: `agent` itself, or its renumbering.
+  ClassifierExchange* exchange(std::size_t i, DqlcsAgent& agent);
+
+private:
+  class Renumbered;
+  std::vector<std::vector<std::uint32_t>> to_bus_; ///< per member: its module index -> the bus's
+  std::vector<std::unique_ptr<Renumbered>> renumbered_;
+};
 
 /// What a caller of run_group sees of the run, and may record.
 struct GroupHooks {
@@ -56,6 +82,7 @@ struct GroupHooks {
   std::function<void(std::uint32_t group_trial, SimTime duration)> on_group_trial;
   std::function<bool()> stop;              ///< asked after each group trial: true ends the run there
   std::vector<devices::TraceSink*> traces; ///< per robot (missing: none)
+  std::vector<UpdateObserver*> observers;  ///< per robot: sees its learners' updates (missing: none)
   devices::TraceSink* bus_trace = nullptr; ///< the bus's frames
 };
 
@@ -73,6 +100,11 @@ inline constexpr std::string_view kGroupTrialsCsvHeader =
 std::string group_trials_csv(const dsl::ScenarioModel& m, const GroupRun& run);
 std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& run, const Provenance& how = {});
 std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const GroupRun& run);
+/// A group's path.csv and trajectory.csv (and economy.csv): the robot alone's columns with the
+/// robot's name after the trial.
+std::string with_robot_column(std::string_view header);
+std::string with_robot(std::string_view row, std::string_view robot);
+
 /// trials.csv, rules-<robot>-<module>.csv per robot and module, summary.json, learning-curve.svg.
 std::vector<std::pair<std::string, std::string>> group_output_files(const dsl::ScenarioModel& m, const GroupRun& run,
                                                                     const Provenance& how = {});
