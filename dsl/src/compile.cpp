@@ -42,19 +42,6 @@ std::string own_key_list(const RobotSpec& rs) {
   return s;
 }
 
-/// Appends to `to` each diagnostic of `from` that `to` does not hold at the same place (or, without
-/// one, in the same words): a robot's own scenario repeats what the scenario's compile found.
-void add_unsaid(std::vector<Diagnostic>& to, std::vector<Diagnostic> from) {
-  const std::size_t had = to.size();
-  for (auto& e : from) {
-    const auto said = [&](const Diagnostic& p) {
-      return p.file == e.file && p.warning == e.warning &&
-          (e.loc.line == 0 ? p.message == e.message : p.loc.line == e.loc.line && p.loc.column == e.loc.column);
-    };
-    if (std::none_of(to.begin(), to.begin() + static_cast<std::ptrdiff_t>(had), said)) to.push_back(std::move(e));
-  }
-}
-
 class Compiler {
 public:
   Compiler(const ScenarioSpec& s, std::vector<Diagnostic>& out) : s_(s), out_(out), d_(s.file, out, &s.includes) {}

@@ -59,6 +59,22 @@ inline std::string include_chain(const std::vector<IncludedFile>& includes, cons
   return chain;
 }
 
+/// Appends to `to` each diagnostic of `from` that `to` did not hold already: one of the same kind
+/// (error or warning) at the same place, or, without a place, in the same words from the same
+/// override. A robot's own scenario (RobotSpec::own) is read and compiled again, and would
+/// otherwise repeat what the scenario's reading and compile said.
+inline void add_unsaid(std::vector<Diagnostic>& to, std::vector<Diagnostic> from) {
+  const std::size_t had = to.size();
+  for (auto& e : from) {
+    const auto said = [&](const Diagnostic& p) {
+      return p.file == e.file && p.warning == e.warning &&
+          (e.loc.line == 0 ? p.message == e.message && p.loc.override_index == e.loc.override_index
+                           : p.loc.line == e.loc.line && p.loc.column == e.loc.column);
+    };
+    if (std::none_of(to.begin(), to.begin() + static_cast<std::ptrdiff_t>(had), said)) to.push_back(std::move(e));
+  }
+}
+
 /// Collects errors; one located in an included file names that file and the include chain.
 class Diags {
 public:

@@ -1124,20 +1124,6 @@ void own_document(toml::table& doc, std::size_t index, Diags& d) {
   merge_into(doc, own, d);
 }
 
-/// Appends to `to` each of `from` not said there already (at the same place, or without one, in
-/// the same words): a robot's own scenario repeats what the scenario's reading found.
-void add_new_errors(std::vector<Diagnostic>& to, std::vector<Diagnostic>& from) {
-  const std::size_t had = to.size();
-  for (auto& e : from) {
-    const auto said = [&](const Diagnostic& p) {
-      return p.file == e.file &&
-          (e.loc.line == 0 ? p.message == e.message && p.loc.override_index == e.loc.override_index
-                           : p.loc.line == e.loc.line && p.loc.column == e.loc.column);
-    };
-    if (std::none_of(to.begin(), to.begin() + static_cast<std::ptrdiff_t>(had), said)) to.push_back(std::move(e));
-  }
-}
-
 } // namespace
 
 Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& file,
@@ -1167,7 +1153,7 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
     std::vector<IncludedFile> again;
     auto own_doc = build_document(text, file, overrides, again, own_errors);
     if (!own_doc) { // it built once; an included file changed meanwhile
-      add_new_errors(result.errors, own_errors);
+      add_unsaid(result.errors, std::move(own_errors));
       continue;
     }
     auto own = std::make_shared<ScenarioSpec>();
@@ -1180,7 +1166,7 @@ Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& fi
     own_document(*own_doc, i, od);
     const std::string& name = s.robots[i].name.value;
     read_document(*own_doc, *own, od, name.empty() ? fmt::format("robots[{}]", i + 1) : "robots." + name);
-    add_new_errors(result.errors, own_errors);
+    add_unsaid(result.errors, std::move(own_errors));
     s.robots[i].own = std::move(own);
   }
   // Read to the end: with key or type errors the spec is still there, so that the compile step

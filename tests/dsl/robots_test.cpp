@@ -55,6 +55,15 @@ beacon = { frequency = 1 }
 down = { from_trial = 10, to_trial = 20 }
 )";
 
+/// kGroup with `lines` added to robot b's table.
+std::string robot_b(const std::string& lines) { return replace(kGroup, "name = \"b\"\n", "name = \"b\"\n" + lines); }
+
+/// kGroup with robot a alone, `lines` added to its table.
+std::string robot_a_alone(const std::string& lines) {
+  const std::string t = kGroup.substr(0, kGroup.find("[[robots]]\nname = \"b\""));
+  return replace(t, "name = \"a\"\n", "name = \"a\"\n" + lines);
+}
+
 ScenarioModel compiled(const std::string& text) {
   const auto r = load_scenario(text, "s.toml");
   for (const auto& e : r.errors) FAIL(e.to_string());
@@ -144,31 +153,29 @@ TEST_CASE("dsl: [[robots]] errors are located", "[dsl]") {
                          "every robot of the group is down for every one of its 30 trials");
   }
   SECTION("an unknown key under a robot, named by the robot's name, with what a robot may set") {
-    const std::string t = replace(kGroup, "name = \"b\"\n", "name = \"b\"\nsensors = 3\n");
+    const std::string t = robot_b("sensors = 3\n");
     scenario_should_fail(t, where(t, "sensors = 3"),
                          "unknown key 'sensors' in [robots.b]; a robot of [[robots]] sets its name, starts, beacon, "
                          "down and seed, and may give its own robot, actions, learner, modules");
   }
   SECTION("a robot's own learner that is not a table") {
-    const std::string t = replace(kGroup, "name = \"b\"\n", "name = \"b\"\nlearner = \"bba\"\n");
+    const std::string t = robot_b("learner = \"bba\"\n");
     scenario_should_fail(t, where(t, "\"bba\""), "robots.b.learner must be a table, not a string");
   }
   SECTION("an unknown key in a robot's own learner, at it, named under the robot") {
-    const std::string t =
-        replace(kGroup, "name = \"b\"\n", "name = \"b\"\nlearner = { learner = \"bba\", bidd = 1 }\n");
+    const std::string t = robot_b("learner = { learner = \"bba\", bidd = 1 }\n");
     scenario_should_fail(t, where(t, "bidd"), "unknown key 'bidd' in [robots.b.learner]; did you mean 'bid'?");
   }
   SECTION("a robot's own seed, negative") {
-    const std::string t = replace(kGroup, "name = \"b\"\n", "name = \"b\"\nseed = -1\n");
+    const std::string t = robot_b("seed = -1\n");
     scenario_should_fail(t, where(t, "-1"), "robots.b.seed = -1 is out of range");
   }
   SECTION("a seed of its own for the only robot") {
-    std::string t = kGroup.substr(0, kGroup.find("[[robots]]\nname = \"b\""));
-    t = replace(t, "name = \"a\"\n", "name = \"a\"\nseed = 3\n");
+    const std::string t = robot_a_alone("seed = 3\n");
     scenario_should_fail(t, where(t, "3\n", 0), "robot 'a' is the only robot: its seed is the scenario's");
   }
   SECTION("a robot of its own whose body is bigger clashes where the scenario's robot would not") {
-    const std::string t = replace(kGroup, "name = \"b\"\n", "name = \"b\"\nrobot = { radius_m = 1.6 }\n");
+    const std::string t = robot_b("robot = { radius_m = 1.6 }\n");
     scenario_should_fail(t, where(t, "{ name = \"west\", position_m = [0.0, 2.0]"),
                          "robots 'b' and 'a' can start within each other's E-stop clearance at start 'west'");
   }
@@ -211,8 +218,7 @@ TEST_CASE("dsl: [[robots]] errors are located", "[dsl]") {
 
 TEST_CASE("dsl: a robot of [[robots]] may have its own learner, sensors, speeds, costs and seed", "[dsl]") {
   SECTION("a bucket-brigade robot beside a QLCS robot: the kind's parameters are its own, the inputs the scenario's") {
-    const std::string t = replace(kGroup, "name = \"b\"\n",
-                                  "name = \"b\"\nlearner = { learner = \"bba\", bid = 0.05, goal_payoff = 900 }\n");
+    const std::string t = robot_b("learner = { learner = \"bba\", bid = 0.05, goal_payoff = 900 }\n");
     const ScenarioModel m = compiled(replace(t, "[learner]\n", "[learner]\nalpha = 0.3\n"));
     REQUIRE(m.robots.size() == 2);
     CHECK(m.robots[0].own == nullptr);
@@ -231,8 +237,7 @@ TEST_CASE("dsl: a robot of [[robots]] may have its own learner, sensors, speeds,
   }
   SECTION("sensors and speeds of its own, merged key by key over the scenario's") {
     const std::string t =
-        replace(kGroup, "name = \"b\"\n",
-                "name = \"b\"\nrobot = { radius_m = 0.2 }\n"
+        robot_b("robot = { radius_m = 0.2 }\n"
                 "actions = { translation = [ { label = \"fwd\", command = \"T+\", velocity = \"0030\" }, "
                 "{ label = \"back\", command = \"T-\", velocity = \"0010\" } ] }\n");
     const ScenarioModel m = compiled(t);
@@ -244,16 +249,15 @@ TEST_CASE("dsl: a robot of [[robots]] may have its own learner, sensors, speeds,
     CHECK(m.arch.modules[0].actions->translation->entries[0].command.velocity == 0xDC);
   }
   SECTION("modules of its own replace the scenario's learner") {
-    const std::string t = replace(
-        kGroup, "name = \"b\"\n",
-        "name = \"b\"\nmodules = [ { name = \"mover\", inputs = [\"middle.range\"], actions = [\"translation\"] } ]\n");
+    const std::string t =
+        robot_b("modules = [ { name = \"mover\", inputs = [\"middle.range\"], actions = [\"translation\"] } ]\n");
     const ScenarioModel m = compiled(t);
     REQUIRE(m.member(1).arch.modules.size() == 1);
     CHECK(m.member(1).arch.modules[0].name == "mover");
     CHECK(m.arch.modules[0].name != "mover");
   }
   SECTION("a seed of its own, whatever the scenario's") {
-    ScenarioModel m = compiled(replace(kGroup, "name = \"b\"\n", "name = \"b\"\nseed = 77\n"));
+    ScenarioModel m = compiled(robot_b("seed = 77\n"));
     CHECK(m.member_seed(1) == 77);
     CHECK(m.robots[1].own == nullptr); // a seed alone is no table of its own
     m.set_seed(9);
@@ -261,8 +265,7 @@ TEST_CASE("dsl: a robot of [[robots]] may have its own learner, sensors, speeds,
     CHECK(m.member_seed(0) == 9);
   }
   SECTION("a group of one with a learner of its own is that robot alone") {
-    std::string t = kGroup.substr(0, kGroup.find("[[robots]]\nname = \"b\""));
-    t = replace(t, "name = \"a\"\n", "name = \"a\"\nlearner = { learner = \"bba\" }\n");
+    const std::string t = robot_a_alone("learner = { learner = \"bba\" }\n");
     const ScenarioModel m = compiled(t);
     CHECK(m.robots.empty());
     CHECK(m.arch.modules[0].learner == LearnerKind::bba);
@@ -270,17 +273,14 @@ TEST_CASE("dsl: a robot of [[robots]] may have its own learner, sensors, speeds,
 }
 
 TEST_CASE("dsl: robots that share classifiers between unlike modules are refused unless declared", "[dsl]") {
-  const std::string t = replace(kGroup, "name = \"b\"\n", "name = \"b\"\nlearner = { learner = \"bba\" }\n") +
-      "\n[sharing]\nat_trial_end = true\n";
+  const std::string t = robot_b("learner = { learner = \"bba\" }\n") + "\n[sharing]\nat_trial_end = true\n";
   scenario_should_fail(t, where(t, "{ learner = \"bba\" }"),
                        "robots 'a' and 'b' share classifiers ([sharing]), but their modules 'qlcs' differ (learner "
                        "\"qlcs\" and \"bba\")");
   CHECK(load_scenario(t + "unlike_modules = \"ignore\"\n", "s.toml").ok());
   SECTION("modules of other names share nothing, and need no declaration") {
-    const std::string u =
-        replace(kGroup, "name = \"b\"\n",
-                "name = \"b\"\nmodules = [ { name = \"mover\", inputs = [\"middle.range\"], actions = "
-                "[\"translation\"], learner = \"bba\" } ]\n") +
+    const std::string u = robot_b("modules = [ { name = \"mover\", inputs = [\"middle.range\"], actions = "
+                                  "[\"translation\"], learner = \"bba\" } ]\n") +
         "\n[sharing]\nat_trial_end = true\n";
     CHECK(load_scenario(u, "s.toml").ok());
   }

@@ -84,3 +84,19 @@ TEST_CASE("environment: a group stops at one played robot's decision at a time, 
   CHECK_THROWS_WITH(app::GroupEnvironment(test::shipped("scenarios/thesis/approach_goal.toml", 1)),
                     Catch::Contains("use Env"));
 }
+
+TEST_CASE("environment: a played robot with a learner of its own plays a module of the Env's shape, or is refused",
+          "[tools]") {
+  // mixed_learners: holland's bucket brigade reads the scenario's 9 bits and writes 4, as q's QLCS.
+  app::GroupEnvironment both(test::shipped("scenarios/examples/mixed_learners.toml", 7), {"q", "holland"});
+  both.reset();
+  while (const auto who = both.awaiting()) both.step(*who, 0);
+  CHECK(both.ended());
+  // One reading fewer bits: its module is of another shape than the Env's.
+  const auto narrow = test::shipped("scenarios/examples/mixed_learners.toml", 7,
+                                    {{"robots.holland.learner.inputs", "[\"middle.range\", \"middle.goal2\"]"}});
+  CHECK_THROWS_WITH(app::GroupEnvironment(narrow, {"holland"}),
+                    Catch::Contains("robot 'holland' has a learner of its own whose module 'seeker' reads 5 bits and "
+                                    "writes 4, not 9 and 4"));
+  CHECK_NOTHROW(app::GroupEnvironment(narrow, {"q"})); // holland runs its own learner, built in
+}

@@ -3,7 +3,10 @@
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -258,4 +261,32 @@ TEST_CASE("learning curve: a long run is drawn in bins, with the share of each b
   REQUIRE(read.size() == shares.size());
   for (std::size_t k = 0; k < shares.size(); ++k) CHECK(read[k] == Approx(shares[k]));
   CHECK(svg.size() < 60'000); // 200 points a series, not 3000
+}
+
+TEST_CASE("learning curve: the cycle cap is drawn at max_cycles, and the y axis reaches past it", "[tools]") {
+  auto m = test::shipped("scenarios/thesis/monolithic.toml", 7);
+  m.plan.resize(30);
+  const auto run = app::run_scenario(m);
+  REQUIRE(std::any_of(run.trials.begin(), run.trials.end(),
+                      [&](const auto& t) { return t.result.cycles == m.learning.front().max_cycles; }));
+  const std::string svg = app::learning_curve_svg(m, run.trials);
+  const std::string label = fmt::format("cycle cap ({})", m.learning.front().max_cycles);
+  const std::size_t at = svg.find(">" + label + "<");
+  REQUIRE(at != std::string::npos);
+  // The cap's line and the top tick: the y axis's labels are the texts anchored at their end.
+  double top_tick = 0;
+  for (std::size_t k = svg.find("text-anchor=\"end\">"); k != std::string::npos;
+       k = svg.find("text-anchor=\"end\">", k + 1)) {
+    const std::size_t from = k + std::string("text-anchor=\"end\">").size();
+    const std::string text = svg.substr(from, svg.find('<', from) - from);
+    if (!text.empty() && std::isdigit(static_cast<unsigned char>(text[0])))
+      top_tick = std::max(top_tick, std::stod(text));
+  }
+  CHECK(top_tick > m.learning.front().max_cycles); // a trial at the cap is not drawn on the frame
+  // The cap's dashed line lies at the same height as a trial at the cap in the cycles line.
+  const std::size_t line = svg.rfind("<line", at);
+  REQUIRE(line != std::string::npos);
+  const std::size_t y1 = svg.find("y1=\"", line) + 4;
+  const std::string cap_y = svg.substr(y1, svg.find('"', y1) - y1);
+  CHECK(svg.find("," + cap_y + " ") != std::string::npos); // a polyline point "x,y " at that height
 }

@@ -69,6 +69,9 @@ BusModules::BusModules(const dsl::ScenarioModel& m) {
       if (it == names.end()) it = names.insert(names.end(), md.name);
       map.push_back(static_cast<std::uint32_t>(it - names.begin()));
     }
+    bool same = true; // numbered as the bus numbers: it shares as itself
+    for (std::uint32_t u = 0; u < map.size(); ++u) same = same && map[u] == u;
+    renumbers_.push_back(!same);
     to_bus_.push_back(std::move(map));
   }
   renumbered_.resize(to_bus_.size());
@@ -77,11 +80,8 @@ BusModules::BusModules(const dsl::ScenarioModel& m) {
 BusModules::~BusModules() = default;
 
 ClassifierExchange* BusModules::exchange(std::size_t i, DqlcsAgent& agent) {
-  const auto& map = to_bus_.at(i);
-  bool same = true;
-  for (std::uint32_t u = 0; u < map.size(); ++u) same = same && map[u] == u;
-  if (same) return &agent;
-  if (!renumbered_[i]) renumbered_[i] = std::make_unique<Renumbered>(agent, map);
+  if (!renumbers_.at(i)) return &agent;
+  if (!renumbered_[i]) renumbered_[i] = std::make_unique<Renumbered>(agent, to_bus_[i]);
   return renumbered_[i].get();
 }
 

@@ -72,6 +72,7 @@ public:
 private:
   class Renumbered;
   std::vector<std::vector<std::uint32_t>> to_bus_; ///< per member: its module index -> the bus's
+  std::vector<bool> renumbers_;                    ///< per member: its numbering is not the bus's
   std::vector<std::unique_ptr<Renumbered>> renumbered_;
 };
 
