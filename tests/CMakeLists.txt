@@ -41,6 +41,7 @@ add_executable(dqlcs_tests
   tools/golden_test.cpp
   tools/timing_test.cpp
   tools/path_test.cpp
+  tools/room_test.cpp
   tools/dol_test.cpp
   tools/sweep_test.cpp
   tools/json_test.cpp
@@ -138,6 +139,11 @@ add_test(NAME report.renders_offline_in_chromium
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/report-in-chromium.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/report-chromium)
 set_tests_properties(report.renders_offline_in_chromium PROPERTIES TIMEOUT 600)
+# `dqlcs draw`'s room as a reader sees it in headless Chromium, and the docs' copy of it current.
+add_test(NAME draw.renders_in_chromium
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/draw-in-chromium.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/draw-chromium)
+set_tests_properties(draw.renders_in_chromium PROPERTIES TIMEOUT 600)
 
 # The code follows .clang-format (Debian 12's clang-format 14, from tools/setup.sh).
 add_test(NAME format.clang_format_clean COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format-check.sh ${PROJECT_SOURCE_DIR})

@@ -34,7 +34,7 @@ endfunction()
 
 expect_run(0 ARGS --help STDOUT "run.*check")
 expect_run(0 ARGS run --help STDOUT "Usage: dqlcs run ") # the program's name, not the path it was started by
-foreach(cmd run check rules timing sweep compare tune report calibrate benchmark)
+foreach(cmd run check draw rules timing sweep compare tune report calibrate benchmark)
   execute_process(COMMAND "${DQLCS}" ${cmd} --help OUTPUT_VARIABLE help RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0 OR help MATCHES "UINT|FLOAT|TEXT:| in \\[")
     message(FATAL_ERROR "dqlcs ${cmd} --help shows the parser's type noise:\n${help}")
@@ -58,6 +58,17 @@ expect_run(2 ARGS run scenarios/thesis/approach_goal.toml stray STDERR "unexpect
 expect_run(2 ARGS run --resume "${WORK}/nowhere" STDERR "there is no checkpoint.dqlcs in it")
 expect_run(2 ARGS run scenarios/thesis/approach_goal.toml --resume "${WORK}/nowhere" STDERR "excludes")
 expect_run(0 ARGS check scenarios/thesis/approach_goal.toml STDOUT "ok: scenario 'approach_goal'")
+# draw: the room to stdout or a file, a start or a group's robot chosen by name; a wrong one named.
+expect_run(0 ARGS draw scenarios/thesis/approach_goal.toml STDOUT "^<svg .*6-7 units: trials 1-100")
+expect_run(0 ARGS draw scenarios/examples/gaff_three_robots.toml --robot b --start 0 --plot "${WORK}/draw/room.svg")
+file(READ "${WORK}/draw/room.svg" room)
+if(NOT room MATCHES "robot b's sensors at start 'left sees'" OR NOT room MATCHES "</svg>\n$")
+  message(FATAL_ERROR "dqlcs draw --plot wrote no room of robot b:\n${room}")
+endif()
+expect_run(2 ARGS draw scenarios/thesis/approach_goal.toml --start "6-7 unit"
+           STDERR "no start pose '6-7 unit'. did you mean '6-7 units'\\?")
+expect_run(2 ARGS draw scenarios/examples/gaff_three_robots.toml --robot z STDERR "no robot is named 'z'.* .the robots are a, b, c.")
+expect_run(2 ARGS draw scenarios/thesis/approach_goal.toml --robot a STDERR "has no ..robots... it is one robot")
 
 file(WRITE "${WORK}/bad.toml" "[scenario]\nname = \"bad\"\nseed = \"one\"\n")
 expect_run(2 ARGS check "${WORK}/bad.toml" STDERR "bad.toml:3:8: error: scenario.seed must be an integer")

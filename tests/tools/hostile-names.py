@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Every name that reaches an SVG or an HTML page stays text (#31): a room whose walls, obstacle,
-beacon and starts have names full of markup (< & " ' > and a CDATA end) is run, drawn, compared
+beacon and starts have names full of markup (< & " ' > and a CDATA end) is drawn, run, compared
 and reported on, from an experiment file whose own name is not UTF-8; every SVG dqlcs writes
 must parse as XML with each name back as it was written, and every page must be UTF-8 with no
 name turned into markup.
@@ -50,6 +50,7 @@ def main():
         sys.exit(f"dqlcs report on the experiment: exit {r.returncode}\n{r.stderr.decode(errors='replace')}")
     runs = [
         ["check", scenario],
+        ["draw", scenario, "--plot", "room.svg"],
         ["run", scenario, "--trials", "4", "--path", "--quiet", "--out", "run"],
         ["compare", scenario, scenario + "@learner.alpha=0.5", "--seeds", "1-2", "--trials", "4", "--quiet", "--plot",
          "compare.svg"],
@@ -61,8 +62,8 @@ def main():
         if r.returncode != 0:
             sys.exit(f"dqlcs {' '.join(args)}: exit {r.returncode}\n{r.stderr}")
     svgs = sorted(glob.glob("**/*.svg", recursive=True))
-    if len(svgs) < 4:
-        sys.exit(f"expected the run's path and curve, the comparison and the what-if plot; found {svgs}")
+    if len(svgs) < 5:
+        sys.exit(f"expected the room, the run's path and curve, the comparison and the what-if plot; found {svgs}")
     failures = []
     for page in sorted(glob.glob("**/*.html", recursive=True)):
         with open(page, "rb") as f:

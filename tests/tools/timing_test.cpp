@@ -162,7 +162,10 @@ TEST_CASE("timing: halving the baud rate lengthens every modem character by bits
         0);
   const std::string svg = app::what_if_svg("approach_goal", "timing.modem_baud", rows);
   CHECK(svg.find("<svg") == 0);
-  CHECK(svg.find("how learning responds") != std::string::npos);
+  // A panel a unit: no axis holds cycles and seconds at once.
+  CHECK(svg.find("how many cycles a trial takes") != std::string::npos);
+  CHECK(svg.find("how long the robot takes to reach the goal") != std::string::npos);
+  CHECK(svg.find("cycles, or simulated seconds") == std::string::npos);
   CHECK(svg.find("timing.modem_baud (log scale)") != std::string::npos); // a baud rate: log axis
 }
 

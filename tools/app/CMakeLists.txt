@@ -13,6 +13,7 @@ add_library(dqlcs_app
   src/output/output_dir.cpp
   src/output/provenance.cpp
   src/figures/charts.cpp
+  src/figures/room.cpp
   src/figures/robot_path.cpp
   src/figures/learning_curve.cpp
   src/running/run.cpp

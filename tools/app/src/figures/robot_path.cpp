@@ -1,5 +1,7 @@
 #include "dqlcs/app/figures/robot_path.hpp"
 
+#include "dqlcs/app/figures/room.hpp"
+
 #include "dqlcs/app/output/text.hpp"
 
 #include "dqlcs/core/classifier.hpp"
@@ -61,43 +63,14 @@ std::string path_csv(const std::vector<PathPoint>& points) {
 
 std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& points,
                      const std::vector<std::uint32_t>& trials, const std::string& title) {
-  const devices::WorldMap& map = m.world.map;
-  // The extent: every object, start and drawn point, with a margin.
-  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
-  auto grow = [&](double x, double y, double r = 0.0) {
-    x0 = std::min(x0, x - r);
-    x1 = std::max(x1, x + r);
-    y0 = std::min(y0, y - r);
-    y1 = std::max(y1, y + r);
-  };
-  for (const auto& b : map.beacons) grow(b.position.x(), b.position.y(), b.radius_m);
-  for (const auto& c : map.circles) grow(c.center.x(), c.center.y(), c.radius_m);
-  for (const auto& w : map.walls) {
-    grow(w.from.x(), w.from.y());
-    grow(w.to.x(), w.to.y());
-  }
-  // Every robot's starts: the scenario's, or a group's robots' own.
-  std::vector<std::pair<std::string, const devices::StartPose*>> starts;
-  if (m.robots.empty())
-    for (const auto& st : m.world.starts) starts.emplace_back("", &st);
-  for (const auto& r : m.robots)
-    for (const auto& st : r.starts) starts.emplace_back(r.name, &st);
-  for (const auto& [who, st] : starts) grow(st->pose.position.x(), st->pose.position.y(), m.world.robot.radius_m);
   std::vector<const PathPoint*> drawn;
+  std::vector<devices::Vec2> at;
   for (const auto& p : points)
     if (std::find(trials.begin(), trials.end(), p.trial) != trials.end()) {
       drawn.push_back(&p);
-      grow(p.x_m, p.y_m, m.world.robot.radius_m);
+      at.emplace_back(p.x_m, p.y_m);
     }
-  if (!std::isfinite(x0)) x0 = y0 = -1.0, x1 = y1 = 1.0;
-  const double margin = 0.05 * std::max(x1 - x0, y1 - y0) + 0.2;
-  x0 -= margin, y0 -= margin, x1 += margin, y1 += margin;
-  const double width_px = 760.0, plot_top = 46.0;
-  const double scale = width_px / (x1 - x0);
-  const double height_px = std::min(900.0, (y1 - y0) * scale);
-  const double s = std::min(scale, height_px / (y1 - y0)); // pixels per metre, equal on both axes
-  auto X = [&](double x) { return 20.0 + (x - x0) * s; };
-  auto Y = [&](double y) { return plot_top + (y1 - y) * s; };
+  const RoomView v = room_view(m, at);
   std::size_t line_count = trials.size(); // the legend's rows: a trial, or each robot's in it
   if (!m.robots.empty()) {
     std::vector<std::pair<std::uint32_t, std::string>> seen;
@@ -106,48 +79,9 @@ std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& 
         seen.emplace_back(p->trial, p->robot);
     line_count = std::max(line_count, seen.size());
   }
-  const double total_h = plot_top + (y1 - y0) * s + 34.0 + 18.0 * static_cast<double>(line_count);
-
-  std::string out = fmt::format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0f}\" height=\"{:.0f}\" "
-                                "viewBox=\"0 0 {:.0f} {:.0f}\" font-family=\"sans-serif\" font-size=\"12\">\n",
-                                width_px + 40, total_h, width_px + 40, total_h);
-  out += fmt::format("<text x=\"20\" y=\"24\" font-size=\"15\">{}</text>\n", xml_escape(title));
-  out += fmt::format(
-      "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"#fafafa\" stroke=\"#ccc\"/>\n", X(x0),
-      Y(y1), (x1 - x0) * s, (y1 - y0) * s);
-  // A 1 m grid, for scale.
-  for (double gx = std::ceil(x0); gx <= x1; gx += 1.0)
-    out += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#eee\"/>\n", X(gx),
-                       Y(y1), Y(y0));
-  for (double gy = std::ceil(y0); gy <= y1; gy += 1.0)
-    out += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"#eee\"/>\n", X(x0),
-                       Y(gy), X(x1));
-  for (const auto& w : map.walls)
-    out += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#333\" "
-                       "stroke-width=\"4\"><title>wall {}</title></line>\n",
-                       X(w.from.x()), Y(w.from.y()), X(w.to.x()), Y(w.to.y()), xml_escape(w.name));
-  for (const auto& c : map.circles)
-    out += fmt::format(
-        "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{:.1f}\" fill=\"#999\"><title>obstacle {}</title></circle>\n",
-        X(c.center.x()), Y(c.center.y()), c.radius_m * s, xml_escape(c.name));
-  for (const auto& b : map.beacons)
-    out += fmt::format(
-        "<circle cx=\"{0:.1f}\" cy=\"{1:.1f}\" r=\"{2:.1f}\" fill=\"#d62728\"/><text x=\"{0:.1f}\" y=\"{3:.1f}\" "
-        "text-anchor=\"middle\">{4} (beacon, {5})</text>\n",
-        X(b.position.x()), Y(b.position.y()), std::max(3.0, b.radius_m * s),
-        Y(b.position.y()) - std::max(3.0, b.radius_m * s) - 5, xml_escape(b.name),
-        b.frequency == 1 ? "goal #1" : "goal #2");
-  for (const auto& [who, start] : starts) {
-    const devices::StartPose& st = *start;
-    const double hx = st.pose.position.x() + 0.35 * std::cos(st.pose.heading_rad);
-    const double hy = st.pose.position.y() + 0.35 * std::sin(st.pose.heading_rad);
-    out += fmt::format(
-        "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{:.1f}\" fill=\"none\" stroke=\"#888\" stroke-dasharray=\"3 3\"/>"
-        "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#888\"><title>start "
-        "{}</title></line>\n",
-        X(st.pose.position.x()), Y(st.pose.position.y()), m.world.robot.radius_m * s, X(st.pose.position.x()),
-        Y(st.pose.position.y()), X(hx), Y(hy), xml_escape(who.empty() ? st.name : who + ": " + st.name));
-  }
+  const double legend_top = v.bottom() + 44.0;
+  std::string out = svg_open(v, legend_top + 18.0 * static_cast<double>(line_count) + 24.0, title);
+  out += room_svg(m, v, StartLabels::none);
   // The lines: a trial of the robot alone, or each robot of a group in a trial, in robot order.
   struct Line {
     std::uint32_t trial;
@@ -163,13 +97,12 @@ std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& 
     if (robots.empty()) robots.emplace_back();
     for (const auto& r : robots) lines.push_back({trials[k], r, k});
   }
-  const std::vector<std::string> colors = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b"};
-  double legend_y = plot_top + (y1 - y0) * s + 22.0;
+  double legend_y = legend_top;
   for (const Line& line : lines) {
     // A robot alone: a colour a trial. A group: a colour a robot, later trials dashed.
     std::size_t robot = 0;
     while (robot < m.robots.size() && m.robots[robot].name != line.robot) ++robot;
-    const std::string& color = colors[(m.robots.empty() ? line.k : robot) % colors.size()];
+    const std::string& color = series_color(m.robots.empty() ? line.k : robot);
     const std::string dash =
         !m.robots.empty() && line.k > 0 ? fmt::format(" stroke-dasharray=\"{} 3\"", 8 - 2 * (line.k % 3)) : "";
     std::string poly;
@@ -177,12 +110,12 @@ std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& 
     std::size_t decisions = 0;
     for (const auto* p : drawn) {
       if (p->trial != line.trial || p->robot != line.robot) continue;
-      poly += fmt::format("{}{:.1f},{:.1f}", poly.empty() ? "" : " ", X(p->x_m), Y(p->y_m));
+      poly += fmt::format("{}{:.1f},{:.1f}", poly.empty() ? "" : " ", v.X(p->x_m), v.Y(p->y_m));
       if (p->outcome.empty()) {
         ++decisions;
         out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3\" fill=\"{}\"><title>trial {} cycle {}: "
                            "condition {}, action {}</title></circle>\n",
-                           X(p->x_m), Y(p->y_m), color, p->trial, p->cycle, p->condition, p->action);
+                           v.X(p->x_m), v.Y(p->y_m), color, p->trial, p->cycle, p->condition, p->action);
       } else {
         end = p;
       }
@@ -197,7 +130,7 @@ std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& 
       note = fmt::format("{} decisions, {}", decisions, end->outcome);
       if (!end->estop_cause.empty()) {
         note += " (" + end->estop_cause + ")";
-        const double cx = X(end->x_m), cy = Y(end->y_m);
+        const double cx = v.X(end->x_m), cy = v.Y(end->y_m);
         out += fmt::format("<path d=\"M{:.1f},{:.1f}L{:.1f},{:.1f}M{:.1f},{:.1f}L{:.1f},{:.1f}\" stroke=\"#d62728\" "
                            "stroke-width=\"3\"/>\n",
                            cx - 6, cy - 6, cx + 6, cy + 6, cx - 6, cy + 6, cx + 6, cy - 6);
@@ -211,9 +144,9 @@ std::string path_svg(const dsl::ScenarioModel& m, const std::vector<PathPoint>& 
                        xml_escape(note), dash);
     legend_y += 18.0;
   }
-  out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\" fill=\"#666\">grid: 1 m; dots: the robot "
-                     "when its sensors were read</text>\n",
-                     width_px + 20, plot_top + (y1 - y0) * s + 22.0);
+  out += fmt::format("<text x=\"20\" y=\"{:.1f}\" fill=\"#666\">A dot is the robot when its sensors were read, a "
+                     "cross an E-stop; the dashed circles are the start poses.</text>\n",
+                     legend_y + 6);
   return out + "</svg>\n";
 }
 

@@ -203,14 +203,17 @@ std::string what_if_svg(const std::string& scenario, const std::string& key, con
   };
   const bool log_x = what_if_log_axis(key, rows);
   const std::string x_label = log_x ? key + " (log scale)" : key;
+  // A panel a unit: milliseconds of the cycle, cycles a trial, simulated seconds to the goal.
   return stack_charts(
-      {line_chart(fmt::format("{}: the execution cycle against {}", scenario, key), x_label, "milliseconds",
-                  {series(0, "cycle time (ms)", "#1f77b4"), series(1, "modem per cycle (ms)", "#ff7f0e")}, {}, log_x),
-       line_chart(fmt::format("{}: how learning responds to {}", scenario, key), x_label,
-                  "cycles, or simulated seconds",
-                  {series(5, "cycles / trial", "#2ca02c"), series(6, "cycles / trial, last 10", "#98df8a"),
-                   series(8, "s to goal", "#d62728"), series(9, "s to goal, last 10", "#ff9896")},
-                  {}, log_x)});
+      {line_chart(fmt::format("{}: how long the execution cycle takes, against {}", scenario, key), x_label,
+                  "milliseconds", {series(0, "cycle time", "#1f77b4"), series(1, "modem time a cycle", "#ff7f0e")}, {},
+                  log_x),
+       line_chart(fmt::format("{}: how many cycles a trial takes, against {}", scenario, key), x_label,
+                  "cycles a trial", {series(5, "all trials", "#2ca02c"), series(6, "last 10 trials", "#98df8a")}, {},
+                  log_x),
+       line_chart(fmt::format("{}: how long the robot takes to reach the goal, against {}", scenario, key), x_label,
+                  "simulated seconds", {series(8, "all trials", "#d62728"), series(9, "last 10 trials", "#ff9896")}, {},
+                  log_x)});
 }
 
 } // namespace dqlcs::app
