@@ -25,6 +25,14 @@ std::string tick_label(double v, double step) {
   return fmt::format("{:.{}f}", v, decimals);
 }
 
+/// The title's font size: 15 px, or smaller so that a long title (about 0.56 em a character in a
+/// sans-serif face) fits in `width_px` rather than running off the canvas.
+double title_font_px(const std::string& title, double width_px) {
+  std::size_t chars = 0; // UTF-8: count the characters, not the bytes
+  for (const unsigned char c : title) chars += (c & 0xC0) != 0x80 ? 1 : 0;
+  return std::clamp(width_px / (0.56 * static_cast<double>(std::max<std::size_t>(chars, 1))), 9.0, 15.0);
+}
+
 } // namespace
 
 std::string line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
@@ -94,8 +102,8 @@ std::string line_chart(const std::string& title, const std::string& x_label, con
   std::string svg = fmt::format(
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
       "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      "<text x=\"{2}\" y=\"22\" font-size=\"15\" text-anchor=\"middle\">{3}</text>\n",
-      w, h, left + pw / 2, xml_escape(title));
+      "<text x=\"12\" y=\"22\" font-size=\"{2:.1f}\">{3}</text>\n",
+      w, h, title_font_px(title, w - 24), xml_escape(title));
   for (const auto& [x, label] : x_ticks)
     svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#ddd\"/>"
                        "<text x=\"{0:.1f}\" y=\"{3:.1f}\" text-anchor=\"middle\">{4}</text>\n",
