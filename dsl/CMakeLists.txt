@@ -1,5 +1,6 @@
 add_library(dqlcs_dsl
   src/scenario.cpp
+  src/schema.cpp
   src/experiment_file.cpp
   src/compile.cpp
   src/suggest.cpp

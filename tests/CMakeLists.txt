@@ -63,6 +63,7 @@ add_executable(dqlcs_tests
   dsl/robots_test.cpp
   dsl/text_file_test.cpp
   dsl/experiment_file_test.cpp
+  dsl/schema_test.cpp
 )
 target_link_libraries(dqlcs_tests PRIVATE dqlcs::app Catch2::Catch2 fmt::fmt dqlcs_warnings dqlcs_determinism)
 target_compile_definitions(dqlcs_tests PRIVATE DQLCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -139,6 +140,10 @@ add_test(NAME report.renders_offline_in_chromium
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/report-in-chromium.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/report-chromium)
 set_tests_properties(report.renders_offline_in_chromium PROPERTIES TIMEOUT 600)
+# Every shipped scenario and reference example validates against `dqlcs schema`, which refuses
+# bad keys, types, bounds and choices (python3-jsonschema, from tools/setup.sh).
+add_test(NAME schema.shipped_scenarios_validate
+  COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/schema-validates.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR})
 # `dqlcs draw`'s room as a reader sees it in headless Chromium, and the docs' copy of it current.
 add_test(NAME draw.renders_in_chromium
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/draw-in-chromium.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -75,6 +76,42 @@ inline void add_unsaid(std::vector<Diagnostic>& to, std::vector<Diagnostic> from
   }
 }
 
+/// What one key of a table takes, as a reading asks for it: the kinds of value (number, integer,
+/// string, boolean, pair, table, tables, strings, array, labels; none: read by hand, any value)
+/// and the bounds and choices it is checked against.
+struct KeyShape {
+  std::set<std::string> kinds;
+  std::string minimum, maximum; ///< as JSON numbers; empty: unbounded
+  bool exclusive_minimum = false;
+  std::vector<std::string> choices;
+};
+
+/// The key table of a reading: each table the reader visits, by its place in the document
+/// ("" the top level, "/world/beacons[]" an entry of an array of tables), and each key it asks
+/// of it. scenario_json_schema (schema.cpp) reads a probe document with one and writes the
+/// JSON Schema from it, so that the schema is what the reader checks. Null in any other reading.
+class KeyRecorder {
+public:
+  void root(const toml::table& t) {
+    places_.clear();
+    places_[&t] = "";
+  }
+  [[nodiscard]] std::string place(const toml::table& t) const {
+    const auto it = places_.find(&t);
+    return it == places_.end() ? std::string("?") : it->second; // "?": a table no reader reached by key
+  }
+  /// `t` is the table `key` of `parent` (or, with `item`, an entry of its array of tables).
+  void child(const toml::table& parent, std::string_view key, const toml::table& t, bool item) {
+    places_[&t] = place(parent) + "/" + std::string(key) + (item ? "[]" : "");
+  }
+  KeyShape& key(const toml::table& t, std::string_view key) { return tables_[place(t)][std::string(key)]; }
+  [[nodiscard]] const std::map<std::string, std::map<std::string, KeyShape>>& tables() const { return tables_; }
+
+private:
+  std::map<const toml::table*, std::string> places_;
+  std::map<std::string, std::map<std::string, KeyShape>> tables_;
+};
+
 /// Collects errors; one located in an included file names that file and the include chain.
 class Diags {
 public:
@@ -88,6 +125,9 @@ public:
     to.push_back(std::move(d));
   }
   [[nodiscard]] std::size_t count() const { return out_.size(); }
+  /// The key table being recorded (a schema's probe reading), or null.
+  [[nodiscard]] KeyRecorder* recorder() const { return recorder_; }
+  void record_keys(KeyRecorder* r) { recorder_ = r; }
   /// Whether `loc` lies in an included file rather than the scenario's own.
   [[nodiscard]] bool included(SourceLoc loc) const { return loc.file && !loc.file->empty() && *loc.file != file_; }
 
@@ -104,6 +144,7 @@ private:
   std::string file_;
   std::vector<Diagnostic>& out_;
   const std::vector<IncludedFile>* includes_;
+  KeyRecorder* recorder_ = nullptr;
 };
 
 /// Every [x, y] of a scenario (beacons, walls, obstacles, starts, sensor offsets) lies within
@@ -127,7 +168,17 @@ public:
 
   const toml::node* node(std::string_view key) {
     used_.insert(std::string(key));
+    shape(key);
     return t_.get(key);
+  }
+
+  /// The key's entry in the key table being recorded (a schema's probe reading), or null.
+  KeyShape* shape(std::string_view key, const char* kind = nullptr) {
+    KeyRecorder* rec = d_.recorder();
+    if (rec == nullptr) return nullptr;
+    KeyShape& k = rec->key(t_, key);
+    if (kind != nullptr) k.kinds.insert(kind);
+    return &k;
   }
   bool has(std::string_view key) const { return t_.contains(key); }
 
@@ -136,6 +187,7 @@ public:
   }
 
   std::optional<Located<double>> number(std::string_view key, bool required = false) {
+    shape(key, "number");
     const toml::node* n = node(key);
     if (n == nullptr) {
       if (required) missing(key);
@@ -156,6 +208,11 @@ public:
   /// Reads a number into `dst` when present, checking lo <= value <= hi (strict where asked).
   bool number_into(std::string_view key, double& dst, double lo, double hi, bool lo_open = false,
                    bool required = false) {
+    if (KeyShape* k = shape(key)) {
+      k->minimum = fmt::format("{}", lo);
+      k->maximum = fmt::format("{}", hi);
+      k->exclusive_minimum = lo_open;
+    }
     auto v = number(key, required);
     if (!v) return false;
     const bool below = lo_open ? v->value <= lo : v->value < lo;
@@ -170,6 +227,7 @@ public:
   }
 
   std::optional<Located<std::int64_t>> integer(std::string_view key, bool required = false) {
+    shape(key, "integer");
     const toml::node* n = node(key);
     if (n == nullptr) {
       if (required) missing(key);
@@ -181,6 +239,10 @@ public:
   }
 
   bool integer_into(std::string_view key, std::int64_t& dst, std::int64_t lo, std::int64_t hi, bool required = false) {
+    if (KeyShape* k = shape(key)) {
+      k->minimum = std::to_string(lo);
+      k->maximum = std::to_string(hi);
+    }
     auto v = integer(key, required);
     if (!v) return false;
     if (v->value < lo || v->value > hi) {
@@ -192,6 +254,7 @@ public:
   }
 
   std::optional<Located<std::string>> string(std::string_view key, bool required = false) {
+    shape(key, "string");
     const toml::node* n = node(key);
     if (n == nullptr) {
       if (required) missing(key);
@@ -223,6 +286,7 @@ public:
   /// A string that must be one of `choices`: an error naming them (and the nearest) otherwise.
   std::optional<Located<std::string>> choice(std::string_view key, const std::vector<std::string>& choices,
                                              bool required = false) {
+    if (KeyShape* k = shape(key)) k->choices = choices;
     auto v = string(key, required);
     if (!v || std::find(choices.begin(), choices.end(), v->value) != choices.end()) return v;
     std::string list;
@@ -234,6 +298,7 @@ public:
   }
 
   bool boolean_into(std::string_view key, bool& dst) {
+    shape(key, "boolean");
     const toml::node* n = node(key);
     if (n == nullptr) return false;
     if (auto b = n->as_boolean()) {
@@ -246,6 +311,7 @@ public:
 
   /// A pair of numbers [x, y].
   std::optional<Located<Eigen::Vector2d>> vec2(std::string_view key, bool required = false) {
+    shape(key, "pair");
     const toml::node* n = node(key);
     if (n == nullptr) {
       if (required) missing(key);
@@ -271,17 +337,22 @@ public:
   }
 
   const toml::table* table(std::string_view key, bool required = false) {
+    shape(key, "table");
     const toml::node* n = node(key);
     if (n == nullptr) {
       if (required) missing(key);
       return nullptr;
     }
-    if (auto t = n->as_table()) return t;
+    if (auto t = n->as_table()) {
+      if (KeyRecorder* rec = d_.recorder()) rec->child(t_, key, *t, false);
+      return t;
+    }
     d_.error(loc_of(*n), fmt::format("{} must be a table, not {}", name(key), type_name(*n)));
     return nullptr;
   }
 
   const toml::array* array(std::string_view key, bool required = false) {
+    shape(key, "array");
     const toml::node* n = node(key);
     if (n == nullptr) {
       if (required) missing(key);
@@ -295,20 +366,23 @@ public:
   /// Calls f(table, path) for each element of an array of tables.
   template <class F>
   void each_table(std::string_view key, F&& f, bool required = false) {
+    shape(key, "tables");
     const toml::array* a = array(key, required);
     if (a == nullptr) return;
     for (std::size_t i = 0; i < a->size(); ++i) {
       const toml::node& e = (*a)[i];
       const std::string p = fmt::format("{}[{}]", name(key), i + 1);
-      if (auto t = e.as_table())
+      if (auto t = e.as_table()) {
+        if (KeyRecorder* rec = d_.recorder()) rec->child(t_, key, *t, true);
         f(*t, p);
-      else
+      } else
         d_.error(loc_of(e), fmt::format("{} must be a table, not {}", p, type_name(e)));
     }
   }
 
   /// An array of strings, each with its location.
   std::optional<Located<std::vector<Located<std::string>>>> strings(std::string_view key, bool required = false) {
+    shape(key, "strings");
     const toml::array* a = array(key, required);
     if (a == nullptr) return std::nullopt;
     Located<std::vector<Located<std::string>>> out{{}, loc_of(*a)};
@@ -376,5 +450,9 @@ private:
   bool finished_ = false;
   std::string unknown_note_; ///< said after "unknown key": what the table may hold
 };
+
+/// Every section of a scenario's document into `s` (scenario.cpp); `prefix` names its top level
+/// in messages ("robots.b" for a robot's own scenario).
+void read_document(const toml::table& doc, ScenarioSpec& s, Diags& d, const std::string& prefix);
 
 } // namespace dqlcs::dsl

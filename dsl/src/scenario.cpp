@@ -177,6 +177,7 @@ void read_timing(TableReader& r, devices::TimingDef& t) {
 std::optional<Located<std::vector<ActionSpec>>> read_action_table(TableReader& r, std::string_view key) {
   if (!r.has(key)) {
     r.node(key);
+    r.shape(key, "tables"); // the key table's entry, as each_table would make it
     return std::nullopt;
   }
   Located<std::vector<ActionSpec>> out;
@@ -194,6 +195,7 @@ std::optional<Located<std::vector<ActionSpec>>> read_action_table(TableReader& r
 
 void read_labels(TableReader& r, ModuleSpec& m) {
   if (auto v = r.string("condition")) m.condition_template = v->value;
+  if (KeyShape* k = r.shape("conditions")) k->kinds = {"labels"}; // its keys are the user's
   if (auto t = r.table("conditions")) {
     for (auto&& [k, v] : *t) {
       if (auto str = v.as_string()) {
@@ -992,8 +994,61 @@ std::optional<toml::table> build_document(std::string_view text, const std::stri
   return parsed;
 }
 
-/// Every section of a scenario's document into `s`; `prefix` names its top level in messages
-/// ("robots.b" for a robot's own scenario).
+/// When a module's table `over` names another learner kind than `base`'s, the parameters of the
+/// kind it had are not its: only the kind-neutral keys (name, inputs, actions, rules, labels, ...)
+/// carry over.
+void drop_other_kind(toml::table& base, const toml::table& over) {
+  const auto kind = [](const toml::table& t) { return t["learner"].value_or(std::string("qlcs")); };
+  if (!over.contains("learner") || kind(base) == kind(over)) return;
+  const auto drop = [&](const auto& keys) {
+    for (const char* k : keys) base.erase(k);
+  };
+  drop(kQlcsKeys);
+  drop(kBbaKeys);
+  drop(kDiscoveryKeys);
+  drop(kXcsKeys);
+  base.erase("learning");
+}
+
+/// Robot `index` of [[robots]] as a scenario of its own: `doc` (a fresh copy of the scenario's
+/// document) without the group's tables, with the robot's own tables merged over the scenario's.
+/// A robot's [learner] replaces the scenario's [[modules]] and [architecture] (and [labels], when it
+/// reads inputs of its own); its [[modules]], the scenario's [learner] and [labels].
+void own_document(toml::table& doc, std::size_t index, Diags& d) {
+  toml::table own;
+  if (toml::array* robots = doc.get_as<toml::array>("robots")) {
+    std::size_t k = 0;
+    for (auto& e : *robots)
+      if (toml::table* t = e.as_table(); t != nullptr && k++ == index)
+        for (const char* key : kRobotOwnKeys)
+          if (toml::node* n = t->get(key)) own.insert(key, std::move(*n));
+  }
+  for (const char* key : {"robots", "sharing", "bus", "measure", "group"}) doc.erase(key);
+  const toml::table* learner = own.get_as<toml::table>("learner");
+  if (learner != nullptr) {
+    doc.erase("modules");
+    doc.erase("architecture");
+    if (toml::table* base = doc.get_as<toml::table>("learner")) drop_other_kind(*base, *learner);
+    if (learner->contains("inputs")) doc.erase("labels"); // the scenario's read the scenario's inputs
+  }
+  if (own.contains("modules")) {
+    doc.erase("learner");
+    doc.erase("labels");
+    toml::array* base = doc.get_as<toml::array>("modules");
+    if (const toml::table* patches = own.get_as<toml::table>("modules"); base != nullptr && patches != nullptr)
+      for (auto&& [name, patch] : *patches) {
+        std::vector<std::string> names;
+        toml::table* entry = named_entry(*base, name.str(), names);
+        if (entry != nullptr && patch.is_table()) drop_other_kind(*entry, *patch.as_table());
+      }
+  }
+  merge_into(doc, own, d);
+}
+
+} // namespace
+
+// Every section of a scenario's document into `s`; `prefix` names its top level in messages
+// ("robots.b" for a robot's own scenario).
 void read_document(const toml::table& doc, ScenarioSpec& s, Diags& d, const std::string& prefix) {
   TableReader top(doc, prefix, d);
   section(top, "scenario", true, [&](TableReader& r) {
@@ -1072,59 +1127,6 @@ void read_document(const toml::table& doc, ScenarioSpec& s, Diags& d, const std:
     read_bus(r, s.bus);
   });
 }
-
-/// When a module's table `over` names another learner kind than `base`'s, the parameters of the
-/// kind it had are not its: only the kind-neutral keys (name, inputs, actions, rules, labels, ...)
-/// carry over.
-void drop_other_kind(toml::table& base, const toml::table& over) {
-  const auto kind = [](const toml::table& t) { return t["learner"].value_or(std::string("qlcs")); };
-  if (!over.contains("learner") || kind(base) == kind(over)) return;
-  const auto drop = [&](const auto& keys) {
-    for (const char* k : keys) base.erase(k);
-  };
-  drop(kQlcsKeys);
-  drop(kBbaKeys);
-  drop(kDiscoveryKeys);
-  drop(kXcsKeys);
-  base.erase("learning");
-}
-
-/// Robot `index` of [[robots]] as a scenario of its own: `doc` (a fresh copy of the scenario's
-/// document) without the group's tables, with the robot's own tables merged over the scenario's.
-/// A robot's [learner] replaces the scenario's [[modules]] and [architecture] (and [labels], when it
-/// reads inputs of its own); its [[modules]], the scenario's [learner] and [labels].
-void own_document(toml::table& doc, std::size_t index, Diags& d) {
-  toml::table own;
-  if (toml::array* robots = doc.get_as<toml::array>("robots")) {
-    std::size_t k = 0;
-    for (auto& e : *robots)
-      if (toml::table* t = e.as_table(); t != nullptr && k++ == index)
-        for (const char* key : kRobotOwnKeys)
-          if (toml::node* n = t->get(key)) own.insert(key, std::move(*n));
-  }
-  for (const char* key : {"robots", "sharing", "bus", "measure", "group"}) doc.erase(key);
-  const toml::table* learner = own.get_as<toml::table>("learner");
-  if (learner != nullptr) {
-    doc.erase("modules");
-    doc.erase("architecture");
-    if (toml::table* base = doc.get_as<toml::table>("learner")) drop_other_kind(*base, *learner);
-    if (learner->contains("inputs")) doc.erase("labels"); // the scenario's read the scenario's inputs
-  }
-  if (own.contains("modules")) {
-    doc.erase("learner");
-    doc.erase("labels");
-    toml::array* base = doc.get_as<toml::array>("modules");
-    if (const toml::table* patches = own.get_as<toml::table>("modules"); base != nullptr && patches != nullptr)
-      for (auto&& [name, patch] : *patches) {
-        std::vector<std::string> names;
-        toml::table* entry = named_entry(*base, name.str(), names);
-        if (entry != nullptr && patch.is_table()) drop_other_kind(*entry, *patch.as_table());
-      }
-  }
-  merge_into(doc, own, d);
-}
-
-} // namespace
 
 Result<ScenarioSpec> parse_scenario(std::string_view text, const std::string& file,
                                     const std::vector<Override>& overrides) {

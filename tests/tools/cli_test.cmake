@@ -34,7 +34,7 @@ endfunction()
 
 expect_run(0 ARGS --help STDOUT "run.*check")
 expect_run(0 ARGS run --help STDOUT "Usage: dqlcs run ") # the program's name, not the path it was started by
-foreach(cmd run check draw rules timing sweep compare tune report calibrate benchmark)
+foreach(cmd run check draw rules timing sweep compare tune report calibrate benchmark schema)
   execute_process(COMMAND "${DQLCS}" ${cmd} --help OUTPUT_VARIABLE help RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0 OR help MATCHES "UINT|FLOAT|TEXT:| in \\[")
     message(FATAL_ERROR "dqlcs ${cmd} --help shows the parser's type noise:\n${help}")

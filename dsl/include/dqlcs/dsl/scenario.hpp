@@ -336,6 +336,10 @@ Result<ScenarioModel> load_scenario(std::string_view text, const std::string& fi
 /// Both steps on a file; a missing or unreadable file is an error value too.
 Result<ScenarioModel> load_scenario_file(const std::string& path, const std::vector<Override>& overrides = {});
 
+/// The JSON Schema (draft-07) of the scenario language, from the key table the reader checks
+/// scenarios with (schema.cpp): for editors that complete and validate TOML against a schema.
+std::string scenario_json_schema();
+
 /// Names a sensor "group.kind" resolves to, e.g. "middle.range".
 std::optional<SensorRef> resolve_sensor(const devices::RobotDef& robot, std::string_view name);
 
