@@ -42,6 +42,7 @@ add_executable(dqlcs_tests
   tools/timing_test.cpp
   tools/path_test.cpp
   tools/room_test.cpp
+  tools/replay_test.cpp
   tools/dol_test.cpp
   tools/sweep_test.cpp
   tools/json_test.cpp
@@ -144,11 +145,12 @@ set_tests_properties(report.renders_offline_in_chromium PROPERTIES TIMEOUT 600)
 # bad keys, types, bounds and choices (python3-jsonschema, from tools/setup.sh).
 add_test(NAME schema.shipped_scenarios_validate
   COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/schema-validates.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR})
-# `dqlcs draw`'s room as a reader sees it in headless Chromium, and the docs' copy of it current.
-add_test(NAME draw.renders_in_chromium
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/draw-in-chromium.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/draw-chromium)
-set_tests_properties(draw.renders_in_chromium PROPERTIES TIMEOUT 600)
+# `dqlcs draw`'s room and `dqlcs replay`'s page as a reader sees them in headless Chromium, and the
+# docs' copy of the room current.
+add_test(NAME draw_and_replay.render_in_chromium
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/pictures-in-chromium.sh $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/pictures-chromium)
+set_tests_properties(draw_and_replay.render_in_chromium PROPERTIES TIMEOUT 600)
 
 # The code follows .clang-format (Debian 12's clang-format 14, from tools/setup.sh).
 add_test(NAME format.clang_format_clean COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format-check.sh ${PROJECT_SOURCE_DIR})

@@ -2,7 +2,7 @@ add_subdirectory(app)
 
 # The command line: main's table of commands (dqlcs.cpp) and one file a command (cli/).
 add_executable(dqlcs dqlcs.cpp cli/usage.cpp cli/scenarios.cpp cli/progress.cpp
-  cli/run.cpp cli/check.cpp cli/draw.cpp cli/schema.cpp cli/rules.cpp cli/timing.cpp cli/sweep.cpp cli/compare.cpp cli/tune.cpp cli/benchmark.cpp cli/report.cpp cli/calibrate.cpp)
+  cli/run.cpp cli/check.cpp cli/draw.cpp cli/schema.cpp cli/replay.cpp cli/rules.cpp cli/timing.cpp cli/sweep.cpp cli/compare.cpp cli/tune.cpp cli/benchmark.cpp cli/report.cpp cli/calibrate.cpp)
 target_include_directories(dqlcs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dqlcs PRIVATE dqlcs::app CLI11::CLI11 fmt::fmt dqlcs_warnings dqlcs_determinism)
 

@@ -22,11 +22,11 @@
 namespace {
 
 /// The commands, in the order `dqlcs --help` lists them.
-constexpr std::array<dqlcs::cli::AddCommand, 13> kCommands = {
-    dqlcs::cli::add_run,    dqlcs::cli::add_check,  dqlcs::cli::add_draw,      dqlcs::cli::add_rules,
-    dqlcs::cli::add_timing, dqlcs::cli::add_sweep,  dqlcs::cli::add_merge,     dqlcs::cli::add_compare,
-    dqlcs::cli::add_tune,   dqlcs::cli::add_report, dqlcs::cli::add_calibrate, dqlcs::cli::add_benchmark,
-    dqlcs::cli::add_schema,
+constexpr std::array<dqlcs::cli::AddCommand, 14> kCommands = {
+    dqlcs::cli::add_run,       dqlcs::cli::add_check,  dqlcs::cli::add_draw,   dqlcs::cli::add_replay,
+    dqlcs::cli::add_rules,     dqlcs::cli::add_timing, dqlcs::cli::add_sweep,  dqlcs::cli::add_merge,
+    dqlcs::cli::add_compare,   dqlcs::cli::add_tune,   dqlcs::cli::add_report, dqlcs::cli::add_calibrate,
+    dqlcs::cli::add_benchmark, dqlcs::cli::add_schema,
 };
 
 /// A parse that did not come to a command: help, the version, or a usage error explained.

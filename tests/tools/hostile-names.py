@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Every name that reaches an SVG or an HTML page stays text (#31): a room whose walls, obstacle,
-beacon and starts have names full of markup (< & " ' > and a CDATA end) is drawn, run, compared
+beacon and starts have names full of markup (< & " ' > and a CDATA end) is drawn, run, replayed, compared
 and reported on, from an experiment file whose own name is not UTF-8; every SVG dqlcs writes
 must parse as XML with each name back as it was written, and every page must be UTF-8 with no
 name turned into markup.
@@ -52,6 +52,7 @@ def main():
         ["check", scenario],
         ["draw", scenario, "--plot", "room.svg"],
         ["run", scenario, "--trials", "4", "--path", "--quiet", "--out", "run"],
+        ["replay", "run", "--trial", "2"],
         ["compare", scenario, scenario + "@learner.alpha=0.5", "--seeds", "1-2", "--trials", "4", "--quiet", "--plot",
          "compare.svg"],
         ["timing", scenario, "--vary", "timing.modem_baud=1200,9600", "--seeds", "1", "--cycles", "20", "--plot",
@@ -73,10 +74,10 @@ def main():
         except UnicodeDecodeError as e:
             failures.append(f"{page} is not UTF-8: {e}")
             continue
-        for bad in ("<b>bold</b>", "<i>a</i>", "<drum>", "<script>"):
+        for bad in ("<b>bold</b>", "<i>a</i>", "<drum>", "<script>alert"):
             if bad in html:
                 failures.append(f"{page} holds {bad!r} as markup, not text")
-        if "&lt;b&gt;bold&lt;/b&gt;" not in html:
+        if page.endswith("index.html") and "&lt;b&gt;bold&lt;/b&gt;" not in html:
             failures.append(f"{page} does not show the experiment's description as text")
     seen = set()
     for svg in svgs:

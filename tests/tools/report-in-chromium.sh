@@ -8,25 +8,9 @@
 # Chromium's own background requests go to a dead local proxy and resolve nowhere: nothing leaves.
 # Usage: report-in-chromium.sh DQLCS SOURCE_DIR WORK_DIR
 set -euo pipefail
-dqlcs=$1 src=$2 work=$3
-chromium=$(command -v chromium || true)
-if [ -z "$chromium" ]; then
-  echo "FAIL: chromium is not installed (tools/setup.sh installs Debian's chromium)"
-  exit 1
-fi
-rm -rf "$work"
-mkdir -p "$work"
-cd "$src"
+. "$(dirname "$0")/chromium.sh" "$@" # dqlcs, src, work and run_chromium
 "$dqlcs" report --seeds 1-8 --jobs 2 --out "$work/report" > "$work/report.log"
 page="file://$work/report/index.html"
-run_chromium() {
-  local profile=$1
-  shift
-  timeout 180 "$chromium" --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions \
-    --disable-background-networking --disable-sync --disable-component-update --disable-default-apps \
-    --host-resolver-rules="MAP * ~NOTFOUND" --proxy-server=127.0.0.1:9 \
-    --user-data-dir="$work/$profile" "$@"
-}
 run_chromium p1 --enable-logging=stderr --v=0 --log-net-log="$work/net.json" --dump-dom "$page" > "$work/dom.html" 2> "$work/console.log"
 fail=0
 figures=$(grep -o '<figure id="fig-[^"]*">' "$work/dom.html" | wc -l)

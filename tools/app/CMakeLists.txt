@@ -15,11 +15,13 @@ add_library(dqlcs_app
   src/figures/charts.cpp
   src/figures/room.cpp
   src/figures/robot_path.cpp
+  src/figures/replay.cpp
   src/figures/learning_curve.cpp
   src/running/run.cpp
   src/running/group.cpp
   src/running/checkpoint.cpp
   src/running/rule_file.cpp
+  src/running/replay.cpp
   src/running/environment.cpp
   src/timing/cycle_timing.cpp
   src/timing/chrome_trace.cpp

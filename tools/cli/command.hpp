@@ -33,6 +33,7 @@ Command add_run(CLI::App& parent, const Invocation& invocation);
 Command add_check(CLI::App& parent, const Invocation& invocation);
 Command add_draw(CLI::App& parent, const Invocation& invocation);
 Command add_schema(CLI::App& parent, const Invocation& invocation);
+Command add_replay(CLI::App& parent, const Invocation& invocation);
 Command add_rules(CLI::App& parent, const Invocation& invocation);
 Command add_timing(CLI::App& parent, const Invocation& invocation);
 Command add_sweep(CLI::App& parent, const Invocation& invocation);

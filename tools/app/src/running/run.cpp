@@ -257,6 +257,22 @@ private:
 };
 } // namespace
 
+namespace {
+/// Hands each trace event to both sinks that want it (either may be null).
+class TraceTee final : public devices::TraceSink {
+public:
+  TraceTee(devices::TraceSink* a, devices::TraceSink* b) : a_(a), b_(b) {}
+  void record(const devices::TraceEvent& e) override {
+    if (a_ != nullptr) a_->record(e);
+    if (b_ != nullptr) b_->record(e);
+  }
+
+private:
+  devices::TraceSink* a_;
+  devices::TraceSink* b_;
+};
+} // namespace
+
 RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings) {
   if (!m.robots.empty()) throw std::logic_error("run_scenario: a group of robots runs with run_group (group.hpp)");
   const bool in_memory = settings.stream_dir.empty();
@@ -276,7 +292,8 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
   else if (settings.observer != nullptr)
     r.agent->set_observer(settings.observer);
   PathRecorder path(m);
-  devices::RobotWorld world(m.world, settings.path ? &path : nullptr);
+  TraceTee tee(settings.path ? &path : nullptr, settings.trace);
+  devices::RobotWorld world(m.world, settings.path || settings.trace != nullptr ? &tee : nullptr);
   // The world's streams, then the agent's: every one a run draws from.
   NamedStreams streams = world.random_streams();
   for (auto& s : r.agent->random_streams()) streams.push_back(std::move(s));
@@ -318,7 +335,8 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
         if (every > 0 && t.trial % every == 0 && t.trial < total)
           settings.on_checkpoint(snapshot(m, settings, streams, *r.agent, r, files));
       },
-      {}, settings.resume != nullptr ? settings.resume->done : 0);
+      [&] { return settings.stop_after > 0 && !r.trials.empty() && r.trials.back().trial >= settings.stop_after; },
+      settings.resume != nullptr ? settings.resume->done : 0);
   r.agent->set_observer(nullptr);
   if (settings.path) r.path_trials = settings.path_trials;
   if (in_memory) {

@@ -95,6 +95,8 @@ struct RunSettings {
   std::vector<std::uint32_t> path_trials = {1, 17};
   const SavedRules* start_from = nullptr; ///< replaces the named modules' rule bases before the first trial
   UpdateObserver* observer = nullptr;     ///< also sees every learner update (not with `trajectory`)
+  devices::TraceSink* trace = nullptr;    ///< also sees every event of the devices' trace (a replay's)
+  std::uint32_t stop_after = 0;           ///< > 0: the run ends after this trial, the plan as it is (a replay's)
   /// Called after every trial (progress output).
   std::function<void(const TrialRecord&)> on_trial;
   /// Where trials.csv, trajectory.csv and path.csv are written as the run goes, so that memory

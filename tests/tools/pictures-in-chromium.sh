@@ -1,37 +1,26 @@
 #!/usr/bin/env bash
-# Opens `dqlcs draw`'s SVG in headless Chromium (Debian's chromium, from tools/setup.sh), offline,
-# as a reader would, and checks what it shows:
+# Opens `dqlcs draw`'s SVG and `dqlcs replay`'s page in headless Chromium (Debian's chromium, from
+# tools/setup.sh), offline, as a reader would, and checks what they show. The room:
 #   - every text (names, tick labels, start labels, legend, caption) lies wholly on the canvas;
 #   - each robot's start pose is drawn, and the drawn robot's sensor cones: a sonar lobe, the
 #     goal detectors and a bumper for each of its three sensor groups;
 #   - the screenshot is not blank;
 #   - docs/figures/draw-mixed_learners.svg is the drawing this build makes (the docs are current:
 #     tools/docs/screenshots.sh regenerates it and its screenshot).
-# Usage: draw-in-chromium.sh DQLCS SOURCE_DIR WORK_DIR
+# The replay of trial 3 of a run:
+#   - opened at a cycle (#cycle=K), its panel shows that cycle's condition and action as path.csv
+#     has them, and the sonar echoes;
+#   - played (#play, in the browser's virtual time) it reaches the trial's end and says how it ended;
+#   - it fetches nothing: the console reports no blocked or failed load.
+# Usage: pictures-in-chromium.sh DQLCS SOURCE_DIR WORK_DIR
 set -euo pipefail
-dqlcs=$1 src=$2 work=$3
-chromium=$(command -v chromium || true)
-if [ -z "$chromium" ]; then
-  echo "FAIL: chromium is not installed (tools/setup.sh installs Debian's chromium)"
-  exit 1
-fi
-rm -rf "$work"
-mkdir -p "$work"
-cd "$src"
+. "$(dirname "$0")/chromium.sh" "$@" # dqlcs, src, work and run_chromium
 fail=0
 "$dqlcs" draw scenarios/examples/mixed_learners.toml --plot "$work/mixed.svg" 2> /dev/null
 "$dqlcs" draw scenarios/examples/gaff_three_robots.toml --robot c --plot "$work/three.svg"
 if ! cmp -s "$work/mixed.svg" docs/figures/draw-mixed_learners.svg; then
   echo "FAIL: docs/figures/draw-mixed_learners.svg is stale: run tools/docs/screenshots.sh"; fail=1
 fi
-run_chromium() {
-  local profile=$1
-  shift
-  timeout 180 "$chromium" --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions \
-    --disable-background-networking --disable-sync --disable-component-update --disable-default-apps \
-    --host-resolver-rules="MAP * ~NOTFOUND" --proxy-server=127.0.0.1:9 \
-    --user-data-dir="$work/$profile" "$@"
-}
 check() { # check NAME ROBOTS: NAME.svg inlined in a page whose script measures what is drawn
   local name=$1 robots=$2
   {
@@ -75,4 +64,23 @@ for png in mixed three; do
   size=$(stat -c %s "$work/$png.png")
   if [ "$size" -lt $((10 * blank_size)) ]; then echo "FAIL: $png.png looks blank ($size bytes, a blank page $blank_size)"; fail=1; fi
 done
+# The replay: a run with its path, trial 3 replayed, opened at cycle 4 and played to its end.
+"$dqlcs" run scenarios/thesis/approach_goal.toml --trials 5 --seed 2 --path --quiet --out "$work/run" > /dev/null
+"$dqlcs" replay "$work/run" --trial 3 --page "$work/replay.html" > /dev/null
+row=$(awk -F, '$1 == 3 && $2 == 4 { print $7 "," $8 }' "$work/run/path.csv")
+outcome=$(awk -F, '$1 == 3 && $9 != "" { print $9 " after " $2 " cycles" }' "$work/run/path.csv")
+run_chromium r1 --enable-logging=stderr --v=0 --dump-dom "file://$work/replay.html#cycle=4" > "$work/replay-4.dom" 2> "$work/replay.log"
+run_chromium r2 --virtual-time-budget=60000 --dump-dom "file://$work/replay.html#play" > "$work/replay-end.dom" 2> /dev/null
+cell() { grep -o "<td id=\"$2\">[^<]*" "$1" | sed 's/<td id="[a-z]*">//'; }
+echo "replay at cycle 4: $(cell "$work/replay-4.dom" cycle); $(cell "$work/replay-4.dom" condition); $(cell "$work/replay-4.dom" action); sonar $(cell "$work/replay-4.dom" sonar)"
+echo "replay played: $(cell "$work/replay-end.dom" cycle)"
+case "$(cell "$work/replay-4.dom" cycle)" in "4 of "*) ;; *) echo "FAIL: the replay opened at #cycle=4 does not show cycle 4"; fail=1 ;; esac
+[ "$(cell "$work/replay-4.dom" condition | cut -d: -f1),$(cell "$work/replay-4.dom" action | cut -d: -f1)" = "$row" ] ||
+  { echo "FAIL: cycle 4's condition and action are not path.csv's ($row)"; fail=1; }
+case "$(cell "$work/replay-4.dom" sonar)" in *middle*m*) ;; *) echo "FAIL: no sonar echo shown at cycle 4"; fail=1 ;; esac
+[ "$(cell "$work/replay-end.dom" cycle)" = "ended: $outcome" ] ||
+  { echo "FAIL: played, the replay does not end as path.csv does ($outcome)"; fail=1; }
+if grep -E "Content Security Policy|Failed to load|ERR_" "$work/replay.log" | grep -q CONSOLE; then
+  echo "FAIL: the replay tried to fetch something:"; grep CONSOLE "$work/replay.log"; fail=1
+fi
 exit $fail
