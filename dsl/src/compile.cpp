@@ -787,7 +787,7 @@ private:
   }
 
   // ---------------------------------------------------------------- sessions
-  CostModel costs(const CostsSpec& c, const ScenarioModel& m) {
+  CostModel costs(const CostsSpec& c, ScenarioModel& m) {
     CostModel out;
     out.estop_cost = c.estop;
     for (const auto& p : c.terms) {
@@ -817,7 +817,50 @@ private:
       }
       out.terms.push_back(t);
     }
+    estop_outweighs(c, out, m);
     return out;
+  }
+
+  /// Warns, once a [costs] table, when its E-stop costs less than one step into the dearest state
+  /// the terms can price: an action into it costs more than crashing, whatever the discount, so a
+  /// learner is taught to crash where those are its choices (docs/scenario-reference.md, "Cost
+  /// scales"). The bound with the discount, step / (1 - gamma), would flag the thesis's scenarios
+  /// (70 / 0.05 = 1400 > 1000 for approach_goal), which settle; it stays advice, in the reference.
+  /// The dearest state: for each sensor the terms read, the value whose terms cost most.
+  void estop_outweighs(const CostsSpec& c, const CostModel& model, ScenarioModel& m) {
+    if (std::find(warned_costs_.begin(), warned_costs_.end(), &c) != warned_costs_.end()) return;
+    warned_costs_.push_back(&c);
+    double dearest = 0.0;
+    std::string where;
+    std::vector<std::string> seen;
+    for (std::size_t i = 0; i < model.terms.size(); ++i) {
+      const std::string& name = c.terms[i].sensor.value;
+      if (std::find(seen.begin(), seen.end(), name) != seen.end()) continue;
+      seen.push_back(name);
+      double most = 0.0;
+      std::uint32_t at = 0;
+      const std::uint32_t top = (std::uint32_t{1} << width(model.terms[i].sensor)) - 1;
+      for (std::uint32_t v = 0; v <= top; ++v) {
+        double cost = 0.0;
+        for (std::size_t k = i; k < model.terms.size(); ++k)
+          if (c.terms[k].sensor.value == name)
+            cost += model.terms[k].kind == PenaltyTerm::Kind::per_unit ? model.terms[k].amount * v
+                : model.terms[k].value == v                            ? model.terms[k].amount
+                                                                       : 0.0;
+        if (cost > most) most = cost, at = v;
+      }
+      if (most <= 0.0) continue;
+      dearest += most;
+      where += fmt::format("{}{} = {} costs {:g}", where.empty() ? "" : ", ", name, at, most);
+    }
+    if (c.estop >= dearest || d_.included(c.loc)) return;
+    d_.warning(c.loc,
+               fmt::format("costs.estop = {:g} is below {:g}, the cost of one step into the dearest state ({}): "
+                           "an action into it costs more than one that trips the E-stop, so where those are the "
+                           "choices the learner is taught to crash; give estop more than {:g} (see \"Cost scales\" "
+                           "in the reference)",
+                           c.estop, dearest, where, dearest),
+               m.warnings);
   }
 
   GoalTest goal(const Located<std::vector<GoalClauseSpec>>& spec) {
@@ -1181,7 +1224,8 @@ private:
   Diags d_;
   std::vector<Diagnostic> own_warnings_; ///< the robots' own scenarios' (own_model)
   std::uint8_t range_bits_ = 3;
-  ActionCodec tables_; ///< both declared tables, whichever modules use them
+  std::vector<const CostsSpec*> warned_costs_; ///< the [costs] tables estop_outweighs has looked at
+  ActionCodec tables_;                         ///< both declared tables, whichever modules use them
 };
 
 } // namespace

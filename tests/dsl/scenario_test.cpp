@@ -524,3 +524,29 @@ TEST_CASE("dsl: a bucket-brigade key out of range is an error at its value", "[d
   const std::string kind = replace(kBase, "epsilon = 0.1", "learner = \"holland\"");
   scenario_should_fail(kind, where(kind, "\"holland\""), "learner.learner");
 }
+
+TEST_CASE("dsl: an E-stop cheaper than one step into the dearest state is a warning, with the numbers", "[dsl]") {
+  // 3-bit range: the dearest state reads 7, 10 × 7 = 70 a step; 50 more when the goal is unseen.
+  std::string t = replace(kBase, "terms = [ { sensor = \"middle.range\", per_unit = 10.0 } ]",
+                          "estop = 100\nterms = [ { sensor = \"middle.range\", per_unit = 10.0 },\n"
+                          "  { sensor = \"middle.goal2\", when = 0, cost = 50 } ]");
+  const auto r = load_scenario(t, "s.toml");
+  for (const auto& e : r.errors) FAIL(e.to_string());
+  REQUIRE(r.ok());
+  REQUIRE(r.value->warnings.size() == 1);
+  const auto& w = r.value->warnings[0];
+  CHECK(w.loc.line == where(t, "[costs]").line);
+  CHECK(w.message.find("costs.estop = 100 is below 120, the cost of one step into the dearest state (middle.range = "
+                       "7 costs 70, middle.goal2 = 0 costs 50)") == 0);
+  // At 120 the E-stop costs as much as that step: no warning; nor for kBase's default 1000.
+  CHECK(load_scenario(replace(t, "estop = 100", "estop = 120"), "s.toml").value->warnings.empty());
+  // Two terms on one sensor: its dearest value is the one whose terms sum highest (0: 40, not 7: 35).
+  const std::string same = replace(kBase, "terms = [ { sensor = \"middle.range\", per_unit = 10.0 } ]",
+                                   "estop = 30\nterms = [ { sensor = \"middle.range\", per_unit = 5.0 },\n"
+                                   "  { sensor = \"middle.range\", when = 0, cost = 40 } ]");
+  const auto s = load_scenario(same, "s.toml");
+  REQUIRE(s.ok());
+  REQUIRE(s.value->warnings.size() == 1);
+  CHECK(s.value->warnings[0].message.find("below 40, the cost of one step into the dearest state (middle.range = 0 "
+                                          "costs 40)") != std::string::npos);
+}
