@@ -2,12 +2,16 @@
 // each step pops the earliest and schedules one more at now + a random increment. Compared with a
 // bare std::priority_queue of (time, sequence) pairs, which has no handlers and no cancellation.
 // Run: build/release/tools/dqlcs_bench  (medians: --benchmark_repetitions=9 --benchmark_report_aggregates_only)
+#include "dqlcs/app/running/group.hpp"
 #include "dqlcs/app/running/run.hpp"
 
 #include "dqlcs/core/rng.hpp"
 #include "dqlcs/core/scheduler.hpp"
 
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
+
+#include <cmath>
 
 #include <queue>
 #include <vector>
@@ -73,6 +77,40 @@ void BM_ApproachGoalTrials(benchmark::State& state) {
   state.counters["events/cycle"] = static_cast<double>(events) / static_cast<double>(cycles == 0 ? 1 : cycles);
 }
 BENCHMARK(BM_ApproachGoalTrials)->Unit(benchmark::kMillisecond);
+
+/// One group trial of N robots (§4.2.1) of monolithic's Curly, on a grid 1.5 m apart around the
+/// beacon, at most 10 cycles each, no sharing: the arena's cost per robot-cycle as N grows (#30).
+/// Each robot senses every other, and each course change is solved against each other robot.
+void BM_GroupTrial(benchmark::State& state) {
+  const auto n = static_cast<int>(state.range(0));
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  std::string text = "include = \"" + std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/monolithic.toml\"\n" +
+      "[scenario]\nname = \"group_bench\"\n";
+  for (int i = 0; i < n; ++i)
+    text +=
+        fmt::format("[[robots]]\nname = \"r{}\"\nstarts = [ {{ name = \"left sees\", position_m = [{:.2f}, {:.2f}], "
+                    "heading_deg = {} }} ]\n",
+                    i, 2.0 + 1.5 * (i % side), 1.5 * (i / side) - 0.75 * side, (37 * i) % 360);
+  auto r = dsl::load_scenario(text, "group_bench.toml", {{"trials.count", "1"}, {"trials.max_cycles", "10"}});
+  if (!r.ok()) {
+    state.SkipWithError(r.errors.empty() ? "cannot load the group" : r.errors.front().to_string().c_str());
+    return;
+  }
+  std::uint64_t robot_cycles = 0;
+  for (auto _ : state) {
+    if (r.value->robots.empty()) { // a group of one is the robot alone
+      const auto run = app::run_scenario(*r.value);
+      for (const auto& t : run.trials) robot_cycles += t.result.cycles;
+    } else {
+      app::run_group(*r.value,
+                     [&](const app::MemberRun&, const app::MemberTrial& t) { robot_cycles += t.record.result.cycles; });
+    }
+  }
+  state.counters["robots"] = n;
+  state.counters["time/robot-cycle"] =
+      benchmark::Counter(static_cast<double>(robot_cycles), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_GroupTrial)->Arg(1)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Unit(benchmark::kMillisecond);
 
 } // namespace
 
