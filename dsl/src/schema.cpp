@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,12 +19,10 @@ namespace {
 /// as needed.
 toml::table& table_at(toml::table& doc, const std::string& place) {
   toml::table* t = &doc;
-  std::size_t at = 1;
-  while (at < place.size() + 1 && !place.empty()) {
-    const std::size_t end = place.find('/', at);
-    std::string part = place.substr(at, end == std::string::npos ? std::string::npos : end - at);
-    at = end == std::string::npos ? place.size() + 1 : end + 1;
-    if (part.size() > 2 && part.ends_with("[]")) {
+  std::istringstream parts(place);
+  for (std::string part; std::getline(parts, part, '/');) {
+    if (part.empty()) continue; // the leading '/'
+    if (part.ends_with("[]")) {
       part.resize(part.size() - 2);
       if (!t->contains(part) || !t->get(part)->is_array()) t->insert_or_assign(part, toml::array{toml::table{}});
       toml::array& a = *t->get(part)->as_array();

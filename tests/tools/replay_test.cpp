@@ -101,6 +101,11 @@ TEST_CASE("replay: refused, with the reason, when the scenario changed, the tria
   CHECK(error == "--trial 5: the run has trials 1 to 4");
   CHECK_FALSE(app::replay_run((w.dir / "nothing").string(), 1, error));
   CHECK(error.find("summary.json") != std::string::npos);
+  std::filesystem::rename(w.dir / "run" / "trials.csv", w.dir / "trials.csv");
+  CHECK_FALSE(app::replay_run((w.dir / "run").string(), 1, error));
+  CHECK(error.find("no row for trial 1 to check the replay against") != std::string::npos);
+  std::filesystem::rename(w.dir / "trials.csv", w.dir / "run" / "trials.csv");
+  REQUIRE(app::replay_run((w.dir / "run").string(), 1, error));
   std::ofstream(w.scenario, std::ios::app) << "\n# changed\n";
   CHECK_FALSE(app::replay_run((w.dir / "run").string(), 1, error));
   CHECK(error.find("has changed since the run") != std::string::npos);

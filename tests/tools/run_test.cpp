@@ -1,4 +1,5 @@
 #include "../scratch_dir.hpp"
+#include "dqlcs/app/figures/charts.hpp"
 #include "dqlcs/app/running/group.hpp"
 #include "test_support.hpp"
 
@@ -261,6 +262,23 @@ TEST_CASE("learning curve: a long run is drawn in bins, with the share of each b
   REQUIRE(read.size() == shares.size());
   for (std::size_t k = 0; k < shares.size(); ++k) CHECK(read[k] == Approx(shares[k]));
   CHECK(svg.size() < 60'000); // 200 points a series, not 3000
+}
+
+TEST_CASE("charts: a title starts at the left edge, and a long one takes a smaller font to fit the canvas", "[tools]") {
+  const std::vector<app::Series> one = {{"s", {{0, 1}, {1, 2}}}};
+  const auto font = [](const std::string& svg) {
+    const std::string at = "<text x=\"12\" y=\"22\" font-size=\"";
+    const auto from = svg.find(at);
+    REQUIRE(from != std::string::npos);
+    return std::stod(svg.substr(from + at.size()));
+  };
+  const auto width = [](const std::string& svg) { return std::stod(svg.substr(svg.find("width=\"") + 7)); };
+  const std::string short_title = app::line_chart("a short title", "x", "y", one);
+  CHECK(font(short_title) == 15.0);
+  // 150 characters at 0.56 em each: 15 px would need 1260 px, more than the canvas.
+  const std::string long_title = app::line_chart(std::string(150, 'w'), "x", "y", one);
+  CHECK(font(long_title) < 15.0);
+  CHECK(font(long_title) * 0.56 * 150 <= width(long_title) - 24 + 1e-6);
 }
 
 TEST_CASE("learning curve: the cycle cap is drawn at max_cycles, and the y axis reaches past it", "[tools]") {

@@ -25,12 +25,13 @@ std::string tick_label(double v, double step) {
   return fmt::format("{:.{}f}", v, decimals);
 }
 
-/// The title's font size: 15 px, or smaller so that a long title (about 0.56 em a character in a
-/// sans-serif face) fits in `width_px` rather than running off the canvas.
+/// The title's font size: 15 px, or smaller (down to 7 px) so that a long title (about 0.56 em a
+/// character in a sans-serif face) fits in `width_px` rather than running off the canvas.
 double title_font_px(const std::string& title, double width_px) {
   std::size_t chars = 0; // UTF-8: count the characters, not the bytes
   for (const unsigned char c : title) chars += (c & 0xC0) != 0x80 ? 1 : 0;
-  return std::clamp(width_px / (0.56 * static_cast<double>(std::max<std::size_t>(chars, 1))), 9.0, 15.0);
+  const double fit = width_px / (0.56 * static_cast<double>(std::max<std::size_t>(chars, 1)));
+  return std::clamp(std::floor(fit * 10.0) / 10.0, 7.0, 15.0); // to the tenth the SVG prints, rounded down
 }
 
 } // namespace

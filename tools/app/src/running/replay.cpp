@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
-#include <sstream>
+#include <fstream>
 
 namespace dqlcs::app {
 
@@ -82,22 +82,20 @@ std::optional<std::string> replay_run(const std::string& run_dir, std::uint32_t 
   const RunResult r = run_scenario(m, settings);
   const TrialRecord& t = r.trials.back();
   // What the run wrote of the trial: its cycles and outcome, to compare.
-  std::string trials_error;
-  const auto csv = dsl::read_text_file((std::filesystem::path(run_dir) / "trials.csv").string(),
-                                       std::uintmax_t{1} << 34, trials_error);
-  if (csv) {
-    std::istringstream rows(*csv);
-    std::string row;
-    for (std::uint32_t k = 0; k <= trial && std::getline(rows, row); ++k) {
-    }
-    const auto f = csv_split(row);
-    if (f.size() < 5 || f[0] != std::to_string(trial) || f[3] != std::to_string(t.result.cycles) ||
-        f[4] != to_string(t.result.outcome)) {
-      error = fmt::format("trial {} run again took {} cycles to {}, but the run's trials.csv says '{}': the scenario, "
-                          "an include or this build differs from the run's",
-                          trial, t.result.cycles, to_string(t.result.outcome), row);
-      return std::nullopt;
-    }
+  // What the run wrote of the trial (its row of trials.csv, the header first): its cycles and outcome.
+  const std::string trials_path = (std::filesystem::path(run_dir) / "trials.csv").string();
+  std::ifstream rows(trials_path);
+  std::string row;
+  for (std::uint32_t k = 0; k <= trial && std::getline(rows, row); ++k) {
+  }
+  const auto f = csv_split(row);
+  if (f.size() < 5 || f[0] != std::to_string(trial) || f[3] != std::to_string(t.result.cycles) ||
+      f[4] != to_string(t.result.outcome)) {
+    error = rows ? fmt::format("trial {} run again took {} cycles to {}, but the run's trials.csv says '{}': the "
+                               "scenario, an include or this build differs from the run's",
+                               trial, t.result.cycles, to_string(t.result.outcome), row)
+                 : fmt::format("{}: no row for trial {} to check the replay against", trials_path, trial);
+    return std::nullopt;
   }
   const PathPoint* end = nullptr;
   for (const auto& p : r.path_points)
