@@ -24,6 +24,7 @@ add_executable(dqlcs_tests
   devices/sensors_test.cpp
   devices/b12_base_test.cpp
   devices/robot_world_test.cpp
+  devices/arena_test.cpp
   devices/group_world_test.cpp
   devices/bus_test.cpp
   devices/radio_modem_test.cpp

@@ -13,7 +13,15 @@ std::string velocity_command(const MotorCommand& m) {
   return std::string(m.axis == Axis::translation ? "TV " : "RV ") + hex4(m.velocity);
 }
 
-B12Base::B12Base(B12Def def, Pose start, SimTime now) : def_(def), pose_(start), time_(now) {}
+B12Base::B12Base(B12Def def, Pose start, SimTime now)
+    : def_(def), pose_(start), time_(now), stretch_pose_(start), stretch_time_(now) {}
+
+void B12Base::begin_stretch() {
+  stretch_pose_ = pose_;
+  stretch_time_ = time_;
+  stretch_v_ = translation_velocity();
+  stretch_w_ = rotation_velocity();
+}
 
 double B12Base::translation_velocity() const {
   return (translate_positive_ ? 1.0 : -1.0) * def_.translation_mps_per_count * translation_count_;
@@ -36,11 +44,18 @@ void B12Base::power_off(SimTime at) {
   translation_count_ = 0;
   rotation_count_ = 0;
   powered_ = false;
+  begin_stretch();
 }
 
 B12Base::Result B12Base::execute(std::string_view c, SimTime at) {
   advance_to(at);
   if (!powered_) return Result::ok;
+  const Result r = interpret(c);
+  if (translation_velocity() != stretch_v_ || rotation_velocity() != stretch_w_) begin_stretch();
+  return r;
+}
+
+B12Base::Result B12Base::interpret(std::string_view c) {
   if (c == "T+" || c == "T-") {
     translate_positive_ = c[1] == '+';
     return Result::ok;

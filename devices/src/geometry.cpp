@@ -49,6 +49,34 @@ bool Cone::contains_direction(const Vec2& v) const {
   return unit(axis_rad).dot(v) >= n * std::cos(half_angle_rad);
 }
 
+bool Sector::may_meet(const Vec2& center, double radius) const {
+  const Vec2 w = center - cone.apex;
+  const double d = w.norm();
+  if (d <= radius) return true;
+  if (d - radius > range_m) return false;
+  // Inside the cone, the ray to the centre reaches the disc within the depth; outside it, the
+  // sector's point nearest the centre lies on an edge.
+  if (cone.contains_direction(w)) return true;
+  for (const double side : {-1.0, 1.0}) {
+    const Vec2 end = cone.apex + range_m * unit(cone.axis_rad + side * cone.half_angle_rad);
+    if (distance_to_segment(center, cone.apex, end) <= radius) return true;
+  }
+  return false;
+}
+
+std::pair<Vec2, Vec2> Sector::bounds() const {
+  Vec2 lo = cone.apex, hi = cone.apex;
+  const auto take = [&](const Vec2& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  };
+  for (const double side : {-1.0, 1.0}) take(cone.apex + range_m * unit(cone.axis_rad + side * cone.half_angle_rad));
+  // The arc's extremes along the axes, where the cone holds them.
+  for (const Vec2& u : {Vec2(1, 0), Vec2(0, 1), Vec2(-1, 0), Vec2(0, -1)})
+    if (cone.contains_direction(u)) take(cone.apex + range_m * u);
+  return {lo, hi};
+}
+
 std::optional<double> cone_distance(const Cone& cone, const Vec2& center, double radius) {
   const Vec2 w = center - cone.apex;
   const double d = w.norm();

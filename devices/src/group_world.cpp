@@ -138,7 +138,7 @@ void GroupWorld::begin_trial(const std::vector<MemberTurn>& turns) {
   auto t = std::make_unique<Trial>(model_, bus_counters_, bus_rng_, bus_trace_, turns);
   // One arena for all, or one a member (shared_arena = false).
   for (std::size_t k = 0; k < (model_.shared_arena ? 1 : n); ++k)
-    t->arenas.push_back(std::make_unique<Arena>(model_.world.map, bodies));
+    t->arenas.push_back(std::make_unique<Arena>(model_.world.map, bodies, model_.arena));
   Trial& g = *t;
   // The trial ends when the last member has ended its trial and the bus is idle.
   g.bus.on_idle([&g] {

@@ -50,7 +50,7 @@ public:
     serial_switch.connect(command_computer);
     base_link.connect(command_computer, estop);
     if (arena != nullptr) {
-      arena->place(self, &base, &estop);
+      arena->place(self, &base, &estop, m.robot.estop.clearance_m);
       estop.join(*arena, self);
     }
   }

@@ -47,6 +47,14 @@ bool bumper_detects(const WorldMap& map, const Pose& sensor, const BumperDef& b)
   return d && *d <= b.range_m;
 }
 
+std::array<Sector, 4> sensed_sectors(const Pose& mount, const SensorGroupDef& g) {
+  const auto cone = [&](double fov_rad, double range_m) {
+    return Sector{Cone{mount.position, mount.heading_rad, fov_rad / 2.0}, range_m};
+  };
+  return {cone(g.sonar.fov_rad, g.sonar.max_range_m), cone(g.goal1.fov_rad, g.goal1.range_m),
+          cone(g.goal2.fov_rad, g.goal2.range_m), cone(g.bumper.fov_rad, g.bumper.range_m)};
+}
+
 GroupSample sample_group(const WorldMap& map, const Pose& robot, const SensorGroupDef& g, bool missed) {
   const Pose at = mount_pose(robot, g);
   GroupSample s;

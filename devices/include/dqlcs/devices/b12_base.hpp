@@ -50,12 +50,29 @@ public:
   [[nodiscard]] Motion motion_at(SimTime t) const {
     return Motion{motion().at((t - time_).seconds()), translation_velocity(), rotation_velocity()};
   }
+  /// When the stretch of constant velocities the base is on began: the last command that changed
+  /// them, or when it was placed.
+  [[nodiscard]] SimTime stretch_start() const { return stretch_time_; }
+  /// The stretch from time t (>= stretch_start()) on, reckoned from where the stretch began, not
+  /// from the last advance: the same numbers however often the base was advanced since
+  /// (the E-stop's contacts, estop_monitor.hpp).
+  [[nodiscard]] Motion stretch_at(SimTime t) const {
+    const Motion stretch{stretch_pose_, stretch_v_, stretch_w_};
+    return Motion{stretch.at((t - stretch_time_).seconds()), stretch.v_mps, stretch.w_radps};
+  }
   [[nodiscard]] bool moving() const { return translation_count_ != 0 || rotation_count_ != 0; }
 
 private:
+  Result interpret(std::string_view command);
+  /// The velocities changed: a new stretch begins where the base is.
+  void begin_stretch();
+
   B12Def def_;
   Pose pose_;
   SimTime time_;
+  Pose stretch_pose_;                        ///< where the current stretch began
+  SimTime stretch_time_;                     ///< and when
+  double stretch_v_ = 0.0, stretch_w_ = 0.0; ///< its velocities (m/s, rad/s)
   bool translate_positive_ = true;
   bool rotate_clockwise_ = true;
   std::uint16_t translation_count_ = 0;

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dqlcs::devices {
@@ -56,6 +57,18 @@ struct Cone {
   double axis_rad = 0.0;
   double half_angle_rad = 0.0;
   [[nodiscard]] bool contains_direction(const Vec2& v) const;
+};
+
+/// A cone cut at a depth: what a sensor can see (a disc about the apex when the half-angle is π).
+/// An arena's neighbour structure (arena.hpp) asks it which robots a reading could involve.
+struct Sector {
+  Cone cone;
+  double range_m = 0.0; ///< depth from the apex
+  /// False only when the disc cannot meet the sector; true may be a near miss (the caller's
+  /// radius carries any slack it wants).
+  [[nodiscard]] bool may_meet(const Vec2& center, double radius) const;
+  /// The axis-aligned box around the sector: its lower-left and upper-right corners.
+  [[nodiscard]] std::pair<Vec2, Vec2> bounds() const;
 };
 
 /// Distance from the cone's apex to the nearest point of the disc that lies inside the cone.

@@ -41,6 +41,7 @@ struct GroupModel {
   /// false: each member in an arena of its own (the map alone; it never sees, bumps or trips on
   /// another robot), the bus still shared: sharing without the robots' meeting (ours, a control)
   bool shared_arena = true;
+  ArenaDef arena; ///< the neighbour structure: how fast, never what happens
 };
 
 /// One member's part in a group trial: its trial, who drives it, how it shares and when it

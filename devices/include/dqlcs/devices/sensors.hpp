@@ -5,6 +5,7 @@
 #include "dqlcs/core/sim_time.hpp"
 #include "dqlcs/devices/geometry.hpp"
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -58,6 +59,10 @@ double echo_time_s(std::optional<double> distance_m, const SonarDef& s);
 bool ir_detects(const WorldMap& map, const Pose& sensor, const IrDetectorDef& d);
 /// True when any object lies inside the bumper's cone within its range.
 bool bumper_detects(const WorldMap& map, const Pose& sensor, const BumperDef& b);
+
+/// What a group mounted at `mount` can see: its sonar's, both goal detectors' and its bumper's
+/// cones to their depths. Nothing outside them changes the group's reading.
+std::array<Sector, 4> sensed_sectors(const Pose& mount, const SensorGroupDef& g);
 
 /// The longest a ping of every group takes, summed: each waiting out its maximum range (no echo).
 SimTime longest_echoes(const std::vector<SensorGroupDef>& groups);
