@@ -48,3 +48,32 @@ TEST_CASE("geometry: clearance and line of sight", "[devices]") {
   CHECK(wrap_angle(deg(190)) == Approx(deg(-170)));
   CHECK(wrap_angle(deg(-180)) == Approx(deg(180)));
 }
+
+TEST_CASE("geometry: a sector never turns away a disc its cone reaches within its depth, and its box holds it",
+          "[devices]") {
+  std::size_t met = 0, missed = 0;
+  for (int k = 0; k < 40; ++k) {
+    const Sector s{Cone{Vec2(0.3 * (k % 7) - 1.0, 0.2 * (k % 5)), deg(37.0 * k), deg(3.0 + 4.0 * (k % 20))},
+                   0.5 + 0.25 * (k % 9)};
+    const auto [lo, hi] = s.bounds();
+    for (int i = -30; i <= 30; ++i)
+      for (int j = -30; j <= 30; ++j) {
+        const Vec2 c = s.cone.apex + Vec2(0.1 * i, 0.1 * j);
+        const double r = 0.05 + 0.01 * (((i * 7 + j * 3 + k) % 20 + 20) % 20);
+        const auto d = cone_distance(s.cone, c, r);
+        const bool reaches = d && *d <= s.range_m;
+        if (reaches) REQUIRE(s.may_meet(c, r + 1e-9)); // a rounding of slack, as the arena adds
+        met += reaches;
+        missed += !s.may_meet(c, r);
+        // A point of the sector lies in its box.
+        if (cone_distance(s.cone, c, 0.0) && (c - s.cone.apex).norm() <= s.range_m) {
+          REQUIRE(c.x() >= lo.x() - 1e-12);
+          REQUIRE(c.y() >= lo.y() - 1e-12);
+          REQUIRE(c.x() <= hi.x() + 1e-12);
+          REQUIRE(c.y() <= hi.y() + 1e-12);
+        }
+      }
+  }
+  CHECK(met > 1000);
+  CHECK(missed > 10 * met); // and it does turn most discs away
+}

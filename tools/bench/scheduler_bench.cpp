@@ -110,7 +110,7 @@ void BM_GroupTrial(benchmark::State& state) {
   state.counters["time/robot-cycle"] =
       benchmark::Counter(static_cast<double>(robot_cycles), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_GroupTrial)->Arg(1)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GroupTrial)->Arg(1)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 } // namespace
 

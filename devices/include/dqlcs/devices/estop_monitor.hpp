@@ -4,8 +4,10 @@
 // footprint comes within the clearance of an object: whenever the base's velocities change, the
 // time of first contact is solved on the new path (motion.hpp) and one event is scheduled for
 // it; an event made stale by a later change is recognised by its generation and ignored. In an
-// arena of several robots (arena.hpp) it also watches the others: their contact is solved
-// whenever this robot or another changes course, up to a horizon at which it looks again.
+// arena of several robots (arena.hpp) it also watches the robots near it: their contact is
+// solved when this robot or one of them changes course, and again when the arena's epoch ends.
+// Every contact is solved from where the stretches of constant velocity began, so it comes out
+// the same whenever, and however often, it is solved.
 #include "dqlcs/core/scheduler.hpp"
 #include "dqlcs/devices/arena.hpp"
 #include "dqlcs/devices/b12_base.hpp"
