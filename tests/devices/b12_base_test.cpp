@@ -69,3 +69,20 @@ TEST_CASE("B12: motor commands render as Table 5.1 text", "[devices]") {
   CHECK(velocity_command({Axis::translation, true, 0xDC}) == "TV 00DC");
   CHECK(velocity_command({Axis::rotation, true, 0x28}) == "RV 0028");
 }
+
+TEST_CASE("B12: a stretch begins when the velocities change, not when the base is advanced or told the same",
+          "[devices]") {
+  B12Base b(B12Def{}, Pose{Vec2(1, 2), 0.0}, SimTime{});
+  b.execute("TV 00DC", SimTime::from_ms(100)); // 0.22 m/s from 0.1 s
+  for (int k = 2; k <= 9; ++k) b.advance_to(SimTime::from_ms(100 * k));
+  b.execute("T+", SimTime::from_ms(950)); // already forward: the same stretch
+  CHECK(b.stretch_start() == SimTime::from_ms(100));
+  const Motion m = b.stretch_at(SimTime::from_ms(1100));
+  CHECK(m.start.position.x() == Approx(1.22));
+  CHECK(m.v_mps == Approx(0.22));
+  // Reckoned from where the stretch began, bit for bit, however often the base was advanced.
+  CHECK(m.start.position == Motion{Pose{Vec2(1, 2), 0.0}, 0.22, 0.0}.at(1.0).position);
+  b.execute("T-", SimTime::from_ms(1200));
+  CHECK(b.stretch_start() == SimTime::from_ms(1200));
+  CHECK(b.stretch_at(SimTime::from_ms(1200)).start.position == b.pose().position);
+}

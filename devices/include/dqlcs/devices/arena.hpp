@@ -2,8 +2,9 @@
 // Several robots in one arena (§4.2.1, Gaff's DLCS): to the others, each robot is a disc that
 // reflects sonar, trips bumpers, blocks an IR detector's line of sight and trips the E-stop as a
 // wall does, and an IR beacon when it carries one. A robot's sensors and E-stop see the arena's
-// map with every other robot in it where that robot is at that instant. Geometry stays here:
-// the learners never see it.
+// map with every other robot that could matter where that robot is at that instant; a neighbour
+// structure (ArenaDef) finds those without looking at the rest. Geometry stays here: the
+// learners never see it.
 #include "dqlcs/core/sim_time.hpp"
 #include "dqlcs/devices/b12_base.hpp"
 #include "dqlcs/devices/geometry.hpp"
@@ -54,7 +55,7 @@ protected:
 /// Every robot has a zone, a disc that holds its footprint from when the zone was drawn to the
 /// end of the epoch; zones are drawn again when the robot changes course and when an epoch
 /// begins, and sit in a grid of square cells. Results do not depend on these two numbers
-/// (group_world_test checks): a reading or a contact is computed exactly over every robot whose
+/// (arena_test checks): a reading or a contact is computed exactly over every robot whose
 /// zone could matter; they only decide how few others are looked at.
 struct ArenaDef {
   double cell_m = 2.0;                    ///< side of a grid cell
