@@ -26,30 +26,6 @@ struct Line final : EstopInterrupt {
   std::vector<SimTime> raised;
 };
 
-/// Cycle k drives forward, turns on the spot, or drives on an arc (both axes), by k mod 3, for `n` cycles.
-struct Wanderer final : Agent {
-  explicit Wanderer(std::uint32_t n) : cycles_wanted(n) {}
-  void begin_trial(const TrialContext&) override { taken = 0; }
-  Decision on_percept(const Percept&) override {
-    Decision d;
-    if (taken == cycles_wanted) {
-      d.kind = Decision::Kind::goal;
-      return d;
-    }
-    const MotorCommand forward{Axis::translation, true, 0x00DC}, turn{Axis::rotation, taken % 2 == 0, 0x0190};
-    d.action.commands[0] = taken % 3 == 1 ? turn : forward;
-    d.action.commands[1] = turn;
-    d.action.count = taken % 3 == 2 ? 2 : 1;
-    ++taken;
-    return d;
-  }
-  void on_estop() override {}
-  [[nodiscard]] std::uint32_t cycles() const override { return taken; }
-  [[nodiscard]] double trial_cost() const override { return 0.0; }
-  std::uint32_t cycles_wanted;
-  std::uint32_t taken = 0;
-};
-
 bool same(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
 
 } // namespace
@@ -101,7 +77,7 @@ TEST_CASE("arena: a robot more than ten seconds ahead trips the E-stop before a 
 }
 
 TEST_CASE("arena: the neighbour structure's cell and epoch change nothing a group does", "[devices]") {
-  // Nine robots close together wander, turn, drive arcs, meet and trip: every traced event of
+  // Nine robots close together drive, turn, drive arcs, meet and trip: every traced event of
   // every robot is the same whatever the grid's cells and the zones' epoch.
   WorldModel m = curly_facing_beacon(4.0);
   m.map.walls.push_back({"east", Vec2(3, -3), Vec2(3, 3)});
@@ -121,7 +97,8 @@ TEST_CASE("arena: the neighbour structure's cell and epoch change nothing a grou
     GroupWorld world(g, sinks);
     std::vector<std::string> outcomes;
     for (std::uint32_t t = 1; t <= 4; ++t) {
-      std::vector<Wanderer> agents(9, Wanderer(12));
+      std::vector<test::WanderingAgent> agents;
+      for (std::uint64_t i = 0; i < 9; ++i) agents.emplace_back(100 * t + i, 12, true);
       std::vector<MemberTurn> turns;
       for (auto& a : agents) turns.push_back({{t, 0}, &a});
       for (const auto& r : world.run_trial(turns))

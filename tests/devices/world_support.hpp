@@ -87,9 +87,11 @@ inline const MotorCommand kForward{Axis::translation, true, 0x00DC}; // 0.22 m/s
 namespace dqlcs::test {
 
 /// Picks a random translation or rotation each cycle (its own RNG stream) and reports the goal
-/// after `cycles` cycles: traffic for the link, with no learning in the way.
+/// after `cycles` cycles: traffic for the link, with no learning in the way. With `arcs`, every
+/// third cycle also moves the other axis, so the base drives an arc (the same draws either way).
 struct WanderingAgent final : Agent {
-  WanderingAgent(std::uint64_t seed, std::uint32_t n) : rng(seed, "wander"), cycles_wanted(n) {}
+  WanderingAgent(std::uint64_t seed, std::uint32_t n, bool arcs = false)
+      : rng(seed, "wander"), cycles_wanted(n), arcs_too(arcs) {}
   void begin_trial(const TrialContext&) override { taken = 0; }
   Decision on_percept(const Percept&) override {
     Decision d;
@@ -101,6 +103,11 @@ struct WanderingAgent final : Agent {
     d.action.commands[0] = MotorCommand{translate ? Axis::translation : Axis::rotation, rng.bernoulli(0.5),
                                         static_cast<std::uint16_t>(rng.below(translate ? 150 : 300))};
     d.action.count = 1;
+    if (arcs_too && taken % 3 == 2) {
+      d.action.commands[1] = MotorCommand{translate ? Axis::rotation : Axis::translation, taken % 2 == 0,
+                                          static_cast<std::uint16_t>(translate ? 0x0190 : 0x00DC)};
+      d.action.count = 2;
+    }
     ++taken;
     return d;
   }
@@ -110,6 +117,7 @@ struct WanderingAgent final : Agent {
 
   RngStream rng;
   std::uint32_t cycles_wanted;
+  bool arcs_too;
   std::uint32_t taken = 0;
 };
 
