@@ -5,48 +5,10 @@
 #include <cmath>
 
 namespace dqlcs {
-namespace {
-constexpr std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-
-/// The full 128-bit product a·b as (high, low) 64-bit halves, in portable arithmetic.
-constexpr void mul128(std::uint64_t a, std::uint64_t b, std::uint64_t& hi, std::uint64_t& lo) {
-  const std::uint64_t a_lo = a & 0xFFFFFFFFULL, a_hi = a >> 32;
-  const std::uint64_t b_lo = b & 0xFFFFFFFFULL, b_hi = b >> 32;
-  const std::uint64_t p0 = a_lo * b_lo, p1 = a_lo * b_hi, p2 = a_hi * b_lo, p3 = a_hi * b_hi;
-  const std::uint64_t mid = (p0 >> 32) + (p1 & 0xFFFFFFFFULL) + (p2 & 0xFFFFFFFFULL);
-  lo = (mid << 32) | (p0 & 0xFFFFFFFFULL);
-  hi = p3 + (p1 >> 32) + (p2 >> 32) + (mid >> 32);
-}
-} // namespace
 
 RngStream::RngStream(std::uint64_t seed) {
   SplitMix64 mix(seed);
   for (auto& w : s_) w = mix.next();
-}
-
-std::uint64_t RngStream::next_u64() {
-  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = rotl(s_[3], 45);
-  return result;
-}
-
-std::uint64_t RngStream::below(std::uint64_t n) {
-  assert(n >= 1);
-  // Lemire (2019): multiply-shift with a rejection threshold; exact uniformity.
-  std::uint64_t high = 0;
-  std::uint64_t low = 0;
-  mul128(next_u64(), n, high, low);
-  if (low < n) {
-    const std::uint64_t threshold = (0 - n) % n;
-    while (low < threshold) mul128(next_u64(), n, high, low);
-  }
-  return high;
 }
 
 std::int64_t RngStream::uniform_int(std::int64_t lo, std::int64_t hi) {

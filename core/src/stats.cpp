@@ -103,20 +103,20 @@ double CountHistogram::mean() const { return n_ == 0 ? 0.0 : sum_ / static_cast<
 Interval bootstrap_median_ci(const CountHistogram& sample, std::uint32_t resamples, RngStream& rng) {
   const std::uint64_t n = sample.n();
   if (n == 0 || resamples == 0) return {};
+  // bin_of[d]: the bin a draw d in [0, n) falls in (the k-th value's count covers the next c draws),
+  // so a draw costs one look-up instead of a search (#32).
   std::vector<std::int64_t> value;
-  std::vector<std::uint64_t> cumulative; // draws below cumulative[k] fall in bin k
+  std::vector<std::uint32_t> bin_of;
+  bin_of.reserve(static_cast<std::size_t>(n));
   for (const auto& [v, c] : sample.counts()) {
+    bin_of.insert(bin_of.end(), static_cast<std::size_t>(c), static_cast<std::uint32_t>(value.size()));
     value.push_back(v);
-    cumulative.push_back((cumulative.empty() ? 0 : cumulative.back()) + c);
   }
   std::vector<double> medians(resamples);
   std::vector<std::uint64_t> hits(value.size());
   for (std::uint32_t r = 0; r < resamples; ++r) {
     std::fill(hits.begin(), hits.end(), 0);
-    for (std::uint64_t i = 0; i < n; ++i) {
-      const std::uint64_t d = rng.below(n);
-      ++hits[static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), d) - cumulative.begin())];
-    }
+    for (std::uint64_t i = 0; i < n; ++i) ++hits[bin_of[static_cast<std::size_t>(rng.below(n))]];
     const auto at = [&](std::uint64_t k) {
       std::uint64_t seen = 0;
       for (std::size_t b = 0; b < hits.size(); ++b) {

@@ -59,6 +59,28 @@ TEST_CASE("stats: the bootstrap interval of a median brackets it and repeats for
   CHECK(c.hi == 7.0);
 }
 
+TEST_CASE("stats: the bootstrap of a count histogram draws what the bootstrap of its sorted sample draws", "[core]") {
+  // The histogram maps a draw d to its bin by a table; the sample form indexes the sorted values by
+  // d. Both must give the same interval from the same stream, bit for bit.
+  CountHistogram h;
+  std::vector<double> sorted;
+  RngStream values(5, "values");
+  for (int i = 0; i < 997; ++i) {
+    const auto x = static_cast<std::int64_t>(values.below(40)) + static_cast<std::int64_t>(values.below(3)) * 100;
+    h.add(x);
+    sorted.push_back(static_cast<double>(x));
+  }
+  std::sort(sorted.begin(), sorted.end());
+  for (const std::uint32_t resamples : {1u, 7u, 400u}) {
+    RngStream a(9, "bootstrap"), b(9, "bootstrap");
+    const Interval x = bootstrap_median_ci(h, resamples, a);
+    const Interval y = bootstrap_median_ci(sorted, resamples, b);
+    CHECK(x.lo == y.lo);
+    CHECK(x.hi == y.hi);
+    CHECK(a.next_u64() == b.next_u64()); // the same number of draws
+  }
+}
+
 TEST_CASE("stats: Mann-Whitney exact p for small samples without ties, worked by hand", "[core]") {
   // m = 3, n = 2: the 10 orderings give U = 0..6 with counts 1 1 2 2 2 1 1.
   auto r = mann_whitney({1, 2, 3}, {4, 5});

@@ -3,6 +3,7 @@
 // and our own distributions, so a seed gives the same draws with any compiler and standard library.
 // Every device and learner draws from its own stream, derived from (scenario seed, stream name).
 #include <array>
+#include <cassert>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -69,9 +70,30 @@ public:
     has_spare_ = st.has_spare;
   }
 
-  std::uint64_t next_u64();
+  std::uint64_t next_u64() {
+    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
   /// Uniform integer in [0, n), n >= 1, without modulo bias (Lemire's method with rejection).
-  std::uint64_t below(std::uint64_t n);
+  std::uint64_t below(std::uint64_t n) {
+    assert(n >= 1);
+    // Lemire (2019): multiply-shift with a rejection threshold; exact uniformity.
+    std::uint64_t high = 0;
+    std::uint64_t low = 0;
+    mul128(next_u64(), n, high, low);
+    if (low < n) {
+      const std::uint64_t threshold = (0 - n) % n;
+      while (low < threshold) mul128(next_u64(), n, high, low);
+    }
+    return high;
+  }
   /// Uniform integer in [lo, hi] (inclusive), lo <= hi.
   std::int64_t uniform_int(std::int64_t lo, std::int64_t hi);
   /// Uniform real in [0, 1) with 53 random bits.
@@ -84,6 +106,24 @@ public:
   double normal(double mean, double sd);
 
 private:
+  static constexpr std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  /// The full 128-bit product a·b as (high, low) 64-bit halves; the same bits either way.
+  static constexpr void mul128(std::uint64_t a, std::uint64_t b, std::uint64_t& hi, std::uint64_t& lo) {
+#ifdef __SIZEOF_INT128__
+    __extension__ typedef unsigned __int128 u128;
+    const u128 p = static_cast<u128>(a) * b;
+    hi = static_cast<std::uint64_t>(p >> 64);
+    lo = static_cast<std::uint64_t>(p);
+#else
+    const std::uint64_t a_lo = a & 0xFFFFFFFFULL, a_hi = a >> 32;
+    const std::uint64_t b_lo = b & 0xFFFFFFFFULL, b_hi = b >> 32;
+    const std::uint64_t p0 = a_lo * b_lo, p1 = a_lo * b_hi, p2 = a_hi * b_lo, p3 = a_hi * b_hi;
+    const std::uint64_t mid = (p0 >> 32) + (p1 & 0xFFFFFFFFULL) + (p2 & 0xFFFFFFFFULL);
+    lo = (mid << 32) | (p0 & 0xFFFFFFFFULL);
+    hi = p3 + (p1 >> 32) + (p2 >> 32) + (mid >> 32);
+#endif
+  }
+
   std::array<std::uint64_t, 4> s_{};
   double spare_ = 0.0;
   bool has_spare_ = false;

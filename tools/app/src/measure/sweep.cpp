@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <exception>
@@ -335,10 +336,16 @@ RunDigest run_digest(const ScenarioSweep& s, std::uint64_t seed, const SweepSett
 }
 
 void end_sweep(std::vector<ScenarioSweep>& out, const SweepSettings& settings) {
-  for (auto& s : out) {
-    RngStream rng(0, "bootstrap.curve." + s.model.name);
-    for (auto& p : s.curve) p.median_ci = bootstrap_median_ci(p.cycles, settings.bootstrap, rng);
-  }
+  // Each scenario's intervals draw from its own stream, so the scenarios share the --jobs threads
+  // and the intervals stay the same with any number of them (#32).
+  std::atomic<std::size_t> next{0};
+  run_on_threads(settings.jobs, out.size(), [&] {
+    for (std::size_t i = next++; i < out.size(); i = next++) {
+      ScenarioSweep& s = out[i];
+      RngStream rng(0, "bootstrap.curve." + s.model.name);
+      for (auto& p : s.curve) p.median_ci = bootstrap_median_ci(p.cycles, settings.bootstrap, rng);
+    }
+  });
 }
 
 std::vector<ScenarioSweep> sweep(const std::vector<dsl::ScenarioModel>& models, const std::vector<std::uint64_t>& seeds,
