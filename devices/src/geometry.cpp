@@ -1,6 +1,7 @@
 #include "dqlcs/devices/geometry.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -39,15 +40,78 @@ std::optional<double> ray_segment(const Vec2& apex, const Vec2& u, const Vec2& a
 } // namespace
 
 double wrap_angle(double a) {
-  a = std::remainder(a, 2.0 * std::numbers::pi);
+  // remainder(a, 2π) is exact: a itself on [-π, π], and a ∓ 2π for π < |a| < 9 (< 3π), where
+  // the subtraction is exact too (Sterbenz). So these two cheap forms give remainder's bits.
+  constexpr double pi = std::numbers::pi;
+  if (a > -pi && a <= pi) return a;
+  // An exact zero keeps a's sign, as remainder's does (at a = ±2π).
+  if (a > pi && a < 9.0) return a - 2.0 * pi;
+  if (a <= -pi && a > -9.0) return a == -2.0 * pi ? -0.0 : a + 2.0 * pi; // -π: remainder's -π, folded to π
+  a = std::remainder(a, 2.0 * pi);
   return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
 }
 
-bool Cone::contains_direction(const Vec2& v) const {
-  const double n = v.norm();
-  if (n == 0.0) return true;
-  return unit(axis_rad).dot(v) >= n * std::cos(half_angle_rad);
+namespace {
+/// A cone's trigonometry worked out once for all the objects it is asked about (#32): the axis's
+/// unit vector and the half-angle's cosine at once, the two edge rays when first needed. Each value
+/// is the very call Cone would make, with the same argument, so every result keeps its bits.
+class ConeSight {
+public:
+  explicit ConeSight(const Cone& c) : cone_(c), axis_(unit(c.axis_rad)), cos_half_(std::cos(c.half_angle_rad)) {}
+  [[nodiscard]] const Vec2& apex() const { return cone_.apex; }
+  [[nodiscard]] bool contains_direction(const Vec2& v) const {
+    const double n = v.norm();
+    if (n == 0.0) return true;
+    return axis_.dot(v) >= n * cos_half_;
+  }
+  /// The edge ray at side -1 (index 0) or +1 (index 1).
+  [[nodiscard]] const std::array<Vec2, 2>& edges() const {
+    if (!edges_known_) {
+      edges_ = {unit(cone_.axis_rad - cone_.half_angle_rad), unit(cone_.axis_rad + cone_.half_angle_rad)};
+      edges_known_ = true;
+    }
+    return edges_;
+  }
+
+private:
+  Cone cone_;
+  Vec2 axis_;
+  double cos_half_;
+  mutable std::array<Vec2, 2> edges_;
+  mutable bool edges_known_ = false;
+};
+
+std::optional<double> disc_distance(const ConeSight& cone, const Vec2& center, double radius) {
+  const Vec2 w = center - cone.apex();
+  const double d = w.norm();
+  if (d <= radius) return 0.0;
+  // The disc's nearest point lies on the ray to its centre: if that ray is inside the cone, done;
+  // otherwise the nearest point of disc ∩ cone lies on one of the cone's edge rays (convexity).
+  if (cone.contains_direction(w)) return d - radius;
+  std::optional<double> best;
+  for (const Vec2& edge : cone.edges())
+    if (auto t = ray_circle(cone.apex(), edge, center, radius)) keep_min(best, *t);
+  return best;
 }
+
+std::optional<double> segment_distance(const ConeSight& cone, const Vec2& a, const Vec2& b) {
+  const Vec2& apex = cone.apex();
+  const Vec2 e = b - a;
+  const double len2 = e.squaredNorm();
+  const double s = len2 == 0.0 ? 0.0 : std::clamp((apex - a).dot(e) / len2, 0.0, 1.0);
+  const Vec2 foot = a + s * e;
+  if (cone.contains_direction(foot - apex)) return (foot - apex).norm();
+  // Otherwise the nearest point of (segment ∩ cone) is an end of that sub-segment.
+  std::optional<double> best;
+  for (const Vec2* p : {&a, &b})
+    if (cone.contains_direction(*p - apex)) keep_min(best, (*p - apex).norm());
+  for (const Vec2& edge : cone.edges())
+    if (auto t = ray_segment(apex, edge, a, b)) keep_min(best, *t);
+  return best;
+}
+} // namespace
+
+bool Cone::contains_direction(const Vec2& v) const { return ConeSight(*this).contains_direction(v); }
 
 bool Sector::may_meet(const Vec2& center, double radius) const {
   const Vec2 w = center - cone.apex;
@@ -56,11 +120,10 @@ bool Sector::may_meet(const Vec2& center, double radius) const {
   if (d - radius > range_m) return false;
   // Inside the cone, the ray to the centre reaches the disc within the depth; outside it, the
   // sector's point nearest the centre lies on an edge.
-  if (cone.contains_direction(w)) return true;
-  for (const double side : {-1.0, 1.0}) {
-    const Vec2 end = cone.apex + range_m * unit(cone.axis_rad + side * cone.half_angle_rad);
-    if (distance_to_segment(center, cone.apex, end) <= radius) return true;
-  }
+  const ConeSight sight(cone);
+  if (sight.contains_direction(w)) return true;
+  for (const Vec2& edge : sight.edges())
+    if (distance_to_segment(center, cone.apex, cone.apex + range_m * edge) <= radius) return true;
   return false;
 }
 
@@ -70,50 +133,31 @@ std::pair<Vec2, Vec2> Sector::bounds() const {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   };
-  for (const double side : {-1.0, 1.0}) take(cone.apex + range_m * unit(cone.axis_rad + side * cone.half_angle_rad));
+  const ConeSight sight(cone);
+  for (const Vec2& edge : sight.edges()) take(cone.apex + range_m * edge);
   // The arc's extremes along the axes, where the cone holds them.
   for (const Vec2& u : {Vec2(1, 0), Vec2(0, 1), Vec2(-1, 0), Vec2(0, -1)})
-    if (cone.contains_direction(u)) take(cone.apex + range_m * u);
+    if (sight.contains_direction(u)) take(cone.apex + range_m * u);
   return {lo, hi};
 }
 
 std::optional<double> cone_distance(const Cone& cone, const Vec2& center, double radius) {
-  const Vec2 w = center - cone.apex;
-  const double d = w.norm();
-  if (d <= radius) return 0.0;
-  // The disc's nearest point lies on the ray to its centre: if that ray is inside the cone, done;
-  // otherwise the nearest point of disc ∩ cone lies on one of the cone's edge rays (convexity).
-  if (cone.contains_direction(w)) return d - radius;
-  std::optional<double> best;
-  for (const double side : {-1.0, 1.0})
-    if (auto t = ray_circle(cone.apex, unit(cone.axis_rad + side * cone.half_angle_rad), center, radius))
-      keep_min(best, *t);
-  return best;
+  return disc_distance(ConeSight(cone), center, radius);
 }
 
 std::optional<double> cone_distance(const Cone& cone, const Vec2& a, const Vec2& b) {
-  const Vec2 e = b - a;
-  const double len2 = e.squaredNorm();
-  const double s = len2 == 0.0 ? 0.0 : std::clamp((cone.apex - a).dot(e) / len2, 0.0, 1.0);
-  const Vec2 foot = a + s * e;
-  if (cone.contains_direction(foot - cone.apex)) return (foot - cone.apex).norm();
-  // Otherwise the nearest point of (segment ∩ cone) is an end of that sub-segment.
-  std::optional<double> best;
-  for (const Vec2* p : {&a, &b})
-    if (cone.contains_direction(*p - cone.apex)) keep_min(best, (*p - cone.apex).norm());
-  for (const double side : {-1.0, 1.0})
-    if (auto t = ray_segment(cone.apex, unit(cone.axis_rad + side * cone.half_angle_rad), a, b)) keep_min(best, *t);
-  return best;
+  return segment_distance(ConeSight(cone), a, b);
 }
 
 std::optional<double> nearest_in_cone(const WorldMap& map, const Cone& cone) {
+  const ConeSight sight(cone);
   std::optional<double> best;
   for (const auto& b : map.beacons)
-    if (auto d = cone_distance(cone, b.position, b.radius_m)) keep_min(best, *d);
+    if (auto d = disc_distance(sight, b.position, b.radius_m)) keep_min(best, *d);
   for (const auto& c : map.circles)
-    if (auto d = cone_distance(cone, c.center, c.radius_m)) keep_min(best, *d);
+    if (auto d = disc_distance(sight, c.center, c.radius_m)) keep_min(best, *d);
   for (const auto& w : map.walls)
-    if (auto d = cone_distance(cone, w.from, w.to)) keep_min(best, *d);
+    if (auto d = segment_distance(sight, w.from, w.to)) keep_min(best, *d);
   return best;
 }
 

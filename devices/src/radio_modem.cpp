@@ -6,7 +6,7 @@ namespace dqlcs::devices {
 
 void RadioModem::send(Direction d, char c, TraceEvent role) {
   const SimTime start = idle_at();
-  const SimTime end = start + line_.char_time();
+  const SimTime end = start + char_time_;
   busy_until_ = end;
   (d == Direction::up ? counters_.modem_chars_up : counters_.modem_chars_down) += 1;
   if (role.retransmission) ++counters_.chars_retransmitted;

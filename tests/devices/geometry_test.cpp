@@ -1,10 +1,16 @@
 #include "dqlcs/devices/geometry.hpp"
 
+#include "dqlcs/core/rng.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
+#include <numbers>
+#include <vector>
 
 using namespace dqlcs::devices;
+using dqlcs::RngStream;
 
 TEST_CASE("geometry: a disc ahead is at centre distance minus radius", "[devices]") {
   const Cone c{Vec2(0, 0), 0.0, deg(15)};
@@ -47,6 +53,38 @@ TEST_CASE("geometry: clearance and line of sight", "[devices]") {
   CHECK(line_of_sight_blocked(m, Vec2(1, 2), Vec2(1, 4)));
   CHECK(wrap_angle(deg(190)) == Approx(deg(-170)));
   CHECK(wrap_angle(deg(-180)) == Approx(deg(180)));
+}
+
+TEST_CASE("geometry: wrap_angle gives remainder's bits, folded into (-pi, pi]", "[devices]") {
+  const auto reference = [](double a) {
+    a = std::remainder(a, 2.0 * std::numbers::pi);
+    return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
+  };
+  std::vector<double> angles{0.0,
+                             -0.0,
+                             std::numbers::pi,
+                             -std::numbers::pi,
+                             2.0 * std::numbers::pi,
+                             -2.0 * std::numbers::pi,
+                             3.0 * std::numbers::pi,
+                             -3.0 * std::numbers::pi,
+                             9.0,
+                             -9.0,
+                             100.0,
+                             -1e6};
+  for (const double a : {std::numbers::pi, 3.0 * std::numbers::pi, 9.0})
+    for (const double s : {1.0, -1.0}) {
+      angles.push_back(std::nextafter(s * a, 0.0));
+      angles.push_back(std::nextafter(s * a, s * 100.0));
+    }
+  RngStream rng(1, "angles");
+  for (int i = 0; i < 100000; ++i) angles.push_back(rng.uniform_real(-12.0, 12.0));
+  for (const double a : angles) {
+    const double w = wrap_angle(a), r = reference(a);
+    INFO(a);
+    CHECK(std::memcmp(&w, &r, sizeof w) == 0);
+    CHECK((w > -std::numbers::pi && w <= std::numbers::pi));
+  }
 }
 
 TEST_CASE("geometry: a sector never turns away a disc its cone reaches within its depth, and its box holds it",

@@ -33,7 +33,7 @@ protected:
 class BaseLink final : public EventHandler {
 public:
   BaseLink(Scheduler& sched, const SerialDef& line, B12Base& base, LinkCounters& counters, Tracer trace)
-      : sched_(sched), line_(line), base_(base), counters_(counters), trace_(trace) {}
+      : sched_(sched), char_time_(line.char_time()), base_(base), counters_(counters), trace_(trace) {}
   void connect(BaseListener& listener, MotionListener& motion) {
     listener_ = &listener;
     motion_ = &motion;
@@ -49,9 +49,7 @@ public:
   /// Ends the open "moving" span at now() (at the end of a trial).
   void close_motion();
   /// How long `chars` characters take on this line.
-  [[nodiscard]] SimTime time_of(std::size_t chars) const {
-    return line_.char_time() * static_cast<std::int64_t>(chars);
-  }
+  [[nodiscard]] SimTime time_of(std::size_t chars) const { return char_time_ * static_cast<std::int64_t>(chars); }
 
   void on_event(std::uint32_t kind, std::uint64_t arg) override;
 
@@ -59,7 +57,7 @@ private:
   void execute(std::string_view command);
 
   Scheduler& sched_;
-  const SerialDef& line_;
+  SimTime char_time_; ///< the line's character time, worked out once (#32)
   B12Base& base_;
   LinkCounters& counters_;
   Tracer trace_;

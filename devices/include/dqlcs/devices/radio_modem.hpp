@@ -27,7 +27,7 @@ class RadioModem final : public EventHandler {
 public:
   RadioModem(Scheduler& sched, const SerialDef& line, const LinkFaultDef& faults, RngStream& rng,
              LinkCounters& counters, Tracer trace)
-      : sched_(sched), line_(line), faults_(faults), rng_(rng), counters_(counters), trace_(trace) {}
+      : sched_(sched), char_time_(line.char_time()), faults_(faults), rng_(rng), counters_(counters), trace_(trace) {}
   /// Wires the two ends (before the first character).
   void connect(CharacterReceiver& robot_end, CharacterReceiver& host_end) {
     robot_end_ = &robot_end;
@@ -40,13 +40,13 @@ public:
   /// When the last character queued so far will have been sent.
   [[nodiscard]] SimTime idle_at() const { return std::max(sched_.now(), busy_until_); }
   /// One character's time on the link.
-  [[nodiscard]] SimTime char_time() const { return line_.char_time(); }
+  [[nodiscard]] SimTime char_time() const { return char_time_; }
 
   void on_event(std::uint32_t kind, std::uint64_t arg) override;
 
 private:
   Scheduler& sched_;
-  const SerialDef& line_;
+  SimTime char_time_; ///< the line's character time, worked out once (#32)
   const LinkFaultDef& faults_;
   RngStream& rng_;
   LinkCounters& counters_;
