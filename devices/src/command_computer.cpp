@@ -66,9 +66,11 @@ void CommandComputer::poll_group() {
   ports_.base.advance_to(sched_.now());
   const bool missed = ports_.sonar_rngs[group_].bernoulli(g.sonar.miss_probability);
   const Pose& robot = ports_.base.pose();
-  const auto sectors = sensed_sectors(mount_pose(robot, g), g); // the other robots that could matter to the reading
-  const WorldMap& seen = ports_.arena != nullptr ? ports_.arena->view(ports_.self, sched_.now(), sectors) : ports_.map;
-  const GroupSample s = sample_group(seen, robot, g, missed);
+  const Pose mount = mount_pose(robot, g);
+  // In an arena, the map holds the other robots that could matter to the reading.
+  const WorldMap& seen =
+      ports_.arena != nullptr ? ports_.arena->view(ports_.self, sched_.now(), sensed_sectors(mount, g)) : ports_.map;
+  const GroupSample s = sample_mount(seen, mount, g, missed);
   readings_[group_] = s.reading;
   ++counters_.sonar_pings;
   const SimTime tof = SimTime::from_seconds(echo_time_s(s.distance, g.sonar));

@@ -81,10 +81,18 @@ private:
   mutable bool edges_known_ = false;
 };
 
-std::optional<double> disc_distance(const ConeSight& cone, const Vec2& center, double radius) {
+/// A bound's margin: an edge ray's hit, rounded, may come out a few ulps (1e-14 m at 10 m) under the
+/// object's distance from the apex, and must still be tried. 1 nm is far above that.
+constexpr double kBoundSlack_m = 1e-9;
+
+/// A disc's distance inside the cone, when it could be at most `bound` (its distance from the apex
+/// is a lower bound: a disc farther than `bound` is left, with its trigonometry, untried).
+std::optional<double> disc_distance(const ConeSight& cone, const Vec2& center, double radius,
+                                    double bound = std::numeric_limits<double>::infinity()) {
   const Vec2 w = center - cone.apex();
   const double d = w.norm();
   if (d <= radius) return 0.0;
+  if (d - radius > bound + kBoundSlack_m) return std::nullopt;
   // The disc's nearest point lies on the ray to its centre: if that ray is inside the cone, done;
   // otherwise the nearest point of disc ∩ cone lies on one of the cone's edge rays (convexity).
   if (cone.contains_direction(w)) return d - radius;
@@ -94,13 +102,17 @@ std::optional<double> disc_distance(const ConeSight& cone, const Vec2& center, d
   return best;
 }
 
-std::optional<double> segment_distance(const ConeSight& cone, const Vec2& a, const Vec2& b) {
+/// A segment's distance inside the cone, when it could be at most `bound` (as disc_distance's).
+std::optional<double> segment_distance(const ConeSight& cone, const Vec2& a, const Vec2& b,
+                                       double bound = std::numeric_limits<double>::infinity()) {
   const Vec2& apex = cone.apex();
   const Vec2 e = b - a;
   const double len2 = e.squaredNorm();
   const double s = len2 == 0.0 ? 0.0 : std::clamp((apex - a).dot(e) / len2, 0.0, 1.0);
-  const Vec2 foot = a + s * e;
-  if (cone.contains_direction(foot - apex)) return (foot - apex).norm();
+  const Vec2 foot = a + s * e; // the segment's point nearest the apex
+  const double foot_distance = (foot - apex).norm();
+  if (foot_distance > bound + kBoundSlack_m) return std::nullopt;
+  if (cone.contains_direction(foot - apex)) return foot_distance;
   // Otherwise the nearest point of (segment ∩ cone) is an end of that sub-segment.
   std::optional<double> best;
   for (const Vec2* p : {&a, &b})
@@ -149,15 +161,17 @@ std::optional<double> cone_distance(const Cone& cone, const Vec2& a, const Vec2&
   return segment_distance(ConeSight(cone), a, b);
 }
 
-std::optional<double> nearest_in_cone(const WorldMap& map, const Cone& cone) {
+std::optional<double> nearest_in_cone(const WorldMap& map, const Cone& cone, double within_m) {
   const ConeSight sight(cone);
   std::optional<double> best;
-  for (const auto& b : map.beacons)
-    if (auto d = disc_distance(sight, b.position, b.radius_m)) keep_min(best, *d);
-  for (const auto& c : map.circles)
-    if (auto d = disc_distance(sight, c.center, c.radius_m)) keep_min(best, *d);
-  for (const auto& w : map.walls)
-    if (auto d = segment_distance(sight, w.from, w.to)) keep_min(best, *d);
+  // An object can win only if it might lie nearer than the best so far (and within within_m).
+  const auto bound = [&] { return best ? std::min(*best, within_m) : within_m; };
+  const auto take = [&](std::optional<double> d) {
+    if (d && *d <= within_m) keep_min(best, *d);
+  };
+  for (const auto& b : map.beacons) take(disc_distance(sight, b.position, b.radius_m, bound()));
+  for (const auto& c : map.circles) take(disc_distance(sight, c.center, c.radius_m, bound()));
+  for (const auto& w : map.walls) take(segment_distance(sight, w.from, w.to, bound()));
   return best;
 }
 

@@ -14,9 +14,7 @@ Pose mount_pose(const Pose& robot, const SensorGroupDef& g) {
 
 std::optional<double> sonar_distance(const WorldMap& map, const Pose& sensor, const SonarDef& s) {
   const Cone cone{sensor.position, sensor.heading_rad, s.fov_rad / 2.0};
-  auto d = nearest_in_cone(map, cone);
-  if (d && *d > s.max_range_m) return std::nullopt;
-  return d;
+  return nearest_in_cone(map, cone, s.max_range_m);
 }
 
 std::uint8_t scale_range(std::optional<double> distance_m, const SonarDef& s) {
@@ -43,8 +41,7 @@ bool ir_detects(const WorldMap& map, const Pose& sensor, const IrDetectorDef& d)
 
 bool bumper_detects(const WorldMap& map, const Pose& sensor, const BumperDef& b) {
   const Cone cone{sensor.position, sensor.heading_rad, b.fov_rad / 2.0};
-  const auto d = nearest_in_cone(map, cone);
-  return d && *d <= b.range_m;
+  return nearest_in_cone(map, cone, b.range_m).has_value();
 }
 
 std::array<Sector, 4> sensed_sectors(const Pose& mount, const SensorGroupDef& g) {
@@ -56,7 +53,10 @@ std::array<Sector, 4> sensed_sectors(const Pose& mount, const SensorGroupDef& g)
 }
 
 GroupSample sample_group(const WorldMap& map, const Pose& robot, const SensorGroupDef& g, bool missed) {
-  const Pose at = mount_pose(robot, g);
+  return sample_mount(map, mount_pose(robot, g), g, missed);
+}
+
+GroupSample sample_mount(const WorldMap& map, const Pose& at, const SensorGroupDef& g, bool missed) {
   GroupSample s;
   s.distance = missed ? std::nullopt : sonar_distance(map, at, g.sonar);
   s.reading.range = scale_range(s.distance, g.sonar);

@@ -3,6 +3,7 @@
 // counter-clockwise from +x. Geometry stays in devices/: the learner never sees it.
 #include <Eigen/Core>
 
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -75,8 +76,10 @@ struct Sector {
 std::optional<double> cone_distance(const Cone& cone, const Vec2& center, double radius);
 /// Distance from the cone's apex to the nearest point of the segment that lies inside the cone.
 std::optional<double> cone_distance(const Cone& cone, const Vec2& a, const Vec2& b);
-/// Nearest reflecting surface inside the cone over every object of the map.
-std::optional<double> nearest_in_cone(const WorldMap& map, const Cone& cone);
+/// Nearest reflecting surface inside the cone over every object of the map, if it lies within
+/// `within_m` of the apex (objects farther than that are not worked out).
+std::optional<double> nearest_in_cone(const WorldMap& map, const Cone& cone,
+                                      double within_m = std::numeric_limits<double>::infinity());
 
 double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b);
 /// Smallest gap between a disc (the robot's footprint) and any object of the map (negative: overlap).

@@ -74,5 +74,7 @@ struct GroupSample {
 };
 /// Reads group `g` with the robot at `robot`; `missed`: the ping misses every object.
 GroupSample sample_group(const WorldMap& map, const Pose& robot, const SensorGroupDef& g, bool missed);
+/// The same, with the group's mount pose already worked out (mount_pose).
+GroupSample sample_mount(const WorldMap& map, const Pose& mount, const SensorGroupDef& g, bool missed);
 
 } // namespace dqlcs::devices
