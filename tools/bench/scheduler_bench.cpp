@@ -58,11 +58,11 @@ void BM_BareBinaryHeapHold(benchmark::State& state) {
 }
 BENCHMARK(BM_BareBinaryHeapHold)->Arg(16)->Arg(1024)->Arg(65536);
 
-/// Whole trials of the approach-goal scenario: the timed world plus the learner.
-void BM_ApproachGoalTrials(benchmark::State& state) {
-  auto r = dsl::load_scenario_file(std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/approach_goal.toml");
+/// Whole trials of a thesis scenario (scenarios/thesis/<name>.toml): the timed world plus the learner.
+void scenario_trials(benchmark::State& state, const char* name) {
+  auto r = dsl::load_scenario_file(std::string(DQLCS_SOURCE_DIR) + "/scenarios/thesis/" + name + ".toml");
   if (!r.ok()) {
-    state.SkipWithError("cannot load approach_goal.toml");
+    state.SkipWithError(fmt::format("cannot load {}.toml", name).c_str());
     return;
   }
   std::uint64_t trials = 0, cycles = 0, events = 0;
@@ -75,8 +75,17 @@ void BM_ApproachGoalTrials(benchmark::State& state) {
   state.counters["trials/s"] = benchmark::Counter(static_cast<double>(trials), benchmark::Counter::kIsRate);
   state.counters["cycles/s"] = benchmark::Counter(static_cast<double>(cycles), benchmark::Counter::kIsRate);
   state.counters["events/cycle"] = static_cast<double>(events) / static_cast<double>(cycles == 0 ? 1 : cycles);
+  state.counters["ns/event"] =
+      benchmark::Counter(static_cast<double>(events), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
+
+/// One approach-goal run (100 trials, §6.2.2.1: sonar only, four translations).
+void BM_ApproachGoalTrials(benchmark::State& state) { scenario_trials(state, "approach_goal"); }
 BENCHMARK(BM_ApproachGoalTrials)->Unit(benchmark::kMillisecond);
+
+/// One monolithic run (100 trials, §6.1): one QLCS learns the whole docking task.
+void BM_MonolithicTrials(benchmark::State& state) { scenario_trials(state, "monolithic"); }
+BENCHMARK(BM_MonolithicTrials)->Unit(benchmark::kMillisecond);
 
 /// One group trial of N robots (§4.2.1) of monolithic's Curly, on a grid 1.5 m apart around the
 /// beacon, at most 10 cycles each, no sharing: the arena's cost per robot-cycle as N grows (#30).
