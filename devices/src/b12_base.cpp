@@ -36,7 +36,7 @@ void B12Base::advance_to(SimTime t) {
   const double dt = (t - time_).seconds();
   time_ = t;
   if (dt == 0.0) return;
-  pose_ = motion().at(dt);
+  pose_ = motion().at(dt, heading_trig_);
 }
 
 void B12Base::power_off(SimTime at) {

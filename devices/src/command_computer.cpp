@@ -7,7 +7,10 @@ namespace dqlcs::devices {
 
 CommandComputer::CommandComputer(Scheduler& sched, const TimingDef& timing, CommandComputerPorts ports,
                                  LinkCounters& counters, Tracer trace)
-    : sched_(sched), timing_(timing), ports_(ports), counters_(counters), trace_(trace) {}
+    : sched_(sched), timing_(timing), ports_(ports), counters_(counters), trace_(trace) {
+  optics_.reserve(ports_.groups.size());
+  for (const auto& g : ports_.groups) optics_.emplace_back(g);
+}
 
 void CommandComputer::receive(char c, bool parity_ok) {
   if (ports_.serial_switch.position() != Port::host) return; // the port listens to the base: lost
@@ -70,18 +73,19 @@ void CommandComputer::poll_group() {
   // In an arena, the map holds the other robots that could matter to the reading.
   const WorldMap& seen =
       ports_.arena != nullptr ? ports_.arena->view(ports_.self, sched_.now(), sensed_sectors(mount, g)) : ports_.map;
-  const GroupSample s = sample_mount(seen, mount, g, missed);
+  const GroupSample s = sample_mount(seen, mount, g, optics_[group_], missed);
   readings_[group_] = s.reading;
   ++counters_.sonar_pings;
   const SimTime tof = SimTime::from_seconds(echo_time_s(s.distance, g.sonar));
-  trace_.record({.phase = Phase::time_of_flight,
-                 .start = sched_.now(),
-                 .end = sched_.now() + tof,
-                 .index = static_cast<std::uint8_t>(group_),
-                 .echo_m = s.distance.value_or(std::numeric_limits<double>::quiet_NaN()),
-                 .x_m = robot.position.x(),
-                 .y_m = robot.position.y(),
-                 .heading_rad = robot.heading_rad});
+  if (trace_.on())
+    trace_.record({.phase = Phase::time_of_flight,
+                   .start = sched_.now(),
+                   .end = sched_.now() + tof,
+                   .index = static_cast<std::uint8_t>(group_),
+                   .echo_m = s.distance.value_or(std::numeric_limits<double>::quiet_NaN()),
+                   .x_m = robot.position.x(),
+                   .y_m = robot.position.y(),
+                   .heading_rad = robot.heading_rad});
   sched_.schedule_in(tof, *this, echo);
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <limits>
 
@@ -51,36 +52,19 @@ double wrap_angle(double a) {
   return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
 }
 
+ConeSight::ConeSight(const Cone& c, const Vec2& axis, double cos_half) : cone_(c), axis_(axis), cos_half_(cos_half) {
+  assert(axis == unit(c.axis_rad) && cos_half == std::cos(c.half_angle_rad) && "the very calls' values");
+}
+
+const std::array<Vec2, 2>& ConeSight::edges() const {
+  if (!edges_known_) {
+    edges_ = {unit(cone_.axis_rad - cone_.half_angle_rad), unit(cone_.axis_rad + cone_.half_angle_rad)};
+    edges_known_ = true;
+  }
+  return edges_;
+}
+
 namespace {
-/// A cone's trigonometry worked out once for all the objects it is asked about (#32): the axis's
-/// unit vector and the half-angle's cosine at once, the two edge rays when first needed. Each value
-/// is the very call Cone would make, with the same argument, so every result keeps its bits.
-class ConeSight {
-public:
-  explicit ConeSight(const Cone& c) : cone_(c), axis_(unit(c.axis_rad)), cos_half_(std::cos(c.half_angle_rad)) {}
-  [[nodiscard]] const Vec2& apex() const { return cone_.apex; }
-  [[nodiscard]] bool contains_direction(const Vec2& v) const {
-    const double n = v.norm();
-    if (n == 0.0) return true;
-    return axis_.dot(v) >= n * cos_half_;
-  }
-  /// The edge ray at side -1 (index 0) or +1 (index 1).
-  [[nodiscard]] const std::array<Vec2, 2>& edges() const {
-    if (!edges_known_) {
-      edges_ = {unit(cone_.axis_rad - cone_.half_angle_rad), unit(cone_.axis_rad + cone_.half_angle_rad)};
-      edges_known_ = true;
-    }
-    return edges_;
-  }
-
-private:
-  Cone cone_;
-  Vec2 axis_;
-  double cos_half_;
-  mutable std::array<Vec2, 2> edges_;
-  mutable bool edges_known_ = false;
-};
-
 /// A bound's margin: an edge ray's hit, rounded, may come out a few ulps (1e-14 m at 10 m) under the
 /// object's distance from the apex, and must still be tried. 1 nm is far above that.
 constexpr double kBoundSlack_m = 1e-9;
@@ -161,8 +145,7 @@ std::optional<double> cone_distance(const Cone& cone, const Vec2& a, const Vec2&
   return segment_distance(ConeSight(cone), a, b);
 }
 
-std::optional<double> nearest_in_cone(const WorldMap& map, const Cone& cone, double within_m) {
-  const ConeSight sight(cone);
+std::optional<double> nearest_in_cone(const WorldMap& map, const ConeSight& sight, double within_m) {
   std::optional<double> best;
   // An object can win only if it might lie nearer than the best so far (and within within_m).
   const auto bound = [&] { return best ? std::min(*best, within_m) : within_m; };

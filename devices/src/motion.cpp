@@ -100,17 +100,20 @@ std::optional<double> arc_contact(const Shapes& shapes, const Vec2& c, double rh
 
 } // namespace
 
-Pose Motion::at(double t) const {
+Pose Motion::at(double t, HeadingTrig& trig) const {
   Pose p = start;
   if (t == 0.0) return p;
   const double th = start.heading_rad;
+  trig.of(th);
   if (w_radps == 0.0) {
-    p.position += v_mps * t * unit(th);
+    p.position += v_mps * t * Vec2(trig.cos, trig.sin);
   } else {
     // Constant v and ω trace a circular arc of radius v/ω.
     const double th1 = th + w_radps * t;
-    p.position += (v_mps / w_radps) * Vec2(std::sin(th1) - std::sin(th), std::cos(th) - std::cos(th1));
+    const HeadingTrig end{th1, std::cos(th1), std::sin(th1)};
+    p.position += (v_mps / w_radps) * Vec2(end.sin - trig.sin, trig.cos - end.cos);
     p.heading_rad = wrap_angle(th1);
+    if (std::bit_cast<std::uint64_t>(p.heading_rad) == std::bit_cast<std::uint64_t>(th1)) trig = end;
   }
   return p;
 }

@@ -12,9 +12,38 @@ Pose mount_pose(const Pose& robot, const SensorGroupDef& g) {
   return Pose{robot.position + offset, robot.heading_rad + g.angle_rad};
 }
 
-std::optional<double> sonar_distance(const WorldMap& map, const Pose& sensor, const SonarDef& s) {
-  const Cone cone{sensor.position, sensor.heading_rad, s.fov_rad / 2.0};
+namespace {
+Cone sonar_cone(const Pose& sensor, const SonarDef& s) {
+  return Cone{sensor.position, sensor.heading_rad, s.fov_rad / 2.0};
+}
+Cone ir_cone(const Pose& sensor, const IrDetectorDef& d) {
+  return Cone{sensor.position, sensor.heading_rad, d.fov_rad / 2.0};
+}
+Cone bumper_cone(const Pose& sensor, const BumperDef& b) {
+  return Cone{sensor.position, sensor.heading_rad, b.fov_rad / 2.0};
+}
+
+std::optional<double> sonar_distance(const WorldMap& map, const ConeSight& cone, const SonarDef& s) {
   return nearest_in_cone(map, cone, s.max_range_m);
+}
+
+bool ir_detects(const WorldMap& map, const ConeSight& cone, const IrDetectorDef& d) {
+  for (const auto& b : map.beacons) {
+    if (b.frequency != d.frequency) continue;
+    const Vec2 v = b.position - cone.apex();
+    if (v.norm() > d.range_m || !cone.contains_direction(v)) continue;
+    if (!line_of_sight_blocked(map, cone.apex(), b.position)) return true;
+  }
+  return false;
+}
+
+bool bumper_detects(const WorldMap& map, const ConeSight& cone, const BumperDef& b) {
+  return nearest_in_cone(map, cone, b.range_m).has_value();
+}
+} // namespace
+
+std::optional<double> sonar_distance(const WorldMap& map, const Pose& sensor, const SonarDef& s) {
+  return sonar_distance(map, ConeSight(sonar_cone(sensor, s)), s);
 }
 
 std::uint8_t scale_range(std::optional<double> distance_m, const SonarDef& s) {
@@ -29,19 +58,11 @@ double echo_time_s(std::optional<double> distance_m, const SonarDef& s) {
 }
 
 bool ir_detects(const WorldMap& map, const Pose& sensor, const IrDetectorDef& d) {
-  const Cone cone{sensor.position, sensor.heading_rad, d.fov_rad / 2.0};
-  for (const auto& b : map.beacons) {
-    if (b.frequency != d.frequency) continue;
-    const Vec2 v = b.position - sensor.position;
-    if (v.norm() > d.range_m || !cone.contains_direction(v)) continue;
-    if (!line_of_sight_blocked(map, sensor.position, b.position)) return true;
-  }
-  return false;
+  return ir_detects(map, ConeSight(ir_cone(sensor, d)), d);
 }
 
 bool bumper_detects(const WorldMap& map, const Pose& sensor, const BumperDef& b) {
-  const Cone cone{sensor.position, sensor.heading_rad, b.fov_rad / 2.0};
-  return nearest_in_cone(map, cone, b.range_m).has_value();
+  return bumper_detects(map, ConeSight(bumper_cone(sensor, b)), b);
 }
 
 std::array<Sector, 4> sensed_sectors(const Pose& mount, const SensorGroupDef& g) {
@@ -52,17 +73,26 @@ std::array<Sector, 4> sensed_sectors(const Pose& mount, const SensorGroupDef& g)
           cone(g.goal2.fov_rad, g.goal2.range_m), cone(g.bumper.fov_rad, g.bumper.range_m)};
 }
 
+GroupOptics::GroupOptics(const SensorGroupDef& g)
+    : sonar_cos_half(std::cos(g.sonar.fov_rad / 2.0)), goal1_cos_half(std::cos(g.goal1.fov_rad / 2.0)),
+      goal2_cos_half(std::cos(g.goal2.fov_rad / 2.0)), bumper_cos_half(std::cos(g.bumper.fov_rad / 2.0)) {}
+
 GroupSample sample_group(const WorldMap& map, const Pose& robot, const SensorGroupDef& g, bool missed) {
-  return sample_mount(map, mount_pose(robot, g), g, missed);
+  return sample_mount(map, mount_pose(robot, g), g, GroupOptics(g), missed);
 }
 
-GroupSample sample_mount(const WorldMap& map, const Pose& at, const SensorGroupDef& g, bool missed) {
+GroupSample sample_mount(const WorldMap& map, const Pose& at, const SensorGroupDef& g, const GroupOptics& optics,
+                         bool missed) {
+  // The four cones share the mount's axis: its unit vector once for all of them.
+  const Vec2 axis(std::cos(at.heading_rad), std::sin(at.heading_rad));
   GroupSample s;
-  s.distance = missed ? std::nullopt : sonar_distance(map, at, g.sonar);
+  s.distance = missed ? std::nullopt
+                      : sonar_distance(map, ConeSight(sonar_cone(at, g.sonar), axis, optics.sonar_cos_half), g.sonar);
   s.reading.range = scale_range(s.distance, g.sonar);
-  s.reading.goal1 = ir_detects(map, at, g.goal1);
-  s.reading.goal2 = ir_detects(map, at, g.goal2);
-  s.reading.obstacle = bumper_detects(map, at, g.bumper);
+  s.reading.goal1 = ir_detects(map, ConeSight(ir_cone(at, g.goal1), axis, optics.goal1_cos_half), g.goal1);
+  s.reading.goal2 = ir_detects(map, ConeSight(ir_cone(at, g.goal2), axis, optics.goal2_cos_half), g.goal2);
+  s.reading.obstacle =
+      bumper_detects(map, ConeSight(bumper_cone(at, g.bumper), axis, optics.bumper_cos_half), g.bumper);
   return s;
 }
 

@@ -70,6 +70,7 @@ private:
   B12Def def_;
   Pose pose_;
   SimTime time_;
+  HeadingTrig heading_trig_;                 ///< pose_'s heading's cosine and sine, once a heading (motion.hpp)
   Pose stretch_pose_;                        ///< where the current stretch began
   SimTime stretch_time_;                     ///< and when
   double stretch_v_ = 0.0, stretch_w_ = 0.0; ///< its velocities (m/s, rad/s)

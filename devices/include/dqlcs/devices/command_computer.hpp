@@ -92,6 +92,7 @@ private:
   CommandComputerPorts ports_;
   LinkCounters& counters_;
   Tracer trace_;
+  std::vector<GroupOptics> optics_; ///< one per group, in packet order: its cones' cosines
   State state_ = State::idle;
   bool estop_latched_ = false;
   std::size_t group_ = 0;

@@ -3,6 +3,8 @@
 // counter-clockwise from +x. Geometry stays in devices/: the learner never sees it.
 #include <Eigen/Core>
 
+#include <array>
+#include <cmath>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -76,10 +78,43 @@ struct Sector {
 std::optional<double> cone_distance(const Cone& cone, const Vec2& center, double radius);
 /// Distance from the cone's apex to the nearest point of the segment that lies inside the cone.
 std::optional<double> cone_distance(const Cone& cone, const Vec2& a, const Vec2& b);
+
+/// A cone's trigonometry worked out once for all the objects it is asked about (#32): the axis's
+/// unit vector and the half-angle's cosine, the two edge rays when first needed. Each value is the
+/// very call Cone would make, with the same argument, so every result keeps its bits.
+class ConeSight {
+public:
+  explicit ConeSight(const Cone& c)
+      : ConeSight(c, Vec2(std::cos(c.axis_rad), std::sin(c.axis_rad)), std::cos(c.half_angle_rad)) {}
+  /// With `axis` = (cos, sin) of c.axis_rad and `cos_half` = cos(c.half_angle_rad) already at hand,
+  /// from cones that share them (asserted in debug builds).
+  ConeSight(const Cone& c, const Vec2& axis, double cos_half);
+  [[nodiscard]] const Cone& cone() const { return cone_; }
+  [[nodiscard]] const Vec2& apex() const { return cone_.apex; }
+  [[nodiscard]] bool contains_direction(const Vec2& v) const {
+    const double n = v.norm();
+    if (n == 0.0) return true;
+    return axis_.dot(v) >= n * cos_half_;
+  }
+  /// The edge rays' unit vectors: at axis - half (index 0) and axis + half (index 1).
+  [[nodiscard]] const std::array<Vec2, 2>& edges() const;
+
+private:
+  Cone cone_;
+  Vec2 axis_;
+  double cos_half_;
+  mutable std::array<Vec2, 2> edges_;
+  mutable bool edges_known_ = false;
+};
+
 /// Nearest reflecting surface inside the cone over every object of the map, if it lies within
 /// `within_m` of the apex (objects farther than that are not worked out).
-std::optional<double> nearest_in_cone(const WorldMap& map, const Cone& cone,
+std::optional<double> nearest_in_cone(const WorldMap& map, const ConeSight& cone,
                                       double within_m = std::numeric_limits<double>::infinity());
+inline std::optional<double> nearest_in_cone(const WorldMap& map, const Cone& cone,
+                                             double within_m = std::numeric_limits<double>::infinity()) {
+  return nearest_in_cone(map, ConeSight(cone), within_m);
+}
 
 double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b);
 /// Smallest gap between a disc (the robot's footprint) and any object of the map (negative: overlap).

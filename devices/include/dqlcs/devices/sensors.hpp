@@ -74,7 +74,14 @@ struct GroupSample {
 };
 /// Reads group `g` with the robot at `robot`; `missed`: the ping misses every object.
 GroupSample sample_group(const WorldMap& map, const Pose& robot, const SensorGroupDef& g, bool missed);
-/// The same, with the group's mount pose already worked out (mount_pose).
-GroupSample sample_mount(const WorldMap& map, const Pose& mount, const SensorGroupDef& g, bool missed);
+/// A group's four cones' half-angle cosines, worked out once a rig (#32): cos(fov / 2) of its
+/// sonar, goal detectors and bumper, the very calls a Cone of theirs makes.
+struct GroupOptics {
+  explicit GroupOptics(const SensorGroupDef& g);
+  double sonar_cos_half, goal1_cos_half, goal2_cos_half, bumper_cos_half;
+};
+/// The same, with the group's mount pose (mount_pose) and optics already worked out.
+GroupSample sample_mount(const WorldMap& map, const Pose& mount, const SensorGroupDef& g, const GroupOptics& optics,
+                         bool missed);
 
 } // namespace dqlcs::devices
