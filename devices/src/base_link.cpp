@@ -5,9 +5,11 @@ namespace dqlcs::devices {
 void BaseLink::transmit(std::string command) {
   const SimTime now = sched_.now();
   const SimTime end = now + time_of(command.size() + protocol::base_terminator);
-  TraceEvent e{.phase = Phase::command_to_base, .start = now, .end = end, .command = command_kind(command)};
-  e.set_text(command);
-  trace_.record(e);
+  if (trace_.on()) {
+    TraceEvent e{.phase = Phase::command_to_base, .start = now, .end = end, .command = command_kind(command)};
+    e.set_text(command);
+    trace_.record(e);
+  }
   pending_ = std::move(command);
   sched_.schedule_at(end, *this, 0);
 }
@@ -40,7 +42,7 @@ void BaseLink::execute(std::string_view command) {
 
 void BaseLink::close_motion() {
   const SimTime now = sched_.now();
-  if ((segment_v_ != 0.0 || segment_w_ != 0.0) && now > moving_since_)
+  if (trace_.on() && (segment_v_ != 0.0 || segment_w_ != 0.0) && now > moving_since_)
     trace_.record({.phase = Phase::moving,
                    .start = moving_since_,
                    .end = now,

@@ -10,7 +10,9 @@ namespace dqlcs::devices {
 HostComputer::HostComputer(Scheduler& sched, const TimingDef& timing, std::size_t groups, SimTime longest_echoes,
                            HostComputerPorts ports, LinkCounters& counters, Tracer trace)
     : sched_(sched), timing_(timing), groups_(groups), request_answer_(request_answer_time(timing, longest_echoes)),
-      ports_(ports), counters_(counters), trace_(trace) {}
+      ports_(ports), counters_(counters), trace_(trace) {
+  for (std::size_t n = 0; n < frame_answers_.size(); ++n) frame_answers_[n] = frame_answer_time(timing, n);
+}
 
 void HostComputer::phase(std::optional<Phase> next) {
   const SimTime now = sched_.now();
@@ -46,11 +48,15 @@ void HostComputer::poll(std::size_t index, bool again) {
 
 void HostComputer::send_frame(bool again) {
   const std::string& body = frames_[next_frame_];
-  const TraceEvent role{.phase = Phase::frame_char, .command = command_kind(body), .retransmission = again};
+  const CharRole role{.phase = Phase::frame_char,
+                      .command = trace_.on() ? command_kind(body) : CommandKind::none,
+                      .retransmission = again};
   ports_.modem.send(Direction::down, protocol::frame_begin, role);
   for (const char c : body) ports_.modem.send(Direction::down, c, role);
   ports_.modem.send(Direction::down, protocol::frame_end, role);
-  arm_timeout(frame_answer_time(timing_, body.size()));
+  if (timing_.faults.enabled())
+    arm_timeout(body.size() < frame_answers_.size() ? frame_answers_[body.size()]
+                                                    : frame_answer_time(timing_, body.size()));
 }
 
 void HostComputer::retry() {

@@ -4,7 +4,7 @@
 
 namespace dqlcs::devices {
 
-void RadioModem::send(Direction d, char c, TraceEvent role) {
+void RadioModem::send(Direction d, char c, const CharRole& role) {
   const SimTime start = idle_at();
   const SimTime end = start + char_time_;
   busy_until_ = end;
@@ -17,13 +17,17 @@ void RadioModem::send(Direction d, char c, TraceEvent role) {
     lost = u < faults_.loss_probability;
     corrupted = !lost && u < faults_.loss_probability + faults_.corruption_probability;
   }
-  role.start = start;
-  role.end = end;
-  role.character = c;
-  role.lost = lost;
-  role.corrupted = corrupted;
   assert(track_of(role.phase) == (d == Direction::up ? Track::modem_up : Track::modem_down));
-  trace_.record(role);
+  if (trace_.on())
+    trace_.record({.phase = role.phase,
+                   .start = start,
+                   .end = end,
+                   .command = role.command,
+                   .index = role.index,
+                   .character = c,
+                   .retransmission = role.retransmission,
+                   .lost = lost,
+                   .corrupted = corrupted});
   if (lost) {
     ++counters_.chars_lost;
     return;

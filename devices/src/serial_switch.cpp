@@ -4,10 +4,11 @@ namespace dqlcs::devices {
 
 void SerialSwitch::toggle_to(Port p, CommandKind why) {
   const SimTime now = sched_.now();
-  trace_.record({.phase = p == Port::base ? Phase::toggle_to_base : Phase::toggle_to_host,
-                 .start = now,
-                 .end = now + toggle_time_,
-                 .command = why});
+  if (trace_.on())
+    trace_.record({.phase = p == Port::base ? Phase::toggle_to_base : Phase::toggle_to_host,
+                   .start = now,
+                   .end = now + toggle_time_,
+                   .command = why});
   sched_.schedule_in(toggle_time_, *this, static_cast<std::uint32_t>(p));
 }
 

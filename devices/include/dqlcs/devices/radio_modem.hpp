@@ -23,6 +23,15 @@ protected:
 
 enum class Direction : std::uint8_t { down = 0, up = 1 }; ///< down: host -> robot; up: robot -> host
 
+/// What a character is for, as its trace event names it (the modem fills in the times, the
+/// character and its fate, and builds the event only when a trace is recorded).
+struct CharRole {
+  Phase phase = Phase::request;
+  CommandKind command = CommandKind::none; ///< frame_char, ready
+  std::uint8_t index = 0;                  ///< ack and sensor_char: k (1-based)
+  bool retransmission = false;             ///< sent again by the recovery protocol
+};
+
 class RadioModem final : public EventHandler {
 public:
   RadioModem(Scheduler& sched, const SerialDef& line, const LinkFaultDef& faults, RngStream& rng,
@@ -34,9 +43,8 @@ public:
     host_end_ = &host_end;
   }
 
-  /// Queues `c` behind the characters already queued. `role` names it in the trace (its phase,
-  /// command and index); the modem fills in the times, the character and its fate.
-  void send(Direction d, char c, TraceEvent role);
+  /// Queues `c` behind the characters already queued. `role` names it in the trace.
+  void send(Direction d, char c, const CharRole& role);
   /// When the last character queued so far will have been sent.
   [[nodiscard]] SimTime idle_at() const { return std::max(sched_.now(), busy_until_); }
   /// One character's time on the link.
