@@ -10,8 +10,10 @@ Qlcs::Qlcs(std::string name, RuleBase rules, QlcsParams params, RngStream rng)
 
 void Qlcs::eligible_or_cover(std::uint32_t state) {
   rules_.eligible(state, eligible_);
+  if (rules_.dense()) return; // every action is there
   const std::uint32_t actions = 1U << rules_.action_bits();
-  std::vector<bool> offered(actions, false);
+  std::vector<bool>& offered = offered_; // scratch kept from cycle to cycle: no allocation
+  offered.assign(actions, false);
   std::uint32_t missing = actions;
   for (const auto i : eligible_)
     if (!offered[rules_[i].action]) offered[rules_[i].action] = true, --missing;

@@ -14,7 +14,9 @@ std::string velocity_command(const MotorCommand& m) {
 }
 
 B12Base::B12Base(B12Def def, Pose start, SimTime now)
-    : def_(def), pose_(start), time_(now), stretch_pose_(start), stretch_time_(now) {}
+    : def_(def), pose_(start), time_(now), stretch_pose_(start), stretch_time_(now) {
+  set_velocities();
+}
 
 void B12Base::begin_stretch() {
   stretch_pose_ = pose_;
@@ -23,12 +25,9 @@ void B12Base::begin_stretch() {
   stretch_w_ = rotation_velocity();
 }
 
-double B12Base::translation_velocity() const {
-  return (translate_positive_ ? 1.0 : -1.0) * def_.translation_mps_per_count * translation_count_;
-}
-
-double B12Base::rotation_velocity() const {
-  return (rotate_clockwise_ ? -1.0 : 1.0) * def_.rotation_radps_per_count * rotation_count_;
+void B12Base::set_velocities() {
+  v_mps_ = (translate_positive_ ? 1.0 : -1.0) * def_.translation_mps_per_count * translation_count_;
+  w_radps_ = (rotate_clockwise_ ? -1.0 : 1.0) * def_.rotation_radps_per_count * rotation_count_;
 }
 
 void B12Base::advance_to(SimTime t) {
@@ -44,6 +43,7 @@ void B12Base::power_off(SimTime at) {
   translation_count_ = 0;
   rotation_count_ = 0;
   powered_ = false;
+  set_velocities();
   begin_stretch();
 }
 
@@ -51,6 +51,7 @@ B12Base::Result B12Base::execute(std::string_view c, SimTime at) {
   advance_to(at);
   if (!powered_) return Result::ok;
   const Result r = interpret(c);
+  set_velocities();
   if (translation_velocity() != stretch_v_ || rotation_velocity() != stretch_w_) begin_stretch();
   return r;
 }

@@ -69,7 +69,7 @@ void CommandComputer::poll_group() {
   ports_.base.advance_to(sched_.now());
   const bool missed = ports_.sonar_rngs[group_].bernoulli(g.sonar.miss_probability);
   const Pose& robot = ports_.base.pose();
-  const Pose mount = mount_pose(robot, g);
+  const Pose mount = mount_pose(robot, g, ports_.base.heading_trig());
   // In an arena, the map holds the other robots that could matter to the reading.
   const WorldMap& seen =
       ports_.arena != nullptr ? ports_.arena->view(ports_.self, sched_.now(), sensed_sectors(mount, g)) : ports_.map;

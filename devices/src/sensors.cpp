@@ -1,13 +1,21 @@
 #include "dqlcs/devices/sensors.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 namespace dqlcs::devices {
 
 Pose mount_pose(const Pose& robot, const SensorGroupDef& g) {
-  const double c = std::cos(robot.heading_rad);
-  const double s = std::sin(robot.heading_rad);
+  HeadingTrig heading;
+  heading.of(robot.heading_rad);
+  return mount_pose(robot, g, heading);
+}
+
+Pose mount_pose(const Pose& robot, const SensorGroupDef& g, const HeadingTrig& heading) {
+  assert(std::bit_cast<std::uint64_t>(heading.heading_rad) == std::bit_cast<std::uint64_t>(robot.heading_rad));
+  const double c = heading.cos;
+  const double s = heading.sin;
   const Vec2 offset(c * g.offset_m.x() - s * g.offset_m.y(), s * g.offset_m.x() + c * g.offset_m.y());
   return Pose{robot.position + offset, robot.heading_rad + g.angle_rad};
 }

@@ -71,6 +71,8 @@ public:
   Classifier& operator[](std::size_t i) { return rules_[i]; }
   const Classifier& operator[](std::size_t i) const { return rules_[i]; }
 
+  /// True while the list is exactly enumerate_all's: every state has a classifier of each action.
+  [[nodiscard]] bool dense() const { return dense_; }
   /// Indices of the classifiers whose condition matches `state`, in classifier order.
   void eligible(std::uint32_t state, std::vector<std::uint32_t>& out) const;
   /// Appends `c`, or puts it in place of classifier `i`.

@@ -121,7 +121,8 @@ private:
   RngStream rng_;
   std::vector<std::uint32_t> eligible_;
   std::vector<std::uint32_t> best_;
-  std::uint64_t fixed_seed_ = 0;                                    ///< TieBreak::fixed_random
+  std::vector<bool> offered_;    ///< eligible_or_cover's scratch: the actions the eligible set offers
+  std::uint64_t fixed_seed_ = 0; ///< TieBreak::fixed_random
   std::vector<std::pair<std::uint32_t, std::uint32_t>> own_string_; ///< unused_string: (state, action), by state
   std::vector<std::uint32_t> awaiting_; ///< rules chosen this trial and not yet updated: never replaced
   std::uint32_t selections_ = 0;        ///< this trial's, for the genetic step's schedule

@@ -31,6 +31,11 @@ public:
   /// Moves the base along its current velocities up to time t (t >= the last time).
   void advance_to(SimTime t);
   [[nodiscard]] const Pose& pose() const { return pose_; }
+  /// The cosine and sine of pose()'s heading (worked out at most once a heading).
+  [[nodiscard]] const HeadingTrig& heading_trig() {
+    heading_trig_.of(pose_.heading_rad);
+    return heading_trig_;
+  }
   [[nodiscard]] SimTime time() const { return time_; }
 
   /// Interprets one command (without its terminator) at time `at`: T+ T- TV hhhh R+ R- RV hhhh KI.
@@ -40,9 +45,9 @@ public:
   void power_off(SimTime at);
 
   /// Signed translation velocity, m/s (+ forward).
-  [[nodiscard]] double translation_velocity() const;
+  [[nodiscard]] double translation_velocity() const { return v_mps_; }
   /// Signed rotation velocity, rad/s (+ counter-clockwise; R+ is clockwise).
-  [[nodiscard]] double rotation_velocity() const;
+  [[nodiscard]] double rotation_velocity() const { return w_radps_; }
   /// The stretch of motion from the current pose at the current velocities.
   [[nodiscard]] Motion motion() const { return Motion{pose_, translation_velocity(), rotation_velocity()}; }
   /// The stretch of motion from time t (>= time()) on, without advancing the base: how another
@@ -64,6 +69,8 @@ public:
 
 private:
   Result interpret(std::string_view command);
+  /// Works the velocities out from the directions and counts, after each command (#32).
+  void set_velocities();
   /// The velocities changed: a new stretch begins where the base is.
   void begin_stretch();
 
@@ -78,6 +85,7 @@ private:
   bool rotate_clockwise_ = true;
   std::uint16_t translation_count_ = 0;
   std::uint16_t rotation_count_ = 0;
+  double v_mps_ = 0.0, w_radps_ = 0.0; ///< the velocities the directions and counts give (m/s, rad/s)
   bool powered_ = true;
 };
 

@@ -4,7 +4,9 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -52,6 +54,20 @@ struct WorldMap {
   std::vector<Beacon> beacons;
   std::vector<CircleObstacle> circles;
   std::vector<WallSegment> walls;
+};
+
+/// The cosine and sine of one heading, kept while the heading keeps its bits (#32): a base
+/// advanced many times along one stretch asks for the same heading's again and again. The values
+/// are the very calls Motion::at and mount_pose would make, so every pose keeps its bits.
+struct HeadingTrig {
+  double heading_rad = 0.0;
+  double cos = 1.0; ///< std::cos(heading_rad)
+  double sin = 0.0; ///< std::sin(heading_rad)
+  /// Makes this hold heading `h`'s (compared bit for bit: -0.0 is not 0.0).
+  void of(double h) {
+    if (std::bit_cast<std::uint64_t>(h) == std::bit_cast<std::uint64_t>(heading_rad)) return;
+    *this = HeadingTrig{h, std::cos(h), std::sin(h)};
+  }
 };
 
 /// A viewing cone: apex, axis direction, half of the full cone angle (< π/2).

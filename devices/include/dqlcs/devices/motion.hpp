@@ -4,26 +4,9 @@
 // contact is solved on that path, not found by polling.
 #include "dqlcs/devices/geometry.hpp"
 
-#include <bit>
-#include <cmath>
-#include <cstdint>
 #include <optional>
 
 namespace dqlcs::devices {
-
-/// The cosine and sine of one heading, kept while the heading keeps its bits (#32): a base
-/// advanced many times along one stretch asks for the same heading's again and again. The values
-/// are the very calls Motion::at would make, so every pose keeps its bits.
-struct HeadingTrig {
-  double heading_rad = 0.0;
-  double cos = 1.0; ///< std::cos(heading_rad)
-  double sin = 0.0; ///< std::sin(heading_rad)
-  /// Makes this hold heading `h`'s (compared bit for bit: -0.0 is not 0.0).
-  void of(double h) {
-    if (std::bit_cast<std::uint64_t>(h) == std::bit_cast<std::uint64_t>(heading_rad)) return;
-    *this = HeadingTrig{h, std::cos(h), std::sin(h)};
-  }
-};
 
 /// A stretch of constant velocities from `start`.
 struct Motion {

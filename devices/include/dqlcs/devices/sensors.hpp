@@ -46,6 +46,8 @@ struct SensorGroupDef {
 
 /// Where a group's sensors sit in the world when the robot is at `robot`.
 Pose mount_pose(const Pose& robot, const SensorGroupDef& g);
+/// The same, with the cosine and sine of the robot's heading at hand.
+Pose mount_pose(const Pose& robot, const SensorGroupDef& g, const HeadingTrig& heading);
 
 /// The true distance to the nearest reflecting object in the sonar cone, if within max range.
 std::optional<double> sonar_distance(const WorldMap& map, const Pose& sensor, const SonarDef& s);
