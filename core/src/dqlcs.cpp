@@ -57,13 +57,14 @@ std::vector<std::uint32_t> Architecture::closure(std::uint32_t root) const {
   return order;
 }
 
-std::uint32_t StallCounter::next(const Architecture& a, const std::vector<std::uint32_t>& modules, const Percept& p) {
-  std::vector<std::uint32_t> sensors;
+std::uint32_t StallCounter::next(const Architecture& a, std::span<const std::uint32_t> modules, const Percept& p) {
+  current_.clear();
   for (const auto m : modules)
     for (const auto& in : a.modules[m].inputs)
-      if (!in.from_module) sensors.push_back(sensor_value(p, in.sensor));
-  count_ = (previous_ && *previous_ == sensors) ? count_ + 1 : 0;
-  previous_ = std::move(sensors);
+      if (!in.from_module) current_.push_back(sensor_value(p, in.sensor));
+  count_ = (has_previous_ && previous_ == current_) ? count_ + 1 : 0;
+  std::swap(previous_, current_);
+  has_previous_ = true;
   return count_;
 }
 

@@ -43,7 +43,7 @@ Decision ExternalLearner::on_percept(const Percept& p) {
   } else if (cycles_ >= s.max_cycles) {
     d.kind = Decision::Kind::timeout;
   } else {
-    stall_counter_ = stall_.next(arch_, {module_}, p);
+    stall_counter_ = stall_.next(arch_, std::span(&module_, 1), p);
     d.kind = Decision::Kind::await;
   }
   return d;

@@ -2,7 +2,7 @@
 
 namespace dqlcs::devices {
 
-void BaseLink::transmit(std::string command) {
+void BaseLink::transmit(std::string_view command) {
   const SimTime now = sched_.now();
   const SimTime end = now + time_of(command.size() + protocol::base_terminator);
   if (trace_.on()) {
@@ -10,7 +10,7 @@ void BaseLink::transmit(std::string command) {
     e.set_text(command);
     trace_.record(e);
   }
-  pending_ = std::move(command);
+  pending_.assign(command); // into the line's buffer: no allocation once it has grown
   sched_.schedule_at(end, *this, 0);
 }
 

@@ -18,6 +18,7 @@
 #include "dqlcs/core/task.hpp"
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -95,14 +96,16 @@ struct Architecture {
 class StallCounter {
 public:
   void reset() {
-    previous_.reset();
+    has_previous_ = false;
     count_ = 0;
   }
   /// The count after this cycle's percept, for the sensors `modules` read (in their order).
-  std::uint32_t next(const Architecture& a, const std::vector<std::uint32_t>& modules, const Percept& p);
+  std::uint32_t next(const Architecture& a, std::span<const std::uint32_t> modules, const Percept& p);
 
 private:
-  std::optional<std::vector<std::uint32_t>> previous_;
+  std::vector<std::uint32_t> previous_; ///< last cycle's values (when has_previous_)
+  std::vector<std::uint32_t> current_;  ///< this cycle's: the two swap, so a cycle allocates nothing
+  bool has_previous_ = false;
   std::uint32_t count_ = 0;
 };
 

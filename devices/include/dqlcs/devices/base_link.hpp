@@ -9,6 +9,7 @@
 #include "dqlcs/devices/trace.hpp"
 
 #include <string>
+#include <string_view>
 
 namespace dqlcs::devices {
 
@@ -40,7 +41,7 @@ public:
   }
 
   /// Sends `command` and its terminator; the base executes it on arrival.
-  void transmit(std::string command);
+  void transmit(std::string_view command);
   /// The E-stop's KI, whose transmission the interrupt has already timed, reaches the base now.
   void kill_now();
   /// The robot breaks down now: the base stops dead and takes no command after (its motion so
