@@ -20,14 +20,20 @@ double interpolate(std::uint64_t n, double p, At at) {
   return lo * (1.0 - frac) + hi * frac;
 }
 
-double median_of(std::vector<double>& v) {
-  std::sort(v.begin(), v.end());
-  return quantile(v, 0.5);
+/// The p-quantile that quantile() gives of `v` sorted, by selection (#32): only the one or two
+/// order statistics it interpolates between are put in their place (`v` is reordered).
+double select_quantile(std::vector<double>& v, double p) {
+  return interpolate(v.size(), p, [&](std::uint64_t i) {
+    const auto at = v.begin() + static_cast<std::ptrdiff_t>(i);
+    std::nth_element(v.begin(), at, v.end());
+    return *at;
+  });
 }
 
+double median_of(std::vector<double>& v) { return select_quantile(v, 0.5); }
+
 Interval percentile_interval(std::vector<double> stats) {
-  std::sort(stats.begin(), stats.end());
-  return Interval{quantile(stats, 0.025), quantile(stats, 0.975)};
+  return Interval{select_quantile(stats, 0.025), select_quantile(stats, 0.975)};
 }
 
 /// P(U = u) for u = 0..m·n under the null hypothesis with no ties: the number of orderings of m

@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -78,6 +79,28 @@ TEST_CASE("stats: the bootstrap of a count histogram draws what the bootstrap of
     CHECK(x.lo == y.lo);
     CHECK(x.hi == y.hi);
     CHECK(a.next_u64() == b.next_u64()); // the same number of draws
+  }
+}
+
+TEST_CASE("stats: the bootstrap's medians and percentiles, found by selection, are those of sorting", "[core]") {
+  // The reference: each resample sorted and its type-7 median read, the medians sorted and their
+  // 2.5% and 97.5% points read. Selection must give those values, bit for bit, from the same draws.
+  RngStream values(3, "values");
+  std::vector<double> sample;
+  for (int i = 0; i < 101; ++i) sample.push_back(static_cast<double>(values.below(30)) + 0.25 * values.uniform01());
+  for (const std::uint32_t resamples : {1u, 2u, 41u, 1000u}) {
+    RngStream a(11, "bootstrap"), b(11, "bootstrap");
+    const Interval got = bootstrap_median_ci(sample, resamples, a);
+    std::vector<double> medians;
+    for (std::uint32_t r = 0; r < resamples; ++r) {
+      std::vector<double> x(sample.size());
+      for (double& v : x) v = sample[b.below(sample.size())];
+      std::sort(x.begin(), x.end());
+      medians.push_back(quantile(x, 0.5));
+    }
+    std::sort(medians.begin(), medians.end());
+    CHECK(got.lo == quantile(medians, 0.025));
+    CHECK(got.hi == quantile(medians, 0.975));
   }
 }
 
