@@ -29,7 +29,7 @@ EventId Scheduler::schedule_at(SimTime at, EventHandler& handler, std::uint32_t 
 }
 
 // Hole-based: the key moves once, the others step aside.
-void Scheduler::sift_up(std::size_t i, Key k) {
+[[gnu::always_inline]] inline void Scheduler::sift_up(std::size_t i, Key k) {
   Key* h = heap_.data() + kPad;
   while (i > 0) {
     const std::size_t parent = (i - 1) / kArity;
@@ -42,7 +42,7 @@ void Scheduler::sift_up(std::size_t i, Key k) {
 
 // Removes the front: the hole walks down to a leaf along the earliest children, and the last key
 // fills it from there (few comparisons: the last key almost always belongs near the bottom).
-void Scheduler::pop_front() {
+[[gnu::always_inline]] inline void Scheduler::pop_front() {
   const Key last = heap_.back();
   heap_.pop_back();
   const std::size_t n = heap_.size() - kPad;
