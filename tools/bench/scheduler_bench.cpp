@@ -87,6 +87,11 @@ BENCHMARK(BM_ApproachGoalTrials)->Unit(benchmark::kMillisecond);
 void BM_MonolithicTrials(benchmark::State& state) { scenario_trials(state, "monolithic"); }
 BENCHMARK(BM_MonolithicTrials)->Unit(benchmark::kMillisecond);
 
+// The suite's other three, for their events a cycle (docs/performance.md's limit of the suite).
+BENCHMARK_CAPTURE(scenario_trials, holistic, "holistic")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(scenario_trials, locate_goal, "locate_goal")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(scenario_trials, seek_goal_modular, "seek_goal_modular")->Unit(benchmark::kMillisecond);
+
 /// One group trial of N robots (§4.2.1) of monolithic's Curly, on a grid 1.5 m apart around the
 /// beacon, at most 10 cycles each, no sharing: the arena's cost per robot-cycle as N grows (#30).
 /// Each robot senses every other, and each course change is solved against each other robot.
