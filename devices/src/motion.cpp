@@ -113,7 +113,7 @@ Pose Motion::at(double t, HeadingTrig& trig) const {
     const HeadingTrig end{th1, std::cos(th1), std::sin(th1)};
     p.position += (v_mps / w_radps) * Vec2(end.sin - trig.sin, trig.cos - end.cos);
     p.heading_rad = wrap_angle(th1);
-    if (std::bit_cast<std::uint64_t>(p.heading_rad) == std::bit_cast<std::uint64_t>(th1)) trig = end;
+    trig = end; // kept under th1: of() works the next start out afresh when wrap_angle folded it
   }
   return p;
 }

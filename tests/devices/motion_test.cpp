@@ -4,7 +4,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 using namespace dqlcs;
 using namespace dqlcs::devices;
@@ -75,4 +77,47 @@ TEST_CASE("motion: the analytic time of first contact agrees with a fine numeric
   CHECK(arc_hits > 20);
   CHECK(misses > 10);
   CHECK(grazes <= 3);
+}
+
+namespace {
+/// Motion::at as it was before the heading's trigonometry was kept (#32): every call afresh.
+Pose at_afresh(const Motion& m, double t) {
+  Pose p = m.start;
+  if (t == 0.0) return p;
+  const double th = m.start.heading_rad;
+  if (m.w_radps == 0.0) {
+    p.position += m.v_mps * t * Vec2(std::cos(th), std::sin(th));
+  } else {
+    const double th1 = th + m.w_radps * t;
+    p.position += (m.v_mps / m.w_radps) * Vec2(std::sin(th1) - std::sin(th), std::cos(th) - std::cos(th1));
+    p.heading_rad = wrap_angle(th1);
+  }
+  return p;
+}
+bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+} // namespace
+
+TEST_CASE(
+    "motion: a base advanced with its heading's cosine and sine kept reaches the poses worked out afresh, bit for bit",
+    "[devices]") {
+  // Straight stretches, turns in place and arcs, across ±π (where the heading is folded and the
+  // kept values must be dropped), from +0.0 and -0.0.
+  RngStream rng(23, "stretches");
+  for (const double start_heading : {0.0, -0.0, 3.1, -3.1, 1.0}) {
+    Pose kept{Vec2(0.5, -0.25), start_heading}, fresh = kept;
+    HeadingTrig trig;
+    for (int step = 0; step < 20000; ++step) {
+      const std::uint64_t kind = rng.below(3);
+      const double v = kind == 1 ? 0.0 : -0.3 + 0.6 * rng.uniform01();
+      const double w = kind == 0 ? 0.0 : (rng.below(2) == 0 ? 1.0 : -1.0) * (0.05 + 2.0 * rng.uniform01());
+      for (int a = 0; a < 1 + static_cast<int>(rng.below(5)); ++a) { // several advances a stretch
+        const double dt = rng.below(8) == 0 ? 0.0 : 0.001 * static_cast<double>(1 + rng.below(2000));
+        kept = Motion{kept, v, w}.at(dt, trig);
+        fresh = at_afresh(Motion{fresh, v, w}, dt);
+        REQUIRE(same_bits(kept.position.x(), fresh.position.x()));
+        REQUIRE(same_bits(kept.position.y(), fresh.position.y()));
+        REQUIRE(same_bits(kept.heading_rad, fresh.heading_rad));
+      }
+    }
+  }
 }

@@ -1,8 +1,11 @@
 #include "dqlcs/devices/sensors.hpp"
 
+#include "dqlcs/core/rng.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <optional>
 
 using namespace dqlcs::devices;
 
@@ -73,4 +76,54 @@ TEST_CASE("sensor groups: the mount pose turns with the robot", "[devices]") {
   CHECK(p.position.x() == Approx(1 - 0.06));
   CHECK(p.position.y() == Approx(1 + 0.15));
   CHECK(p.heading_rad == Approx(deg(125)));
+}
+
+namespace {
+/// The nearest object in the cone the plain way: every object's cone distance, the least kept.
+std::optional<double> nearest_every_object(const WorldMap& map, const Cone& cone) {
+  std::optional<double> best;
+  const auto keep = [&](std::optional<double> d) {
+    if (d && (!best || *d < *best)) best = d;
+  };
+  for (const auto& b : map.beacons) keep(cone_distance(cone, b.position, b.radius_m));
+  for (const auto& c : map.circles) keep(cone_distance(cone, c.center, c.radius_m));
+  for (const auto& w : map.walls) keep(cone_distance(cone, w.from, w.to));
+  return best;
+}
+} // namespace
+
+TEST_CASE("sensor groups: a group read at once reads what each of its sensors reads alone, bit for bit", "[devices]") {
+  // sample_group shares the mount's axis among the four cones, takes their cosines from the rig
+  // and leaves untried the objects that cannot be nearer than the best so far or the range (#32):
+  // none of that may change a bit of what each cone, worked out afresh over every object, gives.
+  dqlcs::RngStream rng(17, "maps");
+  const auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.uniform01(); };
+  int seen = 0, missed_all = 0;
+  for (int k = 0; k < 4000; ++k) {
+    WorldMap map;
+    for (int i = 0; i < 3; ++i) map.beacons.push_back({"b", Vec2(u(-6, 6), u(-6, 6)), 1 + i % 2, u(0.01, 0.3)});
+    for (int i = 0; i < 4; ++i) map.circles.push_back({"c", Vec2(u(-6, 6), u(-6, 6)), u(0.05, 1.0)});
+    for (int i = 0; i < 4; ++i) map.walls.push_back({"w", Vec2(u(-8, 8), u(-8, 8)), Vec2(u(-8, 8), u(-8, 8))});
+    SensorGroupDef g;
+    g.offset_m = Vec2(u(-0.2, 0.2), u(-0.2, 0.2));
+    g.angle_rad = deg(u(-90, 90));
+    g.sonar.max_range_m = u(0.5, 9.0);
+    g.bumper.range_m = u(0.05, 2.0);
+    const Pose robot{Vec2(u(-3, 3), u(-3, 3)), u(-4, 4)};
+    const Pose at = mount_pose(robot, g);
+    const GroupSample s = sample_group(map, robot, g, false);
+
+    auto sonar = nearest_every_object(map, Cone{at.position, at.heading_rad, g.sonar.fov_rad / 2.0});
+    if (sonar && *sonar > g.sonar.max_range_m) sonar.reset();
+    CHECK(s.distance == sonar);
+    CHECK(s.reading.range == scale_range(sonar, g.sonar));
+    const auto bump = nearest_every_object(map, Cone{at.position, at.heading_rad, g.bumper.fov_rad / 2.0});
+    CHECK(s.reading.obstacle == (bump && *bump <= g.bumper.range_m));
+    CHECK(s.reading.goal1 == ir_detects(map, at, g.goal1));
+    CHECK(s.reading.goal2 == ir_detects(map, at, g.goal2));
+    seen += sonar.has_value();
+    missed_all += !sonar.has_value();
+  }
+  CHECK(seen > 1000); // both kinds of reading are common enough to matter
+  CHECK(missed_all > 100);
 }

@@ -19,7 +19,7 @@ struct Motion {
     return at(t, trig);
   }
   /// The same, with `trig` holding (or made to hold) the start heading's; on return it holds the
-  /// end heading's when that was worked out on the way (the arc's end, not folded by wrap_angle).
+  /// arc's end heading's, unfolded (the next of() checks the heading's bits).
   [[nodiscard]] Pose at(double t, HeadingTrig& trig) const;
 };
 
