@@ -11,10 +11,30 @@
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
+#include <atomic>
 #include <cmath>
-
+#include <cstdlib>
+#include <new>
 #include <queue>
 #include <vector>
+
+namespace {
+/// Heap allocations made by this program so far: the whole-run benchmarks report them a cycle.
+std::atomic<std::uint64_t> allocations{0};
+} // namespace
+
+// Counting replacements of the global allocation functions (this benchmark program's only). GCC
+// sees the malloc behind our new meet the free behind our delete and warns of a mismatch it is not.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+void* operator new(std::size_t n) {
+  allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -66,6 +86,7 @@ void scenario_trials(benchmark::State& state, const char* name) {
     return;
   }
   std::uint64_t trials = 0, cycles = 0, events = 0;
+  const std::uint64_t allocations_before = allocations.load();
   for (auto _ : state) {
     const auto run = app::run_scenario(*r.value);
     trials += run.trials.size();
@@ -75,6 +96,11 @@ void scenario_trials(benchmark::State& state, const char* name) {
   state.counters["trials/s"] = benchmark::Counter(static_cast<double>(trials), benchmark::Counter::kIsRate);
   state.counters["cycles/s"] = benchmark::Counter(static_cast<double>(cycles), benchmark::Counter::kIsRate);
   state.counters["events/cycle"] = static_cast<double>(events) / static_cast<double>(cycles == 0 ? 1 : cycles);
+  // Setting a run up and recording its trials allocates; a cycle should not (#32): the count a
+  // trial stays put across scenarios whose trials take 7 to 45 cycles.
+  const auto made = static_cast<double>(allocations.load() - allocations_before);
+  state.counters["allocs/trial"] = made / static_cast<double>(trials == 0 ? 1 : trials);
+  state.counters["allocs/cycle"] = made / static_cast<double>(cycles == 0 ? 1 : cycles);
   state.counters["ns/event"] =
       benchmark::Counter(static_cast<double>(events), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
