@@ -21,14 +21,9 @@ Pose mount_pose(const Pose& robot, const SensorGroupDef& g, const HeadingTrig& h
 }
 
 namespace {
-Cone sonar_cone(const Pose& sensor, const SonarDef& s) {
-  return Cone{sensor.position, sensor.heading_rad, s.fov_rad / 2.0};
-}
-Cone ir_cone(const Pose& sensor, const IrDetectorDef& d) {
-  return Cone{sensor.position, sensor.heading_rad, d.fov_rad / 2.0};
-}
-Cone bumper_cone(const Pose& sensor, const BumperDef& b) {
-  return Cone{sensor.position, sensor.heading_rad, b.fov_rad / 2.0};
+/// A sensor's viewing cone: at its pose, half its full cone angle `fov_rad` either side.
+Cone sensor_cone(const Pose& sensor, double fov_rad) {
+  return Cone{sensor.position, sensor.heading_rad, fov_rad / 2.0};
 }
 
 std::optional<double> sonar_distance(const WorldMap& map, const ConeSight& cone, const SonarDef& s) {
@@ -51,7 +46,7 @@ bool bumper_detects(const WorldMap& map, const ConeSight& cone, const BumperDef&
 } // namespace
 
 std::optional<double> sonar_distance(const WorldMap& map, const Pose& sensor, const SonarDef& s) {
-  return sonar_distance(map, ConeSight(sonar_cone(sensor, s)), s);
+  return sonar_distance(map, ConeSight(sensor_cone(sensor, s.fov_rad)), s);
 }
 
 std::uint8_t scale_range(std::optional<double> distance_m, const SonarDef& s) {
@@ -66,17 +61,15 @@ double echo_time_s(std::optional<double> distance_m, const SonarDef& s) {
 }
 
 bool ir_detects(const WorldMap& map, const Pose& sensor, const IrDetectorDef& d) {
-  return ir_detects(map, ConeSight(ir_cone(sensor, d)), d);
+  return ir_detects(map, ConeSight(sensor_cone(sensor, d.fov_rad)), d);
 }
 
 bool bumper_detects(const WorldMap& map, const Pose& sensor, const BumperDef& b) {
-  return bumper_detects(map, ConeSight(bumper_cone(sensor, b)), b);
+  return bumper_detects(map, ConeSight(sensor_cone(sensor, b.fov_rad)), b);
 }
 
 std::array<Sector, 4> sensed_sectors(const Pose& mount, const SensorGroupDef& g) {
-  const auto cone = [&](double fov_rad, double range_m) {
-    return Sector{Cone{mount.position, mount.heading_rad, fov_rad / 2.0}, range_m};
-  };
+  const auto cone = [&](double fov_rad, double range_m) { return Sector{sensor_cone(mount, fov_rad), range_m}; };
   return {cone(g.sonar.fov_rad, g.sonar.max_range_m), cone(g.goal1.fov_rad, g.goal1.range_m),
           cone(g.goal2.fov_rad, g.goal2.range_m), cone(g.bumper.fov_rad, g.bumper.range_m)};
 }
@@ -94,13 +87,14 @@ GroupSample sample_mount(const WorldMap& map, const Pose& at, const SensorGroupD
   // The four cones share the mount's axis: its unit vector once for all of them.
   const Vec2 axis(std::cos(at.heading_rad), std::sin(at.heading_rad));
   GroupSample s;
-  s.distance = missed ? std::nullopt
-                      : sonar_distance(map, ConeSight(sonar_cone(at, g.sonar), axis, optics.sonar_cos_half), g.sonar);
+  s.distance = missed
+      ? std::nullopt
+      : sonar_distance(map, ConeSight(sensor_cone(at, g.sonar.fov_rad), axis, optics.sonar_cos_half), g.sonar);
   s.reading.range = scale_range(s.distance, g.sonar);
-  s.reading.goal1 = ir_detects(map, ConeSight(ir_cone(at, g.goal1), axis, optics.goal1_cos_half), g.goal1);
-  s.reading.goal2 = ir_detects(map, ConeSight(ir_cone(at, g.goal2), axis, optics.goal2_cos_half), g.goal2);
+  s.reading.goal1 = ir_detects(map, ConeSight(sensor_cone(at, g.goal1.fov_rad), axis, optics.goal1_cos_half), g.goal1);
+  s.reading.goal2 = ir_detects(map, ConeSight(sensor_cone(at, g.goal2.fov_rad), axis, optics.goal2_cos_half), g.goal2);
   s.reading.obstacle =
-      bumper_detects(map, ConeSight(bumper_cone(at, g.bumper), axis, optics.bumper_cos_half), g.bumper);
+      bumper_detects(map, ConeSight(sensor_cone(at, g.bumper.fov_rad), axis, optics.bumper_cos_half), g.bumper);
   return s;
 }
 

@@ -105,7 +105,6 @@ public:
   /// With `axis` = (cos, sin) of c.axis_rad and `cos_half` = cos(c.half_angle_rad) already at hand,
   /// from cones that share them (asserted in debug builds).
   ConeSight(const Cone& c, const Vec2& axis, double cos_half);
-  [[nodiscard]] const Cone& cone() const { return cone_; }
   [[nodiscard]] const Vec2& apex() const { return cone_.apex; }
   [[nodiscard]] bool contains_direction(const Vec2& v) const {
     const double n = v.norm();
