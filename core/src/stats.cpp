@@ -1,8 +1,10 @@
 #include "dqlcs/core/stats.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
+#include <functional>
 
 namespace dqlcs {
 namespace {
@@ -20,20 +22,57 @@ double interpolate(std::uint64_t n, double p, At at) {
   return lo * (1.0 - frac) + hi * frac;
 }
 
-/// The p-quantile that quantile() gives of `v` sorted, by selection (#32): only the one or two
-/// order statistics it interpolates between are put in their place (`v` is reordered).
-double select_quantile(std::vector<double>& v, double p) {
-  return interpolate(v.size(), p, [&](std::uint64_t i) {
-    const auto at = v.begin() + static_cast<std::ptrdiff_t>(i);
-    std::nth_element(v.begin(), at, v.end());
+/// Order statistics of `v` by selection (#32), the values sorting would give: each is put in its
+/// place by selecting over only the stretch between the nearest ones already placed (every value
+/// left of a placed one is no greater, every value right of it no smaller). `v` is reordered.
+class OrderStatistics {
+public:
+  explicit OrderStatistics(std::vector<double>& v) : v_(v) {}
+  /// The k-th smallest value, 0-based, k < v.size().
+  double operator()(std::uint64_t k) {
+    std::size_t lo = 0, hi = v_.size(); // the stretch [lo, hi) that holds rank k
+    for (std::size_t i = 0; i < placed_count_; ++i) {
+      const std::size_t p = placed_[i];
+      if (p == k) return v_[p];
+      if (p < k)
+        lo = std::max(lo, p + 1);
+      else
+        hi = std::min(hi, p);
+    }
+    const auto first = v_.begin() + static_cast<std::ptrdiff_t>(lo),
+               last = v_.begin() + static_cast<std::ptrdiff_t>(hi);
+    const auto at = v_.begin() + static_cast<std::ptrdiff_t>(k);
+    // A rank near an end of its stretch (a percentile's tail): a heap of the few values beyond it
+    // is cheaper than a full selection. Either way [lo, hi) only permutes.
+    const std::size_t near = (hi - lo) / 16;
+    if (k == lo)
+      std::iter_swap(at, std::min_element(first, last)); // the next rank after a placed one
+    else if (k + 1 == hi)
+      std::iter_swap(at, std::max_element(first, last));
+    else if (k - lo < near)
+      std::partial_sort(first, at + 1, last);
+    else if (hi - k <= near)
+      std::partial_sort(std::make_reverse_iterator(last), std::make_reverse_iterator(at),
+                        std::make_reverse_iterator(first), std::greater<>{});
+    else
+      std::nth_element(first, at, last);
+    assert(placed_count_ < placed_.size());
+    placed_[placed_count_++] = static_cast<std::size_t>(k);
     return *at;
-  });
-}
+  }
 
-double median_of(std::vector<double>& v) { return select_quantile(v, 0.5); }
+private:
+  std::vector<double>& v_;
+  std::array<std::size_t, 4> placed_{}; ///< ranks already in their place: two quantiles' two each
+  std::size_t placed_count_ = 0;
+};
+
+double median_of(std::vector<double>& v) { return interpolate(v.size(), 0.5, OrderStatistics(v)); }
 
 Interval percentile_interval(std::vector<double> stats) {
-  return Interval{select_quantile(stats, 0.025), select_quantile(stats, 0.975)};
+  OrderStatistics at(stats);
+  const double lo = interpolate(stats.size(), 0.025, std::ref(at));
+  return Interval{lo, interpolate(stats.size(), 0.975, std::ref(at))};
 }
 
 /// P(U = u) for u = 0..m·n under the null hypothesis with no ties: the number of orderings of m
@@ -119,17 +158,28 @@ Interval bootstrap_median_ci(const CountHistogram& sample, std::uint32_t resampl
     value.push_back(v);
   }
   std::vector<double> medians(resamples);
-  std::vector<std::uint64_t> hits(value.size());
+  // hits[2b] and hits[2b + 1]: the even and the odd draws that fell in bin b. Two tallies let two
+  // draws in a row in the same bin count without the second waiting on the first's store (#32).
+  std::vector<std::uint32_t> hits(2 * value.size()); // n < 2^32: a sweep's seeds
+  std::uint32_t* const tally = hits.data();
   for (std::uint32_t r = 0; r < resamples; ++r) {
     std::fill(hits.begin(), hits.end(), 0);
-    for (std::uint64_t i = 0; i < n; ++i) ++hits[bin_of[static_cast<std::size_t>(rng.below(n))]];
+    std::uint64_t i = 0;
+    for (; i + 1 < n; i += 2) {
+      ++tally[2 * std::size_t{bin_of[static_cast<std::size_t>(rng.below(n))]}];
+      ++tally[2 * std::size_t{bin_of[static_cast<std::size_t>(rng.below(n))]} + 1];
+    }
+    if (i < n) ++tally[2 * std::size_t{bin_of[static_cast<std::size_t>(rng.below(n))]}];
+    // The median's one or two order statistics, in rising order: one pass over the bins.
+    std::size_t b = 0;
+    std::uint64_t below_b = 0; // draws in bins before b
     const auto at = [&](std::uint64_t k) {
-      std::uint64_t seen = 0;
-      for (std::size_t b = 0; b < hits.size(); ++b) {
-        seen += hits[b];
-        if (k < seen) return static_cast<double>(value[b]);
+      for (std::uint64_t in_b = std::uint64_t{tally[2 * b]} + tally[2 * b + 1]; k >= below_b + in_b;
+           in_b = std::uint64_t{tally[2 * b]} + tally[2 * b + 1]) {
+        below_b += in_b;
+        ++b;
       }
-      return static_cast<double>(value.back());
+      return static_cast<double>(value[b]);
     };
     medians[r] = interpolate(n, 0.5, at);
   }

@@ -62,45 +62,51 @@ TEST_CASE("stats: the bootstrap interval of a median brackets it and repeats for
 
 TEST_CASE("stats: the bootstrap of a count histogram draws what the bootstrap of its sorted sample draws", "[core]") {
   // The histogram maps a draw d to its bin by a table; the sample form indexes the sorted values by
-  // d. Both must give the same interval from the same stream, bit for bit.
-  CountHistogram h;
-  std::vector<double> sorted;
-  RngStream values(5, "values");
-  for (int i = 0; i < 997; ++i) {
-    const auto x = static_cast<std::int64_t>(values.below(40)) + static_cast<std::int64_t>(values.below(3)) * 100;
-    h.add(x);
-    sorted.push_back(static_cast<double>(x));
-  }
-  std::sort(sorted.begin(), sorted.end());
-  for (const std::uint32_t resamples : {1u, 7u, 400u}) {
-    RngStream a(9, "bootstrap"), b(9, "bootstrap");
-    const Interval x = bootstrap_median_ci(h, resamples, a);
-    const Interval y = bootstrap_median_ci(sorted, resamples, b);
-    CHECK(x.lo == y.lo);
-    CHECK(x.hi == y.hi);
-    CHECK(a.next_u64() == b.next_u64()); // the same number of draws
+  // d. Both must give the same interval from the same stream, bit for bit: an odd size (one order
+  // statistic a median), even ones (two, read in one pass over the bins), and a size of one.
+  for (const int size : {997, 996, 100, 1}) {
+    CountHistogram h;
+    std::vector<double> sorted;
+    RngStream values(5, "values");
+    for (int i = 0; i < size; ++i) {
+      const auto x = static_cast<std::int64_t>(values.below(40)) + static_cast<std::int64_t>(values.below(3)) * 100;
+      h.add(x);
+      sorted.push_back(static_cast<double>(x));
+    }
+    std::sort(sorted.begin(), sorted.end());
+    for (const std::uint32_t resamples : {1u, 7u, 400u}) {
+      RngStream a(9, "bootstrap"), b(9, "bootstrap");
+      const Interval x = bootstrap_median_ci(h, resamples, a);
+      const Interval y = bootstrap_median_ci(sorted, resamples, b);
+      CHECK(x.lo == y.lo);
+      CHECK(x.hi == y.hi);
+      CHECK(a.next_u64() == b.next_u64()); // the same number of draws
+    }
   }
 }
 
 TEST_CASE("stats: the bootstrap's medians and percentiles, found by selection, are those of sorting", "[core]") {
   // The reference: each resample sorted and its type-7 median read, the medians sorted and their
-  // 2.5% and 97.5% points read. Selection must give those values, bit for bit, from the same draws.
-  RngStream values(3, "values");
-  std::vector<double> sample;
-  for (int i = 0; i < 101; ++i) sample.push_back(static_cast<double>(values.below(30)) + 0.25 * values.uniform01());
-  for (const std::uint32_t resamples : {1u, 2u, 41u, 1000u}) {
-    RngStream a(11, "bootstrap"), b(11, "bootstrap");
-    const Interval got = bootstrap_median_ci(sample, resamples, a);
-    std::vector<double> medians;
-    for (std::uint32_t r = 0; r < resamples; ++r) {
-      std::vector<double> x(sample.size());
-      for (double& v : x) v = sample[b.below(sample.size())];
-      std::sort(x.begin(), x.end());
-      medians.push_back(quantile(x, 0.5));
+  // 2.5% and 97.5% points read. Selection must give those values, bit for bit, from the same draws:
+  // for odd and even samples, and for percentiles near both ends of 1000 and 10000 medians.
+  for (const int size : {101, 100}) {
+    RngStream values(3, "values");
+    std::vector<double> sample;
+    for (int i = 0; i < size; ++i) sample.push_back(static_cast<double>(values.below(30)) + 0.25 * values.uniform01());
+    for (const std::uint32_t resamples : {1u, 2u, 41u, 1000u, 10000u}) {
+      RngStream a(11, "bootstrap"), b(11, "bootstrap");
+      const Interval got = bootstrap_median_ci(sample, resamples, a);
+      std::vector<double> medians;
+      for (std::uint32_t r = 0; r < resamples; ++r) {
+        std::vector<double> x(sample.size());
+        for (double& v : x) v = sample[b.below(sample.size())];
+        std::sort(x.begin(), x.end());
+        medians.push_back(quantile(x, 0.5));
+      }
+      std::sort(medians.begin(), medians.end());
+      CHECK(got.lo == quantile(medians, 0.025));
+      CHECK(got.hi == quantile(medians, 0.975));
     }
-    std::sort(medians.begin(), medians.end());
-    CHECK(got.lo == quantile(medians, 0.025));
-    CHECK(got.hi == quantile(medians, 0.975));
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include "dqlcs/core/rng.hpp"
 #include "dqlcs/core/scheduler.hpp"
+#include "dqlcs/core/stats.hpp"
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -151,6 +152,26 @@ void BM_GroupTrial(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(robot_cycles), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_GroupTrial)->Arg(1)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+/// A sweep's curve interval (#32): the bootstrap median interval of one trial's cycles over N
+/// seeds (values 7 to ~60, as a learning curve's trials take), 1000 resamples as `sweep` draws.
+void BM_BootstrapMedianCi(benchmark::State& state) {
+  const auto n = static_cast<std::uint64_t>(state.range(0));
+  RngStream values(1, "bench.values");
+  CountHistogram sample;
+  for (std::uint64_t i = 0; i < n; ++i) sample.add(7 + static_cast<std::int64_t>(values.below(20) + values.below(35)));
+  RngStream rng(0, "bench.bootstrap");
+  double sink = 0.0;
+  for (auto _ : state) {
+    const Interval ci = bootstrap_median_ci(sample, 1000, rng);
+    sink += ci.hi - ci.lo;
+  }
+  benchmark::DoNotOptimize(sink);
+  state.counters["ns/draw"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * 1000.0 * static_cast<double>(n),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_BootstrapMedianCi)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 } // namespace
 
