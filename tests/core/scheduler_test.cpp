@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <set>
 #include <tuple>
 #include <vector>
 
@@ -109,4 +110,48 @@ TEST_CASE("scheduler: thousands of events with clashing times and priorities pop
   for (std::size_t i = 0; i < order.size(); ++i) same = same && l.ran[i] == std::get<2>(order[i]);
   CHECK(same);
   CHECK(s.pending() == 0);
+}
+
+TEST_CASE("scheduler: pending counts that swell to hundreds and ebb back to a few keep the order", "[core]") {
+  // Waves of events, scheduled while others run at times that clash, grow the heap by levels and
+  // shrink it back again and again: each event that runs must be the earliest (time, priority,
+  // insertion) a reference set holds.
+  struct Wave final : EventHandler {
+    explicit Wave(Scheduler& s) : sched(s), rng(7, "scheduler-wave") {}
+    void on_event(std::uint32_t, std::uint64_t id) override {
+      in_order = in_order && !pending.empty() && std::get<2>(*pending.begin()) == id;
+      pending.erase(pending.begin());
+      const bool swelling = (sched.executed() / 400) % 2 == 0;
+      const auto n = rng.below(swelling ? 4 : 2); // 1.5 or 0.5 new events an event, on average
+      for (std::uint64_t i = 0; i < n; ++i)
+        add(sched.now() + SimTime::from_ns(static_cast<std::int64_t>(rng.below(20))));
+      most = std::max(most, sched.pending());
+      if (sched.pending() > 100) high = true;
+      if (high && sched.pending() < 4) {
+        ++ebbs;
+        high = false;
+      }
+    }
+    void add(SimTime at) {
+      const auto prio = static_cast<int>(rng.below(3)) - 1;
+      pending.insert({at.ns(), prio, next_id});
+      sched.schedule_at(at, *this, 0, next_id++, static_cast<Priority>(prio));
+    }
+    Scheduler& sched;
+    RngStream rng;
+    std::set<std::tuple<std::int64_t, int, std::uint64_t>> pending; // time, priority, insertion
+    std::uint64_t next_id = 0;
+    bool in_order = true, high = false;
+    std::size_t most = 0, ebbs = 0;
+  };
+  Scheduler s;
+  Wave w(s);
+  for (int i = 0; i < 3; ++i) w.add(SimTime::from_ns(i));
+  while (s.executed() < 40000 && s.step()) {
+    if (s.pending() == 0) w.add(s.now()); // a wave that died out starts again
+  }
+  CHECK(w.in_order);
+  CHECK(w.pending.size() == s.pending());
+  CHECK(w.most > 200);
+  CHECK(w.ebbs >= 10);
 }
