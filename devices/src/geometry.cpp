@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -52,16 +53,20 @@ double wrap_angle(double a) {
   return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
 }
 
-ConeSight::ConeSight(const Cone& c, const Vec2& axis, double cos_half) : cone_(c), axis_(axis), cos_half_(cos_half) {
+ConeSight::ConeSight(const Cone& c, const Vec2& axis, double cos_half, KeptEdges* kept)
+    : cone_(c), axis_(axis), cos_half_(cos_half), edges_(kept != nullptr ? kept : &own_) {
   assert(axis == unit(c.axis_rad) && cos_half == std::cos(c.half_angle_rad) && "the very calls' values");
 }
 
 const std::array<Vec2, 2>& ConeSight::edges() const {
-  if (!edges_known_) {
-    edges_ = {unit(cone_.axis_rad - cone_.half_angle_rad), unit(cone_.axis_rad + cone_.half_angle_rad)};
-    edges_known_ = true;
+  const auto bits = std::bit_cast<std::uint64_t>(cone_.axis_rad);
+  if (!edges_->known || edges_->axis_bits != bits) {
+    edges_->rays = {unit(cone_.axis_rad - cone_.half_angle_rad), unit(cone_.axis_rad + cone_.half_angle_rad)};
+    edges_->axis_bits = bits;
+    edges_->known = true;
   }
-  return edges_;
+  assert(edges_->rays[0] == unit(cone_.axis_rad - cone_.half_angle_rad) && "a kept ray is the very call's value");
+  return edges_->rays;
 }
 
 namespace {

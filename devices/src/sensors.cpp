@@ -79,22 +79,27 @@ GroupOptics::GroupOptics(const SensorGroupDef& g)
       goal2_cos_half(std::cos(g.goal2.fov_rad / 2.0)), bumper_cos_half(std::cos(g.bumper.fov_rad / 2.0)) {}
 
 GroupSample sample_group(const WorldMap& map, const Pose& robot, const SensorGroupDef& g, bool missed) {
-  return sample_mount(map, mount_pose(robot, g), g, GroupOptics(g), missed);
+  GroupOptics optics(g);
+  return sample_mount(map, mount_pose(robot, g), g, optics, missed);
 }
 
-GroupSample sample_mount(const WorldMap& map, const Pose& at, const SensorGroupDef& g, const GroupOptics& optics,
+GroupSample sample_mount(const WorldMap& map, const Pose& at, const SensorGroupDef& g, GroupOptics& optics,
                          bool missed) {
-  // The four cones share the mount's axis: its unit vector once for all of them.
-  const Vec2 axis(std::cos(at.heading_rad), std::sin(at.heading_rad));
+  // The four cones share the mount's axis: its unit vector once for all of them, and once for as
+  // many readings as the heading stays put.
+  optics.axis.of(at.heading_rad);
+  const Vec2 axis(optics.axis.cos, optics.axis.sin);
   GroupSample s;
   s.distance = missed
       ? std::nullopt
-      : sonar_distance(map, ConeSight(sensor_cone(at, g.sonar.fov_rad), axis, optics.sonar_cos_half), g.sonar);
+      : sonar_distance(map,
+                       ConeSight(sensor_cone(at, g.sonar.fov_rad), axis, optics.sonar_cos_half, &optics.sonar_edges),
+                       g.sonar);
   s.reading.range = scale_range(s.distance, g.sonar);
   s.reading.goal1 = ir_detects(map, ConeSight(sensor_cone(at, g.goal1.fov_rad), axis, optics.goal1_cos_half), g.goal1);
   s.reading.goal2 = ir_detects(map, ConeSight(sensor_cone(at, g.goal2.fov_rad), axis, optics.goal2_cos_half), g.goal2);
-  s.reading.obstacle =
-      bumper_detects(map, ConeSight(sensor_cone(at, g.bumper.fov_rad), axis, optics.bumper_cos_half), g.bumper);
+  s.reading.obstacle = bumper_detects(
+      map, ConeSight(sensor_cone(at, g.bumper.fov_rad), axis, optics.bumper_cos_half, &optics.bumper_edges), g.bumper);
   return s;
 }
 

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <bit>
 #include <cmath>
 #include <optional>
 
@@ -126,4 +127,42 @@ TEST_CASE("sensor groups: a group read at once reads what each of its sensors re
   }
   CHECK(seen > 1000); // both kinds of reading are common enough to matter
   CHECK(missed_all > 100);
+}
+
+TEST_CASE("sensor groups: a group's kept axis and edge rays read, bit for bit, what fresh ones do as the robot "
+          "stands and turns",
+          "[devices]") {
+  // A rig keeps each group's optics from one reading to the next: the mount axis's cosine and sine
+  // and the edge rays, reused while the heading repeats bit for bit (#32). In rooms that change
+  // every reading, a robot that keeps its heading half the time and turns otherwise must read what
+  // optics worked out afresh give.
+  dqlcs::RngStream rng(23, "kept");
+  const auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.uniform01(); };
+  SensorGroupDef g;
+  g.offset_m = Vec2(0.1, -0.05);
+  g.angle_rad = deg(35);
+  g.sonar.max_range_m = 6.0;
+  g.bumper.range_m = 1.5;
+  GroupOptics kept(g);
+  double heading = 0.3;
+  int stood = 0, alike = 0;
+  for (int k = 0; k < 3000; ++k) {
+    WorldMap map;
+    for (int i = 0; i < 2; ++i) map.beacons.push_back({"b", Vec2(u(-5, 5), u(-5, 5)), 1 + i % 2, u(0.01, 0.3)});
+    for (int i = 0; i < 3; ++i) map.circles.push_back({"c", Vec2(u(-5, 5), u(-5, 5)), u(0.05, 1.0)});
+    for (int i = 0; i < 3; ++i) map.walls.push_back({"w", Vec2(u(-7, 7), u(-7, 7)), Vec2(u(-7, 7), u(-7, 7))});
+    if (rng.bernoulli(0.5))
+      heading = u(-4, 4);
+    else
+      ++stood;
+    const Pose robot{Vec2(u(-2, 2), u(-2, 2)), heading};
+    const GroupSample a = sample_mount(map, mount_pose(robot, g), g, kept, false);
+    const GroupSample b = sample_group(map, robot, g, false);
+    const bool same_distance = a.distance.has_value() == b.distance.has_value() &&
+        (!a.distance || std::bit_cast<std::uint64_t>(*a.distance) == std::bit_cast<std::uint64_t>(*b.distance));
+    alike += same_distance && a.reading.range == b.reading.range && a.reading.goal1 == b.reading.goal1 &&
+        a.reading.goal2 == b.reading.goal2 && a.reading.obstacle == b.reading.obstacle;
+  }
+  CHECK(alike == 3000);
+  CHECK(stood > 1000); // the kept values were used often
 }

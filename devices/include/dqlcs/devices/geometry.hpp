@@ -95,6 +95,14 @@ std::optional<double> cone_distance(const Cone& cone, const Vec2& center, double
 /// Distance from the cone's apex to the nearest point of the segment that lies inside the cone.
 std::optional<double> cone_distance(const Cone& cone, const Vec2& a, const Vec2& b);
 
+/// A cone's two edge rays kept from one reading to the next (#32): valid while the cone's axis
+/// angle, and so the rays' very calls, repeat bit for bit (a sensor whose robot did not turn).
+struct KeptEdges {
+  std::uint64_t axis_bits = 0; ///< std::bit_cast of the axis angle the rays were worked out for
+  bool known = false;
+  std::array<Vec2, 2> rays{Vec2::Zero(), Vec2::Zero()};
+};
+
 /// A cone's trigonometry worked out once for all the objects it is asked about (#32): the axis's
 /// unit vector and the half-angle's cosine, the two edge rays when first needed. Each value is the
 /// very call Cone would make, with the same argument, so every result keeps its bits.
@@ -103,8 +111,11 @@ public:
   explicit ConeSight(const Cone& c)
       : ConeSight(c, Vec2(std::cos(c.axis_rad), std::sin(c.axis_rad)), std::cos(c.half_angle_rad)) {}
   /// With `axis` = (cos, sin) of c.axis_rad and `cos_half` = cos(c.half_angle_rad) already at hand,
-  /// from cones that share them (asserted in debug builds).
-  ConeSight(const Cone& c, const Vec2& axis, double cos_half);
+  /// from cones that share them (asserted in debug builds). With `kept`, edge rays worked out for
+  /// the same axis angle before are reused, and new ones kept there (its half-angle must not change).
+  ConeSight(const Cone& c, const Vec2& axis, double cos_half, KeptEdges* kept = nullptr);
+  ConeSight(const ConeSight&) = delete; // it may point into itself
+  ConeSight& operator=(const ConeSight&) = delete;
   [[nodiscard]] const Vec2& apex() const { return cone_.apex; }
   [[nodiscard]] bool contains_direction(const Vec2& v) const {
     const double n = v.norm();
@@ -118,8 +129,8 @@ private:
   Cone cone_;
   Vec2 axis_;
   double cos_half_;
-  mutable std::array<Vec2, 2> edges_;
-  mutable bool edges_known_ = false;
+  mutable KeptEdges own_; ///< mutable: edges() fills it in on a const sight
+  KeptEdges* edges_;      ///< &own_, or the caller's
 };
 
 /// Nearest reflecting surface inside the cone over every object of the map, if it lies within

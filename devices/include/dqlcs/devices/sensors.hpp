@@ -77,13 +77,17 @@ struct GroupSample {
 /// Reads group `g` with the robot at `robot`; `missed`: the ping misses every object.
 GroupSample sample_group(const WorldMap& map, const Pose& robot, const SensorGroupDef& g, bool missed);
 /// A group's four cones' half-angle cosines, worked out once a rig (#32): cos(fov / 2) of its
-/// sonar, goal detectors and bumper, the very calls a Cone of theirs makes.
+/// sonar, goal detectors and bumper, the very calls a Cone of theirs makes. And what its last
+/// reading worked out of the mount's heading, kept while that heading repeats bit for bit (a robot
+/// that did not turn): the axis's cosine and sine, the sonar's and bumper's edge rays.
 struct GroupOptics {
   explicit GroupOptics(const SensorGroupDef& g);
   double sonar_cos_half, goal1_cos_half, goal2_cos_half, bumper_cos_half;
+  HeadingTrig axis;
+  KeptEdges sonar_edges, bumper_edges;
 };
 /// The same, with the group's mount pose (mount_pose) and optics already worked out.
-GroupSample sample_mount(const WorldMap& map, const Pose& mount, const SensorGroupDef& g, const GroupOptics& optics,
+GroupSample sample_mount(const WorldMap& map, const Pose& mount, const SensorGroupDef& g, GroupOptics& optics,
                          bool missed);
 
 } // namespace dqlcs::devices
