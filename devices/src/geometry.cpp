@@ -69,6 +69,19 @@ const std::array<Vec2, 2>& ConeSight::edges() const {
   return edges_->rays;
 }
 
+bool ConeSight::clearly_misses_edges(const Vec2& w, double d, double r) const {
+  // θ (w from the axis) > half + α, α = asin(r/d), in cosines: cos θ < cos half cos α − sin half sin α.
+  // The margins: 1e-6 in the cosine (an angle of at least 1e-6 rad) and d at least r(1 + 1e-6),
+  // against rounding of some 1e-16 in each; then each edge's ray_circle finds no root, or only
+  // one behind the apex (#32).
+  constexpr double kCosineMargin = 1e-6;
+  if (d <= r * (1.0 + 1e-6) || cone_.half_angle_rad >= std::numbers::pi / 2.0) return false;
+  const double sin_alpha = r / d;
+  const double cos_alpha = std::sqrt(1.0 - sin_alpha * sin_alpha);
+  const double sin_half = std::sqrt(std::max(0.0, 1.0 - cos_half_ * cos_half_));
+  return axis_.dot(w) / d < cos_half_ * cos_alpha - sin_half * sin_alpha - kCosineMargin;
+}
+
 namespace {
 /// A bound's margin: an edge ray's hit, rounded, may come out a few ulps (1e-14 m at 10 m) under the
 /// object's distance from the apex, and must still be tried. 1 nm is far above that.
@@ -85,6 +98,7 @@ std::optional<double> disc_distance(const ConeSight& cone, const Vec2& center, d
   // The disc's nearest point lies on the ray to its centre: if that ray is inside the cone, done;
   // otherwise the nearest point of disc ∩ cone lies on one of the cone's edge rays (convexity).
   if (cone.contains_direction(w)) return d - radius;
+  if (cone.clearly_misses_edges(w, d, radius)) return std::nullopt; // without the edges' trigonometry
   std::optional<double> best;
   for (const Vec2& edge : cone.edges())
     if (auto t = ray_circle(cone.apex(), edge, center, radius)) keep_min(best, *t);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 using namespace dqlcs::devices;
@@ -30,6 +31,57 @@ TEST_CASE("geometry: a disc beside the cone is met by the cone's edge ray", "[de
   CHECK(*d < 3.0);
   CHECK_FALSE(cone_distance(c, centre, 0.1));      // too small to reach the edge
   CHECK_FALSE(cone_distance(c, Vec2(-3, 0), 0.5)); // behind
+}
+
+namespace {
+/// A disc's distance inside the cone the long way: both edge rays always tried when the centre's
+/// ray is outside the cone (what cone_distance did before it left clear misses untried, #32).
+std::optional<double> disc_distance_every_edge(const Cone& c, const Vec2& centre, double r) {
+  const Vec2 w = centre - c.apex;
+  const double d = w.norm();
+  if (d <= r) return 0.0;
+  if (ConeSight(c).contains_direction(w)) return d - r;
+  std::optional<double> best;
+  for (const double edge_rad : {c.axis_rad - c.half_angle_rad, c.axis_rad + c.half_angle_rad}) {
+    const Vec2 u(std::cos(edge_rad), std::sin(edge_rad));
+    const double b = u.dot(w);
+    const double disc = b * b - (w.squaredNorm() - r * r);
+    if (disc < 0.0) continue;
+    const double s = std::sqrt(disc);
+    const std::optional<double> t = b - s >= 0.0 ? std::optional(b - s)
+        : b + s >= 0.0                           ? std::optional(0.0)
+                                                 : std::nullopt;
+    if (t && (!best || *t < *best)) best = t;
+  }
+  return best;
+}
+} // namespace
+
+TEST_CASE("geometry: a disc left without its edge rays is one neither edge ray meets, bit for bit", "[devices]") {
+  // Discs all round cones of every width, many of them grazing an edge (their angular radius
+  // within a hair of the gap to the cone), some nearly touching the apex, some far and tiny.
+  RngStream rng(29, "edges");
+  const auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.uniform01(); };
+  int grazing = 0, untried = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const Cone c{Vec2(u(-1, 1), u(-1, 1)), u(-4, 4), deg(u(0.5, 89.9))};
+    const double d = k % 7 == 0 ? u(0.0, 0.02) : u(0.01, 12.0);
+    const double r = k % 11 == 0 ? d * u(0.9999, 1.0001) : u(1e-4, 1.0);
+    double bearing = u(-std::numbers::pi, std::numbers::pi);
+    if (k % 3 == 0 && r < d) { // put the disc's rim within ±1e-5 rad of an edge
+      bearing = c.half_angle_rad + std::asin(r / d) + u(-1e-5, 1e-5);
+      ++grazing;
+    }
+    const Vec2 centre = c.apex + d * Vec2(std::cos(c.axis_rad + bearing), std::sin(c.axis_rad + bearing));
+    const auto got = cone_distance(c, centre, r);
+    const auto want = disc_distance_every_edge(c, centre, r);
+    REQUIRE(got.has_value() == want.has_value());
+    if (got) REQUIRE(std::memcmp(&*got, &*want, sizeof(double)) == 0);
+    const Vec2 w = centre - c.apex;
+    untried += w.norm() > r && !ConeSight(c).contains_direction(w) && ConeSight(c).clearly_misses_edges(w, w.norm(), r);
+  }
+  CHECK(grazing > 50000);
+  CHECK(untried > 50000); // the shortcut is taken often, and never changes a bit
 }
 
 TEST_CASE("geometry: a wall across the cone is at its perpendicular distance - one beside it at the edge",

@@ -124,6 +124,11 @@ public:
   }
   /// The edge rays' unit vectors: at axis - half (index 0) and axis + half (index 1).
   [[nodiscard]] const std::array<Vec2, 2>& edges() const;
+  /// True only when neither edge ray can meet the disc of radius r whose centre lies at w from the
+  /// apex, |w| = d > r, outside the cone: the disc is farther round from the axis than the cone's
+  /// half-angle plus the disc's own angular radius asin(r/d), by a margin far above rounding.
+  /// False may still be a miss (the edge rays then say so).
+  [[nodiscard]] bool clearly_misses_edges(const Vec2& w, double d, double r) const;
 
 private:
   Cone cone_;
