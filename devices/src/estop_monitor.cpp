@@ -41,7 +41,8 @@ void EstopMonitor::solve() {
     if (t && (!best || *t < *best)) best = t;
   };
   std::optional<SimTime> trip_at, look_again_at;
-  if (const auto t = first_contact(map_, base_.stretch_at(since), radius_m_, def_.clearance_m))
+  if (const auto t =
+          first_contact(map_, base_.stretch_at(since), radius_m_, def_.clearance_m, &base_.kept_heading_trig()))
     trip_at = after(since, *t);
   if (arena_ != nullptr && arena_->others_present(self_)) {
     // Robots beyond the candidates cannot come near before the epoch ends: look again then.

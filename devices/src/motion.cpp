@@ -1,6 +1,7 @@
 #include "dqlcs/devices/motion.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 
@@ -118,15 +119,18 @@ Pose Motion::at(double t, HeadingTrig& trig) const {
   return p;
 }
 
-std::optional<double> first_contact(const WorldMap& map, const Motion& m, double radius_m, double clearance_m) {
+std::optional<double> first_contact(const WorldMap& map, const Motion& m, double radius_m, double clearance_m,
+                                    const HeadingTrig* start_trig) {
   const Vec2& p0 = m.start.position;
   if (clearance(map, p0, radius_m) <= clearance_m) return 0.0;
   if (m.v_mps == 0.0) return std::nullopt; // standing, or turning in place: the footprint stays put
   const Shapes shapes{map, radius_m + clearance_m};
-  if (m.w_radps == 0.0) return line_contact(shapes, p0, m.v_mps * unit(m.start.heading_rad));
-  const double th = m.start.heading_rad;
+  const bool kept = start_trig != nullptr &&
+      std::bit_cast<std::uint64_t>(start_trig->heading_rad) == std::bit_cast<std::uint64_t>(m.start.heading_rad);
+  const Vec2 heading = kept ? Vec2(start_trig->cos, start_trig->sin) : unit(m.start.heading_rad);
+  if (m.w_radps == 0.0) return line_contact(shapes, p0, m.v_mps * heading);
   const double k = m.v_mps / m.w_radps; // signed turning radius
-  const Vec2 c = p0 + k * Vec2(-std::sin(th), std::cos(th));
+  const Vec2 c = p0 + k * Vec2(-heading.y(), heading.x());
   const Vec2 r0 = p0 - c;
   return arc_contact(shapes, c, std::abs(k), std::atan2(r0.y(), r0.x()), m.w_radps);
 }

@@ -47,6 +47,17 @@ TEST_CASE("motion: the analytic time of first contact agrees with a fine numeric
     const double w = k % 4 == 0 ? 0.0 : rng.uniform_real(-0.6, 0.6);
     const Motion m{start, v, w};
     const auto analytic = first_contact(map, m, radius, gap);
+    // The start heading's trigonometry handed in gives the very same bits; another heading's is
+    // not taken for it.
+    HeadingTrig trig;
+    trig.of(start.heading_rad);
+    HeadingTrig other;
+    other.of(start.heading_rad + 0.5);
+    for (const HeadingTrig* t : {&trig, &other}) {
+      const auto handed = first_contact(map, m, radius, gap, t);
+      REQUIRE(handed.has_value() == analytic.has_value());
+      if (analytic) CHECK(std::bit_cast<std::uint64_t>(*handed) == std::bit_cast<std::uint64_t>(*analytic));
+    }
     auto inside = [&](double t) { return clearance(map, m.at(t).position, radius) <= gap; };
     // The first sample in contact, then bisection to the crossing.
     std::optional<double> numeric;

@@ -36,6 +36,9 @@ public:
     heading_trig_.of(pose_.heading_rad);
     return heading_trig_;
   }
+  /// The heading trigonometry the base holds now, without working any out: pose()'s, or an
+  /// earlier heading's (HeadingTrig says which).
+  [[nodiscard]] const HeadingTrig& kept_heading_trig() const { return heading_trig_; }
   [[nodiscard]] SimTime time() const { return time_; }
 
   /// Interprets one command (without its terminator) at time `at`: T+ T- TV hhhh R+ R- RV hhhh KI.

@@ -27,8 +27,9 @@ struct Motion {
 /// `radius_m` on the path, comes within `clearance_m` of an object of the map, i.e. the first t
 /// with clearance(map, motion.at(t).position, radius_m) <= clearance_m; 0 when it starts there;
 /// nullopt when it never does. Solved in closed form: each object widened by radius + clearance
-/// is cut by the line or the circle the base runs on.
+/// is cut by the line or the circle the base runs on. `start_trig`, when it holds the motion's very
+/// start heading (bit for bit), gives that heading's cosine and sine instead of working them out.
 [[nodiscard]] std::optional<double> first_contact(const WorldMap& map, const Motion& motion, double radius_m,
-                                                  double clearance_m);
+                                                  double clearance_m, const HeadingTrig* start_trig = nullptr);
 
 } // namespace dqlcs::devices
