@@ -35,6 +35,11 @@ option(DQLCS_WERROR "Treat warnings in dqlcs's own code as errors" ON)
 add_library(dqlcs_determinism INTERFACE)
 target_compile_options(dqlcs_determinism INTERFACE -ffp-contract=off)
 
+# Position-independent code would let a library's functions be replaced when it is loaded, and so
+# keep the compiler from inlining one into another; ours never are (#32: the world 1-2% faster).
+add_library(dqlcs_codegen INTERFACE)
+target_compile_options(dqlcs_codegen INTERFACE -fno-semantic-interposition)
+
 # Warnings on our code only; third-party headers come in as SYSTEM via imported targets.
 add_library(dqlcs_warnings INTERFACE)
 target_compile_options(dqlcs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion

@@ -19,4 +19,4 @@ add_library(dqlcs::core ALIAS dqlcs_core)
 set_target_properties(dqlcs_core PROPERTIES EXPORT_NAME core)
 target_include_directories(dqlcs_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(dqlcs_core PRIVATE $<BUILD_INTERFACE:dqlcs_warnings> $<BUILD_INTERFACE:dqlcs_determinism>) # the standard library only
+target_link_libraries(dqlcs_core PRIVATE $<BUILD_INTERFACE:dqlcs_warnings> $<BUILD_INTERFACE:dqlcs_determinism> $<BUILD_INTERFACE:dqlcs_codegen>) # the standard library only

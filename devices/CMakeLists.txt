@@ -20,4 +20,4 @@ add_library(dqlcs::devices ALIAS dqlcs_devices)
 set_target_properties(dqlcs_devices PROPERTIES EXPORT_NAME devices)
 target_include_directories(dqlcs_devices PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(dqlcs_devices PUBLIC dqlcs::core Eigen3::Eigen PRIVATE fmt::fmt $<BUILD_INTERFACE:dqlcs_warnings> $<BUILD_INTERFACE:dqlcs_determinism>)
+target_link_libraries(dqlcs_devices PUBLIC dqlcs::core Eigen3::Eigen PRIVATE fmt::fmt $<BUILD_INTERFACE:dqlcs_warnings> $<BUILD_INTERFACE:dqlcs_determinism> $<BUILD_INTERFACE:dqlcs_codegen>)

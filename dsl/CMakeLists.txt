@@ -10,4 +10,4 @@ add_library(dqlcs::dsl ALIAS dqlcs_dsl)
 set_target_properties(dqlcs_dsl PROPERTIES EXPORT_NAME dsl)
 target_include_directories(dqlcs_dsl PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(dqlcs_dsl PUBLIC dqlcs::devices PRIVATE tomlplusplus::tomlplusplus fmt::fmt $<BUILD_INTERFACE:dqlcs_warnings> $<BUILD_INTERFACE:dqlcs_determinism>)
+target_link_libraries(dqlcs_dsl PUBLIC dqlcs::devices PRIVATE tomlplusplus::tomlplusplus fmt::fmt $<BUILD_INTERFACE:dqlcs_warnings> $<BUILD_INTERFACE:dqlcs_determinism> $<BUILD_INTERFACE:dqlcs_codegen>)

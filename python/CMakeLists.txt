@@ -13,7 +13,7 @@ set(DQLCS_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/dqlcs)
 pybind11_add_module(dqlcs_python MODULE NO_EXTRAS src/module.cpp)
 set_target_properties(dqlcs_python PROPERTIES OUTPUT_NAME _dqlcs LIBRARY_OUTPUT_DIRECTORY ${DQLCS_PYTHON_PACKAGE_DIR}
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_link_libraries(dqlcs_python PRIVATE dqlcs::app dqlcs_warnings dqlcs_determinism)
+target_link_libraries(dqlcs_python PRIVATE dqlcs::app dqlcs_warnings dqlcs_determinism dqlcs_codegen)
 
 # The package's Python files, copied beside the module whenever they change.
 set(DQLCS_PYTHON_FILES __init__.py env.py group.py results.py spaces.py picture.py)

@@ -67,7 +67,7 @@ add_executable(dqlcs_tests
   dsl/experiment_file_test.cpp
   dsl/schema_test.cpp
 )
-target_link_libraries(dqlcs_tests PRIVATE dqlcs::app Catch2::Catch2 fmt::fmt dqlcs_warnings dqlcs_determinism)
+target_link_libraries(dqlcs_tests PRIVATE dqlcs::app Catch2::Catch2 fmt::fmt dqlcs_warnings dqlcs_determinism dqlcs_codegen)
 target_compile_definitions(dqlcs_tests PRIVATE DQLCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(dqlcs_tests)
 

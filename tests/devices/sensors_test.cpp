@@ -91,6 +91,18 @@ std::optional<double> nearest_every_object(const WorldMap& map, const Cone& cone
   for (const auto& w : map.walls) keep(cone_distance(cone, w.from, w.to));
   return best;
 }
+/// A room of random objects: beacons (of frequencies 1 and 2 in turn), circles and walls, their
+/// centres and ends within ±half_m (walls' ends within ±(half_m + 2)).
+WorldMap random_room(dqlcs::RngStream& rng, int beacons, int circles, int walls, double half_m) {
+  const auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.uniform01(); };
+  const double h = half_m, wh = half_m + 2.0;
+  WorldMap map;
+  for (int i = 0; i < beacons; ++i) map.beacons.push_back({"b", Vec2(u(-h, h), u(-h, h)), 1 + i % 2, u(0.01, 0.3)});
+  for (int i = 0; i < circles; ++i) map.circles.push_back({"c", Vec2(u(-h, h), u(-h, h)), u(0.05, 1.0)});
+  for (int i = 0; i < walls; ++i)
+    map.walls.push_back({"w", Vec2(u(-wh, wh), u(-wh, wh)), Vec2(u(-wh, wh), u(-wh, wh))});
+  return map;
+}
 } // namespace
 
 TEST_CASE("sensor groups: a group read at once reads what each of its sensors reads alone, bit for bit", "[devices]") {
@@ -101,10 +113,7 @@ TEST_CASE("sensor groups: a group read at once reads what each of its sensors re
   const auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.uniform01(); };
   int seen = 0, missed_all = 0;
   for (int k = 0; k < 4000; ++k) {
-    WorldMap map;
-    for (int i = 0; i < 3; ++i) map.beacons.push_back({"b", Vec2(u(-6, 6), u(-6, 6)), 1 + i % 2, u(0.01, 0.3)});
-    for (int i = 0; i < 4; ++i) map.circles.push_back({"c", Vec2(u(-6, 6), u(-6, 6)), u(0.05, 1.0)});
-    for (int i = 0; i < 4; ++i) map.walls.push_back({"w", Vec2(u(-8, 8), u(-8, 8)), Vec2(u(-8, 8), u(-8, 8))});
+    const WorldMap map = random_room(rng, 3, 4, 4, 6.0);
     SensorGroupDef g;
     g.offset_m = Vec2(u(-0.2, 0.2), u(-0.2, 0.2));
     g.angle_rad = deg(u(-90, 90));
@@ -147,10 +156,7 @@ TEST_CASE("sensor groups: a group's kept axis and edge rays read, bit for bit, w
   double heading = 0.3;
   int stood = 0, alike = 0;
   for (int k = 0; k < 3000; ++k) {
-    WorldMap map;
-    for (int i = 0; i < 2; ++i) map.beacons.push_back({"b", Vec2(u(-5, 5), u(-5, 5)), 1 + i % 2, u(0.01, 0.3)});
-    for (int i = 0; i < 3; ++i) map.circles.push_back({"c", Vec2(u(-5, 5), u(-5, 5)), u(0.05, 1.0)});
-    for (int i = 0; i < 3; ++i) map.walls.push_back({"w", Vec2(u(-7, 7), u(-7, 7)), Vec2(u(-7, 7), u(-7, 7))});
+    const WorldMap map = random_room(rng, 2, 3, 3, 5.0);
     if (rng.bernoulli(0.5))
       heading = u(-4, 4);
     else

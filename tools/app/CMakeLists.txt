@@ -53,4 +53,4 @@ target_include_directories(dqlcs_app PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # fmt is public: header-inline writers (output/records.hpp) format with it; nlohmann_json is public:
 # the JSON writers' interfaces pass its values (output/json.hpp).
-target_link_libraries(dqlcs_app PUBLIC dqlcs::dsl fmt::fmt nlohmann_json::nlohmann_json Threads::Threads PRIVATE OpenSSL::Crypto $<BUILD_INTERFACE:dqlcs_warnings> $<BUILD_INTERFACE:dqlcs_determinism>)
+target_link_libraries(dqlcs_app PUBLIC dqlcs::dsl fmt::fmt nlohmann_json::nlohmann_json Threads::Threads PRIVATE OpenSSL::Crypto $<BUILD_INTERFACE:dqlcs_warnings> $<BUILD_INTERFACE:dqlcs_determinism> $<BUILD_INTERFACE:dqlcs_codegen>)
