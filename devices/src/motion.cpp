@@ -1,7 +1,6 @@
 #include "dqlcs/devices/motion.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <numbers>
 
@@ -125,8 +124,7 @@ std::optional<double> first_contact(const WorldMap& map, const Motion& m, double
   if (clearance(map, p0, radius_m) <= clearance_m) return 0.0;
   if (m.v_mps == 0.0) return std::nullopt; // standing, or turning in place: the footprint stays put
   const Shapes shapes{map, radius_m + clearance_m};
-  const bool kept = start_trig != nullptr &&
-      std::bit_cast<std::uint64_t>(start_trig->heading_rad) == std::bit_cast<std::uint64_t>(m.start.heading_rad);
+  const bool kept = start_trig != nullptr && start_trig->holds(m.start.heading_rad);
   const Vec2 heading = kept ? Vec2(start_trig->cos, start_trig->sin) : unit(m.start.heading_rad);
   if (m.w_radps == 0.0) return line_contact(shapes, p0, m.v_mps * heading);
   const double k = m.v_mps / m.w_radps; // signed turning radius

@@ -13,7 +13,7 @@ Pose mount_pose(const Pose& robot, const SensorGroupDef& g) {
 }
 
 Pose mount_pose(const Pose& robot, const SensorGroupDef& g, const HeadingTrig& heading) {
-  assert(std::bit_cast<std::uint64_t>(heading.heading_rad) == std::bit_cast<std::uint64_t>(robot.heading_rad));
+  assert(heading.holds(robot.heading_rad));
   const double c = heading.cos;
   const double s = heading.sin;
   const Vec2 offset(c * g.offset_m.x() - s * g.offset_m.y(), s * g.offset_m.x() + c * g.offset_m.y());

@@ -64,8 +64,12 @@ struct HeadingTrig {
   double cos = 1.0; ///< std::cos(heading_rad)
   double sin = 0.0; ///< std::sin(heading_rad)
   /// Makes this hold heading `h`'s (compared bit for bit: -0.0 is not 0.0).
+  /// Whether this holds heading `h`'s, bit for bit.
+  [[nodiscard]] bool holds(double h) const {
+    return std::bit_cast<std::uint64_t>(h) == std::bit_cast<std::uint64_t>(heading_rad);
+  }
   void of(double h) {
-    if (std::bit_cast<std::uint64_t>(h) == std::bit_cast<std::uint64_t>(heading_rad)) return;
+    if (holds(h)) return;
     *this = HeadingTrig{h, std::cos(h), std::sin(h)};
   }
 };
