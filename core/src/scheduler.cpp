@@ -63,18 +63,29 @@ EventId Scheduler::schedule_at(SimTime at, EventHandler& handler, std::uint32_t 
   sift_up(i, last);
 }
 
-bool Scheduler::step() {
-  if (heap_.size() == kPad) return false;
+// One event: the front key leaves the heap, its slot is freed, the clock moves, the handler runs.
+// Inlined into the run loops, so that a run saves and restores registers once, not every event.
+[[gnu::always_inline]] inline void Scheduler::run_front() {
   const Key top = heap_[kPad];
   __builtin_prefetch(&slots_[top.slot()]); // its payload arrives while the heap is repaired
   pop_front();
   const std::uint32_t slot = top.slot();
-  const Payload p = slots_[slot];
-  slots_[slot].next_free = free_;
+  // Field by field, each load as wide as schedule_at's store of it: a payload written moments
+  // ago is then forwarded from the store buffer instead of waiting for it to drain.
+  Payload& p = slots_[slot];
+  EventHandler* const handler = p.handler;
+  const std::uint64_t arg = p.arg;
+  const std::uint32_t kind = p.kind;
+  p.next_free = free_;
   free_ = slot;
   now_ = SimTime::from_ns(top.time_ns);
   ++executed_;
-  p.handler->on_event(p.kind, p.arg);
+  handler->on_event(kind, arg);
+}
+
+bool Scheduler::step() {
+  if (heap_.size() == kPad) return false;
+  run_front();
   return true;
 }
 
@@ -82,15 +93,14 @@ void Scheduler::run_until(SimTime until) {
   stop_requested_ = false;
   while (!stop_requested_) {
     if (heap_.size() == kPad || heap_[kPad].time_ns > until.ns()) break;
-    step();
+    run_front();
   }
   if (!stop_requested_ && until > now_) now_ = until;
 }
 
 void Scheduler::run() {
   stop_requested_ = false;
-  while (!stop_requested_ && step()) {
-  }
+  while (!stop_requested_ && heap_.size() != kPad) run_front();
 }
 
 void Scheduler::reset() {

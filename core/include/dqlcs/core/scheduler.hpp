@@ -100,6 +100,7 @@ private:
   }
   void sift_up(std::size_t i, Key k);
   void pop_front();
+  void run_front();
 
   std::vector<Key, LineAligned<Key>> heap_ = std::vector<Key, LineAligned<Key>>(kPad); ///< root at kPad
   std::vector<Payload> slots_;
