@@ -12,12 +12,8 @@ namespace {
 Vec2 unit(double angle) { return Vec2(std::cos(angle), std::sin(angle)); }
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-void keep_min(std::optional<double>& best, double d) {
-  if (!best || d < *best) best = d;
-}
-
 /// First t >= 0 where apex + t·u meets the circle, if any.
-std::optional<double> ray_circle(const Vec2& apex, const Vec2& u, const Vec2& c, double r) {
+OptionalReal ray_circle(const Vec2& apex, const Vec2& u, const Vec2& c, double r) {
   const Vec2 w = c - apex;
   const double b = u.dot(w);
   const double disc = b * b - (w.squaredNorm() - r * r);
@@ -29,7 +25,7 @@ std::optional<double> ray_circle(const Vec2& apex, const Vec2& u, const Vec2& c,
 }
 
 /// t >= 0 where apex + t·u crosses the segment a-b, if any.
-std::optional<double> ray_segment(const Vec2& apex, const Vec2& u, const Vec2& a, const Vec2& b) {
+OptionalReal ray_segment(const Vec2& apex, const Vec2& u, const Vec2& a, const Vec2& b) {
   const Vec2 e = b - a;
   const double denom = cross(u, e);
   if (denom == 0.0) return std::nullopt;
@@ -89,8 +85,8 @@ constexpr double kBoundSlack_m = 1e-9;
 
 /// A disc's distance inside the cone, when it could be at most `bound` (its distance from the apex
 /// is a lower bound: a disc farther than `bound` is left, with its trigonometry, untried).
-std::optional<double> disc_distance(const ConeSight& cone, const Vec2& center, double radius,
-                                    double bound = std::numeric_limits<double>::infinity()) {
+OptionalReal disc_distance(const ConeSight& cone, const Vec2& center, double radius,
+                           double bound = std::numeric_limits<double>::infinity()) {
   const Vec2 w = center - cone.apex();
   const double d = w.norm();
   if (d <= radius) return 0.0;
@@ -99,15 +95,15 @@ std::optional<double> disc_distance(const ConeSight& cone, const Vec2& center, d
   // otherwise the nearest point of disc ∩ cone lies on one of the cone's edge rays (convexity).
   if (cone.contains_direction(w)) return d - radius;
   if (cone.clearly_misses_edges(w, d, radius)) return std::nullopt; // without the edges' trigonometry
-  std::optional<double> best;
+  OptionalReal best;
   for (const Vec2& edge : cone.edges())
-    if (auto t = ray_circle(cone.apex(), edge, center, radius)) keep_min(best, *t);
+    if (auto t = ray_circle(cone.apex(), edge, center, radius)) best.keep_min(*t);
   return best;
 }
 
 /// A segment's distance inside the cone, when it could be at most `bound` (as disc_distance's).
-std::optional<double> segment_distance(const ConeSight& cone, const Vec2& a, const Vec2& b,
-                                       double bound = std::numeric_limits<double>::infinity()) {
+OptionalReal segment_distance(const ConeSight& cone, const Vec2& a, const Vec2& b,
+                              double bound = std::numeric_limits<double>::infinity()) {
   const Vec2& apex = cone.apex();
   const Vec2 e = b - a;
   const double len2 = e.squaredNorm();
@@ -117,11 +113,11 @@ std::optional<double> segment_distance(const ConeSight& cone, const Vec2& a, con
   if (foot_distance > bound + kBoundSlack_m) return std::nullopt;
   if (cone.contains_direction(foot - apex)) return foot_distance;
   // Otherwise the nearest point of (segment ∩ cone) is an end of that sub-segment.
-  std::optional<double> best;
+  OptionalReal best;
   for (const Vec2* p : {&a, &b})
-    if (cone.contains_direction(*p - apex)) keep_min(best, (*p - apex).norm());
+    if (cone.contains_direction(*p - apex)) best.keep_min((*p - apex).norm());
   for (const Vec2& edge : cone.edges())
-    if (auto t = ray_segment(apex, edge, a, b)) keep_min(best, *t);
+    if (auto t = ray_segment(apex, edge, a, b)) best.keep_min(*t);
   return best;
 }
 } // namespace
@@ -156,20 +152,20 @@ std::pair<Vec2, Vec2> Sector::bounds() const {
   return {lo, hi};
 }
 
-std::optional<double> cone_distance(const Cone& cone, const Vec2& center, double radius) {
+OptionalReal cone_distance(const Cone& cone, const Vec2& center, double radius) {
   return disc_distance(ConeSight(cone), center, radius);
 }
 
-std::optional<double> cone_distance(const Cone& cone, const Vec2& a, const Vec2& b) {
+OptionalReal cone_distance(const Cone& cone, const Vec2& a, const Vec2& b) {
   return segment_distance(ConeSight(cone), a, b);
 }
 
-std::optional<double> nearest_in_cone(const WorldMap& map, const ConeSight& sight, double within_m) {
-  std::optional<double> best;
+OptionalReal nearest_in_cone(const WorldMap& map, const ConeSight& sight, double within_m) {
+  OptionalReal best;
   // An object can win only if it might lie nearer than the best so far (and within within_m).
   const auto bound = [&] { return best ? std::min(*best, within_m) : within_m; };
-  const auto take = [&](std::optional<double> d) {
-    if (d && *d <= within_m) keep_min(best, *d);
+  const auto take = [&](OptionalReal d) {
+    if (d && *d <= within_m) best.keep_min(*d);
   };
   for (const auto& b : map.beacons) take(disc_distance(sight, b.position, b.radius_m, bound()));
   for (const auto& c : map.circles) take(disc_distance(sight, c.center, c.radius_m, bound()));

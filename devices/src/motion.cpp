@@ -11,8 +11,8 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 Vec2 unit(double angle) { return Vec2(std::cos(angle), std::sin(angle)); }
 
-void keep_min(std::optional<double>& best, double t) {
-  if (t >= 0.0 && std::isfinite(t) && (!best || t < *best)) best = t;
+void keep_min(OptionalReal& best, double t) {
+  if (t >= 0.0 && std::isfinite(t)) best.keep_min(t);
 }
 
 /// A disc (an object or a wall's end, widened) or a wall's two sides, widened: the shapes the
@@ -38,8 +38,8 @@ struct Shapes {
 };
 
 /// The straight path p(t) = p0 + t·u.
-std::optional<double> line_contact(const Shapes& shapes, const Vec2& p0, const Vec2& u) {
-  std::optional<double> best;
+OptionalReal line_contact(const Shapes& shapes, const Vec2& p0, const Vec2& u) {
+  OptionalReal best;
   const double uu = u.squaredNorm();
   shapes.each(
       [&](const Vec2& q, double r) { // |p0 - q + t u|² = r², the earlier root
@@ -62,8 +62,8 @@ std::optional<double> line_contact(const Shapes& shapes, const Vec2& p0, const V
 }
 
 /// The arc p(t) = c + ρ·(cos φ(t), sin φ(t)), φ(t) = φ0 + w t.
-std::optional<double> arc_contact(const Shapes& shapes, const Vec2& c, double rho, double phi0, double w) {
-  std::optional<double> best;
+OptionalReal arc_contact(const Shapes& shapes, const Vec2& c, double rho, double phi0, double w) {
+  OptionalReal best;
   // The time at which the angle first reaches phi (mod 2π), going the way w turns.
   auto time_to = [&](double phi) {
     double d = std::fmod((w > 0.0 ? phi - phi0 : phi0 - phi), kTwoPi);
@@ -118,8 +118,8 @@ Pose Motion::at(double t, HeadingTrig& trig) const {
   return p;
 }
 
-std::optional<double> first_contact(const WorldMap& map, const Motion& m, double radius_m, double clearance_m,
-                                    const HeadingTrig* start_trig) {
+OptionalReal first_contact(const WorldMap& map, const Motion& m, double radius_m, double clearance_m,
+                           const HeadingTrig* start_trig) {
   const Vec2& p0 = m.start.position;
   if (clearance(map, p0, radius_m) <= clearance_m) return 0.0;
   if (m.v_mps == 0.0) return std::nullopt; // standing, or turning in place: the footprint stays put

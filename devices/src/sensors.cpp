@@ -26,7 +26,7 @@ Cone sensor_cone(const Pose& sensor, double fov_rad) {
   return Cone{sensor.position, sensor.heading_rad, fov_rad / 2.0};
 }
 
-std::optional<double> sonar_distance(const WorldMap& map, const ConeSight& cone, const SonarDef& s) {
+OptionalReal sonar_distance(const WorldMap& map, const ConeSight& cone, const SonarDef& s) {
   return nearest_in_cone(map, cone, s.max_range_m);
 }
 
@@ -45,18 +45,18 @@ bool bumper_detects(const WorldMap& map, const ConeSight& cone, const BumperDef&
 }
 } // namespace
 
-std::optional<double> sonar_distance(const WorldMap& map, const Pose& sensor, const SonarDef& s) {
+OptionalReal sonar_distance(const WorldMap& map, const Pose& sensor, const SonarDef& s) {
   return sonar_distance(map, ConeSight(sensor_cone(sensor, s.fov_rad)), s);
 }
 
-std::uint8_t scale_range(std::optional<double> distance_m, const SonarDef& s) {
+std::uint8_t scale_range(OptionalReal distance_m, const SonarDef& s) {
   const auto top = static_cast<std::uint8_t>((1U << s.range_bits) - 1U);
   if (!distance_m) return top;
   const double units = std::floor(std::max(*distance_m, s.min_range_m) / s.range_unit_m);
   return units >= top ? top : static_cast<std::uint8_t>(units);
 }
 
-double echo_time_s(std::optional<double> distance_m, const SonarDef& s) {
+double echo_time_s(OptionalReal distance_m, const SonarDef& s) {
   return 2.0 * (distance_m ? *distance_m : s.max_range_m) / s.speed_of_sound_mps;
 }
 
@@ -91,7 +91,7 @@ GroupSample sample_mount(const WorldMap& map, const Pose& at, const SensorGroupD
   const Vec2 axis(optics.axis.cos, optics.axis.sin);
   GroupSample s;
   s.distance = missed
-      ? std::nullopt
+      ? OptionalReal()
       : sonar_distance(map,
                        ConeSight(sensor_cone(at, g.sonar.fov_rad), axis, optics.sonar_cos_half, &optics.sonar_edges),
                        g.sonar);

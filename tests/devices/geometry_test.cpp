@@ -6,12 +6,41 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <vector>
 
 using namespace dqlcs::devices;
 using dqlcs::RngStream;
+
+TEST_CASE("geometry: an optional real reads as std::optional<double> does, and keeps the least", "[devices]") {
+  const OptionalReal none, nothing = std::nullopt, zero = 0.0, minus_zero = -0.0;
+  CHECK_FALSE(none);
+  CHECK_FALSE(nothing.has_value());
+  CHECK(none == nothing);
+  CHECK(zero.has_value());
+  CHECK(zero == minus_zero); // as two optionals of 0.0 and -0.0 compare
+  CHECK(none.value_or(7.5) == 7.5);
+  CHECK(zero.value_or(7.5) == 0.0);
+  CHECK(none.or_infinity() == std::numeric_limits<double>::infinity());
+  CHECK(none.optional() == std::nullopt);
+  CHECK(OptionalReal(std::optional(2.5)).optional() == std::optional(2.5));
+  CHECK_FALSE(OptionalReal(std::optional<double>()));
+  // keep_min: the first value taken when there is none, then only a smaller one; a tie keeps the first.
+  OptionalReal best;
+  best.keep_min(3.0);
+  CHECK(*best == 3.0);
+  best.keep_min(4.0);
+  CHECK(*best == 3.0);
+  best.keep_min(-0.0);
+  best.keep_min(0.0);
+  CHECK(std::signbit(*best));
+  // A NaN taken when there is none is a value, as an optional would hold it.
+  OptionalReal odd;
+  odd.keep_min(std::nan(""));
+  CHECK(odd.has_value());
+}
 
 TEST_CASE("geometry: a disc ahead is at centre distance minus radius", "[devices]") {
   const Cone c{Vec2(0, 0), 0.0, deg(15)};

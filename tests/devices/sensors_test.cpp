@@ -86,9 +86,9 @@ std::optional<double> nearest_every_object(const WorldMap& map, const Cone& cone
   const auto keep = [&](std::optional<double> d) {
     if (d && (!best || *d < *best)) best = d;
   };
-  for (const auto& b : map.beacons) keep(cone_distance(cone, b.position, b.radius_m));
-  for (const auto& c : map.circles) keep(cone_distance(cone, c.center, c.radius_m));
-  for (const auto& w : map.walls) keep(cone_distance(cone, w.from, w.to));
+  for (const auto& b : map.beacons) keep(cone_distance(cone, b.position, b.radius_m).optional());
+  for (const auto& c : map.circles) keep(cone_distance(cone, c.center, c.radius_m).optional());
+  for (const auto& w : map.walls) keep(cone_distance(cone, w.from, w.to).optional());
   return best;
 }
 /// A room of random objects: beacons (of frequencies 1 and 2 in turn), circles and walls, their
@@ -125,8 +125,8 @@ TEST_CASE("sensor groups: a group read at once reads what each of its sensors re
 
     auto sonar = nearest_every_object(map, Cone{at.position, at.heading_rad, g.sonar.fov_rad / 2.0});
     if (sonar && *sonar > g.sonar.max_range_m) sonar.reset();
-    CHECK(s.distance == sonar);
-    CHECK(s.reading.range == scale_range(sonar, g.sonar));
+    CHECK(s.distance.optional() == sonar);
+    CHECK(s.reading.range == scale_range(OptionalReal(sonar), g.sonar));
     const auto bump = nearest_every_object(map, Cone{at.position, at.heading_rad, g.bumper.fov_rad / 2.0});
     CHECK(s.reading.obstacle == (bump && *bump <= g.bumper.range_m));
     CHECK(s.reading.goal1 == ir_detects(map, at, g.goal1));

@@ -18,6 +18,36 @@ namespace dqlcs::devices {
 
 using Vec2 = Eigen::Vector2d;
 
+/// A distance (m) or a time (s) a look-up may not find — no echo, no contact — read as an optional
+/// but held in one double, +∞ when there is none. It crosses a call in one register, where a
+/// std::optional<double> crosses it through memory with its flag stored as a byte and read back as
+/// a word: a load the store buffer cannot forward, a stall of some 12 cycles a call (#32).
+class OptionalReal {
+public:
+  constexpr OptionalReal() = default;
+  constexpr OptionalReal(std::nullopt_t) {}               // NOLINT: reads as an optional's nullopt
+  constexpr OptionalReal(double value) : value_(value) {} // NOLINT: and a value, as an optional's
+  constexpr explicit OptionalReal(std::optional<double> o) : value_(o.value_or(kNone)) {}
+  [[nodiscard]] constexpr bool has_value() const { return value_ != kNone; }
+  constexpr explicit operator bool() const { return has_value(); }
+  [[nodiscard]] constexpr const double& operator*() const { return value_; }
+  [[nodiscard]] constexpr double value_or(double otherwise) const { return has_value() ? value_ : otherwise; }
+  /// The value, or +∞ when there is none: what a nearest-so-far bound starts from.
+  [[nodiscard]] constexpr double or_infinity() const { return value_; }
+  /// Keeps the smaller of this and `d` (`d` when there is none yet), as an optional's minimum would.
+  constexpr void keep_min(double d) {
+    if (!has_value() || d < value_) value_ = d;
+  }
+  [[nodiscard]] std::optional<double> optional() const { return has_value() ? std::optional(value_) : std::nullopt; }
+  friend constexpr bool operator==(OptionalReal a, OptionalReal b) { return a.value_ == b.value_; }
+  /// Not against a std::optional: its own operator would take "none" for unequal to nullopt.
+  friend bool operator==(OptionalReal, const std::optional<double>&) = delete;
+
+private:
+  static constexpr double kNone = std::numeric_limits<double>::infinity();
+  double value_ = kNone;
+};
+
 constexpr double deg(double degrees) { return degrees * std::numbers::pi / 180.0; }
 constexpr double to_deg(double radians) { return radians * 180.0 / std::numbers::pi; }
 /// An angle folded into (-π, π].
@@ -95,9 +125,9 @@ struct Sector {
 };
 
 /// Distance from the cone's apex to the nearest point of the disc that lies inside the cone.
-std::optional<double> cone_distance(const Cone& cone, const Vec2& center, double radius);
+OptionalReal cone_distance(const Cone& cone, const Vec2& center, double radius);
 /// Distance from the cone's apex to the nearest point of the segment that lies inside the cone.
-std::optional<double> cone_distance(const Cone& cone, const Vec2& a, const Vec2& b);
+OptionalReal cone_distance(const Cone& cone, const Vec2& a, const Vec2& b);
 
 /// A cone's two edge rays kept from one reading to the next (#32): valid while the cone's axis
 /// angle, and so the rays' very calls, repeat bit for bit (a sensor whose robot did not turn).
@@ -144,10 +174,10 @@ private:
 
 /// Nearest reflecting surface inside the cone over every object of the map, if it lies within
 /// `within_m` of the apex (objects farther than that are not worked out).
-std::optional<double> nearest_in_cone(const WorldMap& map, const ConeSight& cone,
-                                      double within_m = std::numeric_limits<double>::infinity());
-inline std::optional<double> nearest_in_cone(const WorldMap& map, const Cone& cone,
-                                             double within_m = std::numeric_limits<double>::infinity()) {
+OptionalReal nearest_in_cone(const WorldMap& map, const ConeSight& cone,
+                             double within_m = std::numeric_limits<double>::infinity());
+inline OptionalReal nearest_in_cone(const WorldMap& map, const Cone& cone,
+                                    double within_m = std::numeric_limits<double>::infinity()) {
   return nearest_in_cone(map, ConeSight(cone), within_m);
 }
 

@@ -4,8 +4,6 @@
 // contact is solved on that path, not found by polling.
 #include "dqlcs/devices/geometry.hpp"
 
-#include <optional>
-
 namespace dqlcs::devices {
 
 /// A stretch of constant velocities from `start`.
@@ -26,10 +24,10 @@ struct Motion {
 /// The first t >= 0 (seconds into the motion) at which the robot's footprint, a disc of
 /// `radius_m` on the path, comes within `clearance_m` of an object of the map, i.e. the first t
 /// with clearance(map, motion.at(t).position, radius_m) <= clearance_m; 0 when it starts there;
-/// nullopt when it never does. Solved in closed form: each object widened by radius + clearance
+/// none when it never does. Solved in closed form: each object widened by radius + clearance
 /// is cut by the line or the circle the base runs on. `start_trig`, when it holds the motion's very
 /// start heading (bit for bit), gives that heading's cosine and sine instead of working them out.
-[[nodiscard]] std::optional<double> first_contact(const WorldMap& map, const Motion& motion, double radius_m,
-                                                  double clearance_m, const HeadingTrig* start_trig = nullptr);
+[[nodiscard]] OptionalReal first_contact(const WorldMap& map, const Motion& motion, double radius_m, double clearance_m,
+                                         const HeadingTrig* start_trig = nullptr);
 
 } // namespace dqlcs::devices

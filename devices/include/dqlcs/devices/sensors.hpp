@@ -7,7 +7,6 @@
 
 #include <array>
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,12 +49,12 @@ Pose mount_pose(const Pose& robot, const SensorGroupDef& g);
 Pose mount_pose(const Pose& robot, const SensorGroupDef& g, const HeadingTrig& heading);
 
 /// The true distance to the nearest reflecting object in the sonar cone, if within max range.
-std::optional<double> sonar_distance(const WorldMap& map, const Pose& sensor, const SonarDef& s);
+OptionalReal sonar_distance(const WorldMap& map, const Pose& sensor, const SonarDef& s);
 /// The range the command computer packs: floor(max(d, min range) / unit), saturated at all ones;
 /// all ones as well when no echo returned.
-std::uint8_t scale_range(std::optional<double> distance_m, const SonarDef& s);
+std::uint8_t scale_range(OptionalReal distance_m, const SonarDef& s);
 /// Time from ping to echo (2d/c), or to giving up (2·max/c) when nothing answers.
-double echo_time_s(std::optional<double> distance_m, const SonarDef& s);
+double echo_time_s(OptionalReal distance_m, const SonarDef& s);
 
 /// True when a beacon of the detector's frequency is inside its cone, in range and in sight.
 bool ir_detects(const WorldMap& map, const Pose& sensor, const IrDetectorDef& d);
@@ -72,7 +71,7 @@ SimTime longest_echoes(const std::vector<SensorGroupDef>& groups);
 /// One group read at once: what the command computer packs, and the distance the ping answered.
 struct GroupSample {
   GroupReading reading;
-  std::optional<double> distance; ///< nullopt: no echo
+  OptionalReal distance; ///< none: no echo
 };
 /// Reads group `g` with the robot at `robot`; `missed`: the ping misses every object.
 GroupSample sample_group(const WorldMap& map, const Pose& robot, const SensorGroupDef& g, bool missed);

@@ -222,7 +222,7 @@ std::string sensor_cones_svg(const devices::RobotDef& r, const devices::Pose& po
   for (const auto& g : r.groups) {
     const devices::Pose at = devices::mount_pose(pose, g);
     // The sonar lobe to the echo it would get here; to its depth of view, unfilled, without one.
-    const std::optional<double> echo = devices::sonar_distance(map, at, g.sonar);
+    const devices::OptionalReal echo = devices::sonar_distance(map, at, g.sonar);
     out += wedge(v, at.position, at.heading_rad, g.sonar.fov_rad / 2.0, echo.value_or(g.sonar.max_range_m),
                  echo ? kSonarStyle : kSonarMissStyle,
                  echo ? fmt::format("{} sonar: an echo from {:.2f} m, range {}", g.name, *echo,
