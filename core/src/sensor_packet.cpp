@@ -18,23 +18,6 @@ char hex_digit(std::uint8_t nibble) {
   return static_cast<char>(nibble < 10 ? '0' + nibble : 'A' + (nibble - 10));
 }
 
-std::optional<std::uint8_t> hex_value(char c) {
-  if (c >= '0' && c <= '9') return static_cast<std::uint8_t>(c - '0');
-  if (c >= 'A' && c <= 'F') return static_cast<std::uint8_t>(c - 'A' + 10);
-  return std::nullopt;
-}
-
-std::optional<std::uint16_t> hex4_value(std::string_view digits) {
-  if (digits.size() != 4) return std::nullopt;
-  std::uint16_t value = 0;
-  for (const char c : digits) {
-    const auto nib = hex_value(c);
-    if (!nib) return std::nullopt;
-    value = static_cast<std::uint16_t>((value << 4) | *nib);
-  }
-  return value;
-}
-
 std::array<char, 2> byte_to_hex(std::uint8_t byte) {
   return {hex_digit(static_cast<std::uint8_t>(byte >> 4)), hex_digit(static_cast<std::uint8_t>(byte & 0xF))};
 }

@@ -10,6 +10,15 @@ void RadioModem::send(Direction d, char c, const CharRole& role) {
   busy_until_ = end;
   (d == Direction::up ? counters_.modem_chars_up : counters_.modem_chars_down) += 1;
   if (role.retransmission) ++counters_.chars_retransmitted;
+  assert(track_of(role.phase) == (d == Direction::up ? Track::modem_up : Track::modem_down));
+  // A fault-free, untraced link (the common case) only queues the character: the draw and the
+  // trace wait in a function of their own, so this one saves fewer registers a character (#32).
+  if (faults_.enabled() || trace_.on()) return send_drawn_or_traced(d, c, role, start, end);
+  sched_.schedule_at(end, *this, static_cast<std::uint32_t>(d), static_cast<std::uint8_t>(c));
+}
+
+[[gnu::noinline]] void RadioModem::send_drawn_or_traced(Direction d, char c, const CharRole& role, SimTime start,
+                                                        SimTime end) {
   bool lost = false;
   bool corrupted = false;
   if (faults_.enabled()) { // one draw a character decides its fate
@@ -17,7 +26,6 @@ void RadioModem::send(Direction d, char c, const CharRole& role) {
     lost = u < faults_.loss_probability;
     corrupted = !lost && u < faults_.loss_probability + faults_.corruption_probability;
   }
-  assert(track_of(role.phase) == (d == Direction::up ? Track::modem_up : Track::modem_down));
   if (trace_.on())
     trace_.record({.phase = role.phase,
                    .start = start,

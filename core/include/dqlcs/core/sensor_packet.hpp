@@ -30,14 +30,29 @@ GroupReading unpack_group(std::uint8_t byte);
 
 /// '0'..'9', 'A'..'F' for a nibble 0..15.
 char hex_digit(std::uint8_t nibble);
-/// The nibble of an upper-case ASCII hex digit; nullopt for any other character.
-std::optional<std::uint8_t> hex_value(char c);
+/// The nibble of an upper-case ASCII hex digit; nullopt for any other character. Inline, as is
+/// hex4_value: a std::optional returned from a call comes back through memory, its flag stored as
+/// a byte and read back in a wider load the store buffer cannot forward (#32).
+inline std::optional<std::uint8_t> hex_value(char c) {
+  if (c >= '0' && c <= '9') return static_cast<std::uint8_t>(c - '0');
+  if (c >= 'A' && c <= 'F') return static_cast<std::uint8_t>(c - 'A' + 10);
+  return std::nullopt;
+}
 /// Both ASCII characters of a byte, high nibble first.
 std::array<char, 2> byte_to_hex(std::uint8_t byte);
 /// Four upper-case hex digits, as in the B12 `TV`/`RV` commands.
 std::string hex4(std::uint16_t value);
 /// The inverse of hex4: exactly four upper-case hex digits ("00E6"), else nullopt.
-std::optional<std::uint16_t> hex4_value(std::string_view digits);
+inline std::optional<std::uint16_t> hex4_value(std::string_view digits) {
+  if (digits.size() != 4) return std::nullopt;
+  std::uint16_t value = 0;
+  for (const char c : digits) {
+    const auto nib = hex_value(c);
+    if (!nib) return std::nullopt;
+    value = static_cast<std::uint16_t>((value << 4) | *nib);
+  }
+  return value;
+}
 
 /// The decoded sensor message of one clock cycle: what the learner may see, nothing more.
 struct Percept {

@@ -53,6 +53,9 @@ public:
   void on_event(std::uint32_t kind, std::uint64_t arg) override;
 
 private:
+  /// The rest of send() for a character that draws its fate or is traced, out of the common path.
+  void send_drawn_or_traced(Direction d, char c, const CharRole& role, SimTime start, SimTime end);
+
   Scheduler& sched_;
   SimTime char_time_; ///< the line's character time, worked out once (#32)
   const LinkFaultDef& faults_;
