@@ -5,12 +5,16 @@
 
 namespace dqlcs::devices {
 
+// Both written in place, character by character: a command a cycle, no concatenation (#32).
 std::string direction_command(const MotorCommand& m) {
-  return std::string(m.axis == Axis::translation ? "T" : "R") + (m.positive ? "+" : "-");
+  return {m.axis == Axis::translation ? 'T' : 'R', m.positive ? '+' : '-'};
 }
 
 std::string velocity_command(const MotorCommand& m) {
-  return std::string(m.axis == Axis::translation ? "TV " : "RV ") + hex4(m.velocity);
+  std::string s = m.axis == Axis::translation ? "TV 0000" : "RV 0000";
+  for (std::size_t i = 0, shift = 12; i < 4; ++i, shift -= 4)
+    s[3 + i] = hex_digit(static_cast<std::uint8_t>((m.velocity >> shift) & 0xF));
+  return s;
 }
 
 B12Base::B12Base(B12Def def, Pose start, SimTime now)

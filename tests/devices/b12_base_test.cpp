@@ -1,5 +1,7 @@
 #include "dqlcs/devices/b12_base.hpp"
 
+#include "dqlcs/core/sensor_packet.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -68,6 +70,12 @@ TEST_CASE("B12: motor commands render as Table 5.1 text", "[devices]") {
   CHECK(direction_command({Axis::rotation, false, 0}) == "R-");
   CHECK(velocity_command({Axis::translation, true, 0xDC}) == "TV 00DC");
   CHECK(velocity_command({Axis::rotation, true, 0x28}) == "RV 0028");
+  // Every count: four upper-case hex digits after the axis, as hex4 writes them.
+  for (std::uint32_t v = 0; v <= 0xFFFF; ++v) {
+    const auto count = static_cast<std::uint16_t>(v);
+    REQUIRE(velocity_command({Axis::translation, false, count}) == "TV " + dqlcs::hex4(count));
+    REQUIRE(velocity_command({Axis::rotation, true, count}) == "RV " + dqlcs::hex4(count));
+  }
 }
 
 TEST_CASE("B12: a stretch begins when the velocities change, not when the base is advanced or told the same",
