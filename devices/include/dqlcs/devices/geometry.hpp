@@ -93,11 +93,11 @@ struct HeadingTrig {
   double heading_rad = 0.0;
   double cos = 1.0; ///< std::cos(heading_rad)
   double sin = 0.0; ///< std::sin(heading_rad)
-  /// Makes this hold heading `h`'s (compared bit for bit: -0.0 is not 0.0).
-  /// Whether this holds heading `h`'s, bit for bit.
+  /// Whether this holds heading `h`'s, bit for bit (-0.0 is not 0.0).
   [[nodiscard]] bool holds(double h) const {
     return std::bit_cast<std::uint64_t>(h) == std::bit_cast<std::uint64_t>(heading_rad);
   }
+  /// Makes this hold heading `h`'s, working them out only when it does not already.
   void of(double h) {
     if (holds(h)) return;
     *this = HeadingTrig{h, std::cos(h), std::sin(h)};
