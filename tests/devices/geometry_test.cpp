@@ -23,7 +23,7 @@ TEST_CASE("geometry: an optional real reads as std::optional<double> does, and k
   CHECK(zero == minus_zero); // as two optionals of 0.0 and -0.0 compare
   CHECK(none.value_or(7.5) == 7.5);
   CHECK(zero.value_or(7.5) == 0.0);
-  CHECK(none.or_infinity() == std::numeric_limits<double>::infinity());
+  CHECK(OptionalReal(std::numeric_limits<double>::infinity()) == none); // +inf is none: what is found is finite
   CHECK(none.optional() == std::nullopt);
   CHECK(OptionalReal(std::optional(2.5)).optional() == std::optional(2.5));
   CHECK_FALSE(OptionalReal(std::optional<double>()));

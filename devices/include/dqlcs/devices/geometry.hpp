@@ -19,9 +19,10 @@ namespace dqlcs::devices {
 using Vec2 = Eigen::Vector2d;
 
 /// A distance (m) or a time (s) a look-up may not find — no echo, no contact — read as an optional
-/// but held in one double, +∞ when there is none. It crosses a call in one register, where a
-/// std::optional<double> crosses it through memory with its flag stored as a byte and read back as
-/// a word: a load the store buffer cannot forward, a stall of some 12 cycles a call (#32).
+/// but held in one double, +∞ when there is none (what is found is finite). It crosses a call in
+/// one register, where a std::optional<double> crosses it through memory with its flag stored as a
+/// byte and read back as a word: a load the store buffer cannot forward, a stall of some 12 cycles
+/// a call (#32).
 class OptionalReal {
 public:
   constexpr OptionalReal() = default;
@@ -32,8 +33,6 @@ public:
   constexpr explicit operator bool() const { return has_value(); }
   [[nodiscard]] constexpr const double& operator*() const { return value_; }
   [[nodiscard]] constexpr double value_or(double otherwise) const { return has_value() ? value_ : otherwise; }
-  /// The value, or +∞ when there is none: what a nearest-so-far bound starts from.
-  [[nodiscard]] constexpr double or_infinity() const { return value_; }
   /// Keeps the smaller of this and `d` (`d` when there is none yet), as an optional's minimum would.
   constexpr void keep_min(double d) {
     if (!has_value() || d < value_) value_ = d;
