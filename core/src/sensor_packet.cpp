@@ -22,12 +22,16 @@ std::array<char, 2> byte_to_hex(std::uint8_t byte) {
   return {hex_digit(static_cast<std::uint8_t>(byte >> 4)), hex_digit(static_cast<std::uint8_t>(byte & 0xF))};
 }
 
-std::string hex4(std::uint16_t value) {
-  std::string s(4, '0');
+void write_hex4(std::uint16_t value, char* out) {
   for (int i = 3; i >= 0; --i) {
-    s[static_cast<std::size_t>(i)] = hex_digit(static_cast<std::uint8_t>(value & 0xF));
+    out[i] = hex_digit(static_cast<std::uint8_t>(value & 0xF));
     value = static_cast<std::uint16_t>(value >> 4);
   }
+}
+
+std::string hex4(std::uint16_t value) {
+  std::string s(4, '0');
+  write_hex4(value, s.data());
   return s;
 }
 

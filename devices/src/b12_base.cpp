@@ -12,8 +12,7 @@ std::string direction_command(const MotorCommand& m) {
 
 std::string velocity_command(const MotorCommand& m) {
   std::string s = m.axis == Axis::translation ? "TV 0000" : "RV 0000";
-  for (std::size_t i = 0, shift = 12; i < 4; ++i, shift -= 4)
-    s[3 + i] = hex_digit(static_cast<std::uint8_t>((m.velocity >> shift) & 0xF));
+  write_hex4(m.velocity, s.data() + 3);
   return s;
 }
 

@@ -42,6 +42,8 @@ inline std::optional<std::uint8_t> hex_value(char c) {
 std::array<char, 2> byte_to_hex(std::uint8_t byte);
 /// Four upper-case hex digits, as in the B12 `TV`/`RV` commands.
 std::string hex4(std::uint16_t value);
+/// hex4's four digits written at out[0..3], in place (a command's own buffer, #32).
+void write_hex4(std::uint16_t value, char* out);
 /// The inverse of hex4: exactly four upper-case hex digits ("00E6"), else nullopt.
 inline std::optional<std::uint16_t> hex4_value(std::string_view digits) {
   if (digits.size() != 4) return std::nullopt;
