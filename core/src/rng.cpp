@@ -11,6 +11,66 @@ RngStream::RngStream(std::uint64_t seed) {
   for (auto& w : s_) w = mix.next();
 }
 
+namespace {
+
+/// A polynomial over GF(2) of degree < 256, reduced modulo the engine's characteristic polynomial
+/// P(x): bit i of word w is the coefficient of x^(64w + i).
+using Residue = std::array<std::uint64_t, 4>;
+/// P(x) − x^256. P was found by Berlekamp–Massey on 1024 bits of the engine's output; x^(2^128)
+/// mod P is the published jump polynomial of xoshiro256 (Blackman, Vigna 2018).
+constexpr Residue kCharacteristicLow{0x9d116f2bb0f0f001ULL, 0x0280002bcefd1a5eULL, 0x04b4edcf26259f85ULL,
+                                     0x0003c03c3f3ecb19ULL};
+
+constexpr Residue times_x(Residue a) {
+  const bool carry = (a[3] >> 63) != 0;
+  for (int w = 3; w > 0; --w) a[w] = (a[w] << 1) | (a[w - 1] >> 63);
+  a[0] <<= 1;
+  if (carry)
+    for (int w = 0; w < 4; ++w) a[w] ^= kCharacteristicLow[w];
+  return a;
+}
+
+constexpr Residue product(const Residue& a, const Residue& b) {
+  Residue r{}; // Horner's rule from b's highest coefficient
+  for (int i = 255; i >= 0; --i) {
+    r = times_x(r);
+    if ((b[i / 64] >> (i % 64)) & 1U)
+      for (int w = 0; w < 4; ++w) r[w] ^= a[w];
+  }
+  return r;
+}
+
+/// x^(2^k) mod P for k = 0..63.
+constexpr std::array<Residue, 64> x_to_powers_of_two() {
+  std::array<Residue, 64> t{};
+  t[0] = Residue{2, 0, 0, 0};
+  for (std::size_t k = 1; k < t.size(); ++k) t[k] = product(t[k - 1], t[k - 1]);
+  return t;
+}
+
+} // namespace
+
+RngStream::Discard::Discard(std::uint64_t steps) {
+  static constexpr std::array<Residue, 64> kSquares = x_to_powers_of_two();
+  Residue j{1, 0, 0, 0}; // x^steps = Π x^(2^k) over steps' bits k
+  for (std::size_t k = 0; k < 64; ++k)
+    if ((steps >> k) & 1U) j = product(j, kSquares[k]);
+  polynomial_ = j;
+}
+
+void RngStream::Discard::operator()(RngStream& stream) const {
+  // x^steps = J(x) mod P, and P(M) = 0 for the transition M, so M^steps s = J(M) s = Σ J_i M^i s.
+  std::array<std::uint64_t, 4> sum{};
+  for (int i = 0; i < 256; ++i) {
+    if ((polynomial_[i / 64] >> (i % 64)) & 1U)
+      for (int w = 0; w < 4; ++w) sum[w] ^= stream.s_[w];
+    advance(stream.s_);
+  }
+  stream.s_ = sum;
+}
+
+void RngStream::discard(std::uint64_t steps) { Discard{steps}(*this); }
+
 std::int64_t RngStream::uniform_int(std::int64_t lo, std::int64_t hi) {
   assert(lo <= hi);
   const auto span = static_cast<std::uint64_t>(hi) - static_cast<std::uint64_t>(lo);

@@ -6,6 +6,10 @@
 #include <cmath>
 #include <functional>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace dqlcs {
 namespace {
 
@@ -145,9 +149,111 @@ double CountHistogram::quantile(double p) const {
 
 double CountHistogram::mean() const { return n_ == 0 ? 0.0 : sum_ / static_cast<double>(n_); }
 
+namespace {
+
+/// The median of one resample of n draws from its tallies: hits(b) draws fell in bin b, whose
+/// value is value[b]. Its one or two order statistics, in rising order: one pass over the bins.
+template <class Hits>
+double resample_median(std::uint64_t n, const std::vector<std::int64_t>& value, const Hits& hits) {
+  std::size_t b = 0;
+  std::uint64_t below_b = 0; // draws in bins before b
+  const auto at = [&](std::uint64_t k) {
+    for (std::uint64_t in_b = hits(b); k >= below_b + in_b; in_b = hits(b)) {
+      below_b += in_b;
+      ++b;
+    }
+    return static_cast<double>(value[b]);
+  };
+  return interpolate(n, 0.5, at);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define DQLCS_BOOTSTRAP_IN_LANES 1
+constexpr std::size_t kLanes = 8; // engines in one AVX-512 register
+using EngineWords = std::array<std::uint64_t, 4>;
+
+/// kLanes runs of `per_lane` resamples of n draws each at once: run k draws from engine lane[k],
+/// and the engines are the 64-bit elements of AVX-512 registers, so that eight chains of the
+/// engine's steps overlap instead of one waiting on itself (#32). A draw is below(n)'s: x·n =
+/// ph·2^32 + pl with ph = (x >> 32)·n and pl = (x mod 2^32)·n, and S = ph + (pl >> 32) < 2^64 holds
+/// the product's high word (the draw) in its upper half and bits 32..63 of its low word in its
+/// lower half. below(n) rejects a draw only when that low word is under n < 2^32: so this returns
+/// false, and nothing it did counts, when some S's lower half was 0. medians[k·per_lane + j] is
+/// run k's j-th; lane[k] is left where run k leaves it.
+[[gnu::target("avx512f")]] bool resample_in_lanes(std::array<EngineWords, kLanes>& lane, std::uint32_t n,
+                                                  std::uint32_t per_lane, const std::vector<std::uint32_t>& bin_of,
+                                                  const std::vector<std::int64_t>& value, double* medians) {
+  alignas(64) std::array<std::array<std::uint64_t, kLanes>, 4> words{}; // words[w][k]: lane k's word w
+  for (std::size_t k = 0; k < kLanes; ++k)
+    for (std::size_t w = 0; w < 4; ++w) words[w][k] = lane[k][w];
+  __m512i s0 = _mm512_load_si512(words[0].data());
+  __m512i s1 = _mm512_load_si512(words[1].data());
+  __m512i s2 = _mm512_load_si512(words[2].data());
+  __m512i s3 = _mm512_load_si512(words[3].data());
+  // Every lane, by the maskz forms: GCC 12's unmasked ones start from an undefined value that its
+  // -Wmaybe-uninitialized reports.
+  constexpr __mmask8 kAll = 0xFF;
+  const __m512i nn = _mm512_set1_epi64(n);
+  const __m512i low_half = _mm512_set1_epi64(0xFFFFFFFF);
+  __mmask8 zero_low_half = 0;
+  // hits[2·kLanes·b + 2k + p]: run k's draws in bin b, p = 0 the even ones and 1 the odd, so that
+  // two draws in a row in one bin count without the second waiting on the first's store.
+  std::vector<std::uint32_t> hits(2 * kLanes * value.size());
+  std::uint32_t* const tally = hits.data();
+  const std::uint32_t* const bin = bin_of.data();
+  // sum[q][k]: lane k's S at step q of a block, its draw read back as the upper half.
+  constexpr std::uint32_t kBlock = 8;
+  alignas(64) std::array<std::array<std::uint64_t, kLanes>, kBlock> sum{};
+  for (std::uint32_t j = 0; j < per_lane; ++j) {
+    std::fill(hits.begin(), hits.end(), 0);
+    for (std::uint32_t i = 0; i < n; i += kBlock) {
+      const std::uint32_t m = std::min(kBlock, n - i);
+      for (std::uint32_t q = 0; q < m; ++q) {
+        // x = RngStream::scramble(s1) = rotl(s1·5, 7)·9
+        __m512i x = _mm512_add_epi64(s1, _mm512_maskz_slli_epi64(kAll, s1, 2));
+        x = _mm512_maskz_rol_epi64(kAll, x, 7);
+        x = _mm512_add_epi64(x, _mm512_maskz_slli_epi64(kAll, x, 3));
+        // RngStream::advance
+        const __m512i t = _mm512_maskz_slli_epi64(kAll, s1, 17);
+        s2 = _mm512_xor_si512(s2, s0);
+        s3 = _mm512_xor_si512(s3, s1);
+        s1 = _mm512_xor_si512(s1, s2);
+        s0 = _mm512_xor_si512(s0, s3);
+        s2 = _mm512_xor_si512(s2, t);
+        s3 = _mm512_maskz_rol_epi64(kAll, s3, 45);
+        const __m512i pl = _mm512_maskz_mul_epu32(kAll, x, nn);
+        const __m512i ph = _mm512_maskz_mul_epu32(kAll, _mm512_maskz_srli_epi64(kAll, x, 32), nn);
+        const __m512i s = _mm512_add_epi64(ph, _mm512_maskz_srli_epi64(kAll, pl, 32));
+        zero_low_half = static_cast<__mmask8>(zero_low_half | _mm512_testn_epi64_mask(s, low_half));
+        _mm512_store_si512(sum[q].data(), s);
+      }
+      for (std::uint32_t q = 0; q < m; ++q) {
+        const std::size_t p = (i + q) & 1U;
+        for (std::size_t k = 0; k < kLanes; ++k) ++tally[2 * kLanes * std::size_t{bin[sum[q][k] >> 32]} + 2 * k + p];
+      }
+    }
+    for (std::size_t k = 0; k < kLanes; ++k)
+      medians[k * per_lane + j] = resample_median(n, value, [&](std::size_t b) {
+        return std::uint64_t{tally[2 * kLanes * b + 2 * k]} + tally[2 * kLanes * b + 2 * k + 1];
+      });
+  }
+  if (zero_low_half != 0) return false;
+  _mm512_store_si512(words[0].data(), s0);
+  _mm512_store_si512(words[1].data(), s1);
+  _mm512_store_si512(words[2].data(), s2);
+  _mm512_store_si512(words[3].data(), s3);
+  for (std::size_t k = 0; k < kLanes; ++k)
+    for (std::size_t w = 0; w < 4; ++w) lane[k][w] = words[w][k];
+  return true;
+}
+#endif
+
+} // namespace
+
 Interval bootstrap_median_ci(const CountHistogram& sample, std::uint32_t resamples, RngStream& rng) {
   const std::uint64_t n = sample.n();
   if (n == 0 || resamples == 0) return {};
+  assert(n < (std::uint64_t{1} << 32)); // a sweep's seeds
   // bin_of[d]: the bin a draw d in [0, n) falls in (the k-th value's count covers the next c draws),
   // so a draw costs one look-up instead of a search (#32).
   std::vector<std::int64_t> value;
@@ -158,11 +264,31 @@ Interval bootstrap_median_ci(const CountHistogram& sample, std::uint32_t resampl
     value.push_back(v);
   }
   std::vector<double> medians(resamples);
-  // hits[2b] and hits[2b + 1]: the even and the odd draws that fell in bin b. Two tallies let two
-  // draws in a row in the same bin count without the second waiting on the first's store (#32).
-  std::vector<std::uint32_t> hits(2 * value.size()); // n < 2^32: a sweep's seeds
+  std::uint32_t r = 0; // resamples drawn
+#ifdef DQLCS_BOOTSTRAP_IN_LANES
+  // Resamples in kLanes runs, each on its own copy of the stream discarded to where the run before
+  // it ends: the same draws as one after another, unless some draw would have been rejected.
+  if (resamples >= kLanes && __builtin_cpu_supports("avx512f") != 0) {
+    const std::uint32_t per_lane = resamples / kLanes;
+    std::array<EngineWords, kLanes> lane{};
+    const RngStream::Discard one_run(std::uint64_t{per_lane} * n);
+    RngStream ahead = rng;
+    for (std::size_t k = 0; k < kLanes; ++k) {
+      if (k > 0) one_run(ahead);
+      lane[k] = ahead.state().words;
+    }
+    if (resample_in_lanes(lane, static_cast<std::uint32_t>(n), per_lane, bin_of, value, medians.data())) {
+      RngStream::State st = rng.state();
+      st.words = lane.back();
+      rng.restore(st);
+      r = kLanes * per_lane;
+    }
+  }
+#endif
+  // hits[2b] and hits[2b + 1]: the even and the odd draws that fell in bin b.
+  std::vector<std::uint32_t> hits(2 * value.size());
   std::uint32_t* const tally = hits.data();
-  for (std::uint32_t r = 0; r < resamples; ++r) {
+  for (; r < resamples; ++r) {
     std::fill(hits.begin(), hits.end(), 0);
     std::uint64_t i = 0;
     for (; i + 1 < n; i += 2) {
@@ -170,18 +296,8 @@ Interval bootstrap_median_ci(const CountHistogram& sample, std::uint32_t resampl
       ++tally[2 * std::size_t{bin_of[static_cast<std::size_t>(rng.below(n))]} + 1];
     }
     if (i < n) ++tally[2 * std::size_t{bin_of[static_cast<std::size_t>(rng.below(n))]}];
-    // The median's one or two order statistics, in rising order: one pass over the bins.
-    std::size_t b = 0;
-    std::uint64_t below_b = 0; // draws in bins before b
-    const auto at = [&](std::uint64_t k) {
-      for (std::uint64_t in_b = std::uint64_t{tally[2 * b]} + tally[2 * b + 1]; k >= below_b + in_b;
-           in_b = std::uint64_t{tally[2 * b]} + tally[2 * b + 1]) {
-        below_b += in_b;
-        ++b;
-      }
-      return static_cast<double>(value[b]);
-    };
-    medians[r] = interpolate(n, 0.5, at);
+    medians[r] =
+        resample_median(n, value, [&](std::size_t b) { return std::uint64_t{tally[2 * b]} + tally[2 * b + 1]; });
   }
   return percentile_interval(std::move(medians));
 }

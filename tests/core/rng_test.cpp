@@ -79,3 +79,21 @@ TEST_CASE("rng: normal draws have the asked mean and deviation", "[core]") {
   CHECK(std::abs(mean - 2.0) < 0.05);
   CHECK(std::abs(std::sqrt(sq / n - mean * mean) - 3.0) < 0.05);
 }
+
+TEST_CASE("rng: discard(k) leaves a stream where k draws would", "[core]") {
+  // Below 256 steps the jump polynomial is x^k itself; from 256 on it is reduced modulo the
+  // engine's characteristic polynomial, which a wrong coefficient would betray.
+  for (const std::uint64_t k : {0ULL, 1ULL, 2ULL, 63ULL, 64ULL, 255ULL, 256ULL, 257ULL, 1000ULL, 65537ULL, 250000ULL}) {
+    RngStream drawn(3, "discard"), skipped(3, "discard");
+    for (std::uint64_t i = 0; i < k; ++i) drawn.next_u64();
+    skipped.discard(k);
+    CHECK(skipped.state() == drawn.state());
+    CHECK(skipped.next_u64() == drawn.next_u64());
+  }
+  // Jumps compose, far beyond what a test could draw.
+  RngStream once(4, "discard"), twice(4, "discard");
+  once.discard((1ULL << 62) + 12345);
+  twice.discard(1ULL << 62);
+  twice.discard(12345);
+  CHECK(once.state() == twice.state());
+}

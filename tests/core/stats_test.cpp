@@ -85,6 +85,30 @@ TEST_CASE("stats: the bootstrap of a count histogram draws what the bootstrap of
   }
 }
 
+TEST_CASE("stats: a draw below(n) would reject sends the bootstrap back to one draw after another", "[core]") {
+  // The resamples are drawn in runs side by side, each run's stream discarded ahead, which is right
+  // only if no draw is rejected. A state whose second word is 0 scrambles to 0, and 0·3 mod 2^64 = 0
+  // is under 2^64 mod 3 = 1: below(3) rejects the first draw, and every run after the first would
+  // start one draw early. The interval and the stream left behind must still be one-by-one's.
+  CountHistogram h;
+  for (const std::int64_t v : {4, 9, 20}) h.add(v);
+  const std::vector<double> sorted{4.0, 9.0, 20.0};
+  for (const std::uint32_t resamples : {8u, 64u, 1003u}) {
+    RngStream a = RngStream::from_state({11, 0, 13, 17}), b = RngStream::from_state({11, 0, 13, 17});
+    const Interval x = bootstrap_median_ci(h, resamples, a);
+    const Interval y = bootstrap_median_ci(sorted, resamples, b);
+    CHECK(x.lo == y.lo);
+    CHECK(x.hi == y.hi);
+    CHECK(a.state() == b.state());
+  }
+  // The first draw is indeed rejected: below(3) takes two of the engine's outputs.
+  RngStream once = RngStream::from_state({11, 0, 13, 17}), twice = RngStream::from_state({11, 0, 13, 17});
+  once.below(3);
+  twice.next_u64();
+  twice.next_u64();
+  CHECK(once.state() == twice.state());
+}
+
 TEST_CASE("stats: the bootstrap's medians and percentiles, found by selection, are those of sorting", "[core]") {
   // The reference: each resample sorted and its type-7 median read, the medians sorted and their
   // 2.5% and 97.5% points read. Selection must give those values, bit for bit, from the same draws:

@@ -70,17 +70,36 @@ public:
     has_spare_ = st.has_spare;
   }
 
+  /// The ** scrambler: the output a state gives, from its second word.
+  static constexpr std::uint64_t scramble(std::uint64_t s1) { return rotl(s1 * 5, 7) * 9; }
+  /// One step of the engine's linear state transition (over GF(2)).
+  static constexpr void advance(std::array<std::uint64_t, 4>& s) {
+    const std::uint64_t t = s[1] << 17;
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = rotl(s[3], 45);
+  }
+
   std::uint64_t next_u64() {
-    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const std::uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
+    const std::uint64_t result = scramble(s_[1]);
+    advance(s_);
     return result;
   }
+  /// The stream as `steps` calls of next_u64() would leave it, without making them: the state
+  /// times x^steps modulo the engine's characteristic polynomial (#32).
+  void discard(std::uint64_t steps);
+  /// discard(steps) with its polynomial computed once, for many streams or many times.
+  class Discard {
+  public:
+    explicit Discard(std::uint64_t steps);    ///< at most 64 products of polynomials
+    void operator()(RngStream& stream) const; ///< 256 steps of the engine
+
+  private:
+    std::array<std::uint64_t, 4> polynomial_{}; ///< x^steps mod the characteristic polynomial
+  };
   /// Uniform integer in [0, n), n >= 1, without modulo bias (Lemire's method with rejection).
   std::uint64_t below(std::uint64_t n) {
     assert(n >= 1);
