@@ -21,23 +21,30 @@ using Residue = std::array<std::uint64_t, 4>;
 constexpr Residue kCharacteristicLow{0x9d116f2bb0f0f001ULL, 0x0280002bcefd1a5eULL, 0x04b4edcf26259f85ULL,
                                      0x0003c03c3f3ecb19ULL};
 
-constexpr Residue times_x(Residue a) {
-  const bool carry = (a[3] >> 63) != 0;
-  for (int w = 3; w > 0; --w) a[w] = (a[w] << 1) | (a[w - 1] >> 63);
-  a[0] <<= 1;
-  if (carry)
-    for (int w = 0; w < 4; ++w) a[w] ^= kCharacteristicLow[w];
-  return a;
-}
-
+/// a·b mod P, by Horner's rule from b's highest coefficient: r ← r·x mod P, plus a where b has
+/// the coefficient. In plain words, not array elements, so that a compiler's constant evaluation
+/// of the table below stays within its step limit (clang's is about a million).
 constexpr Residue product(const Residue& a, const Residue& b) {
-  Residue r{}; // Horner's rule from b's highest coefficient
-  for (int i = 255; i >= 0; --i) {
-    r = times_x(r);
-    if ((b[i / 64] >> (i % 64)) & 1U)
-      for (int w = 0; w < 4; ++w) r[w] ^= a[w];
+  const std::uint64_t a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
+  const std::uint64_t p0 = kCharacteristicLow[0], p1 = kCharacteristicLow[1], p2 = kCharacteristicLow[2],
+                      p3 = kCharacteristicLow[3];
+  std::uint64_t r0 = 0, r1 = 0, r2 = 0, r3 = 0;
+  for (int w = 3; w >= 0; --w) {
+    const std::uint64_t bw = b[static_cast<std::size_t>(w)];
+    for (int i = 63; i >= 0; --i) {
+      const std::uint64_t carry = 0 - (r3 >> 63); // all ones when r·x reaches x^256
+      r3 = ((r3 << 1) | (r2 >> 63)) ^ (carry & p3);
+      r2 = ((r2 << 1) | (r1 >> 63)) ^ (carry & p2);
+      r1 = ((r1 << 1) | (r0 >> 63)) ^ (carry & p1);
+      r0 = (r0 << 1) ^ (carry & p0);
+      const std::uint64_t take = 0 - ((bw >> i) & 1U);
+      r0 ^= take & a0;
+      r1 ^= take & a1;
+      r2 ^= take & a2;
+      r3 ^= take & a3;
+    }
   }
-  return r;
+  return Residue{r0, r1, r2, r3};
 }
 
 /// x^(2^k) mod P for k = 0..63.
