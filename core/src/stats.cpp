@@ -169,7 +169,7 @@ double resample_median(std::uint64_t n, const std::vector<std::int64_t>& value, 
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define DQLCS_BOOTSTRAP_IN_LANES 1
-constexpr std::size_t kLanes = 8; // engines in one AVX-512 register
+constexpr std::uint32_t kLanes = 8; // engines in one AVX-512 register
 using EngineWords = std::array<std::uint64_t, 4>;
 
 /// kLanes runs of `per_lane` resamples of n draws each at once: run k draws from engine lane[k],
