@@ -209,11 +209,11 @@ using EngineWords = std::array<std::uint64_t, 4>;
     for (std::uint32_t i = 0; i < n; i += kBlock) {
       const std::uint32_t m = std::min(kBlock, n - i);
       for (std::uint32_t q = 0; q < m; ++q) {
-        // x = RngStream::scramble(s1) = rotl(s1·5, 7)·9
+        // x = rotl(s1·5, 7)·9, the engine's scrambler
         __m512i x = _mm512_add_epi64(s1, _mm512_maskz_slli_epi64(kAll, s1, 2));
         x = _mm512_maskz_rol_epi64(kAll, x, 7);
         x = _mm512_add_epi64(x, _mm512_maskz_slli_epi64(kAll, x, 3));
-        // RngStream::advance
+        // the engine's step
         const __m512i t = _mm512_maskz_slli_epi64(kAll, s1, 17);
         s2 = _mm512_xor_si512(s2, s0);
         s3 = _mm512_xor_si512(s3, s1);

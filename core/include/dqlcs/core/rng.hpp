@@ -70,19 +70,6 @@ public:
     has_spare_ = st.has_spare;
   }
 
-  /// The ** scrambler: the output a state gives, from its second word.
-  static constexpr std::uint64_t scramble(std::uint64_t s1) { return rotl(s1 * 5, 7) * 9; }
-  /// One step of the engine's linear state transition (over GF(2)).
-  static constexpr void advance(std::array<std::uint64_t, 4>& s) {
-    const std::uint64_t t = s[1] << 17;
-    s[2] ^= s[0];
-    s[3] ^= s[1];
-    s[1] ^= s[2];
-    s[0] ^= s[3];
-    s[2] ^= t;
-    s[3] = rotl(s[3], 45);
-  }
-
   std::uint64_t next_u64() {
     const std::uint64_t result = scramble(s_[1]);
     advance(s_);
@@ -126,6 +113,18 @@ public:
 
 private:
   static constexpr std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  /// The ** scrambler: the output a state gives, from its second word.
+  static constexpr std::uint64_t scramble(std::uint64_t s1) { return rotl(s1 * 5, 7) * 9; }
+  /// One step of the engine's linear state transition (over GF(2)).
+  static constexpr void advance(std::array<std::uint64_t, 4>& s) {
+    const std::uint64_t t = s[1] << 17;
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = rotl(s[3], 45);
+  }
   /// The full 128-bit product a·b as (high, low) 64-bit halves; the same bits either way.
   static constexpr void mul128(std::uint64_t a, std::uint64_t b, std::uint64_t& hi, std::uint64_t& lo) {
 #ifdef __SIZEOF_INT128__
