@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 namespace dqlcs::devices {
 namespace {
@@ -61,21 +62,28 @@ OptionalReal line_contact(const Shapes& shapes, const Vec2& p0, const Vec2& u) {
   return best;
 }
 
-/// The arc p(t) = c + ρ·(cos φ(t), sin φ(t)), φ(t) = φ0 + w t.
-OptionalReal arc_contact(const Shapes& shapes, const Vec2& c, double rho, double phi0, double w) {
+/// The arc p(t) = c + ρ·(cos φ(t), sin φ(t)), φ(t) = φ0 + w t, with φ0 the angle of `r0` (the start
+/// seen from c). Each angle is worked out with atan2 only once a shape is known to reach the
+/// circle: most shapes never come within reach of it, and then their atan2, and φ0's, are never
+/// needed (#32); where they are, the calls and their arguments are the same.
+OptionalReal arc_contact(const Shapes& shapes, const Vec2& c, double rho, const Vec2& r0, double w) {
   OptionalReal best;
+  std::optional<double> phi0;
   // The time at which the angle first reaches phi (mod 2π), going the way w turns.
   auto time_to = [&](double phi) {
-    double d = std::fmod((w > 0.0 ? phi - phi0 : phi0 - phi), kTwoPi);
+    if (!phi0) phi0 = std::atan2(r0.y(), r0.x());
+    double d = std::fmod((w > 0.0 ? phi - *phi0 : *phi0 - phi), kTwoPi);
     if (d < 0.0) d += kTwoPi;
     return d / std::abs(w);
   };
-  // Both angles phi with cos(phi - axis) = k.
-  auto at_cosine = [&](double axis, double k, auto&& take) {
+  // Both angles phi with cos(phi - axis) = k; `axis` is the angle of `toward`, worked out on
+  // first need and kept.
+  auto at_cosine = [&](const Vec2& toward, std::optional<double>& axis, double k, auto&& take) {
     if (k < -1.0 || k > 1.0) return;
+    if (!axis) axis = std::atan2(toward.y(), toward.x());
     const double spread = std::acos(k);
-    take(axis + spread);
-    take(axis - spread);
+    take(*axis + spread);
+    take(*axis - spread);
   };
   shapes.each(
       [&](const Vec2& q, double r) { // |c + ρ u(φ) - q|² = r²
@@ -83,14 +91,15 @@ OptionalReal arc_contact(const Shapes& shapes, const Vec2& c, double rho, double
         const double dist = d.norm();
         if (dist == 0.0) return; // the arc keeps its distance to q: inside from the start, or never
         const double k = (rho * rho + dist * dist - r * r) / (2.0 * rho * dist);
-        at_cosine(std::atan2(d.y(), d.x()), k, [&](double phi) { keep_min(best, time_to(phi)); });
+        std::optional<double> axis;
+        at_cosine(d, axis, k, [&](double phi) { keep_min(best, time_to(phi)); });
       },
       [&](const Vec2& a, const Vec2& along, const Vec2& normal, double length,
-          double r) { // n·(c - a) + ρ cos(φ - β) = ±r
+          double r) { // n·(c - a) + ρ cos(φ - β) = ±r, β the normal's angle
         const double s0 = normal.dot(c - a);
-        const double beta = std::atan2(normal.y(), normal.x());
+        std::optional<double> beta;
         for (const double side : {r, -r})
-          at_cosine(beta, (side - s0) / rho, [&](double phi) {
+          at_cosine(normal, beta, (side - s0) / rho, [&](double phi) {
             const double lambda = along.dot(c + rho * unit(phi) - a);
             if (lambda >= 0.0 && lambda <= length) keep_min(best, time_to(phi));
           });
@@ -129,8 +138,7 @@ OptionalReal first_contact(const WorldMap& map, const Motion& m, double radius_m
   if (m.w_radps == 0.0) return line_contact(shapes, p0, m.v_mps * heading);
   const double k = m.v_mps / m.w_radps; // signed turning radius
   const Vec2 c = p0 + k * Vec2(-heading.y(), heading.x());
-  const Vec2 r0 = p0 - c;
-  return arc_contact(shapes, c, std::abs(k), std::atan2(r0.y(), r0.x()), m.w_radps);
+  return arc_contact(shapes, c, std::abs(k), p0 - c, m.w_radps);
 }
 
 } // namespace dqlcs::devices
