@@ -6,14 +6,18 @@
 namespace dqlcs::devices {
 
 // Both written in place, character by character: a command a cycle, no concatenation (#32).
-std::string direction_command(const MotorCommand& m) {
-  return {m.axis == Axis::translation ? 'T' : 'R', m.positive ? '+' : '-'};
+CommandText direction_command(const MotorCommand& m) {
+  CommandText t("T+");
+  if (m.axis == Axis::rotation) t.data()[0] = 'R';
+  if (!m.positive) t.data()[1] = '-';
+  return t;
 }
 
-std::string velocity_command(const MotorCommand& m) {
-  std::string s = m.axis == Axis::translation ? "TV 0000" : "RV 0000";
-  write_hex4(m.velocity, s.data() + 3);
-  return s;
+CommandText velocity_command(const MotorCommand& m) {
+  CommandText t("TV 0000");
+  if (m.axis == Axis::rotation) t.data()[0] = 'R';
+  write_hex4(m.velocity, t.data() + 3);
+  return t;
 }
 
 B12Base::B12Base(B12Def def, Pose start, SimTime now)

@@ -47,16 +47,14 @@ void HostComputer::poll(std::size_t index, bool again) {
 }
 
 void HostComputer::send_frame(bool again) {
-  const std::string& body = frames_[next_frame_];
+  const std::string_view body = frames_[next_frame_].view();
   const CharRole role{.phase = Phase::frame_char,
                       .command = trace_.on() ? command_kind(body) : CommandKind::none,
                       .retransmission = again};
   ports_.modem.send(Direction::down, protocol::frame_begin, role);
   for (const char c : body) ports_.modem.send(Direction::down, c, role);
   ports_.modem.send(Direction::down, protocol::frame_end, role);
-  if (timing_.faults.enabled())
-    arm_timeout(body.size() < frame_answers_.size() ? frame_answers_[body.size()]
-                                                    : frame_answer_time(timing_, body.size()));
+  if (timing_.faults.enabled()) arm_timeout(frame_answers_[body.size()]);
 }
 
 void HostComputer::retry() {
@@ -137,7 +135,7 @@ void HostComputer::receive(char c, bool parity_ok) {
   if (c != protocol::ready) return;
   disarm();
   retries_ = 0;
-  if (++next_frame_ < frames_.size()) {
+  if (++next_frame_ < frame_count_) {
     send_frame(false);
   } else if (state_ == State::ending) {
     state_ = State::done;
@@ -189,13 +187,13 @@ void HostComputer::answer(const Decision& d) {
 }
 
 void HostComputer::act_on(const Decision& d) {
-  frames_.clear();
+  frame_count_ = 0;
   next_frame_ = 0;
   const SimTime now = sched_.now();
   if (d.kind == Decision::Kind::act) {
     for (std::uint8_t i = 0; i < d.action.count; ++i) {
-      frames_.push_back(direction_command(d.action.commands[i]));
-      frames_.push_back(velocity_command(d.action.commands[i]));
+      frames_[frame_count_++] = direction_command(d.action.commands[i]);
+      frames_[frame_count_++] = velocity_command(d.action.commands[i]);
     }
     base_hold_ = timing_.hold;
     hold_ = timing_.stretched_hold(d.stall_counter);
@@ -209,7 +207,7 @@ void HostComputer::act_on(const Decision& d) {
                    .action_bits = d.action_bits,
                    .stall_counter = d.stall_counter});
   } else {
-    frames_.push_back("KI");
+    frames_[frame_count_++] = "KI";
     ending_ = d.kind == Decision::Kind::goal ? Outcome::goal : Outcome::timeout;
     state_ = State::ending;
     phase(Phase::kill);

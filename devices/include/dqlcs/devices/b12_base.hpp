@@ -6,7 +6,10 @@
 #include "dqlcs/core/task.hpp"
 #include "dqlcs/devices/geometry.hpp"
 #include "dqlcs/devices/motion.hpp"
+#include "dqlcs/devices/protocol.hpp"
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -18,9 +21,31 @@ struct B12Def {
   double rotation_radps_per_count = deg(0.1); ///< RV parameter unit: rad/s per count (ours)
 };
 
+/// A command's text (Table 5.1), held in place: at most "TV hhhh"'s seven characters. The host
+/// writes a cycle's commands with neither the heap nor a copy call for each (#32).
+class CommandText {
+public:
+  static constexpr std::size_t capacity = protocol::velocity_chars;
+  constexpr CommandText() = default;
+  /// From a literal of at most `capacity` characters ("KI").
+  template <std::size_t N>
+  requires(N >= 1 && N - 1 <= capacity) constexpr CommandText(const char (&text)[N])
+      : size_(static_cast<std::uint8_t>(N - 1)) { // NOLINT: as a literal
+    for (std::size_t i = 0; i + 1 < N; ++i) chars_[i] = text[i];
+  }
+  [[nodiscard]] constexpr std::string_view view() const { return {chars_.data(), size_}; }
+  /// The characters, to fill in digits in place.
+  [[nodiscard]] constexpr char* data() { return chars_.data(); }
+  friend constexpr bool operator==(const CommandText& a, std::string_view b) { return a.view() == b; }
+
+private:
+  std::array<char, capacity> chars_{};
+  std::uint8_t size_ = 0;
+};
+
 /// Table 5.1's command text for a motor command: "T+"/"T-"/"R+"/"R-" and "TV hhhh"/"RV hhhh".
-std::string direction_command(const MotorCommand& m);
-std::string velocity_command(const MotorCommand& m);
+CommandText direction_command(const MotorCommand& m);
+CommandText velocity_command(const MotorCommand& m);
 
 class B12Base {
 public:

@@ -6,6 +6,7 @@
 // stop-and-wait recovery of LinkFaultDef. It sees decoded sensor bytes only.
 #include "dqlcs/core/experiment.hpp"
 #include "dqlcs/core/scheduler.hpp"
+#include "dqlcs/devices/b12_base.hpp"
 #include "dqlcs/devices/protocol.hpp"
 #include "dqlcs/devices/radio_modem.hpp"
 #include "dqlcs/devices/trace.hpp"
@@ -83,7 +84,8 @@ private:
   Tracer trace_;
   State state_ = State::sensing;
   std::string received_;
-  std::vector<std::string> frames_;
+  std::array<CommandText, 2 * std::size(RobotAction{}.commands)> frames_{}; ///< a direction and a velocity a command
+  std::size_t frame_count_ = 0;
   std::size_t next_frame_ = 0;
   SimTime hold_{};
   SimTime base_hold_{};
