@@ -7,27 +7,6 @@ namespace dqlcs {
 // Heap positions below are logical (root 0); heap_[kPad + i] holds position i, so the children
 // 4i+1..4i+4 of position i sit at heap_[4(i+1)..4(i+1)+3], one aligned cache line.
 
-EventId Scheduler::schedule_at(SimTime at, EventHandler& handler, std::uint32_t kind, std::uint64_t arg,
-                               Priority priority) {
-  assert(at >= now_ && "events cannot be scheduled in the past");
-  const std::uint64_t seq = next_seq_++;
-  assert(seq < (std::uint64_t{1} << kSeqBits) && "a scheduler runs at most 2^36 events (one trial)");
-  assert(static_cast<int>(priority) >= -8 && static_cast<int>(priority) <= 7);
-  std::uint32_t slot = free_;
-  if (slot == kNoSlot) {
-    slot = static_cast<std::uint32_t>(slots_.size());
-    assert(slot <= kSlotMask && "at most 2^24 events pending");
-    slots_.push_back(Payload{&handler, arg, kind, kNoSlot});
-  } else {
-    free_ = slots_[slot].next_free;
-    slots_[slot] = Payload{&handler, arg, kind, kNoSlot};
-  }
-  const auto biased = static_cast<std::uint64_t>(static_cast<int>(priority) + 8);
-  heap_.emplace_back();
-  sift_up(heap_.size() - 1 - kPad, Key{at.ns(), (biased << (kSeqBits + kSlotBits)) | (seq << kSlotBits) | slot});
-  return EventId{seq};
-}
-
 // Hole-based: the key moves once, the others step aside.
 [[gnu::always_inline]] inline void Scheduler::sift_up(std::size_t i, Key k) {
   Key* h = heap_.data() + kPad;
@@ -42,7 +21,7 @@ EventId Scheduler::schedule_at(SimTime at, EventHandler& handler, std::uint32_t 
 
 // Removes the front: the hole walks down to a leaf along the earliest children, and the last key
 // fills it from there (few comparisons: the last key almost always belongs near the bottom).
-[[gnu::always_inline]] inline void Scheduler::pop_front() {
+[[gnu::always_inline]] inline void Scheduler::pop_heap_front() {
   const Key last = heap_.back();
   heap_.pop_back();
   const std::size_t n = heap_.size() - kPad;
@@ -63,12 +42,90 @@ EventId Scheduler::schedule_at(SimTime at, EventHandler& handler, std::uint32_t 
   sift_up(i, last);
 }
 
-// One event: the front key leaves the heap, its slot is freed, the clock moves, the handler runs.
-// Inlined into the run loops, so that a run saves and restores registers once, not every event.
-[[gnu::always_inline]] inline void Scheduler::run_front() {
-  const Key top = heap_[kPad];
-  __builtin_prefetch(&slots_[top.slot()]); // its payload arrives while the heap is repaired
-  pop_front();
+// The run's keys step aside from the end, at most kRunReach of them (the array has room); a key
+// that belongs farther in leaves it to the heap.
+[[gnu::always_inline]] inline bool Scheduler::run_insert(Key k) {
+  std::uint32_t i = run_end_;
+  const std::uint32_t reach = run_end_ - run_begin_ < kRunReach ? run_begin_ : run_end_ - kRunReach;
+  while (i > reach && before(k, run_[i - 1])) --i;
+  if (i == reach && i > run_begin_ && before(k, run_[i - 1])) return false; // farther in than the reach
+  for (std::uint32_t j = run_end_; j > i; --j) run_[j] = run_[j - 1];
+  run_[i] = k;
+  ++run_end_;
+  return true;
+}
+
+// The slow paths are calls schedule_at ends with (tail calls), so that it keeps nothing across
+// them and needs no registers of its own to save.
+[[gnu::always_inline]] inline EventId Scheduler::place(Key k) {
+  if (run_end_ == kRunCapacity) [[unlikely]]
+    return place_at_full_end(k);
+  if (run_insert(k)) return id_of(k);
+  return heap_insert(k);
+}
+
+[[gnu::noinline]] EventId Scheduler::place_at_full_end(Key k) {
+  if (run_begin_ == 0) return heap_insert(k); // the run is full
+  const std::uint32_t n = run_end_ - run_begin_;
+  for (std::uint32_t i = 0; i < n; ++i) run_[i] = run_[run_begin_ + i];
+  run_begin_ = 0;
+  run_end_ = n;
+  return place(k);
+}
+
+[[gnu::noinline]] EventId Scheduler::heap_insert(Key k) {
+  heap_.emplace_back();
+  sift_up(heap_.size() - 1 - kPad, k);
+  return id_of(k);
+}
+
+[[gnu::noinline]] EventId Scheduler::schedule_in_new_slot(SimTime at, EventHandler& handler, std::uint32_t kind,
+                                                          std::uint64_t arg, Priority priority) {
+  const auto slot = static_cast<std::uint32_t>(slots_.size());
+  assert(slot <= kSlotMask && "at most 2^24 events pending");
+  slots_.push_back(Payload{nullptr, 0, 0, kNoSlot});
+  free_ = slot;
+  return schedule_at(at, handler, kind, arg, priority);
+}
+
+EventId Scheduler::schedule_at(SimTime at, EventHandler& handler, std::uint32_t kind, std::uint64_t arg,
+                               Priority priority) {
+  assert(at >= now_ && "events cannot be scheduled in the past");
+  assert(static_cast<int>(priority) >= -8 && static_cast<int>(priority) <= 7);
+  const std::uint32_t slot = free_;
+  if (slot == kNoSlot) [[unlikely]]
+    return schedule_in_new_slot(at, handler, kind, arg, priority);
+  const std::uint64_t seq = next_seq_++;
+  assert(seq < (std::uint64_t{1} << kSeqBits) && "a scheduler runs at most 2^36 events (one trial)");
+  free_ = slots_[slot].next_free;
+  slots_[slot] = Payload{&handler, arg, kind, kNoSlot};
+  const auto biased = static_cast<std::uint64_t>(static_cast<int>(priority) + 8);
+  return place(Key{at.ns(), (biased << (kSeqBits + kSlotBits)) | (seq << kSlotBits) | slot});
+}
+
+[[gnu::always_inline]] inline bool Scheduler::next_key(Key& k, bool& from_run) const {
+  const bool heap_empty = heap_.size() == kPad;
+  if (run_begin_ != run_end_) {
+    from_run = heap_empty || before(run_[run_begin_], heap_[kPad]);
+    k = from_run ? run_[run_begin_] : heap_[kPad];
+    return true;
+  }
+  if (heap_empty) return false;
+  from_run = false;
+  k = heap_[kPad];
+  return true;
+}
+
+// One event: the front key leaves the run or the heap, its slot is freed, the clock moves, the
+// handler runs. Inlined into the run loops, so that a run saves and restores registers once, not
+// every event.
+[[gnu::always_inline]] inline void Scheduler::run_front(const Key& top, bool from_run) {
+  __builtin_prefetch(&slots_[top.slot()]); // its payload arrives while the front is repaired
+  if (from_run) {
+    if (++run_begin_ == run_end_) run_begin_ = run_end_ = 0;
+  } else {
+    pop_heap_front();
+  }
   const std::uint32_t slot = top.slot();
   // Field by field, each load as wide as schedule_at's store of it: a payload written moments
   // ago is then forwarded from the store buffer instead of waiting for it to drain.
@@ -84,27 +141,34 @@ EventId Scheduler::schedule_at(SimTime at, EventHandler& handler, std::uint32_t 
 }
 
 bool Scheduler::step() {
-  if (heap_.size() == kPad) return false;
-  run_front();
+  Key top{};
+  bool from_run = false;
+  if (!next_key(top, from_run)) return false;
+  run_front(top, from_run);
   return true;
 }
 
 void Scheduler::run_until(SimTime until) {
   stop_requested_ = false;
+  Key top{};
+  bool from_run = false;
   while (!stop_requested_) {
-    if (heap_.size() == kPad || heap_[kPad].time_ns > until.ns()) break;
-    run_front();
+    if (!next_key(top, from_run) || top.time_ns > until.ns()) break;
+    run_front(top, from_run);
   }
   if (!stop_requested_ && until > now_) now_ = until;
 }
 
 void Scheduler::run() {
   stop_requested_ = false;
-  while (!stop_requested_ && heap_.size() != kPad) run_front();
+  Key top{};
+  bool from_run = false;
+  while (!stop_requested_ && next_key(top, from_run)) run_front(top, from_run);
 }
 
 void Scheduler::reset() {
   heap_.resize(kPad);
+  run_begin_ = run_end_ = 0;
   slots_.clear();
   free_ = kNoSlot;
   now_ = SimTime::zero();

@@ -1,13 +1,18 @@
 #pragma once
 // Discrete-event scheduler. Events run in the total order (time, priority, insertion sequence):
 // earlier time first; at equal time lower priority value first; then first scheduled first.
-// The pending events are a 4-ary heap of 16-byte keys (time; then priority, sequence and payload
-// slot fused into one word); handler, kind and argument wait out of line in a slot table that is
-// reused. Scheduling allocates only when the heap or the table grows. No global simulator: each
+// The pending events are 16-byte keys (time; then priority, sequence and payload slot fused into
+// one word) in two places: the near run, a short sorted array that takes every key belonging
+// within its last few places (most events are scheduled after nearly all the pending ones: a
+// modem's characters queue up behind each other), and a 4-ary heap for the rest. The next event
+// is the earlier of the two fronts, so the order is the keys' own, wherever they wait. Handler,
+// kind and argument wait out of line in a slot table that is reused. Scheduling allocates only
+// when the heap or the table grows. No global simulator: each
 // world owns its scheduler. Nothing is cancelled: a device that no longer wants an event it
 // scheduled ignores it when it comes (the host's timeouts carry a token, the E-stop a generation).
 #include "dqlcs/core/sim_time.hpp"
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <new>
@@ -57,7 +62,7 @@ public:
   /// Makes `run()` / `run_until()` return after the current event.
   void stop() { stop_requested_ = true; }
 
-  [[nodiscard]] std::size_t pending() const { return heap_.size() - kPad; }
+  [[nodiscard]] std::size_t pending() const { return heap_.size() - kPad + (run_end_ - run_begin_); }
   [[nodiscard]] std::uint64_t executed() const { return executed_; }
   /// Drops every pending event and rewinds time to zero (sequence numbers keep counting).
   void reset();
@@ -95,14 +100,31 @@ private:
   static constexpr int kSeqBits = 36;
   static constexpr std::uint64_t kSlotMask = (std::uint64_t{1} << kSlotBits) - 1;
   static constexpr std::size_t kArity = 4;
+  static constexpr std::uint32_t kRunCapacity = 32; ///< keys the near run holds
+  static constexpr std::uint32_t kRunReach = 8;     ///< a key goes to the run only this near its end
   static bool before(const Key& a, const Key& b) {
     return a.time_ns < b.time_ns || (a.time_ns == b.time_ns && a.order < b.order);
   }
+  static EventId id_of(const Key& k) { return EventId{(k.order >> kSlotBits) & ((std::uint64_t{1} << kSeqBits) - 1)}; }
+  /// Places `k` in the near run if it belongs within its last kRunReach places; false otherwise.
+  bool run_insert(Key k);
+  /// Places `k` in the run or the heap.
+  EventId place(Key k);
+  /// place() when the run's array is used up to its end: its keys move to the front first.
+  EventId place_at_full_end(Key k);
+  EventId heap_insert(Key k);
+  /// schedule_at() when no slot is free: the table grows by one.
+  EventId schedule_in_new_slot(SimTime at, EventHandler& handler, std::uint32_t kind, std::uint64_t arg,
+                               Priority priority);
   void sift_up(std::size_t i, Key k);
-  void pop_front();
-  void run_front();
+  void pop_heap_front();
+  /// The earliest pending key, from the run or the heap; false when none is pending.
+  bool next_key(Key& k, bool& from_run) const;
+  void run_front(const Key& top, bool from_run);
 
   std::vector<Key, LineAligned<Key>> heap_ = std::vector<Key, LineAligned<Key>>(kPad); ///< root at kPad
+  std::array<Key, kRunCapacity> run_{};       ///< the near run: [run_begin_, run_end_) in key order
+  std::uint32_t run_begin_ = 0, run_end_ = 0; ///< both back at 0 whenever the run empties
   std::vector<Payload> slots_;
   std::uint32_t free_ = kNoSlot; ///< first free slot
   SimTime now_{};
