@@ -155,3 +155,47 @@ TEST_CASE("scheduler: pending counts that swell to hundreds and ebb back to a fe
   CHECK(w.most > 200);
   CHECK(w.ebbs >= 10);
 }
+
+TEST_CASE(
+    "scheduler: a stream of events queued behind each other, past far-off ones and ones that cut in, keeps the order",
+    "[core]") {
+  // The modem's pattern: characters queue up one behind another while a far-off event (an
+  // E-stop's contact, a hold) waits, and now and then an event cuts in well ahead of the queue.
+  // Streams long enough to fill the near run to its end many times over.
+  struct Stream final : EventHandler {
+    explicit Stream(Scheduler& s) : sched(s), rng(11, "scheduler-stream") {}
+    void on_event(std::uint32_t, std::uint64_t id) override {
+      ran.push_back(id);
+      if (sched.executed() > 20000) return;
+      const std::int64_t now = sched.now().ns();
+      tail = std::max(tail, now);
+      const auto n = 1 + rng.below(3);
+      for (std::uint64_t i = 0; i < n; ++i)
+        add(tail += 1 + static_cast<std::int64_t>(rng.below(3)));                                // behind the queue
+      if (rng.bernoulli(0.05)) add(now + 1'000'000 + static_cast<std::int64_t>(rng.below(100))); // far off
+      if (rng.bernoulli(0.2)) add(now + 1 + static_cast<std::int64_t>(rng.below(4)));            // cuts in
+    }
+    void add(std::int64_t at) {
+      const auto prio = static_cast<int>(rng.below(2)) - 1;
+      expected.push_back({at, prio, next_id});
+      sched.schedule_at(SimTime::from_ns(at), *this, 0, next_id++, static_cast<Priority>(prio));
+    }
+    Scheduler& sched;
+    RngStream rng;
+    std::int64_t tail = 0;
+    std::uint64_t next_id = 0;
+    std::vector<std::tuple<std::int64_t, int, std::uint64_t>> expected; // time, priority, insertion
+    std::vector<std::uint64_t> ran;
+  };
+  Scheduler s;
+  Stream st(s);
+  st.add(0);
+  s.run();
+  auto order = st.expected;
+  std::sort(order.begin(), order.end());
+  REQUIRE(st.ran.size() == order.size());
+  bool same = true;
+  for (std::size_t i = 0; i < order.size(); ++i) same = same && st.ran[i] == std::get<2>(order[i]);
+  CHECK(same);
+  CHECK(s.pending() == 0);
+}
