@@ -42,15 +42,17 @@ namespace dqlcs {
   sift_up(i, last);
 }
 
-// The run's keys step aside from the end, at most kRunReach of them (the array has room); a key
-// that belongs farther in leaves it to the heap.
+// The run's keys step aside from the end, at most kRunReach of them; a key that belongs farther
+// in, or a full run, leaves it to the heap.
 [[gnu::always_inline]] inline bool Scheduler::run_insert(Key k) {
+  const std::uint32_t n = run_end_ - run_begin_;
+  if (n == kRunCapacity) return false;
   std::uint32_t i = run_end_;
-  const std::uint32_t reach = run_end_ - run_begin_ < kRunReach ? run_begin_ : run_end_ - kRunReach;
-  while (i > reach && before(k, run_[i - 1])) --i;
-  if (i == reach && i > run_begin_ && before(k, run_[i - 1])) return false; // farther in than the reach
-  for (std::uint32_t j = run_end_; j > i; --j) run_[j] = run_[j - 1];
-  run_[i] = k;
+  const std::uint32_t reach = n < kRunReach ? run_begin_ : run_end_ - kRunReach;
+  while (i != reach && before(k, run_at(i - 1))) --i;
+  if (i == reach && i != run_begin_ && before(k, run_at(i - 1))) return false; // farther in than the reach
+  for (std::uint32_t j = run_end_; j != i; --j) run_at(j) = run_at(j - 1);
+  run_at(i) = k;
   ++run_end_;
   return true;
 }
@@ -58,19 +60,8 @@ namespace dqlcs {
 // The slow paths are calls schedule_at ends with (tail calls), so that it keeps nothing across
 // them and needs no registers of its own to save.
 [[gnu::always_inline]] inline EventId Scheduler::place(Key k) {
-  if (run_end_ == kRunCapacity) [[unlikely]]
-    return place_at_full_end(k);
   if (run_insert(k)) return id_of(k);
   return heap_insert(k);
-}
-
-[[gnu::noinline]] EventId Scheduler::place_at_full_end(Key k) {
-  if (run_begin_ == 0) return heap_insert(k); // the run is full
-  const std::uint32_t n = run_end_ - run_begin_;
-  for (std::uint32_t i = 0; i < n; ++i) run_[i] = run_[run_begin_ + i];
-  run_begin_ = 0;
-  run_end_ = n;
-  return place(k);
 }
 
 [[gnu::noinline]] EventId Scheduler::heap_insert(Key k) {
@@ -106,8 +97,9 @@ EventId Scheduler::schedule_at(SimTime at, EventHandler& handler, std::uint32_t 
 [[gnu::always_inline]] inline bool Scheduler::next_key(Key& k, bool& from_run) const {
   const bool heap_empty = heap_.size() == kPad;
   if (run_begin_ != run_end_) {
-    from_run = heap_empty || before(run_[run_begin_], heap_[kPad]);
-    k = from_run ? run_[run_begin_] : heap_[kPad];
+    const Key& front = run_[run_begin_ % kRunCapacity];
+    from_run = heap_empty || before(front, heap_[kPad]);
+    k = from_run ? front : heap_[kPad];
     return true;
   }
   if (heap_empty) return false;
@@ -122,7 +114,7 @@ EventId Scheduler::schedule_at(SimTime at, EventHandler& handler, std::uint32_t 
 [[gnu::always_inline]] inline void Scheduler::run_front(const Key& top, bool from_run) {
   __builtin_prefetch(&slots_[top.slot()]); // its payload arrives while the front is repaired
   if (from_run) {
-    if (++run_begin_ == run_end_) run_begin_ = run_end_ = 0;
+    ++run_begin_;
   } else {
     pop_heap_front();
   }

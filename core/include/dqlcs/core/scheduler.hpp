@@ -101,7 +101,8 @@ private:
   static constexpr std::uint64_t kSlotMask = (std::uint64_t{1} << kSlotBits) - 1;
   static constexpr std::size_t kArity = 4;
   static constexpr std::uint32_t kRunCapacity = 32; ///< keys the near run holds
-  static constexpr std::uint32_t kRunReach = 8;     ///< a key goes to the run only this near its end
+  static_assert((kRunCapacity & (kRunCapacity - 1)) == 0, "positions count on past the capacity: a power of two");
+  static constexpr std::uint32_t kRunReach = 8; ///< a key goes to the run only this near its end
   static bool before(const Key& a, const Key& b) {
     return a.time_ns < b.time_ns || (a.time_ns == b.time_ns && a.order < b.order);
   }
@@ -110,8 +111,6 @@ private:
   bool run_insert(Key k);
   /// Places `k` in the run or the heap.
   EventId place(Key k);
-  /// place() when the run's array is used up to its end: its keys move to the front first.
-  EventId place_at_full_end(Key k);
   EventId heap_insert(Key k);
   /// schedule_at() when no slot is free: the table grows by one.
   EventId schedule_in_new_slot(SimTime at, EventHandler& handler, std::uint32_t kind, std::uint64_t arg,
@@ -123,8 +122,11 @@ private:
   void run_front(const Key& top, bool from_run);
 
   std::vector<Key, LineAligned<Key>> heap_ = std::vector<Key, LineAligned<Key>>(kPad); ///< root at kPad
-  std::array<Key, kRunCapacity> run_{};       ///< the near run: [run_begin_, run_end_) in key order
-  std::uint32_t run_begin_ = 0, run_end_ = 0; ///< both back at 0 whenever the run empties
+  /// The near run, a ring: positions run_begin_ .. run_end_ - 1 (counting on past the capacity,
+  /// each at run_at(position)) hold its keys in key order.
+  std::array<Key, kRunCapacity> run_{};
+  std::uint32_t run_begin_ = 0, run_end_ = 0;
+  Key& run_at(std::uint32_t position) { return run_[position % kRunCapacity]; }
   std::vector<Payload> slots_;
   std::uint32_t free_ = kNoSlot; ///< first free slot
   SimTime now_{};
