@@ -42,31 +42,35 @@ namespace dqlcs {
   sift_up(i, last);
 }
 
-// The run's keys step aside from the end, at most kRunReach of them; a key that belongs farther
-// in, or a full run, leaves it to the heap.
-[[gnu::always_inline]] inline bool Scheduler::run_insert(Key k) {
-  const std::uint32_t n = run_end_ - run_begin_;
-  if (n == kRunCapacity) return false;
-  std::uint32_t i = run_end_;
-  const std::uint32_t reach = n < kRunReach ? run_begin_ : run_end_ - kRunReach;
-  while (i != reach && before(k, run_at(i - 1))) --i;
-  if (i == reach && i != run_begin_ && before(k, run_at(i - 1))) return false; // farther in than the reach
-  for (std::uint32_t j = run_end_; j != i; --j) run_at(j) = run_at(j - 1);
-  run_at(i) = k;
-  ++run_end_;
-  return true;
+[[gnu::always_inline]] inline void Scheduler::heap_push(Key k) {
+  heap_.emplace_back();
+  sift_up(heap_.size() - 1 - kPad, k);
 }
 
-// The slow paths are calls schedule_at ends with (tail calls), so that it keeps nothing across
-// them and needs no registers of its own to save.
+// The run only grows at its end. A key that belongs before its last key, but not before the one
+// ahead of that, sends the last key to the heap and takes its place: the last key is mostly an
+// event far ahead, such as an E-stop contact no longer wanted, that every later key would
+// otherwise have to pass. A key that belongs farther in, or a full run, leaves the key to the
+// heap. The slow paths are calls schedule_at ends with (tail calls): it keeps nothing across them
+// and saves hardly a register.
 [[gnu::always_inline]] inline EventId Scheduler::place(Key k) {
-  if (run_insert(k)) return id_of(k);
-  return heap_insert(k);
+  const std::uint32_t n = run_end_ - run_begin_;
+  if (n != 0 && before(k, run_at(run_end_ - 1))) return place_before_run_end(k);
+  if (n == kRunCapacity) return heap_insert(k);
+  run_at(run_end_++) = k;
+  return id_of(k);
+}
+
+[[gnu::noinline]] EventId Scheduler::place_before_run_end(Key k) {
+  Key& last = run_at(run_end_ - 1);
+  if (run_end_ - run_begin_ >= 2 && before(k, run_at(run_end_ - 2))) return heap_insert(k);
+  heap_push(last);
+  last = k;
+  return id_of(k);
 }
 
 [[gnu::noinline]] EventId Scheduler::heap_insert(Key k) {
-  heap_.emplace_back();
-  sift_up(heap_.size() - 1 - kPad, k);
+  heap_push(k);
   return id_of(k);
 }
 

@@ -2,14 +2,15 @@
 // Discrete-event scheduler. Events run in the total order (time, priority, insertion sequence):
 // earlier time first; at equal time lower priority value first; then first scheduled first.
 // The pending events are 16-byte keys (time; then priority, sequence and payload slot fused into
-// one word) in two places: the near run, a short sorted array that takes every key belonging
-// within its last few places (most events are scheduled after nearly all the pending ones: a
-// modem's characters queue up behind each other), and a 4-ary heap for the rest. The next event
-// is the earlier of the two fronts, so the order is the keys' own, wherever they wait. Handler,
-// kind and argument wait out of line in a slot table that is reused. Scheduling allocates only
-// when the heap or the table grows. No global simulator: each
-// world owns its scheduler. Nothing is cancelled: a device that no longer wants an event it
-// scheduled ignores it when it comes (the host's timeouts carry a token, the E-stop a generation).
+// one word) in two places: the near run, a short queue in key order that grows only at its end
+// (most events are scheduled after all the pending ones that matter: a modem's characters queue
+// up behind each other), and a 4-ary heap for the rest, which takes the run's last key when a new
+// key belongs just before it. The next event is the earlier of the two fronts, so the order is
+// the keys' own, wherever they wait. Handler, kind and argument wait out of line in a slot table
+// that is reused. Scheduling allocates only when the heap or the table grows. No global
+// simulator: each world owns its scheduler. Nothing is cancelled: a device that no longer wants
+// an event it scheduled ignores it when it comes (the host's timeouts carry a token, the E-stop a
+// generation).
 #include "dqlcs/core/sim_time.hpp"
 
 #include <array>
@@ -102,15 +103,15 @@ private:
   static constexpr std::size_t kArity = 4;
   static constexpr std::uint32_t kRunCapacity = 32; ///< keys the near run holds
   static_assert((kRunCapacity & (kRunCapacity - 1)) == 0, "positions count on past the capacity: a power of two");
-  static constexpr std::uint32_t kRunReach = 8; ///< a key goes to the run only this near its end
   static bool before(const Key& a, const Key& b) {
     return a.time_ns < b.time_ns || (a.time_ns == b.time_ns && a.order < b.order);
   }
   static EventId id_of(const Key& k) { return EventId{(k.order >> kSlotBits) & ((std::uint64_t{1} << kSeqBits) - 1)}; }
-  /// Places `k` in the near run if it belongs within its last kRunReach places; false otherwise.
-  bool run_insert(Key k);
-  /// Places `k` in the run or the heap.
+  /// Places `k` at the end of the near run, or in the heap.
   EventId place(Key k);
+  /// place() for a key that belongs before the run's last key.
+  EventId place_before_run_end(Key k);
+  void heap_push(Key k);
   EventId heap_insert(Key k);
   /// schedule_at() when no slot is free: the table grows by one.
   EventId schedule_in_new_slot(SimTime at, EventHandler& handler, std::uint32_t kind, std::uint64_t arg,
