@@ -24,6 +24,17 @@ struct Recorder final : EventHandler {
   std::vector<std::uint32_t> log;
   std::vector<SimTime> times;
 };
+
+/// Whether the events that ran (their ids, in the order they ran) are all the scheduled ones
+/// (time, priority, id), in the order a sort of them gives.
+template <class Id>
+bool ran_in_key_order(std::vector<std::tuple<std::int64_t, int, Id>> scheduled, const std::vector<Id>& ran) {
+  std::sort(scheduled.begin(), scheduled.end());
+  if (ran.size() != scheduled.size()) return false;
+  for (std::size_t i = 0; i < ran.size(); ++i)
+    if (ran[i] != std::get<2>(scheduled[i])) return false;
+  return true;
+}
 } // namespace
 
 TEST_CASE("scheduler: events run in time order", "[core]") {
@@ -103,12 +114,7 @@ TEST_CASE("scheduler: thousands of events with clashing times and priorities pop
   Logged l(s);
   for (int i = 0; i < 5000; ++i) l.add(SimTime::from_ns(static_cast<std::int64_t>(l.rng.below(50))));
   s.run();
-  auto order = l.expected;
-  std::sort(order.begin(), order.end());
-  REQUIRE(l.ran.size() == order.size());
-  bool same = true;
-  for (std::size_t i = 0; i < order.size(); ++i) same = same && l.ran[i] == std::get<2>(order[i]);
-  CHECK(same);
+  CHECK(ran_in_key_order(l.expected, l.ran));
   CHECK(s.pending() == 0);
 }
 
@@ -191,11 +197,6 @@ TEST_CASE(
   Stream st(s);
   st.add(0);
   s.run();
-  auto order = st.expected;
-  std::sort(order.begin(), order.end());
-  REQUIRE(st.ran.size() == order.size());
-  bool same = true;
-  for (std::size_t i = 0; i < order.size(); ++i) same = same && st.ran[i] == std::get<2>(order[i]);
-  CHECK(same);
+  CHECK(ran_in_key_order(st.expected, st.ran));
   CHECK(s.pending() == 0);
 }
