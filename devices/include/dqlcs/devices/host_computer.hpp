@@ -77,8 +77,9 @@ private:
   const TimingDef& timing_;
   std::size_t groups_;
   SimTime request_answer_; ///< nominal time from a request to sensor character 1
-  /// frame_answer_time of a command of 0..velocity_chars characters, worked out once a rig (#32)
-  std::array<SimTime, protocol::velocity_chars + 1> frame_answers_{};
+  /// frame_answer_time of a command of 0..CommandText::capacity characters (every frame's size),
+  /// worked out once a rig (#32)
+  std::array<SimTime, CommandText::capacity + 1> frame_answers_{};
   HostComputerPorts ports_;
   LinkCounters& counters_;
   Tracer trace_;
