@@ -10,7 +10,7 @@ find_package(pybind11 2.6 REQUIRED CONFIG)
 set(DQLCS_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/dqlcs)
 # NO_EXTRAS: no link-time optimisation (GCC 12's LTO warns inside std::string; the build is
 # slower and the numbers must be the tool's anyway) and no stripping.
-pybind11_add_module(dqlcs_python MODULE NO_EXTRAS src/module.cpp src/vector.cpp)
+pybind11_add_module(dqlcs_python MODULE NO_EXTRAS src/module.cpp src/vector.cpp src/measure.cpp)
 set_target_properties(dqlcs_python PROPERTIES OUTPUT_NAME _dqlcs LIBRARY_OUTPUT_DIRECTORY ${DQLCS_PYTHON_PACKAGE_DIR}
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(dqlcs_python PRIVATE dqlcs::app dqlcs_warnings dqlcs_determinism dqlcs_codegen)

@@ -16,10 +16,16 @@ and without `--out` (this script gives it):
                                                                   figure: curves or architectures
     dqlcs calibrate --seeds S [--alpha ...] [--gamma ...]         figure: residual.svg
     dqlcs benchmark PROBLEM --seeds S [OPTIONS]                   figure: benchmark.svg
+    python3 docs/examples/python/SCRIPT.py --seeds S [OPTIONS]    figure: curves.svg
+                  (a learner of the examples, run by Debian's python3 with the built package,
+                  BUILD/python beside the dqlcs of --dqlcs, on PYTHONPATH)
 
 A report on an experiment file that declares `replication_seeds` names them in its marker as
 `--replication-seeds R`, the file's own, so that the document states the seeds of both blocks.
-Nothing else runs. Everything outside the blocks is left as it is. Relative paths are from the
+Nothing else runs. Everything outside the blocks is left as it is. With --at-seeds a Python
+block is copied from FILE as it stands (marker and text): a learner in PyTorch draws its floats
+with kernels chosen by the CPU, so its numbers are not the same on every machine, and the tests'
+small copy must be. Relative paths are from the
 project's root (the folder above this script).
 
 Usage: tools/regen-results.py [--check | --markers] [--at-seeds S [--at-replication-seeds R]] [--only TEXT]
@@ -52,29 +58,43 @@ FIGURES = {
     "report": ["figures/curves.svg", "figures/fig-architectures.svg"],
     "calibrate": ["residual.svg"],
     "benchmark": ["benchmark.svg"],
+    "python3": ["curves.svg"],
 }
+PYTHON = "/usr/bin/python3"  # Debian's, with the packages tools/setup.sh installs
 QUIET = {"report", "calibrate"}  # the commands with progress to silence
 
 
 def command_of(text, where):
-    """The words after `dqlcs` of a block's marker, checked."""
+    """A block's command, checked: the words after `dqlcs`, or `python3 SCRIPT ...` whole."""
     words = shlex.split(text)
-    if len(words) < 2 or words[0] != "dqlcs" or words[1] not in FIGURES:
-        sys.exit(f"{where}: error: a generated block must name `dqlcs report|calibrate|benchmark ...`, not `{text}`")
+    if len(words) >= 2 and words[0] == "python3":
+        if not re.fullmatch(r"docs/examples/python/[A-Za-z0-9_]+\.py", words[1]) or \
+                not os.path.isfile(os.path.join(ROOT, words[1])):
+            sys.exit(f"{where}: error: a Python block runs a script of docs/examples/python/, not `{words[1]}`")
+    elif len(words) < 2 or words[0] != "dqlcs" or words[1] not in FIGURES or words[1] == "python3":
+        sys.exit(f"{where}: error: a generated block must name `dqlcs report|calibrate|benchmark ...` or "
+                 f"`python3 docs/examples/python/SCRIPT.py ...`, not `{text}`")
+    else:
+        words = words[1:]
     if "--seeds" not in words or words.index("--seeds") + 1 >= len(words):
         sys.exit(f"{where}: error: `{text}` names no `--seeds S`: the document states the seeds of every number")
     if any(w == "--out" or w.startswith("--out=") for w in words):
         sys.exit(f"{where}: error: `{text}` names --out: this script gives it")
-    if words[1] == "report" and len(words) > 2 and not words[2].startswith("-"):
-        if not os.path.isfile(os.path.join(ROOT, words[2])):
-            sys.exit(f"{where}: error: no experiment file {words[2]}")
-        with open(os.path.join(ROOT, words[2]), "rb") as f:
+    if words[0] == "report" and len(words) > 1 and not words[1].startswith("-"):
+        if not os.path.isfile(os.path.join(ROOT, words[1])):
+            sys.exit(f"{where}: error: no experiment file {words[1]}")
+        with open(os.path.join(ROOT, words[1]), "rb") as f:
             declared = tomllib.load(f).get("experiment", {}).get("replication_seeds")
         named = words[words.index("--replication-seeds") + 1] if "--replication-seeds" in words else None
         if declared is not None and named != declared:
-            sys.exit(f"{where}: error: {words[2]} declares replication_seeds = \"{declared}\": name them in the "
+            sys.exit(f"{where}: error: {words[1]} declares replication_seeds = \"{declared}\": name them in the "
                      f"marker as `--replication-seeds {declared}`, so that the document states the seeds of both blocks")
-    return words[1:]
+    return words
+
+
+def marker_of(words):
+    """The marker's command: `dqlcs ...`, or `python3 SCRIPT ...` as it stands."""
+    return shlex.join(words) if words[0] == "python3" else "dqlcs " + shlex.join(words)
 
 
 def at_seeds(words, seeds, replication):
@@ -109,8 +129,14 @@ def generate(dqlcs, words, where):
     """The block's text and its figure's bytes."""
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "r")
-        args = [dqlcs] + words + ["--out", out] + (["--quiet"] if words[0] in QUIET else [])
-        run = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
+        env = None
+        if words[0] == "python3":
+            args = [PYTHON] + words[1:] + ["--out", out]
+            package = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(dqlcs))), "python")
+            env = dict(os.environ, PYTHONPATH=package, PYTHONDONTWRITEBYTECODE="1")
+        else:
+            args = [dqlcs] + words + ["--out", out] + (["--quiet"] if words[0] in QUIET else [])
+        run = subprocess.run(args, cwd=ROOT, capture_output=True, text=True, env=env)
         if run.returncode != 0:
             sys.exit(f"{where}: error: `{' '.join(args)}` failed ({run.returncode}):\n{run.stderr}")
         with open(os.path.join(out, "summary.md"), encoding="utf-8") as f:
@@ -153,6 +179,11 @@ def main():
     for m in blocks:
         where = f"{a.file}:{text.count(chr(10), 0, m.start()) + 1}"
         words = command_of(m.group(1), where)
+        if a.at_seeds is not None and words[0] == "python3":  # copied as FILE has it (see above)
+            if not a.markers:
+                out += [text[at:m.end()]]
+                at = m.end()
+            continue
         if a.at_seeds is not None:
             words = at_seeds(words, a.at_seeds, a.at_replication_seeds)
         name = f"{stem}-{slug(words)}.svg"
@@ -161,7 +192,7 @@ def main():
         names.add(name)
         if a.markers:
             continue
-        marker = "dqlcs " + shlex.join(words)
+        marker = marker_of(words)
         if a.only is not None and not any(text_ in marker for text_ in a.only):
             if marker not in old_blocks:
                 sys.exit(f"{where}: error: --only keeps `{marker}` as {output} has it, but it has no such block")

@@ -10,7 +10,7 @@ docs/python.md is the reference; docs/examples/python/ has learners to start fro
 from ._dqlcs import __version__, ScenarioError, Stream, load_scenario
 from .env import Env, find_scenario
 from .group import GroupAECEnv, GroupEnv
-from .results import compare, run, sweep
+from .results import compare, compare_samples, metrics, run, sweep
 from .spaces import Discrete, MultiBinary
 from .vector import VectorEnv
 
@@ -23,4 +23,4 @@ try:  # with gymnasium, gymnasium.make("dqlcs/Curly-v0") and gymnasium.make_vec 
 except ImportError:
     pass
 
-__all__ = ["Env", "VectorEnv", "GroupEnv", "GroupAECEnv", "find_scenario", "run", "sweep", "compare", "Discrete", "MultiBinary", "ScenarioError", "Stream", "load_scenario", "ENV_ID", "__version__"]
+__all__ = ["Env", "VectorEnv", "GroupEnv", "GroupAECEnv", "find_scenario", "run", "sweep", "compare", "metrics", "compare_samples", "Discrete", "MultiBinary", "ScenarioError", "Stream", "load_scenario", "ENV_ID", "__version__"]

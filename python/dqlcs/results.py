@@ -96,3 +96,36 @@ def compare(scenarios, metric="last20", seeds="1-30", overrides=None, trials=Non
         raise ValueError("compare takes a list of two or more scenarios")
     loaded = [_scenario(s, overrides) for s in scenarios]
     return _dqlcs.compare(loaded, _seeds(seeds), str(metric), _trials(trials), int(jobs), int(resamples))
+
+
+def metrics(trials, scenario="approach_goal", overrides=None, last=20, criterion=15.0):
+    """A run's metrics, the columns of `dqlcs sweep`'s seeds.csv, of trials a learner of your own
+    ran: `trials` a sequence of (cycles, outcome, sim_time_ns, cost), or records with those fields
+    (what dqlcs.run returns, or what you gathered from Env infos), in the order they ran, scored as
+    the scenario's plan's trials 1..n (its plan cut or stretched to n trials, as --trials does). A
+    dict by column name ("main.last20", "run.criterion_cycles", "run.sim_s", ...): NaN where a
+    metric does not apply, inf for a criterion never reached."""
+    if isinstance(last, bool) or not isinstance(last, (int, np.integer)) or not 1 <= int(last) <= 1_000_000:
+        raise ValueError(f"last {last!r} must be an integer from 1 to 1000000")
+    rows = []
+    for k, t in enumerate(trials):
+        try:
+            cycles, outcome, ns, cost = ((t["cycles"], t["outcome"], t["sim_time_ns"], t["cost"])
+                                         if not isinstance(t, tuple) else t)
+        except (KeyError, IndexError, ValueError, TypeError) as e:
+            raise ValueError(f"trial {k + 1}: {t!r} is not (cycles, outcome, sim_time_ns, cost)") from e
+        rows.append((int(cycles), str(outcome), int(ns), float(cost)))
+    return _dqlcs.metrics(_scenario(scenario, overrides), rows, int(last), float(criterion))
+
+
+def compare_samples(a, b, resamples=2000, seed=0):
+    """Two samples over seeds (e.g. your learner's last-20 means and dqlcs.sweep's), compared as
+    `dqlcs compare` compares two scenarios: a dict with each one's n, median, q1, q3 and mean, the
+    two-sided Mann-Whitney U and p (exact for small samples without ties), Vargha-Delaney A12 of a
+    against b (P(a > b) + P(a = b)/2) with its 95% bootstrap interval and magnitude, and the median
+    difference with its bootstrap interval. inf ranks above every number ("never reached"); NaN is
+    refused. The intervals are drawn from dqlcs's own stream, seeded by `seed`."""
+    if isinstance(resamples, bool) or not isinstance(resamples, (int, np.integer)):
+        raise ValueError(f"resamples {resamples!r} must be an integer")
+    return _dqlcs.compare_samples(np.asarray(a, dtype=float), np.asarray(b, dtype=float), int(resamples),
+                                  checked_seed(seed))

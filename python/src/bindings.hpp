@@ -13,5 +13,7 @@ struct Scenario {
 
 /// dqlcs._dqlcs.VectorEnvironment (vector.cpp).
 void bind_vector(pybind11::module_& mod);
+/// dqlcs._dqlcs.metrics and compare_samples (measure.cpp).
+void bind_measure(pybind11::module_& mod);
 
 } // namespace dqlcs::python

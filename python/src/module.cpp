@@ -417,6 +417,7 @@ PYBIND11_MODULE(_dqlcs, mod) {
       .def("normal", &RngStream::normal, py::arg("mean"), py::arg("sd"));
 
   python::bind_vector(mod);
+  python::bind_measure(mod);
 
   py::class_<InfoMaker>(mod, "InfoMaker", "An Environment's steps and info dicts, made fast (dqlcs.Env keeps one)")
       .def(py::init<app::Environment&>(), py::arg("environment"), py::keep_alive<1, 2>())

@@ -1,4 +1,4 @@
-"""dqlcs.run, dqlcs.sweep and dqlcs.compare: the tool's results in-process, as record arrays."""
+"""dqlcs.run, dqlcs.sweep, dqlcs.compare, dqlcs.metrics and dqlcs.compare_samples: the tool's results in-process."""
 import csv
 import re
 import os
@@ -101,3 +101,32 @@ def test_frame_needs_pandas_and_says_so(approach):
         return
     df = dqlcs.run(approach, trials=2, frame=True)
     assert list(df.columns)[:4] == ["trial", "session", "start", "cycles"] and len(df) == 2
+
+
+def test_metrics_score_a_run_s_trials_as_sweep_does():
+    for seed in (1, 2):
+        trials = dqlcs.run("approach_goal", seed=seed)
+        mine = dqlcs.metrics(trials)
+        swept = dqlcs.sweep("approach_goal", seeds=[seed])
+        assert set(mine) == set(swept.dtype.names) - {"seed"}
+        for column, value in mine.items():
+            assert np.isnan(value) and np.isnan(swept[column][0]) or value == swept[column][0], column
+    short = dqlcs.metrics([(6, "goal", 9_000_000_000, 310.0)] * 30)
+    assert short["main.last20"] == 6.0 and short["main.trials"] == 30 and short["run.sim_s"] == 270.0
+    with pytest.raises(ValueError, match="outcome 'won'"):
+        dqlcs.metrics([(6, "won", 1, 1.0)] * 30)
+    with pytest.raises(ValueError, match="last 20"):
+        dqlcs.metrics([(6, "goal", 1, 1.0)] * 10)
+
+
+def test_compare_samples_is_the_rank_test_and_effect_size_of_compare():
+    c = dqlcs.compare_samples([1, 2, 3, 4], [5, 6, 7, 8])
+    assert c["u"] == 0 and c["a12"] == 0 and c["exact"] and c["p"] == pytest.approx(2 / 70)
+    assert c["a"]["median"] == 2.5 and c["b"]["n"] == 4 and c["magnitude"] == "large"
+    never = dqlcs.compare_samples([1, 2, np.inf], [np.inf, np.inf, 3])
+    assert never["a12"] < 0.5
+    assert dqlcs.compare_samples([1, 2, 3], [2, 3, 4], seed=5) == dqlcs.compare_samples([1, 2, 3], [2, 3, 4], seed=5)
+    with pytest.raises(ValueError, match="nan"):
+        dqlcs.compare_samples([1, np.nan], [2, 3])
+    with pytest.raises(ValueError, match="empty"):
+        dqlcs.compare_samples([], [2, 3])
