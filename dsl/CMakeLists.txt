@@ -1,8 +1,18 @@
 add_library(dqlcs_dsl
   src/scenario.cpp
+  src/scenario_devices.cpp
+  src/scenario_learners.cpp
+  src/scenario_sessions.cpp
+  src/scenario_document.cpp
+  src/scenario_model.cpp
   src/schema.cpp
   src/experiment_file.cpp
   src/compile.cpp
+  src/compile_robots.cpp
+  src/compile_arena.cpp
+  src/compile_modules.cpp
+  src/compile_costs.cpp
+  src/compile_sessions.cpp
   src/suggest.cpp
   src/text_file.cpp
   src/shipped.cpp

@@ -195,9 +195,10 @@ add_test(NAME cli.progress_one_line_at_80_columns
   COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/progress-on-a-terminal.py $<TARGET_FILE:dqlcs> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/progress)
 
-# The structure of tools/ (#26): each folder of the application layer includes only the floors
-# below it, no circle of includes, main a table of commands, no file over 800 lines.
-add_test(NAME structure.tools_floors_and_sizes
+# The structure of the tree (#26, #52): each library includes only those below it (core < devices <
+# dsl < tools), each folder of the application layer only the floors below it, no circle of
+# includes, main a table of commands, no file of the libraries, tools/ or python/ over 800 lines.
+add_test(NAME structure.floors_and_sizes
   COMMAND ${DQLCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check-structure.py ${PROJECT_SOURCE_DIR})
 
 # The installed package (#26): cmake --install into a scratch prefix, docs/examples/cpp/ built

@@ -89,7 +89,7 @@ public:
       for (const auto& [key, shape] : it->second)
         props += fmt::format("{}{}  {}: {}", props.empty() ? "" : ",\n", indent, quoted(key),
                              value(place, key, shape, indent + "  "));
-    if (place.empty()) // read before the reader, where includes are merged (scenario.cpp)
+    if (place.empty()) // read before the reader, where includes are merged (scenario_document.cpp)
       props += fmt::format(",\n{}  \"include\": {{\"description\": \"a scenario file (or an array of them) whose "
                            "tables this one is merged over, its path relative to this file\", \"anyOf\": "
                            "[{{\"type\": \"string\"}}, {{\"type\": \"array\", \"items\": {{\"type\": \"string\"}}}}]}}",

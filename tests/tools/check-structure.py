@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
-"""The structure of tools/, as issue #26 left it: every file of the application layer includes
-only its own folder and the folders below it, no header includes itself round a circle, the
-command line's main stays a table of commands, and no file in tools/ grows past 800 lines; and
-core's experiment runner includes no learner.
+"""The structure of the tree: the libraries stand on each other in one order (core < devices <
+dsl < tools' application layer; python/ on all of them), no file of a library includes one above
+it, no file of the libraries, tools/ or python/ grows past 800 lines (#52); as issue #26 left
+tools/: every file of the application layer includes only its own folder and the folders below
+it, no header includes itself round a circle, the command line's main stays a table of commands;
+and core's experiment runner includes no learner.
 
 Usage: check-structure.py SOURCE_DIR. Exit 0 when all holds; else each breach on a line, exit 1.
 """
@@ -13,6 +15,10 @@ import sys
 # The floors of tools/app, lowest first; tools/cli stands on all of them.
 FLOORS = ["output", "figures", "running", "timing", "measure"]
 MAX_LINES = 800
+# The libraries, lowest first, by the folder of their headers (dqlcs/<name>/): each includes only
+# its own and those below. tools/ holds dqlcs::app (dqlcs/app/, dqlcs/dqlcs.hpp); python/ binds them all.
+LIBRARIES = [("core", "core"), ("devices", "devices"), ("dsl", "dsl"), ("tools", "app")]
+CAPPED = ["core", "devices", "dsl", "tools", "python"]  # folders whose every file stays under MAX_LINES
 # Files that must not include these: the experiment runner knows no learner (#26).
 FORBIDDEN = {
     os.path.join("core", "include", "dqlcs", "core", "experiment.hpp"): [
@@ -54,15 +60,30 @@ def main(src):
     os.chdir(src)
     problems = []
     graph = {}
+    libraries = [folder for folder, _ in LIBRARIES]
+    for folder in CAPPED:
+        for root, _, files in os.walk(folder):
+            for f in sorted(files):
+                path = os.path.join(root, f)
+                if not f.endswith((".cpp", ".hpp", ".in", ".py")):
+                    continue
+                text = open(path, encoding="utf-8").read()
+                lines = text.count("\n")
+                if lines > MAX_LINES:
+                    problems.append(f"{path}: {lines} lines, over {MAX_LINES}")
+                if folder not in libraries:
+                    continue
+                mine = libraries.index(folder)
+                for inc in INCLUDE.findall(text):
+                    for k, (above, headers) in enumerate(LIBRARIES[mine + 1:], mine + 1):
+                        if inc.startswith(f"dqlcs/{headers}/") or (headers == "app" and inc == "dqlcs/dqlcs.hpp"):
+                            problems.append(f"{path}: includes {inc}, of {above}/, a library above {folder}/")
     for root, _, files in os.walk("tools"):
         for f in sorted(files):
             path = os.path.join(root, f)
             if not f.endswith((".cpp", ".hpp", ".in")):
                 continue
             text = open(path, encoding="utf-8").read()
-            lines = text.count("\n")
-            if lines > MAX_LINES:
-                problems.append(f"{path}: {lines} lines, over {MAX_LINES}")
             mine = floor_of(path)
             includes = INCLUDE.findall(text)
             if path.endswith(".hpp"):
@@ -114,7 +135,8 @@ def main(src):
             visit(h)
     for p in problems:
         print(p)
-    print(f"{len(graph)} headers, floors {' < '.join(FLOORS)} < cli: "
+    print(f"libraries {' < '.join(f for f, _ in LIBRARIES)}, {len(graph)} headers of tools/, floors "
+          f"{' < '.join(FLOORS)} < cli: "
           f"{'no breach' if not problems else str(len(problems)) + ' breaches'}")
     return 1 if problems else 0
 
