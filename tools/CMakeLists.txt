@@ -1,8 +1,18 @@
 add_subdirectory(app)
 
-# The command line: main's table of commands (dqlcs.cpp) and one file a command (cli/).
-add_executable(dqlcs dqlcs.cpp cli/usage.cpp cli/scenarios.cpp cli/progress.cpp
-  cli/run.cpp cli/check.cpp cli/draw.cpp cli/schema.cpp cli/replay.cpp cli/rules.cpp cli/timing.cpp cli/sweep.cpp cli/compare.cpp cli/tune.cpp cli/benchmark.cpp cli/report.cpp cli/calibrate.cpp)
+# The command line: main's table of commands (dqlcs.cpp) and one file a command (cli/), each
+# registered once, by its line of cli/commands.def: its file is built from that line.
+file(STRINGS cli/commands.def command_lines REGEX "^DQLCS_COMMAND\\(")
+set(command_files)
+foreach(line IN LISTS command_lines)
+  if(NOT line MATCHES "^DQLCS_COMMAND\\(([a-z_]+), *([a-z_]+)\\)$")
+    message(FATAL_ERROR "tools/cli/commands.def: '${line}' is not DQLCS_COMMAND(name, file)")
+  endif()
+  list(APPEND command_files cli/${CMAKE_MATCH_2}.cpp)
+endforeach()
+list(REMOVE_DUPLICATES command_files)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS cli/commands.def)
+add_executable(dqlcs dqlcs.cpp cli/usage.cpp cli/scenarios.cpp cli/progress.cpp ${command_files})
 target_include_directories(dqlcs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dqlcs PRIVATE dqlcs::app CLI11::CLI11 fmt::fmt dqlcs_warnings dqlcs_determinism dqlcs_codegen)
 

@@ -1,6 +1,7 @@
 // The dqlcs command: run and check TOML scenarios of the thesis's robot-learning experiments.
-// Each command lives in a file of its own under tools/cli/ (its options, help and handler); main
-// adds them from one table, parses the command line and runs the one chosen.
+// Each command lives in a file of its own under tools/cli/ (its options, help and handler) and is
+// registered by one line of tools/cli/commands.def; main adds them from that table, parses the
+// command line and runs the one chosen.
 // Exit status: 0 ok, 2 bad usage or bad scenario, 1 anything else.
 #include "cli/command.hpp"
 
@@ -21,12 +22,11 @@
 
 namespace {
 
-/// The commands, in the order `dqlcs --help` lists them.
-constexpr std::array<dqlcs::cli::AddCommand, 14> kCommands = {
-    dqlcs::cli::add_run,       dqlcs::cli::add_check,  dqlcs::cli::add_draw,   dqlcs::cli::add_replay,
-    dqlcs::cli::add_rules,     dqlcs::cli::add_timing, dqlcs::cli::add_sweep,  dqlcs::cli::add_merge,
-    dqlcs::cli::add_compare,   dqlcs::cli::add_tune,   dqlcs::cli::add_report, dqlcs::cli::add_calibrate,
-    dqlcs::cli::add_benchmark, dqlcs::cli::add_schema,
+/// The commands, in the order `dqlcs --help` lists them (cli/commands.def).
+constexpr std::array kCommands = {
+#define DQLCS_COMMAND(name, file) &dqlcs::cli::add_##name,
+#include "cli/commands.def"
+#undef DQLCS_COMMAND
 };
 
 /// A parse that did not come to a command: help, the version, or a usage error explained.

@@ -29,20 +29,10 @@ struct Command {
 /// Adds a command to `parent`.
 using AddCommand = Command (*)(CLI::App& parent, const Invocation& invocation);
 
-Command add_run(CLI::App& parent, const Invocation& invocation);
-Command add_check(CLI::App& parent, const Invocation& invocation);
-Command add_draw(CLI::App& parent, const Invocation& invocation);
-Command add_schema(CLI::App& parent, const Invocation& invocation);
-Command add_replay(CLI::App& parent, const Invocation& invocation);
-Command add_rules(CLI::App& parent, const Invocation& invocation);
-Command add_timing(CLI::App& parent, const Invocation& invocation);
-Command add_sweep(CLI::App& parent, const Invocation& invocation);
-Command add_merge(CLI::App& parent, const Invocation& invocation);
-Command add_compare(CLI::App& parent, const Invocation& invocation);
-Command add_tune(CLI::App& parent, const Invocation& invocation);
-Command add_benchmark(CLI::App& parent, const Invocation& invocation);
-Command add_report(CLI::App& parent, const Invocation& invocation);
-Command add_calibrate(CLI::App& parent, const Invocation& invocation);
+// Each command's add_<name> (commands.def is their one list).
+#define DQLCS_COMMAND(name, file) Command add_##name(CLI::App& parent, const Invocation& invocation);
+#include "cli/commands.def"
+#undef DQLCS_COMMAND
 
 /// `--set KEY=VALUE` (repeatable): a scenario key overridden, as every command that loads one takes it.
 CLI::Option* add_set_option(CLI::App& cmd, std::vector<std::string>& sets, const std::string& help);
