@@ -98,12 +98,8 @@ class RobotTrajectory final : public dqlcs::UpdateObserver {
 public:
   RobotTrajectory(std::string robot, std::string& rows, std::string& economy)
       : robot_(std::move(robot)), rows_(rows), economy_(economy) {}
-  void on_update(const dqlcs::UpdateRecord& r) override {
-    rows_ += dqlcs::app::with_robot(dqlcs::app::trajectory_row(r), robot_);
-  }
-  void on_economy(const dqlcs::EconomyRecord& r) override {
-    economy_ += dqlcs::app::with_robot(dqlcs::app::economy_row(r), robot_);
-  }
+  void on_update(const dqlcs::UpdateRecord& r) override { rows_ += dqlcs::app::trajectory_row(r, robot_); }
+  void on_economy(const dqlcs::EconomyRecord& r) override { economy_ += dqlcs::app::economy_row(r, robot_); }
 
 private:
   std::string robot_;
@@ -191,7 +187,7 @@ int run_group(const dqlcs::app::RunArgs& a, const dqlcs::dsl::ScenarioModel& m) 
   }
   if (paths) {
     std::string csv = dqlcs::app::with_robot_column(dqlcs::app::kPathCsvHeader);
-    for (const auto& p : points) csv += dqlcs::app::with_robot(dqlcs::app::path_row(p), p.robot);
+    for (const auto& p : points) csv += dqlcs::app::path_row(p, p.robot);
     files.emplace_back("path.csv", csv);
     files.emplace_back("path.svg", dqlcs::app::paths_figure(m, points, drawn, n));
   }

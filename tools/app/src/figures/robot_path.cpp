@@ -50,9 +50,10 @@ std::vector<PathPoint> PathRecorder::end_trial(const TrialRecord& t, const devic
   return points;
 }
 
-std::string path_row(const PathPoint& p) {
-  return fmt::format("{},{},{},{},{},{},{},{},{},{}\n", p.trial, p.cycle, exact_seconds(p.time), p.x_m, p.y_m,
-                     devices::to_deg(p.heading_rad) + 0.0, p.condition, p.action, p.outcome, csv_field(p.estop_cause));
+std::string path_row(const PathPoint& p, std::string_view robot) {
+  return fmt::format("{}{},{},{},{},{},{},{},{},{}\n", trial_columns(p.trial, robot), p.cycle, exact_seconds(p.time),
+                     p.x_m, p.y_m, devices::to_deg(p.heading_rad) + 0.0, p.condition, p.action, p.outcome,
+                     csv_field(p.estop_cause));
 }
 
 std::string path_csv(const std::vector<PathPoint>& points) {

@@ -17,6 +17,10 @@ std::string csv_field(std::string_view s) {
   return q + "\"";
 }
 
+std::string trial_columns(std::uint64_t trial, std::string_view robot) {
+  return robot.empty() ? fmt::format("{},", trial) : fmt::format("{},{},", trial, csv_field(robot));
+}
+
 std::vector<std::string> csv_split(std::string_view line) {
   std::vector<std::string> fields(1);
   bool quoted = false;

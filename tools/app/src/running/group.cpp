@@ -178,19 +178,11 @@ std::string with_robot_column(std::string_view header) {
   return std::string(header.substr(0, comma)) + ",robot" + std::string(header.substr(comma));
 }
 
-std::string with_robot(std::string_view row, std::string_view robot) {
-  const std::size_t comma = row.find(',');
-  return std::string(row.substr(0, comma)) + "," + csv_field(std::string(robot)) + std::string(row.substr(comma));
-}
-
 std::string group_trials_csv(const dsl::ScenarioModel& m, const GroupRun& group) {
   std::string s(kGroupTrialsCsvHeader);
   for (const auto& [run, t] : in_order(group.members)) {
-    const std::string row = trial_row(m, t->record, t->estop); // "trial,session,...\n"
-    const std::size_t comma = row.find(',');
-    s += fmt::format("{},{},{}{},{},{},{}\n", row.substr(0, comma), csv_field(run->name), t->robot_trial,
-                     row.substr(comma, row.size() - 1 - comma), t->sharing.offered, t->sharing.received,
-                     t->sharing.merged);
+    s += fmt::format("{}{},{},{},{},{}\n", trial_columns(t->record.trial, run->name), t->robot_trial,
+                     trial_fields(m, t->record, t->estop), t->sharing.offered, t->sharing.received, t->sharing.merged);
   }
   return s;
 }

@@ -204,17 +204,17 @@ bool has_bba(const dsl::ScenarioModel& m) {
                      [](const ModuleDef& d) { return d.learner == LearnerKind::bba; });
 }
 
-std::string economy_row(const EconomyRecord& r) {
+std::string economy_row(const EconomyRecord& r, std::string_view robot) {
   static constexpr const char* kEvents[] = {"tick", "payoff", "born", "died"};
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", r.trial, r.cycle, *r.module,
+  return fmt::format("{}{},{},{},{},{},{},{},{},{},{},{}\n", trial_columns(r.trial, robot), r.cycle, *r.module,
                      kEvents[static_cast<std::size_t>(r.event)], r.classifier, r.won ? 1 : 0, r.before, r.after,
                      r.bid_paid, r.taxes, r.received, r.payoff);
 }
 
-std::string trajectory_row(const UpdateRecord& r) {
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", r.trial, r.cycle, *r.module, r.condition, r.action,
-                     r.cost, r.next_condition.empty() ? "estop" : r.next_condition, r.terminal ? 1 : 0, r.q_before,
-                     r.q_after, r.sensors, csv_field(r.inputs));
+std::string trajectory_row(const UpdateRecord& r, std::string_view robot) {
+  return fmt::format("{}{},{},{},{},{},{},{},{},{},{},{}\n", trial_columns(r.trial, robot), r.cycle, *r.module,
+                     r.condition, r.action, r.cost, r.next_condition.empty() ? "estop" : r.next_condition,
+                     r.terminal ? 1 : 0, r.q_before, r.q_after, r.sensors, csv_field(r.inputs));
 }
 
 namespace {
@@ -352,18 +352,23 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
   return r;
 }
 
-std::string trial_row(const dsl::ScenarioModel& m, const TrialRecord& t,
-                      const std::optional<devices::EstopContact>& estop) {
+std::string trial_fields(const dsl::ScenarioModel& m, const TrialRecord& t,
+                         const std::optional<devices::EstopContact>& estop) {
   const auto& start = m.world.starts[t.start_index];
   std::string s =
-      fmt::format("{},{},{},{},{},{},{},{},", t.trial, csv_field(m.plan.sessions[t.session].name),
+      fmt::format("{},{},{},{},{},{},{},", csv_field(m.plan.sessions[t.session].name),
                   csv_field(start.name.empty() ? std::to_string(t.start_index + 1) : start.name), t.result.cycles,
                   to_string(t.result.outcome), exact_seconds(t.result.duration), t.result.cost, m.seed);
   if (estop)
     return s +
-        fmt::format("{},{:.3f},{:.3f},{:.1f}\n", csv_field(estop->object), estop->point.x(), estop->point.y(),
+        fmt::format("{},{:.3f},{:.3f},{:.1f}", csv_field(estop->object), estop->point.x(), estop->point.y(),
                     devices::to_deg(estop->robot.heading_rad) + 0.0);
-  return s + ",,,\n";
+  return s + ",,,";
+}
+
+std::string trial_row(const dsl::ScenarioModel& m, const TrialRecord& t,
+                      const std::optional<devices::EstopContact>& estop) {
+  return fmt::format("{}{}\n", trial_columns(t.trial, {}), trial_fields(m, t, estop));
 }
 
 std::optional<TrialRecord> parse_trial_row(const dsl::ScenarioModel& m, std::string_view row) {

@@ -49,7 +49,8 @@ private:
 /// path.csv: trial,cycle,time_s,x_m,y_m,heading_deg,condition,action,outcome,estop_cause.
 inline constexpr std::string_view kPathCsvHeader =
     "trial,cycle,time_s,x_m,y_m,heading_deg,condition,action,outcome,estop_cause\n";
-std::string path_row(const PathPoint& p);
+/// One point's row; `robot` names it in a group's file (trial_columns).
+std::string path_row(const PathPoint& p, std::string_view robot = {});
 std::string path_csv(const std::vector<PathPoint>& points);
 
 /// The room (walls, obstacles, beacons, start poses) with the paths of `trials` drawn over it,

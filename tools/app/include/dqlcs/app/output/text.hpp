@@ -3,6 +3,7 @@
 // (JSON: output/json.hpp).
 #include "dqlcs/core/sim_time.hpp"
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -13,6 +14,9 @@ namespace dqlcs::app {
 std::string csv_field(std::string_view s);
 /// The fields of one CSV line (RFC 4180 quoting; a quoted field may hold commas and "" quotes).
 std::vector<std::string> csv_split(std::string_view line);
+/// A row's first columns, which a robot's own files and a group's share: "trial," and, in a
+/// group's file, the robot's name after it ("trial,robot,"); `robot` empty: a robot's own file.
+std::string trial_columns(std::uint64_t trial, std::string_view robot);
 /// Text for XML and HTML, in an element or a "-quoted attribute (every one dqlcs writes): & < > "
 /// escaped, and what no XML 1.0
 /// document may hold (a control character but tab, newline and carriage return; a byte that is

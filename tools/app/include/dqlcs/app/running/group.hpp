@@ -101,10 +101,9 @@ inline constexpr std::string_view kGroupTrialsCsvHeader =
 std::string group_trials_csv(const dsl::ScenarioModel& m, const GroupRun& run);
 std::string group_summary_json(const dsl::ScenarioModel& m, const GroupRun& run, const Provenance& how = {});
 std::string group_learning_curve_svg(const dsl::ScenarioModel& m, const GroupRun& run);
-/// A group's path.csv and trajectory.csv (and economy.csv): the robot alone's columns with the
-/// robot's name after the trial.
+/// A group's path.csv, trajectory.csv and economy.csv header: the robot alone's columns with
+/// "robot" after the trial (their rows: path_row, trajectory_row and economy_row given the robot).
 std::string with_robot_column(std::string_view header);
-std::string with_robot(std::string_view row, std::string_view robot);
 
 /// trials.csv, rules-<robot>-<module>.csv per robot and module, summary.json, learning-curve.svg.
 std::vector<std::pair<std::string, std::string>> group_output_files(const dsl::ScenarioModel& m, const GroupRun& run,

@@ -17,6 +17,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -29,12 +30,13 @@ DqlcsAgent make_agent(const dsl::ScenarioModel& m, bool expert = false);
 /// trajectory.csv's header; a row per learner update (RunSettings::trajectory).
 inline constexpr std::string_view kTrajectoryCsvHeader =
     "trial,cycle,module,condition,action,cost,next_condition,terminal,q_before,q_after,sensors,inputs\n";
-std::string trajectory_row(const UpdateRecord& r);
+/// One update's row; `robot` names it in a group's file (trial_columns).
+std::string trajectory_row(const UpdateRecord& r, std::string_view robot = {});
 /// economy.csv's header: with --trajectory and a bucket-brigade module, a row per change of a
 /// classifier's strength (EconomyRecord): in a tick, by the payoff, by a birth or a death.
 inline constexpr std::string_view kEconomyCsvHeader =
     "trial,cycle,module,event,classifier,won,strength_before,strength_after,bid_paid,taxes,received,payoff\n";
-std::string economy_row(const EconomyRecord& r);
+std::string economy_row(const EconomyRecord& r, std::string_view robot = {});
 /// Whether a module of `m` learns by the bucket brigade (and a run writes economy.csv with its trajectory).
 bool has_bba(const dsl::ScenarioModel& m);
 
@@ -43,6 +45,10 @@ inline constexpr std::string_view kTrialsCsvHeader =
     "trial,session,start,cycles,outcome,sim_time_s,cost,seed,estop_cause,estop_x_m,estop_y_m,estop_heading_deg\n";
 std::string trial_row(const dsl::ScenarioModel& m, const TrialRecord& t,
                       const std::optional<devices::EstopContact>& estop);
+/// A trial's columns after its number, session to estop_heading_deg (no newline): what a robot's
+/// trials.csv row and a group's hold alike.
+std::string trial_fields(const dsl::ScenarioModel& m, const TrialRecord& t,
+                         const std::optional<devices::EstopContact>& estop);
 /// A trials.csv row read back (what a resumed run's earlier trials were); nullopt when it is not
 /// one of `m`'s.
 std::optional<TrialRecord> parse_trial_row(const dsl::ScenarioModel& m, std::string_view row);
