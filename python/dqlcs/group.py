@@ -52,8 +52,17 @@ class _Group:
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode {render_mode!r} is not one of {self.metadata['render_modes']}")
         self.render_mode = render_mode
+        if isinstance(robots, (str, bytes)) or robots is not None and not hasattr(robots, "__iter__"):
+            raise ValueError(f"robots {robots!r} must be a list of robot names (e.g. ['a', 'b']), or None for all")
+        if robots is not None:
+            robots = list(robots)
+            if not robots:
+                raise ValueError("robots is empty: name the robots to play (e.g. ['a', 'b']), or give None for all")
+            for r in robots:
+                if not isinstance(r, str):
+                    raise ValueError(f"robots: {r!r} is not a robot's name (a string)")
         self.scenario = load(scenario, overrides)
-        self._env = _dqlcs.GroupEnvironment(self.scenario, list(robots or []), checked_seed(seed), rounds)
+        self._env = _dqlcs.GroupEnvironment(self.scenario, robots or [], checked_seed(seed), rounds)
         names = self._env.robot_names
         self._index = {n: i for i, n in enumerate(names)}
         self.possible_agents = [n for i, n in enumerate(names) if self._env.played(i)]

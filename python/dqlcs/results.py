@@ -43,6 +43,13 @@ def _trials(trials):
     return int(trials)
 
 
+def _jobs(jobs):
+    """Threads, as --jobs takes them: an integer, at least 1 (the results do not depend on it)."""
+    if isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)) or not 1 <= int(jobs) <= 65535:
+        raise ValueError(f"jobs {jobs!r} must be an integer from 1 to 65535 (threads; no result depends on them)")
+    return int(jobs)
+
+
 def _frame(records, frame):
     if not frame:
         return records
@@ -83,7 +90,7 @@ def sweep(scenarios, seeds="1-30", overrides=None, trials=None, jobs=1, frame=Fa
     loaded = [_scenario(s, overrides) for s in ([scenarios] if single else scenarios)]
     seed_list = _seeds(seeds)
     out = {name: _frame(_seed_records(name, columns, rows, seed_list), frame)
-           for name, columns, rows in _dqlcs.sweep(loaded, seed_list, _trials(trials), int(jobs))}
+           for name, columns, rows in _dqlcs.sweep(loaded, seed_list, _trials(trials), _jobs(jobs))}
     return next(iter(out.values())) if single else out
 
 
@@ -95,7 +102,7 @@ def compare(scenarios, metric="last20", seeds="1-30", overrides=None, trials=Non
     if not isinstance(scenarios, (list, tuple)) or len(scenarios) < 2:
         raise ValueError("compare takes a list of two or more scenarios")
     loaded = [_scenario(s, overrides) for s in scenarios]
-    return _dqlcs.compare(loaded, _seeds(seeds), str(metric), _trials(trials), int(jobs), int(resamples))
+    return _dqlcs.compare(loaded, _seeds(seeds), str(metric), _trials(trials), _jobs(jobs), int(resamples))
 
 
 def metrics(trials, scenario="approach_goal", overrides=None, last=20, criterion=15.0):

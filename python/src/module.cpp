@@ -21,6 +21,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -72,6 +74,16 @@ py::dict packet(const dsl::ScenarioModel& m, const Percept& p) {
 }
 
 /// The module's condition as its bits, the first input's leftmost (a condition string's order).
+/// A state of module `u` as condition_label takes it: 0 to 2^bits - 1, or ValueError saying so.
+std::uint32_t checked_state(const dsl::ScenarioModel& m, std::uint32_t u, std::int64_t s) {
+  const std::uint8_t width = m.arch.condition_bits(u);
+  const std::int64_t states = std::int64_t{1} << width;
+  if (s < 0 || s >= states)
+    throw py::value_error(fmt::format("condition_label({}): a state of module '{}' is 0 to {} ({} condition bits)", s,
+                                      m.arch.modules[u].name, states - 1, width));
+  return static_cast<std::uint32_t>(s);
+}
+
 py::array_t<std::int8_t> bits(std::uint32_t state, std::uint8_t width) {
   py::array_t<std::int8_t> a(width);
   auto v = a.mutable_unchecked<1>();
@@ -411,10 +423,32 @@ PYBIND11_MODULE(_dqlcs, mod) {
   py::class_<RngStream>(mod, "Stream", "A named random stream: dqlcs's own engine and distributions")
       .def(py::init<std::uint64_t, std::string_view>(), py::arg("seed"), py::arg("name"))
       .def("next_u64", &RngStream::next_u64)
-      .def("below", &RngStream::below, py::arg("n"), "uniform integer in [0, n), n >= 1")
+      .def(
+          "below",
+          [](RngStream& r, std::uint64_t n) {
+            if (n == 0) throw py::value_error("Stream.below(0): n must be at least 1 (a draw from [0, n))");
+            return r.below(n);
+          },
+          py::arg("n"), "uniform integer in [0, n), n >= 1")
       .def("uniform01", &RngStream::uniform01, "uniform real in [0, 1), 53 random bits")
-      .def("bernoulli", &RngStream::bernoulli, py::arg("p"), "True with probability p; always one draw")
-      .def("normal", &RngStream::normal, py::arg("mean"), py::arg("sd"));
+      .def(
+          "bernoulli",
+          [](RngStream& r, double p) {
+            if (!(p >= 0.0 && p <= 1.0))
+              throw py::value_error(fmt::format("Stream.bernoulli({}): p must be a probability in [0, 1]", p));
+            return r.bernoulli(p);
+          },
+          py::arg("p"), "True with probability p in [0, 1]; always one draw")
+      .def(
+          "normal",
+          [](RngStream& r, double mean, double sd) {
+            if (!std::isfinite(mean) || !std::isfinite(sd) || sd < 0.0)
+              throw py::value_error(fmt::format(
+                  "Stream.normal({}, {}): the mean must be finite and the standard deviation finite and >= 0", mean,
+                  sd));
+            return r.normal(mean, sd);
+          },
+          py::arg("mean"), py::arg("sd"), "normal with mean and standard deviation sd >= 0");
 
   python::bind_vector(mod);
   python::bind_measure(mod);
@@ -486,7 +520,9 @@ PYBIND11_MODULE(_dqlcs, mod) {
       .def("action_label",
            [](const app::Environment& e, std::uint32_t a) { return e.model().action_reading(e.module(), a); })
       .def("condition_label",
-           [](const app::Environment& e, std::uint32_t s) { return e.model().condition_reading(e.module(), s); })
+           [](const app::Environment& e, std::int64_t s) {
+             return e.model().condition_reading(e.module(), checked_state(e.model(), e.module(), s));
+           })
       .def_property_readonly("state", [](const app::Environment& e) { return e.learner().state(); })
       .def_property_readonly("observation",
                              [](const app::Environment& e) {
@@ -552,7 +588,9 @@ PYBIND11_MODULE(_dqlcs, mod) {
       .def("action_label",
            [](const GroupEnvironment& e, std::uint32_t a) { return e.model().action_reading(e.module(), a); })
       .def("condition_label",
-           [](const GroupEnvironment& e, std::uint32_t s) { return e.model().condition_reading(e.module(), s); })
+           [](const GroupEnvironment& e, std::int64_t s) {
+             return e.model().condition_reading(e.module(), checked_state(e.model(), e.module(), s));
+           })
       .def("played", &GroupEnvironment::played)
       .def("awaits", py::overload_cast<std::size_t>(&GroupEnvironment::awaiting, py::const_), py::arg("member"))
       .def("asked_at_ns", [](const GroupEnvironment& e, std::size_t i) { return e.asked_at(i).ns(); })

@@ -1,0 +1,58 @@
+"""What the Python package refuses (#50), each with a message that names the argument, the value
+and what is accepted, where it once converted silently or failed deep inside: threads, a state
+out of a module's range, a stream's bad parameters, and a group's robots given as a string or
+none at all."""
+import os
+
+import pytest
+
+import dqlcs
+
+GROUP = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scenarios", "examples",
+                     "gaff_three_robots.toml")
+
+
+@pytest.mark.parametrize("jobs", [-1, 0, 1.5, True, "2"])
+def test_sweep_and_compare_refuse_jobs_that_are_not_threads(jobs):
+    with pytest.raises(ValueError, match=r"jobs .* must be an integer from 1 to 65535"):
+        dqlcs.sweep(["approach_goal"], seeds="1-2", trials=5, jobs=jobs)
+    with pytest.raises(ValueError, match=r"jobs .* must be an integer from 1 to 65535"):
+        dqlcs.compare(["approach_goal", "approach_goal"], seeds="1-2", trials=5, jobs=jobs)
+
+
+def test_condition_label_refuses_a_state_the_module_does_not_have():
+    env = dqlcs.Env("approach_goal")
+    assert env.condition_label(7) != ""
+    for state in (8, 99, -1):
+        with pytest.raises(ValueError, match=rf"condition_label\({state}\): a state of module 'approach' is 0 to 7"):
+            env.condition_label(state)
+    group = dqlcs.GroupEnv(GROUP)
+    with pytest.raises(ValueError, match=r"condition_label\(99\)"):
+        group._env.condition_label(99)
+
+
+def test_a_stream_refuses_parameters_no_distribution_has():
+    s = dqlcs.Stream(1, "x")
+    with pytest.raises(ValueError, match=r"below\(0\): n must be at least 1"):
+        s.below(0)
+    for p in (-0.1, 1.5, float("nan")):
+        with pytest.raises(ValueError, match=r"p must be a probability in \[0, 1\]"):
+            s.bernoulli(p)
+    for mean, sd in ((0.0, -1.0), (0.0, float("inf")), (float("nan"), 1.0)):
+        with pytest.raises(ValueError, match=r"standard deviation finite and >= 0"):
+            s.normal(mean, sd)
+    # What they accept still draws as before: the same seed and name, the same numbers.
+    a, b = dqlcs.Stream(1, "x"), dqlcs.Stream(1, "x")
+    assert [a.below(4), a.bernoulli(0.0), a.bernoulli(1.0), a.normal(0.0, 0.0)] == \
+        [b.below(4), b.bernoulli(0.0), b.bernoulli(1.0), b.normal(0.0, 0.0)]
+
+
+@pytest.mark.parametrize("cls", [dqlcs.GroupEnv, dqlcs.GroupAECEnv])
+def test_a_group_refuses_robots_as_a_string_or_none_at_all(cls):
+    with pytest.raises(ValueError, match=r"robots 'ab' must be a list of robot names"):
+        cls(GROUP, robots="ab")
+    with pytest.raises(ValueError, match=r"robots is empty"):
+        cls(GROUP, robots=[])
+    with pytest.raises(ValueError, match=r"robots: 1 is not a robot's name"):
+        cls(GROUP, robots=["a", 1])
+    assert cls(GROUP, robots=["a", "b"]).possible_agents == ["a", "b"]
