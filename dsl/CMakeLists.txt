@@ -14,6 +14,7 @@ add_library(dqlcs_dsl
   src/compile_costs.cpp
   src/compile_sessions.cpp
   src/suggest.cpp
+  src/names.cpp
   src/text_file.cpp
   src/shipped.cpp
 )

@@ -4,6 +4,8 @@
 // its passes in the order run() gives; each concern is a room of its own (compile_*.cpp).
 #include "compiler.hpp"
 
+#include "dqlcs/dsl/names.hpp"
+
 #include "dqlcs/core/sensor_packet.hpp"
 #include "dqlcs/devices/protocol.hpp"
 #include "dqlcs/devices/sensors.hpp"
@@ -16,17 +18,8 @@ namespace dqlcs::dsl::compiling {
 
 /// A name that becomes part of a file name (out/<scenario>/, rules-<module>.csv) must stay one.
 void Compiler::check_file_name(const Located<std::string>& name, std::string_view what) {
-  const std::string& n = name.value;
-  const bool ok =
-      !n.empty() && n.size() <= 64 && n[0] != '.' && n[0] != '-' && std::all_of(n.begin(), n.end(), [](char c) {
-        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
-            c == '.';
-      });
-  if (!ok)
-    d_.error(name.loc,
-             fmt::format("{} '{}' names output files: use 1-64 letters, digits, '_', '-' or '.', "
-                         "not starting with '.' or '-'",
-                         what, n));
+  if (!is_file_name(name.value))
+    d_.error(name.loc, fmt::format("{} {} names output files: use {}", what, quoted(name.value), kFileNameRule));
 }
 
 ScenarioModel Compiler::run() {

@@ -1,5 +1,6 @@
 #include "dqlcs/dsl/experiment_file.hpp"
 
+#include "dqlcs/dsl/names.hpp"
 #include "dqlcs/dsl/text_file.hpp"
 #include "reader.hpp"
 
@@ -9,26 +10,15 @@
 namespace dqlcs::dsl {
 namespace {
 
-bool is_label(const std::string& s) {
-  return !s.empty() && s.size() <= 64 &&
-      std::all_of(s.begin(), s.end(),
-                  [](char c) {
-                    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                        c == '-' || c == '.';
-                  }) &&
-      s != "." && s != "..";
-}
-
 /// A label or id: required, a folder-safe name, not used before.
 void read_name(TableReader& r, std::string_view key, Located<std::string>& dst, std::set<std::string>& seen,
                std::string_view what) {
   auto v = r.string(key, true);
   if (!v) return;
-  if (!is_label(v->value)) {
-    r.diags().error(v->loc,
-                    fmt::format("{} \"{}\" must be 1-64 letters, digits, '_', '-' or '.' (it names "
-                                "files and folders)",
-                                r.name(key), v->value));
+  if (!is_file_name(v->value)) {
+    r.diags().error(
+        v->loc,
+        fmt::format("{} {} must be {} (it names files and folders)", r.name(key), quoted(v->value), kFileNameRule));
     return;
   }
   if (!seen.insert(v->value).second) {

@@ -97,7 +97,15 @@ scenario = "s.toml"
 )",
       7, 9, "two arms are named \"a\"");
   experiment_should_fail("[experiment]\nname = \"x\"\n[[arm]]\nlabel = \"a/b\"\nscenario = \"s.toml\"\n", 4, 9,
-                         "must be 1-64 letters, digits");
+                         "must be 1-64 letters, digits"); // A hidden folder (data/.hidden) and a label read as an
+                                                          // option are refused, and the message
+  // says what is allowed (#50).
+  for (const char* bad : {".hidden", "-x", ".", ".."}) {
+    INFO(bad);
+    experiment_should_fail(std::string("[experiment]\nname = \"x\"\n[[arm]]\nlabel = \"") + bad +
+                               "\"\nscenario = \"s.toml\"\n",
+                           4, 9, "not starting with '.' or '-'");
+  }
 }
 
 TEST_CASE("experiment file: a test's missing and foreign keys are named as such", "[dsl]") {

@@ -269,6 +269,13 @@ TEST_CASE("dsl: a scenario name that would leave the output folder is an error a
     INFO(bad);
     scenario_should_fail(t, where(t, std::string("\"") + bad + "\""), "names output files");
   }
+  // A name of 100,000 characters is shown cut, with its length, not echoed whole (#50).
+  const std::string t = replace(kBase, "name = \"t\"", "name = \"" + std::string(100'000, 'x') + "\"");
+  const auto r = load_scenario(t, "long.toml");
+  REQUIRE_FALSE(r.ok());
+  const std::string message = r.errors.front().to_string();
+  CHECK(message.find("(100000 characters) names output files") != std::string::npos);
+  CHECK(message.size() < 300);
 }
 
 TEST_CASE("dsl: the E-stop's old poll_ms is an error that says the E-stop is exact now", "[dsl]") {

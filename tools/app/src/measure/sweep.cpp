@@ -10,6 +10,7 @@
 #include "dqlcs/app/output/text.hpp"
 #include "dqlcs/app/running/run.hpp"
 #include "dqlcs/app/timing/cycle_timing.hpp"
+#include "dqlcs/dsl/names.hpp"
 
 #include <fmt/format.h>
 
@@ -152,12 +153,9 @@ std::string shared_seeds(const std::vector<std::uint64_t>& a, std::string_view a
 
 std::vector<std::uint64_t> parse_seeds(const std::string& text, std::string& error, std::string_view what) {
   const auto fail = [&](std::string why) {
-    constexpr std::size_t kShown = 60; // characters of the text echoed
-    const std::string shown =
-        text.size() <= kShown ? text : fmt::format("{}...' ({} characters", text.substr(0, kShown), text.size());
     error = fmt::format("{} takes seeds like 1-30 or 1,4,9 (each a whole number from 0 to {}, at most {} in "
-                        "all, none twice), not '{}{}: {}",
-                        what, kMaxSeed, kMaxSeeds, shown, text.size() <= kShown ? "'" : ")", why);
+                        "all, none twice), not {}: {}",
+                        what, kMaxSeed, kMaxSeeds, dsl::quoted(text, 60), why);
     return std::vector<std::uint64_t>{};
   };
   struct Part {
