@@ -94,6 +94,8 @@ def override_list(overrides):
         elif isinstance(value, (int, np.integer)):
             text = str(int(value))
         elif isinstance(value, (float, np.floating)):
+            if not np.isfinite(value):
+                raise ValueError(f"overrides['{key}'] = {float(value)!r}: a scenario's numbers are finite")
             text = repr(float(value))
         elif isinstance(value, str):
             text = value

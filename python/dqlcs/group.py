@@ -27,6 +27,7 @@ classifiers and neither offers nor takes any. A robot whose trial ends before it
 is not among a group trial's agents (outcome(agent) says how it ended).
 """
 import warnings
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -276,6 +277,9 @@ class GroupEnv(_Group, _ParallelBase):
         self._begun()
         if not self.agents:
             raise RuntimeError("step after the group trial ended: call reset()")
+        if not isinstance(actions, Mapping):
+            raise TypeError(f"step takes a dict of actions by robot, one for every live robot {sorted(self.agents)} "
+                            f"(e.g. {{{self.agents[0]!r}: 0}}), not {actions!r}")
         if set(actions) != set(self.agents):
             raise ValueError(f"step takes an action for every live robot, {sorted(self.agents)}, "
                              f"not {sorted(actions)}")

@@ -1,6 +1,8 @@
 """The rest of the tool from Python: dqlcs.run, dqlcs.sweep and dqlcs.compare, in-process, their
 results as numpy record arrays (pandas DataFrames with frame=True, where pandas is installed),
 no file written unless asked (run's `out`)."""
+import os
+
 import numpy as np
 
 from . import _dqlcs
@@ -50,6 +52,19 @@ def _jobs(jobs):
     return int(jobs)
 
 
+def _out(out):
+    """`out` as run takes it: None (no files), or a folder's path (str or os.PathLike)."""
+    if out is None:
+        return ""
+    if not isinstance(out, (str, os.PathLike)):
+        raise ValueError(f"out {out!r} must be a folder's path (a str or os.PathLike), or None for no files")
+    text = os.fspath(out)
+    if not isinstance(text, str) or "\0" in text or not text:
+        raise ValueError(f"out {out!r}: give a folder's path" + (" (it holds a NUL character, which no path can)"
+                                                                  if isinstance(text, str) and "\0" in text else ""))
+    return text
+
+
 def _frame(records, frame):
     if not frame:
         return records
@@ -71,7 +86,7 @@ def run(scenario, seed=None, overrides=None, trials=None, out=None, frame=False)
     a dict of them by robot name. With `out`, the files `dqlcs run --out` writes go there too."""
     seed = checked_seed(seed)
     sc = _scenario(scenario, overrides)
-    robots = _dqlcs.run(sc, seed, _trials(trials), "" if out is None else str(out))
+    robots = _dqlcs.run(sc, seed, _trials(trials), _out(out))
     if len(robots) == 1 and robots[0][0] == "":
         return _frame(_trial_records(robots[0][1]), frame)
     return {name: _frame(_trial_records(rows), frame) for name, rows in robots}

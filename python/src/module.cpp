@@ -276,9 +276,14 @@ std::vector<std::pair<std::string, std::vector<TrialRow>>> run(const Scenario& s
       fmt::format("dqlcs.run('{}', seed={}{})", m.file, m.seed, trials > 0 ? fmt::format(", trials={}", trials) : "")};
   std::vector<std::pair<std::string, std::vector<TrialRow>>> rows;
   std::vector<std::pair<std::string, std::string>> files;
-  // The folder is checked (and the set begun) before the run: a bad `out` fails at once.
-  std::optional<app::OutputSet> set;
-  if (!out.empty()) set.emplace(out);
+  // The folder is checked and locked before the run, as `dqlcs run --out` locks it (one
+  // implementation, app::OutputDir): a bad `out`, or one another run is writing, fails at once.
+  std::optional<app::OutputDir> dir;
+  if (!out.empty()) {
+    std::string error;
+    dir = app::OutputDir::open(out, error, app::OutputDir::Use::set, "out");
+    if (!dir) throw py::value_error(error);
+  }
   py::gil_scoped_release free;
   if (m.robots.empty()) {
     const app::RunResult r = app::run_scenario(m);
@@ -293,10 +298,7 @@ std::vector<std::pair<std::string, std::vector<TrialRow>>> run(const Scenario& s
     }
     if (!out.empty()) files = app::group_output_files(m, g, how);
   }
-  if (set) {
-    set->write(files);
-    set->commit();
-  }
+  if (dir) dir->replace(files);
   return rows;
 }
 

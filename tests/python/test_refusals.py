@@ -56,3 +56,51 @@ def test_a_group_refuses_robots_as_a_string_or_none_at_all(cls):
     with pytest.raises(ValueError, match=r"robots: 1 is not a robot's name"):
         cls(GROUP, robots=["a", 1])
     assert cls(GROUP, robots=["a", "b"]).possible_agents == ["a", "b"]
+
+
+def test_env_on_a_scenario_it_cannot_play_says_what_would_work(root):
+    with pytest.raises(ValueError, match=r"use dqlcs.GroupEnv .* or dqlcs.GroupAECEnv"):
+        dqlcs.Env(GROUP)
+    holistic = os.path.join(root, "scenarios", "thesis", "holistic.toml")
+    with pytest.raises(ValueError, match=r"reads sensors only; module='approach' \(or .*\) would work"):
+        dqlcs.Env(holistic)
+    assert dqlcs.Env(holistic, module="approach").module == "approach"
+
+
+def test_an_override_that_is_not_a_finite_number_says_so():
+    with pytest.raises(ValueError, match=r"overrides\['learner.alpha'\] = nan: a scenario's numbers are finite"):
+        dqlcs.Env("approach_goal", overrides={"learner.alpha": float("nan")})
+    with pytest.raises(ValueError, match=r"= inf"):
+        dqlcs.run("approach_goal", trials=2, overrides={"learner.alpha": float("inf")})
+
+
+def test_a_parallel_step_takes_a_dict_of_actions():
+    env = dqlcs.GroupEnv(GROUP)
+    env.reset(seed=1)
+    with pytest.raises(TypeError, match=r"step takes a dict of actions by robot, one for every live robot"):
+        env.step(0)
+
+
+def test_run_into_a_folder_takes_the_command_line_s_lock(tmp_path):
+    import fcntl
+    out = tmp_path / "out"
+    out.mkdir()
+    fd = os.open(out, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)  # as a dqlcs run writing into it holds it
+        with pytest.raises(ValueError, match=r"^out .*out: another dqlcs process is writing into it"):
+            dqlcs.run("approach_goal", trials=2, out=out)
+        assert os.listdir(out) == []  # nothing written, nothing half-written
+    finally:
+        os.close(fd)
+    assert len(dqlcs.run("approach_goal", trials=2, out=out)) == 2
+    assert "trials.csv" in os.listdir(out)
+
+
+def test_run_refuses_an_out_no_folder_can_have():
+    with pytest.raises(ValueError, match=r"holds a NUL character"):
+        dqlcs.run("approach_goal", trials=2, out="/tmp/a\0b")
+    with pytest.raises(ValueError, match=r"^out /proc/dqlcs-x: cannot create it"):
+        dqlcs.run("approach_goal", trials=2, out="/proc/dqlcs-x")
+    with pytest.raises(ValueError, match=r"must be a folder's path"):
+        dqlcs.run("approach_goal", trials=2, out=3)

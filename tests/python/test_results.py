@@ -29,7 +29,7 @@ def test_run_into_a_folder_of_ones_own_files_refuses_at_once_and_keeps_them(appr
     mine = tmp_path / "mine"
     mine.mkdir()
     (mine / "paper.tex").write_text("mine\n")
-    with pytest.raises(RuntimeError, match="did not write.*paper.tex"):
+    with pytest.raises(ValueError, match="did not write.*paper.tex"):
         dqlcs.run(approach, seed=7, trials=150000, out=mine)  # refused before 150000 trials are run
     assert sorted(p.name for p in mine.iterdir()) == ["paper.tex"]
     assert (mine / "paper.tex").read_text() == "mine\n"

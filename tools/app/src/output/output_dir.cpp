@@ -443,27 +443,28 @@ void write_output_file(const std::string& path, const std::string& contents) {
   write_file_atomically((dir / kManifestFile).string(), manifest_text({names.begin(), names.end()}));
 }
 
-std::optional<OutputDir> OutputDir::open(const std::string& dir, std::string& error, Use use) {
+std::optional<OutputDir> OutputDir::open(const std::string& dir, std::string& error, Use use,
+                                         std::string_view argument) {
   std::error_code ec;
   const auto resolved = resolve_out_folder(dir, error);
   if (!resolved) {
-    error = fmt::format("--out {}: {}", dir, error);
+    error = fmt::format("{} {}: {}", argument, dir, error);
     return std::nullopt;
   }
   const fs::path p(*resolved);
   if (fs::exists(p, ec) && !fs::is_directory(p, ec)) {
-    error = fmt::format("--out {}: it is a file, not a folder", dir);
+    error = fmt::format("{} {}: it is a file, not a folder", argument, dir);
     return std::nullopt;
   }
   if (use == Use::shard && fs::exists(p / kShardManifestFile, ec)) {
     // a shard's own folder: the shard checks its manifest, and goes on with its runs
   } else if (const std::string why = why_not_replaceable(p); !why.empty()) {
-    error = fmt::format("--out {}: {}", dir, why);
+    error = fmt::format("{} {}: {}", argument, dir, why);
     return std::nullopt;
   } else if (use == Use::shard && fs::exists(p / kManifestFile, ec)) {
-    error = fmt::format("--out {}: it holds an output set, which a shard's runs would mix with; give a new or "
+    error = fmt::format("{} {}: it holds an output set, which a shard's runs would mix with; give a new or "
                         "empty folder for the shard",
-                        dir);
+                        argument, dir);
     return std::nullopt;
   }
   // The topmost folder this call creates: it and those under it go again if left empty.
@@ -474,24 +475,25 @@ std::optional<OutputDir> OutputDir::open(const std::string& dir, std::string& er
   }
   fs::create_directories(p, ec);
   if (ec) {
-    error = fmt::format("--out {}: cannot create it: {}", dir, ec.message());
+    error = fmt::format("{} {}: cannot create it: {}", argument, dir, ec.message());
     return std::nullopt;
   }
   // The set is written beside the folder: its parent must take new entries.
   const fs::path parent = p.parent_path();
   if (::access(parent.c_str(), W_OK) != 0 || ::access(p.c_str(), W_OK) != 0) {
-    error = fmt::format("--out {}: cannot write there: {}", dir, reason());
+    error = fmt::format("{} {}: cannot write there: {}", argument, dir, reason());
     return std::nullopt;
   }
   const int fd = ::open(p.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd < 0) {
-    error = fmt::format("--out {}: cannot open it: {}", dir, reason());
+    error = fmt::format("{} {}: cannot open it: {}", argument, dir, reason());
     return std::nullopt;
   }
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     error = errno == EWOULDBLOCK
-        ? fmt::format("--out {}: another dqlcs process is writing into it; wait for it, or give another folder", dir)
-        : fmt::format("--out {}: cannot lock it: {}", dir, reason());
+        ? fmt::format("{} {}: another dqlcs process is writing into it; wait for it, or give another folder", argument,
+                      dir)
+        : fmt::format("{} {}: cannot lock it: {}", argument, dir, reason());
     ::close(fd);
     return std::nullopt;
   }

@@ -4,8 +4,12 @@
 #include "dqlcs/app/running/run.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace dqlcs::app {
 
@@ -14,6 +18,21 @@ namespace {
 std::pair<std::uint32_t, std::uint32_t> episode(const dsl::ScenarioModel& m, std::uint32_t trial) {
   const auto [s, k] = m.plan.locate(std::min(trial, m.plan.trials()));
   return {s, m.plan.sessions[s].start_for(k)};
+}
+
+/// Whether an outside learner can play module `md`: it moves the robot and reads sensors only.
+bool playable(const ModuleDef& md) {
+  return md.actions && std::none_of(md.inputs.begin(), md.inputs.end(), [](const auto& in) { return in.from_module; });
+}
+
+/// "; module='approach' (or 'locate') would work": the modules an outside learner can play.
+std::string playable_hint(const dsl::ScenarioModel& m) {
+  std::vector<std::string> names;
+  for (const auto& md : m.arch.modules)
+    if (playable(md)) names.push_back("'" + md.name + "'");
+  if (names.empty()) return "";
+  const std::string others = fmt::format("{}", fmt::join(names.begin() + 1, names.end(), ", "));
+  return fmt::format("; module={}{} would work", names.front(), others.empty() ? "" : " (or " + others + ")");
 }
 
 /// The module an outside learner plays: `name`, or the final session's driver.
@@ -30,17 +49,18 @@ std::uint32_t played_module(const dsl::ScenarioModel& m, const std::string& name
     u = m.plan.sessions.back().driver;
     if (!u)
       throw std::invalid_argument(
-          fmt::format("{}: the final session is driven by the peers; name the module the learner plays", m.file));
+          fmt::format("{}: the final session is driven by the peers; name the module the learner plays{}", m.file,
+                      playable_hint(m)));
   }
   const ModuleDef& md = m.arch.modules[*u];
   if (!md.actions)
-    throw std::invalid_argument(
-        fmt::format("{}: module '{}' has no actions = [...] to move the robot with", m.file, md.name));
+    throw std::invalid_argument(fmt::format("{}: module '{}' has no actions = [...] to move the robot with{}", m.file,
+                                            md.name, playable_hint(m)));
   for (const auto& in : md.inputs)
     if (in.from_module)
       throw std::invalid_argument(fmt::format("{}: module '{}' reads module '{}'; an outside learner plays a module "
-                                              "that reads sensors only",
-                                              m.file, md.name, m.arch.modules[in.module].name));
+                                              "that reads sensors only{}",
+                                              m.file, md.name, m.arch.modules[in.module].name, playable_hint(m)));
   return *u;
 }
 } // namespace
@@ -48,7 +68,9 @@ std::uint32_t played_module(const dsl::ScenarioModel& m, const std::string& name
 Environment::Environment(dsl::ScenarioModel m, const EnvironmentSettings& settings) : m_(std::move(m)) {
   if (!m_.robots.empty())
     throw std::invalid_argument(fmt::format(
-        "{}: a group of {} robots ([[robots]]) is a multi-agent environment, not one Env", m_.file, m_.robots.size()));
+        "{}: a group of {} robots ([[robots]]) is a multi-agent environment, not one Env: use dqlcs.GroupEnv "
+        "(PettingZoo's parallel API) or dqlcs.GroupAECEnv (agent by agent)",
+        m_.file, m_.robots.size()));
   module_ = played_module(m_, settings.module);
   if (settings.compute) m_.world.timing.host_compute = *settings.compute;
   if (settings.seed) m_.set_seed(*settings.seed);

@@ -11,6 +11,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -140,8 +141,10 @@ public:
   /// parents it made: a failed run leaves no empty folder behind). Nullopt with `error` when no
   /// set can stand there (resolve_out_folder), it is not a folder, cannot be written, holds a file
   /// that is not of a set dqlcs wrote there, holds a shard's runs (unless for the shard), or
-  /// another dqlcs process holds its lock. path() is the folder resolved.
-  static std::optional<OutputDir> open(const std::string& dir, std::string& error, Use use = Use::set);
+  /// another dqlcs process holds its lock. path() is the folder resolved. `argument` names the
+  /// folder in the messages as the caller took it ("--out", or Python's "out").
+  static std::optional<OutputDir> open(const std::string& dir, std::string& error, Use use = Use::set,
+                                       std::string_view argument = "--out");
   OutputDir(OutputDir&& o) noexcept
       : dir_(std::move(o.dir_)), fd_(std::exchange(o.fd_, -1)), created_(std::exchange(o.created_, {})) {}
   OutputDir& operator=(OutputDir&& o) noexcept;
