@@ -97,27 +97,62 @@ def _seed_records(name, columns, rows, seeds):
     return np.rec.fromrecords([(s, *r) for s, r in zip(seeds, rows)], dtype=dtype)
 
 
-def sweep(scenarios, seeds="1-30", overrides=None, trials=None, jobs=1, frame=False):
+def _labels(loaded, labels):
+    """The keys of a list of scenarios' results: `labels` (one a scenario, distinct), or the
+    scenarios' names when those are distinct; two scenarios of one name (two overrides of one
+    file) without labels are refused, for one key would hide the other's results."""
+    names = [s.name for s in loaded]
+    if labels is None:
+        twice = sorted({n for n in names if names.count(n) > 1})
+        if twice:
+            raise ValueError(f"two scenarios are named {twice[0]!r} (two overrides of one file?): give labels=[...], "
+                             "one a scenario, to key their results apart")
+        return names
+    if isinstance(labels, str) or not hasattr(labels, "__iter__"):
+        raise ValueError(f"labels {labels!r} must be a list of strings, one a scenario")
+    labels = list(labels)
+    if len(labels) != len(loaded):
+        raise ValueError(f"labels has {len(labels)} labels for {len(loaded)} scenarios: give one a scenario")
+    for k, label in enumerate(labels):
+        if not isinstance(label, str) or not label:
+            raise ValueError(f"labels[{k}] {label!r} must be a non-empty string")
+        if labels.index(label) != k:
+            raise ValueError(f"labels: {label!r} is given twice; each scenario's results need a key of their own")
+    return labels
+
+
+def sweep(scenarios, seeds="1-30", overrides=None, trials=None, jobs=1, frame=False, labels=None):
     """Runs each scenario with each seed, as `dqlcs sweep` does, and returns its seeds.csv: a
     record array of one row a seed (the seed, then every metric column); for a list of scenarios,
-    a dict of them by scenario name. Threads: `jobs` (the results do not depend on it)."""
+    a dict of them by label (`labels`, one a scenario; by default the scenarios' names, which must
+    then differ). Threads: `jobs` (the results do not depend on it)."""
     single = not isinstance(scenarios, (list, tuple))
     loaded = [_scenario(s, overrides) for s in ([scenarios] if single else scenarios)]
+    keys = _labels(loaded, None if single else labels)
     seed_list = _seeds(seeds)
-    out = {name: _frame(_seed_records(name, columns, rows, seed_list), frame)
-           for name, columns, rows in _dqlcs.sweep(loaded, seed_list, _trials(trials), _jobs(jobs))}
+    results = _dqlcs.sweep(loaded, seed_list, _trials(trials), _jobs(jobs))
+    out = {key: _frame(_seed_records(name, columns, rows, seed_list), frame)
+           for key, (name, columns, rows) in zip(keys, results)}
     return next(iter(out.values())) if single else out
 
 
-def compare(scenarios, metric="last20", seeds="1-30", overrides=None, trials=None, jobs=1, resamples=2000):
+def compare(scenarios, metric="last20", seeds="1-30", overrides=None, trials=None, jobs=1, resamples=2000,
+            labels=None):
     """Compares scenarios over seeds on one metric, as `dqlcs compare` does: a dict with the
-    metric, what it means, whether higher is better, each scenario's values over the seeds, and
-    for every pair the Mann-Whitney p and U, Vargha-Delaney A12, the median difference, its
-    bootstrap 95% interval and the better one (None when p >= 0.05)."""
+    metric, what it means, whether higher is better, each scenario's values over the seeds (by
+    label: `labels`, or the scenarios' names, which must then differ), and for every pair the
+    Mann-Whitney p and U, Vargha-Delaney A12, the median difference, its bootstrap 95% interval
+    and the better one (None when p >= 0.05)."""
     if not isinstance(scenarios, (list, tuple)) or len(scenarios) < 2:
         raise ValueError("compare takes a list of two or more scenarios")
     loaded = [_scenario(s, overrides) for s in scenarios]
-    return _dqlcs.compare(loaded, _seeds(seeds), str(metric), _trials(trials), _jobs(jobs), int(resamples))
+    keys = _labels(loaded, labels)
+    c = _dqlcs.compare(loaded, _seeds(seeds), str(metric), _trials(trials), _jobs(jobs), int(resamples))
+    c["values"] = dict(zip(keys, c["values"]))
+    for p in c["pairs"]:
+        p["a"], p["b"] = keys[p["a"]], keys[p["b"]]
+        p["better"] = None if p["better"] is None else keys[p["better"]]
+    return c
 
 
 def metrics(trials, scenario="approach_goal", overrides=None, last=20, criterion=15.0):

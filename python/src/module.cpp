@@ -348,21 +348,22 @@ py::dict compare(const std::vector<const Scenario*>& scenarios, const std::vecto
   d["meaning"] = c.meaning;
   d["higher_is_better"] = c.higher_is_better;
   d["seeds"] = c.seeds;
-  py::dict values;
-  for (const auto& s : c.scenarios) values[py::str(s.name)] = py::array_t<double>(s.values.size(), s.values.data());
+  // By index, in the scenarios' order: dqlcs.compare keys them by label (two may share a name).
+  py::list values;
+  for (const auto& s : c.scenarios) values.append(py::array_t<double>(s.values.size(), s.values.data()));
   d["values"] = values;
   py::list pairs;
   for (const auto& p : c.pairs) {
     py::dict q;
-    q["a"] = c.scenarios[p.a].name;
-    q["b"] = c.scenarios[p.b].name;
+    q["a"] = p.a;
+    q["b"] = p.b;
     q["p"] = p.test.p;
     q["u"] = p.test.u;
     q["a12"] = p.test.a12;
     q["exact"] = p.test.exact;
     q["median_difference"] = p.median_difference;
     q["difference_ci"] = py::make_tuple(p.difference_ci.lo, p.difference_ci.hi);
-    q["better"] = p.better.empty() ? py::object(py::none()) : py::object(py::str(p.better));
+    q["better"] = p.better_index ? py::object(py::int_(*p.better_index)) : py::object(py::none());
     pairs.append(q);
   }
   d["pairs"] = pairs;

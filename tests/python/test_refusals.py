@@ -17,7 +17,7 @@ def test_sweep_and_compare_refuse_jobs_that_are_not_threads(jobs):
     with pytest.raises(ValueError, match=r"jobs .* must be an integer from 1 to 65535"):
         dqlcs.sweep(["approach_goal"], seeds="1-2", trials=5, jobs=jobs)
     with pytest.raises(ValueError, match=r"jobs .* must be an integer from 1 to 65535"):
-        dqlcs.compare(["approach_goal", "approach_goal"], seeds="1-2", trials=5, jobs=jobs)
+        dqlcs.compare(["approach_goal", "approach_goal"], seeds="1-2", trials=5, jobs=jobs, labels=["a", "b"])
 
 
 def test_condition_label_refuses_a_state_the_module_does_not_have():
@@ -104,3 +104,25 @@ def test_run_refuses_an_out_no_folder_can_have():
         dqlcs.run("approach_goal", trials=2, out="/proc/dqlcs-x")
     with pytest.raises(ValueError, match=r"must be a folder's path"):
         dqlcs.run("approach_goal", trials=2, out=3)
+
+
+def test_two_overrides_of_one_file_keep_their_results_apart(approach):
+    fast = dqlcs.load_scenario(approach, [("learner.alpha", "0.5")])
+    slow = dqlcs.load_scenario(approach, [("learner.alpha", "0.05")])
+    for call in (lambda **k: dqlcs.sweep([fast, slow], seeds="1-3", trials=25, **k),
+                 lambda **k: dqlcs.compare([fast, slow], seeds="1-3", trials=25, **k)):
+        with pytest.raises(ValueError, match=r"two scenarios are named 'approach_goal' .* give labels="):
+            call()
+        with pytest.raises(ValueError, match=r"'x' is given twice"):
+            call(labels=["x", "x"])
+        with pytest.raises(ValueError, match=r"labels has 1 labels for 2 scenarios"):
+            call(labels=["x"])
+    s = dqlcs.sweep([fast, slow], seeds="1-3", trials=25, labels=["fast", "slow"])
+    assert sorted(s) == ["fast", "slow"]
+    assert list(s["fast"]["main.last20"]) == list(dqlcs.sweep(fast, seeds="1-3", trials=25)["main.last20"])
+    assert list(s["slow"]["main.last20"]) == list(dqlcs.sweep(slow, seeds="1-3", trials=25)["main.last20"])
+    assert list(s["fast"]["main.last20"]) != list(s["slow"]["main.last20"])
+    c = dqlcs.compare([fast, slow], metric="last20", seeds="1-3", trials=25, labels=["fast", "slow"])
+    assert sorted(c["values"]) == ["fast", "slow"]
+    assert (c["pairs"][0]["a"], c["pairs"][0]["b"]) == ("fast", "slow")
+    assert c["pairs"][0]["better"] in (None, "fast", "slow")

@@ -102,7 +102,8 @@ Comparison compare(const std::vector<ScenarioSweep>& sweeps, const SweepSettings
       p.difference_ci = bootstrap_median_difference_ci(fa, fb, resamples, rng);
       if (p.test.p < 0.05 && p.test.a12 != 0.5) {
         const bool a_higher = p.test.a12 > 0.5;
-        p.better = c.scenarios[a_higher == c.higher_is_better ? i : j].name;
+        p.better_index = a_higher == c.higher_is_better ? i : j;
+        p.better = c.scenarios[*p.better_index].name;
       }
       c.pairs.push_back(std::move(p));
     }

@@ -22,9 +22,10 @@ struct ComparedScenario {
 struct PairComparison {
   std::size_t a = 0, b = 0; ///< indices into the scenarios
   MannWhitney test;
-  double median_difference = 0.0; ///< median(a) − median(b)
-  Interval difference_ci;         ///< bootstrap 95%
-  std::string better;             ///< the scenario's name, or "" when p >= 0.05
+  double median_difference = 0.0;          ///< median(a) − median(b)
+  Interval difference_ci;                  ///< bootstrap 95%
+  std::string better;                      ///< the scenario's name, or "" when p >= 0.05
+  std::optional<std::size_t> better_index; ///< the better one's index into the scenarios (nullopt: neither)
 };
 
 struct Comparison {
