@@ -156,6 +156,28 @@ TEST_CASE("run: --out is checked and locked before the work starts", "[tools]") 
   fs::remove_all(parent);
 }
 
+TEST_CASE("run: a file option under /proc or /sys is refused before the work, and a writable one leaves nothing",
+          "[tools]") {
+  namespace fs = std::filesystem;
+  // Root may write /proc and /sys by their permission bits; making a file there fails (#50).
+  for (const char* bad : {"/proc/dqlcs-rules.csv", "/sys/dqlcs-plot.svg"}) {
+    INFO(bad);
+    const auto why = app::output_file_problem(bad);
+    REQUIRE(why);
+    // As root: "cannot create a file in /proc"; as anyone else, access() already says so.
+    CHECK((why->find("cannot create a file in") != std::string::npos ||
+           why->find("cannot write into") != std::string::npos));
+  }
+  const fs::path parent = test::scratch_dir("dqlcs-output-file-probe");
+  fs::remove_all(parent);
+  fs::create_directories(parent);
+  CHECK_FALSE(app::output_file_problem((parent / "rules.csv").string()));
+  CHECK(fs::is_empty(parent));                                                    // the probe made and removed its file
+  CHECK_FALSE(app::output_file_problem((parent / "new" / "rules.csv").string())); // folders to be made: not probed
+  CHECK(fs::is_empty(parent));
+  fs::remove_all(parent);
+}
+
 TEST_CASE("run: the expert policy is greedy and never learns", "[tools]") {
   const auto m = test::shipped("scenarios/thesis/approach_goal.toml", 1);
   app::RunSettings s;

@@ -239,6 +239,16 @@ std::optional<std::string> output_file_problem(const std::string& path) {
   while (!fs::exists(at, ec) && at.has_relative_path()) at = at.parent_path();
   if (!fs::is_directory(at, ec)) return fmt::format("{} is a file, so no folder can be made under it", at.string());
   if (::access(at.c_str(), W_OK) != 0) return fmt::format("cannot write into {}: {}", at.string(), reason());
+  // access() answers by the permission bits, which /proc and /sys grant root and then refuse:
+  // where the file's own folder is there, a file is made in it and removed, so that the run
+  // fails now and not after its work.
+  if (at == p.parent_path()) {
+    const fs::path probe = at / fmt::format(".{}.dqlcs-probe-{}", p.filename().string().substr(0, 64), ::getpid());
+    const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    if (fd < 0) return fmt::format("cannot create a file in {}: {}", at.string(), reason());
+    ::close(fd);
+    ::unlink(probe.c_str());
+  }
   return std::nullopt;
 }
 
