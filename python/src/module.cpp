@@ -23,6 +23,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -267,6 +268,20 @@ TrialRow trial_row(const dsl::ScenarioModel& m, const TrialRecord& t, const std:
           t.result.cost};
 }
 
+/// Ctrl-C while a run holds no GIL: asked between trials, it takes the GIL for Python's signal
+/// handlers to run (a trial takes well under a second); once one raised (KeyboardInterrupt) the
+/// run stops there, and the caller, the GIL back, raises it.
+struct Interrupt {
+  bool raised = false;
+  bool operator()() {
+    if (!raised) {
+      py::gil_scoped_acquire gil;
+      raised = PyErr_CheckSignals() != 0;
+    }
+    return raised;
+  }
+};
+
 /// `dqlcs run` in-process: every robot's trials (robot "" alone), and with `out` the files
 /// `dqlcs run --out` writes.
 std::vector<std::pair<std::string, std::vector<TrialRow>>> run(const Scenario& s, std::optional<std::uint64_t> seed,
@@ -284,20 +299,28 @@ std::vector<std::pair<std::string, std::vector<TrialRow>>> run(const Scenario& s
     dir = app::OutputDir::open(out, error, app::OutputDir::Use::set, "out");
     if (!dir) throw py::value_error(error);
   }
-  py::gil_scoped_release free;
-  if (m.robots.empty()) {
-    const app::RunResult r = app::run_scenario(m);
-    auto& robot = rows.emplace_back(std::string{}, std::vector<TrialRow>{}).second;
-    for (const auto& t : r.trials) robot.push_back(trial_row(m, t, m.world.starts));
-    if (!out.empty()) files = app::output_files(m, r, false, how);
-  } else {
-    const app::GroupRun g = app::run_group(m);
-    for (std::size_t i = 0; i < g.members.size(); ++i) {
-      auto& robot = rows.emplace_back(g.members[i].name, std::vector<TrialRow>{}).second;
-      for (const auto& t : g.members[i].trials) robot.push_back(trial_row(m, t.record, m.robots[i].starts));
+  Interrupt interrupt;
+  {
+    py::gil_scoped_release free;
+    if (m.robots.empty()) {
+      app::RunSettings settings;
+      settings.stop = std::ref(interrupt);
+      const app::RunResult r = app::run_scenario(m, settings);
+      auto& robot = rows.emplace_back(std::string{}, std::vector<TrialRow>{}).second;
+      for (const auto& t : r.trials) robot.push_back(trial_row(m, t, m.world.starts));
+      if (!out.empty() && !interrupt.raised) files = app::output_files(m, r, false, how);
+    } else {
+      app::GroupHooks hooks;
+      hooks.stop = std::ref(interrupt);
+      const app::GroupRun g = app::run_group(m, hooks);
+      for (std::size_t i = 0; i < g.members.size(); ++i) {
+        auto& robot = rows.emplace_back(g.members[i].name, std::vector<TrialRow>{}).second;
+        for (const auto& t : g.members[i].trials) robot.push_back(trial_row(m, t.record, m.robots[i].starts));
+      }
+      if (!out.empty() && !interrupt.raised) files = app::group_output_files(m, g, how);
     }
-    if (!out.empty()) files = app::group_output_files(m, g, how);
   }
+  if (interrupt.raised) throw py::error_already_set(); // KeyboardInterrupt; nothing written
   if (dir) dir->replace(files);
   return rows;
 }

@@ -335,7 +335,10 @@ RunResult run_scenario(const dsl::ScenarioModel& m, const RunSettings& settings)
         if (every > 0 && t.trial % every == 0 && t.trial < total)
           settings.on_checkpoint(snapshot(m, settings, streams, *r.agent, r, files));
       },
-      [&] { return settings.stop_after > 0 && !r.trials.empty() && r.trials.back().trial >= settings.stop_after; },
+      [&] {
+        return (settings.stop_after > 0 && !r.trials.empty() && r.trials.back().trial >= settings.stop_after) ||
+            (settings.stop && settings.stop());
+      },
       settings.resume != nullptr ? settings.resume->done : 0);
   r.agent->set_observer(nullptr);
   if (settings.path) r.path_trials = settings.path_trials;

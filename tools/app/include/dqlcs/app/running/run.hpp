@@ -105,6 +105,8 @@ struct RunSettings {
   std::uint32_t stop_after = 0;           ///< > 0: the run ends after this trial, the plan as it is (a replay's)
   /// Called after every trial (progress output).
   std::function<void(const TrialRecord&)> on_trial;
+  /// Asked after every trial: true ends the run there (Python's Ctrl-C, which then raises).
+  std::function<bool()> stop;
   /// Where trials.csv, trajectory.csv and path.csv are written as the run goes, so that memory
   /// does not grow with them (named `stream_prefix` + the name; RunResult::streamed lists them).
   /// Empty: they are kept in RunResult.
