@@ -21,11 +21,11 @@ except ImportError:  # numpy alone
     _gym = None
     Discrete, MultiBinary = _Discrete, _MultiBinary
 
-    class _Base:
+    from .spaces import Standalone
+
+    class _Base(Standalone):
         """What gymnasium.Env gives an environment, for when gymnasium is not installed."""
         metadata = {"render_modes": []}
-        render_mode = None
-        spec = None
         _np_random = None
 
         @property
@@ -40,17 +40,6 @@ except ImportError:  # numpy alone
 
         def close(self):
             pass
-
-        @property
-        def unwrapped(self):
-            return self
-
-        def __enter__(self):
-            return self
-
-        def __exit__(self, *args):
-            self.close()
-            return False
 
 TERMINATING = ("goal", "estop")                           # terminated = True
 TRUNCATING = ("timeout", "link_failure", "breakdown")     # truncated = True

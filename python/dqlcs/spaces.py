@@ -6,6 +6,24 @@ these offer the same methods (sample, contains, seed, n, shape, dtype) on numpy 
 import numpy as np
 
 
+class Standalone:
+    """What gymnasium's Env and VectorEnv both give an environment (no render mode or spec of its
+    own, unwrapped itself, closed at the end of a with-block), for when gymnasium is not installed."""
+    render_mode = None
+    spec = None
+
+    @property
+    def unwrapped(self):
+        return self
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *args):
+        self.close()
+        return False
+
+
 class Space:
     """The common part: a shape, a dtype and a seedable numpy generator for sample()."""
 

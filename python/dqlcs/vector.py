@@ -21,29 +21,16 @@ try:  # a gymnasium with its vector API: a gymnasium.vector.VectorEnv, with gymn
     from gymnasium.spaces import Discrete, MultiBinary, MultiDiscrete
     from gymnasium.vector import AutoresetMode, VectorEnv as _Base
 except ImportError:  # numpy alone: what gymnasium.vector.VectorEnv gives a vector environment
-    from .spaces import Discrete, MultiBinary
+    from .spaces import Discrete, MultiBinary, Standalone
     MultiDiscrete = None
     AutoresetMode = None
 
-    class _Base:
+    class _Base(Standalone):
         metadata = {}
-        render_mode = None
-        spec = None
         closed = False
 
         def close(self, **kwargs):
             self.closed = True
-
-        @property
-        def unwrapped(self):
-            return self
-
-        def __enter__(self):
-            return self
-
-        def __exit__(self, *args):
-            self.close()
-            return False
 
 # The autoreset modes by the names the world takes, and Gymnasium's values for them.
 _MODES = {"next_step": "NextStep", "same_step": "SameStep"}

@@ -1,6 +1,11 @@
 #pragma once
 // What the compiled module's source files share (module.cpp binds the rest).
+#include "dqlcs/app/running/environment.hpp"
 #include "dqlcs/dsl/scenario.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
 
 #include <pybind11/pybind11.h>
 
@@ -10,6 +15,10 @@ namespace dqlcs::python {
 struct Scenario {
   dsl::ScenarioModel model;
 };
+
+/// An Env's or a VectorEnv's settings from Python's arguments: compute_s checked (0 to 60 s).
+app::EnvironmentSettings environment_settings(const std::string& module, std::optional<double> compute_s,
+                                              std::optional<std::uint64_t> seed);
 
 /// dqlcs._dqlcs.VectorEnvironment (vector.cpp).
 void bind_vector(pybind11::module_& mod);

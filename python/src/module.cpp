@@ -268,6 +268,23 @@ TrialRow trial_row(const dsl::ScenarioModel& m, const TrialRecord& t, const std:
           t.result.cost};
 }
 
+} // namespace
+
+app::EnvironmentSettings dqlcs::python::environment_settings(const std::string& module, std::optional<double> compute_s,
+                                                             std::optional<std::uint64_t> seed) {
+  app::EnvironmentSettings st;
+  st.module = module;
+  st.seed = seed;
+  if (compute_s) {
+    if (!(*compute_s >= 0.0 && *compute_s <= 60.0))
+      throw py::value_error(fmt::format("compute_s = {} must lie in [0, 60] seconds", *compute_s));
+    st.compute = SimTime::from_seconds(*compute_s);
+  }
+  return st;
+}
+
+namespace {
+
 /// Ctrl-C while a run holds no GIL: asked between trials, it takes the GIL for Python's signal
 /// handlers to run (a trial takes well under a second); once one raised (KeyboardInterrupt) the
 /// run stops there, and the caller, the GIL back, raises it.
@@ -495,14 +512,7 @@ PYBIND11_MODULE(_dqlcs, mod) {
   py::class_<app::Environment>(mod, "Environment", "A scenario stepped by an outside learner (dqlcs.Env wraps it)")
       .def(py::init([](const Scenario& s, const std::string& module, std::optional<double> compute_s,
                        std::optional<std::uint64_t> seed) {
-             app::EnvironmentSettings st;
-             st.module = module;
-             st.seed = seed;
-             if (compute_s) {
-               if (!(*compute_s >= 0.0 && *compute_s <= 60.0))
-                 throw py::value_error(fmt::format("compute_s = {} must lie in [0, 60] seconds", *compute_s));
-               st.compute = SimTime::from_seconds(*compute_s);
-             }
+             const app::EnvironmentSettings st = python::environment_settings(module, compute_s, seed);
              try {
                return app::Environment(s.model, st);
              } catch (const std::invalid_argument& e) {

@@ -252,14 +252,7 @@ void bind_vector(py::module_& mod) {
       .def(py::init([](const python::Scenario& s, std::size_t n, const std::string& module,
                        std::optional<double> compute_s, std::optional<std::uint64_t> seed, unsigned threads,
                        const std::string& mode) {
-             app::EnvironmentSettings st;
-             st.module = module;
-             st.seed = seed;
-             if (compute_s) {
-               if (!(*compute_s >= 0.0 && *compute_s <= 60.0))
-                 throw py::value_error(fmt::format("compute_s = {} must lie in [0, 60] seconds", *compute_s));
-               st.compute = SimTime::from_seconds(*compute_s);
-             }
+             const app::EnvironmentSettings st = python::environment_settings(module, compute_s, seed);
              if (mode != "next_step" && mode != "same_step")
                throw py::value_error(
                    fmt::format("autoreset mode '{}' is not one of next_step, same_step (Gymnasium's)", mode));
